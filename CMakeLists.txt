@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(nurbs_interp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every tool lands in <build>/bin (build/release/bin/nurbs-verify, ...).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(NURBS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NURBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NURBS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Every dependency is REQUIRED: a missing one fails the configure step, naming the package
+# (ci/install-deps installs them all).
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)            # Multiprecision and Math: header-only
+find_package(CGAL REQUIRED)                  # squared_distance in the reference
+find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json
+find_package(CLI11 REQUIRED)                 # command lines
+if(NURBS_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(verify)
+
+if(NURBS_BUILD_TESTS)
+  enable_testing()
+  #add_subdirectory(core/tests)
+  #add_subdirectory(io/tests)
+  #add_subdirectory(verify/tests)
+endif()

@@ -1,0 +1,148 @@
+#pragma once
+// The machinery all variants share: state, end of curve, degenerate points. A variant
+// supplies a Rule with two static functions, feed() (the V_k of this period) and
+// increment() (the parameter step for that feed); everything else is here, once.
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "nurbs/evaluate.hpp"
+#include "nurbs/interpolator.hpp"
+#include "nurbs/knot_span.hpp"
+#include "nurbs/nurbs_curve.hpp"
+
+namespace nurbs {
+
+template <class Scalar, class Rule>
+class BasicInterpolator final : public Interpolator<Scalar> {
+ public:
+  /// The curve must outlive the interpolator (it is referenced, not copied).
+  BasicInterpolator(const NurbsCurve<Scalar>& curve, const InterpolationSettings<Scalar>& settings)
+      : curve_(&curve), settings_(settings), rule_(settings) {
+    validate_settings(settings, Rule::kNeedsChordTolerance);
+    using std::abs;
+    using std::max;
+    // Steps landing this close to u_end finish the curve instead of leaving a tail of a few
+    // ulps for an extra, near-zero-length period.
+    const Scalar scale = max(abs(curve.u_end()), curve.u_end() - curve.u_begin());
+    end_snap_ = Scalar(8) * std::numeric_limits<Scalar>::epsilon() * scale;
+    mark_stationary_spans();
+    reset();
+  }
+
+  void reset() noexcept override {
+    u_ = curve_->u_begin();
+    span_ = find_span(curve_->knots(), curve_->degree(), u_);
+    d_ = derivatives_in_span<2>(*curve_, u_, span_);
+    finished_ = false;
+  }
+
+  Period<Scalar> step() noexcept override {
+    Period<Scalar> out;
+    out.u_start = u_;
+    if (finished_) {
+      out.u_end = u_;
+      out.position = d_[0];
+      out.status = StepStatus::kFinished;
+      return out;
+    }
+    std::uint32_t flags = kFlagNone;
+    skip_stationary_spans(flags);
+    const Scalar feed = rule_.feed(d_, settings_, flags);
+    const Scalar du = safeguarded_increment(rule_.increment(d_, feed, settings_.period), feed, flags);
+
+    Scalar u_next = u_ + du;
+    const Scalar u_end = curve_->u_end();
+    if (!(u_next < u_end - end_snap_)) {  // also catches a NaN u_next: end, never garbage
+      u_next = u_end;
+      finished_ = true;
+      out.status = StepStatus::kLast;
+    }
+    span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
+    d_ = derivatives_in_span<2>(*curve_, u_next, span_);
+    u_ = u_next;
+
+    out.u_end = u_next;
+    out.position = d_[0];
+    out.feed = feed;
+    out.flags = flags;
+    return out;
+  }
+
+  Scalar u() const noexcept override { return u_; }
+  bool finished() const noexcept override { return finished_; }
+  const char* name() const noexcept override { return Rule::kName; }
+
+ private:
+  /// Where |C'| vanishes the first-order step V T / |C'| is unbounded. The step is then
+  /// capped by the leading term of the arc length: s ~ |C''| du^2 / 2 gives
+  /// du <= sqrt(2 V T / |C''|) (far from degenerate points this bound is larger than the
+  /// Taylor step by a factor ~ sqrt(2 rho / (V T)) and never acts); if C'' vanishes too,
+  /// s ~ |C'''| du^3 / 6 gives du = cbrt(6 V T / |C'''|).
+  Scalar safeguarded_increment(Scalar du, const Scalar& feed, std::uint32_t& flags) const noexcept {
+    using std::cbrt;
+    using std::isfinite;
+    using std::sqrt;
+    const Scalar arc = feed * settings_.period;
+    bool usable = isfinite(du) && du > Scalar(0);
+    const Scalar accel = norm(d_[2]);
+    if (accel > Scalar(0)) {
+      const Scalar cap = sqrt(Scalar(2) * arc / accel);
+      if (!usable || du > cap) {
+        du = cap;
+        usable = true;
+        flags |= kFlagDegenerateSpeed;
+      }
+    }
+    if (usable) return du;
+    flags |= kFlagDegenerateSpeed;
+    const Scalar jerk = norm(derivatives_in_span<3>(*curve_, u_, span_)[3]);
+    if (jerk > Scalar(0)) return cbrt(Scalar(6) * arc / jerk);
+    // C', C'', C''' all zero although the span moves (only possible for p > 3): step to the
+    // span's end, a bounded move the next period corrects.
+    return curve_->knots()[span_ + 1] - u_;
+  }
+
+  /// A span over which the curve stands still (its p+1 control points coincide, e.g.
+  /// repeated control points) costs no time: jump over it within this period. Bounded by
+  /// the number of spans.
+  void skip_stationary_spans(std::uint32_t& flags) noexcept {
+    const auto& U = curve_->knots();
+    while (span_ < curve_->n() && stationary_span_[span_]) {
+      u_ = U[span_ + 1];
+      span_ = find_span(U, curve_->degree(), u_, span_);
+      d_ = derivatives_in_span<2>(*curve_, u_, span_);
+      flags |= kFlagSkippedStationarySpan;
+    }
+  }
+
+  /// stationary_span_[i]: span i has all p+1 control points equal, so C is constant on it.
+  void mark_stationary_spans() {
+    const auto& P = curve_->control_points();
+    const auto p = static_cast<std::size_t>(curve_->degree());
+    stationary_span_.assign(curve_->n() + 1, 0);
+    for (std::size_t span = p; span <= curve_->n(); ++span) {
+      bool same = true;
+      for (std::size_t i = span - p + 1; i <= span && same; ++i) {
+        const auto d = P[i] - P[span - p];
+        same = d.x == Scalar(0) && d.y == Scalar(0) && d.z == Scalar(0);
+      }
+      stationary_span_[span] = same ? 1 : 0;
+    }
+  }
+
+  const NurbsCurve<Scalar>* curve_;
+  InterpolationSettings<Scalar> settings_;
+  Rule rule_;
+  Scalar end_snap_{0};
+  Scalar u_{0};
+  std::size_t span_{0};
+  Derivatives<2, Scalar> d_;
+  bool finished_{false};
+  std::vector<unsigned char> stationary_span_;
+};
+
+}  // namespace nurbs

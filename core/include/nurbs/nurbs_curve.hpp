@@ -1,0 +1,156 @@
+#pragma once
+// A validated NURBS curve (Piegl & Tiller, "The NURBS Book", eq. 4.1; the paper's eq. 1):
+//   C(u) = sum_i N_{i,p}(u) w_i P_i / sum_i N_{i,p}(u) w_i,   u in [u_p, u_{m-p}].
+// Built once, before motion; construction validates every rule and throws CurveError.
+
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "nurbs/curve_error.hpp"
+#include "nurbs/limits.hpp"
+#include "nurbs/vec3.hpp"
+
+namespace nurbs {
+
+/// Homogeneous (weighted) control point Pw = (w x, w y, w z, w), P&T eq. 4.2.
+template <class Scalar>
+struct WeightedPoint {
+  Vec3<Scalar> wp;  ///< w * P (mm * weight)
+  Scalar w;         ///< weight (dimensionless, > 0)
+};
+
+template <class Scalar>
+class NurbsCurve {
+ public:
+  /// degree: p >= 1 and <= kMaxDegree; knots: m+1 = n+p+2 values, clamped, non-decreasing;
+  /// points: n+1 control points in mm (2-D curves have z = 0); weights: n+1 values > 0, or
+  /// empty for all 1. Throws CurveError naming the field, index and value of the first
+  /// broken rule.
+  NurbsCurve(int degree, std::vector<Scalar> knots, std::vector<Vec3<Scalar>> points,
+             std::vector<Scalar> weights = {})
+      : degree_(degree), knots_(std::move(knots)), points_(std::move(points)),
+        weights_(std::move(weights)) {
+    if (weights_.empty()) weights_.assign(points_.size(), Scalar(1));
+    validate();
+    weighted_.reserve(points_.size());
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      weighted_.push_back({points_[i] * weights_[i], weights_[i]});
+  }
+
+  /// The same curve in another scalar type (each value converted once; validated again,
+  /// since rounding to float can merge knots).
+  template <class Other>
+  NurbsCurve<Other> cast() const {
+    std::vector<Other> k(knots_.begin(), knots_.end());
+    std::vector<Other> w(weights_.begin(), weights_.end());
+    std::vector<Vec3<Other>> pts;
+    pts.reserve(points_.size());
+    for (const auto& p : points_)
+      pts.emplace_back(static_cast<Other>(p.x), static_cast<Other>(p.y), static_cast<Other>(p.z));
+    for (std::size_t i = 0; i < knots_.size(); ++i) k[i] = static_cast<Other>(knots_[i]);
+    for (std::size_t i = 0; i < weights_.size(); ++i) w[i] = static_cast<Other>(weights_[i]);
+    return NurbsCurve<Other>(degree_, std::move(k), std::move(pts), std::move(w));
+  }
+
+  int degree() const noexcept { return degree_; }
+  const std::vector<Scalar>& knots() const noexcept { return knots_; }
+  const std::vector<Vec3<Scalar>>& control_points() const noexcept { return points_; }
+  const std::vector<Scalar>& weights() const noexcept { return weights_; }
+  const std::vector<WeightedPoint<Scalar>>& weighted_points() const noexcept { return weighted_; }
+
+  /// Index of the last control point (P&T's n).
+  std::size_t n() const noexcept { return points_.size() - 1; }
+  /// Start of the parameter domain, u_p.
+  const Scalar& u_begin() const noexcept { return knots_[static_cast<std::size_t>(degree_)]; }
+  /// End of the parameter domain, u_{m-p}.
+  const Scalar& u_end() const noexcept { return knots_[knots_.size() - 1 - static_cast<std::size_t>(degree_)]; }
+
+ private:
+  static std::string text(const Scalar& v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+  }
+
+  void validate() const {
+    using std::isfinite;
+    if (degree_ < 1 || degree_ > kMaxDegree)
+      throw CurveError("degree", std::nullopt, std::to_string(degree_),
+                       "degree must be between 1 and " + std::to_string(kMaxDegree));
+    const auto p = static_cast<std::size_t>(degree_);
+    if (points_.size() < p + 1)
+      throw CurveError("control_points", std::nullopt, std::to_string(points_.size()) + " points",
+                       "a degree-" + std::to_string(p) + " curve needs at least " +
+                           std::to_string(p + 1) + " control points");
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const auto& c = points_[i];
+      if (!isfinite(c.x) || !isfinite(c.y) || !isfinite(c.z))
+        throw CurveError("control_points", i,
+                         "[" + text(c.x) + ", " + text(c.y) + ", " + text(c.z) + "]",
+                         "coordinates must be finite");
+    }
+    if (weights_.size() != points_.size())
+      throw CurveError("weights", std::nullopt, std::to_string(weights_.size()) + " weights",
+                       "need one weight per control point (" + std::to_string(points_.size()) + ")");
+    for (std::size_t i = 0; i < weights_.size(); ++i)
+      if (!isfinite(weights_[i]) || !(weights_[i] > Scalar(0)))
+        throw CurveError("weights", i, text(weights_[i]), "weights must be finite and > 0");
+    const std::size_t expected = points_.size() + p + 1;
+    if (knots_.size() != expected)
+      throw CurveError("knots", std::nullopt, std::to_string(knots_.size()) + " knots",
+                       "need control points + degree + 1 = " + std::to_string(expected) + " knots");
+    for (std::size_t i = 0; i < knots_.size(); ++i)
+      if (!isfinite(knots_[i])) throw CurveError("knots", i, text(knots_[i]), "knots must be finite");
+    for (std::size_t i = 1; i < knots_.size(); ++i)
+      if (knots_[i] < knots_[i - 1])
+        throw CurveError("knots", i, text(knots_[i]),
+                         "knots must not decrease (previous knot is " + text(knots_[i - 1]) + ")");
+    const std::size_t m = knots_.size() - 1;
+    for (std::size_t i = 1; i <= p; ++i) {
+      if (knots_[i] != knots_[0])
+        throw CurveError("knots", i, text(knots_[i]),
+                         "the first degree+1 = " + std::to_string(p + 1) +
+                             " knots must be equal (clamped start; knot 0 is " + text(knots_[0]) + ")");
+      if (knots_[m - i] != knots_[m])
+        throw CurveError("knots", m - i, text(knots_[m - i]),
+                         "the last degree+1 = " + std::to_string(p + 1) +
+                             " knots must be equal (clamped end; last knot is " + text(knots_[m]) + ")");
+    }
+    if (!(knots_[p] < knots_[m - p]))
+      throw CurveError("knots", p, text(knots_[p]),
+                       "empty parameter domain: first and last knots are equal");
+    // Clamped means multiplicity exactly p+1 at each end: one more makes a basis function
+    // vanish identically (its control point would have no effect).
+    if (knots_[p + 1] == knots_[p])
+      throw CurveError("knots", p + 1, text(knots_[p + 1]),
+                       "the start knot is repeated more than degree+1 = " + std::to_string(p + 1) + " times");
+    if (knots_[m - p - 1] == knots_[m - p])
+      throw CurveError("knots", m - p - 1, text(knots_[m - p - 1]),
+                       "the end knot is repeated more than degree+1 = " + std::to_string(p + 1) + " times");
+    // Interior knots: multiplicity above p would break the curve (C^{-1}).
+    for (std::size_t i = p + 1; i < m - p;) {
+      std::size_t j = i;
+      while (j + 1 < m - p && knots_[j + 1] == knots_[i]) ++j;
+      const std::size_t mult = j - i + 1;
+      if (mult > p)
+        throw CurveError("knots", i, text(knots_[i]),
+                         "interior knot multiplicity " + std::to_string(mult) +
+                             " exceeds the degree " + std::to_string(p));
+      i = j + 1;
+    }
+  }
+
+  int degree_;
+  std::vector<Scalar> knots_;
+  std::vector<Vec3<Scalar>> points_;
+  std::vector<Scalar> weights_;
+  std::vector<WeightedPoint<Scalar>> weighted_;
+};
+
+}  // namespace nurbs

@@ -1,0 +1,44 @@
+#pragma once
+// What one interpolation period reports. The per-period call never throws: everything it
+// has to say travels in this struct (status code and flags), in the manner of Ruckig's
+// Result.
+
+#include <cstdint>
+
+#include "nurbs/vec3.hpp"
+
+namespace nurbs {
+
+/// Stable integer codes; printed in traces and JSON.
+enum class StepStatus : int {
+  kFull = 0,      ///< an ordinary period: u advanced by the variant's update
+  kLast = 1,      ///< the period that lands exactly on u_end (usually a partial step)
+  kFinished = 2,  ///< called after the end: no motion, position stays at C(u_end)
+};
+
+/// Bit flags saying which documented safeguard shaped a period (0 on ordinary periods).
+enum StepFlag : std::uint32_t {
+  kFlagNone = 0,
+  /// |C'| (nearly) vanished: the parameter step was capped by the second-order bound
+  /// sqrt(2 V T / |C''|) (the step a pure C'' motion takes to cover V T), or the third-order
+  /// one when C'' vanished too.
+  kFlagDegenerateSpeed = 1u << 0,
+  /// The curve stood still over a whole knot span (C', C'', C''' all zero there): the span
+  /// was skipped within the same period.
+  kFlagSkippedStationarySpan = 1u << 1,
+  /// chord-limited: eq. 17 asked for less than kMinFeedFraction of the commanded feed
+  /// (rho -> 0 at a cusp) and the floor was used, so the tool cannot stall.
+  kFlagFeedFloor = 1u << 2,
+};
+
+template <class Scalar>
+struct Period {
+  Scalar u_start{0};       ///< parameter at the start of the period
+  Scalar u_end{0};         ///< parameter at the end of the period, u_{k+1}
+  Vec3<Scalar> position;   ///< commanded position C(u_{k+1}), mm
+  Scalar feed{0};          ///< feed V_k this period was planned with, mm/s
+  StepStatus status{StepStatus::kFull};
+  std::uint32_t flags{kFlagNone};  ///< StepFlag bits
+};
+
+}  // namespace nurbs

@@ -1,0 +1,113 @@
+#pragma once
+// The scalar interpolator variants (the paper's section 3) and the one place that maps
+// their names to implementations. Each Rule says how this period's feed is chosen and how
+// far u moves for it; BasicInterpolator does the rest.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "nurbs/basic_interpolator.hpp"
+#include "nurbs/parameter_update.hpp"
+
+namespace nurbs {
+
+/// Lowest feed chord-limited may plan, as a fraction of the commanded feed. Eq. 17 gives 0
+/// at a cusp (rho = 0), which would stall the tool; the floor keeps it moving and the
+/// period says so (kFlagFeedFloor).
+inline constexpr double kMinFeedFraction = 1e-3;
+
+/// taylor1: u_{k+1} = u_k + V T / |C'(u_k)|, the first term of eq. 10, at the commanded feed.
+template <class Scalar>
+struct Taylor1Rule {
+  static constexpr const char* kName = "taylor1";
+  static constexpr bool kNeedsChordTolerance = false;
+  explicit Taylor1Rule(const InterpolationSettings<Scalar>&) {}
+  Scalar feed(const Derivatives<2, Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
+    return s.feed;
+  }
+  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
+    return taylor1_increment(d, feed, T);
+  }
+};
+
+/// taylor2: the paper's eq. 10 at the commanded feed.
+template <class Scalar>
+struct Taylor2Rule {
+  static constexpr const char* kName = "taylor2";
+  static constexpr bool kNeedsChordTolerance = false;
+  explicit Taylor2Rule(const InterpolationSettings<Scalar>&) {}
+  Scalar feed(const Derivatives<2, Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
+    return s.feed;
+  }
+  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
+    return taylor2_increment(d, feed, T);
+  }
+};
+
+/// chord-limited: eq. 10 with the feed of eq. 16-17 (rho from eq. 15).
+template <class Scalar>
+struct ChordLimitedRule {
+  static constexpr const char* kName = "chord-limited";
+  static constexpr bool kNeedsChordTolerance = true;
+  explicit ChordLimitedRule(const InterpolationSettings<Scalar>& s)
+      : rho_c(critical_radius(s.feed, s.period, s.chord_tolerance)),
+        min_feed(s.feed * Scalar(kMinFeedFraction)) {}
+  Scalar feed(const Derivatives<2, Scalar>& d, const InterpolationSettings<Scalar>& s,
+              std::uint32_t& flags) const {
+    const Scalar v = chord_limited_feed(curvature_radius(d), s.feed, rho_c);
+    if (v >= min_feed) return v;
+    flags |= kFlagFeedFloor;
+    return min_feed;
+  }
+  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
+    return taylor2_increment(d, feed, T);
+  }
+  Scalar rho_c;     ///< critical radius of eq. 16, mm
+  Scalar min_feed;  ///< kMinFeedFraction * V_c, mm/s
+};
+
+enum class Variant { kTaylor1, kTaylor2, kChordLimited };
+
+/// Every variant, in the order tables list them.
+inline constexpr std::array<Variant, 3> kAllVariants = {Variant::kTaylor1, Variant::kTaylor2,
+                                                        Variant::kChordLimited};
+
+constexpr const char* variant_name(Variant v) noexcept {
+  switch (v) {
+    case Variant::kTaylor1: return Taylor1Rule<double>::kName;
+    case Variant::kTaylor2: return Taylor2Rule<double>::kName;
+    case Variant::kChordLimited: return ChordLimitedRule<double>::kName;
+  }
+  return "?";
+}
+
+constexpr bool variant_needs_chord_tolerance(Variant v) noexcept {
+  return v == Variant::kChordLimited;
+}
+
+/// The variant called `name` on command lines, or nothing.
+inline std::optional<Variant> parse_variant(std::string_view name) noexcept {
+  for (Variant v : kAllVariants)
+    if (name == variant_name(v)) return v;
+  return std::nullopt;
+}
+
+/// A ready interpolator at u_begin. Throws std::invalid_argument for bad settings.
+template <class Scalar>
+std::unique_ptr<Interpolator<Scalar>> make_interpolator(Variant v, const NurbsCurve<Scalar>& curve,
+                                                        const InterpolationSettings<Scalar>& s) {
+  switch (v) {
+    case Variant::kTaylor1: return std::make_unique<BasicInterpolator<Scalar, Taylor1Rule<Scalar>>>(curve, s);
+    case Variant::kTaylor2: return std::make_unique<BasicInterpolator<Scalar, Taylor2Rule<Scalar>>>(curve, s);
+    case Variant::kChordLimited:
+      return std::make_unique<BasicInterpolator<Scalar, ChordLimitedRule<Scalar>>>(curve, s);
+  }
+  throw std::invalid_argument("unknown interpolator variant");
+}
+
+}  // namespace nurbs

@@ -1,0 +1,53 @@
+#pragma once
+// The curve file format of data/README.md, read safely: any defect in a file becomes one
+// CurveFileError line naming the file, the field, the index and the value.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nurbs/nurbs_curve.hpp"
+
+namespace nurbs_io {
+
+/// The raw numbers of a curve file, as written (2-D points get z = 0).
+struct CurveData {
+  std::string name;
+  std::string units;   ///< always "mm" (the only unit accepted)
+  std::string source;  ///< provenance text
+  int degree = 0;
+  std::vector<double> knots;
+  std::vector<nurbs::Vec3<double>> control_points;  ///< mm
+  std::vector<double> weights;                      ///< one per point (1 when absent)
+  bool planar = false;                              ///< the file gave [x, y] points
+};
+
+/// A file's data and the validated curve built from it.
+struct LoadedCurve {
+  std::string path;
+  CurveData data;
+  nurbs::NurbsCurve<double> curve;
+};
+
+/// Raised for every defect of a curve file; what() is one line starting with the path.
+class CurveFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Largest file accepted, bytes, and most control points: beyond these a file is refused
+/// rather than exhausting memory.
+inline constexpr std::size_t kMaxCurveFileBytes = 64u << 20;
+inline constexpr std::size_t kMaxControlPoints = 1u << 20;
+
+/// Parses and validates the JSON text of a curve (path is used in messages only).
+LoadedCurve parse_curve(const std::string& json_text, const std::string& path);
+
+/// Reads, parses and validates a curve file.
+LoadedCurve load_curve(const std::string& path);
+
+/// The curve as a curve-file JSON text (17 significant digits, exact round trip).
+std::string curve_to_json(const CurveData& data);
+
+}  // namespace nurbs_io

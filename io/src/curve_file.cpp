@@ -1,0 +1,164 @@
+#include "nurbs_io/curve_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "nurbs/curve_error.hpp"
+
+namespace nurbs_io {
+namespace {
+
+using nlohmann::json;
+
+std::string shorten(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw CurveFileError(path + ": " + what);
+}
+
+const json& require(const json& root, const char* field, const std::string& path) {
+  auto it = root.find(field);
+  if (it == root.end()) fail(path, std::string("field '") + field + "': missing");
+  return *it;
+}
+
+double number_at(const json& v, const std::string& path, const std::string& where) {
+  if (!v.is_number())
+    fail(path, where + ": value " + shorten(v) + " is not a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) fail(path, where + ": value " + shorten(v) + " is not finite");
+  return d;
+}
+
+const json& array_field(const json& root, const char* field, const std::string& path) {
+  const json& a = require(root, field, path);
+  if (!a.is_array()) fail(path, std::string("field '") + field + "': value " + shorten(a) + " is not an array");
+  if (a.size() > kMaxControlPoints + 64)
+    fail(path, std::string("field '") + field + "': " + std::to_string(a.size()) +
+                   " entries exceed the limit of " + std::to_string(kMaxControlPoints));
+  return a;
+}
+
+std::string index_of(const char* field, std::size_t i) {
+  return std::string("field '") + field + "', index " + std::to_string(i);
+}
+
+}  // namespace
+
+LoadedCurve parse_curve(const std::string& text, const std::string& path) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message is one line and names the byte offset.
+    fail(path, std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!root.is_object()) fail(path, "top level: value " + shorten(root) + " is not an object");
+
+  CurveData d;
+  const json& name = require(root, "name", path);
+  if (!name.is_string()) fail(path, "field 'name': value " + shorten(name) + " is not a string");
+  d.name = name.get<std::string>();
+
+  const json& units = require(root, "units", path);
+  if (!units.is_string() || units.get<std::string>() != "mm")
+    fail(path, "field 'units': value " + shorten(units) + " is not \"mm\" (the only unit supported)");
+  d.units = "mm";
+
+  if (auto it = root.find("source"); it != root.end()) {
+    if (!it->is_string()) fail(path, "field 'source': value " + shorten(*it) + " is not a string");
+    d.source = it->get<std::string>();
+  }
+
+  const json& degree = require(root, "degree", path);
+  if (!degree.is_number_integer())
+    fail(path, "field 'degree': value " + shorten(degree) + " is not an integer");
+  const auto deg = degree.get<long long>();
+  if (deg < 1 || deg > nurbs::kMaxDegree)
+    fail(path, "field 'degree': value " + std::to_string(deg) + ": degree must be between 1 and " +
+                   std::to_string(nurbs::kMaxDegree));
+  d.degree = static_cast<int>(deg);
+
+  const json& knots = array_field(root, "knots", path);
+  d.knots.reserve(knots.size());
+  for (std::size_t i = 0; i < knots.size(); ++i) d.knots.push_back(number_at(knots[i], path, index_of("knots", i)));
+
+  const json& points = array_field(root, "control_points", path);
+  if (points.size() > kMaxControlPoints)
+    fail(path, "field 'control_points': " + std::to_string(points.size()) + " points exceed the limit of " +
+                   std::to_string(kMaxControlPoints));
+  d.control_points.reserve(points.size());
+  std::size_t dims = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const json& p = points[i];
+    if (!p.is_array() || (p.size() != 2 && p.size() != 3))
+      fail(path, index_of("control_points", i) + ": value " + shorten(p) + " is not [x, y] or [x, y, z]");
+    if (dims == 0) dims = p.size();
+    if (p.size() != dims)
+      fail(path, index_of("control_points", i) + ": value " + shorten(p) + " has " + std::to_string(p.size()) +
+                     " coordinates, point 0 has " + std::to_string(dims));
+    const std::string where = index_of("control_points", i);
+    d.control_points.emplace_back(number_at(p[0], path, where), number_at(p[1], path, where),
+                                  dims == 3 ? number_at(p[2], path, where) : 0.0);
+  }
+  d.planar = dims == 2;
+
+  if (auto it = root.find("weights"); it != root.end()) {
+    const json& w = array_field(root, "weights", path);
+    for (std::size_t i = 0; i < w.size(); ++i) d.weights.push_back(number_at(w[i], path, index_of("weights", i)));
+  } else {
+    d.weights.assign(d.control_points.size(), 1.0);
+  }
+
+  try {
+    nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
+    return LoadedCurve{path, std::move(d), std::move(curve)};
+  } catch (const nurbs::CurveError& e) {
+    fail(path, e.what());
+  }
+}
+
+LoadedCurve load_curve(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open the curve file");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  if (size > kMaxCurveFileBytes)
+    fail(path, "file of " + std::to_string(size) + " bytes exceeds the limit of " +
+                   std::to_string(kMaxCurveFileBytes));
+  in.seekg(0);
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in) fail(path, "cannot read the curve file");
+  return parse_curve(text, path);
+}
+
+std::string curve_to_json(const CurveData& d) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "{\n \"name\": " << json(d.name).dump() << ",\n \"units\": \"mm\",\n \"degree\": " << d.degree
+     << ",\n \"knots\": [";
+  for (std::size_t i = 0; i < d.knots.size(); ++i) os << (i ? ", " : "") << d.knots[i];
+  os << "],\n \"control_points\": [\n";
+  for (std::size_t i = 0; i < d.control_points.size(); ++i) {
+    const auto& p = d.control_points[i];
+    os << "  [" << p.x << ", " << p.y;
+    if (!d.planar) os << ", " << p.z;
+    os << "]" << (i + 1 < d.control_points.size() ? ",\n" : "\n");
+  }
+  os << " ],\n \"weights\": [";
+  for (std::size_t i = 0; i < d.weights.size(); ++i) os << (i ? ", " : "") << d.weights[i];
+  os << "],\n \"source\": " << json(d.source).dump() << "\n}\n";
+  return os.str();
+}
+
+}  // namespace nurbs_io

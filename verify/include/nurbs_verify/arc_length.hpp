@@ -1,0 +1,27 @@
+#pragma once
+// True arc length by adaptive Gauss-Kronrod quadrature of |C'(u)| in 50-digit arithmetic,
+// split at the knots (|C'| is analytic inside a span, only C^(p-m) across a knot of
+// multiplicity m).
+
+#include "nurbs_verify/real.hpp"
+#include "nurbs_verify/reference_curve.hpp"
+
+namespace nurbs_verify {
+
+/// Relative tolerance of the quadrature. 1e-40 is reachable at 50 digits (1e-46 never is,
+/// and costs seconds a step) and is 24 orders below a double's epsilon.
+inline const Real kArcLengthTolerance("1e-40");
+
+struct ArcLength {
+  Real length;          ///< mm
+  Real error_estimate;  ///< the quadrature's own error estimate, mm
+};
+
+/// Length of C over [a, b] (a <= b), mm.
+ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b);
+
+/// The parameter u >= a at which the arc length from a reaches s (mm), by Newton's method
+/// on the quadrature (|C'| is the derivative); clamped to u_end.
+Real parameter_at_arc_length(const ReferenceCurve& curve, const Real& a, const Real& s);
+
+}  // namespace nurbs_verify

@@ -1,0 +1,64 @@
+#pragma once
+// The independent reference evaluator. It shares no evaluation code with core/: where the
+// core multiplies basis-function derivatives (P&T A2.3) into homogeneous points and applies
+// the quotient rule A4.2, this builds the control nets of the derivative curves of the
+// homogeneous B-spline once (P&T eq. 3.8, A3.3), evaluates each net by de Boor's
+// triangle (P&T eq. 3.11 / de Boor 1972) in 50-digit arithmetic, and applies the quotient
+// rule in its own closed form. Its inputs are the file's raw numbers (doubles, converted
+// exactly), never a core object.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/real.hpp"
+
+namespace nurbs_verify {
+
+/// A point or vector in 50-digit arithmetic.
+struct RealVec3 {
+  Real x, y, z;
+};
+
+/// C, C', C'' at one parameter (mm, mm/u, mm/u^2).
+struct RealDerivatives {
+  RealVec3 c, d1, d2;
+};
+
+class ReferenceCurve {
+ public:
+  /// Built from the curve file's numbers; the data must already be valid (the loader
+  /// checked them), this class only evaluates.
+  explicit ReferenceCurve(const nurbs_io::CurveData& data);
+
+  /// C(u) by de Boor on the homogeneous control points.
+  RealVec3 point(const Real& u) const;
+  /// C(u) and C'(u).
+  void point_and_tangent(const Real& u, RealVec3& c, RealVec3& d1) const;
+  /// C(u), C'(u), C''(u).
+  RealDerivatives derivatives(const Real& u) const;
+
+  const Real& u_begin() const { return knots_[degree_]; }
+  const Real& u_end() const { return knots_[knots_.size() - 1 - degree_]; }
+  /// Distinct knot values inside the domain, both ends included (breakpoints).
+  const std::vector<Real>& breakpoints() const { return breakpoints_; }
+  /// Multiplicity of each breakpoint (parallel to breakpoints()).
+  const std::vector<int>& breakpoint_multiplicity() const { return multiplicity_; }
+  std::size_t degree() const { return degree_; }
+
+ private:
+  using Homogeneous = std::array<Real, 4>;  // (w x, w y, w z, w)
+  /// Span s with U[s] <= u < U[s+1], s in [p, n] (its own search, std::upper_bound).
+  std::size_t span_of(const Real& u) const;
+  /// de Boor's triangle on the k-th derivative net (degree p-k) in span s.
+  Homogeneous de_boor(std::size_t k, std::size_t s, const Real& u) const;
+
+  std::size_t degree_;
+  std::vector<Real> knots_;
+  std::vector<std::vector<Homogeneous>> nets_;  // nets_[k]: control points of Cw^(k)
+  std::vector<Real> breakpoints_;
+  std::vector<int> multiplicity_;
+};
+
+}  // namespace nurbs_verify

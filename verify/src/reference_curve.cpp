@@ -1,0 +1,106 @@
+#include "nurbs_verify/reference_curve.hpp"
+
+#include <algorithm>
+
+namespace nurbs_verify {
+
+ReferenceCurve::ReferenceCurve(const nurbs_io::CurveData& data)
+    : degree_(static_cast<std::size_t>(data.degree)) {
+  knots_.reserve(data.knots.size());
+  for (double k : data.knots) knots_.emplace_back(k);  // doubles convert exactly
+  std::vector<Homogeneous> net;
+  for (std::size_t i = 0; i < data.control_points.size(); ++i) {
+    const Real w(data.weights[i]);
+    const auto& p = data.control_points[i];
+    net.push_back({Real(p.x) * w, Real(p.y) * w, Real(p.z) * w, w});
+  }
+  nets_.push_back(net);
+  // Derivative nets of the homogeneous B-spline (P&T eq. 3.8, A3.3):
+  //   Q^(k)_i = (p-k+1) (Q^(k-1)_{i+1} - Q^(k-1)_i) / (u_{i+p+1} - u_{i+k}).
+  // A zero denominator only pairs with coincident points of a repeated knot; the term
+  // then does not contribute and is set to zero.
+  for (std::size_t k = 1; k <= std::min<std::size_t>(2, degree_); ++k) {
+    const auto& prev = nets_[k - 1];
+    std::vector<Homogeneous> next;
+    for (std::size_t i = 0; i + 1 < prev.size(); ++i) {
+      const Real span = knots_[i + degree_ + 1] - knots_[i + k];
+      Homogeneous q{};
+      if (span != 0) {
+        const Real f = Real(static_cast<int>(degree_ - k + 1)) / span;
+        for (int c = 0; c < 4; ++c) q[c] = f * (prev[i + 1][c] - prev[i][c]);
+      }
+      next.push_back(q);
+    }
+    nets_.push_back(next);
+  }
+  for (std::size_t i = degree_; i + degree_ < knots_.size(); ++i) {
+    if (breakpoints_.empty() || knots_[i] != breakpoints_.back()) {
+      breakpoints_.push_back(knots_[i]);
+      multiplicity_.push_back(static_cast<int>(std::count(knots_.begin(), knots_.end(), knots_[i])));
+    }
+  }
+}
+
+std::size_t ReferenceCurve::span_of(const Real& u) const {
+  const std::size_t n = nets_[0].size() - 1;
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), u);
+  const auto s = static_cast<std::ptrdiff_t>(it - knots_.begin()) - 1;
+  return std::clamp<std::size_t>(static_cast<std::size_t>(std::max<std::ptrdiff_t>(s, 0)), degree_, n);
+}
+
+ReferenceCurve::Homogeneous ReferenceCurve::de_boor(std::size_t k, std::size_t s, const Real& u) const {
+  if (k > degree_) return Homogeneous{};
+  const std::size_t q = degree_ - k;  // degree of the derivative curve
+  // The k-th derivative lives on U with k knots dropped at each end: V[j] = U[j + k],
+  // and span s of U is span s - k of V. Work in U's indices directly.
+  const auto& net = nets_[k];
+  std::array<Homogeneous, 12> d;
+  for (std::size_t j = 0; j <= q; ++j) d[j] = net[j + s - degree_];
+  for (std::size_t r = 1; r <= q; ++r) {
+    for (std::size_t j = q; j >= r; --j) {
+      // alpha = (u - V[j+s'-q]) / (V[j+1+s'-r] - V[j+s'-q]) with s' = s-k, V[i] = U[i+k].
+      const Real& lo = knots_[j + s - q];
+      const Real& hi = knots_[j + 1 + s - r];
+      const Real alpha = (u - lo) / (hi - lo);
+      for (int c = 0; c < 4; ++c) d[j][c] = (1 - alpha) * d[j - 1][c] + alpha * d[j][c];
+    }
+  }
+  return d[q];
+}
+
+namespace {
+RealVec3 project(const std::array<Real, 4>& h) {
+  return {h[0] / h[3], h[1] / h[3], h[2] / h[3]};
+}
+}  // namespace
+
+RealVec3 ReferenceCurve::point(const Real& u) const { return project(de_boor(0, span_of(u), u)); }
+
+void ReferenceCurve::point_and_tangent(const Real& u, RealVec3& c, RealVec3& d1) const {
+  const std::size_t s = span_of(u);
+  const auto A = de_boor(0, s, u);
+  const auto A1 = de_boor(1, s, u);
+  c = project(A);
+  // C' = (A' - w' C) / w.
+  d1 = {(A1[0] - A1[3] * c.x) / A[3], (A1[1] - A1[3] * c.y) / A[3], (A1[2] - A1[3] * c.z) / A[3]};
+}
+
+RealDerivatives ReferenceCurve::derivatives(const Real& u) const {
+  const std::size_t s = span_of(u);
+  const auto A = de_boor(0, s, u);
+  const auto A1 = de_boor(1, s, u);
+  const auto A2 = de_boor(2, s, u);
+  RealDerivatives r;
+  r.c = project(A);
+  const Real* cx[3] = {&r.c.x, &r.c.y, &r.c.z};
+  Real* d1[3] = {&r.d1.x, &r.d1.y, &r.d1.z};
+  Real* d2[3] = {&r.d2.x, &r.d2.y, &r.d2.z};
+  for (int i = 0; i < 3; ++i) {
+    // C' = (A' - w' C)/w;  C'' = (A'' - 2 w' C' - w'' C)/w.
+    *d1[i] = (A1[i] - A1[3] * *cx[i]) / A[3];
+    *d2[i] = (A2[i] - 2 * A1[3] * *d1[i] - A2[3] * *cx[i]) / A[3];
+  }
+  return r;
+}
+
+}  // namespace nurbs_verify
