@@ -28,6 +28,13 @@ if(NURBS_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+# The commit is part of every JSON context (a tarball without .git says "unknown").
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE NURBS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT NURBS_GIT_COMMIT)
+  set(NURBS_GIT_COMMIT "unknown")
+endif()
+
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(verify)

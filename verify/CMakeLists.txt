@@ -1,10 +1,25 @@
-# The independent reference (50-digit Boost.Multiprecision, CGAL distances) and the
-# measurement of interpolator runs against it.
+# The independent reference: 50-digit Boost.Multiprecision evaluation by de Boor, Boost.Math
+# quadrature, CGAL distances. It links no project library, so it shares no code with core.
 add_library(nurbs_reference STATIC
   src/reference_curve.cpp
   src/arc_length.cpp
   src/chord_error.cpp)
 add_library(nurbs::reference ALIAS nurbs_reference)
-target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# The reference reads curve files' numbers (nurbs::io) but never core's evaluation.
-target_link_libraries(nurbs_reference PUBLIC nurbs::io Boost::boost PRIVATE CGAL::CGAL)
+target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/reference)
+target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
+
+# Measurement of core runs against the reference, and their JSON / CSV output.
+add_library(nurbs_verification STATIC
+  src/measurement.cpp
+  src/run_output.cpp)
+add_library(nurbs::verification ALIAS nurbs_verification)
+target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
+target_link_libraries(nurbs_verification
+  PUBLIC nurbs::core nurbs::io nurbs::reference Threads::Threads nlohmann_json::nlohmann_json)
+target_compile_definitions(nurbs_verification PRIVATE
+  NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
+  NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+add_executable(nurbs-verify src/nurbs_verify_main.cpp)
+target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)

@@ -26,13 +26,27 @@ ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) 
     // Evaluate strictly inside [lo, hi] (Kronrod nodes never touch the ends), so a knot's
     // one-sided derivatives are never mixed.
     Real err(0);
-    const Real piece = boost::math::quadrature::gauss_kronrod<Real, 15>::integrate(
+    const Real piece = boost::math::quadrature::gauss_kronrod<Real, 31>::integrate(
         [&](const Real& u) { return speed(curve, u); }, lo, hi, 20, kArcLengthTolerance, &err);
     total.length += piece;
     total.error_estimate += err;  // absolute estimate (Boost compares it with tol * L1)
     lo = hi;
     if (it != bp.end()) ++it;
   }
+  return total;
+}
+
+ArcLength curve_length(const ReferenceCurve& curve) {
+  ArcLength total{Real(0), Real(0)};
+  const auto& bp = curve.breakpoints();
+  for (std::size_t i = 0; i + 1 < bp.size(); ++i)
+    for (int k = 0; k < kLengthPiecesPerSpan; ++k) {
+      const Real a = bp[i] + (bp[i + 1] - bp[i]) * k / kLengthPiecesPerSpan;
+      const Real b = k + 1 == kLengthPiecesPerSpan ? bp[i + 1] : bp[i] + (bp[i + 1] - bp[i]) * (k + 1) / kLengthPiecesPerSpan;
+      const ArcLength piece = arc_length(curve, a, b);
+      total.length += piece.length;
+      total.error_estimate += piece.error_estimate;
+    }
   return total;
 }
 

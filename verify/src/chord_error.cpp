@@ -8,7 +8,7 @@
 #include <boost/math/tools/roots.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 
-#include "nurbs_verify/cgal_real.hpp"
+#include "cgal_real.hpp"
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/squared_distance_3.h>
@@ -74,34 +74,63 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
   cuts.push_back(b);
   for (std::size_t i = 1; i + 1 < cuts.size(); ++i) consider(cuts[i]);
 
-  const Real tolerance = Real(8) * std::numeric_limits<Real>::epsilon();
+  // Near a maximum the distance is flat: a parameter error delta changes it by
+  // O(delta^2), so locating the root to 1e-28 of the step gives the distance to ~1e-50.
+  const Real tolerance("1e-28");
+  auto polish = [&](Real x0, Real g0, Real x1, Real g1) {
+    std::uintmax_t iterations = 200;
+    const Real width = x1 - x0;
+    const auto root = boost::math::tools::toms748_solve(
+        [&](const Real& x) { return problem.slope(x); }, x0, x1, g0, g1,
+        [&](const Real& l, const Real& r) { return abs(r - l) <= tolerance * width; }, iterations);
+    consider((root.first + root.second) / 2);
+  };
+
   for (std::size_t piece = 0; piece + 1 < cuts.size(); ++piece) {
     const Real lo = cuts[piece], hi = cuts[piece + 1];
-    // Sample g strictly inside the piece (at the ends C' is one-sided) and bracket every
-    // + to - sign change: a local maximum of the distance.
-    Real prev_u = lo, prev_g(0);
-    bool have_prev = false;
-    for (int s = 0; s <= kChordBracketSamples; ++s) {
-      Real u = lo + (hi - lo) * s / kChordBracketSamples;
-      if (s == 0) u = lo + (hi - lo) * Real("1e-30");
-      if (s == kChordBracketSamples) u = hi - (hi - lo) * Real("1e-30");
-      const Real g = problem.slope(u);
-      consider(u);
-      if (have_prev && prev_g > 0 && g <= 0) {
-        if (g == 0) {
-          consider(u);
-        } else {
-          std::uintmax_t iterations = 200;
-          const auto root = boost::math::tools::toms748_solve(
-              [&](const Real& x) { return problem.slope(x); }, prev_u, u, prev_g, g,
-              [&](const Real& x0, const Real& x1) { return abs(x1 - x0) <= tolerance * abs(x0); },
-              iterations);
-          consider((root.first + root.second) / 2);
-        }
+    // Nodes along the piece: its two ends and kChordBracketSamples-1 interior samples. At
+    // the chord's own ends the distance is 0, so g is + just after a and - just before b;
+    // there g is rounding noise, so those two ends carry that known sign ("virtual")
+    // instead of a computed one. An end at an interior knot is sampled a hair inside the
+    // piece, so the knot's one-sided derivative of this piece is used.
+    struct Node {
+      Real u, g;
+      bool exact;  // g computed (not the known sign at a chord end)
+    };
+    std::vector<Node> nodes;
+    const Real inset = (hi - lo) * Real("1e-20");
+    if (lo == a) nodes.push_back({a, Real(1), false});
+    else nodes.push_back({lo + inset, problem.slope(lo + inset), true});
+    for (int k = 1; k < kChordBracketSamples; ++k) {
+      const Real u = lo + (hi - lo) * k / kChordBracketSamples;
+      nodes.push_back({u, problem.slope(u), true});
+    }
+    if (hi == b) nodes.push_back({b, Real(-1), false});
+    else nodes.push_back({hi - inset, problem.slope(hi - inset), true});
+
+    for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+      Node left = nodes[i], right = nodes[i + 1];
+      if (!(left.g > 0 && right.g <= 0)) continue;  // a maximum is a + to - change of g
+      if (right.exact && right.g == 0) {
+        consider(right.u);
+        continue;
       }
-      prev_u = u;
-      prev_g = g;
-      have_prev = true;
+      // Replace a chord end by a computed point of the same sign, halving towards it.
+      for (int halving = 0; !left.exact && halving < 100; ++halving) {
+        const Real m = (left.u + right.u) / 2;
+        const Real g = problem.slope(m);
+        if (g > 0) left = {m, g, true};
+        else right = {m, g, true};
+      }
+      for (int halving = 0; !right.exact && halving < 100; ++halving) {
+        const Real m = (left.u + right.u) / 2;
+        const Real g = problem.slope(m);
+        if (g <= 0) right = {m, g, true};
+        else left = {m, g, true};
+      }
+      if (!left.exact || !right.exact) continue;  // a maximum closer than 2^-100 of the step to its end: distance ~0
+      if (right.g == 0) consider(right.u);
+      else polish(left.u, left.g, right.u, right.g);
     }
   }
   return best;

@@ -4,15 +4,17 @@
 
 namespace nurbs_verify {
 
-ReferenceCurve::ReferenceCurve(const nurbs_io::CurveData& data)
-    : degree_(static_cast<std::size_t>(data.degree)) {
-  knots_.reserve(data.knots.size());
-  for (double k : data.knots) knots_.emplace_back(k);  // doubles convert exactly
+ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
+                               const std::vector<std::array<double, 3>>& points,
+                               const std::vector<double>& weights)
+    : degree_(static_cast<std::size_t>(degree)) {
+  knots_.reserve(knots.size());
+  for (double k : knots) knots_.emplace_back(k);  // doubles convert exactly
   std::vector<Homogeneous> net;
-  for (std::size_t i = 0; i < data.control_points.size(); ++i) {
-    const Real w(data.weights[i]);
-    const auto& p = data.control_points[i];
-    net.push_back({Real(p.x) * w, Real(p.y) * w, Real(p.z) * w, w});
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Real w(weights[i]);
+    const auto& p = points[i];
+    net.push_back({Real(p[0]) * w, Real(p[1]) * w, Real(p[2]) * w, w});  // exact products
   }
   nets_.push_back(net);
   // Derivative nets of the homogeneous B-spline (P&T eq. 3.8, A3.3):

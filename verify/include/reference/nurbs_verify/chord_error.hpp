@@ -16,7 +16,7 @@ struct ChordError {
 /// Samples per smooth piece used only to bracket the local maxima; every bracket is then
 /// polished to full precision (TOMS 748). A piece of one period is far shorter than any
 /// feature of the curve, so more than four maxima in one piece do not occur.
-inline constexpr int kChordBracketSamples = 8;
+inline constexpr int kChordBracketSamples = 6;
 
 /// The maxima of the distance are the roots of g(u) = <C(u) - Q(u), C'(u)> (Q(u) the
 /// closest point of the segment) where g changes sign from + to -, plus every interior

@@ -1,5 +1,5 @@
 #pragma once
-// True arc length by adaptive Gauss-Kronrod quadrature of |C'(u)| in 50-digit arithmetic,
+// True arc length by adaptive Gauss-Kronrod (G15/K31) quadrature of |C'(u)| in 50-digit arithmetic,
 // split at the knots (|C'| is analytic inside a span, only C^(p-m) across a knot of
 // multiplicity m).
 
@@ -17,8 +17,14 @@ struct ArcLength {
   Real error_estimate;  ///< the quadrature's own error estimate, mm
 };
 
-/// Length of C over [a, b] (a <= b), mm.
+/// Length of C over [a, b] (a <= b), mm. Meant for pieces of a few periods: a long
+/// interval is better split first (curve_length does).
 ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b);
+
+/// Length of the whole curve, mm: every span cut into kLengthPiecesPerSpan equal pieces,
+/// each integrated by arc_length.
+inline constexpr int kLengthPiecesPerSpan = 64;
+ArcLength curve_length(const ReferenceCurve& curve);
 
 /// The parameter u >= a at which the arc length from a reaches s (mm), by Newton's method
 /// on the quadrature (|C'| is the derivative); clamped to u_end.

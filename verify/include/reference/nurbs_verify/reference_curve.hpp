@@ -5,13 +5,12 @@
 // homogeneous B-spline once (P&T eq. 3.8, A3.3), evaluates each net by de Boor's
 // triangle (P&T eq. 3.11 / de Boor 1972) in 50-digit arithmetic, and applies the quotient
 // rule in its own closed form. Its inputs are the file's raw numbers (doubles, converted
-// exactly), never a core object.
+// exactly), never a core object; this library includes no header of core/.
 
 #include <array>
 #include <cstddef>
 #include <vector>
 
-#include "nurbs_io/curve_file.hpp"
 #include "nurbs_verify/real.hpp"
 
 namespace nurbs_verify {
@@ -28,9 +27,10 @@ struct RealDerivatives {
 
 class ReferenceCurve {
  public:
-  /// Built from the curve file's numbers; the data must already be valid (the loader
-  /// checked them), this class only evaluates.
-  explicit ReferenceCurve(const nurbs_io::CurveData& data);
+  /// Built from a curve file's numbers (degree, knots, control points in mm, weights);
+  /// the data must already be valid (the loader checked them), this class only evaluates.
+  ReferenceCurve(int degree, const std::vector<double>& knots,
+                 const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights);
 
   /// C(u) by de Boor on the homogeneous control points.
   RealVec3 point(const Real& u) const;

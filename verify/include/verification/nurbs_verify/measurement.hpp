@@ -1,0 +1,93 @@
+#pragma once
+// One verified run: the core interpolator drives the curve period by period, then every
+// step is measured against the reference (true arc length, exact chord error, evaluation
+// error), in parallel since steps are independent.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nurbs/variants.hpp"
+#include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/reference_curve.hpp"
+
+namespace nurbs_verify {
+
+/// Scalar type the core runs in.
+enum class CoreScalar { kDouble, kFloat };
+const char* scalar_name(CoreScalar s);
+
+struct RunConfig {
+  nurbs::Variant variant = nurbs::Variant::kTaylor2;
+  double feed_mm_s = 0;                ///< commanded feed V_c
+  double period_s = 0;                 ///< interpolation period T
+  std::optional<double> chord_tol_mm;  ///< e_max; required by chord-limited
+  CoreScalar scalar = CoreScalar::kDouble;
+};
+
+/// One period as the core commanded it (converted exactly to double).
+struct CorePeriod {
+  double u_start = 0, u_end = 0;
+  nurbs::Vec3<double> position;  ///< mm
+  double feed_mm_s = 0;          ///< V_k the variant planned the period with
+  nurbs::StepStatus status = nurbs::StepStatus::kFull;
+  std::uint32_t flags = 0;
+};
+
+/// One period as the reference measured it.
+struct StepMeasure {
+  double arc_mm = 0;         ///< true arc length from u_start to u_end
+  double chord_mm = 0;       ///< exact chord error of the step
+  double eval_error_mm = 0;  ///< |commanded position - reference C(u_end)|
+};
+
+struct RunMetrics {
+  std::size_t steps = 0;  ///< periods, the partial last one included
+  double duration_s = 0;  ///< steps * T (a controller spends whole periods)
+  double arc_length_mm = 0;  ///< reference length of the whole curve
+  double chord_error_max_mm = 0, chord_error_rms_mm = 0;
+  std::optional<std::size_t> steps_over_tol;  ///< chord error > e_max; none without e_max
+  double feed_fluctuation_max = 0, feed_fluctuation_rms = 0;  ///< |arc/(V_k T) - 1|, full steps
+  double feed_min_mm_s = 0;         ///< lowest planned V_k over full steps
+  double actual_feed_min_mm_s = 0;  ///< lowest arc / T over full steps
+  double end_error_mm = 0;          ///< |last commanded position - reference C(u_end)|
+  double end_parameter_error = 0;   ///< |last u - u_end|
+  double eval_error_max_mm = 0;
+  double last_step_fraction = 0;    ///< arc of the last (partial) period / (V_k T)
+  std::size_t safeguarded_steps = 0;  ///< periods with a StepFlag set (degenerate points)
+  double arc_quadrature_error_mm = 0;  ///< the quadrature's own error estimate, summed
+};
+
+struct VerifiedRun {
+  std::string curve_name;
+  std::string curve_path;
+  RunConfig config;
+  std::vector<CorePeriod> periods;
+  std::vector<StepMeasure> measures;
+  RunMetrics metrics;
+};
+
+/// Most periods a run may take before it is declared stalled.
+inline constexpr std::size_t kMaxPeriods = 20'000'000;
+
+/// Runs the core interpolator to the end of the curve. Throws std::invalid_argument for
+/// bad settings and std::runtime_error if the run exceeds kMaxPeriods.
+std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& config);
+
+/// Progress callback: (steps measured, steps in all); called from the calling thread.
+using Progress = std::function<void(std::size_t, std::size_t)>;
+
+/// The reference for a loaded curve file (its raw numbers, not the core object).
+ReferenceCurve make_reference(const nurbs_io::CurveData& data);
+
+/// Runs and measures. threads = 0 uses every hardware thread.
+VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
+                       const RunConfig& config, unsigned threads = 0, const Progress& progress = {});
+
+/// Measures one step against the reference.
+StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period);
+
+}  // namespace nurbs_verify

@@ -1,0 +1,29 @@
+#pragma once
+// What nurbs-verify writes: the JSON of a run (the keys data/README.md and the README
+// document), the per-period trace CSV, and the table for people.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nurbs_verify/measurement.hpp"
+
+namespace nurbs_verify {
+
+/// Where and with what the run was made: tool, version, commit, compiler, build type,
+/// CPU, host, UTC date.
+nlohmann::json run_context();
+
+/// The metrics of one run under the documented keys (units in the names).
+nlohmann::json run_to_json(const VerifiedRun& run);
+
+/// CSV with header k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm, one row per period,
+/// 17 significant digits.
+void write_trace(std::ostream& out, const VerifiedRun& run);
+
+/// A fixed-width table, one row per run.
+void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs);
+
+}  // namespace nurbs_verify

@@ -1,0 +1,146 @@
+#include "nurbs_verify/measurement.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/chord_error.hpp"
+
+namespace nurbs_verify {
+
+const char* scalar_name(CoreScalar s) { return s == CoreScalar::kFloat ? "float" : "double"; }
+
+namespace {
+
+template <class Scalar>
+std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg) {
+  const nurbs::NurbsCurve<Scalar> curve = loaded.curve.template cast<Scalar>();
+  nurbs::InterpolationSettings<Scalar> s;
+  s.feed = static_cast<Scalar>(cfg.feed_mm_s);
+  s.period = static_cast<Scalar>(cfg.period_s);
+  s.chord_tolerance = static_cast<Scalar>(cfg.chord_tol_mm.value_or(0.0));
+  auto interp = nurbs::make_interpolator(cfg.variant, curve, s);
+  std::vector<CorePeriod> out;
+  while (!interp->finished()) {
+    if (out.size() >= kMaxPeriods)
+      throw std::runtime_error(std::string(interp->name()) + " did not reach the end of the curve in " +
+                               std::to_string(kMaxPeriods) + " periods (stalled at u = " +
+                               std::to_string(static_cast<double>(interp->u())) + ")");
+    const nurbs::Period<Scalar> p = interp->step();
+    out.push_back({static_cast<double>(p.u_start), static_cast<double>(p.u_end),
+                   {static_cast<double>(p.position.x), static_cast<double>(p.position.y),
+                    static_cast<double>(p.position.z)},
+                   static_cast<double>(p.feed), p.status, p.flags});
+  }
+  return out;
+}
+
+Real distance(const RealVec3& a, const nurbs::Vec3<double>& b) {
+  const Real dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+}  // namespace
+
+std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
+  if (nurbs::variant_needs_chord_tolerance(cfg.variant) && !cfg.chord_tol_mm)
+    throw std::invalid_argument(std::string(nurbs::variant_name(cfg.variant)) + " needs a chord tolerance");
+  return cfg.scalar == CoreScalar::kFloat ? run_in<float>(curve, cfg) : run_in<double>(curve, cfg);
+}
+
+ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
+  std::vector<std::array<double, 3>> points;
+  points.reserve(d.control_points.size());
+  for (const auto& p : d.control_points) points.push_back({p.x, p.y, p.z});
+  return ReferenceCurve(d.degree, d.knots, points, d.weights);
+}
+
+StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p) {
+  const Real a(p.u_start), b(p.u_end);
+  StepMeasure m;
+  m.arc_mm = arc_length(ref, a, b).length.convert_to<double>();
+  m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
+  m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
+  return m;
+}
+
+VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                       unsigned threads, const Progress& progress) {
+  VerifiedRun run;
+  run.curve_name = curve.data.name;
+  run.curve_path = curve.path;
+  run.config = cfg;
+  run.periods = run_core(curve, cfg);
+  const std::size_t n = run.periods.size();
+  run.measures.resize(n);
+
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<std::size_t> next{0}, done{0};
+  constexpr std::size_t kChunk = 8;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t first = next.fetch_add(kChunk);
+      if (first >= n) return;
+      const std::size_t last = std::min(n, first + kChunk);
+      for (std::size_t i = first; i < last; ++i) run.measures[i] = measure_step(ref, run.periods[i]);
+      done += last - first;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  if (progress) {
+    while (done.load() < n) {
+      progress(done.load(), n);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    progress(n, n);
+  }
+  for (auto& t : pool) t.join();
+
+  // Whole-curve metrics.
+  RunMetrics& m = run.metrics;
+  m.steps = n;
+  m.duration_s = static_cast<double>(n) * cfg.period_s;
+  const ArcLength whole = curve_length(ref);
+  m.arc_length_mm = whole.length.convert_to<double>();
+  m.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
+  if (cfg.chord_tol_mm) m.steps_over_tol = 0;
+  double chord_sq = 0, fluct_sq = 0;
+  std::size_t full = 0;
+  m.feed_min_mm_s = m.actual_feed_min_mm_s = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const CorePeriod& p = run.periods[i];
+    const StepMeasure& s = run.measures[i];
+    m.chord_error_max_mm = std::max(m.chord_error_max_mm, s.chord_mm);
+    chord_sq += s.chord_mm * s.chord_mm;
+    if (cfg.chord_tol_mm && s.chord_mm > *cfg.chord_tol_mm) ++*m.steps_over_tol;
+    m.eval_error_max_mm = std::max(m.eval_error_max_mm, s.eval_error_mm);
+    if (p.flags != 0) ++m.safeguarded_steps;
+    const double planned = p.feed_mm_s * cfg.period_s;
+    if (p.status == nurbs::StepStatus::kFull) {
+      const double f = std::abs(s.arc_mm / planned - 1.0);
+      m.feed_fluctuation_max = std::max(m.feed_fluctuation_max, f);
+      fluct_sq += f * f;
+      ++full;
+      m.feed_min_mm_s = std::min(m.feed_min_mm_s, p.feed_mm_s);
+      m.actual_feed_min_mm_s = std::min(m.actual_feed_min_mm_s, s.arc_mm / cfg.period_s);
+    } else {
+      m.last_step_fraction = s.arc_mm / planned;
+    }
+  }
+  if (full == 0) m.feed_min_mm_s = m.actual_feed_min_mm_s = 0;
+  m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
+  m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;
+  if (n) {
+    const CorePeriod& last = run.periods.back();
+    m.end_error_mm = distance(ref.point(ref.u_end()), last.position).convert_to<double>();
+    m.end_parameter_error = std::abs((Real(last.u_end) - ref.u_end()).convert_to<double>());
+  }
+  return run;
+}
+
+}  // namespace nurbs_verify

@@ -1,0 +1,218 @@
+// nurbs-verify: runs core interpolators on curve files and measures every period against
+// the independent 50-digit reference. Exit codes: 0 pass, 1 a gate (--max-*) failed or a
+// run did not finish, 2 bad input.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/run_output.hpp"
+
+namespace {
+
+constexpr int kExitGateFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void require_positive(const std::vector<double>& values, const char* option, const char* unit) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]) || !(values[i] > 0)) {
+      std::ostringstream os;
+      os << option << ": value " << values[i] << (values.size() > 1 ? " (item " + std::to_string(i) + ")" : "")
+         << " must be a finite number > 0 (" << unit << ")";
+      throw BadInput(os.str());
+    }
+}
+
+std::string trace_path(const std::string& base, const nurbs_verify::VerifiedRun& r, bool several) {
+  if (!several) return base;
+  const auto dot = base.rfind('.');
+  const bool has_ext = dot != std::string::npos && base.find('/', dot) == std::string::npos;
+  std::ostringstream suffix;
+  suffix << "-" << r.curve_name << "-" << nurbs::variant_name(r.config.variant) << "-f" << r.config.feed_mm_s
+         << "-T" << r.config.period_s << "-" << nurbs_verify::scalar_name(r.config.scalar);
+  return has_ext ? base.substr(0, dot) + suffix.str() + base.substr(dot) : base + suffix.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "nurbs-verify: run NURBS interpolators period by period and measure every step against an independent\n"
+      "50-digit reference (true arc length, exact chord error, evaluation error).\n"
+      "Lists take commas or repeats (--feed 30,60,100); every combination of curve x variant x feed x period x\n"
+      "scalar is one run. Exit codes: 0 pass, 1 a --max-* gate failed or a run did not finish, 2 bad input."};
+  app.get_formatter()->column_width(34);
+  std::vector<std::string> curve_files, variant_names;
+  std::vector<double> feeds, periods;
+  std::vector<std::string> scalars{"double"};
+  double chord_tol = 0, max_chord = 0, max_fluct = 0;
+  std::string json_out, trace_out;
+  unsigned threads = 0;
+  bool quiet = false;
+
+  app.add_option("--curve", curve_files, "Curve file(s), JSON as in data/README.md")->required()->delimiter(',');
+  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, or all")
+      ->required()->delimiter(',');
+  app.add_option("--feed", feeds, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
+  app.add_option("--period", periods, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")->required()->delimiter(',');
+  auto* tol_opt = app.add_option("--chord-tol", chord_tol,
+                                 "Chord tolerance e_max, mm: limits chord-limited's feed (required by it) and counts "
+                                 "steps over it for every variant");
+  app.add_option("--scalar", scalars, "Scalar type(s) the core runs in: double, float (default double)")
+      ->delimiter(',');
+  app.add_option("--json", json_out, "Write the metrics as JSON to this file (one object, or {\"runs\": [...]})");
+  app.add_option("--trace", trace_out,
+                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm); with several runs, "
+                 "one file each, named after the run");
+  auto* max_chord_opt =
+      app.add_option("--max-chord-error", max_chord, "Exit 1 if any step's chord error exceeds this, mm");
+  auto* max_fluct_opt = app.add_option("--max-feed-fluctuation", max_fluct,
+                                       "Exit 1 if any full step's |arc/(V T) - 1| exceeds this (dimensionless)");
+  app.add_option("--threads", threads, "Threads measuring steps (default: all hardware threads)");
+  app.add_flag("--quiet", quiet, "No table on stdout");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "nurbs-verify: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+
+  std::vector<nurbs_verify::VerifiedRun> runs;
+  try {
+    require_positive(feeds, "--feed", "mm/s");
+    require_positive(periods, "--period", "s");
+    if (*tol_opt) require_positive({chord_tol}, "--chord-tol", "mm");
+    if (*max_chord_opt) require_positive({max_chord}, "--max-chord-error", "mm");
+    if (*max_fluct_opt) require_positive({max_fluct}, "--max-feed-fluctuation", "dimensionless");
+    std::vector<nurbs::Variant> variants;
+    for (const auto& name : variant_names) {
+      if (name == "all") {
+        variants.insert(variants.end(), nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+        continue;
+      }
+      const auto v = nurbs::parse_variant(name);
+      if (!v) throw BadInput("--variant: unknown variant '" + name + "' (taylor1, taylor2, chord-limited, all)");
+      if (nurbs::variant_needs_chord_tolerance(*v) && !*tol_opt)
+        throw BadInput("--variant " + name + " needs --chord-tol MM");
+      variants.push_back(*v);
+    }
+    std::vector<nurbs_verify::CoreScalar> scalar_types;
+    for (const auto& s : scalars) {
+      if (s == "double") scalar_types.push_back(nurbs_verify::CoreScalar::kDouble);
+      else if (s == "float") scalar_types.push_back(nurbs_verify::CoreScalar::kFloat);
+      else throw BadInput("--scalar: unknown scalar type '" + s + "' (double, float)");
+    }
+
+    std::vector<nurbs_io::LoadedCurve> curves;
+    for (const auto& f : curve_files) {
+      try {
+        curves.push_back(nurbs_io::load_curve(f));
+      } catch (const nurbs_io::CurveFileError& e) {
+        throw BadInput(e.what());
+      }
+    }
+
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    const std::size_t total = curves.size() * variants.size() * feeds.size() * periods.size() * scalar_types.size();
+    for (const auto& curve : curves) {
+      const nurbs_verify::ReferenceCurve reference = nurbs_verify::make_reference(curve.data);
+      for (auto v : variants)
+        for (double feed : feeds)
+          for (double period : periods)
+            for (auto scalar : scalar_types) {
+              nurbs_verify::RunConfig cfg;
+              cfg.variant = v;
+              cfg.feed_mm_s = feed;
+              cfg.period_s = period;
+              if (*tol_opt) cfg.chord_tol_mm = chord_tol;
+              cfg.scalar = scalar;
+              const std::size_t index = runs.size() + 1;
+              nurbs_verify::Progress progress;
+              if (tty)
+                progress = [&](std::size_t done, std::size_t n) {
+                  std::fprintf(stderr, "\r[%zu/%zu] %s %s %g mm/s: %zu/%zu steps   ", index, total,
+                               curve.data.name.c_str(), nurbs::variant_name(v), feed, done, n);
+                  if (done == n) std::fprintf(stderr, "\r%*s\r", 79, "");
+                };
+              runs.push_back(nurbs_verify::verify_run(curve, reference, cfg, threads, progress));
+            }
+    }
+  } catch (const BadInput& e) {
+    std::cerr << "nurbs-verify: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "nurbs-verify: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "nurbs-verify: run failed: " << e.what() << "\n";
+    return kExitGateFailed;
+  }
+
+  if (!quiet) nurbs_verify::print_table(std::cout, runs);
+
+  if (!json_out.empty()) {
+    nlohmann::json doc;
+    if (runs.size() == 1) {
+      doc = nurbs_verify::run_to_json(runs.front());
+    } else {
+      doc["runs"] = nlohmann::json::array();
+      for (const auto& r : runs) doc["runs"].push_back(nurbs_verify::run_to_json(r));
+    }
+    doc["context"] = nurbs_verify::run_context();
+    std::ofstream out(json_out);
+    out << doc.dump(1) << "\n";
+    if (!out) {
+      std::cerr << "nurbs-verify: --json: cannot write '" << json_out << "'\n";
+      return kExitBadInput;
+    }
+  }
+  if (!trace_out.empty()) {
+    for (const auto& r : runs) {
+      const std::string path = trace_path(trace_out, r, runs.size() > 1);
+      std::ofstream out(path);
+      nurbs_verify::write_trace(out, r);
+      if (!out) {
+        std::cerr << "nurbs-verify: --trace: cannot write '" << path << "'\n";
+        return kExitBadInput;
+      }
+    }
+  }
+
+  int status = 0;
+  for (const auto& r : runs) {
+    const auto& m = r.metrics;
+    const std::string what = r.curve_name + " " + nurbs::variant_name(r.config.variant) + " " +
+                             nurbs_verify::scalar_name(r.config.scalar) + " at " + std::to_string(r.config.feed_mm_s) +
+                             " mm/s";
+    if (*max_chord_opt && m.chord_error_max_mm > max_chord) {
+      std::cerr << "nurbs-verify: FAIL " << what << ": chord error " << m.chord_error_max_mm
+                << " mm exceeds --max-chord-error " << max_chord << " mm\n";
+      status = kExitGateFailed;
+    }
+    if (*max_fluct_opt && m.feed_fluctuation_max > max_fluct) {
+      std::cerr << "nurbs-verify: FAIL " << what << ": feed fluctuation " << m.feed_fluctuation_max
+                << " exceeds --max-feed-fluctuation " << max_fluct << "\n";
+      status = kExitGateFailed;
+    }
+  }
+  return status;
+}

@@ -1,0 +1,124 @@
+#include "nurbs_verify/run_output.hpp"
+
+#include <sys/utsname.h>
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/chord_error.hpp"
+
+namespace nurbs_verify {
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    // x86: "model name"; aarch64 kernels print no model name, only "CPU part".
+    if (line.rfind("model name", 0) == 0 || line.rfind("Model", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json run_context() {
+  utsname u{};
+  uname(&u);
+  return {{"tool", "nurbs-verify"},
+          {"version", NURBS_VERSION},
+          {"commit", NURBS_GIT_COMMIT},
+          {"compiler", NURBS_COMPILER},
+          {"build_type", NURBS_BUILD_TYPE},
+          {"cpu", cpu_model()},
+          {"machine", u.machine},
+          {"host", u.nodename},
+          {"date_utc", utc_now()},
+          {"reference",
+           {{"number_type", "cpp_bin_float_50"},
+            {"digits", std::numeric_limits<Real>::digits10},
+            {"arc_length", "adaptive Gauss-Kronrod 15, split at knots, relative tolerance 1e-40"},
+            {"chord_error", "roots of <C-Q, C'> bracketed at " + std::to_string(kChordBracketSamples) +
+                                " samples per smooth piece, TOMS 748, knots as candidates, CGAL squared_distance"}}}};
+}
+
+nlohmann::json run_to_json(const VerifiedRun& run) {
+  const RunMetrics& m = run.metrics;
+  const RunConfig& c = run.config;
+  nlohmann::json j;
+  j["curve"] = run.curve_name;
+  j["curve_file"] = run.curve_path;
+  j["variant"] = nurbs::variant_name(c.variant);
+  j["scalar"] = scalar_name(c.scalar);
+  j["feed_mm_s"] = c.feed_mm_s;
+  j["period_s"] = c.period_s;
+  j["chord_tol_mm"] = c.chord_tol_mm ? nlohmann::json(*c.chord_tol_mm) : nlohmann::json(nullptr);
+  j["steps"] = m.steps;
+  j["duration_s"] = m.duration_s;
+  j["arc_length_mm"] = m.arc_length_mm;
+  j["chord_error_max_mm"] = m.chord_error_max_mm;
+  j["chord_error_rms_mm"] = m.chord_error_rms_mm;
+  j["steps_over_tol"] = m.steps_over_tol ? nlohmann::json(*m.steps_over_tol) : nlohmann::json(nullptr);
+  j["feed_fluctuation_max"] = m.feed_fluctuation_max;
+  j["feed_fluctuation_rms"] = m.feed_fluctuation_rms;
+  j["feed_min_mm_s"] = m.feed_min_mm_s;
+  j["actual_feed_min_mm_s"] = m.actual_feed_min_mm_s;
+  j["end_error_mm"] = m.end_error_mm;
+  j["end_parameter_error"] = m.end_parameter_error;
+  j["eval_error_max_mm"] = m.eval_error_max_mm;
+  j["last_step_fraction"] = m.last_step_fraction;
+  j["safeguarded_steps"] = m.safeguarded_steps;
+  j["arc_length_quadrature_error_mm"] = m.arc_quadrature_error_mm;
+  return j;
+}
+
+void write_trace(std::ostream& out, const VerifiedRun& run) {
+  out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm\n";
+  char line[512];
+  for (std::size_t k = 0; k < run.periods.size(); ++k) {
+    const CorePeriod& p = run.periods[k];
+    const StepMeasure& s = run.measures[k];
+    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, p.u_start,
+                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm);
+    out << line;
+  }
+}
+
+void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", "curve",
+                "variant", "scalar", "feed", "T", "e_max", "chord_max", "chord_rms", "over", "fluct_max",
+                "fluct_rms", "feed_min", "duration");
+  out << line;
+  std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", "", "", "",
+                "mm/s", "ms", "um", "um", "um", "steps", "", "", "mm/s", "s");
+  out << line;
+  for (const auto& r : runs) {
+    const RunMetrics& m = r.metrics;
+    const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
+    const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
+    std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n",
+                  r.curve_name.substr(0, 14).c_str(), nurbs::variant_name(r.config.variant),
+                  scalar_name(r.config.scalar), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
+                  m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
+                  m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
+    out << line;
+  }
+}
+
+}  // namespace nurbs_verify
