@@ -41,7 +41,7 @@ add_subdirectory(verify)
 
 if(NURBS_BUILD_TESTS)
   enable_testing()
-  #add_subdirectory(core/tests)
+  add_subdirectory(core/tests)
   #add_subdirectory(io/tests)
   #add_subdirectory(verify/tests)
 endif()

@@ -52,7 +52,7 @@ nlohmann::json run_context() {
           {"reference",
            {{"number_type", "cpp_bin_float_50"},
             {"digits", std::numeric_limits<Real>::digits10},
-            {"arc_length", "adaptive Gauss-Kronrod 15, split at knots, relative tolerance 1e-40"},
+            {"arc_length", "adaptive Gauss-Kronrod G15/K31, split at knots, relative tolerance 1e-40"},
             {"chord_error", "roots of <C-Q, C'> bracketed at " + std::to_string(kChordBracketSamples) +
                                 " samples per smooth piece, TOMS 748, knots as candidates, CGAL squared_distance"}}}};
 }

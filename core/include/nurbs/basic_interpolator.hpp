@@ -16,6 +16,9 @@
 
 namespace nurbs {
 
+/// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
+inline constexpr double kTailMerge = 1e-9;
+
 template <class Scalar, class Rule>
 class BasicInterpolator final : public Interpolator<Scalar> {
  public:
@@ -56,7 +59,12 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
-    if (!(u_next < u_end - end_snap_)) {  // also catches a NaN u_next: end, never garbage
+    // A tail shorter than kTailMerge of this step (rounding accumulated over thousands of
+    // periods, on a line of exactly N steps) is merged into this period rather than left
+    // for an extra, near-zero-length one.
+    using std::max;
+    const Scalar snap = max(end_snap_, du * Scalar(kTailMerge));
+    if (!(u_next < u_end - snap)) {  // also catches a NaN u_next: end, never garbage
       u_next = u_end;
       finished_ = true;
       out.status = StepStatus::kLast;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -71,11 +72,21 @@ class NurbsCurve {
   const Scalar& u_end() const noexcept { return knots_[knots_.size() - 1 - static_cast<std::size_t>(degree_)]; }
 
  private:
+  /// Shortest text that reads back as the same value (0.7, not 0.69999999999999996).
   static std::string text(const Scalar& v) {
-    std::ostringstream os;
-    os.precision(17);
-    os << v;
-    return os.str();
+    const int lo = std::numeric_limits<Scalar>::digits10;
+    const int hi = std::numeric_limits<Scalar>::max_digits10;
+    std::string s;
+    for (int precision = lo; precision <= hi; ++precision) {
+      std::ostringstream os;
+      os.precision(precision);
+      os << v;
+      s = os.str();
+      std::istringstream back(s);
+      Scalar r{};
+      if (back >> r && r == v) break;
+    }
+    return s;
   }
 
   void validate() const {
