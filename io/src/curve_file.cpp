@@ -61,6 +61,8 @@ LoadedCurve parse_curve(const std::string& text, const std::string& path) {
   } catch (const json::parse_error& e) {
     // nlohmann's message is one line and names the byte offset.
     fail(path, std::string("not valid JSON (") + e.what() + ")");
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number literal overflows a double
+    fail(path, std::string("unreadable number in JSON (") + e.what() + ")");
   }
   if (!root.is_object()) fail(path, "top level: value " + shorten(root) + " is not an object");
 
