@@ -1,0 +1,157 @@
+// The reference against closed-form truth: circle steps, corner and S-shaped chords,
+// and the Taylor order of the core's updates measured with the reference's arc length.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "nurbs/evaluate.hpp"
+#include "nurbs/parameter_update.hpp"
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/chord_error.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using nurbs_verify::Real;
+
+nurbs_verify::ReferenceCurve planar(int degree, const std::vector<double>& knots,
+                                    const std::vector<std::array<double, 3>>& pts) {
+  return nurbs_verify::ReferenceCurve(degree, knots, pts, std::vector<double>(pts.size(), 1.0));
+}
+
+TEST(ReferenceTruth, CircleStepsMatchTheClosedForm) {
+  // Every step of a run on circle-r10: chord error R - sqrt(R^2 - (c/2)^2) and arc
+  // 2 R asin(c / 2R), c the chord, both within 1e-12 mm.
+  const auto loaded = test_support::bundled("circle-r10");
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  const Real R(10);
+  for (auto variant : nurbs::kAllVariants) {
+    for (double feed : {30.0, 200.0}) {
+      nurbs_verify::RunConfig cfg;
+      cfg.variant = variant;
+      cfg.feed_mm_s = feed;
+      cfg.period_s = 1e-3;
+      cfg.chord_tol_mm = 1e-3;
+      const auto run = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+      double worst_chord = 0, worst_arc = 0;
+      for (std::size_t k = 0; k < run.periods.size(); ++k) {
+        const auto a = ref.point(Real(run.periods[k].u_start));
+        const auto b = ref.point(Real(run.periods[k].u_end));
+        const Real c = sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+        const double chord = (R - sqrt(R * R - c * c / 4)).convert_to<double>();
+        const double arc = (2 * R * asin(c / (2 * R))).convert_to<double>();
+        worst_chord = std::max(worst_chord, std::abs(run.measures[k].chord_mm - chord));
+        worst_arc = std::max(worst_arc, std::abs(run.measures[k].arc_mm - arc));
+      }
+      EXPECT_LE(worst_chord, 1e-12) << nurbs::variant_name(variant) << " at " << feed;
+      EXPECT_LE(worst_arc, 1e-12) << nurbs::variant_name(variant) << " at " << feed;
+      EXPECT_NEAR(run.metrics.arc_length_mm, 20 * M_PI, 1e-12);
+    }
+  }
+}
+
+TEST(ReferenceTruth, ChordAcrossACornerKnotFindsTheVertex) {
+  // Degree-1 polyline (0,0) (1,1) (2,0): the step [0.25, 0.75] has its chord at y = 0.5
+  // and the corner (1, 1) at the knot u = 0.5 -> distance exactly 0.5.
+  const auto ref = planar(1, {0, 0, 0.5, 1, 1}, {{{0, 0, 0}}, {{1, 1, 0}}, {{2, 0, 0}}});
+  const auto e = nurbs_verify::chord_error(ref, Real("0.25"), Real("0.75"));
+  EXPECT_LT(abs(e.distance - Real("0.5")), Real("1e-45"));
+  EXPECT_EQ(e.at_u, Real("0.5"));
+  // Asymmetric step [0.1, 0.7]: chord (0.2,0.2)-(1.4,0.6); distance of (1,1) to its line.
+  const auto e2 = nurbs_verify::chord_error(ref, Real("0.1"), Real("0.7"));
+  const Real dx("1.2"), dy("0.4");
+  const Real expected = abs(dx * (Real(1) - Real("0.2")) - dy * (Real(1) - Real("0.2"))) / sqrt(dx * dx + dy * dy);
+  EXPECT_LT(abs(e2.distance - expected), Real("1e-45"));
+}
+
+TEST(ReferenceTruth, ChordOfAnSCurveTakesTheLargerOfTwoMaxima) {
+  // Cubic Bezier (0,0) (1,1) (2,-2) (3,0): x = 3u, y = 3u(1-u)(1-3u). The chord is the
+  // x axis; the two local maxima of |y| are at the roots of 9u^2 - 8u + 1 = 0.
+  const auto ref = planar(3, {0, 0, 0, 0, 1, 1, 1, 1}, {{{0, 0, 0}}, {{1, 1, 0}}, {{2, -2, 0}}, {{3, 0, 0}}});
+  const Real u2 = (8 + sqrt(Real(28))) / 18;
+  const Real expected = abs(3 * u2 * (1 - u2) * (1 - 3 * u2));
+  const auto e = nurbs_verify::chord_error(ref, Real(0), Real(1));
+  EXPECT_LT(abs(e.distance - expected), Real("1e-40")) << e.distance;
+  EXPECT_LT(abs(e.at_u - u2), Real("1e-20"));
+}
+
+TEST(ReferenceTruth, ArcLengthOfAParabola) {
+  // y = x^2 on [0, 1] as a quadratic Bezier (0,0) (0.5,0) (1,1):
+  // L = sqrt(5)/2 + asinh(2)/4.
+  const auto ref = planar(2, {0, 0, 0, 1, 1, 1}, {{{0, 0, 0}}, {{0.5, 0, 0}}, {{1, 1, 0}}});
+  const Real exact = sqrt(Real(5)) / 2 + asinh(Real(2)) / 4;
+  const auto L = nurbs_verify::arc_length(ref, Real(0), Real(1));
+  EXPECT_LT(abs(L.length - exact), Real("1e-40"));
+  EXPECT_LT(L.error_estimate, Real("1e-38"));
+}
+
+/// Median over sample points of the ratio of per-step parameter errors at T and T/2.
+double order_ratio(bool second_order) {
+  const auto loaded = test_support::bundled("paper-table1");
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  const double V = 100, T = 1e-3;
+  std::vector<double> ratios;
+  for (int i = 1; i < 40; ++i) {
+    const double u = i / 40.0 + 0.003;  // off the knots
+    const auto d = nurbs::derivatives<2>(loaded.curve, u);
+    auto error = [&](double period) {
+      const double du = second_order ? nurbs::taylor2_increment(d, V, period) : nurbs::taylor1_increment(d, V, period);
+      const Real exact = nurbs_verify::parameter_at_arc_length(ref, Real(u), Real(V * period));
+      return abs(Real(u) + Real(du) - exact).convert_to<double>();
+    };
+    ratios.push_back(error(T) / error(T / 2));
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+TEST(TaylorOrder, HalvingThePeriodCutsTaylor1ErrorFourfold) {
+  const double r = order_ratio(false);
+  std::printf("taylor1 per-step parameter error ratio e(T)/e(T/2): %.3f\n", r);
+  EXPECT_NEAR(r, 4.0, 0.4);
+}
+
+TEST(TaylorOrder, HalvingThePeriodCutsTaylor2ErrorEightfold) {
+  const double r = order_ratio(true);
+  std::printf("taylor2 per-step parameter error ratio e(T)/e(T/2): %.3f\n", r);
+  EXPECT_NEAR(r, 8.0, 0.8);
+}
+
+TEST(Measurement, StraightLineIsExact) {
+  const auto loaded = test_support::bundled("line-3d");
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  nurbs_verify::RunConfig cfg;
+  cfg.variant = nurbs::Variant::kTaylor2;
+  cfg.feed_mm_s = 100;
+  cfg.period_s = 1e-3;
+  const auto run = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+  EXPECT_EQ(run.metrics.steps, 1300u);
+  EXPECT_LT(run.metrics.chord_error_max_mm, 1e-13);
+  EXPECT_LT(run.metrics.feed_fluctuation_max, 1e-12);
+  EXPECT_EQ(run.metrics.end_error_mm, 0.0);
+  EXPECT_NEAR(run.metrics.arc_length_mm, 130.0, 1e-12);
+  EXPECT_FALSE(run.metrics.steps_over_tol.has_value());
+}
+
+TEST(Measurement, FloatRunIsMeasuredAgainstTheDoubleData) {
+  // The float core rounds the curve data and u; its evaluation error is a few float ulps
+  // of the coordinates (~100 mm: ulp 7.6e-6 mm), far above double's.
+  const auto loaded = test_support::bundled("paper-table1");
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  nurbs_verify::RunConfig cfg;
+  cfg.variant = nurbs::Variant::kChordLimited;
+  cfg.feed_mm_s = 100;
+  cfg.period_s = 1e-3;
+  cfg.chord_tol_mm = 1e-3;
+  cfg.scalar = nurbs_verify::CoreScalar::kFloat;
+  const auto f = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+  cfg.scalar = nurbs_verify::CoreScalar::kDouble;
+  const auto d = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+  EXPECT_LT(d.metrics.eval_error_max_mm, 1e-13);
+  EXPECT_GT(f.metrics.eval_error_max_mm, 1e-8);
+  EXPECT_LT(f.metrics.eval_error_max_mm, 1e-5);
+  EXPECT_NEAR(static_cast<double>(f.metrics.steps), static_cast<double>(d.metrics.steps), 2.0);
+}
+
+}  // namespace

@@ -1,0 +1,112 @@
+// Core evaluation against the independent 50-digit reference, at every knot and at
+// seeded random parameters, in double and float. Tolerances are named and published in
+// the README ("Numerical guarantees").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../../core/tests/fixture_curves.hpp"
+#include "nurbs/evaluate.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using nurbs_verify::Real;
+
+/// Position error bound in units of the double epsilon times the curve's size (largest
+/// control-point coordinate), and the float bound in the same units of float epsilon.
+constexpr double kDoublePositionEps = 4;
+constexpr double kFloatPositionEps = 4;
+/// Derivative error bound relative to |C'| (and |C''|), in epsilons.
+constexpr double kDoubleDerivativeEps = 512;
+
+double size_of(const nurbs::NurbsCurve<double>& c) {
+  double s = 0;
+  for (const auto& p : c.control_points()) s = std::max({s, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  return s;
+}
+
+double dist(const nurbs_verify::RealVec3& r, double x, double y, double z) {
+  const Real dx = r.x - x, dy = r.y - y, dz = r.z - z;
+  return sqrt(dx * dx + dy * dy + dz * dz).convert_to<double>();
+}
+
+double norm(const nurbs_verify::RealVec3& r) { return sqrt(r.x * r.x + r.y * r.y + r.z * r.z).convert_to<double>(); }
+
+/// Parameters to probe: every knot, its neighbours one ulp away, and 500 seeded randoms.
+std::vector<double> probes(const nurbs::NurbsCurve<double>& c) {
+  std::vector<double> u;
+  for (double k : c.knots()) {
+    u.push_back(k);
+    if (k > c.u_begin()) u.push_back(std::nextafter(k, -1e300));
+    if (k < c.u_end()) u.push_back(std::nextafter(k, 1e300));
+  }
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> dist_u(c.u_begin(), c.u_end());
+  for (int i = 0; i < 500; ++i) u.push_back(dist_u(rng));
+  return u;
+}
+
+void check_curve(const std::string& name, const nurbs::NurbsCurve<double>& curve) {
+  const auto ref = test_support::reference_of(curve);
+  const auto curve_f = curve.cast<float>();
+  const double scale = size_of(curve);
+  double worst_double = 0, worst_float = 0, worst_d1 = 0, worst_d2 = 0;
+  for (double u : probes(curve)) {
+    const auto r = ref.derivatives(Real(u));
+    const auto d = nurbs::derivatives<2>(curve, u);
+    const double e0 = dist(r.c, d[0].x, d[0].y, d[0].z);
+    const double e1 = dist(r.d1, d[1].x, d[1].y, d[1].z) / norm(r.d1);
+    const double e2 = dist(r.d2, d[2].x, d[2].y, d[2].z) / std::max(norm(r.d2), norm(r.d1));
+    worst_double = std::max(worst_double, e0);
+    worst_d1 = std::max(worst_d1, e1);
+    worst_d2 = std::max(worst_d2, e2);
+    EXPECT_LE(e0, kDoublePositionEps * DBL_EPSILON * scale) << name << " double C(u) at u = " << u;
+    EXPECT_LE(e1, kDoubleDerivativeEps * DBL_EPSILON) << name << " double C'(u) at u = " << u;
+    EXPECT_LE(e2, kDoubleDerivativeEps * DBL_EPSILON) << name << " double C''(u) at u = " << u;
+    // float: the curve data are rounded to float too, so float runs are checked against the
+    // reference of the float-rounded data at the float-rounded parameter.
+    const float uf = static_cast<float>(u);
+    const auto pf = nurbs::point(curve_f, uf);
+    const auto ref_f = test_support::reference_of(curve_f.cast<double>());
+    const double ef = dist(ref_f.point(Real(static_cast<double>(uf))), pf.x, pf.y, pf.z);
+    worst_float = std::max(worst_float, ef);
+    EXPECT_LE(ef, kFloatPositionEps * FLT_EPSILON * scale) << name << " float C(u) at u = " << u;
+  }
+  std::printf("%-16s worst |C - ref|: double %.3g nm (%.2f eps*size), float %.3g nm (%.2f eps*size); "
+              "C' %.1f eps, C'' %.1f eps\n",
+              name.c_str(), worst_double * 1e6, worst_double / (DBL_EPSILON * scale), worst_float * 1e6,
+              worst_float / (FLT_EPSILON * scale), worst_d1 / DBL_EPSILON, worst_d2 / DBL_EPSILON);
+}
+
+TEST(ReferenceVsCore, BundledCurves) {
+  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
+    const auto c = test_support::bundled(name);
+    check_curve(name, c.curve);
+  }
+}
+
+TEST(ReferenceVsCore, FixtureCurves) {
+  check_curve("repeated_knots", fixtures::repeated_knots<double>());
+  check_curve("near_cusp", fixtures::near_cusp<double>());
+  for (unsigned seed = 1; seed <= 8; ++seed) check_curve("random_" + std::to_string(seed), fixtures::random_curve<double>(seed));
+}
+
+TEST(ReferenceVsCore, ReferenceCatchesAPlantedCoreBug) {
+  // The cross-check is only worth something if a small slip in the data path shows: move
+  // one control point by 1 nm and the comparison must exceed its bound.
+  const auto good = test_support::bundled("paper-table1").curve;
+  auto pts = good.control_points();
+  pts[3].x += 1e-6;
+  const nurbs::NurbsCurve<double> bad(good.degree(), good.knots(), pts, good.weights());
+  const auto ref = test_support::reference_of(good);
+  double worst = 0;
+  for (double u : probes(good)) {
+    const auto p = nurbs::point(bad, u);
+    worst = std::max(worst, dist(ref.point(Real(u)), p.x, p.y, p.z));
+  }
+  EXPECT_GT(worst, kDoublePositionEps * DBL_EPSILON * size_of(good) * 100);
+}
+
+}  // namespace
