@@ -1,7 +1,22 @@
+include(GoogleTest)
+
 add_executable(verify_tests
   test_reference_vs_core.cpp
   test_reference_truth.cpp)
 target_link_libraries(verify_tests PRIVATE nurbs::verification GTest::gtest_main)
 target_compile_definitions(verify_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-include(GoogleTest)
 gtest_discover_tests(verify_tests DISCOVERY_TIMEOUT 120)
+
+# Accuracy regression against data/baselines (the slowest suite: labelled so it can be
+# selected or skipped with ctest -L / -LE).
+add_executable(baseline_tests test_baselines.cpp)
+target_link_libraries(baseline_tests PRIVATE nurbs::verification GTest::gtest_main)
+target_compile_definitions(baseline_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(baseline_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "baseline;slow")
+
+add_executable(cli_tests test_cli.cpp)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  NURBS_VERIFY_BIN="$<TARGET_FILE:nurbs-verify>")
+add_dependencies(cli_tests nurbs-verify)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

@@ -1,0 +1,74 @@
+// Accuracy regression: every run stored in data/baselines/ (written by nurbs-verify through
+// ci/update-baselines) is run and measured again; a metric that moves beyond its stated
+// tolerance fails, naming the file, the run and the metric.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "nurbs_verify/run_output.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+/// Relative tolerance on the measured real-valued metrics. Legitimate changes of rounding
+/// (another compiler, FMA contraction, another CPU) move them by ~1e-13 relative; a
+/// change of algorithm moves them by far more than 1e-9.
+constexpr double kMetricRelTol = 1e-9;
+/// Absolute floor, mm (for metrics that are ~0, such as the chord error of a line).
+constexpr double kMetricAbsTol = 1e-12;
+
+std::vector<std::filesystem::path> baseline_files() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(test_support::data_path("baselines")))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class Baseline : public ::testing::TestWithParam<std::filesystem::path> {};
+
+TEST_P(Baseline, MetricsHold) {
+  std::ifstream in(GetParam());
+  const auto doc = nlohmann::json::parse(in);
+  const auto runs = doc.contains("runs") ? doc["runs"] : nlohmann::json::array({doc});
+  ASSERT_FALSE(runs.empty());
+  for (const auto& b : runs) {
+    const std::string curve = b["curve"];
+    const auto loaded = test_support::bundled(curve);
+    const auto ref = nurbs_verify::make_reference(loaded.data);
+    nurbs_verify::RunConfig cfg;
+    cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
+    cfg.feed_mm_s = b["feed_mm_s"];
+    cfg.period_s = b["period_s"];
+    if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
+    cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+    const auto run = nurbs_verify::verify_run(loaded, ref, cfg);
+    const auto now = nurbs_verify::run_to_json(run);
+    const std::string where = GetParam().filename().string() + ": " + curve + " " + b["variant"].get<std::string>() +
+                              " " + b["scalar"].get<std::string>() + " at " + std::to_string(cfg.feed_mm_s) + " mm/s";
+
+    EXPECT_EQ(now["steps"], b["steps"]) << where;
+    EXPECT_EQ(now["steps_over_tol"], b["steps_over_tol"]) << where;
+    for (const char* key : {"duration_s", "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm",
+                            "feed_fluctuation_max", "feed_fluctuation_rms", "feed_min_mm_s", "actual_feed_min_mm_s",
+                            "last_step_fraction"}) {
+      const double want = b[key], got = now[key];
+      EXPECT_NEAR(got, want, kMetricAbsTol + kMetricRelTol * std::abs(want)) << where << ": " << key;
+    }
+    // Rounding-level metrics: bounded, not pinned (they are ~1e-14 mm and vary with FMA).
+    EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + 1e-12) << where;
+    EXPECT_LE(now["eval_error_max_mm"].get<double>(), 10 * b["eval_error_max_mm"].get<double>() + 1e-13) << where;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(DataBaselines, Baseline, ::testing::ValuesIn(baseline_files()), [](const auto& info) {
+  std::string n = info.param.stem().string();
+  for (auto& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
+
+}  // namespace

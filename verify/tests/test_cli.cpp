@@ -1,0 +1,143 @@
+// nurbs-verify as a user runs it: every bad input is one line on stderr and exit 2; the
+// gates exit 1; the JSON has the documented keys and the trace its header.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result run(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out = dir + "cli_out.txt", err = dir + "cli_err.txt";
+  const std::string cmd = std::string(NURBS_VERIFY_BIN) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
+}
+
+std::string curve(const std::string& name) { return std::string(NURBS_DATA_DIR) + "/curves/" + name + ".json"; }
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_bad_input(const std::string& args, const std::string& part) {
+  const Result r = run(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\nstderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line: " << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << "stderr: " << r.err << "expected: " << part;
+}
+
+const std::string kPaper = "--curve " + curve("paper-table1") + " ";
+
+TEST(Cli, BadNumbers) {
+  expect_bad_input(kPaper + "--variant taylor2 --feed 0 --period 0.001", "--feed: value 0 must be a finite number > 0");
+  expect_bad_input(kPaper + "--variant taylor2 --feed -30 --period 0.001", "--feed: value -30");
+  expect_bad_input(kPaper + "--variant taylor2 --feed nan --period 0.001", "--feed: value nan");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0", "--period: value 0");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period -1e-3", "--period: value -0.001");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period inf", "--period: value inf");
+  expect_bad_input(kPaper + "--variant taylor2 --feed abc --period 0.001", "--feed");
+  expect_bad_input(kPaper + "--variant chord-limited --feed 30 --period 0.001 --chord-tol 0", "--chord-tol: value 0");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30,0 --period 0.001", "(item 1)");
+}
+
+TEST(Cli, BadChoices) {
+  expect_bad_input(kPaper + "--variant taylor3 --feed 30 --period 0.001", "unknown variant 'taylor3'");
+  expect_bad_input(kPaper + "--variant chord-limited --feed 30 --period 0.001", "needs --chord-tol");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0.001 --scalar half", "unknown scalar type 'half'");
+  expect_bad_input("--variant taylor2 --feed 30 --period 0.001", "--curve");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0.001 --bogus", "bogus");
+}
+
+TEST(Cli, BadCurveFiles) {
+  expect_bad_input("--curve /nonexistent.json --variant taylor2 --feed 30 --period 0.001",
+                   "/nonexistent.json: cannot open the curve file");
+  const std::string truncated = write_temp("truncated.json", R"({"name": "x", "units": "mm", "degree": 3, "kn)");
+  expect_bad_input("--curve " + truncated + " --variant taylor2 --feed 30 --period 0.001", "truncated.json: not valid JSON");
+  const std::string decreasing = write_temp(
+      "decreasing.json",
+      R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 0.6, 0.4, 1, 1], "control_points": [[0,0],[1,0],[2,1],[3,0]]})");
+  expect_bad_input("--curve " + decreasing + " --variant taylor2 --feed 30 --period 0.001",
+                   "decreasing.json: field 'knots', index 3, value 0.4: knots must not decrease");
+  const std::string weight = write_temp(
+      "weight.json",
+      R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0,0],[1,0]], "weights": [1, -2]})");
+  expect_bad_input("--curve " + weight + " --variant taylor2 --feed 30 --period 0.001",
+                   "weight.json: field 'weights', index 1, value -2");
+  const std::string garbage = write_temp("garbage.json", std::string("\x7f\x45\x4c\x46\x02\x01\x00\x00", 8));
+  expect_bad_input("--curve " + garbage + " --variant taylor2 --feed 30 --period 0.001", "garbage.json: not valid JSON");
+}
+
+TEST(Cli, JsonTraceAndGates) {
+  const std::string json = ::testing::TempDir() + "run.json", trace = ::testing::TempDir() + "run.csv";
+  const Result r = run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 --json " + json +
+                       " --trace " + trace);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("chord-limited"), std::string::npos);
+  const auto doc = nlohmann::json::parse(read_file(json));
+  for (const char* key : {"curve", "variant", "feed_mm_s", "period_s", "chord_tol_mm", "steps", "duration_s",
+                          "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm", "steps_over_tol",
+                          "feed_fluctuation_max", "feed_fluctuation_rms", "feed_min_mm_s", "end_error_mm",
+                          "eval_error_max_mm", "context"})
+    EXPECT_TRUE(doc.contains(key)) << key;
+  const std::string csv = read_file(trace);
+  EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm\n", 0), 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), doc["steps"].get<std::size_t>() + 1);
+
+  // The chord error of this run is about 1.34 um: a 1 um gate fails, a 2 um gate passes.
+  const Result tight = run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
+                                    "--max-chord-error 0.001 --quiet");
+  EXPECT_EQ(tight.exit_code, 1);
+  EXPECT_NE(tight.err.find("exceeds --max-chord-error"), std::string::npos) << tight.err;
+  const Result loose = run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
+                                    "--max-chord-error 0.002 --max-feed-fluctuation 0.05 --quiet");
+  EXPECT_EQ(loose.exit_code, 0) << loose.err;
+  const Result fluct = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-feed-fluctuation 1e-3 --quiet");
+  EXPECT_EQ(fluct.exit_code, 1);
+}
+
+TEST(Cli, SeveralRunsInOneCall) {
+  const std::string json = ::testing::TempDir() + "runs.json";
+  const Result r = run("--curve " + curve("circle-r10") + " --variant taylor1,taylor2 --feed 50,100 --period 0.001 "
+                       "--json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc["runs"].size(), 4u);
+  EXPECT_EQ(doc["runs"][3]["variant"], "taylor2");
+  EXPECT_EQ(doc["runs"][3]["feed_mm_s"], 100.0);
+  EXPECT_TRUE(doc["runs"][0]["chord_tol_mm"].is_null());
+  EXPECT_TRUE(doc["runs"][0]["steps_over_tol"].is_null());
+}
+
+TEST(Cli, HelpDocumentsEveryOptionWithUnits) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"--curve", "--variant", "--feed", "mm/s", "--period", "--chord-tol", "--json", "--trace",
+                        "--max-chord-error", "--max-feed-fluctuation", "--scalar"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+}  // namespace
