@@ -59,9 +59,17 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
   return ReferenceCurve(d.degree, d.knots, points, d.weights);
 }
 
-StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p) {
+StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double period_s) {
   const Real a(p.u_start), b(p.u_end);
   StepMeasure m;
+  // Eq. 15 and 14 in the reference's arithmetic: rho = |C'|^3 / |C' x C''|.
+  const RealDerivatives d = ref.derivatives(a);
+  const Real cx = d.d1.y * d.d2.z - d.d1.z * d.d2.y, cy = d.d1.z * d.d2.x - d.d1.x * d.d2.z,
+             cz = d.d1.x * d.d2.y - d.d1.y * d.d2.x;
+  const Real bend = sqrt(cx * cx + cy * cy + cz * cz);
+  const Real speed = sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z);
+  const Real s = Real(p.feed_mm_s) * Real(period_s);
+  if (speed > 0) m.chord_estimate_mm = (s * s * bend / (8 * speed * speed * speed)).convert_to<double>();
   m.arc_mm = arc_length(ref, a, b).length.convert_to<double>();
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
@@ -86,7 +94,7 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
       const std::size_t first = next.fetch_add(kChunk);
       if (first >= n) return;
       const std::size_t last = std::min(n, first + kChunk);
-      for (std::size_t i = first; i < last; ++i) run.measures[i] = measure_step(ref, run.periods[i]);
+      for (std::size_t i = first; i < last; ++i) run.measures[i] = measure_step(ref, run.periods[i], cfg.period_s);
       done += last - first;
     }
   };
@@ -119,6 +127,7 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
     chord_sq += s.chord_mm * s.chord_mm;
     if (cfg.chord_tol_mm && s.chord_mm > *cfg.chord_tol_mm) ++*m.steps_over_tol;
     m.eval_error_max_mm = std::max(m.eval_error_max_mm, s.eval_error_mm);
+    m.chord_estimate_max_mm = std::max(m.chord_estimate_max_mm, s.chord_estimate_mm);
     if (p.flags != 0) ++m.safeguarded_steps;
     const double planned = p.feed_mm_s * cfg.period_s;
     if (p.status == nurbs::StepStatus::kFull) {

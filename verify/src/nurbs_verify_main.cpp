@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   std::vector<double> feeds, periods;
   std::vector<std::string> scalars{"double"};
   double chord_tol = 0, max_chord = 0, max_fluct = 0;
-  std::string json_out, trace_out;
+  std::string json_out, trace_out, markdown_out;
   unsigned threads = 0;
   bool quiet = false;
 
@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   app.add_option("--trace", trace_out,
                  "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm); with several runs, "
                  "one file each, named after the run");
+  app.add_option("--markdown", markdown_out, "Write the table as Markdown to this file");
   auto* max_chord_opt =
       app.add_option("--max-chord-error", max_chord, "Exit 1 if any step's chord error exceeds this, mm");
   auto* max_fluct_opt = app.add_option("--max-feed-fluctuation", max_fluct,
@@ -182,6 +183,14 @@ int main(int argc, char** argv) {
     out << doc.dump(1) << "\n";
     if (!out) {
       std::cerr << "nurbs-verify: --json: cannot write '" << json_out << "'\n";
+      return kExitBadInput;
+    }
+  }
+  if (!markdown_out.empty()) {
+    std::ofstream out(markdown_out);
+    nurbs_verify::print_markdown(out, runs);
+    if (!out) {
+      std::cerr << "nurbs-verify: --markdown: cannot write '" << markdown_out << "'\n";
       return kExitBadInput;
     }
   }

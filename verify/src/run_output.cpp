@@ -81,6 +81,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["end_error_mm"] = m.end_error_mm;
   j["end_parameter_error"] = m.end_parameter_error;
   j["eval_error_max_mm"] = m.eval_error_max_mm;
+  j["chord_estimate_max_mm"] = m.chord_estimate_max_mm;
   j["last_step_fraction"] = m.last_step_fraction;
   j["safeguarded_steps"] = m.safeguarded_steps;
   j["arc_length_quadrature_error_mm"] = m.arc_quadrature_error_mm;
@@ -119,6 +120,30 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
                   m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
     out << line;
   }
+}
+
+void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs) {
+  out << "| curve | variant | scalar | feed (mm/s) | T (ms) | e_max (um) | max chord (um) | RMS chord (um) | "
+         "steps over tol | max feed fluct. | RMS feed fluct. | min feed (mm/s) | duration (s) | steps |\n"
+      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[512];
+  for (const auto& r : runs) {
+    const RunMetrics& m = r.metrics;
+    const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
+    const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %g | %g | %s | %.4f | %.4f | %s | %.3e | %.3e | %.3f | %.3f | %zu |\n",
+                  r.curve_name.c_str(), nurbs::variant_name(r.config.variant), scalar_name(r.config.scalar),
+                  r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3,
+                  m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms,
+                  m.feed_min_mm_s, m.duration_s, m.steps);
+    out << line;
+  }
+  const auto ctx = run_context();
+  out << "\nMeasured by nurbs-verify " << ctx["version"].get<std::string>() << " (commit "
+      << ctx["commit"].get<std::string>() << ", " << ctx["compiler"].get<std::string>() << ", "
+      << ctx["build_type"].get<std::string>() << ") on " << ctx["cpu"].get<std::string>() << ", "
+      << ctx["date_utc"].get<std::string>() << ". Reference: 50-digit arithmetic; arc length by Gauss-Kronrod, "
+      << "chord error by root finding with CGAL distances.\n";
 }
 
 }  // namespace nurbs_verify

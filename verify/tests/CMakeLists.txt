@@ -7,12 +7,12 @@ target_link_libraries(verify_tests PRIVATE nurbs::verification GTest::gtest_main
 target_compile_definitions(verify_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(verify_tests DISCOVERY_TIMEOUT 120)
 
-# Accuracy regression against data/baselines (the slowest suite: labelled so it can be
-# selected or skipped with ctest -L / -LE).
+# Accuracy regression against data/baselines, the slowest suite: labelled so that
+# `ctest -L baseline` runs it alone and `ctest -LE baseline` skips it (the sanitizer job).
 add_executable(baseline_tests test_baselines.cpp)
 target_link_libraries(baseline_tests PRIVATE nurbs::verification GTest::gtest_main)
 target_compile_definitions(baseline_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-gtest_discover_tests(baseline_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "baseline;slow")
+gtest_discover_tests(baseline_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS baseline)
 
 add_executable(cli_tests test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -42,6 +42,9 @@ struct StepMeasure {
   double arc_mm = 0;         ///< true arc length from u_start to u_end
   double chord_mm = 0;       ///< exact chord error of the step
   double eval_error_mm = 0;  ///< |commanded position - reference C(u_end)|
+  /// The paper's estimate of the same chord error, eq. 14: (V_k T)^2 / (8 rho(u_k)), with
+  /// rho (eq. 15) from the reference's derivatives at u_start.
+  double chord_estimate_mm = 0;
 };
 
 struct RunMetrics {
@@ -56,6 +59,7 @@ struct RunMetrics {
   double end_error_mm = 0;          ///< |last commanded position - reference C(u_end)|
   double end_parameter_error = 0;   ///< |last u - u_end|
   double eval_error_max_mm = 0;
+  double chord_estimate_max_mm = 0;  ///< largest eq. 14 estimate over the steps
   double last_step_fraction = 0;    ///< arc of the last (partial) period / (V_k T)
   std::size_t safeguarded_steps = 0;  ///< periods with a StepFlag set (degenerate points)
   double arc_quadrature_error_mm = 0;  ///< the quadrature's own error estimate, summed
@@ -88,6 +92,6 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
                        const RunConfig& config, unsigned threads = 0, const Progress& progress = {});
 
 /// Measures one step against the reference.
-StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period);
+StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period, double period_s);
 
 }  // namespace nurbs_verify

@@ -26,4 +26,7 @@ void write_trace(std::ostream& out, const VerifiedRun& run);
 /// A fixed-width table, one row per run.
 void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs);
 
+/// The same table in Markdown (um for chord errors), with the run context beneath.
+void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs);
+
 }  // namespace nurbs_verify
