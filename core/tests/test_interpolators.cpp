@@ -9,6 +9,8 @@
 #include <string>
 #include <tuple>
 
+#include <boost/multiprecision/cpp_bin_float.hpp>
+
 #include "allocation_counter.hpp"
 #include "fixture_curves.hpp"
 #include "nurbs/variants.hpp"
@@ -221,6 +223,30 @@ TEST(Interpolators, FloatAndMultiprecisionInstantiate) {
   }
   EXPECT_TRUE(f->finished());
   EXPECT_EQ(f->u(), cf.u_end());
+}
+
+TEST(Interpolators, MultiprecisionRunTracksTheDoubleRun) {
+  // The 50-digit instantiation runs the same rule; the double run may differ from it only
+  // by rounding, step for step.
+  using Mp = boost::multiprecision::cpp_bin_float_50;
+  const auto cd = fixtures::quarter_circle<double>();
+  const auto cm = fixtures::quarter_circle<Mp>();
+  auto d = nurbs::make_interpolator(Variant::kChordLimited, cd, nurbs::InterpolationSettings<double>{400.0, 1e-3, 1e-3});
+  auto m = nurbs::make_interpolator(Variant::kChordLimited, cm,
+                                    nurbs::InterpolationSettings<Mp>{Mp(400), Mp("0.001"), Mp("0.001")});
+  std::size_t n = 0;
+  const std::size_t allocations_before = alloc_test::allocations();
+  double worst = 0;
+  while (!d->finished() && !m->finished()) {
+    const auto pd = d->step();
+    const auto pm = m->step();
+    worst = std::max(worst, std::abs(pd.u_end - static_cast<double>(pm.u_end)));
+    ++n;
+  }
+  EXPECT_EQ(alloc_test::allocations(), allocations_before) << "cpp_bin_float_50 steps allocated";
+  EXPECT_TRUE(d->finished() && m->finished()) << "runs of different length";
+  EXPECT_LT(worst, 1e-13) << "after " << n << " periods";
+  EXPECT_GT(n, 50u);
 }
 
 }  // namespace
