@@ -19,6 +19,9 @@ namespace {
 constexpr double kMetricRelTol = 1e-9;
 /// Absolute floor, mm (for metrics that are ~0, such as the chord error of a line).
 constexpr double kMetricAbsTol = 1e-12;
+/// Float runs: float rounding (24 bits) moves their metrics by ~1e-6 relative whenever the
+/// order of operations changes; a real regression moves them by more than 1e-3.
+constexpr double kFloatMetricRelTol = 1e-3;
 
 std::vector<std::filesystem::path> baseline_files() {
   std::vector<std::filesystem::path> files;
@@ -56,7 +59,8 @@ TEST_P(Baseline, MetricsHold) {
                             "feed_fluctuation_max", "feed_fluctuation_rms", "feed_min_mm_s", "actual_feed_min_mm_s",
                             "last_step_fraction"}) {
       const double want = b[key], got = now[key];
-      EXPECT_NEAR(got, want, kMetricAbsTol + kMetricRelTol * std::abs(want)) << where << ": " << key;
+      const double rel = cfg.scalar == nurbs_verify::CoreScalar::kFloat ? kFloatMetricRelTol : kMetricRelTol;
+      EXPECT_NEAR(got, want, kMetricAbsTol + rel * std::abs(want)) << where << ": " << key;
     }
     // Rounding-level metrics: bounded, not pinned (they are ~1e-14 mm and vary with FMA).
     EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + 1e-12) << where;

@@ -8,6 +8,7 @@
 
 #include "../../core/tests/fixture_curves.hpp"
 #include "nurbs/evaluate.hpp"
+#include "nurbs/span_polynomials.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -18,6 +19,8 @@ using nurbs_verify::Real;
 /// control-point coordinate), and the float bound in the same units of float epsilon.
 constexpr double kDoublePositionEps = 4;
 constexpr double kFloatPositionEps = 4;
+/// The span polynomials (power basis, Horner) used by the interpolators' periods.
+constexpr double kPolynomialPositionEps = 8;
 /// Derivative error bound relative to |C'| (and |C''|), in epsilons.
 constexpr double kDoubleDerivativeEps = 512;
 
@@ -52,6 +55,8 @@ void check_curve(const std::string& name, const nurbs::NurbsCurve<double>& curve
   const auto ref = test_support::reference_of(curve);
   const auto curve_f = curve.cast<float>();
   const double scale = size_of(curve);
+  const nurbs::SpanPolynomials<double> polynomials(curve);
+  double worst_poly = 0, worst_poly_d = 0;
   double worst_double = 0, worst_float = 0, worst_d1 = 0, worst_d2 = 0;
   for (double u : probes(curve)) {
     const auto r = ref.derivatives(Real(u));
@@ -60,6 +65,16 @@ void check_curve(const std::string& name, const nurbs::NurbsCurve<double>& curve
     const double e1 = dist(r.d1, d[1].x, d[1].y, d[1].z) / norm(r.d1);
     const double e2 = dist(r.d2, d[2].x, d[2].y, d[2].z) / std::max(norm(r.d2), norm(r.d1));
     worst_double = std::max(worst_double, e0);
+    // The interpolators' own evaluator (span polynomials, Horner).
+    const auto q = polynomials.derivatives(u, nurbs::find_span(curve.knots(), curve.degree(), u));
+    const double q0 = dist(r.c, q[0].x, q[0].y, q[0].z);
+    const double q1 = dist(r.d1, q[1].x, q[1].y, q[1].z) / norm(r.d1);
+    const double q2 = dist(r.d2, q[2].x, q[2].y, q[2].z) / std::max(norm(r.d2), norm(r.d1));
+    worst_poly = std::max(worst_poly, q0);
+    worst_poly_d = std::max({worst_poly_d, q1, q2});
+    EXPECT_LE(q0, kPolynomialPositionEps * DBL_EPSILON * scale) << name << " span polynomial C(u) at u = " << u;
+    EXPECT_LE(q1, kDoubleDerivativeEps * DBL_EPSILON) << name << " span polynomial C'(u) at u = " << u;
+    EXPECT_LE(q2, kDoubleDerivativeEps * DBL_EPSILON) << name << " span polynomial C''(u) at u = " << u;
     worst_d1 = std::max(worst_d1, e1);
     worst_d2 = std::max(worst_d2, e2);
     EXPECT_LE(e0, kDoublePositionEps * DBL_EPSILON * scale) << name << " double C(u) at u = " << u;
@@ -75,9 +90,10 @@ void check_curve(const std::string& name, const nurbs::NurbsCurve<double>& curve
     EXPECT_LE(ef, kFloatPositionEps * FLT_EPSILON * scale) << name << " float C(u) at u = " << u;
   }
   std::printf("%-16s worst |C - ref|: double %.3g nm (%.2f eps*size), float %.3g nm (%.2f eps*size); "
-              "C' %.1f eps, C'' %.1f eps\n",
+              "C' %.1f eps, C'' %.1f eps; span polynomials %.2f eps*size, derivatives %.1f eps\n",
               name.c_str(), worst_double * 1e6, worst_double / (DBL_EPSILON * scale), worst_float * 1e6,
-              worst_float / (FLT_EPSILON * scale), worst_d1 / DBL_EPSILON, worst_d2 / DBL_EPSILON);
+              worst_float / (FLT_EPSILON * scale), worst_d1 / DBL_EPSILON, worst_d2 / DBL_EPSILON,
+              worst_poly / (DBL_EPSILON * scale), worst_poly_d / DBL_EPSILON);
 }
 
 TEST(ReferenceVsCore, BundledCurves) {

@@ -13,6 +13,7 @@
 #include "nurbs/interpolator.hpp"
 #include "nurbs/knot_span.hpp"
 #include "nurbs/nurbs_curve.hpp"
+#include "nurbs/span_polynomials.hpp"
 
 namespace nurbs {
 
@@ -24,7 +25,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
  public:
   /// The curve must outlive the interpolator (it is referenced, not copied).
   BasicInterpolator(const NurbsCurve<Scalar>& curve, const InterpolationSettings<Scalar>& settings)
-      : curve_(&curve), settings_(settings), rule_(settings) {
+      : curve_(&curve), polynomials_(curve), settings_(settings), rule_(settings) {
     validate_settings(settings, Rule::kNeedsChordTolerance);
     using std::abs;
     using std::max;
@@ -70,7 +71,9 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       out.status = StepStatus::kLast;
     }
     span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
-    d_ = derivatives_in_span<2>(*curve_, u_next, span_);
+    // Ordinary periods evaluate the span polynomials (Horner); the last one evaluates by
+    // A2.3 so it lands on exactly the C(u_end) that nurbs::point gives.
+    d_ = finished_ ? derivatives_in_span<2>(*curve_, u_next, span_) : polynomials_.derivatives(u_next, span_);
     u_ = u_next;
 
     out.u_end = u_next;
@@ -143,6 +146,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   }
 
   const NurbsCurve<Scalar>* curve_;
+  SpanPolynomials<Scalar> polynomials_;
   InterpolationSettings<Scalar> settings_;
   Rule rule_;
   Scalar end_snap_{0};

@@ -19,7 +19,7 @@ using BasisDerivatives = std::array<std::array<Scalar, kMaxDegree + 1>, Order + 
 template <int Order, class Scalar>
 void basis_derivatives(const std::vector<Scalar>& U, int degree, std::size_t span, const Scalar& u,
                        BasisDerivatives<Order, Scalar>& ders) noexcept {
-  static_assert(Order >= 0 && Order <= kMaxDerivative);
+  static_assert(Order >= 0 && Order <= kMaxDegree);
   const int p = degree;
   std::array<std::array<Scalar, kMaxDegree + 1>, kMaxDegree + 1> ndu;  // P&T: ndu[j][r]
   std::array<Scalar, kMaxDegree + 1> left, right;

@@ -10,5 +10,6 @@
 #include "nurbs/nurbs_curve.hpp"
 #include "nurbs/parameter_update.hpp"
 #include "nurbs/period.hpp"
+#include "nurbs/span_polynomials.hpp"
 #include "nurbs/variants.hpp"
 #include "nurbs/vec3.hpp"

@@ -1,0 +1,111 @@
+#pragma once
+// The curve as piecewise polynomials, converted once before motion so that the period
+// step evaluates by Horner's rule instead of rebuilding basis functions.
+//
+// On span [u_s, u_{s+1}) the homogeneous curve Cw(u) = sum_j N_{j,p}(u) Pw_j (P&T eq. 4.2)
+// is a polynomial of degree p. In the local parameter t = u - m, m the span's midpoint, it is
+//   Cw(u) = sum_k a_k t^k,  a_k = Cw^(k)(m) / k!        (Taylor at the midpoint)
+// with the A^(k)(m), w^(k)(m) taken from P&T A2.3. Centring halves |t| against an
+// expansion at the span start, which keeps the power basis within a few ulps up to p = 5. Evaluation is then Horner for the
+// value, first and second derivative of the four homogeneous components, and the quotient
+// rule of P&T eq. 4.8. The degree is a template parameter for p = 1..5 (the loops unroll;
+// the common CNC degrees), a runtime loop above.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs/basis_functions.hpp"
+#include "nurbs/evaluate.hpp"
+#include "nurbs/nurbs_curve.hpp"
+
+namespace nurbs {
+
+template <class Scalar>
+class SpanPolynomials {
+ public:
+  /// Coefficients of every span (the only allocation; done once).
+  explicit SpanPolynomials(const NurbsCurve<Scalar>& curve)
+      : degree_(curve.degree()), first_span_(static_cast<std::size_t>(curve.degree())) {
+    const auto& U = curve.knots();
+    const auto& Pw = curve.weighted_points();
+    const std::size_t p = first_span_;
+    const std::size_t spans = curve.n() - p + 1;
+    const std::size_t stride = p + 1;
+    coefficients_.assign(spans * stride, Homogeneous{});
+    origins_.assign(spans, Scalar(0));
+    for (std::size_t s = p; s <= curve.n(); ++s) {
+      const std::size_t slot = s - p;
+      if (!(U[s] < U[s + 1])) continue;  // empty span (repeated knot): never evaluated
+      const Scalar mid = (U[s] + U[s + 1]) / Scalar(2);
+      origins_[slot] = mid;
+      BasisDerivatives<kMaxDegree, Scalar> N;
+      basis_derivatives<kMaxDegree>(U, degree_, s, mid, N);  // all orders up to p
+      Scalar factorial(1);
+      for (std::size_t k = 0; k <= p; ++k) {
+        if (k > 1) factorial *= Scalar(static_cast<int>(k));
+        Homogeneous a{};
+        for (std::size_t j = 0; j <= p; ++j) {
+          const auto& q = Pw[s - p + j];
+          const Scalar b = N[k][j] / factorial;
+          a[0] += q.wp.x * b;
+          a[1] += q.wp.y * b;
+          a[2] += q.wp.z * b;
+          a[3] += q.w * b;
+        }
+        coefficients_[slot * stride + k] = a;
+      }
+    }
+  }
+
+  /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
+  Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
+    switch (degree_) {
+      case 1: return evaluate<1>(u, span);
+      case 2: return evaluate<2>(u, span);
+      case 3: return evaluate<3>(u, span);
+      case 4: return evaluate<4>(u, span);
+      case 5: return evaluate<5>(u, span);
+      default: return evaluate<0>(u, span);  // 0: the runtime-degree loop
+    }
+  }
+
+ private:
+  using Homogeneous = std::array<Scalar, 4>;  // (w x, w y, w z, w) coefficient
+
+  /// Horner for value, first and second derivative (P = 0: runtime degree).
+  template <int P>
+  Derivatives<2, Scalar> evaluate(const Scalar& u, std::size_t span) const noexcept {
+    const int p = P > 0 ? P : degree_;
+    const std::size_t stride = static_cast<std::size_t>(p) + 1;
+    const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
+    const Scalar t = u - origins_[span - first_span_];
+    std::array<Scalar, 4> v = a[p], d1{}, d2{};
+    for (int k = p - 1; k >= 0; --k) {
+      for (int c = 0; c < 4; ++c) {
+        d2[c] = d2[c] * t + d1[c];
+        d1[c] = d1[c] * t + v[c];
+        v[c] = v[c] * t + a[k][c];
+      }
+    }
+    // Horner's second chain accumulates C''/2.
+    for (int c = 0; c < 4; ++c) d2[c] *= Scalar(2);
+    // Quotient rule, P&T eq. 4.8: C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2w'C' - w''C)/w.
+    const Scalar inv_w = Scalar(1) / v[3];
+    Derivatives<2, Scalar> C;
+    C[0] = Vec3<Scalar>(v[0] * inv_w, v[1] * inv_w, v[2] * inv_w);
+    C[1] = Vec3<Scalar>((d1[0] - d1[3] * C[0].x) * inv_w, (d1[1] - d1[3] * C[0].y) * inv_w,
+                        (d1[2] - d1[3] * C[0].z) * inv_w);
+    C[2] = Vec3<Scalar>((d2[0] - Scalar(2) * d1[3] * C[1].x - d2[3] * C[0].x) * inv_w,
+                        (d2[1] - Scalar(2) * d1[3] * C[1].y - d2[3] * C[0].y) * inv_w,
+                        (d2[2] - Scalar(2) * d1[3] * C[1].z - d2[3] * C[0].z) * inv_w);
+    return C;
+  }
+
+  int degree_;
+  std::size_t first_span_;
+  std::vector<Homogeneous> coefficients_;  // (span - p) * (p + 1) + k
+  std::vector<Scalar> origins_;            // midpoint of each span
+};
+
+}  // namespace nurbs
