@@ -7,6 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every tool lands in <build>/bin (build/release/bin/nurbs-verify, ...).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 option(NURBS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NURBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -38,6 +39,9 @@ endif()
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(verify)
+if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
+  add_subdirectory(bench)
+endif()
 
 if(NURBS_BUILD_TESTS)
   enable_testing()

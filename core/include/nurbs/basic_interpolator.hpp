@@ -13,6 +13,7 @@
 #include "nurbs/interpolator.hpp"
 #include "nurbs/knot_span.hpp"
 #include "nurbs/nurbs_curve.hpp"
+#include "nurbs/parameter_update.hpp"
 #include "nurbs/span_polynomials.hpp"
 
 namespace nurbs {
@@ -55,8 +56,9 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     }
     std::uint32_t flags = kFlagNone;
     skip_stationary_spans(flags);
-    const Scalar feed = rule_.feed(d_, settings_, flags);
-    const Scalar du = safeguarded_increment(rule_.increment(d_, feed, settings_.period), feed, flags);
+    const LocalGeometry<Scalar> g = local_geometry(d_);
+    const Scalar feed = rule_.feed(g, settings_, flags);
+    const Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
@@ -83,6 +85,16 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     return out;
   }
 
+  /// Calls f(pointer, bytes) for every memory block a period reads: this object, the span
+  /// polynomials, the knots (for cache-state benchmarks).
+  template <class F>
+  void for_each_buffer(F&& f) const {
+    f(static_cast<const void*>(this), sizeof(*this));
+    polynomials_.for_each_buffer(f);
+    f(static_cast<const void*>(curve_->knots().data()), curve_->knots().size() * sizeof(Scalar));
+    f(static_cast<const void*>(stationary_span_.data()), stationary_span_.size());
+  }
+
   Scalar u() const noexcept override { return u_; }
   bool finished() const noexcept override { return finished_; }
   const char* name() const noexcept override { return Rule::kName; }
@@ -98,15 +110,14 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     using std::isfinite;
     using std::sqrt;
     const Scalar arc = feed * settings_.period;
-    bool usable = isfinite(du) && du > Scalar(0);
-    const Scalar accel = norm(d_[2]);
-    if (accel > Scalar(0)) {
-      const Scalar cap = sqrt(Scalar(2) * arc / accel);
-      if (!usable || du > cap) {
-        du = cap;
-        usable = true;
-        flags |= kFlagDegenerateSpeed;
-      }
+    const bool usable = isfinite(du) && du > Scalar(0);
+    const Scalar accel2 = dot(d_[2], d_[2]);
+    // du > sqrt(2 arc / |C''|)  <=>  du^4 |C''|^2 > 4 arc^2: no root on ordinary periods.
+    const Scalar du2 = du * du;
+    if (usable && !(du2 * du2 * accel2 > Scalar(4) * arc * arc)) return du;
+    if (accel2 > Scalar(0)) {
+      flags |= kFlagDegenerateSpeed;
+      return sqrt(Scalar(2) * arc / sqrt(accel2));
     }
     if (usable) return du;
     flags |= kFlagDegenerateSpeed;

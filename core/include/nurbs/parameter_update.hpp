@@ -10,34 +10,57 @@
 
 namespace nurbs {
 
+/// What the update formulas need from C'(u_k) and C''(u_k), computed once per period with
+/// one square root and one division, side by side (the period's dependency chain runs
+/// through them).
+template <class Scalar>
+struct LocalGeometry {
+  Scalar speed2{0};     ///< |C'|^2, (mm/u)^2
+  Scalar speed{0};      ///< |C'|, mm/u
+  Scalar inv_speed{0};  ///< 1 / |C'|, 0 where |C'| = 0
+  Scalar inv_speed2{0}; ///< 1 / |C'|^2, 0 where |C'| = 0
+  Scalar tangential{0}; ///< <C', C''>, mm^2/u^3
+  Scalar bend2{0};      ///< |C' x C''|^2, mm^4/u^6
+};
+
+template <class Scalar>
+LocalGeometry<Scalar> local_geometry(const Derivatives<2, Scalar>& d) {
+  using std::sqrt;
+  LocalGeometry<Scalar> g;
+  g.speed2 = dot(d[1], d[1]);
+  // 1/|C'| as |C'| / |C'|^2: the root and the division run side by side instead of one
+  // after the other, and 1/|C'|^2 serves eq. 10's second term directly.
+  g.speed = sqrt(g.speed2);
+  g.inv_speed2 = g.speed2 > Scalar(0) ? Scalar(1) / g.speed2 : Scalar(0);
+  g.inv_speed = g.speed * g.inv_speed2;
+  g.tangential = dot(d[1], d[2]);
+  const Vec3<Scalar> b = cross(d[1], d[2]);
+  g.bend2 = dot(b, b);
+  return g;
+}
+
 /// First-order parameter increment, du = V T / |C'(u_k)| (first term of eq. 10; eq. 7).
 /// Returns 0 where |C'| = 0 (the caller's degenerate-speed rule takes over).
 template <class Scalar>
-Scalar taylor1_increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& period) {
-  const Scalar speed = norm(d[1]);
-  return speed > Scalar(0) ? feed * period / speed : Scalar(0);
+Scalar taylor1_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& period) {
+  return feed * period * g.inv_speed;
 }
 
 /// Second-order parameter increment, eq. 10:
 ///   du = V T / |C'| - V^2 T^2 <C', C''> / (2 |C'|^4).
 template <class Scalar>
-Scalar taylor2_increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& period) {
-  const Scalar speed2 = dot(d[1], d[1]);
-  if (!(speed2 > Scalar(0))) return Scalar(0);
-  using std::sqrt;
-  const Scalar speed = sqrt(speed2);
+Scalar taylor2_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& period) {
   const Scalar s = feed * period;  // V T, the arc the period should cover (mm)
-  return s / speed - s * s * dot(d[1], d[2]) / (Scalar(2) * speed2 * speed2);
+  return s * g.inv_speed - s * s * g.tangential * g.inv_speed2 * g.inv_speed2 / Scalar(2);
 }
 
 /// Radius of curvature, eq. 15: rho = |C'|^3 / |C' x C''| (mm). Infinite on a straight
 /// piece; 0 where |C'| = 0.
 template <class Scalar>
-Scalar curvature_radius(const Derivatives<2, Scalar>& d) {
-  const Scalar speed = norm(d[1]);
-  const Scalar bend = norm(cross(d[1], d[2]));
-  if (!(bend > Scalar(0))) return speed > Scalar(0) ? std::numeric_limits<Scalar>::infinity() : Scalar(0);
-  return speed * speed * speed / bend;
+Scalar curvature_radius(const LocalGeometry<Scalar>& g) {
+  using std::sqrt;
+  if (!(g.bend2 > Scalar(0))) return g.speed > Scalar(0) ? std::numeric_limits<Scalar>::infinity() : Scalar(0);
+  return g.speed2 * g.speed / sqrt(g.bend2);
 }
 
 /// Critical radius of eq. 16: rho_c = V_c^2 T^2 / (8 e_max) (mm).
@@ -53,6 +76,28 @@ Scalar chord_limited_feed(const Scalar& rho, const Scalar& commanded_feed, const
   using std::sqrt;
   if (!(rho < rho_c)) return commanded_feed;
   return commanded_feed * sqrt(rho / rho_c);
+}
+
+/// The same from the local geometry: the test rho >= rho_c is made on squares
+/// (|C'|^6 >= rho_c^2 |C' x C''|^2), so an unreduced period takes no square root for it.
+template <class Scalar>
+Scalar chord_limited_feed(const LocalGeometry<Scalar>& g, const Scalar& commanded_feed, const Scalar& rho_c) {
+  if (!(g.speed2 * g.speed2 * g.speed2 < rho_c * rho_c * g.bend2)) return commanded_feed;
+  return chord_limited_feed(curvature_radius(g), commanded_feed, rho_c);
+}
+
+// Convenience overloads on the derivatives themselves (tests, peers).
+template <class Scalar>
+Scalar taylor1_increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& period) {
+  return taylor1_increment(local_geometry(d), feed, period);
+}
+template <class Scalar>
+Scalar taylor2_increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& period) {
+  return taylor2_increment(local_geometry(d), feed, period);
+}
+template <class Scalar>
+Scalar curvature_radius(const Derivatives<2, Scalar>& d) {
+  return curvature_radius(local_geometry(d));
 }
 
 }  // namespace nurbs

@@ -58,6 +58,13 @@ class SpanPolynomials {
     }
   }
 
+  /// Calls f(pointer, bytes) for each heap buffer (for cache-state benchmarks).
+  template <class F>
+  void for_each_buffer(F&& f) const {
+    f(static_cast<const void*>(coefficients_.data()), coefficients_.size() * sizeof(Homogeneous));
+    f(static_cast<const void*>(origins_.data()), origins_.size() * sizeof(Scalar));
+  }
+
   /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
   Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
     switch (degree_) {
@@ -90,15 +97,23 @@ class SpanPolynomials {
     }
     // Horner's second chain accumulates C''/2.
     for (int c = 0; c < 4; ++c) d2[c] *= Scalar(2);
-    // Quotient rule, P&T eq. 4.8: C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2w'C' - w''C)/w.
-    const Scalar inv_w = Scalar(1) / v[3];
+    // Quotient rule, P&T eq. 4.8, arranged so that the reciprocal r = 1/w is not on the
+    // path to C' (the path the next period's u waits for): with N1 = w A' - w' A,
+    // C' = N1 r^2, and with N2 = w A'' - 2 w' C' - w'' C... written on N1,
+    // C'' = (w^2 A'' - 2 w' N1 - w w'' A) r^3. N1 and N2 need no division; r, r^2, r^3 are
+    // computed beside them.
+    const Scalar w = v[3], w1 = d1[3], w2 = d2[3];
+    const Scalar r = Scalar(1) / w;
+    const Scalar r2 = r * r;
+    const Scalar r3 = r2 * r;
+    const Scalar ww = w * w, ww2 = w * w2, w1x2 = Scalar(2) * w1;
     Derivatives<2, Scalar> C;
-    C[0] = Vec3<Scalar>(v[0] * inv_w, v[1] * inv_w, v[2] * inv_w);
-    C[1] = Vec3<Scalar>((d1[0] - d1[3] * C[0].x) * inv_w, (d1[1] - d1[3] * C[0].y) * inv_w,
-                        (d1[2] - d1[3] * C[0].z) * inv_w);
-    C[2] = Vec3<Scalar>((d2[0] - Scalar(2) * d1[3] * C[1].x - d2[3] * C[0].x) * inv_w,
-                        (d2[1] - Scalar(2) * d1[3] * C[1].y - d2[3] * C[0].y) * inv_w,
-                        (d2[2] - Scalar(2) * d1[3] * C[1].z - d2[3] * C[0].z) * inv_w);
+    Scalar n1[3];
+    for (int c = 0; c < 3; ++c) n1[c] = w * d1[c] - w1 * v[c];
+    C[0] = Vec3<Scalar>(v[0] * r, v[1] * r, v[2] * r);
+    C[1] = Vec3<Scalar>(n1[0] * r2, n1[1] * r2, n1[2] * r2);
+    C[2] = Vec3<Scalar>((ww * d2[0] - w1x2 * n1[0] - ww2 * v[0]) * r3, (ww * d2[1] - w1x2 * n1[1] - ww2 * v[1]) * r3,
+                        (ww * d2[2] - w1x2 * n1[2] - ww2 * v[2]) * r3);
     return C;
   }
 

@@ -27,11 +27,11 @@ struct Taylor1Rule {
   static constexpr const char* kName = "taylor1";
   static constexpr bool kNeedsChordTolerance = false;
   explicit Taylor1Rule(const InterpolationSettings<Scalar>&) {}
-  Scalar feed(const Derivatives<2, Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
+  Scalar feed(const LocalGeometry<Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
     return s.feed;
   }
-  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
-    return taylor1_increment(d, feed, T);
+  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
+    return taylor1_increment(g, feed, T);
   }
 };
 
@@ -41,11 +41,11 @@ struct Taylor2Rule {
   static constexpr const char* kName = "taylor2";
   static constexpr bool kNeedsChordTolerance = false;
   explicit Taylor2Rule(const InterpolationSettings<Scalar>&) {}
-  Scalar feed(const Derivatives<2, Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
+  Scalar feed(const LocalGeometry<Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
     return s.feed;
   }
-  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
-    return taylor2_increment(d, feed, T);
+  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
+    return taylor2_increment(g, feed, T);
   }
 };
 
@@ -57,15 +57,15 @@ struct ChordLimitedRule {
   explicit ChordLimitedRule(const InterpolationSettings<Scalar>& s)
       : rho_c(critical_radius(s.feed, s.period, s.chord_tolerance)),
         min_feed(s.feed * Scalar(kMinFeedFraction)) {}
-  Scalar feed(const Derivatives<2, Scalar>& d, const InterpolationSettings<Scalar>& s,
+  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s,
               std::uint32_t& flags) const {
-    const Scalar v = chord_limited_feed(curvature_radius(d), s.feed, rho_c);
+    const Scalar v = chord_limited_feed(g, s.feed, rho_c);
     if (v >= min_feed) return v;
     flags |= kFlagFeedFloor;
     return min_feed;
   }
-  Scalar increment(const Derivatives<2, Scalar>& d, const Scalar& feed, const Scalar& T) const {
-    return taylor2_increment(d, feed, T);
+  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
+    return taylor2_increment(g, feed, T);
   }
   Scalar rho_c;     ///< critical radius of eq. 16, mm
   Scalar min_feed;  ///< kMinFeedFraction * V_c, mm/s

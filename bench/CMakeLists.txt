@@ -1,0 +1,42 @@
+# nurbs-bench: Google Benchmark timings per period, and the peer libraries beside ours.
+find_package(benchmark REQUIRED)
+
+add_executable(nurbs-bench
+  src/nurbs_bench.cpp
+  src/malloc_counter.cpp
+  src/peer_registry.cpp)
+target_link_libraries(nurbs-bench PRIVATE nurbs::core nurbs::io benchmark::benchmark Threads::Threads)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
+target_compile_definitions(nurbs-bench PRIVATE
+  NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  NURBS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type}}")
+
+# Peers: each optional; a missing one is announced and only that peer is skipped.
+find_package(SISL QUIET)
+if(SISL_FOUND)
+  target_sources(nurbs-bench PRIVATE src/peer_sisl.cpp)
+  target_link_libraries(nurbs-bench PRIVATE SISL::SISL m)
+  target_compile_definitions(nurbs-bench PRIVATE NURBS_HAVE_SISL)
+else()
+  message(STATUS "nurbs-bench: SISL not found (Debian libsisl-dev): the SISL peer is skipped")
+endif()
+
+find_package(OpenCASCADE QUIET COMPONENTS FoundationClasses ModelingData)
+if(OpenCASCADE_FOUND)
+  target_sources(nurbs-bench PRIVATE src/peer_occt.cpp)
+  target_include_directories(nurbs-bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(nurbs-bench PRIVATE TKernel TKMath TKG3d TKGeomBase)
+  target_compile_definitions(nurbs-bench PRIVATE NURBS_HAVE_OCCT)
+else()
+  message(STATUS "nurbs-bench: OpenCASCADE not found (Debian libocct-modeling-data-dev): its peers are skipped")
+endif()
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+if(Eigen3_FOUND)
+  target_sources(nurbs-bench PRIVATE src/peer_eigen.cpp)
+  target_link_libraries(nurbs-bench PRIVATE Eigen3::Eigen)
+  target_compile_definitions(nurbs-bench PRIVATE NURBS_HAVE_EIGEN)
+else()
+  message(STATUS "nurbs-bench: Eigen3 not found (Debian libeigen3-dev): the Eigen peer is skipped")
+endif()

@@ -1,0 +1,300 @@
+// nurbs-bench: what one interpolation period costs, how much it jitters, and how the core
+// compares with the peer libraries, in one Google Benchmark binary.
+//
+//   period/<variant>/<scalar>/<curve>/<cache>   one whole period (a dependent chain: each
+//                                               u_{k+1} comes from the previous period)
+//   breakdown/<part>/<curve>                    C only; C, C', C''; the update alone
+//   peer/<peer>/{eval,period}/<curve>           the same evaluation and chord-limited period
+//                                               on SISL, OpenCASCADE, Eigen
+//
+// Every benchmark exports ns_per_period (mean), p50_ns, p99_ns, p999_ns, max_ns over
+// timed batches, allocs_per_period, and the p99 as a share of the 1 ms / 250 us / 125 us
+// budgets. Time is manual (cache preparation is not timed).
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cache_state.hpp"
+#include "latency.hpp"
+#include "malloc_counter.hpp"
+#include "nurbs/nurbs.hpp"
+#include "nurbs_io/curve_file.hpp"
+#include "peers.hpp"
+
+namespace {
+
+using bench::CacheState;
+
+constexpr double kFeed = 100.0;          // mm/s
+constexpr double kPeriod = 1e-3;         // s
+constexpr double kChordTolerance = 1e-3; // mm
+constexpr int kWarmBatch = 16;           // periods per timed sample when warm
+constexpr int kColdIterations = 20000;   // samples (one period each) when cold
+constexpr int kPollutedIterations = 1000;
+
+std::string g_data_dir = NURBS_DATA_DIR;
+
+struct LoadedCurves {
+  std::vector<nurbs_io::LoadedCurve> curves;
+};
+
+LoadedCurves& curves() {
+  static LoadedCurves c = [] {
+    LoadedCurves l;
+    for (const char* name : {"paper-table1", "butterfly", "circle-r10"})
+      l.curves.push_back(nurbs_io::load_curve(g_data_dir + "/curves/" + name + ".json"));
+    return l;
+  }();
+  return c;
+}
+
+void export_counters(benchmark::State& st, bench::LatencyRecorder& rec, std::size_t periods, std::size_t allocs) {
+  const auto s = rec.summary();
+  st.counters["ns_per_period"] = s.mean;
+  st.counters["p50_ns"] = s.p50;
+  st.counters["p99_ns"] = s.p99;
+  st.counters["p999_ns"] = s.p999;
+  st.counters["max_ns"] = s.max;
+  st.counters["allocs_per_period"] = periods ? static_cast<double>(allocs) / static_cast<double>(periods) : 0.0;
+  st.counters["p99_pct_of_1ms"] = s.p99 / 1e6 * 100;
+  st.counters["p99_pct_of_250us"] = s.p99 / 250e3 * 100;
+  st.counters["p99_pct_of_125us"] = s.p99 / 125e3 * 100;
+  st.SetItemsProcessed(static_cast<int64_t>(periods));
+}
+
+/// Times `step` (one period) in the given cache state; `flush` evicts its data.
+template <class Step, class Flush>
+void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& flush) {
+  bench::LatencyRecorder rec;
+  bench::Polluter* polluter = nullptr;
+  static bench::Polluter shared_polluter;
+  if (cache == CacheState::kPolluted) polluter = &shared_polluter;
+  const int batch = cache == CacheState::kWarm ? kWarmBatch : 1;
+  const double overhead = bench::clock_overhead_ns();
+  std::size_t periods = 0;
+  const std::size_t allocs_before = bench::heap_allocations();
+  for (auto _ : st) {
+    if (cache == CacheState::kCold) flush();
+    if (polluter) polluter->sweep();
+    const auto t0 = bench::Clock::now();
+    for (int i = 0; i < batch; ++i) step();
+    const auto t1 = bench::Clock::now();
+    const double ns = std::max(0.0, std::chrono::duration<double, std::nano>(t1 - t0).count() - overhead);
+    st.SetIterationTime(ns * 1e-9);
+    rec.add(ns / batch);
+    periods += static_cast<std::size_t>(batch);
+  }
+  export_counters(st, rec, periods, bench::heap_allocations() - allocs_before);
+}
+
+template <class Scalar, class Rule>
+void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheState cache) {
+  const auto curve = loaded->curve.cast<Scalar>();
+  const nurbs::InterpolationSettings<Scalar> s{Scalar(kFeed), Scalar(kPeriod), Scalar(kChordTolerance)};
+  nurbs::BasicInterpolator<Scalar, Rule> interp(curve, s);
+  time_periods(
+      st, cache,
+      [&] {
+        auto p = interp.step();
+        benchmark::DoNotOptimize(p);
+        if (p.status != nurbs::StepStatus::kFull) interp.reset();
+      },
+      [&] { interp.for_each_buffer(bench::flush_range); });
+}
+
+/// Parameters of a real run, so evaluation-only benchmarks see the same u sequence.
+std::vector<double> run_parameters(const nurbs_io::LoadedCurve& loaded) {
+  auto interp = nurbs::make_interpolator(nurbs::Variant::kChordLimited, loaded.curve,
+                                         nurbs::InterpolationSettings<double>{kFeed, kPeriod, kChordTolerance});
+  std::vector<double> u;
+  while (!interp->finished()) u.push_back(interp->step().u_end);
+  return u;
+}
+
+template <class Eval>
+void bm_eval(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, Eval eval) {
+  const std::vector<double> us = run_parameters(*loaded);
+  std::size_t i = 0;
+  time_periods(
+      st, CacheState::kWarm,
+      [&] {
+        benchmark::DoNotOptimize(eval(us[i]));
+        if (++i == us.size()) i = 0;
+      },
+      [] {});
+}
+
+void bm_update(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
+  const std::vector<double> us = run_parameters(*loaded);
+  std::vector<nurbs::Derivatives<2, double>> ds;
+  for (double u : us) ds.push_back(nurbs::derivatives<2>(loaded->curve, u));
+  const nurbs::ChordLimitedRule<double> rule(nurbs::InterpolationSettings<double>{kFeed, kPeriod, kChordTolerance});
+  const nurbs::InterpolationSettings<double> s{kFeed, kPeriod, kChordTolerance};
+  std::size_t i = 0;
+  time_periods(
+      st, CacheState::kWarm,
+      [&] {
+        std::uint32_t flags = 0;
+        const auto g = nurbs::local_geometry(ds[i]);
+        const double v = rule.feed(g, s, flags);
+        benchmark::DoNotOptimize(rule.increment(g, v, kPeriod));
+        if (++i == ds.size()) i = 0;
+      },
+      [] {});
+}
+
+/// The chord-limited period of the core (eq. 10, 15-17, same floor) on a peer's evaluator.
+class PeerChordLimited {
+ public:
+  PeerChordLimited(bench::PeerCurve& peer, double u_begin, double u_end)
+      : peer_(peer), u_begin_(u_begin), u_end_(u_end),
+        rho_c_(nurbs::critical_radius(kFeed, kPeriod, kChordTolerance)) {
+    reset();
+  }
+  void reset() {
+    u_ = u_begin_;
+    d_ = peer_.derivatives(u_);
+  }
+  bool step() {
+    const auto g = nurbs::local_geometry(d_);
+    const double v = std::max(nurbs::chord_limited_feed(g, kFeed, rho_c_), kFeed * nurbs::kMinFeedFraction);
+    u_ += nurbs::taylor2_increment(g, v, kPeriod);
+    const bool last = !(u_ < u_end_);
+    if (last) u_ = u_end_;
+    d_ = peer_.derivatives(u_);
+    benchmark::DoNotOptimize(d_);
+    return last;
+  }
+
+ private:
+  bench::PeerCurve& peer_;
+  double u_begin_, u_end_, rho_c_, u_ = 0;
+  nurbs::Derivatives<2, double> d_;
+};
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0 || line.rfind("Model", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+int simd_width_bits() {
+#if defined(__AVX512F__)
+  return 512;
+#elif defined(__AVX2__) || defined(__AVX__)
+  return 256;
+#elif defined(__SSE2__) || defined(__ARM_NEON)
+  return 128;
+#else
+  return 0;
+#endif
+}
+
+template <class Scalar>
+void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
+  const std::string tail = std::string("/") + scalar + "/" + c->data.name + "/";
+  for (CacheState cache : {CacheState::kWarm, CacheState::kCold, CacheState::kPolluted}) {
+    const bool all_variants = cache == CacheState::kWarm;  // cold/polluted: the variant that matters
+    auto add = [&](const char* variant, auto fn) {
+      auto* b = benchmark::RegisterBenchmark((std::string("period/") + variant + tail + bench::cache_state_name(cache)).c_str(),
+                                             fn, c, cache)
+                    ->UseManualTime();
+      if (cache == CacheState::kCold) b->Iterations(kColdIterations);
+      if (cache == CacheState::kPolluted) b->Iterations(kPollutedIterations);
+    };
+    if (all_variants) {
+      add("taylor1", bm_period<Scalar, nurbs::Taylor1Rule<Scalar>>);
+      add("taylor2", bm_period<Scalar, nurbs::Taylor2Rule<Scalar>>);
+    }
+    add("chord-limited", bm_period<Scalar, nurbs::ChordLimitedRule<Scalar>>);
+  }
+}
+
+void register_all() {
+  for (const auto& c : curves().curves) {
+    register_periods<double>(&c, "double");
+    register_periods<float>(&c, "float");
+    const std::string& name = c.data.name;
+    benchmark::RegisterBenchmark(("breakdown/C/" + name).c_str(), [&c](benchmark::State& st) {
+      bm_eval(st, &c, [&](double u) { return nurbs::point(c.curve, u); });
+    })->UseManualTime();
+    benchmark::RegisterBenchmark(("breakdown/C_C1_C2-A2.3/" + name).c_str(), [&c](benchmark::State& st) {
+      bm_eval(st, &c, [&](double u) { return nurbs::derivatives<2>(c.curve, u); });
+    })->UseManualTime();
+    benchmark::RegisterBenchmark(("breakdown/C_C1_C2-span-polynomials/" + name).c_str(), [&c](benchmark::State& st) {
+      const nurbs::SpanPolynomials<double> poly(c.curve);
+      bm_eval(st, &c, [&](double u) { return poly.derivatives(u, nurbs::find_span(c.curve.knots(), c.curve.degree(), u)); });
+    })->UseManualTime();
+    benchmark::RegisterBenchmark(("breakdown/update/" + name).c_str(), [&c](benchmark::State& st) { bm_update(st, &c); })
+        ->UseManualTime();
+    for (const auto& peer : bench::available_peers()) {
+      benchmark::RegisterBenchmark(("peer/" + peer.name + "/eval/" + name).c_str(), [&c, peer](benchmark::State& st) {
+        auto p = peer.make(c.data);
+        bm_eval(st, &c, [&](double u) { return p->derivatives(u); });
+      })->UseManualTime();
+      benchmark::RegisterBenchmark(("peer/" + peer.name + "/period/" + name).c_str(), [&c, peer](benchmark::State& st) {
+        auto p = peer.make(c.data);
+        PeerChordLimited interp(*p, c.curve.u_begin(), c.curve.u_end());
+        time_periods(
+            st, CacheState::kWarm,
+            [&] {
+              if (interp.step()) interp.reset();
+            },
+            [] {});
+      })->UseManualTime();
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // --data-dir=DIR (before Google Benchmark's own flags): where curves/ lives.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--data-dir=", 0) == 0) {
+      g_data_dir = a.substr(11);
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      --i;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  try {
+    register_all();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
+    return 2;
+  }
+  benchmark::AddCustomContext("nurbs_compiler", __VERSION__);
+  benchmark::AddCustomContext("nurbs_flags", NURBS_CXX_FLAGS);
+  benchmark::AddCustomContext("nurbs_build_type", NURBS_BUILD_TYPE);
+  benchmark::AddCustomContext("nurbs_cpu", cpu_model());
+  benchmark::AddCustomContext("nurbs_simd_width_bits", std::to_string(simd_width_bits()));
+  benchmark::AddCustomContext("nurbs_commit", NURBS_GIT_COMMIT);
+#if defined(__aarch64__)
+  benchmark::AddCustomContext("nurbs_target", "aarch64");
+#else
+  benchmark::AddCustomContext("nurbs_target", "x86_64");
+#endif
+  benchmark::AddCustomContext("nurbs_curves", "paper-table1, butterfly, circle-r10 (data/curves)");
+  benchmark::AddCustomContext("nurbs_feed_mm_s", std::to_string(kFeed));
+  benchmark::AddCustomContext("nurbs_period_s", std::to_string(kPeriod));
+  benchmark::AddCustomContext("nurbs_chord_tol_mm", std::to_string(kChordTolerance));
+  benchmark::AddCustomContext("nurbs_clock_overhead_ns", std::to_string(bench::clock_overhead_ns()));
+  std::string missing;
+  for (const auto& m : bench::missing_peers()) missing += (missing.empty() ? "" : ", ") + m;
+  benchmark::AddCustomContext("nurbs_missing_peers", missing.empty() ? "none" : missing);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
