@@ -40,3 +40,22 @@ if(Eigen3_FOUND)
 else()
   message(STATUS "nurbs-bench: Eigen3 not found (Debian libeigen3-dev): the Eigen peer is skipped")
 endif()
+
+# The kernels the instruction-count gate runs under callgrind. On x86-64 they are built
+# for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
+# AVX-512 code.
+add_executable(nurbs-period-kernels src/period_kernels.cpp)
+target_link_libraries(nurbs-period-kernels PRIVATE nurbs::core nurbs::io)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(nurbs-period-kernels PRIVATE -march=x86-64-v3)
+endif()
+
+if(NURBS_BUILD_TESTS)
+  add_executable(bench_tests tests/test_bench_output.cpp)
+  target_link_libraries(bench_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(bench_tests PRIVATE NURBS_BENCH_BIN="$<TARGET_FILE:nurbs-bench>"
+    $<$<BOOL:${SISL_FOUND}>:NURBS_HAVE_SISL>)
+  add_dependencies(bench_tests nurbs-bench)
+  include(GoogleTest)
+  gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+endif()

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -29,7 +30,9 @@ std::string read_file(const std::string& path) {
 
 Result run(const std::string& args) {
   const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "cli_out.txt", err = dir + "cli_err.txt";
+  // ctest runs tests as parallel processes: name the capture files after this one.
+  const std::string tag = std::to_string(getpid());
+  const std::string out = dir + "cli_out_" + tag + ".txt", err = dir + "cli_err_" + tag + ".txt";
   const std::string cmd = std::string(NURBS_VERIFY_BIN) + " " + args + " >" + out + " 2>" + err + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};

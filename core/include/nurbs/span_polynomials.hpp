@@ -32,6 +32,7 @@ class SpanPolynomials {
     const std::size_t p = first_span_;
     const std::size_t spans = curve.n() - p + 1;
     const std::size_t stride = p + 1;
+    for (const Scalar& w : curve.weights()) rational_ = rational_ || w != Scalar(1);
     coefficients_.assign(spans * stride, Homogeneous{});
     origins_.assign(spans, Scalar(0));
     for (std::size_t s = p; s <= curve.n(); ++s) {
@@ -67,21 +68,29 @@ class SpanPolynomials {
 
   /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
   Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
+    return rational_ ? by_degree<true>(u, span) : by_degree<false>(u, span);
+  }
+
+  /// True unless every weight is 1 (then w = 1 and the quotient rule is skipped).
+  bool rational() const noexcept { return rational_; }
+
+ private:
+  template <bool Rational>
+  Derivatives<2, Scalar> by_degree(const Scalar& u, std::size_t span) const noexcept {
     switch (degree_) {
-      case 1: return evaluate<1>(u, span);
-      case 2: return evaluate<2>(u, span);
-      case 3: return evaluate<3>(u, span);
-      case 4: return evaluate<4>(u, span);
-      case 5: return evaluate<5>(u, span);
-      default: return evaluate<0>(u, span);  // 0: the runtime-degree loop
+      case 1: return evaluate<1, Rational>(u, span);
+      case 2: return evaluate<2, Rational>(u, span);
+      case 3: return evaluate<3, Rational>(u, span);
+      case 4: return evaluate<4, Rational>(u, span);
+      case 5: return evaluate<5, Rational>(u, span);
+      default: return evaluate<0, Rational>(u, span);  // 0: the runtime-degree loop
     }
   }
 
- private:
   using Homogeneous = std::array<Scalar, 4>;  // (w x, w y, w z, w) coefficient
 
   /// Horner for value, first and second derivative (P = 0: runtime degree).
-  template <int P>
+  template <int P, bool Rational>
   Derivatives<2, Scalar> evaluate(const Scalar& u, std::size_t span) const noexcept {
     const int p = P > 0 ? P : degree_;
     const std::size_t stride = static_cast<std::size_t>(p) + 1;
@@ -97,6 +106,9 @@ class SpanPolynomials {
     }
     // Horner's second chain accumulates C''/2.
     for (int c = 0; c < 4; ++c) d2[c] *= Scalar(2);
+    if constexpr (!Rational) {  // w = 1: the homogeneous curve is the curve
+      return {Vec3<Scalar>(v[0], v[1], v[2]), Vec3<Scalar>(d1[0], d1[1], d1[2]), Vec3<Scalar>(d2[0], d2[1], d2[2])};
+    }
     // Quotient rule, P&T eq. 4.8, arranged so that the reciprocal r = 1/w is not on the
     // path to C' (the path the next period's u waits for): with N1 = w A' - w' A,
     // C' = N1 r^2, and with N2 = w A'' - 2 w' C' - w'' C... written on N1,
@@ -118,6 +130,7 @@ class SpanPolynomials {
   }
 
   int degree_;
+  bool rational_ = false;
   std::size_t first_span_;
   std::vector<Homogeneous> coefficients_;  // (span - p) * (p + 1) + k
   std::vector<Scalar> origins_;            // midpoint of each span

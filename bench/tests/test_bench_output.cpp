@@ -1,0 +1,62 @@
+// nurbs-bench's output as the report tool and users read it: per-period counters, the
+// allocation count (zero for ours, counted for a peer that allocates), and the context.
+// No timing is asserted: timings belong in the benchmark's output, never in a test.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+nlohmann::json run_bench(const std::string& filter) {
+  const std::string out = ::testing::TempDir() + "bench_" + std::to_string(getpid()) + ".json";
+  const std::string cmd = std::string(NURBS_BENCH_BIN) + " --benchmark_filter='" + filter +
+                          "' --benchmark_min_time=0.01 --benchmark_out_format=json --benchmark_out=" + out +
+                          " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+  std::ifstream in(out);
+  return nlohmann::json::parse(in);
+}
+
+TEST(BenchOutput, PeriodsReportLatencyDistributionAndNoAllocation) {
+  const auto doc = run_bench("period/(chord-limited|taylor2)/(double|float)/paper-table1/warm");
+  ASSERT_EQ(doc["benchmarks"].size(), 4u);
+  for (const auto& b : doc["benchmarks"]) {
+    for (const char* key : {"ns_per_period", "p50_ns", "p99_ns", "p999_ns", "max_ns", "allocs_per_period",
+                            "p99_pct_of_1ms", "p99_pct_of_250us", "p99_pct_of_125us"})
+      ASSERT_TRUE(b.contains(key)) << b["name"] << " lacks " << key;
+    EXPECT_EQ(b["allocs_per_period"].get<double>(), 0.0) << b["name"];
+    EXPECT_LE(b["p50_ns"].get<double>(), b["p99_ns"].get<double>());
+    EXPECT_LE(b["p99_ns"].get<double>(), b["max_ns"].get<double>());
+    EXPECT_GT(b["p50_ns"].get<double>(), 0.0);
+  }
+  const auto& ctx = doc["context"];
+  for (const char* key : {"nurbs_compiler", "nurbs_flags", "nurbs_cpu", "nurbs_simd_width_bits", "nurbs_commit",
+                          "nurbs_target", "nurbs_period_s", "nurbs_missing_peers"})
+    EXPECT_TRUE(ctx.contains(key)) << key;
+}
+
+TEST(BenchOutput, ColdAndPollutedStatesRun) {
+  const auto doc = run_bench("period/chord-limited/double/circle-r10/(cold|polluted)");
+  ASSERT_EQ(doc["benchmarks"].size(), 2u);
+  for (const auto& b : doc["benchmarks"]) EXPECT_EQ(b["allocs_per_period"].get<double>(), 0.0);
+}
+
+#ifdef NURBS_HAVE_SISL
+TEST(BenchOutput, TheAllocationCounterSeesSislAllocate) {
+  // SISL's s1221 allocates for rational curves: the counter must see it, or a zero for ours
+  // would prove nothing.
+  const auto doc = run_bench("peer/sisl/eval/circle-r10");
+  ASSERT_EQ(doc["benchmarks"].size(), 1u);
+  EXPECT_GE(doc["benchmarks"][0]["allocs_per_period"].get<double>(), 1.0);
+}
+#endif
+
+}  // namespace
