@@ -35,6 +35,12 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJEC
 if(NOT NURBS_GIT_COMMIT)
   set(NURBS_GIT_COMMIT "unknown")
 endif()
+# Re-run the configure step (and so refresh the commit) when HEAD moves.
+foreach(_git_file .git/HEAD .git/refs/heads/main .git/packed-refs)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${_git_file})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${_git_file})
+  endif()
+endforeach()
 
 add_subdirectory(core)
 add_subdirectory(io)
