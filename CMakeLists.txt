@@ -42,15 +42,19 @@ foreach(_git_file .git/HEAD .git/refs/heads/main .git/packed-refs)
   endif()
 endforeach()
 
+if(NURBS_BUILD_TESTS)
+  enable_testing()  # before any add_test, in every subdirectory
+endif()
+
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(verify)
+add_subdirectory(reports)
 if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
   add_subdirectory(bench)
 endif()
 
 if(NURBS_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(core/tests)
   add_subdirectory(io/tests)
   add_subdirectory(verify/tests)

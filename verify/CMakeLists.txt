@@ -9,6 +9,7 @@ target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
 
 # Measurement of core runs against the reference, and their JSON / CSV output.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
 add_library(nurbs_verification STATIC
   src/measurement.cpp
   src/run_output.cpp)
@@ -19,7 +20,8 @@ target_link_libraries(nurbs_verification
 target_compile_definitions(nurbs_verification PRIVATE
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
   NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  NURBS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type}}")
 
 add_executable(nurbs-verify src/nurbs_verify_main.cpp)
 target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)

@@ -47,6 +47,13 @@ std::string trace_path(const std::string& base, const nurbs_verify::VerifiedRun&
   return has_ext ? base.substr(0, dot) + suffix.str() + base.substr(dot) : base + suffix.str();
 }
 
+std::string geometry_path(const std::string& base, const std::string& curve, bool several) {
+  if (!several) return base;
+  const auto dot = base.rfind('.');
+  const bool has_ext = dot != std::string::npos && base.find('/', dot) == std::string::npos;
+  return has_ext ? base.substr(0, dot) + "-" + curve + base.substr(dot) : base + "-" + curve;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,8 +67,9 @@ int main(int argc, char** argv) {
   std::vector<double> feeds, periods;
   std::vector<std::string> scalars{"double"};
   double chord_tol = 0, max_chord = 0, max_fluct = 0;
-  std::string json_out, trace_out, markdown_out;
+  std::string json_out, trace_out, markdown_out, geometry_out;
   unsigned threads = 0;
+  int geometry_samples = 4000;
   bool quiet = false;
 
   app.add_option("--curve", curve_files, "Curve file(s), JSON as in data/README.md")->required()->delimiter(',');
@@ -79,6 +87,11 @@ int main(int argc, char** argv) {
                  "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm); with several runs, "
                  "one file each, named after the run");
   app.add_option("--markdown", markdown_out, "Write the table as Markdown to this file");
+  app.add_option("--geometry", geometry_out,
+                 "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "
+                 "from the reference); with several curves, one file each, named after the curve");
+  app.add_option("--geometry-samples", geometry_samples, "Parameter samples in --geometry (default 4000)")
+      ->check(CLI::Range(2, 10000000));
   auto* max_chord_opt =
       app.add_option("--max-chord-error", max_chord, "Exit 1 if any step's chord error exceeds this, mm");
   auto* max_fluct_opt = app.add_option("--max-feed-fluctuation", max_fluct,
@@ -132,6 +145,15 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (!geometry_out.empty()) {
+      for (const auto& curve : curves) {
+        const std::string path = geometry_path(geometry_out, curve.data.name, curves.size() > 1);
+        std::ofstream out(path);
+        nurbs_verify::write_geometry(out, nurbs_verify::make_reference(curve.data), geometry_samples);
+        if (!out) throw BadInput("--geometry: cannot write '" + path + "'");
+      }
+    }
+
     const bool tty = isatty(STDERR_FILENO) != 0;
     const std::size_t total = curves.size() * variants.size() * feeds.size() * periods.size() * scalar_types.size();
     for (const auto& curve : curves) {
@@ -170,22 +192,6 @@ int main(int argc, char** argv) {
 
   if (!quiet) nurbs_verify::print_table(std::cout, runs);
 
-  if (!json_out.empty()) {
-    nlohmann::json doc;
-    if (runs.size() == 1) {
-      doc = nurbs_verify::run_to_json(runs.front());
-    } else {
-      doc["runs"] = nlohmann::json::array();
-      for (const auto& r : runs) doc["runs"].push_back(nurbs_verify::run_to_json(r));
-    }
-    doc["context"] = nurbs_verify::run_context();
-    std::ofstream out(json_out);
-    out << doc.dump(1) << "\n";
-    if (!out) {
-      std::cerr << "nurbs-verify: --json: cannot write '" << json_out << "'\n";
-      return kExitBadInput;
-    }
-  }
   if (!markdown_out.empty()) {
     std::ofstream out(markdown_out);
     nurbs_verify::print_markdown(out, runs);
@@ -206,6 +212,30 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (!json_out.empty()) {
+    nlohmann::json doc;
+    // Each run names the files written beside it, so nurbs-report finds its trace and
+    // the curve's geometry from the JSON alone.
+    auto with_files = [&](const nurbs_verify::VerifiedRun& r) {
+      nlohmann::json j = nurbs_verify::run_to_json(r);
+      if (!trace_out.empty()) j["trace_file"] = trace_path(trace_out, r, runs.size() > 1);
+      if (!geometry_out.empty()) j["geometry_file"] = geometry_path(geometry_out, r.curve_name, curve_files.size() > 1);
+      return j;
+    };
+    if (runs.size() == 1) {
+      doc = with_files(runs.front());
+    } else {
+      doc["runs"] = nlohmann::json::array();
+      for (const auto& r : runs) doc["runs"].push_back(with_files(r));
+    }
+    doc["context"] = nurbs_verify::run_context();
+    std::ofstream out(json_out);
+    out << doc.dump(1) << "\n";
+    if (!out) {
+      std::cerr << "nurbs-verify: --json: cannot write '" << json_out << "'\n";
+      return kExitBadInput;
+    }
+  }
   int status = 0;
   for (const auto& r : runs) {
     const auto& m = r.metrics;

@@ -2,6 +2,7 @@
 
 #include <sys/utsname.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -45,6 +46,7 @@ nlohmann::json run_context() {
           {"commit", NURBS_GIT_COMMIT},
           {"compiler", NURBS_COMPILER},
           {"build_type", NURBS_BUILD_TYPE},
+          {"flags", NURBS_CXX_FLAGS},
           {"cpu", cpu_model()},
           {"machine", u.machine},
           {"host", u.nodename},
@@ -96,6 +98,27 @@ void write_trace(std::ostream& out, const VerifiedRun& run) {
     const StepMeasure& s = run.measures[k];
     std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, p.u_start,
                   p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm);
+    out << line;
+  }
+}
+
+void write_geometry(std::ostream& out, const ReferenceCurve& curve, int samples) {
+  std::vector<Real> us;
+  for (int i = 0; i <= samples; ++i) us.push_back(curve.u_begin() + (curve.u_end() - curve.u_begin()) * i / samples);
+  for (const Real& k : curve.breakpoints()) us.push_back(k);
+  std::sort(us.begin(), us.end());
+  us.erase(std::unique(us.begin(), us.end()), us.end());
+  out << "u,x,y,z,curvature_per_mm,speed_mm_per_u\n";
+  char line[256];
+  for (const Real& u : us) {
+    const RealDerivatives d = curve.derivatives(u);
+    const Real cx = d.d1.y * d.d2.z - d.d1.z * d.d2.y, cy = d.d1.z * d.d2.x - d.d1.x * d.d2.z,
+               cz = d.d1.x * d.d2.y - d.d1.y * d.d2.x;
+    const Real speed = sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z);
+    const Real kappa = speed > 0 ? sqrt(cx * cx + cy * cy + cz * cz) / (speed * speed * speed) : Real(0);
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", u.convert_to<double>(),
+                  d.c.x.convert_to<double>(), d.c.y.convert_to<double>(), d.c.z.convert_to<double>(),
+                  kappa.convert_to<double>(), speed.convert_to<double>());
     out << line;
   }
 }

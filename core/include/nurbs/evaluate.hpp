@@ -24,6 +24,7 @@ using Derivatives = std::array<Vec3<Scalar>, Order + 1>;
 template <int Order, class Scalar>
 Derivatives<Order, Scalar> derivatives_in_span(const NurbsCurve<Scalar>& curve, const Scalar& u,
                                                std::size_t span) noexcept {
+  static_assert(Order >= 0 && Order <= kMaxDerivative, "the binomial table below covers C..C'''");
   const int p = curve.degree();
   BasisDerivatives<Order, Scalar> N;
   basis_derivatives<Order>(curve.knots(), p, span, u, N);

@@ -23,6 +23,10 @@ nlohmann::json run_to_json(const VerifiedRun& run);
 /// 17 significant digits.
 void write_trace(std::ostream& out, const VerifiedRun& run);
 
+/// CSV u,x,y,z,curvature_per_mm,speed_mm_per_u of the curve itself at `samples` evenly
+/// spaced parameters plus every knot, from the reference (for the report's Fig. 2 and 3).
+void write_geometry(std::ostream& out, const ReferenceCurve& curve, int samples);
+
 /// A fixed-width table, one row per run.
 void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs);
 

@@ -1,0 +1,107 @@
+"""nurbs-report on saved inputs (inputs/README.md says how each was made)."""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+INPUTS = os.path.join(HERE, "inputs")
+REPORT = os.environ.get("NURBS_REPORT", os.path.join(HERE, "..", "nurbs-report"))
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+def run(*args):
+    return subprocess.run(["/usr/bin/python3", REPORT, *args], capture_output=True, text=True)
+
+
+class ReportTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_verify_report_has_tables_and_the_paper_figures(self):
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout.strip(), os.path.join(os.path.abspath(self.out), "index.html"))
+        md = read(os.path.join(self.out, "summary.md"))
+        runs = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))["runs"]
+        # The accuracy table shows the numbers of the JSON, in um.
+        for run_ in runs:
+            self.assertIn(f"{run_['chord_error_max_mm'] * 1e3:.4f}", md)
+            self.assertIn(f"{run_['feed_fluctuation_max']:.3e}", md)
+        # Both runs exceed 1 um somewhere: both are flagged (bold in Markdown).
+        self.assertIn("2 of 2 runs exceed their chord tolerance", md)
+        for fig in ("fig2-paper-table1.png", "fig3-paper-table1.png", "fig4-paper-table1.png",
+                    "fig5-paper-table1-chord-limited-200.png"):
+            self.assertTrue(os.path.getsize(os.path.join(self.out, fig)) > 10000, fig)
+        page = read(os.path.join(self.out, "index.html"))
+        self.assertEqual(page.count("data:image/png;base64,"), 4)  # self-contained
+        self.assertIn('class="over"', page)
+        self.assertIn("AMD EPYC", page)  # context of the run
+
+    def test_extra_traces_are_plotted(self):
+        trace = os.path.join(INPUTS, "trace-paper-table1-taylor2-f200-T0.001-double.csv")
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--trace", trace, os.path.join(INPUTS, "geometry.csv"),
+                "--out", self.out)
+        self.assertEqual(r.returncode, 2)  # geometry.csv is no trace
+        self.assertIn("geometry.csv: not a nurbs-verify trace", r.stderr)
+        copy = os.path.join(self.out, "other.csv")
+        with open(copy, "w") as f:
+            f.write(read(trace))
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--trace", copy, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(self.out, "traces.png")))
+
+    def test_timing_table_ratios_come_from_the_bench_json(self):
+        r = run("--bench", os.path.join(INPUTS, "bench-base.json"), "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        doc = json.loads(read(os.path.join(INPUTS, "bench-base.json")))
+        per = {}
+        for b in doc["benchmarks"]:
+            if b.get("run_type") == "iteration":
+                per.setdefault(b["name"].replace("/manual_time", ""), []).append(b["ns_per_period"])
+        med = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1]) / 2
+        ours = med(per["period/chord-limited/double/paper-table1/warm"])
+        occt = med(per["peer/occt-adaptor/period/paper-table1"])
+        self.assertIn(f"occt-adaptor {occt / ours:.2f}x", md)
+
+    def test_comparison_flags_the_planted_regression_and_gates_ci(self):
+        args = ["--baseline", os.path.join(INPUTS, "bench-base.json"),
+                "--bench", os.path.join(INPUTS, "bench-contender.json"), "--out", self.out]
+        r = run(*args)
+        self.assertEqual(r.returncode, 0, r.stderr)  # no gate asked
+        md = read(os.path.join(self.out, "summary.md"))
+        row = next(l for l in md.splitlines() if l.startswith("| period/taylor2/double/paper-table1/warm"))
+        self.assertIn("+30.0%", row)
+        p = float(row.split("|")[5])
+        self.assertLess(p, 0.05)  # four repetitions each, all slower: U-test significant
+        unchanged = next(l for l in md.splitlines() if l.startswith("| period/chord-limited/double/paper-table1/warm"))
+        self.assertIn("+0.0%", unchanged)
+        gated = run(*args, "--fail-on-regression", "10")
+        self.assertEqual(gated.returncode, 1)
+        self.assertIn("regression period/taylor2/double/paper-table1/warm", gated.stderr)
+        self.assertEqual(run(*args, "--fail-on-regression", "50").returncode, 0)
+
+    def test_bad_input_is_one_line_and_exit_2(self):
+        for args, text in ((["--verify", "/nonexistent.json"], "/nonexistent.json: no such file"),
+                           (["--verify", os.path.join(INPUTS, "README.md")], "not readable JSON"),
+                           ([], "nothing to report")):
+            r = run(*args, "--out", self.out)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+            self.assertIn(text, r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
