@@ -17,6 +17,10 @@ if(NURBS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction anywhere: results must not depend on whether a target
+# (AVX2, AVX-512, aarch64) has FMA, so the SIMD lanes equal the scalar code and the
+# accuracy baselines hold on every architecture.
+add_compile_options(-ffp-contract=off)
 
 # Every dependency is REQUIRED: a missing one fails the configure step, naming the package
 # (ci/install-deps installs them all).
@@ -25,6 +29,7 @@ find_package(Boost 1.74 REQUIRED)            # Multiprecision and Math: header-o
 find_package(CGAL REQUIRED)                  # squared_distance in the reference
 find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json
 find_package(CLI11 REQUIRED)                 # command lines
+find_package(hwy REQUIRED)                   # Google Highway: the batched variant's SIMD
 if(NURBS_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -95,6 +95,27 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     f(static_cast<const void*>(stationary_span_.data()), stationary_span_.size());
   }
 
+  /// The whole state between two periods. The batched interpolator runs lanes in SIMD and
+  /// hands a lane to this scalar code (state in, step, state out) for the rare periods that
+  /// need a safeguard or the end of the curve, so both follow one rule.
+  struct State {
+    Scalar u;
+    std::size_t span;
+    Derivatives<2, Scalar> d;
+    bool finished;
+  };
+  State state() const noexcept { return {u_, span_, d_, finished_}; }
+  void set_state(const State& s) noexcept {
+    u_ = s.u;
+    span_ = s.span;
+    d_ = s.d;
+    finished_ = s.finished;
+  }
+  const Scalar& end_snap() const noexcept { return end_snap_; }
+  const Rule& rule() const noexcept { return rule_; }
+  const SpanPolynomials<Scalar>& polynomials() const noexcept { return polynomials_; }
+  bool stationary_span(std::size_t span) const noexcept { return stationary_span_[span] != 0; }
+
   Scalar u() const noexcept override { return u_; }
   bool finished() const noexcept override { return finished_; }
   const char* name() const noexcept override { return Rule::kName; }

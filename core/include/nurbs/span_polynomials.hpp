@@ -66,6 +66,13 @@ class SpanPolynomials {
     f(static_cast<const void*>(origins_.data()), origins_.size() * sizeof(Scalar));
   }
 
+  /// Taylor coefficient a_k of span `span` as (w x, w y, w z, w), and the span's origin
+  /// (midpoint): what the batched interpolator gathers into its SIMD lanes.
+  const std::array<Scalar, 4>& coefficient(std::size_t span, int k) const noexcept {
+    return coefficients_[(span - first_span_) * (first_span_ + 1) + static_cast<std::size_t>(k)];
+  }
+  const Scalar& origin(std::size_t span) const noexcept { return origins_[span - first_span_]; }
+
   /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
   Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
     return rational_ ? by_degree<true>(u, span) : by_degree<false>(u, span);

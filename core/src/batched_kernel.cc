@@ -1,0 +1,177 @@
+// The SIMD period of the batched interpolator, compiled once per Highway target (SSE4,
+// AVX2, AVX-512 on x86-64; NEON on aarch64) and dispatched at run time. Every formula is
+// written in the scalar code's operation order (basic_interpolator.hpp,
+// parameter_update.hpp, span_polynomials.hpp) with no fused multiply-add, so a lane
+// reproduces the scalar chord-limited variant; lanes that need anything but the common
+// path are flagged for the scalar code (needs_scalar) and left untouched here.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "batched_kernel.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <cstdint>
+#include <limits>
+
+#include "nurbs/basic_interpolator.hpp"
+#include "nurbs/batched.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace nurbs {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+std::size_t LaneWidth() { return hn::Lanes(hn::ScalableTag<double>()); }
+
+void StepKernel(BatchedLanes& L) {
+  const hn::ScalableTag<double> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  using V = hn::Vec<decltype(d)>;
+  using VI = hn::Vec<decltype(di)>;
+  const std::size_t N = hn::Lanes(d);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0), four = hn::Set(d, 4.0);
+  const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
+  const V tail = hn::Set(d, kTailMerge);
+  const VI ione = hn::Set(di, 1), izero = hn::Zero(di);
+  const VI kFull = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFull));
+  const VI kFinished = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFinished));
+  const std::int64_t terms = static_cast<std::int64_t>(L.terms);
+
+  for (std::size_t i = 0; i < L.count; i += N) {
+    const auto active = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.active[i]), izero));
+    const V u = hn::LoadU(d, &L.u[i]);
+    const VI span = hn::LoadU(di, &L.span[i]);
+    const VI knot_off = hn::LoadU(di, &L.knot_offset[i]);
+    const VI last = hn::LoadU(di, &L.last_span[i]);
+    const V c1x = hn::LoadU(d, &L.c1x[i]), c1y = hn::LoadU(d, &L.c1y[i]), c1z = hn::LoadU(d, &L.c1z[i]);
+    const V c2x = hn::LoadU(d, &L.c2x[i]), c2y = hn::LoadU(d, &L.c2y[i]), c2z = hn::LoadU(d, &L.c2z[i]);
+    const V feed_c = hn::LoadU(d, &L.feed[i]), T = hn::LoadU(d, &L.period[i]), rho_c = hn::LoadU(d, &L.rho_c[i]);
+
+    // A stationary span at u_k is the scalar code's business (it skips it).
+    const V stationary = hn::GatherIndex(d, L.stationary.data(), hn::Add(knot_off, span));
+    auto slow = hn::Or(hn::Gt(stationary, zero), hn::Not(active));
+
+    // local_geometry (parameter_update.hpp).
+    const V speed2 = hn::Add(hn::Add(hn::Mul(c1x, c1x), hn::Mul(c1y, c1y)), hn::Mul(c1z, c1z));
+    const V speed = hn::Sqrt(speed2);
+    const V inv2 = hn::IfThenElseZero(hn::Gt(speed2, zero), hn::Div(one, speed2));
+    const V inv = hn::Mul(speed, inv2);
+    const V tang = hn::Add(hn::Add(hn::Mul(c1x, c2x), hn::Mul(c1y, c2y)), hn::Mul(c1z, c2z));
+    const V bx = hn::Sub(hn::Mul(c1y, c2z), hn::Mul(c1z, c2y));
+    const V by = hn::Sub(hn::Mul(c1z, c2x), hn::Mul(c1x, c2z));
+    const V bz = hn::Sub(hn::Mul(c1x, c2y), hn::Mul(c1y, c2x));
+    const V bend2 = hn::Add(hn::Add(hn::Mul(bx, bx), hn::Mul(by, by)), hn::Mul(bz, bz));
+
+    // chord_limited_feed (eq. 15-17); its rho only where bend2 > 0, as in the scalar code.
+    const auto reduce = hn::Lt(hn::Mul(hn::Mul(speed2, speed2), speed2), hn::Mul(hn::Mul(rho_c, rho_c), bend2));
+    const V rho = hn::Div(hn::Mul(speed2, speed), hn::Sqrt(bend2));
+    const V reduced = hn::IfThenElse(hn::Lt(rho, rho_c), hn::Mul(feed_c, hn::Sqrt(hn::Div(rho, rho_c))), feed_c);
+    const V feed = hn::IfThenElse(reduce, reduced, feed_c);
+    slow = hn::Or(slow, hn::Not(hn::Ge(feed, hn::LoadU(d, &L.min_feed[i]))));  // the floor: scalar
+
+    // taylor2_increment (eq. 10) and the degenerate-speed test of safeguarded_increment.
+    const V s = hn::Mul(feed, T);
+    const V du = hn::Sub(hn::Mul(s, inv), hn::Div(hn::Mul(hn::Mul(hn::Mul(hn::Mul(s, s), tang), inv2), inv2), two));
+    const auto usable = hn::And(hn::Lt(hn::Abs(du), inf), hn::Gt(du, zero));
+    const V accel2 = hn::Add(hn::Add(hn::Mul(c2x, c2x), hn::Mul(c2y, c2y)), hn::Mul(c2z, c2z));
+    const V du2 = hn::Mul(du, du);
+    const auto capped = hn::Gt(hn::Mul(hn::Mul(du2, du2), accel2), hn::Mul(hn::Mul(four, s), s));
+    slow = hn::Or(slow, hn::Or(hn::Not(usable), capped));
+
+    // The end of the curve is the scalar code's business too.
+    const V u_next = hn::Add(u, du);
+    const V snap = hn::Max(hn::LoadU(d, &L.end_snap[i]), hn::Mul(du, tail));
+    slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::Sub(hn::LoadU(d, &L.u_end[i]), snap))));
+
+    // find_span with the hint: at most four steps forward, else the scalar binary search.
+    VI next_span = span;
+    for (int walk = 0; walk < 4; ++walk) {
+      const V knot_hi = hn::GatherIndex(d, L.knots.data(), hn::Add(hn::Add(knot_off, next_span), ione));
+      const auto ahead = hn::And(hn::RebindMask(di, hn::Ge(u_next, knot_hi)), hn::Lt(next_span, last));
+      next_span = hn::IfThenElse(ahead, hn::Add(next_span, ione), next_span);
+    }
+    {
+      const V knot_hi = hn::GatherIndex(d, L.knots.data(), hn::Add(hn::Add(knot_off, next_span), ione));
+      const auto ahead = hn::And(hn::RebindMask(di, hn::Ge(u_next, knot_hi)), hn::Lt(next_span, last));
+      slow = hn::Or(slow, hn::RebindMask(d, ahead));
+    }
+    const auto fast = hn::Not(slow);
+
+    // SpanPolynomials::evaluate: Horner on the gathered coefficients of the new span.
+    const VI slot = hn::Add(hn::LoadU(di, &L.slot_base[i]), hn::IfThenElse(hn::RebindMask(di, fast), next_span, span));
+    const V t = hn::Sub(u_next, hn::GatherIndex(d, L.origins.data(), slot));
+    const VI base = hn::ShiftLeftSame(slot, L.stride_shift);
+    auto coeff = [&](std::int64_t k, int c) {
+      return hn::GatherIndex(d, L.coeffs.data(), hn::Add(base, hn::Set(di, 4 * k + c)));
+    };
+    V v[4], d1[4], d2[4];
+    for (int c = 0; c < 4; ++c) {
+      v[c] = coeff(terms - 1, c);
+      d1[c] = zero;
+      d2[c] = zero;
+    }
+    for (std::int64_t k = terms - 2; k >= 0; --k) {
+      for (int c = 0; c < 4; ++c) {
+        d2[c] = hn::Add(hn::Mul(d2[c], t), d1[c]);
+        d1[c] = hn::Add(hn::Mul(d1[c], t), v[c]);
+        v[c] = hn::Add(hn::Mul(v[c], t), coeff(k, c));
+      }
+    }
+    for (int c = 0; c < 4; ++c) d2[c] = hn::Mul(d2[c], two);
+    // Quotient rule as in SpanPolynomials (rational lanes); w = 1 lanes take the plain values.
+    const auto rational = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.rational[i]), izero));
+    const V w = v[3], w1 = d1[3], w2 = d2[3];
+    const V r = hn::Div(one, w);
+    const V r2 = hn::Mul(r, r);
+    const V r3 = hn::Mul(r2, r);
+    const V ww = hn::Mul(w, w), ww2 = hn::Mul(w, w2), w1x2 = hn::Mul(two, w1);
+    V C0[3], C1[3], C2[3];
+    for (int c = 0; c < 3; ++c) {
+      const V n1 = hn::Sub(hn::Mul(w, d1[c]), hn::Mul(w1, v[c]));
+      C0[c] = hn::IfThenElse(rational, hn::Mul(v[c], r), v[c]);
+      C1[c] = hn::IfThenElse(rational, hn::Mul(n1, r2), d1[c]);
+      C2[c] = hn::IfThenElse(rational,
+                             hn::Mul(hn::Sub(hn::Sub(hn::Mul(ww, d2[c]), hn::Mul(w1x2, n1)), hn::Mul(ww2, v[c])), r3),
+                             d2[c]);
+    }
+
+    // Fast lanes take the new state; the others keep theirs for the scalar code.
+    double* const c0p[3] = {&L.c0x[i], &L.c0y[i], &L.c0z[i]};
+    double* const c1p[3] = {&L.c1x[i], &L.c1y[i], &L.c1z[i]};
+    double* const c2p[3] = {&L.c2x[i], &L.c2y[i], &L.c2z[i]};
+    for (int c = 0; c < 3; ++c) {
+      hn::StoreU(hn::IfThenElse(fast, C0[c], hn::LoadU(d, c0p[c])), d, c0p[c]);
+      hn::StoreU(hn::IfThenElse(fast, C1[c], hn::LoadU(d, c1p[c])), d, c1p[c]);
+      hn::StoreU(hn::IfThenElse(fast, C2[c], hn::LoadU(d, c2p[c])), d, c2p[c]);
+    }
+    const auto fast_i = hn::RebindMask(di, fast);
+    const auto active_i = hn::RebindMask(di, active);
+    hn::StoreU(hn::IfThenElse(fast, u_next, u), d, &L.u[i]);
+    hn::StoreU(hn::IfThenElse(fast_i, next_span, span), di, &L.span[i]);
+    hn::StoreU(u, d, &L.out_u_start[i]);
+    hn::StoreU(hn::IfThenElseZero(active, feed), d, &L.out_feed[i]);
+    hn::StoreU(hn::IfThenElse(active_i, kFull, kFinished), di, &L.out_status[i]);
+    hn::StoreU(izero, di, &L.out_flags[i]);
+    hn::StoreU(hn::IfThenElseZero(hn::AndNot(fast_i, active_i), ione), di, &L.needs_scalar[i]);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace nurbs
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace nurbs {
+HWY_EXPORT(LaneWidth);
+HWY_EXPORT(StepKernel);
+
+std::size_t batched_lane_width() { return HWY_DYNAMIC_DISPATCH(LaneWidth)(); }
+
+const char* batched_target_name() {
+  // The best target this CPU supports among those compiled: what dispatch picks.
+  return hwy::TargetName(static_cast<std::int64_t>(hwy::SupportedAndGeneratedTargets()[0]));
+}
+
+void batched_step_kernel(BatchedLanes& lanes) noexcept { HWY_DYNAMIC_DISPATCH(StepKernel)(lanes); }
+}  // namespace nurbs
+#endif
