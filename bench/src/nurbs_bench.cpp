@@ -23,6 +23,9 @@
 #include "cache_state.hpp"
 #include "latency.hpp"
 #include "malloc_counter.hpp"
+#include <hwy/targets.h>
+
+#include "nurbs/batched.hpp"
 #include "nurbs/nurbs.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "peers.hpp"
@@ -106,6 +109,31 @@ void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheS
         if (p.status != nurbs::StepStatus::kFull) interp.reset();
       },
       [&] { interp.for_each_buffer(bench::flush_range); });
+}
+
+/// The batched variant on one SIMD target: as many channels as lanes, all on this curve at
+/// feeds spread from 60 to 200 mm/s (so lanes sit in different spans and gather). One
+/// sample is one step() of every lane; ns_per_channel_period divides by the lanes.
+void bm_batched(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, std::int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+  const std::size_t lanes = nurbs::batched_lane_width();
+  std::vector<nurbs::BatchedChordLimited::Channel> channels;
+  for (std::size_t i = 0; i < lanes; ++i)
+    channels.push_back({&loaded->curve, {60.0 + 140.0 * static_cast<double>(i) / static_cast<double>(lanes), kPeriod,
+                                         kChordTolerance}});
+  nurbs::BatchedChordLimited batch(channels);
+  time_periods(
+      st, CacheState::kWarm,
+      [&] {
+        batch.step();
+        benchmark::DoNotOptimize(batch.period(0));
+        if (batch.finished()) batch.reset();
+      },
+      [] {});
+  st.counters["lanes"] = static_cast<double>(lanes);
+  st.counters["ns_per_channel_period"] = st.counters["ns_per_period"] / static_cast<double>(lanes);
+  st.counters["p99_ns_per_channel_period"] = st.counters["p99_ns"] / static_cast<double>(lanes);
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 /// Parameters of a real run, so evaluation-only benchmarks see the same u sequence.
@@ -235,6 +263,15 @@ void register_all() {
     })->UseManualTime();
     benchmark::RegisterBenchmark(("breakdown/update/" + name).c_str(), [&c](benchmark::State& st) { bm_update(st, &c); })
         ->UseManualTime();
+    for (const auto target : hwy::SupportedAndGeneratedTargets()) {
+      if (target == HWY_SCALAR || target == HWY_EMU128) continue;
+      hwy::SetSupportedTargetsForTest(target);
+      const std::string lanes = std::to_string(nurbs::batched_lane_width());
+      hwy::SetSupportedTargetsForTest(0);
+      benchmark::RegisterBenchmark(("batched/" + std::string(hwy::TargetName(target)) + "-" + lanes + "lanes/" + name).c_str(),
+                                   [&c, target](benchmark::State& st) { bm_batched(st, &c, target); })
+          ->UseManualTime();
+    }
     for (const auto& peer : bench::available_peers()) {
       benchmark::RegisterBenchmark(("peer/" + peer.name + "/eval/" + name).c_str(), [&c, peer](benchmark::State& st) {
         auto p = peer.make(c.data);
@@ -286,6 +323,10 @@ int main(int argc, char** argv) {
 #else
   benchmark::AddCustomContext("nurbs_target", "x86_64");
 #endif
+  benchmark::AddCustomContext("nurbs_batched_target", nurbs::batched_target_name());
+  benchmark::AddCustomContext("nurbs_batched_lanes", std::to_string(nurbs::batched_lane_width()));
+  std::fprintf(stderr, "nurbs-bench: batched variant dispatches to %s, %zu lanes of double\n",
+               nurbs::batched_target_name(), nurbs::batched_lane_width());
   benchmark::AddCustomContext("nurbs_curves", "paper-table1, butterfly, circle-r10 (data/curves)");
   benchmark::AddCustomContext("nurbs_feed_mm_s", std::to_string(kFeed));
   benchmark::AddCustomContext("nurbs_period_s", std::to_string(kPeriod));

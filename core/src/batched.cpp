@@ -18,7 +18,8 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
   while ((std::size_t{1} << L.stride_shift) < 4 * L.stride) ++L.stride_shift;
   auto sized = [&](auto& v) { v.assign(L.count, {}); };
   for (auto* v : {&L.u, &L.c0x, &L.c0y, &L.c0z, &L.c1x, &L.c1y, &L.c1z, &L.c2x, &L.c2y, &L.c2z, &L.feed, &L.period,
-                  &L.rho_c, &L.min_feed, &L.u_end, &L.end_snap, &L.out_u_start, &L.out_feed})
+                  &L.rho_c, &L.min_feed, &L.u_end, &L.end_snap, &L.out_u_start, &L.out_feed, &L.span_origin, &L.span_end,
+                  &L.span_stationary})
     sized(*v);
   for (auto* v : {&L.span, &L.active, &L.degree, &L.last_span, &L.knot_offset, &L.coeff_offset, &L.slot_base, &L.rational, &L.out_status,
                   &L.out_flags, &L.needs_scalar})
@@ -66,7 +67,20 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
       if (curve.knots()[s] < curve.knots()[s + 1])
         L.origins[base + s - static_cast<std::size_t>(curve.degree())] = scalar.polynomials().origin(s);
   }
+  L.span_coef.assign(L.terms * 4 * L.count, 0.0);
   reset();
+}
+
+void BatchedChordLimited::refresh_span(std::size_t i) noexcept {
+  BatchedLanes& L = lanes_;
+  const auto span = L.span[i];
+  const auto slot = static_cast<std::size_t>(L.slot_base[i] + span);
+  for (std::size_t k = 0; k < L.terms; ++k)
+    for (std::size_t c = 0; c < 4; ++c)
+      L.span_coef[(k * 4 + c) * L.count + i] = L.coeffs[(slot * L.stride + k) * 4 + c];
+  L.span_origin[i] = L.origins[slot];
+  L.span_end[i] = L.knots[static_cast<std::size_t>(L.knot_offset[i] + span + 1)];
+  L.span_stationary[i] = L.stationary[static_cast<std::size_t>(L.knot_offset[i] + span)];
 }
 
 void BatchedChordLimited::reset() noexcept {
@@ -79,6 +93,7 @@ void BatchedChordLimited::reset() noexcept {
     lanes_.out_flags[i] = 0;
     lanes_.out_feed[i] = 0;
     lanes_.out_u_start[i] = lanes_.u[i];
+    refresh_span(i);
   }
 }
 
@@ -105,6 +120,7 @@ void BatchedChordLimited::step() noexcept {
                  false});
     const Period<double> p = s.step();
     store_lane(i, s.state());
+    refresh_span(i);
     L.out_u_start[i] = p.u_start;
     L.out_feed[i] = p.feed;
     L.out_status[i] = static_cast<std::int64_t>(p.status);

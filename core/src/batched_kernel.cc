@@ -32,7 +32,7 @@ void StepKernel(BatchedLanes& L) {
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0), four = hn::Set(d, 4.0);
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
   const V tail = hn::Set(d, kTailMerge);
-  const VI ione = hn::Set(di, 1), izero = hn::Zero(di);
+  const VI ione = hn::Set(di, 1), izero = hn::Zero(di);  // ione: needs_scalar flag
   const VI kFull = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFull));
   const VI kFinished = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFinished));
   const std::int64_t terms = static_cast<std::int64_t>(L.terms);
@@ -40,16 +40,12 @@ void StepKernel(BatchedLanes& L) {
   for (std::size_t i = 0; i < L.count; i += N) {
     const auto active = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.active[i]), izero));
     const V u = hn::LoadU(d, &L.u[i]);
-    const VI span = hn::LoadU(di, &L.span[i]);
-    const VI knot_off = hn::LoadU(di, &L.knot_offset[i]);
-    const VI last = hn::LoadU(di, &L.last_span[i]);
     const V c1x = hn::LoadU(d, &L.c1x[i]), c1y = hn::LoadU(d, &L.c1y[i]), c1z = hn::LoadU(d, &L.c1z[i]);
     const V c2x = hn::LoadU(d, &L.c2x[i]), c2y = hn::LoadU(d, &L.c2y[i]), c2z = hn::LoadU(d, &L.c2z[i]);
     const V feed_c = hn::LoadU(d, &L.feed[i]), T = hn::LoadU(d, &L.period[i]), rho_c = hn::LoadU(d, &L.rho_c[i]);
 
     // A stationary span at u_k is the scalar code's business (it skips it).
-    const V stationary = hn::GatherIndex(d, L.stationary.data(), hn::Add(knot_off, span));
-    auto slow = hn::Or(hn::Gt(stationary, zero), hn::Not(active));
+    auto slow = hn::Or(hn::Gt(hn::LoadU(d, &L.span_stationary[i]), zero), hn::Not(active));
 
     // local_geometry (parameter_update.hpp).
     const V speed2 = hn::Add(hn::Add(hn::Mul(c1x, c1x), hn::Mul(c1y, c1y)), hn::Mul(c1z, c1z));
@@ -83,26 +79,15 @@ void StepKernel(BatchedLanes& L) {
     const V snap = hn::Max(hn::LoadU(d, &L.end_snap[i]), hn::Mul(du, tail));
     slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::Sub(hn::LoadU(d, &L.u_end[i]), snap))));
 
-    // find_span with the hint: at most four steps forward, else the scalar binary search.
-    VI next_span = span;
-    for (int walk = 0; walk < 4; ++walk) {
-      const V knot_hi = hn::GatherIndex(d, L.knots.data(), hn::Add(hn::Add(knot_off, next_span), ione));
-      const auto ahead = hn::And(hn::RebindMask(di, hn::Ge(u_next, knot_hi)), hn::Lt(next_span, last));
-      next_span = hn::IfThenElse(ahead, hn::Add(next_span, ione), next_span);
-    }
-    {
-      const V knot_hi = hn::GatherIndex(d, L.knots.data(), hn::Add(hn::Add(knot_off, next_span), ione));
-      const auto ahead = hn::And(hn::RebindMask(di, hn::Ge(u_next, knot_hi)), hn::Lt(next_span, last));
-      slow = hn::Or(slow, hn::RebindMask(d, ahead));
-    }
+    // A period that crosses into the next span is the scalar code's too (find_span, and the
+    // new span's coefficients loaded into this lane's cache afterwards).
+    slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::LoadU(d, &L.span_end[i]))));
     const auto fast = hn::Not(slow);
 
-    // SpanPolynomials::evaluate: Horner on the gathered coefficients of the new span.
-    const VI slot = hn::Add(hn::LoadU(di, &L.slot_base[i]), hn::IfThenElse(hn::RebindMask(di, fast), next_span, span));
-    const V t = hn::Sub(u_next, hn::GatherIndex(d, L.origins.data(), slot));
-    const VI base = hn::ShiftLeftSame(slot, L.stride_shift);
+    // SpanPolynomials::evaluate: Horner on the lane's cached span coefficients.
+    const V t = hn::Sub(u_next, hn::LoadU(d, &L.span_origin[i]));
     auto coeff = [&](std::int64_t k, int c) {
-      return hn::GatherIndex(d, L.coeffs.data(), hn::Add(base, hn::Set(di, 4 * k + c)));
+      return hn::LoadU(d, &L.span_coef[static_cast<std::size_t>(k * 4 + c) * L.count + i]);
     };
     V v[4], d1[4], d2[4];
     for (int c = 0; c < 4; ++c) {
@@ -147,7 +132,6 @@ void StepKernel(BatchedLanes& L) {
     const auto fast_i = hn::RebindMask(di, fast);
     const auto active_i = hn::RebindMask(di, active);
     hn::StoreU(hn::IfThenElse(fast, u_next, u), d, &L.u[i]);
-    hn::StoreU(hn::IfThenElse(fast_i, next_span, span), di, &L.span[i]);
     hn::StoreU(u, d, &L.out_u_start[i]);
     hn::StoreU(hn::IfThenElseZero(active, feed), d, &L.out_feed[i]);
     hn::StoreU(hn::IfThenElse(active_i, kFull, kFinished), di, &L.out_status[i]);

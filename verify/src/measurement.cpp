@@ -9,10 +9,38 @@
 
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs/batched.hpp"
 
 namespace nurbs_verify {
 
 const char* scalar_name(CoreScalar s) { return s == CoreScalar::kFloat ? "float" : "double"; }
+
+const char* run_variant_name(const RunConfig& c) { return c.batched ? "batched" : nurbs::variant_name(c.variant); }
+
+std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
+                                                 const std::vector<RunConfig>& configs) {
+  std::vector<nurbs::BatchedChordLimited::Channel> channels;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    if (!configs[i].chord_tol_mm) throw std::invalid_argument("batched needs a chord tolerance");
+    if (configs[i].scalar != CoreScalar::kDouble) throw std::invalid_argument("batched runs in double only");
+    channels.push_back({&curves[i]->curve, {configs[i].feed_mm_s, configs[i].period_s, *configs[i].chord_tol_mm}});
+  }
+  nurbs::BatchedChordLimited batch(channels);
+  std::vector<std::vector<CorePeriod>> out(curves.size());
+  std::size_t steps = 0;
+  while (!batch.finished()) {
+    if (++steps > kMaxPeriods)
+      throw std::runtime_error("batched did not reach the end of every curve in " + std::to_string(kMaxPeriods) +
+                               " periods");
+    batch.step();
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      const nurbs::Period<double> p = batch.period(i);
+      if (p.status == nurbs::StepStatus::kFinished) continue;
+      out[i].push_back({p.u_start, p.u_end, p.position, p.feed, p.status, p.flags});
+    }
+  }
+  return out;
+}
 
 namespace {
 
@@ -78,11 +106,16 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double 
 
 VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                        unsigned threads, const Progress& progress) {
+  return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
+}
+
+VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                           std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
   VerifiedRun run;
   run.curve_name = curve.data.name;
   run.curve_path = curve.path;
   run.config = cfg;
-  run.periods = run_core(curve, cfg);
+  run.periods = std::move(periods);
   const std::size_t n = run.periods.size();
   run.measures.resize(n);
 

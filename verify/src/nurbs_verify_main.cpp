@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "nurbs/batched.hpp"
 #include "nurbs_verify/measurement.hpp"
 #include "nurbs_verify/run_output.hpp"
 
@@ -42,7 +43,7 @@ std::string trace_path(const std::string& base, const nurbs_verify::VerifiedRun&
   const auto dot = base.rfind('.');
   const bool has_ext = dot != std::string::npos && base.find('/', dot) == std::string::npos;
   std::ostringstream suffix;
-  suffix << "-" << r.curve_name << "-" << nurbs::variant_name(r.config.variant) << "-f" << r.config.feed_mm_s
+  suffix << "-" << r.curve_name << "-" << nurbs_verify::run_variant_name(r.config) << "-f" << r.config.feed_mm_s
          << "-T" << r.config.period_s << "-" << nurbs_verify::scalar_name(r.config.scalar);
   return has_ext ? base.substr(0, dot) + suffix.str() + base.substr(dot) : base + suffix.str();
 }
@@ -73,7 +74,8 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   app.add_option("--curve", curve_files, "Curve file(s), JSON as in data/README.md")->required()->delimiter(',');
-  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, or all")
+  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, batched (SIMD lanes, one per curve x feed x "
+                 "period), or all (the scalar three)")
       ->required()->delimiter(',');
   app.add_option("--feed", feeds, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
   app.add_option("--period", periods, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")->required()->delimiter(',');
@@ -118,13 +120,19 @@ int main(int argc, char** argv) {
     if (*max_chord_opt) require_positive({max_chord}, "--max-chord-error", "mm");
     if (*max_fluct_opt) require_positive({max_fluct}, "--max-feed-fluctuation", "dimensionless");
     std::vector<nurbs::Variant> variants;
+    bool batched = false;
     for (const auto& name : variant_names) {
       if (name == "all") {
         variants.insert(variants.end(), nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
         continue;
       }
+      if (name == "batched") {
+        if (!*tol_opt) throw BadInput("--variant batched needs --chord-tol MM");
+        batched = true;
+        continue;
+      }
       const auto v = nurbs::parse_variant(name);
-      if (!v) throw BadInput("--variant: unknown variant '" + name + "' (taylor1, taylor2, chord-limited, all)");
+      if (!v) throw BadInput("--variant: unknown variant '" + name + "' (taylor1, taylor2, chord-limited, batched, all)");
       if (nurbs::variant_needs_chord_tolerance(*v) && !*tol_opt)
         throw BadInput("--variant " + name + " needs --chord-tol MM");
       variants.push_back(*v);
@@ -154,8 +162,15 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (batched) {
+      for (auto scalar : scalar_types)
+        if (scalar != nurbs_verify::CoreScalar::kDouble) throw BadInput("--variant batched runs in double only (--scalar double)");
+      std::fprintf(stderr, "nurbs-verify: batched: %s, %zu lanes of double\n", nurbs::batched_target_name(),
+                   nurbs::batched_lane_width());
+    }
     const bool tty = isatty(STDERR_FILENO) != 0;
-    const std::size_t total = curves.size() * variants.size() * feeds.size() * periods.size() * scalar_types.size();
+    const std::size_t total = curves.size() * (variants.size() + (batched ? 1 : 0)) * feeds.size() * periods.size() *
+                              scalar_types.size();
     for (const auto& curve : curves) {
       const nurbs_verify::ReferenceCurve reference = nurbs_verify::make_reference(curve.data);
       for (auto v : variants)
@@ -178,6 +193,30 @@ int main(int argc, char** argv) {
                 };
               runs.push_back(nurbs_verify::verify_run(curve, reference, cfg, threads, progress));
             }
+    }
+    if (batched) {
+      // Every curve x feed x period is one lane; all lanes run together in one batched
+      // interpolator, and each lane is then measured like any other run.
+      std::vector<const nurbs_io::LoadedCurve*> lane_curves;
+      std::vector<nurbs_verify::RunConfig> lane_configs;
+      for (const auto& curve : curves)
+        for (double feed : feeds)
+          for (double period : periods) {
+            nurbs_verify::RunConfig cfg;
+            cfg.variant = nurbs::Variant::kChordLimited;
+            cfg.batched = true;
+            cfg.feed_mm_s = feed;
+            cfg.period_s = period;
+            cfg.chord_tol_mm = chord_tol;
+            lane_curves.push_back(&curve);
+            lane_configs.push_back(cfg);
+          }
+      auto lane_periods = nurbs_verify::run_batched(lane_curves, lane_configs);
+      for (std::size_t i = 0; i < lane_curves.size(); ++i) {
+        const auto reference = nurbs_verify::make_reference(lane_curves[i]->data);
+        runs.push_back(nurbs_verify::verify_periods(*lane_curves[i], reference, lane_configs[i],
+                                                    std::move(lane_periods[i]), threads));
+      }
     }
   } catch (const BadInput& e) {
     std::cerr << "nurbs-verify: " << e.what() << "\n";
@@ -239,7 +278,7 @@ int main(int argc, char** argv) {
   int status = 0;
   for (const auto& r : runs) {
     const auto& m = r.metrics;
-    const std::string what = r.curve_name + " " + nurbs::variant_name(r.config.variant) + " " +
+    const std::string what = r.curve_name + " " + nurbs_verify::run_variant_name(r.config) + " " +
                              nurbs_verify::scalar_name(r.config.scalar) + " at " + std::to_string(r.config.feed_mm_s) +
                              " mm/s";
     if (*max_chord_opt && m.chord_error_max_mm > max_chord) {

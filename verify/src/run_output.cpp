@@ -65,7 +65,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   nlohmann::json j;
   j["curve"] = run.curve_name;
   j["curve_file"] = run.curve_path;
-  j["variant"] = nurbs::variant_name(c.variant);
+  j["variant"] = run_variant_name(c);
   j["scalar"] = scalar_name(c.scalar);
   j["feed_mm_s"] = c.feed_mm_s;
   j["period_s"] = c.period_s;
@@ -137,7 +137,7 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
     std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n",
-                  r.curve_name.substr(0, 14).c_str(), nurbs::variant_name(r.config.variant),
+                  r.curve_name.substr(0, 14).c_str(), run_variant_name(r.config),
                   scalar_name(r.config.scalar), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
                   m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
                   m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
@@ -155,7 +155,7 @@ void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
     std::snprintf(line, sizeof line, "| %s | %s | %s | %g | %g | %s | %.4f | %.4f | %s | %.3e | %.3e | %.3f | %.3f | %zu |\n",
-                  r.curve_name.c_str(), nurbs::variant_name(r.config.variant), scalar_name(r.config.scalar),
+                  r.curve_name.c_str(), run_variant_name(r.config), scalar_name(r.config.scalar),
                   r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3,
                   m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms,
                   m.feed_min_mm_s, m.duration_s, m.steps);

@@ -135,6 +135,30 @@ TEST(Cli, SeveralRunsInOneCall) {
   EXPECT_TRUE(doc["runs"][0]["steps_over_tol"].is_null());
 }
 
+TEST(Cli, BatchedLanesAreVerifiedLikeAnyRun) {
+  expect_bad_input(kPaper + "--variant batched --feed 30 --period 0.001", "batched needs --chord-tol");
+  expect_bad_input(kPaper + "--variant batched --feed 30 --period 0.001 --chord-tol 0.001 --scalar float",
+                   "batched runs in double only");
+  const std::string json = ::testing::TempDir() + "batched_" + std::to_string(getpid()) + ".json";
+  const Result r = run("--curve " + curve("paper-table1") + "," + curve("circle-r10") +
+                       " --variant chord-limited,batched --feed 60,200 --period 0.001 --chord-tol 0.001 --quiet --json " +
+                       json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc["runs"].size(), 8u);
+  // Lanes follow chord-limited's rule: the same steps and the same measured errors.
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& scalar = doc["runs"][i];
+    const auto& lane = doc["runs"][i + 4];
+    EXPECT_EQ(lane["variant"], "batched");
+    EXPECT_EQ(lane["curve"], scalar["curve"]);
+    EXPECT_EQ(lane["feed_mm_s"], scalar["feed_mm_s"]);
+    EXPECT_EQ(lane["steps"], scalar["steps"]);
+    EXPECT_NEAR(lane["chord_error_max_mm"].get<double>(), scalar["chord_error_max_mm"].get<double>(), 1e-15);
+    EXPECT_NEAR(lane["feed_fluctuation_max"].get<double>(), scalar["feed_fluctuation_max"].get<double>(), 1e-12);
+  }
+}
+
 TEST(Cli, HelpDocumentsEveryOptionWithUnits) {
   const Result r = run("--help");
   EXPECT_EQ(r.exit_code, 0);

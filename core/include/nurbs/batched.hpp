@@ -42,6 +42,11 @@ struct BatchedLanes {
   // All lanes' data, flat: knots; stationary flags per span (1.0 / 0.0, indexed like the
   // knots); span origins; coefficients (span-major, stride per span, 4 per coefficient).
   std::vector<double> knots, stationary, origins, coeffs;
+  // The current span of each lane, cached in SoA form so the SIMD period needs no gather:
+  // coefficient k, component c of lane i at span_coef[(k * 4 + c) * count + i]; the span's
+  // origin, its end knot, and whether it is stationary. Refreshed when a lane's span changes
+  // (the scalar code handles those periods).
+  std::vector<double> span_coef, span_origin, span_end, span_stationary;
   // Results of the last period.
   std::vector<double> out_u_start, out_feed;
   std::vector<std::int64_t> out_status, out_flags;
@@ -80,7 +85,7 @@ class BatchedChordLimited {
   std::size_t scalar_periods() const noexcept { return scalar_periods_; }
 
  private:
-  void load_lane(std::size_t i);
+  void refresh_span(std::size_t i) noexcept;
   void store_lane(std::size_t i, const BasicInterpolator<double, ChordLimitedRule<double>>::State& s);
 
   std::vector<Channel> channels_;

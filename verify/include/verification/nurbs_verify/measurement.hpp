@@ -26,7 +26,13 @@ struct RunConfig {
   double period_s = 0;                 ///< interpolation period T
   std::optional<double> chord_tol_mm;  ///< e_max; required by chord-limited
   CoreScalar scalar = CoreScalar::kDouble;
+  /// The run was a lane of the batched (SIMD) interpolator, which follows chord-limited's
+  /// rule; variant is then kChordLimited and the name printed is "batched".
+  bool batched = false;
 };
+
+/// "batched" for lanes of the batched interpolator, else the variant's name.
+const char* run_variant_name(const RunConfig& config);
 
 /// One period as the core commanded it (converted exactly to double).
 struct CorePeriod {
@@ -86,6 +92,15 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 
 /// The reference for a loaded curve file (its raw numbers, not the core object).
 ReferenceCurve make_reference(const nurbs_io::CurveData& data);
+
+/// Runs every (curve, config) pair as one lane of a single batched interpolator (double),
+/// each lane to its own end; returns each lane's periods.
+std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
+                                                 const std::vector<RunConfig>& configs);
+
+/// Measures periods that were already run (by run_core or run_batched).
+VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
+                           std::vector<CorePeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
 /// Runs and measures. threads = 0 uses every hardware thread.
 VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
