@@ -2,6 +2,7 @@
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -46,8 +47,40 @@ class ReportTest(unittest.TestCase):
             self.assertTrue(os.path.getsize(os.path.join(self.out, fig)) > 10000, fig)
         page = read(os.path.join(self.out, "index.html"))
         self.assertEqual(page.count("data:image/png;base64,"), 4)  # self-contained
-        self.assertIn('class="over"', page)
+        self.assertIn('<td class="over">', page)  # the cells over tolerance are marked
         self.assertIn("AMD EPYC", page)  # context of the run
+
+    def test_page_renders_in_headless_chromium(self):
+        """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
+        chromium = shutil.which("chromium")
+        self.assertIsNotNone(chromium, "chromium is not installed (ci/install-deps installs it)")
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--bench", os.path.join(INPUTS, "bench-base.json"),
+                "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        shot = os.path.join(self.out, "shot.png")
+        profile = os.path.join(self.out, "profile")
+        c = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                            "--no-first-run", "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}",
+                            "--enable-logging=stderr", "--v=0", "--window-size=1200,3000", f"--screenshot={shot}",
+                            "file://" + os.path.join(os.path.abspath(self.out), "index.html")],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(c.returncode, 0, c.stderr[-2000:])
+        console = [l for l in c.stderr.splitlines() if "CONSOLE(" in l]
+        self.assertEqual(console, [], "console messages: " + "\n".join(console))
+        import matplotlib.image
+        img = matplotlib.image.imread(shot)[:, :, :3]
+        colourful = (img.max(axis=2) - img.min(axis=2)) > 0.3  # plot lines and markers, not text or white
+        self.assertGreater(int(colourful.sum()), 5000, "the figures did not render")
+        # A page whose images are broken shows only text: the same check must fail there.
+        broken = os.path.join(self.out, "broken.html")
+        with open(broken, "w") as f:
+            f.write(re.sub(r'src="data:image/png;base64,[^"]*"', 'src="missing.png"', read(os.path.join(self.out, "index.html"))))
+        shot2 = os.path.join(self.out, "shot2.png")
+        subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                        "--no-first-run", f"--user-data-dir={profile}", "--window-size=1200,3000", f"--screenshot={shot2}",
+                        "file://" + broken], capture_output=True, timeout=120)
+        img2 = matplotlib.image.imread(shot2)[:, :, :3]
+        self.assertLess(int(((img2.max(axis=2) - img2.min(axis=2)) > 0.3).sum()), int(colourful.sum()) // 4)
 
     def test_extra_traces_are_plotted(self):
         trace = os.path.join(INPUTS, "trace-paper-table1-taylor2-f200-T0.001-double.csv")
