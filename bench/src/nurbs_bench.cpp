@@ -243,6 +243,10 @@ void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
       add("taylor2", bm_period<Scalar, nurbs::Taylor2Rule<Scalar>>);
     }
     add("chord-limited", bm_period<Scalar, nurbs::ChordLimitedRule<Scalar>>);
+    if (all_variants) {
+      add("predictor-corrector", bm_period<Scalar, nurbs::PredictorCorrectorRule<Scalar>>);
+      add("chord-exact", bm_period<Scalar, nurbs::ChordExactRule<Scalar>>);
+    }
   }
 }
 

@@ -30,6 +30,7 @@ void StepKernel(BatchedLanes& L) {
   using VI = hn::Vec<decltype(di)>;
   const std::size_t N = hn::Lanes(d);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0), four = hn::Set(d, 4.0);
+  const V half = hn::Set(d, 0.5);
   const V inf = hn::Set(d, std::numeric_limits<double>::infinity());
   const V tail = hn::Set(d, kTailMerge);
   const VI ione = hn::Set(di, 1), izero = hn::Zero(di);  // ione: needs_scalar flag
@@ -67,7 +68,7 @@ void StepKernel(BatchedLanes& L) {
 
     // taylor2_increment (eq. 10) and the degenerate-speed test of safeguarded_increment.
     const V s = hn::Mul(feed, T);
-    const V du = hn::Sub(hn::Mul(s, inv), hn::Div(hn::Mul(hn::Mul(hn::Mul(hn::Mul(s, s), tang), inv2), inv2), two));
+    const V du = hn::Sub(hn::Mul(s, inv), hn::Mul(hn::Mul(hn::Mul(hn::Mul(hn::Mul(s, s), tang), inv2), inv2), half));
     const auto usable = hn::And(hn::Lt(hn::Abs(du), inf), hn::Gt(du, zero));
     const V accel2 = hn::Add(hn::Add(hn::Mul(c2x, c2x), hn::Mul(c2y, c2y)), hn::Mul(c2z, c2z));
     const V du2 = hn::Mul(du, du);

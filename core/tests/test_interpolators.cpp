@@ -108,7 +108,7 @@ TEST_P(Battery, RunsCleanlyToTheExactEnd) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllVariantsAllFixtures, Battery,
-    ::testing::Combine(::testing::Values(Variant::kTaylor1, Variant::kTaylor2, Variant::kChordLimited),
+    ::testing::Combine(::testing::ValuesIn(nurbs::kAllVariants),
                        ::testing::Range(0, static_cast<int>(std::size(kFixtures))), ::testing::Values(30.0, 200.0)),
     [](const auto& info) {
       std::string v = nurbs::variant_name(std::get<0>(info.param));

@@ -98,7 +98,12 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double 
   const Real speed = sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z);
   const Real s = Real(p.feed_mm_s) * Real(period_s);
   if (speed > 0) m.chord_estimate_mm = (s * s * bend / (8 * speed * speed * speed)).convert_to<double>();
-  m.arc_mm = arc_length(ref, a, b).length.convert_to<double>();
+  const Real arc = arc_length(ref, a, b).length;
+  m.arc_mm = arc.convert_to<double>();
+  if (speed > 0) {
+    const Real v = arc / Real(period_s);
+    m.normal_accel_mm_s2 = (v * v * bend / (speed * speed * speed)).convert_to<double>();
+  }
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
   return m;
@@ -175,6 +180,41 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     }
   }
   if (full == 0) m.feed_min_mm_s = m.actual_feed_min_mm_s = 0;
+
+  // Kinematics over the full periods: v_k = arc_k / T, a_k, j_k by differences.
+  const double T = cfg.period_s;
+  double traversed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    traversed += run.measures[i].arc_mm;
+    m.normal_accel_max_mm_s2 = std::max(m.normal_accel_max_mm_s2, run.measures[i].normal_accel_mm_s2);
+  }
+  double prev_a = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (run.periods[i].status != nurbs::StepStatus::kFull) break;  // the last, partial period is no speed
+    const double a = (run.measures[i].arc_mm - run.measures[i - 1].arc_mm) / (T * T);
+    m.accel_max_mm_s2 = std::max(m.accel_max_mm_s2, std::abs(a));
+    if (i >= 2) m.jerk_max_mm_s3 = std::max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
+    prev_a = a;
+  }
+  m.execution_rate = m.arc_length_mm > 0 ? traversed / m.arc_length_mm : 0;
+  m.end_residual_mm = m.arc_length_mm - traversed;
+
+  // Steps across a knot of multiplicity >= p.
+  const auto& bp = ref.breakpoints();
+  const auto& mult = ref.breakpoint_multiplicity();
+  std::vector<double> heavy_knots;
+  for (std::size_t k = 1; k + 1 < bp.size(); ++k)
+    if (mult[k] >= static_cast<int>(ref.degree())) heavy_knots.push_back(bp[k].convert_to<double>());
+  for (std::size_t i = 0; i < n && !heavy_knots.empty(); ++i) {
+    const CorePeriod& p = run.periods[i];
+    const auto it = std::upper_bound(heavy_knots.begin(), heavy_knots.end(), p.u_start);
+    if (it == heavy_knots.end() || *it > p.u_end) continue;
+    ++m.knot_crossing_steps;
+    m.knot_crossing_chord_error_max_mm = std::max(m.knot_crossing_chord_error_max_mm, run.measures[i].chord_mm);
+    if (p.status == nurbs::StepStatus::kFull)
+      m.knot_crossing_feed_fluctuation_max = std::max(
+          m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
+  }
   m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
   m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;
   if (n) {

@@ -87,6 +87,16 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["last_step_fraction"] = m.last_step_fraction;
   j["safeguarded_steps"] = m.safeguarded_steps;
   j["arc_length_quadrature_error_mm"] = m.arc_quadrature_error_mm;
+  j["accel_max_mm_s2"] = m.accel_max_mm_s2;
+  j["jerk_max_mm_s3"] = m.jerk_max_mm_s3;
+  j["normal_accel_max_mm_s2"] = m.normal_accel_max_mm_s2;
+  j["execution_rate"] = m.execution_rate;
+  j["end_residual_mm"] = m.end_residual_mm;
+  j["knot_crossing_steps"] = m.knot_crossing_steps;
+  j["knot_crossing_chord_error_max_mm"] =
+      m.knot_crossing_steps ? nlohmann::json(m.knot_crossing_chord_error_max_mm) : nlohmann::json(nullptr);
+  j["knot_crossing_feed_fluctuation_max"] =
+      m.knot_crossing_steps ? nlohmann::json(m.knot_crossing_feed_fluctuation_max) : nlohmann::json(nullptr);
   return j;
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "nurbs/arc_correction.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/interpolator.hpp"
 #include "nurbs/knot_span.hpp"
@@ -20,6 +21,16 @@ namespace nurbs {
 
 /// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
 inline constexpr double kTailMerge = 1e-9;
+
+/// chord-exact: re-planning rounds per period, and the share of the curvature-bound feed it
+/// plans with (the curvature is sampled at three points of the step, not maximised).
+inline constexpr int kLookaheadRounds = 3;
+inline constexpr double kLookaheadMargin = 0.98;
+
+/// Lowest feed a variant may plan, as a fraction of the commanded feed (chord-limited and
+/// its successors). Eq. 17 gives 0 at a cusp (rho = 0), which would stall the tool; the
+/// floor keeps it moving and the period says so (kFlagFeedFloor).
+inline constexpr double kMinFeedFraction = 1e-3;
 
 template <class Scalar, class Rule>
 class BasicInterpolator final : public Interpolator<Scalar> {
@@ -57,8 +68,14 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     std::uint32_t flags = kFlagNone;
     skip_stationary_spans(flags);
     const LocalGeometry<Scalar> g = local_geometry(d_);
-    const Scalar feed = rule_.feed(g, settings_, flags);
-    const Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
+    Scalar feed = rule_.feed(g, settings_, flags);
+    Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
+    if constexpr (Rule::kArcCorrection) {
+      if (flags == kFlagNone) du = arc_corrected(du, feed);
+    }
+    if constexpr (Rule::kCurvatureLookahead) {
+      if (flags == kFlagNone) look_ahead(g, feed, du);
+    }
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
@@ -147,6 +164,46 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // C', C'', C''' all zero although the span moves (only possible for p > 3): step to the
     // span's end, a bounded move the next period corrects.
     return curve_->knots()[span_ + 1] - u_;
+  }
+
+  /// predictor-corrector, chord-exact: Newton on the step's arc length (arc_correction.hpp).
+  Scalar arc_corrected(const Scalar& du, const Scalar& feed) const noexcept {
+    return correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du,
+                               feed * settings_.period);
+  }
+
+  /// chord-exact: the chord of an arc of length s whose curvature stays below kappa deviates
+  /// from it by at most s^2 kappa / 8 (the circle of curvature kappa is the worst case; eq. 14
+  /// is this bound with kappa taken at u_k only). Sample the curvature at the middle and the
+  /// end of the coming step too, and where it is larger than at u_k, lower the feed to
+  /// V = sqrt(8 e_max / kappa_max) / T and plan the step again (at most kLookaheadRounds).
+  void look_ahead(const LocalGeometry<Scalar>& g, Scalar& feed, Scalar& du) const noexcept {
+    using std::max;
+    using std::sqrt;
+    const auto& U = curve_->knots();
+    auto curvature = [&](const Scalar& u) {
+      const std::size_t s = find_span(U, curve_->degree(), u, span_);
+      const LocalGeometry<Scalar> h = local_geometry(polynomials_.derivatives(u, s));
+      return h.speed2 > Scalar(0) ? sqrt(h.bend2) * h.inv_speed2 * h.inv_speed : Scalar(0);
+    };
+    const Scalar kappa_k = g.speed2 > Scalar(0) ? sqrt(g.bend2) * g.inv_speed2 * g.inv_speed : Scalar(0);
+    const Scalar e = settings_.chord_tolerance, T = settings_.period;
+    for (int round = 0; round < kLookaheadRounds; ++round) {
+      const Scalar u_end = curve_->u_end();
+      const Scalar a = u_ + du < u_end ? u_ + du : u_end;
+      // The chord's deviation of a short arc is s^2/8 times its curvature weighted towards
+      // the middle (d'' = -kappa with d = 0 at both ends): (k_start + 2 k_mid + k_end) / 4.
+      // Where the curvature peaks inside the step the middle's own value is the larger.
+      const Scalar kappa_mid = curvature((u_ + a) * Scalar(0.5));
+      const Scalar kappa = max(kappa_mid, (kappa_k + Scalar(2) * kappa_mid + curvature(a)) * Scalar(0.25));
+      if (!(kappa > Scalar(0))) return;
+      const Scalar allowed = sqrt(Scalar(8) * e / kappa) / T * Scalar(kLookaheadMargin);
+      if (!(allowed < feed)) return;
+      feed = max(allowed, settings_.feed * Scalar(kMinFeedFraction));
+      std::uint32_t flags = kFlagNone;
+      du = safeguarded_increment(taylor2_increment(g, feed, T), feed, flags);
+      if (flags == kFlagNone) du = arc_corrected(du, feed);
+    }
   }
 
   /// A span over which the curve stands still (its p+1 control points coincide, e.g.

@@ -51,7 +51,8 @@ Scalar taylor1_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, con
 template <class Scalar>
 Scalar taylor2_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& period) {
   const Scalar s = feed * period;  // V T, the arc the period should cover (mm)
-  return s * g.inv_speed - s * s * g.tangential * g.inv_speed2 * g.inv_speed2 / Scalar(2);
+  // "* 0.5" is exactly "/ 2" in binary floating point, at a multiply's latency, not a divide's.
+  return s * g.inv_speed - s * s * g.tangential * g.inv_speed2 * g.inv_speed2 * Scalar(0.5);
 }
 
 /// Radius of curvature, eq. 15: rho = |C'|^3 / |C' x C''| (mm). Infinite on a straight

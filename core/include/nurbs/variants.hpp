@@ -16,14 +16,15 @@
 
 namespace nurbs {
 
-/// Lowest feed chord-limited may plan, as a fraction of the commanded feed. Eq. 17 gives 0
-/// at a cusp (rho = 0), which would stall the tool; the floor keeps it moving and the
-/// period says so (kFlagFeedFloor).
-inline constexpr double kMinFeedFraction = 1e-3;
+/// What a rule asks of BasicInterpolator beyond feed() and increment().
+struct RuleOptions {
+  static constexpr bool kArcCorrection = false;       ///< correct the step to arc = V T
+  static constexpr bool kCurvatureLookahead = false;  ///< lower V by the curvature over the step
+};
 
 /// taylor1: u_{k+1} = u_k + V T / |C'(u_k)|, the first term of eq. 10, at the commanded feed.
 template <class Scalar>
-struct Taylor1Rule {
+struct Taylor1Rule : RuleOptions {
   static constexpr const char* kName = "taylor1";
   static constexpr bool kNeedsChordTolerance = false;
   explicit Taylor1Rule(const InterpolationSettings<Scalar>&) {}
@@ -37,7 +38,7 @@ struct Taylor1Rule {
 
 /// taylor2: the paper's eq. 10 at the commanded feed.
 template <class Scalar>
-struct Taylor2Rule {
+struct Taylor2Rule : RuleOptions {
   static constexpr const char* kName = "taylor2";
   static constexpr bool kNeedsChordTolerance = false;
   explicit Taylor2Rule(const InterpolationSettings<Scalar>&) {}
@@ -51,7 +52,7 @@ struct Taylor2Rule {
 
 /// chord-limited: eq. 10 with the feed of eq. 16-17 (rho from eq. 15).
 template <class Scalar>
-struct ChordLimitedRule {
+struct ChordLimitedRule : RuleOptions {
   static constexpr const char* kName = "chord-limited";
   static constexpr bool kNeedsChordTolerance = true;
   explicit ChordLimitedRule(const InterpolationSettings<Scalar>& s)
@@ -71,23 +72,44 @@ struct ChordLimitedRule {
   Scalar min_feed;  ///< kMinFeedFraction * V_c, mm/s
 };
 
-enum class Variant { kTaylor1, kTaylor2, kChordLimited };
+/// predictor-corrector: chord-limited's feed, eq. 10's step as the prediction, then Newton
+/// on the step's arc length (Gauss-Legendre) so that it covers exactly V_k T.
+template <class Scalar>
+struct PredictorCorrectorRule : ChordLimitedRule<Scalar> {
+  static constexpr const char* kName = "predictor-corrector";
+  static constexpr bool kArcCorrection = true;
+  using ChordLimitedRule<Scalar>::ChordLimitedRule;
+};
+
+/// chord-exact: predictor-corrector whose feed also respects the curvature sampled over the
+/// coming step (middle and end), so the true chord error stays at or below e_max.
+template <class Scalar>
+struct ChordExactRule : ChordLimitedRule<Scalar> {
+  static constexpr const char* kName = "chord-exact";
+  static constexpr bool kArcCorrection = true;
+  static constexpr bool kCurvatureLookahead = true;
+  using ChordLimitedRule<Scalar>::ChordLimitedRule;
+};
+
+enum class Variant { kTaylor1, kTaylor2, kChordLimited, kPredictorCorrector, kChordExact };
 
 /// Every variant, in the order tables list them.
-inline constexpr std::array<Variant, 3> kAllVariants = {Variant::kTaylor1, Variant::kTaylor2,
-                                                        Variant::kChordLimited};
+inline constexpr std::array<Variant, 5> kAllVariants = {Variant::kTaylor1, Variant::kTaylor2, Variant::kChordLimited,
+                                                        Variant::kPredictorCorrector, Variant::kChordExact};
 
 constexpr const char* variant_name(Variant v) noexcept {
   switch (v) {
     case Variant::kTaylor1: return Taylor1Rule<double>::kName;
     case Variant::kTaylor2: return Taylor2Rule<double>::kName;
     case Variant::kChordLimited: return ChordLimitedRule<double>::kName;
+    case Variant::kPredictorCorrector: return PredictorCorrectorRule<double>::kName;
+    case Variant::kChordExact: return ChordExactRule<double>::kName;
   }
   return "?";
 }
 
 constexpr bool variant_needs_chord_tolerance(Variant v) noexcept {
-  return v == Variant::kChordLimited;
+  return v == Variant::kChordLimited || v == Variant::kPredictorCorrector || v == Variant::kChordExact;
 }
 
 /// The variant called `name` on command lines, or nothing.
@@ -106,6 +128,10 @@ std::unique_ptr<Interpolator<Scalar>> make_interpolator(Variant v, const NurbsCu
     case Variant::kTaylor2: return std::make_unique<BasicInterpolator<Scalar, Taylor2Rule<Scalar>>>(curve, s);
     case Variant::kChordLimited:
       return std::make_unique<BasicInterpolator<Scalar, ChordLimitedRule<Scalar>>>(curve, s);
+    case Variant::kPredictorCorrector:
+      return std::make_unique<BasicInterpolator<Scalar, PredictorCorrectorRule<Scalar>>>(curve, s);
+    case Variant::kChordExact:
+      return std::make_unique<BasicInterpolator<Scalar, ChordExactRule<Scalar>>>(curve, s);
   }
   throw std::invalid_argument("unknown interpolator variant");
 }

@@ -51,6 +51,8 @@ struct StepMeasure {
   /// The paper's estimate of the same chord error, eq. 14: (V_k T)^2 / (8 rho(u_k)), with
   /// rho (eq. 15) from the reference's derivatives at u_start.
   double chord_estimate_mm = 0;
+  /// Normal acceleration v^2 / rho over the step, v = arc / T, rho the reference's at u_start (mm/s^2).
+  double normal_accel_mm_s2 = 0;
 };
 
 struct RunMetrics {
@@ -69,6 +71,18 @@ struct RunMetrics {
   double last_step_fraction = 0;    ///< arc of the last (partial) period / (V_k T)
   std::size_t safeguarded_steps = 0;  ///< periods with a StepFlag set (degenerate points)
   double arc_quadrature_error_mm = 0;  ///< the quadrature's own error estimate, summed
+  // Kinematics from the reference arc lengths of successive periods (v_k = arc_k / T):
+  double accel_max_mm_s2 = 0;         ///< max |v_{k+1} - v_k| / T over full periods
+  double jerk_max_mm_s3 = 0;          ///< max |a_{k+1} - a_k| / T over full periods
+  double normal_accel_max_mm_s2 = 0;  ///< max v_k^2 / rho(u_k)
+  // How much of the curve the run covered.
+  double execution_rate = 0;   ///< reference length traversed / the curve's length
+  double end_residual_mm = 0;  ///< the curve's length - length traversed
+  /// Steps whose (u_start, u_end] holds an interior knot of multiplicity >= p, where C''
+  /// (or C') jumps; their errors are reported apart as well.
+  std::size_t knot_crossing_steps = 0;
+  double knot_crossing_chord_error_max_mm = 0;
+  double knot_crossing_feed_fluctuation_max = 0;
 };
 
 struct VerifiedRun {

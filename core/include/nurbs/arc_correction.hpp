@@ -1,0 +1,74 @@
+#pragma once
+// Corrects a predicted parameter step so the step's arc length is exactly the planned
+// V T: Newton's method on L(u) - V T = 0, L the arc length from u_k (5-point
+// Gauss-Legendre per knot span, in the scalar type), L'(u) = |C'(u)|. Used by the
+// predictor-corrector and chord-exact variants. Bounded (two Newton steps, at most one
+// quadrature per span crossed), allocation-free, noexcept.
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs/knot_span.hpp"
+#include "nurbs/span_polynomials.hpp"
+
+namespace nurbs {
+
+/// Newton steps of the correction. From the second-order Taylor prediction (relative arc
+/// error ~1e-2 at worst on the bundled curves) two steps reach ~1e-8 or better.
+inline constexpr int kArcNewtonSteps = 2;
+
+/// Arc length of C over [a, b] (a <= b, a in knot span `span`), mm: 5-point
+/// Gauss-Legendre on each knot span the interval touches.
+template <class Scalar>
+Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last_span,
+                                 std::size_t span, const Scalar& a, const Scalar& b) noexcept {
+  // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
+  static constexpr double kNode[5] = {0.0, -0.5384693101056830910, 0.5384693101056830910, -0.9061798459386639928,
+                                      0.9061798459386639928};
+  static constexpr double kWeight[5] = {0.5688888888888888889, 0.4786286704993664680, 0.4786286704993664680,
+                                        0.2369268850561890875, 0.2369268850561890875};
+  using std::sqrt;
+  Scalar total(0);
+  Scalar lo = a;
+  while (lo < b) {
+    while (span < last_span && !(lo < U[span + 1])) ++span;
+    const Scalar hi = (span < last_span && U[span + 1] < b) ? U[span + 1] : b;
+    const Scalar half = (hi - lo) * Scalar(0.5), mid = (hi + lo) * Scalar(0.5);
+    Scalar piece(0);
+    for (int i = 0; i < 5; ++i) {
+      const auto d = poly.derivatives(mid + half * Scalar(kNode[i]), span);
+      piece += Scalar(kWeight[i]) * sqrt(dot(d[1], d[1]));
+    }
+    total += piece * half;
+    lo = hi;
+    if (span == last_span) break;
+  }
+  return total;
+}
+
+/// The step du from u_k (in span `span`) corrected so that the arc length is `arc` (mm).
+/// Returns the prediction unchanged where the correction cannot improve it (|C'| = 0).
+template <class Scalar>
+Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
+                           std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
+                           const Scalar& arc) noexcept {
+  using std::sqrt;
+  for (int iter = 0; iter < kArcNewtonSteps; ++iter) {
+    const Scalar u = u_k + du;
+    const std::size_t s = find_span(U, degree, u, span);
+    const Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
+    const auto d = poly.derivatives(u, s);
+    const Scalar speed = sqrt(dot(d[1], d[1]));
+    if (!(speed > Scalar(0))) break;
+    const Scalar next = du - (length - arc) / speed;
+    if (!(next > Scalar(0))) {  // Newton overshot backwards: halve instead
+      du = du * Scalar(0.5);
+      continue;
+    }
+    du = next;
+  }
+  return du;
+}
+
+}  // namespace nurbs
