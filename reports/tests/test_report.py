@@ -40,6 +40,9 @@ class ReportTest(unittest.TestCase):
         for run_ in runs:
             self.assertIn(f"{run_['chord_error_max_mm'] * 1e3:.4f}", md)
             self.assertIn(f"{run_['feed_fluctuation_max']:.3e}", md)
+        # Kinematics: the tangential acceleration of each run, as nurbs-verify measured it.
+        for run_ in runs:
+            self.assertIn(f"{run_['accel_max_mm_s2']:.0f}", md)
         # Both runs exceed 1 um somewhere: both are flagged (bold in Markdown).
         self.assertIn("2 of 2 runs exceed their chord tolerance", md)
         for fig in ("fig2-paper-table1.png", "fig3-paper-table1.png", "fig4-paper-table1.png",

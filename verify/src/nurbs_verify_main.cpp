@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   app.add_option("--curve", curve_files, "Curve file(s), JSON as in data/README.md")->required()->delimiter(',');
-  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, batched (SIMD lanes, one per curve x feed x "
-                 "period), or all (the scalar three)")
+  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, predictor-corrector, chord-exact, batched (SIMD "
+                 "lanes, one per curve x feed x period), or all (every scalar variant)")
       ->required()->delimiter(',');
   app.add_option("--feed", feeds, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
   app.add_option("--period", periods, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")->required()->delimiter(',');
@@ -132,7 +132,8 @@ int main(int argc, char** argv) {
         continue;
       }
       const auto v = nurbs::parse_variant(name);
-      if (!v) throw BadInput("--variant: unknown variant '" + name + "' (taylor1, taylor2, chord-limited, batched, all)");
+      if (!v) throw BadInput("--variant: unknown variant '" + name +
+                       "' (taylor1, taylor2, chord-limited, predictor-corrector, chord-exact, batched, all)");
       if (nurbs::variant_needs_chord_tolerance(*v) && !*tol_opt)
         throw BadInput("--variant " + name + " needs --chord-tol MM");
       variants.push_back(*v);
