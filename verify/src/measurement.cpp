@@ -91,11 +91,7 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double 
   const Real a(p.u_start), b(p.u_end);
   StepMeasure m;
   // Eq. 15 and 14 in the reference's arithmetic: rho = |C'|^3 / |C' x C''|.
-  const RealDerivatives d = ref.derivatives(a);
-  const Real cx = d.d1.y * d.d2.z - d.d1.z * d.d2.y, cy = d.d1.z * d.d2.x - d.d1.x * d.d2.z,
-             cz = d.d1.x * d.d2.y - d.d1.y * d.d2.x;
-  const Real bend = sqrt(cx * cx + cy * cy + cz * cz);
-  const Real speed = sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z);
+  const auto [speed, bend] = speed_and_bend(ref.derivatives(a));
   const Real s = Real(p.feed_mm_s) * Real(period_s);
   if (speed > 0) m.chord_estimate_mm = (s * s * bend / (8 * speed * speed * speed)).convert_to<double>();
   const Real arc = arc_length(ref, a, b).length;

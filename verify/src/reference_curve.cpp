@@ -105,4 +105,10 @@ RealDerivatives ReferenceCurve::derivatives(const Real& u) const {
   return r;
 }
 
+SpeedAndBend speed_and_bend(const RealDerivatives& d) {
+  const Real cx = d.d1.y * d.d2.z - d.d1.z * d.d2.y, cy = d.d1.z * d.d2.x - d.d1.x * d.d2.z,
+             cz = d.d1.x * d.d2.y - d.d1.y * d.d2.x;
+  return {sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z), sqrt(cx * cx + cy * cy + cz * cz)};
+}
+
 }  // namespace nurbs_verify

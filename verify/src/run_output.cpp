@@ -122,10 +122,8 @@ void write_geometry(std::ostream& out, const ReferenceCurve& curve, int samples)
   char line[256];
   for (const Real& u : us) {
     const RealDerivatives d = curve.derivatives(u);
-    const Real cx = d.d1.y * d.d2.z - d.d1.z * d.d2.y, cy = d.d1.z * d.d2.x - d.d1.x * d.d2.z,
-               cz = d.d1.x * d.d2.y - d.d1.y * d.d2.x;
-    const Real speed = sqrt(d.d1.x * d.d1.x + d.d1.y * d.d1.y + d.d1.z * d.d1.z);
-    const Real kappa = speed > 0 ? sqrt(cx * cx + cy * cy + cz * cz) / (speed * speed * speed) : Real(0);
+    const auto [speed, bend] = speed_and_bend(d);
+    const Real kappa = speed > 0 ? bend / (speed * speed * speed) : Real(0);
     std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", u.convert_to<double>(),
                   d.c.x.convert_to<double>(), d.c.y.convert_to<double>(), d.c.z.convert_to<double>(),
                   kappa.convert_to<double>(), speed.convert_to<double>());

@@ -25,6 +25,13 @@ struct RealDerivatives {
   RealVec3 c, d1, d2;
 };
 
+/// |C'| (mm/u) and |C' x C''| (mm^2/u^3) of one evaluation: curvature = bend / speed^3
+/// (the paper's eq. 15 inverted).
+struct SpeedAndBend {
+  Real speed, bend;
+};
+SpeedAndBend speed_and_bend(const RealDerivatives& d);
+
 class ReferenceCurve {
  public:
   /// Built from a curve file's numbers (degree, knots, control points in mm, weights);
