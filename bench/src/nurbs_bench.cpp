@@ -244,6 +244,7 @@ void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
     }
     add("chord-limited", bm_period<Scalar, nurbs::ChordLimitedRule<Scalar>>);
     if (all_variants) {
+      add("taylor2-accel", bm_period<Scalar, nurbs::Taylor2AccelRule<Scalar>>);
       add("predictor-corrector", bm_period<Scalar, nurbs::PredictorCorrectorRule<Scalar>>);
       add("chord-exact", bm_period<Scalar, nurbs::ChordExactRule<Scalar>>);
     }

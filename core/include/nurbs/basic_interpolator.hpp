@@ -50,6 +50,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   }
 
   void reset() noexcept override {
+    rule_.reset();
     u_ = curve_->u_begin();
     span_ = find_span(curve_->knots(), curve_->degree(), u_);
     d_ = derivatives_in_span<2>(*curve_, u_, span_);

@@ -20,6 +20,7 @@ namespace nurbs {
 struct RuleOptions {
   static constexpr bool kArcCorrection = false;       ///< correct the step to arc = V T
   static constexpr bool kCurvatureLookahead = false;  ///< lower V by the curvature over the step
+  void reset() noexcept {}                            ///< a rule with memory forgets it here
 };
 
 /// taylor1: u_{k+1} = u_k + V T / |C'(u_k)|, the first term of eq. 10, at the commanded feed.
@@ -91,10 +92,44 @@ struct ChordExactRule : ChordLimitedRule<Scalar> {
   using ChordLimitedRule<Scalar>::ChordLimitedRule;
 };
 
-enum class Variant { kTaylor1, kTaylor2, kChordLimited, kPredictorCorrector, kChordExact };
+/// taylor2-accel: chord-limited's feed with eq. 10 completed by the tangential acceleration
+/// term the paper's eq. 8 drops (Farouki & Tsai 2001): with V changing by A = dV/dt,
+///   d^2u/dt^2 = A / |C'| - V^2 <C', C''> / |C'|^4,
+/// A taken as (V_k - V_{k-1}) / T, the feed schedule's slope into this period (the feed it
+/// leads to clamped to [floor, V_c]). The period
+/// then plans V_k T + A T^2 / 2, and reports its mean feed V_k + A T / 2 (the feed the
+/// fluctuation is measured against).
+template <class Scalar>
+struct Taylor2AccelRule : ChordLimitedRule<Scalar> {
+  static constexpr const char* kName = "taylor2-accel";
+  using ChordLimitedRule<Scalar>::ChordLimitedRule;
+  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s, std::uint32_t& flags) noexcept {
+    const Scalar v = ChordLimitedRule<Scalar>::feed(g, s, flags);
+    // The slope continues into this period, but the feed it leads to stays within
+    // [floor, V_c]: the schedule never asks for more than the command.
+    Scalar v_end = previous_ > Scalar(0) ? v + (v - previous_) : v;
+    if (v_end > s.feed) v_end = s.feed;
+    if (v_end < this->min_feed) v_end = this->min_feed;
+    accel_ = (v_end - v) / s.period;
+    previous_ = v;
+    return v + accel_ * s.period * Scalar(0.5);
+  }
+  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& mean_feed, const Scalar& T) const noexcept {
+    const Scalar v = mean_feed - accel_ * T * Scalar(0.5);  // V_k at the period's start
+    return taylor2_increment(g, v, T) + accel_ * T * T * Scalar(0.5) * g.inv_speed;
+  }
+  void reset() noexcept { previous_ = Scalar(0), accel_ = Scalar(0); }
+
+ private:
+  Scalar previous_{0};  ///< V_{k-1}, mm/s (0 before the first period)
+  Scalar accel_{0};     ///< A, mm/s^2
+};
+
+enum class Variant { kTaylor1, kTaylor2, kChordLimited, kTaylor2Accel, kPredictorCorrector, kChordExact };
 
 /// Every variant, in the order tables list them.
-inline constexpr std::array<Variant, 5> kAllVariants = {Variant::kTaylor1, Variant::kTaylor2, Variant::kChordLimited,
+inline constexpr std::array<Variant, 6> kAllVariants = {Variant::kTaylor1,      Variant::kTaylor2,
+                                                        Variant::kChordLimited, Variant::kTaylor2Accel,
                                                         Variant::kPredictorCorrector, Variant::kChordExact};
 
 constexpr const char* variant_name(Variant v) noexcept {
@@ -102,6 +137,7 @@ constexpr const char* variant_name(Variant v) noexcept {
     case Variant::kTaylor1: return Taylor1Rule<double>::kName;
     case Variant::kTaylor2: return Taylor2Rule<double>::kName;
     case Variant::kChordLimited: return ChordLimitedRule<double>::kName;
+    case Variant::kTaylor2Accel: return Taylor2AccelRule<double>::kName;
     case Variant::kPredictorCorrector: return PredictorCorrectorRule<double>::kName;
     case Variant::kChordExact: return ChordExactRule<double>::kName;
   }
@@ -109,7 +145,8 @@ constexpr const char* variant_name(Variant v) noexcept {
 }
 
 constexpr bool variant_needs_chord_tolerance(Variant v) noexcept {
-  return v == Variant::kChordLimited || v == Variant::kPredictorCorrector || v == Variant::kChordExact;
+  return v == Variant::kChordLimited || v == Variant::kTaylor2Accel || v == Variant::kPredictorCorrector ||
+         v == Variant::kChordExact;
 }
 
 /// The variant called `name` on command lines, or nothing.
@@ -128,6 +165,8 @@ std::unique_ptr<Interpolator<Scalar>> make_interpolator(Variant v, const NurbsCu
     case Variant::kTaylor2: return std::make_unique<BasicInterpolator<Scalar, Taylor2Rule<Scalar>>>(curve, s);
     case Variant::kChordLimited:
       return std::make_unique<BasicInterpolator<Scalar, ChordLimitedRule<Scalar>>>(curve, s);
+    case Variant::kTaylor2Accel:
+      return std::make_unique<BasicInterpolator<Scalar, Taylor2AccelRule<Scalar>>>(curve, s);
     case Variant::kPredictorCorrector:
       return std::make_unique<BasicInterpolator<Scalar, PredictorCorrectorRule<Scalar>>>(curve, s);
     case Variant::kChordExact:
