@@ -71,6 +71,8 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     const LocalGeometry<Scalar> g = local_geometry(d_);
     Scalar feed = rule_.feed(g, settings_, flags);
     Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
+    // A period shaped by a safeguard keeps its safeguarded step: Newton on the arc length
+    // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded.
     if constexpr (Rule::kArcCorrection) {
       if (flags == kFlagNone) du = arc_corrected(du, feed);
     }
