@@ -36,10 +36,7 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
     const Scalar hi = (span < last_span && U[span + 1] < b) ? U[span + 1] : b;
     const Scalar half = (hi - lo) * Scalar(0.5), mid = (hi + lo) * Scalar(0.5);
     Scalar piece(0);
-    for (int i = 0; i < 5; ++i) {
-      const auto d = poly.derivatives(mid + half * Scalar(kNode[i]), span);
-      piece += Scalar(kWeight[i]) * sqrt(dot(d[1], d[1]));
-    }
+    for (int i = 0; i < 5; ++i) piece += Scalar(kWeight[i]) * poly.speed(mid + half * Scalar(kNode[i]), span);
     total += piece * half;
     lo = hi;
     if (span == last_span) break;
@@ -58,8 +55,7 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
     const Scalar u = u_k + du;
     const std::size_t s = find_span(U, degree, u, span);
     const Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
-    const auto d = poly.derivatives(u, s);
-    const Scalar speed = sqrt(dot(d[1], d[1]));
+    const Scalar speed = poly.speed(u, s);
     if (!(speed > Scalar(0))) break;
     const Scalar next = du - (length - arc) / speed;
     if (!(next > Scalar(0))) {  // Newton overshot backwards: halve instead

@@ -78,6 +78,19 @@ class SpanPolynomials {
     return rational_ ? by_degree<true>(u, span) : by_degree<false>(u, span);
   }
 
+  /// |C'(u)| alone, mm/u, for quadrature: the same operations as derivatives() for C',
+  /// without C'' (so the same value, bit for bit, at about half the cost).
+  Scalar speed(const Scalar& u, std::size_t span) const noexcept {
+    switch (degree_) {
+      case 1: return speed_of<1>(u, span);
+      case 2: return speed_of<2>(u, span);
+      case 3: return speed_of<3>(u, span);
+      case 4: return speed_of<4>(u, span);
+      case 5: return speed_of<5>(u, span);
+      default: return speed_of<0>(u, span);
+    }
+  }
+
   /// True unless every weight is 1 (then w = 1 and the quotient rule is skipped).
   bool rational() const noexcept { return rational_; }
 
@@ -97,6 +110,30 @@ class SpanPolynomials {
   using Homogeneous = std::array<Scalar, 4>;  // (w x, w y, w z, w) coefficient
 
   /// Horner for value, first and second derivative (P = 0: runtime degree).
+  template <int P>
+  Scalar speed_of(const Scalar& u, std::size_t span) const noexcept {
+    using std::sqrt;
+    const int p = P > 0 ? P : degree_;
+    const std::size_t stride = static_cast<std::size_t>(p) + 1;
+    const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
+    const Scalar t = u - origins_[span - first_span_];
+    std::array<Scalar, 4> v = a[p], d1{};
+    for (int k = p - 1; k >= 0; --k) {
+      for (int c = 0; c < 4; ++c) {
+        d1[c] = d1[c] * t + v[c];
+        v[c] = v[c] * t + a[k][c];
+      }
+    }
+    Vec3<Scalar> c1(d1[0], d1[1], d1[2]);
+    if (rational_) {
+      const Scalar w = v[3], w1 = d1[3];
+      const Scalar r = Scalar(1) / w;
+      const Scalar r2 = r * r;
+      c1 = Vec3<Scalar>((w * d1[0] - w1 * v[0]) * r2, (w * d1[1] - w1 * v[1]) * r2, (w * d1[2] - w1 * v[2]) * r2);
+    }
+    return sqrt(dot(c1, c1));
+  }
+
   template <int P, bool Rational>
   Derivatives<2, Scalar> evaluate(const Scalar& u, std::size_t span) const noexcept {
     const int p = P > 0 ? P : degree_;
