@@ -21,7 +21,7 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
                   &L.rho_c, &L.min_feed, &L.u_end, &L.end_snap, &L.out_u_start, &L.out_feed, &L.span_origin, &L.span_end,
                   &L.span_stationary})
     sized(*v);
-  for (auto* v : {&L.span, &L.active, &L.degree, &L.last_span, &L.knot_offset, &L.coeff_offset, &L.slot_base, &L.rational, &L.out_status,
+  for (auto* v : {&L.span, &L.active, &L.knot_offset, &L.coeff_offset, &L.slot_base, &L.rational, &L.out_status,
                   &L.out_flags, &L.needs_scalar})
     sized(*v);
   for (std::size_t i = 0; i < L.count; ++i) {
@@ -36,9 +36,7 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
     L.min_feed[i] = scalar.rule().min_feed;
     L.u_end[i] = curve.u_end();
     L.end_snap[i] = scalar.end_snap();
-    L.degree[i] = curve.degree();
     L.rational[i] = scalar.polynomials().rational() ? 1 : 0;
-    L.last_span[i] = static_cast<std::int64_t>(curve.n());
     L.knot_offset[i] = static_cast<std::int64_t>(L.knots.size());
     for (std::size_t k = 0; k < curve.knots().size(); ++k) {
       L.knots.push_back(curve.knots()[k]);
@@ -54,7 +52,6 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
           L.coeffs.push_back(present ? scalar.polynomials().coefficient(s, static_cast<int>(k))[c] : 0.0);
       }
     }
-    // Origins share the coefficient offset's span numbering: one per span.
   }
   // Origins: one per span, at coeff_offset / (4 * stride) in span units.
   L.origins.assign(L.coeffs.size() / (4 * L.stride), 0.0);

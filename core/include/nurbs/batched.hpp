@@ -5,10 +5,10 @@
 // lane. The lane count B is the vector width of the target picked at start-up by Google
 // Highway's runtime dispatch (AVX-512: 8 doubles, AVX2: 4, SSE4/NEON: 2).
 //
-// The common period runs in SIMD: span walk, Horner on gathered span coefficients, the
+// The common period runs in SIMD: Horner on the lane's cached span coefficients, the
 // quotient rule, the local geometry, the feed and the update, written to match the scalar
 // code operation for operation. A lane whose period needs a safeguard (degenerate speed,
-// feed floor, stationary span, a long span walk) or reaches the end of its curve is handed,
+// feed floor, stationary span), crosses a knot or reaches the end of its curve is handed,
 // for that period, to a scalar BasicInterpolator holding the same state, so the two can
 // never diverge in those cases either.
 
@@ -36,7 +36,7 @@ struct BatchedLanes {
   std::vector<std::int64_t> active;  // 1 until the lane's last period (0 for padding)
   // Constants of each lane.
   std::vector<double> feed, period, rho_c, min_feed, u_end, end_snap;
-  std::vector<std::int64_t> degree, last_span, knot_offset, coeff_offset;
+  std::vector<std::int64_t> knot_offset, coeff_offset;
   std::vector<std::int64_t> slot_base;  // (this lane's first span slot) - degree: slot = slot_base + span
   std::vector<std::int64_t> rational;  // 0: all weights 1 (the scalar code then skips the quotient rule)
   // All lanes' data, flat: knots; stationary flags per span (1.0 / 0.0, indexed like the
