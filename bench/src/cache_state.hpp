@@ -56,4 +56,10 @@ class Polluter {
   volatile std::uint8_t sink_ = 0;
 };
 
+/// The one polluter of the process, made on first use (only polluted benchmarks pay for it).
+inline Polluter& shared_polluter() {
+  static Polluter polluter;
+  return polluter;
+}
+
 }  // namespace bench

@@ -75,9 +75,9 @@ void export_counters(benchmark::State& st, bench::LatencyRecorder& rec, std::siz
 template <class Step, class Flush>
 void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& flush) {
   bench::LatencyRecorder rec;
-  bench::Polluter* polluter = nullptr;
-  static bench::Polluter shared_polluter;
-  if (cache == CacheState::kPolluted) polluter = &shared_polluter;
+  // Made before the allocation count starts, and only for the polluted state: the time_periods
+  // instantiations (one per benchmark lambda) share one 32 MiB buffer.
+  bench::Polluter* polluter = cache == CacheState::kPolluted ? &bench::shared_polluter() : nullptr;
   const int batch = cache == CacheState::kWarm ? kWarmBatch : 1;
   const double overhead = bench::clock_overhead_ns();
   std::size_t periods = 0;
