@@ -41,23 +41,16 @@ void StepKernel(BatchedLanes& L) {
   for (std::size_t i = 0; i < L.count; i += N) {
     const auto active = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.active[i]), izero));
     const V u = hn::LoadU(d, &L.u[i]);
-    const V c1x = hn::LoadU(d, &L.c1x[i]), c1y = hn::LoadU(d, &L.c1y[i]), c1z = hn::LoadU(d, &L.c1z[i]);
     const V c2x = hn::LoadU(d, &L.c2x[i]), c2y = hn::LoadU(d, &L.c2y[i]), c2z = hn::LoadU(d, &L.c2z[i]);
     const V feed_c = hn::LoadU(d, &L.feed[i]), T = hn::LoadU(d, &L.period[i]), rho_c = hn::LoadU(d, &L.rho_c[i]);
 
     // A stationary span at u_k is the scalar code's business (it skips it).
     auto slow = hn::Or(hn::Gt(hn::LoadU(d, &L.span_stationary[i]), zero), hn::Not(active));
 
-    // local_geometry (parameter_update.hpp).
-    const V speed2 = hn::Add(hn::Add(hn::Mul(c1x, c1x), hn::Mul(c1y, c1y)), hn::Mul(c1z, c1z));
-    const V speed = hn::Sqrt(speed2);
-    const V inv2 = hn::IfThenElseZero(hn::Gt(speed2, zero), hn::Div(one, speed2));
-    const V inv = hn::Mul(speed, inv2);
-    const V tang = hn::Add(hn::Add(hn::Mul(c1x, c2x), hn::Mul(c1y, c2y)), hn::Mul(c1z, c2z));
-    const V bx = hn::Sub(hn::Mul(c1y, c2z), hn::Mul(c1z, c2y));
-    const V by = hn::Sub(hn::Mul(c1z, c2x), hn::Mul(c1x, c2z));
-    const V bz = hn::Sub(hn::Mul(c1x, c2y), hn::Mul(c1y, c2x));
-    const V bend2 = hn::Add(hn::Add(hn::Mul(bx, bx), hn::Mul(by, by)), hn::Mul(bz, bz));
+    // The local geometry at u_k, made by the previous period (local_geometry.hpp).
+    const V speed2 = hn::LoadU(d, &L.g_speed2[i]), speed = hn::LoadU(d, &L.g_speed[i]);
+    const V inv = hn::LoadU(d, &L.g_inv_speed[i]), inv2 = hn::LoadU(d, &L.g_inv_speed2[i]);
+    const V tang = hn::LoadU(d, &L.g_tangential[i]), bend2 = hn::LoadU(d, &L.g_bend2[i]);
 
     // chord_limited_feed (eq. 15-17); its rho only where bend2 > 0, as in the scalar code.
     const auto reduce = hn::Lt(hn::Mul(hn::Mul(speed2, speed2), speed2), hn::Mul(hn::Mul(rho_c, rho_c), bend2));
@@ -90,13 +83,22 @@ void StepKernel(BatchedLanes& L) {
     auto coeff = [&](std::int64_t k, int c) {
       return hn::LoadU(d, &L.span_coef[static_cast<std::size_t>(k * 4 + c) * L.count + i]);
     };
+    // The first two steps peeled, as in SpanPolynomials::evaluate.
     V v[4], d1[4], d2[4];
     for (int c = 0; c < 4; ++c) {
       v[c] = coeff(terms - 1, c);
-      d1[c] = zero;
+      d1[c] = v[c];
       d2[c] = zero;
+      v[c] = hn::Add(hn::Mul(v[c], t), coeff(terms - 2, c));
     }
-    for (std::int64_t k = terms - 2; k >= 0; --k) {
+    if (terms >= 3) {
+      for (int c = 0; c < 4; ++c) {
+        d2[c] = d1[c];
+        d1[c] = hn::Add(hn::Mul(d1[c], t), v[c]);
+        v[c] = hn::Add(hn::Mul(v[c], t), coeff(terms - 3, c));
+      }
+    }
+    for (std::int64_t k = terms - 4; k >= 0; --k) {
       for (int c = 0; c < 4; ++c) {
         d2[c] = hn::Add(hn::Mul(d2[c], t), d1[c]);
         d1[c] = hn::Add(hn::Mul(d1[c], t), v[c]);
@@ -111,20 +113,52 @@ void StepKernel(BatchedLanes& L) {
     const V r2 = hn::Mul(r, r);
     const V r3 = hn::Mul(r2, r);
     const V ww = hn::Mul(w, w), ww2 = hn::Mul(w, w2), w1x2 = hn::Mul(two, w1);
-    V C0[3], C1[3], C2[3];
+    V C0[3], C1[3], C2[3], n1[3], n2[3];
+    for (int c = 0; c < 3; ++c) n1[c] = hn::Sub(hn::Mul(w, d1[c]), hn::Mul(w1, v[c]));
+    for (int c = 0; c < 3; ++c) n2[c] = hn::Sub(hn::Sub(hn::Mul(ww, d2[c]), hn::Mul(w1x2, n1[c])), hn::Mul(ww2, v[c]));
     for (int c = 0; c < 3; ++c) {
-      const V n1 = hn::Sub(hn::Mul(w, d1[c]), hn::Mul(w1, v[c]));
       C0[c] = hn::IfThenElse(rational, hn::Mul(v[c], r), v[c]);
-      C1[c] = hn::IfThenElse(rational, hn::Mul(n1, r2), d1[c]);
-      C2[c] = hn::IfThenElse(rational,
-                             hn::Mul(hn::Sub(hn::Sub(hn::Mul(ww, d2[c]), hn::Mul(w1x2, n1)), hn::Mul(ww2, v[c])), r3),
-                             d2[c]);
+      C1[c] = hn::IfThenElse(rational, hn::Mul(n1[c], r2), d1[c]);
+      C2[c] = hn::IfThenElse(rational, hn::Mul(n2[c], r3), d2[c]);
+    }
+
+    // The next local geometry: local_geometry_homogeneous on rational lanes,
+    // local_geometry on the others (local_geometry.hpp, same operation order).
+    auto dot3 = [](const V* a, const V* b) {
+      return hn::Add(hn::Add(hn::Mul(a[0], b[0]), hn::Mul(a[1], b[1])), hn::Mul(a[2], b[2]));
+    };
+    auto cross3 = [](const V* a, const V* b, V* out) {
+      out[0] = hn::Sub(hn::Mul(a[1], b[2]), hn::Mul(a[2], b[1]));
+      out[1] = hn::Sub(hn::Mul(a[2], b[0]), hn::Mul(a[0], b[2]));
+      out[2] = hn::Sub(hn::Mul(a[0], b[1]), hn::Mul(a[1], b[0]));
+    };
+    V G[6];  // speed2, speed, inv_speed, inv_speed2, tangential, bend2
+    {
+      const V q = dot3(n1, n1);
+      const V root = hn::Sqrt(q);
+      const V inv_q = hn::IfThenElseZero(hn::Gt(q, zero), hn::Div(one, q));
+      const V r4 = hn::Mul(r2, r2);
+      const V r5 = hn::Mul(r4, r);
+      V b[3];
+      cross3(n1, n2, b);
+      for (auto& bc : b) bc = hn::Mul(bc, r5);
+      const V hg[6] = {hn::Mul(q, r4), hn::Mul(root, r2), hn::Mul(root, hn::Mul(ww, inv_q)),
+                       hn::Mul(hn::Mul(ww, ww), inv_q), hn::Mul(dot3(n1, n2), r5), dot3(b, b)};
+      const V s2 = dot3(C1, C1);
+      const V sp = hn::Sqrt(s2);
+      const V i2 = hn::IfThenElseZero(hn::Gt(s2, zero), hn::Div(one, s2));
+      cross3(C1, C2, b);
+      const V cg[6] = {s2, sp, hn::Mul(sp, i2), i2, dot3(C1, C2), dot3(b, b)};
+      for (int k = 0; k < 6; ++k) G[k] = hn::IfThenElse(rational, hg[k], cg[k]);
     }
 
     // Fast lanes take the new state; the others keep theirs for the scalar code.
     double* const c0p[3] = {&L.c0x[i], &L.c0y[i], &L.c0z[i]};
     double* const c1p[3] = {&L.c1x[i], &L.c1y[i], &L.c1z[i]};
     double* const c2p[3] = {&L.c2x[i], &L.c2y[i], &L.c2z[i]};
+    double* const gp[6] = {&L.g_speed2[i], &L.g_speed[i], &L.g_inv_speed[i], &L.g_inv_speed2[i], &L.g_tangential[i],
+                           &L.g_bend2[i]};
+    for (int k = 0; k < 6; ++k) hn::StoreU(hn::IfThenElse(fast, G[k], hn::LoadU(d, gp[k])), d, gp[k]);
     for (int c = 0; c < 3; ++c) {
       hn::StoreU(hn::IfThenElse(fast, C0[c], hn::LoadU(d, c0p[c])), d, c0p[c]);
       hn::StoreU(hn::IfThenElse(fast, C1[c], hn::LoadU(d, c1p[c])), d, c1p[c]);

@@ -53,7 +53,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     rule_.reset();
     u_ = curve_->u_begin();
     span_ = find_span(curve_->knots(), curve_->degree(), u_);
-    d_ = derivatives_in_span<2>(*curve_, u_, span_);
+    set_point(derivatives_in_span<2>(*curve_, u_, span_));
     finished_ = false;
   }
 
@@ -62,13 +62,13 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     out.u_start = u_;
     if (finished_) {
       out.u_end = u_;
-      out.position = d_[0];
+      out.position = at_.d[0];
       out.status = StepStatus::kFinished;
       return out;
     }
     std::uint32_t flags = kFlagNone;
     skip_stationary_spans(flags);
-    const LocalGeometry<Scalar> g = local_geometry(d_);
+    const LocalGeometry<Scalar> g = at_.g;
     Scalar feed = rule_.feed(g, settings_, flags);
     Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
     // A period shaped by a safeguard keeps its safeguarded step: Newton on the arc length
@@ -93,13 +93,18 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       out.status = StepStatus::kLast;
     }
     span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
-    // Ordinary periods evaluate the span polynomials (Horner); the last one evaluates by
-    // A2.3 so it lands on exactly the C(u_end) that nurbs::point gives.
-    d_ = finished_ ? derivatives_in_span<2>(*curve_, u_next, span_) : polynomials_.derivatives(u_next, span_);
+    // Ordinary periods evaluate the span polynomials (Horner) and the next period's
+    // geometry with them; the last one evaluates by A2.3 so it lands on exactly the
+    // C(u_end) that nurbs::point gives.
+    if (finished_) {
+      set_point(derivatives_in_span<2>(*curve_, u_next, span_));
+    } else {
+      polynomials_.point(u_next, span_, at_);
+    }
     u_ = u_next;
 
     out.u_end = u_next;
-    out.position = d_[0];
+    out.position = at_.d[0];
     out.feed = feed;
     out.flags = flags;
     return out;
@@ -121,14 +126,16 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   struct State {
     Scalar u;
     std::size_t span;
-    Derivatives<2, Scalar> d;
+    Derivatives<2, Scalar> d;  ///< C, C', C'' at u
+    LocalGeometry<Scalar> g;   ///< their local geometry, as the next period reads it
     bool finished;
   };
-  State state() const noexcept { return {u_, span_, d_, finished_}; }
+  State state() const noexcept { return {u_, span_, at_.d, at_.g, finished_}; }
   void set_state(const State& s) noexcept {
     u_ = s.u;
     span_ = s.span;
-    d_ = s.d;
+    at_.d = s.d;
+    at_.g = s.g;
     finished_ = s.finished;
   }
   const Scalar& end_snap() const noexcept { return end_snap_; }
@@ -152,7 +159,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     using std::sqrt;
     const Scalar arc = feed * settings_.period;
     const bool usable = isfinite(du) && du > Scalar(0);
-    const Scalar accel2 = dot(d_[2], d_[2]);
+    const Scalar accel2 = dot(at_.d[2], at_.d[2]);
     // du > sqrt(2 arc / |C''|)  <=>  du^4 |C''|^2 > 4 arc^2: no root on ordinary periods.
     const Scalar du2 = du * du;
     if (usable && !(du2 * du2 * accel2 > Scalar(4) * arc * arc)) return du;
@@ -217,9 +224,15 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     while (span_ < curve_->n() && stationary_span_[span_]) {
       u_ = U[span_ + 1];
       span_ = find_span(U, curve_->degree(), u_, span_);
-      d_ = derivatives_in_span<2>(*curve_, u_, span_);
+      set_point(derivatives_in_span<2>(*curve_, u_, span_));
       flags |= kFlagSkippedStationarySpan;
     }
+  }
+
+  /// The state's C, C', C'' from an evaluator other than the span polynomials.
+  void set_point(const Derivatives<2, Scalar>& d) noexcept {
+    at_.d = d;
+    at_.g = local_geometry(d);
   }
 
   /// stationary_span_[i]: span i has all p+1 control points equal, so C is constant on it.
@@ -244,7 +257,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   Scalar end_snap_{0};
   Scalar u_{0};
   std::size_t span_{0};
-  Derivatives<2, Scalar> d_;
+  SpanPoint<Scalar> at_;  ///< C, C', C'' at u_ and their local geometry
   bool finished_{false};
   std::vector<unsigned char> stationary_span_;
 };

@@ -5,9 +5,9 @@
 // lane. The lane count B is the vector width of the target picked at start-up by Google
 // Highway's runtime dispatch (AVX-512: 8 doubles, AVX2: 4, SSE4/NEON: 2).
 //
-// The common period runs in SIMD: Horner on the lane's cached span coefficients, the
-// quotient rule, the local geometry, the feed and the update, written to match the scalar
-// code operation for operation. A lane whose period needs a safeguard (degenerate speed,
+// The common period runs in SIMD: the feed and the update from the lane's local geometry,
+// Horner on the lane's cached span coefficients, the quotient rule and the next local
+// geometry, written to match the scalar code operation for operation. A lane whose period needs a safeguard (degenerate speed,
 // feed floor, stationary span), crosses a knot or reaches the end of its curve is handed,
 // for that period, to a scalar BasicInterpolator holding the same state, so the two can
 // never diverge in those cases either.
@@ -33,6 +33,8 @@ struct BatchedLanes {
   std::vector<double> u;
   std::vector<std::int64_t> span;
   std::vector<double> c0x, c0y, c0z, c1x, c1y, c1z, c2x, c2y, c2z;  // C, C', C'' at u
+  // Their LocalGeometry (local_geometry.hpp), as the scalar code keeps it.
+  std::vector<double> g_speed2, g_speed, g_inv_speed, g_inv_speed2, g_tangential, g_bend2;
   std::vector<std::int64_t> active;  // 1 until the lane's last period (0 for padding)
   // Constants of each lane.
   std::vector<double> feed, period, rho_c, min_feed, u_end, end_snap;

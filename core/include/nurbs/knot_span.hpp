@@ -24,10 +24,9 @@ std::size_t find_span(const std::vector<Scalar>& U, int degree, const Scalar& u)
   return low;
 }
 
-/// As find_span, starting from the span hint of the previous call.
+/// As find_span, walking forward from the span hint of the previous call.
 template <class Scalar>
-std::size_t find_span(const std::vector<Scalar>& U, int degree, const Scalar& u,
-                      std::size_t hint) noexcept {
+std::size_t find_span_from(const std::vector<Scalar>& U, int degree, const Scalar& u, std::size_t hint) noexcept {
   const std::size_t p = static_cast<std::size_t>(degree);
   const std::size_t n = U.size() - p - 2;
   if (hint < p || hint > n) return find_span(U, degree, u);
@@ -38,6 +37,16 @@ std::size_t find_span(const std::vector<Scalar>& U, int degree, const Scalar& u,
     ++hint;
   }
   return find_span(U, degree, u);
+}
+
+/// As find_span, starting from the span hint of the previous call. The test that u is
+/// still in the hinted span (nearly every period) is inline; the walk is not.
+template <class Scalar>
+inline std::size_t find_span(const std::vector<Scalar>& U, int degree, const Scalar& u, std::size_t hint) noexcept {
+  if (hint + 1 < U.size() - static_cast<std::size_t>(degree) && hint >= static_cast<std::size_t>(degree) &&
+      !(u < U[hint]) && u < U[hint + 1])
+    return hint;
+  return find_span_from(U, degree, u, hint);
 }
 
 }  // namespace nurbs

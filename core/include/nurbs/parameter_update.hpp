@@ -6,38 +6,9 @@
 #include <limits>
 
 #include "nurbs/evaluate.hpp"
-#include "nurbs/vec3.hpp"
+#include "nurbs/local_geometry.hpp"
 
 namespace nurbs {
-
-/// What the update formulas need from C'(u_k) and C''(u_k), computed once per period with
-/// one square root and one division, side by side (the period's dependency chain runs
-/// through them).
-template <class Scalar>
-struct LocalGeometry {
-  Scalar speed2{0};     ///< |C'|^2, (mm/u)^2
-  Scalar speed{0};      ///< |C'|, mm/u
-  Scalar inv_speed{0};  ///< 1 / |C'|, 0 where |C'| = 0
-  Scalar inv_speed2{0}; ///< 1 / |C'|^2, 0 where |C'| = 0
-  Scalar tangential{0}; ///< <C', C''>, mm^2/u^3
-  Scalar bend2{0};      ///< |C' x C''|^2, mm^4/u^6
-};
-
-template <class Scalar>
-LocalGeometry<Scalar> local_geometry(const Derivatives<2, Scalar>& d) {
-  using std::sqrt;
-  LocalGeometry<Scalar> g;
-  g.speed2 = dot(d[1], d[1]);
-  // 1/|C'| as |C'| / |C'|^2: the root and the division run side by side instead of one
-  // after the other, and 1/|C'|^2 serves eq. 10's second term directly.
-  g.speed = sqrt(g.speed2);
-  g.inv_speed2 = g.speed2 > Scalar(0) ? Scalar(1) / g.speed2 : Scalar(0);
-  g.inv_speed = g.speed * g.inv_speed2;
-  g.tangential = dot(d[1], d[2]);
-  const Vec3<Scalar> b = cross(d[1], d[2]);
-  g.bend2 = dot(b, b);
-  return g;
-}
 
 /// First-order parameter increment, du = V T / |C'(u_k)| (first term of eq. 10; eq. 7).
 /// Returns 0 where |C'| = 0 (the caller's degenerate-speed rule takes over).

@@ -17,9 +17,17 @@
 
 #include "nurbs/basis_functions.hpp"
 #include "nurbs/evaluate.hpp"
+#include "nurbs/local_geometry.hpp"
 #include "nurbs/nurbs_curve.hpp"
 
 namespace nurbs {
+
+/// C, C', C'' at one u and the local geometry the next period's update reads.
+template <class Scalar>
+struct SpanPoint {
+  Derivatives<2, Scalar> d;
+  LocalGeometry<Scalar> g;
+};
 
 template <class Scalar>
 class SpanPolynomials {
@@ -75,7 +83,18 @@ class SpanPolynomials {
 
   /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
   Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
-    return rational_ ? by_degree<true>(u, span) : by_degree<false>(u, span);
+    SpanPoint<Scalar> out;
+    if (rational_) by_degree<true, false>(u, span, out);
+    else by_degree<false, false>(u, span, out);
+    return out.d;
+  }
+
+  /// The same C, C', C'' and their local geometry, computed from the homogeneous
+  /// derivatives on a rational curve (local_geometry_homogeneous: the next u does not wait
+  /// for 1/w), written in place. What the period step calls.
+  void point(const Scalar& u, std::size_t span, SpanPoint<Scalar>& out) const noexcept {
+    if (rational_) by_degree<true, true>(u, span, out);
+    else by_degree<false, true>(u, span, out);
   }
 
   /// |C'(u)| alone, mm/u, for quadrature: the same operations as derivatives() for C',
@@ -95,21 +114,21 @@ class SpanPolynomials {
   bool rational() const noexcept { return rational_; }
 
  private:
-  template <bool Rational>
-  Derivatives<2, Scalar> by_degree(const Scalar& u, std::size_t span) const noexcept {
+  template <bool Rational, bool Geometry>
+  void by_degree(const Scalar& u, std::size_t span, SpanPoint<Scalar>& out) const noexcept {
     switch (degree_) {
-      case 1: return evaluate<1, Rational>(u, span);
-      case 2: return evaluate<2, Rational>(u, span);
-      case 3: return evaluate<3, Rational>(u, span);
-      case 4: return evaluate<4, Rational>(u, span);
-      case 5: return evaluate<5, Rational>(u, span);
-      default: return evaluate<0, Rational>(u, span);  // 0: the runtime-degree loop
+      case 1: return evaluate<1, Rational, Geometry>(u, span, out);
+      case 2: return evaluate<2, Rational, Geometry>(u, span, out);
+      case 3: return evaluate<3, Rational, Geometry>(u, span, out);
+      case 4: return evaluate<4, Rational, Geometry>(u, span, out);
+      case 5: return evaluate<5, Rational, Geometry>(u, span, out);
+      default: return evaluate<0, Rational, Geometry>(u, span, out);  // 0: the runtime-degree loop
     }
   }
 
   using Homogeneous = std::array<Scalar, 4>;  // (w x, w y, w z, w) coefficient
 
-  /// Horner for value, first and second derivative (P = 0: runtime degree).
+  /// Horner for value and first derivative, then |C'| (P = 0: runtime degree).
   template <int P>
   Scalar speed_of(const Scalar& u, std::size_t span) const noexcept {
     using std::sqrt;
@@ -117,8 +136,10 @@ class SpanPolynomials {
     const std::size_t stride = static_cast<std::size_t>(p) + 1;
     const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
     const Scalar t = u - origins_[span - first_span_];
-    std::array<Scalar, 4> v = a[p], d1{};
-    for (int k = p - 1; k >= 0; --k) {
+    // First Horner step peeled as in evaluate(): C' starts at a_p.
+    std::array<Scalar, 4> v = a[p], d1 = a[p];
+    for (int c = 0; c < 4; ++c) v[c] = v[c] * t + a[p - 1][c];
+    for (int k = p - 2; k >= 0; --k) {
       for (int c = 0; c < 4; ++c) {
         d1[c] = d1[c] * t + v[c];
         v[c] = v[c] * t + a[k][c];
@@ -134,14 +155,26 @@ class SpanPolynomials {
     return sqrt(dot(c1, c1));
   }
 
-  template <int P, bool Rational>
-  Derivatives<2, Scalar> evaluate(const Scalar& u, std::size_t span) const noexcept {
+  /// Horner for value, first and second derivative (P = 0: runtime degree); with Geometry,
+  /// also the local geometry of the result.
+  template <int P, bool Rational, bool Geometry>
+  void evaluate(const Scalar& u, std::size_t span, SpanPoint<Scalar>& out) const noexcept {
     const int p = P > 0 ? P : degree_;
     const std::size_t stride = static_cast<std::size_t>(p) + 1;
     const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
     const Scalar t = u - origins_[span - first_span_];
-    std::array<Scalar, 4> v = a[p], d1{}, d2{};
-    for (int k = p - 1; k >= 0; --k) {
+    // The first two Horner steps peeled: they would multiply the zero start of the C' and
+    // C''/2 chains by t (with IEEE semantics the compiler may not drop 0 * t itself).
+    std::array<Scalar, 4> v = a[p], d1 = a[p], d2{};
+    for (int c = 0; c < 4; ++c) v[c] = v[c] * t + a[p - 1][c];
+    if (p >= 2) {
+      d2 = d1;
+      for (int c = 0; c < 4; ++c) {
+        d1[c] = d1[c] * t + v[c];
+        v[c] = v[c] * t + a[p - 2][c];
+      }
+    }
+    for (int k = p - 3; k >= 0; --k) {
       for (int c = 0; c < 4; ++c) {
         d2[c] = d2[c] * t + d1[c];
         d1[c] = d1[c] * t + v[c];
@@ -150,8 +183,11 @@ class SpanPolynomials {
     }
     // Horner's second chain accumulates C''/2.
     for (int c = 0; c < 4; ++c) d2[c] *= Scalar(2);
+    Derivatives<2, Scalar>& C = out.d;
     if constexpr (!Rational) {  // w = 1: the homogeneous curve is the curve
-      return {Vec3<Scalar>(v[0], v[1], v[2]), Vec3<Scalar>(d1[0], d1[1], d1[2]), Vec3<Scalar>(d2[0], d2[1], d2[2])};
+      C = {Vec3<Scalar>(v[0], v[1], v[2]), Vec3<Scalar>(d1[0], d1[1], d1[2]), Vec3<Scalar>(d2[0], d2[1], d2[2])};
+      if constexpr (Geometry) out.g = local_geometry(C);
+      return;
     }
     // Quotient rule, P&T eq. 4.8, arranged so that the reciprocal r = 1/w is not on the
     // path to C' (the path the next period's u waits for): with N1 = w A' - w' A,
@@ -163,14 +199,15 @@ class SpanPolynomials {
     const Scalar r2 = r * r;
     const Scalar r3 = r2 * r;
     const Scalar ww = w * w, ww2 = w * w2, w1x2 = Scalar(2) * w1;
-    Derivatives<2, Scalar> C;
-    Scalar n1[3];
+    Scalar n1[3], n2[3];
     for (int c = 0; c < 3; ++c) n1[c] = w * d1[c] - w1 * v[c];
+    for (int c = 0; c < 3; ++c) n2[c] = ww * d2[c] - w1x2 * n1[c] - ww2 * v[c];
     C[0] = Vec3<Scalar>(v[0] * r, v[1] * r, v[2] * r);
     C[1] = Vec3<Scalar>(n1[0] * r2, n1[1] * r2, n1[2] * r2);
-    C[2] = Vec3<Scalar>((ww * d2[0] - w1x2 * n1[0] - ww2 * v[0]) * r3, (ww * d2[1] - w1x2 * n1[1] - ww2 * v[1]) * r3,
-                        (ww * d2[2] - w1x2 * n1[2] - ww2 * v[2]) * r3);
-    return C;
+    C[2] = Vec3<Scalar>(n2[0] * r3, n2[1] * r3, n2[2] * r3);
+    if constexpr (Geometry) {
+      out.g = local_geometry_homogeneous(w, r, Vec3<Scalar>(n1[0], n1[1], n1[2]), Vec3<Scalar>(n2[0], n2[1], n2[2]));
+    }
   }
 
   int degree_;
