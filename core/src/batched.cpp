@@ -18,7 +18,7 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
   while ((std::size_t{1} << L.stride_shift) < 4 * L.stride) ++L.stride_shift;
   auto sized = [&](auto& v) { v.assign(L.count, {}); };
   for (auto* v : {&L.u, &L.c0x, &L.c0y, &L.c0z, &L.c1x, &L.c1y, &L.c1z, &L.c2x, &L.c2y, &L.c2z, &L.g_speed2, &L.g_speed,
-                  &L.g_inv_speed, &L.g_inv_speed2, &L.g_tangential, &L.g_bend2, &L.feed, &L.period,
+                  &L.g_inv_speed, &L.g_inv_speed2, &L.g_second_order, &L.g_bend, &L.feed, &L.period,
                   &L.rho_c, &L.min_feed, &L.u_end, &L.end_snap, &L.out_u_start, &L.out_feed, &L.span_origin, &L.span_end,
                   &L.span_stationary})
     sized(*v);
@@ -103,7 +103,7 @@ void BatchedChordLimited::store_lane(std::size_t i, const BasicInterpolator<doub
   L.c1x[i] = s.d[1].x, L.c1y[i] = s.d[1].y, L.c1z[i] = s.d[1].z;
   L.c2x[i] = s.d[2].x, L.c2y[i] = s.d[2].y, L.c2z[i] = s.d[2].z;
   L.g_speed2[i] = s.g.speed2, L.g_speed[i] = s.g.speed, L.g_inv_speed[i] = s.g.inv_speed;
-  L.g_inv_speed2[i] = s.g.inv_speed2, L.g_tangential[i] = s.g.tangential, L.g_bend2[i] = s.g.bend2;
+  L.g_inv_speed2[i] = s.g.inv_speed2, L.g_second_order[i] = s.g.second_order, L.g_bend[i] = s.g.bend;
   L.active[i] = s.finished ? 0 : 1;
 }
 
@@ -117,7 +117,7 @@ void BatchedChordLimited::step() noexcept {
     s.set_state({L.u[i], static_cast<std::size_t>(L.span[i]),
                  {Vec3<double>(L.c0x[i], L.c0y[i], L.c0z[i]), Vec3<double>(L.c1x[i], L.c1y[i], L.c1z[i]),
                   Vec3<double>(L.c2x[i], L.c2y[i], L.c2z[i])},
-                 {L.g_speed2[i], L.g_speed[i], L.g_inv_speed[i], L.g_inv_speed2[i], L.g_tangential[i], L.g_bend2[i]},
+                 {L.g_speed2[i], L.g_speed[i], L.g_inv_speed[i], L.g_inv_speed2[i], L.g_second_order[i], L.g_bend[i]},
                  false});
     const Period<double> p = s.step();
     store_lane(i, s.state());

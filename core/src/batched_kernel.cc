@@ -49,19 +49,17 @@ void StepKernel(BatchedLanes& L) {
 
     // The local geometry at u_k, made by the previous period (local_geometry.hpp).
     const V speed2 = hn::LoadU(d, &L.g_speed2[i]), speed = hn::LoadU(d, &L.g_speed[i]);
-    const V inv = hn::LoadU(d, &L.g_inv_speed[i]), inv2 = hn::LoadU(d, &L.g_inv_speed2[i]);
-    const V tang = hn::LoadU(d, &L.g_tangential[i]), bend2 = hn::LoadU(d, &L.g_bend2[i]);
+    const V inv = hn::LoadU(d, &L.g_inv_speed[i]);
+    const V second = hn::LoadU(d, &L.g_second_order[i]), bend = hn::LoadU(d, &L.g_bend[i]);
 
-    // chord_limited_feed (eq. 15-17); its rho only where bend2 > 0, as in the scalar code.
-    const auto reduce = hn::Lt(hn::Mul(hn::Mul(speed2, speed2), speed2), hn::Mul(hn::Mul(rho_c, rho_c), bend2));
-    const V rho = hn::Div(hn::Mul(speed2, speed), hn::Sqrt(bend2));
-    const V reduced = hn::IfThenElse(hn::Lt(rho, rho_c), hn::Mul(feed_c, hn::Sqrt(hn::Div(rho, rho_c))), feed_c);
-    const V feed = hn::IfThenElse(reduce, reduced, feed_c);
+    // chord_limited_feed (eq. 15-17), parameter_update.hpp.
+    const V speed3 = hn::Mul(speed2, speed), limit = hn::Mul(rho_c, bend);
+    const V feed = hn::IfThenElse(hn::Lt(speed3, limit), hn::Mul(feed_c, hn::Sqrt(hn::Div(speed3, limit))), feed_c);
     slow = hn::Or(slow, hn::Not(hn::Ge(feed, hn::LoadU(d, &L.min_feed[i]))));  // the floor: scalar
 
     // taylor2_increment (eq. 10) and the degenerate-speed test of safeguarded_increment.
     const V s = hn::Mul(feed, T);
-    const V du = hn::Sub(hn::Mul(s, inv), hn::Mul(hn::Mul(hn::Mul(hn::Mul(hn::Mul(s, s), tang), inv2), inv2), half));
+    const V du = hn::Sub(hn::Mul(s, inv), hn::Mul(hn::Mul(s, s), second));
     const auto usable = hn::And(hn::Lt(hn::Abs(du), inf), hn::Gt(du, zero));
     const V accel2 = hn::Add(hn::Add(hn::Mul(c2x, c2x), hn::Mul(c2y, c2y)), hn::Mul(c2z, c2z));
     const V du2 = hn::Mul(du, du);
@@ -106,9 +104,13 @@ void StepKernel(BatchedLanes& L) {
       }
     }
     for (int c = 0; c < 4; ++c) d2[c] = hn::Mul(d2[c], two);
-    // Quotient rule as in SpanPolynomials (rational lanes); w = 1 lanes take the plain values.
+    // Quotient rule as in SpanPolynomials. A lane of a non-rational curve runs it with
+    // w = 1, w' = w'' = 0 exactly (its w polynomial is 1 only up to rounding): then N1 = A',
+    // N2 = A'', r = 1, and every product below reproduces the scalar code's plain values and
+    // local_geometry() bit for bit, so one formula serves both kinds of lane.
     const auto rational = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.rational[i]), izero));
-    const V w = v[3], w1 = d1[3], w2 = d2[3];
+    const V w = hn::IfThenElse(rational, v[3], one);
+    const V w1 = hn::IfThenElseZero(rational, d1[3]), w2 = hn::IfThenElseZero(rational, d2[3]);
     const V r = hn::Div(one, w);
     const V r2 = hn::Mul(r, r);
     const V r3 = hn::Mul(r2, r);
@@ -117,13 +119,13 @@ void StepKernel(BatchedLanes& L) {
     for (int c = 0; c < 3; ++c) n1[c] = hn::Sub(hn::Mul(w, d1[c]), hn::Mul(w1, v[c]));
     for (int c = 0; c < 3; ++c) n2[c] = hn::Sub(hn::Sub(hn::Mul(ww, d2[c]), hn::Mul(w1x2, n1[c])), hn::Mul(ww2, v[c]));
     for (int c = 0; c < 3; ++c) {
-      C0[c] = hn::IfThenElse(rational, hn::Mul(v[c], r), v[c]);
-      C1[c] = hn::IfThenElse(rational, hn::Mul(n1[c], r2), d1[c]);
-      C2[c] = hn::IfThenElse(rational, hn::Mul(n2[c], r3), d2[c]);
+      C0[c] = hn::Mul(v[c], r);
+      C1[c] = hn::Mul(n1[c], r2);
+      C2[c] = hn::Mul(n2[c], r3);
     }
 
-    // The next local geometry: local_geometry_homogeneous on rational lanes,
-    // local_geometry on the others (local_geometry.hpp, same operation order).
+    // The next local geometry: local_geometry_homogeneous (local_geometry.hpp), same
+    // operation order.
     auto dot3 = [](const V* a, const V* b) {
       return hn::Add(hn::Add(hn::Mul(a[0], b[0]), hn::Mul(a[1], b[1])), hn::Mul(a[2], b[2]));
     };
@@ -132,7 +134,7 @@ void StepKernel(BatchedLanes& L) {
       out[1] = hn::Sub(hn::Mul(a[2], b[0]), hn::Mul(a[0], b[2]));
       out[2] = hn::Sub(hn::Mul(a[0], b[1]), hn::Mul(a[1], b[0]));
     };
-    V G[6];  // speed2, speed, inv_speed, inv_speed2, tangential, bend2
+    V G[6];  // speed2, speed, inv_speed, inv_speed2, second_order, bend
     {
       const V q = dot3(n1, n1);
       const V root = hn::Sqrt(q);
@@ -142,22 +144,20 @@ void StepKernel(BatchedLanes& L) {
       V b[3];
       cross3(n1, n2, b);
       for (auto& bc : b) bc = hn::Mul(bc, r5);
-      const V hg[6] = {hn::Mul(q, r4), hn::Mul(root, r2), hn::Mul(root, hn::Mul(ww, inv_q)),
-                       hn::Mul(hn::Mul(ww, ww), inv_q), hn::Mul(dot3(n1, n2), r5), dot3(b, b)};
-      const V s2 = dot3(C1, C1);
-      const V sp = hn::Sqrt(s2);
-      const V i2 = hn::IfThenElseZero(hn::Gt(s2, zero), hn::Div(one, s2));
-      cross3(C1, C2, b);
-      const V cg[6] = {s2, sp, hn::Mul(sp, i2), i2, dot3(C1, C2), dot3(b, b)};
-      for (int k = 0; k < 6; ++k) G[k] = hn::IfThenElse(rational, hg[k], cg[k]);
+      G[0] = hn::Mul(q, r4);
+      G[1] = hn::Mul(root, r2);
+      G[2] = hn::Mul(root, hn::Mul(ww, inv_q));
+      G[3] = hn::Mul(hn::Mul(ww, ww), inv_q);
+      G[4] = hn::Mul(hn::Mul(hn::Mul(hn::Mul(dot3(n1, n2), r5), G[3]), G[3]), half);
+      G[5] = hn::Sqrt(dot3(b, b));
     }
 
     // Fast lanes take the new state; the others keep theirs for the scalar code.
     double* const c0p[3] = {&L.c0x[i], &L.c0y[i], &L.c0z[i]};
     double* const c1p[3] = {&L.c1x[i], &L.c1y[i], &L.c1z[i]};
     double* const c2p[3] = {&L.c2x[i], &L.c2y[i], &L.c2z[i]};
-    double* const gp[6] = {&L.g_speed2[i], &L.g_speed[i], &L.g_inv_speed[i], &L.g_inv_speed2[i], &L.g_tangential[i],
-                           &L.g_bend2[i]};
+    double* const gp[6] = {&L.g_speed2[i], &L.g_speed[i], &L.g_inv_speed[i], &L.g_inv_speed2[i], &L.g_second_order[i],
+                           &L.g_bend[i]};
     for (int k = 0; k < 6; ++k) hn::StoreU(hn::IfThenElse(fast, G[k], hn::LoadU(d, gp[k])), d, gp[k]);
     for (int c = 0; c < 3; ++c) {
       hn::StoreU(hn::IfThenElse(fast, C0[c], hn::LoadU(d, c0p[c])), d, c0p[c]);

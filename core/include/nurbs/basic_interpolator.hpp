@@ -194,9 +194,9 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     auto curvature = [&](const Scalar& u) {
       const std::size_t s = find_span(U, curve_->degree(), u, span_);
       const LocalGeometry<Scalar> h = local_geometry(polynomials_.derivatives(u, s));
-      return h.speed2 > Scalar(0) ? sqrt(h.bend2) * h.inv_speed2 * h.inv_speed : Scalar(0);
+      return h.speed2 > Scalar(0) ? h.bend * h.inv_speed2 * h.inv_speed : Scalar(0);
     };
-    const Scalar kappa_k = g.speed2 > Scalar(0) ? sqrt(g.bend2) * g.inv_speed2 * g.inv_speed : Scalar(0);
+    const Scalar kappa_k = g.speed2 > Scalar(0) ? g.bend * g.inv_speed2 * g.inv_speed : Scalar(0);
     const Scalar e = settings_.chord_tolerance, T = settings_.period;
     for (int round = 0; round < kLookaheadRounds; ++round) {
       const Scalar u_end = curve_->u_end();

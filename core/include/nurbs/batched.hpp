@@ -34,7 +34,7 @@ struct BatchedLanes {
   std::vector<std::int64_t> span;
   std::vector<double> c0x, c0y, c0z, c1x, c1y, c1z, c2x, c2y, c2z;  // C, C', C'' at u
   // Their LocalGeometry (local_geometry.hpp), as the scalar code keeps it.
-  std::vector<double> g_speed2, g_speed, g_inv_speed, g_inv_speed2, g_tangential, g_bend2;
+  std::vector<double> g_speed2, g_speed, g_inv_speed, g_inv_speed2, g_second_order, g_bend;
   std::vector<std::int64_t> active;  // 1 until the lane's last period (0 for padding)
   // Constants of each lane.
   std::vector<double> feed, period, rho_c, min_feed, u_end, end_snap;

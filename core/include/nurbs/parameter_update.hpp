@@ -23,7 +23,7 @@ template <class Scalar>
 Scalar taylor2_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& period) {
   const Scalar s = feed * period;  // V T, the arc the period should cover (mm)
   // "* 0.5" is exactly "/ 2" in binary floating point, at a multiply's latency, not a divide's.
-  return s * g.inv_speed - s * s * g.tangential * g.inv_speed2 * g.inv_speed2 * Scalar(0.5);
+  return s * g.inv_speed - s * s * g.second_order;
 }
 
 /// Radius of curvature, eq. 15: rho = |C'|^3 / |C' x C''| (mm). Infinite on a straight
@@ -31,8 +31,8 @@ Scalar taylor2_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, con
 template <class Scalar>
 Scalar curvature_radius(const LocalGeometry<Scalar>& g) {
   using std::sqrt;
-  if (!(g.bend2 > Scalar(0))) return g.speed > Scalar(0) ? std::numeric_limits<Scalar>::infinity() : Scalar(0);
-  return g.speed2 * g.speed / sqrt(g.bend2);
+  if (!(g.bend > Scalar(0))) return g.speed > Scalar(0) ? std::numeric_limits<Scalar>::infinity() : Scalar(0);
+  return g.speed2 * g.speed / g.bend;
 }
 
 /// Critical radius of eq. 16: rho_c = V_c^2 T^2 / (8 e_max) (mm).
@@ -50,12 +50,17 @@ Scalar chord_limited_feed(const Scalar& rho, const Scalar& commanded_feed, const
   return commanded_feed * sqrt(rho / rho_c);
 }
 
-/// The same from the local geometry: the test rho >= rho_c is made on squares
-/// (|C'|^6 >= rho_c^2 |C' x C''|^2), so an unreduced period takes no square root for it.
+/// The same from the local geometry, with rho = |C'|^3 / |C' x C''| (eq. 15) written into
+/// the quotient: rho < rho_c is tested as |C'|^3 < rho_c |C' x C''| (no division for an
+/// unreduced period), and a reduced period waits for one division and one root,
+/// V_c sqrt(|C'|^3 / (rho_c |C' x C''|)), instead of two divisions and a root.
 template <class Scalar>
 Scalar chord_limited_feed(const LocalGeometry<Scalar>& g, const Scalar& commanded_feed, const Scalar& rho_c) {
-  if (!(g.speed2 * g.speed2 * g.speed2 < rho_c * rho_c * g.bend2)) return commanded_feed;
-  return chord_limited_feed(curvature_radius(g), commanded_feed, rho_c);
+  using std::sqrt;
+  const Scalar speed3 = g.speed2 * g.speed;
+  const Scalar limit = rho_c * g.bend;
+  if (!(speed3 < limit)) return commanded_feed;
+  return commanded_feed * sqrt(speed3 / limit);
 }
 
 // Convenience overloads on the derivatives themselves (tests, peers).
