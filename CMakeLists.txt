@@ -21,6 +21,14 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # (AVX2, AVX-512, aarch64) has FMA, so the SIMD lanes equal the scalar code and the
 # accuracy baselines hold on every architecture.
 add_compile_options(-ffp-contract=off)
+# GCC's straight-line vectorizer packs pairs of the evaluation's independent components
+# (x, y) (z, w) into SSE registers and unpacks them for the scalar geometry that follows;
+# on the period's dependency chain the shuffles cost more than the packed arithmetic
+# saves (paper curve 27 -> 25 ns per period, nurbs-bench). Code that embeds core/ in its
+# own build gets the same timings with the same flag.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-tree-slp-vectorize)
+endif()
 
 # Every dependency is REQUIRED: a missing one fails the configure step, naming the package
 # (ci/install-deps installs them all).

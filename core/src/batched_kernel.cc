@@ -15,6 +15,7 @@
 
 #include "nurbs/basic_interpolator.hpp"
 #include "nurbs/batched.hpp"
+#include "nurbs/estrin.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace nurbs {
@@ -23,7 +24,37 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 std::size_t LaneWidth() { return hn::Lanes(hn::ScalableTag<double>()); }
 
-void StepKernel(BatchedLanes& L) {
+// estrin.hpp's tree on vectors, terms [First, First + N) of c, powers[j] = x^(2^j).
+template <int First, int N, class V>
+HWY_INLINE V EstrinTree(const V* c, const V* powers) {
+  if constexpr (N == 1) {
+    return c[First];
+  } else {
+    constexpr int m = detail::estrin_split(N);
+    return hn::Add(EstrinTree<First, m>(c, powers), hn::Mul(EstrinTree<First + m, N - m>(c, powers), powers[detail::log2_of(m)]));
+  }
+}
+
+// n terms (n = MaxTerms, MaxTerms - 1 or MaxTerms - 2: the polynomial and its derivatives)
+// with the tree unrolled for each.
+template <std::int64_t MaxTerms, class V>
+HWY_INLINE V EstrinFixed(const V* c, std::int64_t n, V x) {
+  const V x2 = hn::Mul(x, x), x4 = hn::Mul(x2, x2), x8 = hn::Mul(x4, x4);
+  const V powers[4] = {x, x2, x4, x8};
+  if (n == MaxTerms) return EstrinTree<0, static_cast<int>(MaxTerms)>(c, powers);
+  if constexpr (MaxTerms > 1) {
+    if (n == MaxTerms - 1) return EstrinTree<0, static_cast<int>(MaxTerms - 1)>(c, powers);
+  }
+  if constexpr (MaxTerms > 2) {
+    if (n == MaxTerms - 2) return EstrinTree<0, static_cast<int>(MaxTerms - 2)>(c, powers);
+  }
+  return hn::Zero(hn::DFromV<V>());
+}
+
+// Terms > 0: the polynomial length fixed at compile time (the loops below unroll and the
+// coefficient arrays stay in registers); 0: read from L (degrees above 5).
+template <std::int64_t Terms>
+void StepKernelFor(BatchedLanes& L) {
   const hn::ScalableTag<double> d;
   const hn::RebindToSigned<decltype(d)> di;
   using V = hn::Vec<decltype(d)>;
@@ -36,7 +67,7 @@ void StepKernel(BatchedLanes& L) {
   const VI ione = hn::Set(di, 1), izero = hn::Zero(di);  // ione: needs_scalar flag
   const VI kFull = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFull));
   const VI kFinished = hn::Set(di, static_cast<std::int64_t>(StepStatus::kFinished));
-  const std::int64_t terms = static_cast<std::int64_t>(L.terms);
+  const std::int64_t terms = Terms > 0 ? Terms : static_cast<std::int64_t>(L.terms);
 
   for (std::size_t i = 0; i < L.count; i += N) {
     const auto active = hn::RebindMask(d, hn::Ne(hn::LoadU(di, &L.active[i]), izero));
@@ -76,34 +107,38 @@ void StepKernel(BatchedLanes& L) {
     slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::LoadU(d, &L.span_end[i]))));
     const auto fast = hn::Not(slow);
 
-    // SpanPolynomials::evaluate: Horner on the lane's cached span coefficients.
+    // SpanPolynomials::evaluate: Estrin's scheme (estrin.hpp) on the lane's cached span
+    // coefficients and on those of the derivatives, (k + 1) a_{k+1} and (k + 1)(k + 2) a_{k+2}.
     const V t = hn::Sub(u_next, hn::LoadU(d, &L.span_origin[i]));
     auto coeff = [&](std::int64_t k, int c) {
       return hn::LoadU(d, &L.span_coef[static_cast<std::size_t>(k * 4 + c) * L.count + i]);
     };
-    // The first two steps peeled, as in SpanPolynomials::evaluate.
+    auto estrin = [&](V* c, std::int64_t n, V x) {
+      if constexpr (Terms > 0) {
+        return EstrinFixed<Terms>(c, n, x);
+      } else {
+        if (n <= 0) return zero;
+        while (n > 1) {
+          const std::int64_t half = n / 2;
+          for (std::int64_t j = 0; j < half; ++j) c[j] = hn::Add(c[2 * j], hn::Mul(c[2 * j + 1], x));
+          if (n & 1) c[half] = c[n - 1];
+          n = half + (n & 1);
+          x = hn::Mul(x, x);
+        }
+        return c[0];
+      }
+    };
     V v[4], d1[4], d2[4];
     for (int c = 0; c < 4; ++c) {
-      v[c] = coeff(terms - 1, c);
-      d1[c] = v[c];
-      d2[c] = zero;
-      v[c] = hn::Add(hn::Mul(v[c], t), coeff(terms - 2, c));
+      V c0[kMaxDegree + 1], c1[kMaxDegree + 1], c2[kMaxDegree + 1];
+      for (std::int64_t k = 0; k < terms; ++k) c0[k] = coeff(k, c);
+      for (std::int64_t k = 0; k + 1 < terms; ++k) c1[k] = hn::Mul(coeff(k + 1, c), hn::Set(d, static_cast<double>(k + 1)));
+      for (std::int64_t k = 0; k + 2 < terms; ++k)
+        c2[k] = hn::Mul(coeff(k + 2, c), hn::Set(d, static_cast<double>((k + 1) * (k + 2))));
+      v[c] = estrin(c0, terms, t);
+      d1[c] = estrin(c1, terms - 1, t);
+      d2[c] = estrin(c2, terms - 2, t);
     }
-    if (terms >= 3) {
-      for (int c = 0; c < 4; ++c) {
-        d2[c] = d1[c];
-        d1[c] = hn::Add(hn::Mul(d1[c], t), v[c]);
-        v[c] = hn::Add(hn::Mul(v[c], t), coeff(terms - 3, c));
-      }
-    }
-    for (std::int64_t k = terms - 4; k >= 0; --k) {
-      for (int c = 0; c < 4; ++c) {
-        d2[c] = hn::Add(hn::Mul(d2[c], t), d1[c]);
-        d1[c] = hn::Add(hn::Mul(d1[c], t), v[c]);
-        v[c] = hn::Add(hn::Mul(v[c], t), coeff(k, c));
-      }
-    }
-    for (int c = 0; c < 4; ++c) d2[c] = hn::Mul(d2[c], two);
     // Quotient rule as in SpanPolynomials. A lane of a non-rational curve runs it with
     // w = 1, w' = w'' = 0 exactly (its w polynomial is 1 only up to rounding): then N1 = A',
     // N2 = A'', r = 1, and every product below reproduces the scalar code's plain values and
@@ -172,6 +207,17 @@ void StepKernel(BatchedLanes& L) {
     hn::StoreU(hn::IfThenElse(active_i, kFull, kFinished), di, &L.out_status[i]);
     hn::StoreU(izero, di, &L.out_flags[i]);
     hn::StoreU(hn::IfThenElseZero(hn::AndNot(fast_i, active_i), ione), di, &L.needs_scalar[i]);
+  }
+}
+
+void StepKernel(BatchedLanes& L) {
+  switch (L.terms) {
+    case 2: return StepKernelFor<2>(L);
+    case 3: return StepKernelFor<3>(L);
+    case 4: return StepKernelFor<4>(L);
+    case 5: return StepKernelFor<5>(L);
+    case 6: return StepKernelFor<6>(L);
+    default: return StepKernelFor<0>(L);
   }
 }
 

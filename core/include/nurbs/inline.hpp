@@ -8,3 +8,4 @@
 #else
 #define NURBS_ALWAYS_INLINE inline
 #endif
+

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "nurbs/basis_functions.hpp"
+#include "nurbs/estrin.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/local_geometry.hpp"
 #include "nurbs/nurbs_curve.hpp"
@@ -127,6 +128,30 @@ class SpanPolynomials {
   }
 
   using Homogeneous = std::array<Scalar, 4>;  // (w x, w y, w z, w) coefficient
+  using Terms = std::array<Scalar, (kMaxDegree + 1)>;
+
+  /// The Order-th derivative's polynomial (p + 1 - Order terms) by Estrin: straight-line
+  /// code for a compile-time degree P, the loop for the runtime degree (P = 0).
+  template <int P, int Order>
+  NURBS_ALWAYS_INLINE Scalar polynomial(Terms& c, const Scalar& t) const noexcept {
+    if constexpr (P > 0) return estrin<P + 1 - Order>(c, t);
+    else return estrin(c, degree_ + 1 - Order, t);
+  }
+
+  /// Component c of the span's Taylor coefficients a_k (the polynomial) and of those of its
+  /// first derivative, (k + 1) a_{k+1}.
+  template <int P>
+  void load_terms(const Homogeneous* a, int c, Terms& c0, Terms& c1) const noexcept {
+    const int p = P > 0 ? P : degree_;
+    for (int k = 0; k <= p; ++k) c0[k] = a[k][c];
+    for (int k = 0; k < p; ++k) c1[k] = a[k + 1][c] * Scalar(k + 1);
+  }
+  /// ... and of its second derivative, (k + 1)(k + 2) a_{k+2}.
+  template <int P>
+  void load_second_terms(const Homogeneous* a, int c, Terms& c2) const noexcept {
+    const int p = P > 0 ? P : degree_;
+    for (int k = 0; k + 1 < p; ++k) c2[k] = a[k + 2][c] * Scalar((k + 1) * (k + 2));
+  }
 
   /// Horner for value and first derivative, then |C'| (P = 0: runtime degree).
   template <int P>
@@ -136,14 +161,12 @@ class SpanPolynomials {
     const std::size_t stride = static_cast<std::size_t>(p) + 1;
     const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
     const Scalar t = u - origins_[span - first_span_];
-    // First Horner step peeled as in evaluate(): C' starts at a_p.
-    std::array<Scalar, 4> v = a[p], d1 = a[p];
-    for (int c = 0; c < 4; ++c) v[c] = v[c] * t + a[p - 1][c];
-    for (int k = p - 2; k >= 0; --k) {
-      for (int c = 0; c < 4; ++c) {
-        d1[c] = d1[c] * t + v[c];
-        v[c] = v[c] * t + a[k][c];
-      }
+    std::array<Scalar, 4> v, d1;
+    for (int c = 0; c < 4; ++c) {
+      Terms c0, c1;
+      load_terms<P>(a, c, c0, c1);
+      v[c] = polynomial<P, 0>(c0, t);
+      d1[c] = polynomial<P, 1>(c1, t);
     }
     Vec3<Scalar> c1(d1[0], d1[1], d1[2]);
     if (rational_) {
@@ -163,26 +186,16 @@ class SpanPolynomials {
     const std::size_t stride = static_cast<std::size_t>(p) + 1;
     const Homogeneous* a = &coefficients_[(span - first_span_) * stride];
     const Scalar t = u - origins_[span - first_span_];
-    // The first two Horner steps peeled: they would multiply the zero start of the C' and
-    // C''/2 chains by t (with IEEE semantics the compiler may not drop 0 * t itself).
-    std::array<Scalar, 4> v = a[p], d1 = a[p], d2{};
-    for (int c = 0; c < 4; ++c) v[c] = v[c] * t + a[p - 1][c];
-    if (p >= 2) {
-      d2 = d1;
-      for (int c = 0; c < 4; ++c) {
-        d1[c] = d1[c] * t + v[c];
-        v[c] = v[c] * t + a[p - 2][c];
-      }
+    std::array<Scalar, 4> v, d1, d2;
+    for (int c = 0; c < 4; ++c) {
+      Terms c0, c1, c2;
+      if constexpr (P == 0) c2.fill(Scalar(0));  // the loop's reads, unlike the tree's, are opaque to GCC's warnings
+      load_terms<P>(a, c, c0, c1);
+      load_second_terms<P>(a, c, c2);
+      v[c] = polynomial<P, 0>(c0, t);
+      d1[c] = polynomial<P, 1>(c1, t);
+      d2[c] = polynomial<P, 2>(c2, t);
     }
-    for (int k = p - 3; k >= 0; --k) {
-      for (int c = 0; c < 4; ++c) {
-        d2[c] = d2[c] * t + d1[c];
-        d1[c] = d1[c] * t + v[c];
-        v[c] = v[c] * t + a[k][c];
-      }
-    }
-    // Horner's second chain accumulates C''/2.
-    for (int c = 0; c < 4; ++c) d2[c] *= Scalar(2);
     Derivatives<2, Scalar>& C = out.d;
     if constexpr (!Rational) {  // w = 1: the homogeneous curve is the curve
       C = {Vec3<Scalar>(v[0], v[1], v[2]), Vec3<Scalar>(d1[0], d1[1], d1[2]), Vec3<Scalar>(d2[0], d2[1], d2[2])};
