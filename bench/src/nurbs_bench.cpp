@@ -71,7 +71,12 @@ void export_counters(benchmark::State& st, bench::LatencyRecorder& rec, std::siz
   st.SetItemsProcessed(static_cast<int64_t>(periods));
 }
 
-/// Times `step` (one period) in the given cache state; `flush` evicts its data.
+/// Times `step` (one period) in the given cache state; `flush` evicts its data. `step`
+/// returns true when its period ended the curve and it restarted the interpolator: a
+/// sample (a batch) holding such a restart is left out of the latency distribution, since
+/// the restart (span search and A2.3 evaluation at u_begin) is not a period. On a short
+/// curve (the paper's: 533 periods at 100 mm/s) 3 % of 16-period batches hold one, which
+/// would otherwise set the p99.
 template <class Step, class Flush>
 void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& flush) {
   bench::LatencyRecorder rec;
@@ -85,12 +90,13 @@ void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& f
   for (auto _ : st) {
     if (cache == CacheState::kCold) flush();
     if (polluter) polluter->sweep();
+    bool restarted = false;
     const auto t0 = bench::Clock::now();
-    for (int i = 0; i < batch; ++i) step();
+    for (int i = 0; i < batch; ++i) restarted |= step();
     const auto t1 = bench::Clock::now();
     const double ns = std::max(0.0, std::chrono::duration<double, std::nano>(t1 - t0).count() - overhead);
     st.SetIterationTime(ns * 1e-9);
-    rec.add(ns / batch);
+    if (!restarted) rec.add(ns / batch);
     periods += static_cast<std::size_t>(batch);
   }
   export_counters(st, rec, periods, bench::heap_allocations() - allocs_before);
@@ -106,7 +112,9 @@ void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheS
       [&] {
         auto p = interp.step();
         benchmark::DoNotOptimize(p);
-        if (p.status != nurbs::StepStatus::kFull) interp.reset();
+        if (p.status == nurbs::StepStatus::kFull) return false;
+        interp.reset();
+        return true;
       },
       [&] { interp.for_each_buffer(bench::flush_range); });
 }
@@ -127,7 +135,9 @@ void bm_batched(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, std::
       [&] {
         batch.step();
         benchmark::DoNotOptimize(batch.period(0));
-        if (batch.finished()) batch.reset();
+        if (!batch.finished()) return false;
+        batch.reset();
+        return true;
       },
       [] {});
   st.counters["lanes"] = static_cast<double>(lanes);
@@ -154,6 +164,7 @@ void bm_eval(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, Eval eva
       [&] {
         benchmark::DoNotOptimize(eval(us[i]));
         if (++i == us.size()) i = 0;
+        return false;  // evaluations only: no restart
       },
       [] {});
 }
@@ -173,6 +184,7 @@ void bm_update(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
         const double v = rule.feed(g, s, flags);
         benchmark::DoNotOptimize(rule.increment(g, v, kPeriod));
         if (++i == ds.size()) i = 0;
+        return false;
       },
       [] {});
 }
@@ -288,7 +300,9 @@ void register_all() {
         time_periods(
             st, CacheState::kWarm,
             [&] {
-              if (interp.step()) interp.reset();
+              if (!interp.step()) return false;
+              interp.reset();
+              return true;
             },
             [] {});
       })->UseManualTime();
