@@ -1,0 +1,380 @@
+// G-code NURBS blocks: Fanuc G06.2, LinuxCNC G6.2, LinuxCNC G5.2 ... G5.3.
+//
+// The reader keeps the modal state a controller keeps while it reads a program: units
+// (G20 inch / G21 mm), distance mode (G90 / G91), the current position and the motion
+// mode (group 01). Everything else a program says (spindle, coolant, tool, feed, G05 P10000
+// high-speed mode) does not change the curve and is skipped. What the reader cannot
+// represent (G91 inside a NURBS block, rotary or auxiliary axes) is refused with
+// file:line and the word; nothing is guessed.
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "nurbs/curve_error.hpp"
+#include "nurbs/limits.hpp"
+#include "nurbs_io/toolpath.hpp"
+
+namespace nurbs_io {
+namespace {
+
+struct Word {
+  char letter;
+  double value;
+  std::string text;  // as written, for messages
+};
+
+struct Block {
+  std::size_t line = 0;
+  std::vector<Word> words;
+  const Word* find(char letter) const {
+    for (const auto& w : words)
+      if (w.letter == letter) return &w;
+    return nullptr;
+  }
+  int count(char letter) const {
+    int n = 0;
+    for (const auto& w : words) n += w.letter == letter;
+    return n;
+  }
+};
+
+class Reader {
+ public:
+  Reader(const std::string& text, const std::string& path) : text_(text), path_(path) {}
+
+  Toolpath read() {
+    Toolpath out;
+    out.path = path_;
+    out.format = ToolpathFormat::kGcode;
+    std::size_t start = 0, line = 0;
+    while (start <= text_.size()) {
+      std::size_t end = text_.find('\n', start);
+      if (end == std::string::npos) end = text_.size();
+      ++line;
+      Block b = tokenize(text_.substr(start, end - start), line);
+      process(b, out);
+      if (end == text_.size()) break;
+      start = end + 1;
+    }
+    if (mode_ == Mode::kG62) {
+      fail(nurbs_line_, "G6.2: the program ends inside the NURBS block (" + std::to_string(trailing_.size()) +
+                            " of " + std::to_string(order_) + " trailing knot blocks)");
+    }
+    if (mode_ == Mode::kG52) fail(nurbs_line_, "G5.2: the program ends before G5.3");
+    if (out.segments.empty()) fail(line, "no NURBS block (G06.2, G6.2 or G5.2) in the program");
+    if (out.segments.size() > 1)
+      for (std::size_t i = 0; i < out.segments.size(); ++i)
+        out.segments[i].data.name = stem() + "-" + std::to_string(i + 1);
+    else
+      out.segments[0].data.name = stem();
+    return out;
+  }
+
+ private:
+  enum class Mode { kOther, kG62, kG52 };
+
+  [[noreturn]] void fail(std::size_t line, const std::string& what) const {
+    throw CurveFileError(path_ + ":" + std::to_string(line) + ": " + what);
+  }
+
+  std::string stem() const {
+    std::string s = path_;
+    const auto slash = s.find_last_of("/\\");
+    if (slash != std::string::npos) s = s.substr(slash + 1);
+    const auto dot = s.find_last_of('.');
+    if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+    return s.empty() ? "gcode" : s;
+  }
+
+  // One line into words: comments in ( ) and after ; removed, case folded, spaces
+  // allowed anywhere (RS-274), '%' and block-delete '/' and line numbers N skipped.
+  Block tokenize(const std::string& raw, std::size_t line) const {
+    Block b;
+    b.line = line;
+    std::string s;
+    s.reserve(raw.size());
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const char c = raw[i];
+      if (c == ';') break;
+      if (c == '(') {
+        const auto close = raw.find(')', i);
+        if (close == std::string::npos) fail(line, "comment '(' without ')'");
+        i = close;
+        continue;
+      }
+      if (c == ' ' || c == '\t' || c == '\r' || c == '%') continue;
+      if (c == '/' && s.empty()) continue;
+      s.push_back(c);
+    }
+    std::size_t i = 0;
+    while (i < s.size()) {
+      const unsigned char c = static_cast<unsigned char>(s[i]);
+      if (!std::isalpha(c)) {
+        const std::string shown = std::isprint(c) ? std::string(1, static_cast<char>(c)) : "byte " + std::to_string(c);
+        fail(line, "unexpected character '" + shown + "' (a word is a letter and a number)");
+      }
+      const char letter = static_cast<char>(std::toupper(c));
+      std::size_t j = i + 1;
+      while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.' || s[j] == '+' || s[j] == '-'))
+        ++j;
+      const std::string number = s.substr(i + 1, j - i - 1);
+      if (number.empty()) fail(line, std::string("word '") + letter + "' has no number");
+      if (number.size() > 40) fail(line, std::string("word '") + letter + "': number '" + number.substr(0, 40) + "...' too long");
+      char* end = nullptr;
+      const double v = std::strtod(number.c_str(), &end);
+      if (end != number.c_str() + number.size() || !std::isfinite(v))
+        fail(line, std::string("word '") + letter + number + "': '" + number + "' is not a number");
+      if (letter != 'N') b.words.push_back({letter, v, std::string(1, letter) + number});
+      i = j;
+    }
+    return b;
+  }
+
+  double length(double v) const { return v * (inch_ ? 25.4 : 1.0); }
+
+  // The group-01 code of the block (G0 G1 G2 G3 G5.2 G6.2), if any; the other G codes
+  // change the modal state here.
+  std::optional<double> motion_of(const Block& b) {
+    std::optional<double> motion;
+    for (const auto& w : b.words) {
+      if (w.letter != 'G') continue;
+      const double g = std::round(w.value * 10.0) / 10.0;
+      if (g == 20) inch_ = true;
+      else if (g == 21) inch_ = false;
+      else if (g == 90) incremental_ = false;
+      else if (g == 91) {
+        if (mode_ != Mode::kOther) fail(b.line, "G91 (incremental) inside a NURBS block is not supported");
+        incremental_ = true;
+      } else if (g == 0 || g == 1 || g == 2 || g == 3 || g == 5.2 || g == 6.2 || g == 5.3) {
+        if (motion) fail(b.line, "two motion codes in one block (" + w.text + ")");
+        motion = g;
+      }
+    }
+    return motion;
+  }
+
+  void refuse_unsupported_axes(const Block& b) const {
+    for (const auto& w : b.words)
+      if (w.letter == 'A' || w.letter == 'B' || w.letter == 'C' || w.letter == 'U' || w.letter == 'V' || w.letter == 'W')
+        fail(b.line, "axis word '" + w.text + "' (rotary or auxiliary axis) is not supported");
+  }
+
+  void move_to(const Block& b) {
+    double* axes[3] = {&x_, &y_, &z_};
+    const char letters[3] = {'X', 'Y', 'Z'};
+    for (int a = 0; a < 3; ++a)
+      if (const Word* w = b.find(letters[a])) *axes[a] = incremental_ ? *axes[a] + length(w->value) : length(w->value);
+  }
+
+  void process(const Block& b, Toolpath& out) {
+    if (b.words.empty()) return;
+    refuse_unsupported_axes(b);
+    const auto motion = motion_of(b);
+    if (mode_ == Mode::kG62) {
+      if (motion && *motion != 6.2) {
+        fail(b.line, "G6.2: " + std::string(b.find('G') ? "motion code" : "block") +
+                         " ends the NURBS block after " + std::to_string(trailing_.size()) + " of " +
+                         std::to_string(order_) + " trailing knot blocks");
+      }
+      g62_block(b, out);
+      return;
+    }
+    if (mode_ == Mode::kG52) {
+      if (motion && *motion == 5.3) {
+        finish_g52(b, out);
+        return;
+      }
+      if (motion) fail(b.line, "G5.2: a motion code before G5.3 ends the spline");
+      g52_point(b);
+      return;
+    }
+    if (motion && *motion == 6.2) {
+      start_g62(b);
+      return;
+    }
+    if (motion && *motion == 5.2) {
+      start_g52(b);
+      return;
+    }
+    if (motion && *motion == 5.3) fail(b.line, "G5.3 without G5.2");
+    if (b.find('K') && !b.find('G') && motion_mode_ != 6.2 && !b.find('X') && !b.find('Y') && !b.find('Z'))
+      fail(b.line, "word '" + b.find('K')->text + "': a knot outside a NURBS block");
+    if (motion) motion_mode_ = *motion;
+    move_to(b);
+  }
+
+  // --- G6.2 / G06.2 (Fanuc and LinuxCNC share the code and the layout: the first block
+  // holds the order P and the first control point with its knot, every further control
+  // point comes with its knot, then `order` blocks of a knot alone).
+  void start_g62(const Block& b) {
+    if (incremental_) fail(b.line, "G6.2 under G91 (incremental) is not supported");
+    order_ = 4;
+    if (const Word* p = b.find('P')) {
+      if (p->value != std::floor(p->value) || p->value < 2 || p->value > nurbs::kMaxDegree + 1)
+        fail(b.line, "word '" + p->text + "': order must be an integer from 2 to " + std::to_string(nurbs::kMaxDegree + 1));
+      order_ = static_cast<int>(p->value);
+    }
+    mode_ = Mode::kG62;
+    motion_mode_ = 6.2;
+    nurbs_line_ = b.line;
+    knots_.clear();
+    points_.clear();
+    weights_.clear();
+    trailing_.clear();
+    if (!b.find('K')) fail(b.line, "G6.2: the first block has no knot K");
+    g62_point(b);
+  }
+
+  double knot(const Word& k, std::size_t line) {
+    if (!knots_.empty() && k.value < knots_.back())
+      fail(line, "word '" + k.text + "': knot decreases (previous knot " + std::to_string(knots_.back()) + ")");
+    return k.value;
+  }
+
+  void g62_point(const Block& b) {
+    for (char c : {'K', 'R', 'X', 'Y', 'Z'})
+      if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
+    const Word* k = b.find('K');
+    if (!k) fail(b.line, "G6.2: control point without its knot K");
+    if (points_.size() >= kMaxControlPoints) fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
+    knots_.push_back(knot(*k, b.line));
+    if (const Word* x = b.find('X')) x_ = length(x->value);
+    if (const Word* y = b.find('Y')) y_ = length(y->value);
+    if (const Word* z = b.find('Z')) z_ = length(z->value);
+    double w = 1.0;
+    if (const Word* r = b.find('R')) {
+      if (!(r->value > 0)) fail(b.line, "word '" + r->text + "': weight must be > 0");
+      w = r->value;
+    }
+    points_.emplace_back(x_, y_, z_);
+    weights_.push_back(w);
+  }
+
+  void g62_block(const Block& b, Toolpath& out) {
+    const bool has_point = b.find('X') || b.find('Y') || b.find('Z') || b.find('R');
+    const Word* k = b.find('K');
+    if (!k) fail(b.line, "G6.2: block without a knot K inside the NURBS block");
+    if (has_point) {
+      if (!trailing_.empty()) fail(b.line, "G6.2: control point after the trailing knot blocks");
+      g62_point(b);
+      return;
+    }
+    if (b.count('K') > 1) fail(b.line, "word 'K' twice in one block");
+    trailing_.push_back(knot(*k, b.line));
+    knots_.push_back(k->value);
+    if (static_cast<int>(trailing_.size()) < order_) return;
+    // The block is complete: knots = points + order, clamped at both ends.
+    const auto n = points_.size();
+    if (n < static_cast<std::size_t>(order_))
+      fail(nurbs_line_, "G6.2: " + std::to_string(n) + " control points, fewer than the order " + std::to_string(order_));
+    for (int i = 1; i < order_; ++i) {
+      if (knots_[static_cast<std::size_t>(i)] != knots_[0])
+        fail(nurbs_line_, "G6.2: the first " + std::to_string(order_) + " knots differ (knot " + std::to_string(i + 1) +
+                              " is " + std::to_string(knots_[static_cast<std::size_t>(i)]) + ", knot 1 is " +
+                              std::to_string(knots_[0]) + ")");
+      if (trailing_[static_cast<std::size_t>(i)] != trailing_[0])
+        fail(b.line, "G6.2: the last " + std::to_string(order_) + " knots differ");
+    }
+    add_segment(out, order_ - 1, "G6.2");
+    mode_ = Mode::kOther;
+    motion_mode_ = 0;  // a knot block after the last one is an error, not a no-op
+  }
+
+  // --- G5.2 ... G5.3 (LinuxCNC): no knots; the current position is the first control point.
+  void start_g52(const Block& b) {
+    if (incremental_) fail(b.line, "G5.2 under G91 (incremental) is not supported");
+    for (char c : {'X', 'Y', 'P', 'L'})
+      if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
+    if (b.find('Z')) fail(b.line, "G5.2: word '" + b.find('Z')->text + "': the spline lies in the XY plane");
+    mode_ = Mode::kG52;
+    motion_mode_ = 5.2;
+    nurbs_line_ = b.line;
+    points_.clear();
+    weights_.clear();
+    knots_.clear();
+    order_ = 3;
+    if (const Word* l = b.find('L')) {
+      if (l->value != std::floor(l->value) || l->value > nurbs::kMaxDegree + 1)
+        fail(b.line, "word '" + l->text + "': order must be an integer up to " + std::to_string(nurbs::kMaxDegree + 1));
+      if (l->value > 3) order_ = static_cast<int>(l->value);
+    }
+    const bool has_xy = b.find('X') || b.find('Y');
+    const Word* p = b.find('P');
+    double w0 = 1.0;
+    if (!has_xy && p) w0 = weight(*p, b.line);
+    points_.emplace_back(x_, y_, z_);
+    weights_.push_back(w0);
+    if (has_xy) g52_point(b);
+  }
+
+  double weight(const Word& p, std::size_t line) const {
+    if (!(p.value > 0)) fail(line, "word '" + p.text + "': weight must be > 0");
+    return p.value;
+  }
+
+  void g52_point(const Block& b) {
+    for (const auto& w : b.words)
+      if (w.letter != 'X' && w.letter != 'Y' && w.letter != 'P' && w.letter != 'L' && w.letter != 'G' && w.letter != 'F')
+        fail(b.line, "G5.2: word '" + w.text + "' in a control-point block (X, Y, P only)");
+    if (points_.size() >= kMaxControlPoints) fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
+    if (const Word* x = b.find('X')) x_ = length(x->value);
+    if (const Word* y = b.find('Y')) y_ = length(y->value);
+    const Word* p = b.find('P');
+    points_.emplace_back(x_, y_, z_);
+    weights_.push_back(p ? weight(*p, b.line) : 1.0);
+  }
+
+  void finish_g52(const Block& b, Toolpath& out) {
+    const std::size_t count = points_.size();  // n + 1
+    if (count < static_cast<std::size_t>(order_))
+      fail(b.line, "G5.3: " + std::to_string(count) + " control points, fewer than the order " + std::to_string(order_));
+    // Uniform clamped: 0 (order times), 1, 2, ..., n - order + 2 (order times).
+    const int n = static_cast<int>(count) - 1;
+    for (int i = 0; i < order_; ++i) knots_.push_back(0);
+    for (int v = 1; v <= n - order_ + 1; ++v) knots_.push_back(v);
+    for (int i = 0; i < order_; ++i) knots_.push_back(n - order_ + 2);
+    add_segment(out, order_ - 1, "G5.2");
+    mode_ = Mode::kOther;
+    motion_mode_ = 5.3;
+  }
+
+  void add_segment(Toolpath& out, int degree, const char* what) {
+    if (out.segments.size() >= kMaxSegments) fail(nurbs_line_, "more than " + std::to_string(kMaxSegments) + " curves");
+    CurveData d;
+    d.units = "mm";
+    d.degree = degree;
+    d.knots = knots_;
+    d.control_points = points_;
+    d.weights = weights_;
+    d.planar = true;
+    for (const auto& p : points_) d.planar = d.planar && p.z == points_[0].z && p.z == 0.0;
+    d.source = path_ + ":" + std::to_string(nurbs_line_) + " (" + what + ", " + std::to_string(points_.size()) +
+               " control points, order " + std::to_string(degree + 1) + ")";
+    try {
+      nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
+      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve)});
+    } catch (const nurbs::CurveError& e) {
+      fail(nurbs_line_, std::string(what) + ": " + e.what());
+    }
+  }
+
+  const std::string& text_;
+  const std::string& path_;
+  bool inch_ = false, incremental_ = false;
+  double x_ = 0, y_ = 0, z_ = 0;
+  double motion_mode_ = 0;
+  Mode mode_ = Mode::kOther;
+  int order_ = 4;
+  std::size_t nurbs_line_ = 0;
+  std::vector<double> knots_, weights_, trailing_;
+  std::vector<nurbs::Vec3<double>> points_;
+};
+
+}  // namespace
+
+Toolpath parse_gcode(const std::string& text, const std::string& path) { return Reader(text, path).read(); }
+
+}  // namespace nurbs_io

@@ -1,0 +1,73 @@
+#include "nurbs_io/toolpath.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+
+namespace nurbs_io {
+
+std::optional<ToolpathFormat> parse_toolpath_format(const std::string& name) {
+  if (name == "json") return ToolpathFormat::kJson;
+  if (name == "gcode") return ToolpathFormat::kGcode;
+  if (name == "dxf") return ToolpathFormat::kDxf;
+  return std::nullopt;
+}
+
+std::optional<ToolpathFormat> format_of_path(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of("/\\");
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return std::nullopt;
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == "json") return ToolpathFormat::kJson;
+  if (ext == "nc" || ext == "ngc" || ext == "tap" || ext == "gcode" || ext == "cnc") return ToolpathFormat::kGcode;
+  if (ext == "dxf") return ToolpathFormat::kDxf;
+  return std::nullopt;
+}
+
+const char* toolpath_format_name(ToolpathFormat f) {
+  switch (f) {
+    case ToolpathFormat::kJson: return "json";
+    case ToolpathFormat::kGcode: return "gcode";
+    case ToolpathFormat::kDxf: return "dxf";
+  }
+  return "?";
+}
+
+std::string read_file_limited(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CurveFileError(path + ": cannot open the file");
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  if (end < 0) throw CurveFileError(path + ": cannot read the file (not a regular file?)");
+  const auto size = static_cast<std::size_t>(end);
+  if (size > kMaxCurveFileBytes)
+    throw CurveFileError(path + ": file of " + std::to_string(size) + " bytes exceeds the limit of " +
+                         std::to_string(kMaxCurveFileBytes));
+  in.seekg(0);
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in) throw CurveFileError(path + ": cannot read the file");
+  return text;
+}
+
+Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> format) {
+  if (!format) format = format_of_path(path);
+  if (!format)
+    throw CurveFileError(path + ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
+  const std::string text = read_file_limited(path);
+  switch (*format) {
+    case ToolpathFormat::kJson: {
+      Toolpath t;
+      t.path = path;
+      t.format = ToolpathFormat::kJson;
+      t.segments.push_back(parse_curve(text, path));
+      return t;
+    }
+    case ToolpathFormat::kGcode: return parse_gcode(text, path);
+    case ToolpathFormat::kDxf: return parse_dxf(text, path);
+  }
+  throw CurveFileError(path + ": unknown file type");
+}
+
+}  // namespace nurbs_io
