@@ -4,10 +4,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -16,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "nurbs/batched.hpp"
+#include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/measurement.hpp"
 #include "nurbs_verify/run_output.hpp"
 
@@ -48,6 +52,26 @@ std::string trace_path(const std::string& base, const nurbs_verify::VerifiedRun&
   return has_ext ? base.substr(0, dot) + suffix.str() + base.substr(dot) : base + suffix.str();
 }
 
+/// Where a curve came from: its toolpath file and its place in it (from 1).
+struct SegmentOf {
+  std::string file;
+  std::size_t index = 1, count = 1;
+};
+
+/// A trace or JSON key for the runs of one path file under one configuration.
+std::string path_key(const std::string& file, const nurbs_verify::RunConfig& c) {
+  std::ostringstream os;
+  os << file << "|" << nurbs_verify::run_variant_name(c) << "|" << c.feed_mm_s << "|" << c.period_s << "|"
+     << nurbs_verify::scalar_name(c.scalar);
+  return os.str();
+}
+
+std::string file_stem(const std::string& path) {
+  std::string s = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const auto dot = s.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? s : s.substr(0, dot);
+}
+
 std::string geometry_path(const std::string& base, const std::string& curve, bool several) {
   if (!several) return base;
   const auto dot = base.rfind('.');
@@ -73,7 +97,14 @@ int main(int argc, char** argv) {
   int geometry_samples = 4000;
   bool quiet = false;
 
-  app.add_option("--curve", curve_files, "Curve file(s), JSON as in data/README.md")->required()->delimiter(',');
+  std::string format_name;
+  app.add_option("--curve", curve_files,
+                 "Curve or toolpath file(s): curve JSON (data/README.md), G-code with NURBS blocks (.nc .ngc .tap "
+                 ".gcode .cnc: Fanuc G06.2, LinuxCNC G6.2, G5.2), DXF splines (.dxf). A file of several curves is a "
+                 "path: its segments run in order, and the JSON gives totals")
+      ->required()
+      ->delimiter(',');
+  app.add_option("--format", format_name, "Read every --curve file as json, gcode or dxf, whatever its extension");
   app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, predictor-corrector, chord-exact, batched (SIMD "
                  "lanes, one per curve x feed x period), or all (every scalar variant)")
       ->required()->delimiter(',');
@@ -113,6 +144,8 @@ int main(int argc, char** argv) {
   }
 
   std::vector<nurbs_verify::VerifiedRun> runs;
+  std::vector<nurbs_io::LoadedCurve> curves;
+  std::map<std::string, SegmentOf> segment_of;  // by curve name
   try {
     require_positive(feeds, "--feed", "mm/s");
     require_positive(periods, "--period", "s");
@@ -145,10 +178,19 @@ int main(int argc, char** argv) {
       else throw BadInput("--scalar: unknown scalar type '" + s + "' (double, float)");
     }
 
-    std::vector<nurbs_io::LoadedCurve> curves;
+    std::optional<nurbs_io::ToolpathFormat> format;
+    if (!format_name.empty()) {
+      format = nurbs_io::parse_toolpath_format(format_name);
+      if (!format) throw BadInput("--format: unknown format '" + format_name + "' (json, gcode, dxf)");
+    }
     for (const auto& f : curve_files) {
       try {
-        curves.push_back(nurbs_io::load_curve(f));
+        nurbs_io::Toolpath path = nurbs_io::load_toolpath(f, format);
+        const std::size_t count = path.segments.size();
+        for (std::size_t k = 0; k < count; ++k) {
+          segment_of[path.segments[k].data.name] = SegmentOf{f, k + 1, count};
+          curves.push_back(std::move(path.segments[k]));
+        }
       } catch (const nurbs_io::CurveFileError& e) {
         throw BadInput(e.what());
       }
@@ -240,12 +282,28 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
   }
+  // The runs of a multi-curve file under one configuration form a path: one trace for all
+  // its segments (the segment column tells them apart) and totals in the JSON.
+  auto segment = [&](const nurbs_verify::VerifiedRun& r) {
+    const auto it = segment_of.find(r.curve_name);
+    return it == segment_of.end() ? SegmentOf{r.curve_path, 1, 1} : it->second;
+  };
+  auto trace_file = [&](const nurbs_verify::VerifiedRun& r) {
+    const SegmentOf s = segment(r);
+    if (s.count == 1) return trace_path(trace_out, r, runs.size() > 1);
+    nurbs_verify::VerifiedRun named;  // the path's name in place of the segment's
+    named.curve_name = file_stem(s.file);
+    named.config = r.config;
+    return trace_path(trace_out, named, true);
+  };
   if (!trace_out.empty()) {
+    std::map<std::string, std::ofstream> open;
     for (const auto& r : runs) {
-      const std::string path = trace_path(trace_out, r, runs.size() > 1);
-      std::ofstream out(path);
-      nurbs_verify::write_trace(out, r);
-      if (!out) {
+      const std::string path = trace_file(r);
+      auto [it, fresh] = open.try_emplace(path);
+      if (fresh) it->second.open(path);
+      nurbs_verify::write_trace(it->second, r, segment(r).index, fresh);
+      if (!it->second) {
         std::cerr << "nurbs-verify: --trace: cannot write '" << path << "'\n";
         return kExitBadInput;
       }
@@ -258,7 +316,13 @@ int main(int argc, char** argv) {
     // the curve's geometry from the JSON alone.
     auto with_files = [&](const nurbs_verify::VerifiedRun& r) {
       nlohmann::json j = nurbs_verify::run_to_json(r);
-      if (!trace_out.empty()) j["trace_file"] = trace_path(trace_out, r, runs.size() > 1);
+      const SegmentOf s = segment(r);
+      if (s.count > 1) {
+        j["toolpath_file"] = s.file;
+        j["segment"] = s.index;
+        j["segments"] = s.count;
+      }
+      if (!trace_out.empty()) j["trace_file"] = trace_file(r);
       if (!geometry_out.empty()) j["geometry_file"] = geometry_path(geometry_out, r.curve_name, curve_files.size() > 1);
       return j;
     };
@@ -268,6 +332,47 @@ int main(int argc, char** argv) {
       doc["runs"] = nlohmann::json::array();
       for (const auto& r : runs) doc["runs"].push_back(with_files(r));
     }
+    // Totals per path (a file of several curves, under one configuration), in file order.
+    std::map<std::string, std::size_t> path_index;
+    nlohmann::json paths = nlohmann::json::array();
+    std::vector<double> rms_sum;  // sum of steps * rms^2 per path
+    for (const auto& r : runs) {
+      const SegmentOf s = segment(r);
+      if (s.count == 1) continue;
+      const std::string key = path_key(s.file, r.config);
+      auto [it, fresh] = path_index.try_emplace(key, paths.size());
+      const auto& m = r.metrics;
+      if (fresh) {
+        nlohmann::json p;
+        p["toolpath_file"] = s.file;
+        p["variant"] = nurbs_verify::run_variant_name(r.config);
+        p["scalar"] = nurbs_verify::scalar_name(r.config.scalar);
+        p["feed_mm_s"] = r.config.feed_mm_s;
+        p["period_s"] = r.config.period_s;
+        p["chord_tol_mm"] = r.config.chord_tol_mm ? nlohmann::json(*r.config.chord_tol_mm) : nlohmann::json(nullptr);
+        p["segments"] = 0;
+        p["steps"] = 0;
+        p["duration_s"] = 0.0;
+        p["arc_length_mm"] = 0.0;
+        p["chord_error_max_mm"] = 0.0;
+        p["feed_fluctuation_max"] = 0.0;
+        p["steps_over_tol"] = r.metrics.steps_over_tol ? nlohmann::json(0) : nlohmann::json(nullptr);
+        paths.push_back(p);
+        rms_sum.push_back(0.0);
+      }
+      nlohmann::json& p = paths[it->second];
+      p["segments"] = p["segments"].get<std::size_t>() + 1;
+      p["steps"] = p["steps"].get<std::size_t>() + m.steps;
+      p["duration_s"] = p["duration_s"].get<double>() + m.duration_s;
+      p["arc_length_mm"] = p["arc_length_mm"].get<double>() + m.arc_length_mm;
+      p["chord_error_max_mm"] = std::max(p["chord_error_max_mm"].get<double>(), m.chord_error_max_mm);
+      p["feed_fluctuation_max"] = std::max(p["feed_fluctuation_max"].get<double>(), m.feed_fluctuation_max);
+      if (m.steps_over_tol) p["steps_over_tol"] = p["steps_over_tol"].get<std::size_t>() + *m.steps_over_tol;
+      rms_sum[it->second] += static_cast<double>(m.steps) * m.chord_error_rms_mm * m.chord_error_rms_mm;
+      p["chord_error_rms_mm"] = std::sqrt(rms_sum[it->second] / p["steps"].get<double>());
+      if (!trace_out.empty()) p["trace_file"] = trace_file(r);
+    }
+    if (!paths.empty()) doc["paths"] = paths;
     doc["context"] = nurbs_verify::run_context();
     std::ofstream out(json_out);
     out << doc.dump(1) << "\n";

@@ -100,14 +100,14 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   return j;
 }
 
-void write_trace(std::ostream& out, const VerifiedRun& run) {
-  out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm\n";
+void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment, bool header) {
+  if (header) out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n";
   char line[512];
   for (std::size_t k = 0; k < run.periods.size(); ++k) {
     const CorePeriod& p = run.periods[k];
     const StepMeasure& s = run.measures[k];
-    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, p.u_start,
-                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm);
+    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n", k, p.u_start,
+                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm, segment);
     out << line;
   }
 }
@@ -133,19 +133,22 @@ void write_geometry(std::ostream& out, const ReferenceCurve& curve, int samples)
 
 void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
   char line[512];
-  std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", "curve",
+  std::size_t width = 14;  // the curve column fits the longest name, up to 28 characters
+  for (const auto& r : runs) width = std::max(width, std::min<std::size_t>(r.curve_name.size(), 28));
+  const int w = static_cast<int>(width);
+  std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", w, "curve",
                 "variant", "scalar", "feed", "T", "e_max", "chord_max", "chord_rms", "over", "fluct_max",
                 "fluct_rms", "feed_min", "duration");
   out << line;
-  std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", "", "", "",
+  std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", w, "", "", "",
                 "mm/s", "ms", "um", "um", "um", "steps", "", "", "mm/s", "s");
   out << line;
   for (const auto& r : runs) {
     const RunMetrics& m = r.metrics;
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
-    std::snprintf(line, sizeof line, "%-14s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n",
-                  r.curve_name.substr(0, 14).c_str(), run_variant_name(r.config),
+    std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n",
+                  w, r.curve_name.substr(0, width).c_str(), run_variant_name(r.config),
                   scalar_name(r.config.scalar), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
                   m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
                   m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);

@@ -107,7 +107,7 @@ TEST(Cli, JsonTraceAndGates) {
                           "eval_error_max_mm", "context"})
     EXPECT_TRUE(doc.contains(key)) << key;
   const std::string csv = read_file(trace);
-  EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n", 0), 0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), doc["steps"].get<std::size_t>() + 1);
 
   // The chord error of this run is about 1.34 um: a 1 um gate fails, a 2 um gate passes.

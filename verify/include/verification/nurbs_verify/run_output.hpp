@@ -19,9 +19,10 @@ nlohmann::json run_context();
 /// The metrics of one run under the documented keys (units in the names).
 nlohmann::json run_to_json(const VerifiedRun& run);
 
-/// CSV with header k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm, one row per period,
-/// 17 significant digits.
-void write_trace(std::ostream& out, const VerifiedRun& run);
+/// CSV with header k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment, one row per
+/// period, 17 significant digits. segment: the curve's place (from 1) in its toolpath file,
+/// whose segments' rows follow each other in one trace (header only before the first).
+void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment = 1, bool header = true);
 
 /// CSV u,x,y,z,curvature_per_mm,speed_mm_per_u of the curve itself at `samples` evenly
 /// spaced parameters plus every knot, from the reference (for the report's Fig. 2 and 3).
