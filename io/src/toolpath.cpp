@@ -36,10 +36,10 @@ const char* toolpath_format_name(ToolpathFormat f) {
 
 std::string read_file_limited(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CurveFileError(path + ": cannot open the file");
+  if (!in) throw CurveFileError(path + ": cannot open the curve file");
   in.seekg(0, std::ios::end);
   const auto end = in.tellg();
-  if (end < 0) throw CurveFileError(path + ": cannot read the file (not a regular file?)");
+  if (end < 0) throw CurveFileError(path + ": cannot read the curve file (not a regular file?)");
   const auto size = static_cast<std::size_t>(end);
   if (size > kMaxCurveFileBytes)
     throw CurveFileError(path + ": file of " + std::to_string(size) + " bytes exceeds the limit of " +
@@ -47,7 +47,7 @@ std::string read_file_limited(const std::string& path) {
   in.seekg(0);
   std::string text(size, '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
-  if (!in) throw CurveFileError(path + ": cannot read the file");
+  if (!in) throw CurveFileError(path + ": cannot read the curve file");
   return text;
 }
 

@@ -168,3 +168,60 @@ TEST(Cli, HelpDocumentsEveryOptionWithUnits) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string toolpath(const std::string& name) { return std::string(NURBS_DATA_DIR) + "/toolpaths/" + name; }
+
+TEST(Cli, ToolpathOfSeveralCurvesIsOnePathWithTotals) {
+  const std::string json = ::testing::TempDir() + "path_" + std::to_string(getpid()) + ".json";
+  const std::string trace = ::testing::TempDir() + "path_" + std::to_string(getpid()) + ".csv";
+  const Result r = run("--curve " + toolpath("two-lobes-g52.ngc") + " --variant chord-limited --feed 100 --period 0.001 "
+                       "--chord-tol 0.001 --quiet --json " + json + " --trace " + trace);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc["runs"].size(), 2u);
+  ASSERT_EQ(doc["paths"].size(), 1u);
+  const auto& p = doc["paths"][0];
+  EXPECT_EQ(p["segments"], 2);
+  std::size_t steps = 0;
+  double chord_max = 0, duration = 0;
+  for (const auto& run : doc["runs"]) {
+    EXPECT_EQ(run["segments"], 2);
+    steps += run["steps"].get<std::size_t>();
+    chord_max = std::max(chord_max, run["chord_error_max_mm"].get<double>());
+    duration += run["duration_s"].get<double>();
+    EXPECT_EQ(run["trace_file"], p["trace_file"]);
+  }
+  EXPECT_EQ(p["steps"].get<std::size_t>(), steps);
+  EXPECT_EQ(p["chord_error_max_mm"].get<double>(), chord_max);
+  EXPECT_NEAR(p["duration_s"].get<double>(), duration, 1e-12);
+  EXPECT_EQ(doc["runs"][0]["segment"], 1);
+  EXPECT_EQ(doc["runs"][1]["segment"], 2);
+  // One trace for the path: rows of segment 1, then of segment 2, one header.
+  const std::string csv = read_file(p["trace_file"].get<std::string>());
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(steps) + 1);
+  EXPECT_NE(csv.find(",1\n"), std::string::npos);
+  EXPECT_NE(csv.rfind(",2\n"), std::string::npos);
+  EXPECT_LT(csv.find(",1\n"), csv.find(",2\n"));
+}
+
+TEST(Cli, GcodeOfTheButterflyMeasuresAsTheButterfly) {
+  const Result a = run("--curve " + toolpath("butterfly-fanuc.nc") + " --variant taylor2 --feed 100 --period 0.001");
+  const Result b = run("--curve " + curve("butterfly") + " --variant taylor2 --feed 100 --period 0.001");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // Same curve, same numbers: the table rows agree past the curve's name.
+  auto row = [](const std::string& out) { return out.substr(out.rfind("taylor2")); };
+  EXPECT_EQ(row(a.out), row(b.out));
+}
+
+TEST(Cli, BadToolpathsAreOneLineWithFileAndLine) {
+  const std::string base = "--variant taylor2 --feed 100 --period 0.001 --curve ";
+  expect_bad_input(base + write_temp("bad.nc", "G21\nG06.2 P4 K0 X0 Y0\nK0 X1 Y1 R0\n"), "bad.nc:3: word 'R0': weight must be > 0");
+  expect_bad_input(base + write_temp("bad.dxf", "0\nSECTION\n2\n"), "bad.dxf:3: truncated");
+  expect_bad_input(base + write_temp("bad.step", "x"), "bad.step: unknown file type");
+  expect_bad_input("--format step " + base + toolpath("s-curve-g62.ngc"), "--format: unknown format 'step'");
+}
+
+}  // namespace
