@@ -11,6 +11,16 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 option(NURBS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NURBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NURBS_FUZZ "Build only the readers' libFuzzer harnesses (clang; preset 'fuzz', run by ci/fuzz)" OFF)
+
+if(NURBS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NURBS_FUZZ needs clang++ (libFuzzer): cmake --preset fuzz")
+  endif()
+  # Everything the harnesses link is instrumented; the harnesses add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(NURBS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -61,6 +71,10 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(io)
+if(NURBS_FUZZ)
+  add_subdirectory(io/fuzz)
+  return()  # the fuzz build is the readers alone
+endif()
 add_subdirectory(verify)
 add_subdirectory(reports)
 if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
