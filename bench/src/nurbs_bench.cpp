@@ -28,6 +28,7 @@
 #include "nurbs/batched.hpp"
 #include "nurbs/nurbs.hpp"
 #include "nurbs_io/curve_file.hpp"
+#include "nurbs_io/toolpath.hpp"
 #include "peers.hpp"
 
 namespace {
@@ -42,6 +43,7 @@ constexpr int kColdIterations = 20000;   // samples (one period each) when cold
 constexpr int kPollutedIterations = 1000;
 
 std::string g_data_dir = NURBS_DATA_DIR;
+std::vector<std::string> g_curve_files;  // --curve=FILE[,FILE...]: instead of the bundled curves
 
 struct LoadedCurves {
   std::vector<nurbs_io::LoadedCurve> curves;
@@ -50,8 +52,14 @@ struct LoadedCurves {
 LoadedCurves& curves() {
   static LoadedCurves c = [] {
     LoadedCurves l;
-    for (const char* name : {"paper-table1", "butterfly", "circle-r10"})
-      l.curves.push_back(nurbs_io::load_curve(g_data_dir + "/curves/" + name + ".json"));
+    if (g_curve_files.empty()) {
+      for (const char* name : {"paper-table1", "butterfly", "circle-r10"})
+        l.curves.push_back(nurbs_io::load_curve(g_data_dir + "/curves/" + name + ".json"));
+    }
+    // Any toolpath file: curve JSON, G-code NURBS blocks, DXF splines; every curve of a
+    // path is benchmarked as a curve of its own (named <file>-<k>).
+    for (const auto& file : g_curve_files)
+      for (auto& segment : nurbs_io::load_toolpath(file).segments) l.curves.push_back(std::move(segment));
     return l;
   }();
   return c;
@@ -313,11 +321,21 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // --data-dir=DIR (before Google Benchmark's own flags): where curves/ lives.
+  // --data-dir=DIR (before Google Benchmark's own flags): where curves/ lives;
+  // --curve=FILE[,FILE...]: benchmark these curve / G-code / DXF files instead.
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--data-dir=", 0) == 0) {
-      g_data_dir = a.substr(11);
+    if (a.rfind("--data-dir=", 0) == 0 || a.rfind("--curve=", 0) == 0) {
+      if (a[2] == 'd') {
+        g_data_dir = a.substr(11);
+      } else {
+        std::string list = a.substr(8);
+        for (std::size_t at = 0; at <= list.size();) {
+          const std::size_t comma = std::min(list.find(',', at), list.size());
+          if (comma > at) g_curve_files.push_back(list.substr(at, comma - at));
+          at = comma + 1;
+        }
+      }
       for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
       --argc;
       --i;
@@ -346,7 +364,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("nurbs_batched_lanes", std::to_string(nurbs::batched_lane_width()));
   std::fprintf(stderr, "nurbs-bench: batched variant dispatches to %s, %zu lanes of double\n",
                nurbs::batched_target_name(), nurbs::batched_lane_width());
-  benchmark::AddCustomContext("nurbs_curves", "paper-table1, butterfly, circle-r10 (data/curves)");
+  std::string names;
+  for (const auto& c : curves().curves) names += (names.empty() ? "" : ", ") + c.data.name;
+  benchmark::AddCustomContext("nurbs_curves", names + (g_curve_files.empty() ? " (data/curves)" : ""));
   benchmark::AddCustomContext("nurbs_feed_mm_s", std::to_string(kFeed));
   benchmark::AddCustomContext("nurbs_period_s", std::to_string(kPeriod));
   benchmark::AddCustomContext("nurbs_chord_tol_mm", std::to_string(kChordTolerance));
