@@ -53,6 +53,28 @@ class ReportTest(unittest.TestCase):
         self.assertIn('<td class="over">', page)  # the cells over tolerance are marked
         self.assertIn("AMD EPYC", page)  # context of the run
 
+    def test_toolpath_totals_come_from_the_paths_of_the_json(self):
+        src = os.path.join(INPUTS, "verify-toolpath.json")
+        r = run("--verify", src, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        doc = json.loads(read(src))
+        self.assertIn("## Toolpaths", md)
+        rows = [line for line in md.splitlines() if line.startswith("| two-lobes-g52.ngc |")]
+        self.assertEqual(len(rows), len(doc["paths"]))
+        for p, row in zip(doc["paths"], rows):
+            cells = [c.strip() for c in row.strip("|").split("|")]
+            self.assertEqual(cells[4], str(p["segments"]))
+            self.assertEqual(cells[5], str(p["steps"]))
+            self.assertEqual(cells[7], f"{p['chord_error_max_mm'] * 1e3:.4f}")
+            # Steps over the tolerance: bold when any (the 300 mm/s path has some).
+            self.assertEqual(cells[9], f"**{p['steps_over_tol']}**" if p["steps_over_tol"] else "0")
+        # The totals are the segments': steps summed, the worst chord the segments' worst.
+        for p in doc["paths"]:
+            segs = [x for x in doc["runs"] if x["feed_mm_s"] == p["feed_mm_s"]]
+            self.assertEqual(p["steps"], sum(x["steps"] for x in segs))
+            self.assertEqual(p["chord_error_max_mm"], max(x["chord_error_max_mm"] for x in segs))
+
     def test_page_renders_in_headless_chromium(self):
         """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
         chromium = shutil.which("chromium")
