@@ -151,6 +151,7 @@ class DxfReader {
             fail(p.line, "knot " + std::to_string(knots.size() - 1) + " (group 40): " + p.value + " decreases");
           break;
         case 41:
+          if (weights.size() >= kMaxControlPoints) fail(p.line, "more weights than the limit");
           weights.push_back(number(p, "weight"));
           if (!(weights.back() > 0))
             fail(p.line, "weight " + std::to_string(weights.size() - 1) + " (group 41): " + p.value + " is not > 0");

@@ -54,6 +54,8 @@ class Reader {
       std::size_t end = text_.find('\n', start);
       if (end == std::string::npos) end = text_.size();
       ++line;
+      // A block is a few dozen words; a longer line is not G-code (and would cost memory).
+      if (end - start > kMaxLine) fail(line, "line longer than " + std::to_string(kMaxLine) + " characters");
       Block b = tokenize(text_.substr(start, end - start), line);
       process(b, out);
       if (end == text_.size()) break;
@@ -142,7 +144,8 @@ class Reader {
     for (const auto& w : b.words) {
       if (w.letter != 'G') continue;
       const double g = std::round(w.value * 10.0) / 10.0;
-      if (g == 20) inch_ = true;
+      if (g == 17 || g == 18 || g == 19) plane_ = static_cast<int>(g);
+      else if (g == 20) inch_ = true;
       else if (g == 21) inch_ = false;
       else if (g == 90) incremental_ = false;
       else if (g == 91) {
@@ -286,6 +289,7 @@ class Reader {
   // --- G5.2 ... G5.3 (LinuxCNC): no knots; the current position is the first control point.
   void start_g52(const Block& b) {
     if (incremental_) fail(b.line, "G5.2 under G91 (incremental) is not supported");
+    if (plane_ != 17) fail(b.line, "G5.2 in plane G" + std::to_string(plane_) + ": LinuxCNC reads G5.2 in the XY plane (G17) only");
     for (char c : {'X', 'Y', 'P', 'L'})
       if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
     if (b.find('Z')) fail(b.line, "G5.2: word '" + b.find('Z')->text + "': the spline lies in the XY plane");
@@ -363,7 +367,9 @@ class Reader {
 
   const std::string& text_;
   const std::string& path_;
+  static constexpr std::size_t kMaxLine = 65536;
   bool inch_ = false, incremental_ = false;
+  int plane_ = 17;
   double x_ = 0, y_ = 0, z_ = 0;
   double motion_mode_ = 0;
   Mode mode_ = Mode::kOther;

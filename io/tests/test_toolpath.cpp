@@ -160,6 +160,8 @@ TEST(Gcode, EveryDefectIsOneLineWithFileLineAndWord) {
   has(error_of(head + "G5.2 X1 Y1\nX2 Y2\n"), "in.nc:3: G5.2: the program ends before G5.3");
   has(error_of(head + "G5.2 X1 Y1\nG5.3\n"), "in.nc:4: G5.3: 2 control points, fewer than the order 3");
   has(error_of(head + "K3\n"), "in.nc:3: word 'K3': a knot outside a NURBS block");
+  has(error_of(head + "G18\nG5.2 X1 Y1\nX2 Y2\nG5.3\n"), "in.nc:4: G5.2 in plane G18");
+  has(error_of(head + std::string(70000, 'X') + "\n"), "in.nc:3: line longer than 65536 characters");
   has(error_of(head + "G06.2 P3 K0 X0 Y0\nK1 X1 Y1\nK1 X2 Y0\nK1 X3 Y1\nK1\nK1\nK1\n"), "in.nc:3: G6.2: the first 3 knots differ");
 }
 
