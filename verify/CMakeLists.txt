@@ -25,3 +25,16 @@ target_compile_definitions(nurbs_verification PRIVATE
 
 add_executable(nurbs-verify src/nurbs_verify_main.cpp)
 target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)
+
+# The seeded stress suite (nurbs-stress): random degenerate curves through every variant.
+add_library(nurbs_stress STATIC stress/stress.cpp)
+target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
+target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io)
+add_executable(nurbs-stress stress/nurbs_stress_main.cpp stress/allocation_count.cpp)
+target_link_libraries(nurbs-stress PRIVATE nurbs_stress CLI11::CLI11 Threads::Threads)
+if(NURBS_BUILD_TESTS)
+  add_executable(stress_tests stress/test_stress.cpp stress/allocation_count.cpp)
+  target_link_libraries(stress_tests PRIVATE nurbs_stress GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -97,8 +97,10 @@ void StepKernelFor(BatchedLanes& L) {
     const auto capped = hn::Gt(hn::Mul(hn::Mul(du2, du2), accel2), hn::Mul(hn::Mul(four, s), s));
     slow = hn::Or(slow, hn::Or(hn::Not(usable), capped));
 
-    // The end of the curve is the scalar code's business too.
+    // The end of the curve is the scalar code's business too, and so is a step below the
+    // resolution of u (u + du == u: the scalar code moves one ulp).
     const V u_next = hn::Add(u, du);
+    slow = hn::Or(slow, hn::Not(hn::Gt(u_next, u)));
     const V snap = hn::Max(hn::LoadU(d, &L.end_snap[i]), hn::Mul(du, tail));
     slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::Sub(hn::LoadU(d, &L.u_end[i]), snap))));
 

@@ -82,6 +82,12 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
+    // Found by nurbs-stress: a step below the resolution of u rounds back to u and the
+    // period would stand still (for ever, at the same point). Move by one ulp instead.
+    if (!(u_next > u_) && du > Scalar(0)) {
+      u_next = next_up(u_);
+      flags |= kFlagParameterResolution;
+    }
     // A tail shorter than kTailMerge of this step (rounding accumulated over thousands of
     // periods, on a line of exactly N steps) is merged into this period rather than left
     // for an extra, near-zero-length one.
@@ -174,6 +180,16 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // C', C'', C''' all zero although the span moves (only possible for p > 3): step to the
     // span's end, a bounded move the next period corrects.
     return curve_->knots()[span_ + 1] - u_;
+  }
+
+  /// The next representable parameter above u (one unit in the last place).
+  static Scalar next_up(const Scalar& u) noexcept {
+    using std::abs;
+    using std::max;
+    Scalar step = std::numeric_limits<Scalar>::epsilon() * max(abs(u), std::numeric_limits<Scalar>::min());
+    Scalar next = u + step;
+    while (!(next > u)) next = u + (step += step);  // at most a couple of rounds
+    return next;
   }
 
   /// predictor-corrector, chord-exact: Newton on the step's arc length (arc_correction.hpp).

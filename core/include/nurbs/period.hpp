@@ -29,6 +29,10 @@ enum StepFlag : std::uint32_t {
   /// chord-limited: eq. 17 asked for less than kMinFeedFraction of the commanded feed
   /// (rho -> 0 at a cusp) and the floor was used, so the tool cannot stall.
   kFlagFeedFloor = 1u << 2,
+  /// The planned step was below the parameter's resolution (u + du rounded back to u: a
+  /// tiny knot span far from u = 0, where |C'| is huge): u moved by one unit of its last
+  /// place instead, so the tool advances, by that parameter step's length.
+  kFlagParameterResolution = 1u << 3,
 };
 
 template <class Scalar>

@@ -1,0 +1,105 @@
+// nurbs-stress: the seeded stress suite. Runs --count random cases of stream --seed through
+// every variant (and the batched one) and checks the invariants of every period; prints
+// each failure with the seed and case that replay it (--case) and, with --save-failures,
+// writes the failing curve as a curve file. Exit codes: 0 all cases pass, 1 a failure,
+// 2 bad input.
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "stress.hpp"
+
+namespace nurbs_stress {
+std::size_t thread_allocations();
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
+               "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
+               "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
+  std::uint64_t seed = 1, count = 1000, first = 0;
+  std::int64_t single = -1;
+  std::vector<std::string> variant_names;
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::string save_dir;
+  bool quiet = false;
+  app.add_option("--seed", seed, "Stream of cases (any 64-bit number)");
+  app.add_option("--count", count, "Cases to run");
+  app.add_option("--first", first, "Index of the first case");
+  app.add_option("--case", single, "Run only this case, and describe it");
+  app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
+  app.add_option("--threads", threads, "Threads (cases are independent)");
+  app.add_option("--save-failures", save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
+  app.add_flag("--quiet", quiet, "Only failures and the summary");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "nurbs-stress: %s (see --help)\n", e.what());
+    return 2;
+  }
+  std::vector<nurbs::Variant> variants;
+  bool batched = variant_names.empty();
+  if (variant_names.empty()) variants.assign(nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+  for (const auto& name : variant_names) {
+    if (name == "batched") {
+      batched = true;
+    } else if (auto v = nurbs::parse_variant(name)) {
+      variants.push_back(*v);
+    } else {
+      std::fprintf(stderr, "nurbs-stress: --variant: unknown variant '%s'\n", name.c_str());
+      return 2;
+    }
+  }
+  if (single >= 0) {
+    first = static_cast<std::uint64_t>(single);
+    count = 1;
+    threads = 1;
+  }
+  if (threads == 0) threads = 1;
+
+  std::mutex io;
+  std::atomic<std::uint64_t> next{first}, failed_cases{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::uint64_t i; (i = next.fetch_add(1)) < first + count;) {
+      const nurbs_stress::StressCase c = nurbs_stress::make_case(seed, i);
+      const auto failures = nurbs_stress::check_case(c, variants, batched, &nurbs_stress::thread_allocations);
+      if (failures.empty() && single < 0) continue;
+      std::lock_guard<std::mutex> lock(io);
+      if (single >= 0) std::printf("%s\n", nurbs_stress::describe(c).c_str());
+      if (failures.empty()) continue;
+      ++failed_cases;
+      std::printf("FAIL %s\n", nurbs_stress::describe(c).c_str());
+      for (const auto& f : failures) std::printf("  %s: %s\n", f.variant.c_str(), f.what.c_str());
+      std::printf("  replay: nurbs-stress --seed %llu --case %llu\n", static_cast<unsigned long long>(seed),
+                  static_cast<unsigned long long>(i));
+      if (!save_dir.empty()) {
+        const std::string path = save_dir + "/" + c.curve.name + ".json";
+        std::ofstream(path) << nurbs_io::curve_to_json(c.curve);
+        std::printf("  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(),
+                    c.feed_mm_s, c.period_s, c.chord_tol_mm);
+      }
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet || failed_cases)
+    std::printf("nurbs-stress: seed %llu, cases %llu..%llu: %llu failed, %.1f s (%u threads)\n",
+                static_cast<unsigned long long>(seed), static_cast<unsigned long long>(first),
+                static_cast<unsigned long long>(first + count - 1), static_cast<unsigned long long>(failed_cases.load()),
+                seconds, threads);
+  return failed_cases ? 1 : 0;
+}

@@ -1,0 +1,290 @@
+#include "stress.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "nurbs/batched.hpp"
+
+namespace nurbs_stress {
+namespace {
+
+// Portable draws from mt19937_64 (whose output the standard fixes).
+class Rng {
+ public:
+  Rng(std::uint64_t seed, std::uint64_t index)
+      : g_(seed * 0x9E3779B97F4A7C15ull ^ ((index + 1) * 0xBF58476D1CE4E5B9ull)) {}
+  double u01() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * u01(); }
+  double log_uniform(double a, double b) { return a * std::pow(b / a, u01()); }
+  int integer(int lo, int hi) { return lo + static_cast<int>(g_() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  bool chance(double p) { return u01() < p; }
+
+ private:
+  std::mt19937_64 g_;
+};
+
+double polygon_length(const std::vector<nurbs::Vec3<double>>& p) {
+  double l = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) l += nurbs::norm(p[i] - p[i - 1]);
+  return l;
+}
+
+}  // namespace
+
+StressCase make_case(std::uint64_t seed, std::uint64_t index) {
+  Rng r(seed, index);
+  StressCase c;
+  c.seed = seed;
+  c.index = index;
+  auto& d = c.curve;
+  d.units = "mm";
+  const int p = r.integer(1, 7);
+  d.degree = p;
+  const bool three_d = r.chance(0.5);
+  d.planar = !three_d;
+  const int count = p + 1 + r.integer(0, 3 * p + 6);  // n + 1 control points
+
+  // Clamped knots: interior values with multiplicities up to p, span lengths up to 1e6 apart.
+  std::vector<double> spans;
+  std::vector<int> mult;
+  int remaining = count - 1 - p;
+  std::ostringstream planted;
+  while (remaining > 0) {
+    int m = 1;
+    if (p >= 2 && remaining >= 2 && r.chance(0.2)) m = r.integer(2, std::min(p, remaining));
+    if (m > 1) planted << "knot multiplicity " << m << "; ";
+    spans.push_back(r.log_uniform(1.0, 1e6));
+    mult.push_back(m);
+    remaining -= m;
+  }
+  spans.push_back(r.log_uniform(1.0, 1e6));
+  double total = 0;
+  for (double s : spans) total += s;
+  const double u0 = r.uniform(-10, 10), ulen = r.log_uniform(1e-2, 1e2);
+  for (int i = 0; i <= p; ++i) d.knots.push_back(u0);
+  double acc = 0;
+  for (std::size_t i = 0; i + 1 < spans.size(); ++i) {
+    acc += spans[i];
+    const double k = u0 + ulen * (acc / total);
+    for (int j = 0; j < mult[i]; ++j) d.knots.push_back(k);
+  }
+  for (int i = 0; i <= p; ++i) d.knots.push_back(u0 + ulen);
+  // Rounding can merge neighbouring knots of very different spans into one value of
+  // multiplicity above p; merge them back below p by nudging is not exact, so redraw
+  // the duplicates' spacing uniformly instead (rare).
+  for (std::size_t i = static_cast<std::size_t>(p) + 1; i + 1 < d.knots.size() - static_cast<std::size_t>(p); ++i) {
+    std::size_t run = 1;
+    while (i + run < d.knots.size() && d.knots[i + run] == d.knots[i]) ++run;
+    if (run > static_cast<std::size_t>(p) && d.knots[i] != d.knots.back() && d.knots[i] != d.knots.front()) {
+      const std::size_t first = static_cast<std::size_t>(p) + 1, last = d.knots.size() - static_cast<std::size_t>(p) - 1;
+      for (std::size_t k = first; k < last; ++k)
+        d.knots[k] = u0 + ulen * static_cast<double>(k - first + 1) / static_cast<double>(last - first + 1);
+      planted << "knots respaced; ";
+      break;
+    }
+  }
+
+  if (r.chance(0.6)) {
+    for (int i = 0; i < count; ++i) d.weights.push_back(r.log_uniform(1e-3, 1e3));
+    planted << "weights 1e-3..1e3; ";
+  } else {
+    d.weights.assign(static_cast<std::size_t>(count), 1.0);
+  }
+
+  const double size = r.log_uniform(1e-3, 1e3);  // mm: a micrometre to a metre
+  auto random_step = [&] {
+    nurbs::Vec3<double> v(r.uniform(-1, 1), r.uniform(-1, 1), three_d ? r.uniform(-1, 1) : 0.0);
+    return v * (size * r.uniform(0.05, 1.0));
+  };
+  d.control_points.emplace_back(r.uniform(-1, 1) * size, r.uniform(-1, 1) * size, three_d ? r.uniform(-1, 1) * size : 0);
+  while (static_cast<int>(d.control_points.size()) < count) {
+    const auto& last = d.control_points.back();
+    const std::size_t n = d.control_points.size();
+    const double pick = r.u01();
+    if (pick < 0.08) {
+      d.control_points.push_back(last);
+      planted << "repeated point; ";
+    } else if (pick < 0.13 && n >= 2) {
+      d.control_points.push_back(d.control_points[n - 2]);
+      planted << "doubles back; ";
+    } else if (pick < 0.20 && n >= 2) {
+      d.control_points.push_back(last + (last - d.control_points[n - 2]) * r.uniform(0.1, 2.0));
+      planted << "collinear run; ";
+    } else if (pick < 0.23) {
+      const int run = std::min(p + 1, count - static_cast<int>(n));
+      for (int i = 0; i < run; ++i) d.control_points.push_back(last);
+      planted << "stationary run of " << run << "; ";
+    } else {
+      d.control_points.push_back(last + random_step());
+    }
+  }
+
+  c.feed_mm_s = r.log_uniform(1, 1000);
+  c.period_s = r.log_uniform(31.25e-6, 4e-3);
+  c.chord_tol_mm = r.log_uniform(1e-4, 1e-1);
+  // Keep a case's run bounded: faster feed, then longer period, then a smaller curve.
+  c.polygon_length_mm = polygon_length(d.control_points);
+  auto estimate = [&] { return c.polygon_length_mm / (c.feed_mm_s * c.period_s); };
+  if (estimate() > kMaxEstimatedPeriods) c.feed_mm_s = std::min(1000.0, c.polygon_length_mm / (c.period_s * kMaxEstimatedPeriods));
+  if (estimate() > kMaxEstimatedPeriods) c.period_s = std::min(4e-3, c.polygon_length_mm / (c.feed_mm_s * kMaxEstimatedPeriods));
+  if (estimate() > kMaxEstimatedPeriods) {
+    const double shrink = kMaxEstimatedPeriods / estimate();
+    for (auto& q : d.control_points) q = q * shrink;
+    c.polygon_length_mm = polygon_length(d.control_points);
+    planted << "shrunk x" << shrink << "; ";
+  }
+  d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index);
+  d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index);
+  c.degeneracies = planted.str();
+  return c;
+}
+
+std::string describe(const StressCase& c) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "seed " << c.seed << " case " << c.index << ": degree " << c.curve.degree << ", "
+     << c.curve.control_points.size() << " points" << (c.curve.planar ? " (2-D)" : " (3-D)") << ", polygon "
+     << c.polygon_length_mm << " mm, feed " << c.feed_mm_s << " mm/s, T " << c.period_s * 1e6 << " us, e_max "
+     << c.chord_tol_mm * 1e3 << " um" << (c.degeneracies.empty() ? "" : "; " + c.degeneracies);
+  return os.str();
+}
+
+namespace {
+
+struct RunRecord {
+  std::vector<double> u;
+  bool ok = true;
+};
+
+template <class MakeStep>
+RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve, const std::string& name,
+                    MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out) {
+  RunRecord rec;
+  auto fail = [&](const std::string& what) {
+    if (rec.ok) out.push_back({name, what});
+    rec.ok = false;
+  };
+  const double feed = c.feed_mm_s, T = c.period_s;
+  // A hard cap far above any legitimate run (the feed floor is 1e-3 V): a stall, not a hang.
+  const std::size_t cap =
+      static_cast<std::size_t>(50.0 * c.polygon_length_mm / (feed * T)) + 1000;
+  double u_prev = curve.u_begin(), v_min = feed;
+  const auto& last_point = c.curve.control_points.back();
+  rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
+  const std::size_t reserved = rec.u.capacity();
+  const std::size_t allocs_before = allocations ? allocations() : 0;  // after the reserve
+  std::size_t n = 0;
+  nurbs::Period<double> p;
+  for (;;) {
+    if (n == cap) {
+      fail("stall: " + std::to_string(n) + " periods without reaching u_end (u = " + std::to_string(u_prev) + ")");
+      return rec;
+    }
+    p = step();
+    ++n;
+    if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
+        !std::isfinite(p.feed) || !std::isfinite(p.u_end)) {
+      fail("non-finite value in period " + std::to_string(n));
+      return rec;
+    }
+    if (!(p.u_end > u_prev)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "u not strictly increasing in period " << n << ": " << u_prev << " -> " << p.u_end;
+      fail(os.str());
+      return rec;
+    }
+    if (p.feed > feed * (1 + 1e-12) || !(p.feed > 0)) {
+      fail("feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
+           std::to_string(n));
+      return rec;
+    }
+    v_min = std::min(v_min, p.feed);
+    u_prev = p.u_end;
+    if (p.status != nurbs::StepStatus::kFull) break;
+  }
+  if (allocations && allocations() != allocs_before)
+    fail(std::to_string(allocations() - allocs_before) + " heap allocations in " + std::to_string(n) + " periods");
+  if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
+  const double end_error = nurbs::norm(p.position - last_point);
+  if (!(end_error <= 1e-9)) fail("end " + std::to_string(end_error) + " mm from the last control point (limit 1e-9)");
+  // L / (V_min T) periods if every period covered V T of a curve as long as its control
+  // polygon; x3 for the arcs eq. 10 falls short of V T near cusps and knots, plus two
+  // short periods per knot span (the step into a span planned with the previous span's
+  // |C'|) and a few.
+  const double spans = static_cast<double>(c.curve.control_points.size()) - c.curve.degree;
+  const double bound = 3.0 * c.polygon_length_mm / (v_min * T) + 2 * spans + 8;
+  if (static_cast<double>(n) > bound)
+    fail("stall: " + std::to_string(n) + " periods, above 3 L / (V_min T) + 2 spans + 8 = " + std::to_string(bound));
+  return rec;
+}
+
+}  // namespace
+
+std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
+                                std::size_t (*allocations)()) {
+  std::vector<Failure> out;
+  std::optional<nurbs::NurbsCurve<double>> built;
+  try {
+    built.emplace(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  } catch (const std::exception& e) {
+    out.push_back({"generator", std::string("invalid curve: ") + e.what()});
+    return out;
+  }
+  const nurbs::NurbsCurve<double>& curve = *built;
+  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  std::vector<double> chord_limited_u;
+  bool have_twin = false;
+  for (nurbs::Variant v : variants) {
+    auto interp = nurbs::make_interpolator(v, curve, s);
+    const RunRecord rec =
+        check_run(c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out);
+    if (v == nurbs::Variant::kChordLimited && rec.ok) {
+      chord_limited_u = rec.u;
+      have_twin = true;
+    }
+  }
+  if (batched) {
+    if (!have_twin) {
+      auto interp = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, s);
+      chord_limited_u.clear();
+      for (std::size_t k = 0; k < 50 * static_cast<std::size_t>(kMaxEstimatedPeriods) + 1000; ++k) {
+        const auto p = interp->step();
+        chord_limited_u.push_back(p.u_end);
+        if (p.status != nurbs::StepStatus::kFull) break;
+      }
+    }
+    nurbs::BatchedChordLimited batch({{&curve, s}});
+    const RunRecord rec = check_run(
+        c, curve, "batched",
+        [&] {
+          batch.step();
+          return batch.period(0);
+        },
+        allocations, out);
+    if (rec.ok) {
+      const std::size_t m = std::min(rec.u.size(), chord_limited_u.size());
+      if (rec.u.size() != chord_limited_u.size()) {
+        out.push_back({"batched", "lane ran " + std::to_string(rec.u.size()) + " periods, its scalar twin " +
+                                      std::to_string(chord_limited_u.size())});
+      } else {
+        for (std::size_t k = 0; k < m; ++k)
+          if (rec.u[k] != chord_limited_u[k]) {
+            std::ostringstream os;
+            os.precision(17);
+            os << "lane differs from its scalar twin in period " << k + 1 << ": u " << rec.u[k] << " vs "
+               << chord_limited_u[k];
+            out.push_back({"batched", os.str()});
+            break;
+          }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace nurbs_stress

@@ -1,0 +1,50 @@
+#pragma once
+// The seeded stress suite: random valid curves with the degeneracies a controller meets
+// (repeated and collinear control points, cusps, curves that double back, knots of
+// multiplicity up to p, spans differing by 1e6, weights 1e-3..1e3, micrometre to metre
+// sizes) and random run settings, each run through every variant and checked against the
+// invariants every period must keep. A case is replayable from (seed, index) alone.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nurbs/variants.hpp"
+#include "nurbs_io/curve_file.hpp"
+
+namespace nurbs_stress {
+
+struct StressCase {
+  std::uint64_t seed = 0, index = 0;
+  nurbs_io::CurveData curve;
+  double feed_mm_s = 0, period_s = 0, chord_tol_mm = 0;
+  double polygon_length_mm = 0;  ///< control-polygon length: an upper bound of the curve's length
+  std::string degeneracies;      ///< what the generator planted, for the report
+};
+
+/// Periods a case may plan at its commanded feed (the generator rescales to stay below).
+inline constexpr double kMaxEstimatedPeriods = 20000;
+
+/// The case `index` of stream `seed` (same numbers on every platform: mt19937_64 and
+/// hand-written distributions, no std:: distribution).
+StressCase make_case(std::uint64_t seed, std::uint64_t index);
+
+struct Failure {
+  std::string variant;
+  std::string what;
+};
+
+/// Runs the case through every variant in `variants` (and the batched variant when
+/// `batched`) and returns every broken invariant: a NaN or infinity, u not strictly
+/// increasing, an end other than u_end or more than 1e-9 mm from the last control point,
+/// a stall (more periods than 3 L / (V_min T) + 2 spans + 8, L the control polygon's
+/// length, an upper bound of the curve's), a feed above the commanded one, an
+/// allocation in the per-period call, a batched lane unequal to its scalar twin.
+/// `allocations` counts heap allocations of the process (nullptr: not checked).
+std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
+                                std::size_t (*allocations)());
+
+/// One line describing a case (for failure reports).
+std::string describe(const StressCase& c);
+
+}  // namespace nurbs_stress

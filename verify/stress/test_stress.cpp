@@ -1,0 +1,89 @@
+// The stress suite's generator and the regressions it found.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "stress.hpp"
+
+namespace nurbs_stress {
+std::size_t thread_allocations();
+}
+
+namespace {
+
+using nurbs_stress::check_case;
+using nurbs_stress::make_case;
+
+std::vector<nurbs::Variant> all() { return {nurbs::kAllVariants.begin(), nurbs::kAllVariants.end()}; }
+
+std::string failures_of(const nurbs_stress::StressCase& c) {
+  std::string out;
+  for (const auto& f : check_case(c, all(), true, &nurbs_stress::thread_allocations))
+    out += f.variant + ": " + f.what + "\n";
+  return out;
+}
+
+// Found by nurbs-stress --seed 1 --count 20000: on tiny knot spans far from u = 0 the
+// planned step rounded back to u (u + du == u) and the period stood still, for ever.
+// Fixed by the one-ulp step (kFlagParameterResolution); the batched kernel hands such a
+// lane to the scalar code.
+TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
+  for (std::uint64_t index : {399u, 600u, 649u, 2224u, 2342u, 2622u, 4087u, 5027u, 5814u}) {
+    const auto c = make_case(1, index);
+    EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+  }
+}
+
+TEST(Stress, CasesReplayFromSeedAndIndexAlone) {
+  const auto a = make_case(7, 12345), b = make_case(7, 12345), other = make_case(7, 12346);
+  EXPECT_EQ(a.curve.knots, b.curve.knots);
+  EXPECT_EQ(a.curve.weights, b.curve.weights);
+  ASSERT_EQ(a.curve.control_points.size(), b.curve.control_points.size());
+  for (std::size_t i = 0; i < a.curve.control_points.size(); ++i) EXPECT_EQ(a.curve.control_points[i].x, b.curve.control_points[i].x);
+  EXPECT_EQ(a.feed_mm_s, b.feed_mm_s);
+  EXPECT_NE(a.feed_mm_s, other.feed_mm_s);
+}
+
+TEST(Stress, GeneratorCoversTheRangesOfTheIssue) {
+  std::set<int> degrees;
+  double w_min = 1, w_max = 1, f_min = 1e9, f_max = 0, t_min = 1, t_max = 0, e_min = 1, e_max = 0;
+  int planar = 0, spatial = 0, repeated = 0, back = 0, stationary = 0, multiple = 0;
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    const auto c = make_case(1, i);
+    degrees.insert(c.curve.degree);
+    for (double w : c.curve.weights) w_min = std::min(w_min, w), w_max = std::max(w_max, w);
+    f_min = std::min(f_min, c.feed_mm_s), f_max = std::max(f_max, c.feed_mm_s);
+    t_min = std::min(t_min, c.period_s), t_max = std::max(t_max, c.period_s);
+    e_min = std::min(e_min, c.chord_tol_mm), e_max = std::max(e_max, c.chord_tol_mm);
+    (c.curve.planar ? planar : spatial)++;
+    repeated += c.degeneracies.find("repeated point") != std::string::npos;
+    back += c.degeneracies.find("doubles back") != std::string::npos;
+    stationary += c.degeneracies.find("stationary run") != std::string::npos;
+    multiple += c.degeneracies.find("knot multiplicity") != std::string::npos;
+  }
+  EXPECT_EQ(degrees, (std::set<int>{1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_LT(w_min, 2e-3);
+  EXPECT_GT(w_max, 5e2);
+  EXPECT_GE(f_min, 1.0);
+  EXPECT_LE(f_max, 1000.0);
+  EXPECT_GE(t_min, 31.25e-6);
+  EXPECT_LE(t_max, 4e-3);
+  EXPECT_LT(e_min, 2e-4);
+  EXPECT_GT(e_max, 5e-2);
+  EXPECT_GT(planar, 1000);
+  EXPECT_GT(spatial, 1000);
+  EXPECT_GT(repeated, 300);
+  EXPECT_GT(back, 100);
+  EXPECT_GT(stationary, 100);
+  EXPECT_GT(multiple, 100);
+}
+
+TEST(Stress, FiveHundredCasesKeepEveryInvariant) {
+  for (std::uint64_t i = 0; i < 500; ++i) {
+    const auto c = make_case(3, i);
+    EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+  }
+}
+
+}  // namespace
