@@ -99,7 +99,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       out.status = StepStatus::kLast;
     }
     span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
-    // Ordinary periods evaluate the span polynomials (Horner) and the next period's
+    // Ordinary periods evaluate the span polynomials (Estrin) and the next period's
     // geometry with them; the last one evaluates by A2.3 so it lands on exactly the
     // C(u_end) that nurbs::point gives.
     if (finished_) {

@@ -6,7 +6,7 @@
 // Highway's runtime dispatch (AVX-512: 8 doubles, AVX2: 4, SSE4/NEON: 2).
 //
 // The common period runs in SIMD: the feed and the update from the lane's local geometry,
-// Horner on the lane's cached span coefficients, the quotient rule and the next local
+// Estrin's scheme on the lane's cached span coefficients, the quotient rule and the next local
 // geometry, written to match the scalar code operation for operation. A lane whose period needs a safeguard (degenerate speed,
 // feed floor, stationary span), crosses a knot or reaches the end of its curve is handed,
 // for that period, to a scalar BasicInterpolator holding the same state, so the two can
@@ -26,7 +26,7 @@ namespace nurbs {
 /// SIMD kernel; users read results through BatchedChordLimited's accessors.
 struct BatchedLanes {
   std::size_t count = 0;  ///< lanes, padded to a multiple of the lane width
-  std::size_t terms = 0;  ///< Horner terms: max degree + 1 (lower degrees padded with zeros)
+  std::size_t terms = 0;  ///< polynomial terms: max degree + 1 (lower degrees padded with zeros)
   std::size_t stride = 0; ///< coefficient slots per span: terms rounded up to a power of two
   int stride_shift = 0;   ///< log2(4 * stride): span slot to element index by a shift
   // State between periods.

@@ -1,15 +1,16 @@
 #pragma once
 // The curve as piecewise polynomials, converted once before motion so that the period
-// step evaluates by Horner's rule instead of rebuilding basis functions.
+// step evaluates a polynomial instead of rebuilding basis functions.
 //
 // On span [u_s, u_{s+1}) the homogeneous curve Cw(u) = sum_j N_{j,p}(u) Pw_j (P&T eq. 4.2)
 // is a polynomial of degree p. In the local parameter t = u - m, m the span's midpoint, it is
 //   Cw(u) = sum_k a_k t^k,  a_k = Cw^(k)(m) / k!        (Taylor at the midpoint)
 // with the A^(k)(m), w^(k)(m) taken from P&T A2.3. Centring halves |t| against an
-// expansion at the span start, which keeps the power basis within a few ulps up to p = 5. Evaluation is then Horner for the
-// value, first and second derivative of the four homogeneous components, and the quotient
-// rule of P&T eq. 4.8. The degree is a template parameter for p = 1..5 (the loops unroll;
-// the common CNC degrees), a runtime loop above.
+// expansion at the span start, which keeps the power basis within a few ulps up to p = 5.
+// Evaluation is then Estrin's scheme (estrin.hpp) on the coefficients of the polynomial and
+// of its first and second derivative, for the four homogeneous components, and the
+// quotient rule of P&T eq. 4.8. The degree is a template parameter for p = 1..5 (the loops
+// unroll; the common CNC degrees), a runtime loop above.
 
 #include <array>
 #include <cstddef>
@@ -153,7 +154,7 @@ class SpanPolynomials {
     for (int k = 0; k + 1 < p; ++k) c2[k] = a[k + 2][c] * Scalar((k + 1) * (k + 2));
   }
 
-  /// Horner for value and first derivative, then |C'| (P = 0: runtime degree).
+  /// Value and first derivative as in evaluate(), then |C'| (P = 0: runtime degree).
   template <int P>
   Scalar speed_of(const Scalar& u, std::size_t span) const noexcept {
     using std::sqrt;
@@ -178,7 +179,7 @@ class SpanPolynomials {
     return sqrt(dot(c1, c1));
   }
 
-  /// Horner for value, first and second derivative (P = 0: runtime degree); with Geometry,
+  /// Value, first and second derivative by Estrin (P = 0: runtime degree); with Geometry,
   /// also the local geometry of the result.
   template <int P, bool Rational, bool Geometry>
   void evaluate(const Scalar& u, std::size_t span, SpanPoint<Scalar>& out) const noexcept {
