@@ -101,7 +101,7 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   };
   d.control_points.emplace_back(r.uniform(-1, 1) * size, r.uniform(-1, 1) * size, three_d ? r.uniform(-1, 1) * size : 0);
   while (static_cast<int>(d.control_points.size()) < count) {
-    const auto& last = d.control_points.back();
+    const nurbs::Vec3<double> last = d.control_points.back();  // a copy: push_back reallocates
     const std::size_t n = d.control_points.size();
     const double pick = r.u01();
     if (pick < 0.08) {

@@ -79,8 +79,8 @@ TEST(Stress, GeneratorCoversTheRangesOfTheIssue) {
   EXPECT_GT(multiple, 100);
 }
 
-TEST(Stress, FiveHundredCasesKeepEveryInvariant) {
-  for (std::uint64_t i = 0; i < 500; ++i) {
+TEST(Stress, TwoHundredCasesKeepEveryInvariant) {
+  for (std::uint64_t i = 0; i < 200; ++i) {  // (ci/test runs 10^4 more through nurbs-stress)
     const auto c = make_case(3, i);
     EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
   }
