@@ -35,6 +35,15 @@ TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
   }
 }
 
+// Found by nurbs-stress --seed 2: predictor-corrector's two plain Newton steps on the arc
+// length, on a polyline whose spans differ in |C'| by 1e4, left each period a third of the
+// one before (36 periods for a curve 2.4 periods long). Fixed by the bracketed Newton of
+// arc_correction.hpp.
+TEST(StressRegression, ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed) {
+  const auto c = make_case(2, 2823);
+  EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+}
+
 TEST(Stress, CasesReplayFromSeedAndIndexAlone) {
   const auto a = make_case(7, 12345), b = make_case(7, 12345), other = make_case(7, 12346);
   EXPECT_EQ(a.curve.knots, b.curve.knots);

@@ -2,8 +2,9 @@
 // Corrects a predicted parameter step so the step's arc length is exactly the planned
 // V T: Newton's method on L(u) - V T = 0, L the arc length from u_k (5-point
 // Gauss-Legendre per knot span, in the scalar type), L'(u) = |C'(u)|. Used by the
-// predictor-corrector and chord-exact variants. Bounded (two Newton steps, at most one
-// quadrature per span crossed), allocation-free, noexcept.
+// predictor-corrector and chord-exact variants. Bounded (two Newton steps, ten where the
+// prediction needed a safeguard; one quadrature per span crossed each), allocation-free,
+// noexcept.
 
 #include <cmath>
 #include <cstddef>
@@ -17,6 +18,8 @@ namespace nurbs {
 /// Newton steps of the correction. From the second-order Taylor prediction (relative arc
 /// error ~1e-2 at worst on the bundled curves) two steps reach ~1e-8 or better.
 inline constexpr int kArcNewtonSteps = 2;
+/// Steps once the prediction needed a safeguard (bisection halves the bracket each time).
+inline constexpr int kArcSafeguardedSteps = 10;
 
 /// Arc length of C over [a, b] (a <= b, a in knot span `span`), mm: 5-point
 /// Gauss-Legendre on each knot span the interval touches.
@@ -46,23 +49,38 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
 
 /// The step du from u_k (in span `span`) corrected so that the arc length is `arc` (mm).
 /// Returns the prediction unchanged where the correction cannot improve it (|C'| = 0).
+///
+/// Safeguarded Newton (found by nurbs-stress, seed 2 case 2823: a polyline whose spans
+/// differ in |C'| by 1e4, where plain Newton jumped between spans and each period covered a
+/// third of the one before, for 30 periods): the step stays within (0, u_end - u_k] (the
+/// last span's polynomial beyond u_end is no part of the curve), every evaluated step
+/// narrows a bracket [lo, hi] of the root, and a Newton step that leaves it is replaced by
+/// the bisection of the bracket.
 template <class Scalar>
 Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
                            std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
                            const Scalar& arc) noexcept {
   using std::sqrt;
-  for (int iter = 0; iter < kArcNewtonSteps; ++iter) {
+  Scalar lo(0), hi = U[last_span + 1] - u_k;
+  // Two Newton steps where the prediction is good; where it had to be safeguarded (past
+  // u_end, or a Newton step outside the bracket), up to kArcSafeguardedSteps.
+  int steps = kArcNewtonSteps;
+  if (!(du < hi)) du = hi, steps = kArcSafeguardedSteps;
+  for (int iter = 0; iter < steps; ++iter) {
     const Scalar u = u_k + du;
     const std::size_t s = find_span(U, degree, u, span);
     const Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
     const Scalar speed = poly.speed(u, s);
     if (!(speed > Scalar(0))) break;
+    if (length < arc) lo = du;
+    else hi = du;
     const Scalar next = du - (length - arc) / speed;
-    if (!(next > Scalar(0))) {  // Newton overshot backwards: halve instead
-      du = du * Scalar(0.5);
-      continue;
+    if (next > Scalar(0) && next >= lo && next <= hi) {  // a converged step sits on the bracket
+      du = next;
+    } else {
+      du = (lo + hi) * Scalar(0.5);
+      steps = kArcSafeguardedSteps;
     }
-    du = next;
   }
   return du;
 }
