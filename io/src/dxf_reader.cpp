@@ -64,11 +64,7 @@ class DxfReader {
   }
 
   std::string stem() const {
-    std::string s = path_;
-    const auto slash = s.find_last_of("/\\");
-    if (slash != std::string::npos) s = s.substr(slash + 1);
-    const auto dot = s.find_last_of('.');
-    if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+    const std::string s = path_stem(path_);
     return s.empty() ? "dxf" : s;
   }
 

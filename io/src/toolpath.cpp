@@ -34,6 +34,15 @@ const char* toolpath_format_name(ToolpathFormat f) {
   return "?";
 }
 
+std::string path_stem(const std::string& path) {
+  std::string s = path;
+  const auto slash = s.find_last_of("/\\");
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const auto dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
 std::string read_file_limited(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CurveFileError(path + ": cannot open the curve file");

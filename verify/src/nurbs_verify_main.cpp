@@ -66,12 +66,6 @@ std::string path_key(const std::string& file, const nurbs_verify::RunConfig& c) 
   return os.str();
 }
 
-std::string file_stem(const std::string& path) {
-  std::string s = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
-  const auto dot = s.find_last_of('.');
-  return dot == std::string::npos || dot == 0 ? s : s.substr(0, dot);
-}
-
 std::string geometry_path(const std::string& base, const std::string& curve, bool several) {
   if (!several) return base;
   const auto dot = base.rfind('.');
@@ -292,7 +286,7 @@ int main(int argc, char** argv) {
     const SegmentOf s = segment(r);
     if (s.count == 1) return trace_path(trace_out, r, runs.size() > 1);
     nurbs_verify::VerifiedRun named;  // the path's name in place of the segment's
-    named.curve_name = file_stem(s.file);
+    named.curve_name = nurbs_io::path_stem(s.file);
     named.config = r.config;
     return trace_path(trace_out, named, true);
   };

@@ -41,6 +41,9 @@ Toolpath parse_dxf(const std::string& text, const std::string& path);
 /// file gives one segment. Throws CurveFileError.
 Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> format = std::nullopt);
 
+/// The file name without folder and extension ("a/b/part.nc" -> "part"): curve names.
+std::string path_stem(const std::string& path);
+
 /// Reads a whole file, refusing one over kMaxCurveFileBytes. Throws CurveFileError.
 std::string read_file_limited(const std::string& path);
 
