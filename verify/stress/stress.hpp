@@ -25,8 +25,8 @@ struct StressCase {
 /// Periods a case may plan at its commanded feed (the generator rescales to stay below).
 inline constexpr double kMaxEstimatedPeriods = 20000;
 
-/// The case `index` of stream `seed` (same numbers on every platform: mt19937_64 and
-/// hand-written distributions, no std:: distribution).
+/// The case `index` of stream `seed` (the same numbers with any C++ library: mt19937_64 and
+/// hand-written distributions, no std:: distribution; only std::pow comes from libm).
 StressCase make_case(std::uint64_t seed, std::uint64_t index);
 
 struct Failure {
