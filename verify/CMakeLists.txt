@@ -34,7 +34,7 @@ add_executable(nurbs-stress stress/nurbs_stress_main.cpp stress/allocation_count
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress CLI11::CLI11 Threads::Threads)
 if(NURBS_BUILD_TESTS)
   add_executable(stress_tests stress/test_stress.cpp stress/allocation_count.cpp)
-  target_link_libraries(stress_tests PRIVATE nurbs_stress GTest::gtest_main)
+  target_link_libraries(stress_tests PRIVATE nurbs_stress nurbs::reference GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60)
 endif()

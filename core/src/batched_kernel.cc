@@ -90,7 +90,10 @@ void StepKernelFor(BatchedLanes& L) {
 
     // taylor2_increment (eq. 10) and the degenerate-speed test of safeguarded_increment.
     const V s = hn::Mul(feed, T);
-    const V du = hn::Sub(hn::Mul(s, inv), hn::Mul(hn::Mul(s, s), second));
+    const V first_order = hn::Mul(s, inv);
+    const V du = hn::Sub(first_order, hn::Mul(hn::Mul(s, s), second));
+    // Eq. 10's series limit (second-order term over half the first): the scalar code's.
+    slow = hn::Or(slow, hn::Lt(du, hn::Mul(half, first_order)));
     const auto usable = hn::And(hn::Lt(hn::Abs(du), inf), hn::Gt(du, zero));
     const V accel2 = hn::Add(hn::Add(hn::Mul(c2x, c2x), hn::Mul(c2y, c2y)), hn::Mul(c2z, c2z));
     const V du2 = hn::Mul(du, du);

@@ -13,6 +13,51 @@ Real speed(const ReferenceCurve& curve, const Real& u) {
   return sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
 }
 
+using Rule = boost::math::quadrature::gauss_kronrod<Real, 31>;
+
+/// G15/K31 on [a, b] alone: the Kronrod value, and |K31 - G15| as its error.
+template <class F>
+ArcLength kronrod_piece(const F& f, const Real& a, const Real& b) {
+  ArcLength piece{Real(0), Real(0), 1};
+  piece.length = Rule::integrate(f, a, b, 0, Real(0), &piece.error_estimate);
+  return piece;
+}
+
+/// Noise of |C'| in 50 digits: below this relative error a piece is resolved, and what is
+/// left is rounding (cancellation in the rational derivative (A' - w'C) / w, the node
+/// position mean + scale * x on a short piece far from u = 0), not an unresolved feature.
+const Real kQuadratureNoiseBound("1e-30");
+
+/// Pieces one breakpoint interval may be cut into: bounds the cost of a step whatever the
+/// curve (the error estimate says how far it got).
+constexpr int kMaxPieces = 1 << 13;
+
+/// Adaptive bisection of [a, b], already integrated as `whole`, until each piece's error is
+/// below kArcLengthTolerance of its length. Boost's own recursion bisects while the error
+/// is above the tolerance, and the error cannot fall below the noise of |C'| itself: on a
+/// curve with weights 1e-3 next to 1e3 that noise sits near 1e-36 of the length, the
+/// recursion filled all 2^20 pieces of its depth and a step took minutes (nurbs-stress seed
+/// 2 case 10439). Here a piece already within kQuadratureNoiseBound whose halves together are
+/// not 4 times more accurate is at the noise floor: the halves' sum is kept, with their error.
+/// Above the bound an error that does not shrink is an unresolved feature (a pole of the
+/// rational |C'| just outside the piece keeps its error for log2(width / distance) halvings),
+/// and bisection goes on, down to 2^-kMaxBisections of the piece.
+template <class F>
+ArcLength refine(const F& f, const Real& a, const Real& b, const ArcLength& whole, int depth, int& budget) {
+  const Real scale = abs(whole.length);
+  if (depth == 0 || budget <= 0 || whole.error_estimate <= kArcLengthTolerance * scale) return whole;
+  const Real mid = (a + b) / 2;
+  const ArcLength left = kronrod_piece(f, a, mid), right = kronrod_piece(f, mid, b);
+  --budget;
+  const Real halves_error = left.error_estimate + right.error_estimate;
+  if (whole.error_estimate <= kQuadratureNoiseBound * scale && !(halves_error < whole.error_estimate / 4))
+    return {left.length + right.length, halves_error, 2};
+  const ArcLength l = refine(f, a, mid, left, depth - 1, budget), r = refine(f, mid, b, right, depth - 1, budget);
+  return {l.length + r.length, l.error_estimate + r.error_estimate, l.pieces + r.pieces};
+}
+
+constexpr int kMaxBisections = 40;
+
 }  // namespace
 
 ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) {
@@ -25,11 +70,12 @@ ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) 
     const Real hi = (it != bp.end() && *it < b) ? *it : b;
     // Evaluate strictly inside [lo, hi] (Kronrod nodes never touch the ends), so a knot's
     // one-sided derivatives are never mixed.
-    Real err(0);
-    const Real piece = boost::math::quadrature::gauss_kronrod<Real, 31>::integrate(
-        [&](const Real& u) { return speed(curve, u); }, lo, hi, 20, kArcLengthTolerance, &err);
-    total.length += piece;
-    total.error_estimate += err;  // absolute estimate (Boost compares it with tol * L1)
+    const auto f = [&](const Real& u) { return speed(curve, u); };
+    int budget = kMaxPieces;
+    const ArcLength piece = refine(f, lo, hi, kronrod_piece(f, lo, hi), kMaxBisections, budget);
+    total.length += piece.length;
+    total.error_estimate += piece.error_estimate;
+    total.pieces += piece.pieces;
     lo = hi;
     if (it != bp.end()) ++it;
   }
@@ -46,6 +92,7 @@ ArcLength curve_length(const ReferenceCurve& curve) {
       const ArcLength piece = arc_length(curve, a, b);
       total.length += piece.length;
       total.error_estimate += piece.error_estimate;
+      total.pieces += piece.pieces;
     }
   return total;
 }

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -46,6 +47,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "nurbs-stress: %s (see --help)\n", e.what());
     return 2;
+  }
+  if (!save_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(save_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "nurbs-stress: --save-failures: cannot create '%s': %s\n", save_dir.c_str(),
+                   ec.message().c_str());
+      return 2;
+    }
   }
   std::vector<nurbs::Variant> variants;
   bool batched = variant_names.empty();

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <set>
 
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/reference_curve.hpp"
 #include "stress.hpp"
 
 namespace nurbs_stress {
@@ -42,6 +44,44 @@ TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
 TEST(StressRegression, ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed) {
   const auto c = make_case(2, 2823);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+}
+
+// Found by nurbs-stress --seed 2 --count 20000 (degree 7, weights 1e-3 next to 1e3): where
+// |C'| rises steeply eq. 10's second-order term approached its first-order one, the step
+// shrank by a constant factor each period and taylor2 crept towards one point for ~90
+// periods (105 periods against a bound of 102). Fixed by kFlagSeriesLimit: past half the
+// first-order step, the root of the arc model eq. 10 inverts.
+TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) {
+  const auto c = make_case(2, 10439);
+  EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  auto taylor2 = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, s);
+  int periods = 0, limited = 0;
+  while (!taylor2->finished() && periods < 1000) {
+    limited += (taylor2->step().flags & nurbs::kFlagSeriesLimit) != 0;
+    ++periods;
+  }
+  EXPECT_GT(limited, 0);
+  EXPECT_LT(periods, 40);  // 0.248 mm of control polygon at 11 um a period: 22.5 periods at most
+}
+
+// The same case sent the reference's quadrature to the bottom of its bisection: the 50-digit
+// noise of |C'| there is near 1e-36 of the length, above the 1e-40 Boost's recursion was
+// asked for, so it filled all 2^20 pieces and nurbs-verify took minutes a step. The
+// bisection now stops at that noise floor and goes deeper only where a feature is unresolved.
+TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearPole) {
+  const auto c = make_case(2, 10439);
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
+  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  using nurbs_verify::Real;
+  const Real a(c.curve.knots.front()), b = a + (Real(c.curve.knots.back()) - a) / 100, mid = (a + b) / 2;
+  const auto whole = nurbs_verify::arc_length(ref, a, b);
+  const auto left = nurbs_verify::arc_length(ref, a, mid), right = nurbs_verify::arc_length(ref, mid, b);
+  EXPECT_LT(whole.pieces, 2000);
+  EXPECT_LT(whole.error_estimate, whole.length * Real("1e-35"));  // was 4e-23 of it, at depth 20
+  EXPECT_LT(abs(whole.length - (left.length + right.length)), whole.length * Real("1e-35"));
 }
 
 TEST(Stress, CasesReplayFromSeedAndIndexAlone) {

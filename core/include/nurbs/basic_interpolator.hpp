@@ -72,12 +72,13 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     Scalar feed = rule_.feed(g, settings_, flags);
     Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
     // A period shaped by a safeguard keeps its safeguarded step: Newton on the arc length
-    // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded.
+    // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded. The series
+    // limit only replaces eq. 10's predictor, so the corrector still runs after it.
     if constexpr (Rule::kArcCorrection) {
-      if (flags == kFlagNone) du = arc_corrected(du, feed);
+      if (correctable(flags)) du = arc_corrected(du, feed);
     }
     if constexpr (Rule::kCurvatureLookahead) {
-      if (flags == kFlagNone) look_ahead(g, feed, du);
+      if (correctable(flags)) look_ahead(g, feed, du);
     }
 
     Scalar u_next = u_ + du;
@@ -164,6 +165,20 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     using std::isfinite;
     using std::sqrt;
     const Scalar arc = feed * settings_.period;
+    const LocalGeometry<Scalar>& g = at_.g;
+    // Eq. 10 is du = (V T / |C'|)(1 - y), y = V T <C',C''> / (2 |C'|^3): found by nurbs-stress
+    // (seed 2 case 10439, weights 1e-3 next to 1e3), where y -> 1 the step shrinks by a
+    // constant factor each period and the tool creeps towards a point for ~90 periods. Past
+    // y = 1/2 the series is outside its range; the arc model it inverts is solved instead:
+    // du = (V T / |C'|) 2 / (1 + sqrt(1 + 4 y)), which is above eq. 10 for every y > 0.
+    // The test costs one multiply and a compare on ordinary periods.
+    // The root then meets the degenerate-speed bound below like any step.
+    const Scalar first_order = arc * g.inv_speed;
+    if (du < Scalar(0.5) * first_order && isfinite(first_order) && first_order > Scalar(0)) {
+      const Scalar y = arc * g.second_order * g.speed;
+      flags |= kFlagSeriesLimit;
+      du = Scalar(2) * first_order / (Scalar(1) + sqrt(Scalar(1) + Scalar(4) * y));
+    }
     const bool usable = isfinite(du) && du > Scalar(0);
     const Scalar accel2 = dot(at_.d[2], at_.d[2]);
     // du > sqrt(2 arc / |C''|)  <=>  du^4 |C''|^2 > 4 arc^2: no root on ordinary periods.
@@ -181,6 +196,8 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // span's end, a bounded move the next period corrects.
     return curve_->knots()[span_ + 1] - u_;
   }
+
+  static constexpr bool correctable(std::uint32_t flags) noexcept { return (flags & ~kFlagSeriesLimit) == 0; }
 
   /// The next representable parameter above u (one unit in the last place).
   static Scalar next_up(const Scalar& u) noexcept {
@@ -228,7 +245,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       feed = max(allowed, settings_.feed * Scalar(kMinFeedFraction));
       std::uint32_t flags = kFlagNone;
       du = safeguarded_increment(taylor2_increment(g, feed, T), feed, flags);
-      if (flags == kFlagNone) du = arc_corrected(du, feed);
+      if (correctable(flags)) du = arc_corrected(du, feed);
     }
   }
 

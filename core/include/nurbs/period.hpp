@@ -33,6 +33,12 @@ enum StepFlag : std::uint32_t {
   /// tiny knot span far from u = 0, where |C'| is huge): u moved by one unit of its last
   /// place instead, so the tool advances, by that parameter step's length.
   kFlagParameterResolution = 1u << 3,
+  /// Eq. 10's second-order term took more than half of the first-order step (|C'| rising
+  /// steeply within the period, near a pole of a rational curve's |C'|): the truncated
+  /// series would shrink the step towards 0 period after period (a tool creeping towards a
+  /// point it never passes), so the step is the root of the arc model eq. 10 inverts,
+  /// |C'| du + <C',C''> / (2 |C'|) du^2 = V T.
+  kFlagSeriesLimit = 1u << 4,
 };
 
 template <class Scalar>

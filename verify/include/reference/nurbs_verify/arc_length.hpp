@@ -8,13 +8,16 @@
 
 namespace nurbs_verify {
 
-/// Relative tolerance of the quadrature. 1e-40 is reachable at 50 digits (1e-46 never is,
-/// and costs seconds a step) and is 24 orders below a double's epsilon.
+/// Relative tolerance of the quadrature. 1e-40 is reachable at 50 digits on ordinary curves
+/// (1e-46 never is) and is 24 orders below a double's epsilon. Where the rounding noise of
+/// |C'| is above it (weights 1e-3 next to 1e3), bisection stops at that noise floor, at most
+/// 1e-30 (arc_length.cpp); the error estimate says what was reached.
 inline const Real kArcLengthTolerance("1e-40");
 
 struct ArcLength {
   Real length;          ///< mm
   Real error_estimate;  ///< the quadrature's own error estimate, mm
+  long pieces = 0;      ///< G15/K31 pieces summed (the cost: 31 evaluations of |C'| each)
 };
 
 /// Length of C over [a, b] (a <= b), mm. Meant for pieces of a few periods: a long
