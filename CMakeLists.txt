@@ -38,6 +38,11 @@ add_compile_options(-ffp-contract=off)
 # own build gets the same timings with the same flag.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-fno-tree-slp-vectorize)
+  # GCC's notes that the aarch64 ABI of std::pair arguments changed in GCC 10.1 (CGAL's
+  # headers) concern mixing objects built by GCC 9 and 10; everything here is built by one.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    add_compile_options(-Wno-psabi)
+  endif()
 endif()
 
 # Every dependency is REQUIRED: a missing one fails the configure step, naming the package
@@ -80,6 +85,8 @@ add_subdirectory(reports)
 if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
   add_subdirectory(bench)
 endif()
+
+include(bundle)  # the self-contained archive for a target machine (cmake/bundle.cmake)
 
 if(NURBS_BUILD_TESTS)
   add_subdirectory(core/tests)

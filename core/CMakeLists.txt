@@ -11,3 +11,10 @@ add_library(nurbs_batched STATIC src/batched.cpp src/batched_kernel.cc)
 add_library(nurbs::batched ALIAS nurbs_batched)
 target_include_directories(nurbs_batched PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nurbs_batched PUBLIC nurbs::core PRIVATE hwy::hwy)
+# No SVE: the kernel keeps vectors in arrays (the Estrin tree's coefficients, the x, y, z, w
+# components), and SVE's sizeless vector types cannot be array elements. aarch64 runs NEON
+# (2 lanes of double), which every Cortex-A53/A72/A76 controller board has and none of them
+# has SVE. PUBLIC, so that every translation unit that lists Highway's targets (the tests,
+# nurbs-bench) lists the same ones the kernel was compiled for.
+target_compile_definitions(nurbs_batched PUBLIC
+  "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")

@@ -5,6 +5,9 @@
 // reproduces the scalar chord-limited variant; lanes that need anything but the common
 // path are flagged for the scalar code (needs_scalar) and left untouched here.
 
+// No SVE targets (HWY_DISABLED_TARGETS, core/CMakeLists.txt): the kernel keeps vectors in
+// arrays, which SVE's sizeless types cannot be.
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "batched_kernel.cc"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep

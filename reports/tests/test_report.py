@@ -134,6 +134,33 @@ class ReportTest(unittest.TestCase):
         occt = med(per["peer/occt-adaptor/period/paper-table1"])
         self.assertIn(f"occt-adaptor {occt / ours:.2f}x", md)
 
+    def test_targets_table_puts_an_emulated_aarch64_run_beside_x86_and_labels_it(self):
+        x86, arm = os.path.join(INPUTS, "bench-base.json"), os.path.join(INPUTS, "bench-aarch64-qemu.json")
+        r = run("--bench", x86, arm, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        section = md.split("## Targets", 1)[1]
+        header = section.strip().splitlines()[0]
+        self.assertIn("x86_64", header)
+        self.assertIn("aarch64", header)
+        self.assertIn("aarch64 (emulated on", header)
+        self.assertIn("not hardware figures", section)
+        self.assertIn("emulated: not a hardware figure", md)  # its own timing table says so too
+
+        def median_ns(path, name):
+            vals = sorted(b["ns_per_period"] for b in json.loads(read(path))["benchmarks"]
+                          if b.get("run_type") == "iteration" and b["name"].replace("/manual_time", "") == name)
+            n = len(vals)
+            return vals[n // 2] if n % 2 else (vals[n // 2 - 1] + vals[n // 2]) / 2
+
+        name = "period/chord-limited/double/paper-table1/warm"
+        row = next(l for l in section.splitlines() if l.startswith(f"| {name} |"))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        a, b = median_ns(x86, name), median_ns(arm, name)
+        self.assertEqual(cells[1:], [f"{a:.1f}", f"{b:.1f}", f"{b / a:.2f}"])
+        # A batched channel exists only on the aarch64 side here (NEON): no ratio, no crash.
+        self.assertTrue(any(l.startswith("| batched/NEON") for l in section.splitlines()))
+
     def test_comparison_flags_the_planted_regression_and_gates_ci(self):
         args = ["--baseline", os.path.join(INPUTS, "bench-base.json"),
                 "--bench", os.path.join(INPUTS, "bench-contender.json"), "--out", self.out]

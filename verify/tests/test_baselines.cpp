@@ -3,8 +3,12 @@
 // tolerance fails, naming the file, the run and the metric.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -74,5 +78,72 @@ INSTANTIATE_TEST_SUITE_P(DataBaselines, Baseline, ::testing::ValuesIn(baseline_f
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return n;
 });
+
+/// FNV-1a over the bits of every period a run commands (u_start, u_end, x, y, z, feed,
+/// status, flags): equal digests mean bit-identical periods.
+struct PeriodDigest {
+  std::uint64_t hash = 1469598103934665603ull;
+  void add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) hash = (hash ^ b[i]) * 1099511628211ull;
+  }
+  void add(double v) { add(&v, sizeof v); }
+};
+
+std::string digest_of(const std::vector<nurbs_verify::CorePeriod>& periods) {
+  PeriodDigest d;
+  for (const auto& p : periods) {
+    for (double v : {p.u_start, p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s}) d.add(v);
+    const std::uint32_t status = static_cast<std::uint32_t>(p.status);
+    d.add(&status, sizeof status);
+    d.add(&p.flags, sizeof p.flags);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(d.hash));
+  return hex;
+}
+
+// The core's periods of every baseline run, bit for bit, against the digests recorded on
+// the machine that wrote the baselines (x86-64). On another architecture (the aarch64 cross
+// build, under qemu) equal digests prove the baselines' metrics hold there without the
+// reference's minutes of 50-digit work: any dependence on FMA contraction, extended
+// precision or the libm shows up as a changed period. Rewritten by ci/update-baselines
+// (NURBS_WRITE_CORE_DIGESTS=FILE).
+TEST(CorePeriods, BitForBitAsRecorded) {
+  const auto recorded_path = test_support::data_path("baselines") + "/core/periods.json";
+  std::map<std::string, nlohmann::json> now;
+  for (const auto& file : baseline_files()) {
+    std::ifstream in(file);
+    const auto doc = nlohmann::json::parse(in);
+    const auto runs = doc.contains("runs") ? doc["runs"] : nlohmann::json::array({doc});
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const auto& b = runs[i];
+      nurbs_verify::RunConfig cfg;
+      cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
+      cfg.feed_mm_s = b["feed_mm_s"];
+      cfg.period_s = b["period_s"];
+      if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
+      cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+      const auto periods = nurbs_verify::run_core(test_support::bundled(b["curve"]), cfg);
+      const std::string key = file.filename().string() + "#" + std::to_string(i) + " " + b["curve"].get<std::string>() +
+                              " " + b["variant"].get<std::string>() + " " + b["scalar"].get<std::string>() + " " +
+                              std::to_string(cfg.feed_mm_s) + " mm/s";
+      now[key] = {{"periods", periods.size()}, {"digest", digest_of(periods)}};
+    }
+  }
+  if (const char* out = std::getenv("NURBS_WRITE_CORE_DIGESTS"); out && *out) {
+    std::ofstream(out) << nlohmann::json(now).dump(1) << "\n";
+    GTEST_SKIP() << "wrote " << out;
+  }
+  std::ifstream in(recorded_path);
+  ASSERT_TRUE(in) << recorded_path;
+  const auto recorded = nlohmann::json::parse(in);
+  EXPECT_EQ(recorded.size(), now.size());
+  for (const auto& [key, value] : now) {
+    ASSERT_TRUE(recorded.contains(key)) << key << " is not in " << recorded_path;
+    EXPECT_EQ(value["periods"], recorded[key]["periods"]) << key;
+    EXPECT_EQ(value["digest"], recorded[key]["digest"]) << key;
+  }
+}
 
 }  // namespace
