@@ -1,0 +1,157 @@
+#pragma once
+// Backward and forward acceleration scans over a feed limit sampled along the arc length,
+// and the time-optimal bound they give: the first pieces of the look-ahead planner (issue
+// "Feeds a machine can follow"). Planning runs before motion and may allocate; nothing here
+// is called per period.
+//
+// The feed limit v_lim(s) (chord error from curvature, normal acceleration, V_max) is known
+// at samples s_0 = 0 < s_1 < ... < s_n = L. With the tangential acceleration bounded by A,
+// d(v^2)/ds = 2 a lies in [-2A, 2A], so
+//   backward: v_i <= sqrt(v_{i+1}^2 + 2 A (s_{i+1} - s_i))   (every slow-down starts early enough)
+//   forward:  v_i <= sqrt(v_{i-1}^2 + 2 A (s_i - s_{i-1}))   (every speed-up is reachable)
+// and the largest feed that meets both and the limit at every sample is the pointwise
+// minimum of the two scans (the classic phase-plane construction of time-optimal feed
+// scheduling, e.g. Bobrow et al. 1985, Shin and McKay 1985, for a path with a scalar
+// acceleration bound).
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nurbs/arc_correction.hpp"
+#include "nurbs/local_geometry.hpp"
+#include "nurbs/span_polynomials.hpp"
+
+namespace nurbs {
+
+template <class Scalar>
+struct FeedSample {
+  Scalar s;      ///< arc length from the start of the curve, mm (strictly increasing)
+  Scalar limit;  ///< feed limit there, mm/s (> 0, or 0 where the tool must stop)
+};
+
+/// What limits the feed at a point of the curve.
+template <class Scalar>
+struct FeedLimits {
+  Scalar max_feed;         ///< V_max, mm/s
+  Scalar chord_tolerance;  ///< e_max, mm (0: no chord limit)
+  Scalar period;           ///< T, s (with the chord limit)
+  Scalar normal_accel;     ///< A_n,max, mm/s^2 (0: no normal-acceleration limit)
+};
+
+/// The feed limit at curvature radius rho (mm): min(V_max, sqrt(8 e_max rho) / T (eq. 14
+/// solved for V), sqrt(A_n,max rho)).
+template <class Scalar>
+Scalar feed_limit_at(const Scalar& rho, const FeedLimits<Scalar>& l) {
+  using std::min;
+  using std::sqrt;
+  Scalar v = l.max_feed;
+  if (l.chord_tolerance > Scalar(0)) v = min(v, sqrt(Scalar(8) * l.chord_tolerance * rho) / l.period);
+  if (l.normal_accel > Scalar(0)) v = min(v, sqrt(l.normal_accel * rho));
+  return v;
+}
+
+/// The feed limit sampled along the curve: every knot span cut into equal parameter steps,
+/// enough that no step is longer than `max_ds` (mm) of arc, each sample at its arc length
+/// (5-point Gauss-Legendre per step) with the limit of its curvature (eq. 15:
+/// rho = |C'|^3 / |C' x C''|; a point where |C'| = 0 gets limit 0, the tool stops there).
+template <class Scalar>
+std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curve, const FeedLimits<Scalar>& limits,
+                                                  const Scalar& max_ds) {
+  using std::ceil;
+  if (!(max_ds > Scalar(0))) throw std::invalid_argument("sample_feed_limit: the sample spacing must be > 0");
+  const SpanPolynomials<Scalar> poly(curve);
+  const auto& U = curve.knots();
+  const std::size_t p = static_cast<std::size_t>(curve.degree()), last = curve.n();
+  auto limit_at = [&](const Scalar& u, std::size_t span) {
+    const LocalGeometry<Scalar> g = local_geometry(poly.derivatives(u, span));
+    if (!(g.speed > Scalar(0))) return Scalar(0);
+    const Scalar rho = g.bend > Scalar(0) ? g.speed2 * g.speed / g.bend : std::numeric_limits<Scalar>::infinity();
+    return feed_limit_at(rho, limits);
+  };
+  std::vector<FeedSample<Scalar>> out{{Scalar(0), limit_at(curve.u_begin(), p)}};
+  Scalar s(0);
+  for (std::size_t span = p; span <= last; ++span) {
+    const Scalar a = U[span], b = U[span + 1];
+    if (!(b > a)) continue;
+    const Scalar span_arc = arc_length_gauss_legendre(poly, U, last, span, a, b);
+    const auto steps = static_cast<std::size_t>(std::max(Scalar(1), ceil(span_arc / max_ds)));
+    Scalar lo = a;
+    for (std::size_t k = 1; k <= steps; ++k) {
+      const Scalar hi = k == steps ? b : a + (b - a) * Scalar(k) / Scalar(steps);
+      const Scalar ds = arc_length_gauss_legendre(poly, U, last, span, lo, hi);
+      lo = hi;
+      if (!(ds > Scalar(0))) continue;  // a stationary stretch: no arc, no sample
+      s += ds;
+      out.push_back({s, limit_at(hi, span)});
+    }
+  }
+  return out;
+}
+
+/// The feeds at the samples after the backward and forward scans with acceleration bound
+/// `accel` (mm/s^2), starting at `v_start` and ending at `v_end` (mm/s, each capped by the
+/// limit at its end). Throws std::invalid_argument on unordered samples, a negative or
+/// non-finite limit, or accel <= 0.
+template <class Scalar>
+std::vector<Scalar> scan_feed(const std::vector<FeedSample<Scalar>>& samples, const Scalar& accel,
+                              const Scalar& v_start, const Scalar& v_end) {
+  using std::isfinite;
+  using std::min;
+  using std::sqrt;
+  if (samples.size() < 2) throw std::invalid_argument("scan_feed: needs at least two samples");
+  if (!(accel > Scalar(0)) || !isfinite(accel)) throw std::invalid_argument("scan_feed: acceleration must be > 0");
+  if (!(v_start >= Scalar(0)) || !(v_end >= Scalar(0)) || !isfinite(v_start) || !isfinite(v_end))
+    throw std::invalid_argument("scan_feed: start and end feeds must be finite and >= 0");
+  const std::size_t n = samples.size();
+  std::vector<Scalar> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scalar lim = samples[i].limit;
+    if (!(lim >= Scalar(0)) || !isfinite(lim))
+      throw std::invalid_argument("scan_feed: sample " + std::to_string(i) + ": limit must be finite and >= 0");
+    if (i > 0 && !(samples[i].s > samples[i - 1].s))
+      throw std::invalid_argument("scan_feed: sample " + std::to_string(i) + ": arc length does not increase");
+    v[i] = lim;
+  }
+  v[0] = min(v[0], v_start);
+  v[n - 1] = min(v[n - 1], v_end);
+  for (std::size_t i = n - 1; i-- > 0;)
+    v[i] = min(v[i], sqrt(v[i + 1] * v[i + 1] + Scalar(2) * accel * (samples[i + 1].s - samples[i].s)));
+  for (std::size_t i = 1; i < n; ++i)
+    v[i] = min(v[i], sqrt(v[i - 1] * v[i - 1] + Scalar(2) * accel * (samples[i].s - samples[i - 1].s)));
+  return v;
+}
+
+/// A lower bound on the time of any motion along the samples that keeps |a| <= accel and
+/// the feed at or below the limit at each sample, starting and ending at the given feeds
+/// (s). Between two samples only their feeds constrain the motion, so the fastest crossing
+/// accelerates at +A and then brakes at -A (a "tent" in the phase plane): its time is taken
+/// for every interval. Every motion the real limit allows (it also holds between the
+/// samples) meets these weaker constraints, so none is faster: the bound holds for any
+/// sampling, and tightens as the sampling gets finer. No jerk limit enters: a jerk-limited
+/// profile cannot beat it either.
+template <class Scalar>
+Scalar time_optimal_bound(const std::vector<FeedSample<Scalar>>& samples, const Scalar& accel,
+                          const Scalar& v_start, const Scalar& v_end) {
+  using std::sqrt;
+  const std::vector<Scalar> v = scan_feed(samples, accel, v_start, v_end);
+  Scalar t(0);
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+    const Scalar ds = samples[i + 1].s - samples[i].s;
+    const Scalar a = v[i], b = v[i + 1];
+    // Peak of the tent: a^2 + 2 A x = b^2 + 2 A (ds - x). The scans keep |b^2 - a^2| <=
+    // 2 A ds, so 0 <= x <= ds (clamped against rounding).
+    Scalar peak2 = (a * a + b * b) * Scalar(0.5) + accel * ds;
+    if (peak2 < a * a) peak2 = a * a;
+    if (peak2 < b * b) peak2 = b * b;
+    const Scalar peak = sqrt(peak2);
+    t += ((peak - a) + (peak - b)) / accel;
+  }
+  return t;
+}
+
+}  // namespace nurbs
