@@ -2,8 +2,9 @@
 # that drives the axes, with nothing to install there:
 #   nurbs-suite-<version>-<arch>-linux/bin/   nurbs-verify, nurbs-bench, nurbs-stress, nurbs-convert
 #                                      lib/   every shared library they need but glibc's
-#                                             (Highway, Google Benchmark, GMP, MPFR, libstdc++,
-#                                             libgcc_s), found through RUNPATH $ORIGIN/../lib
+#                                             (Highway, Google Benchmark, libstdc++, libgcc_s; on
+#                                             x86-64 also OpenCASCADE and TBB for the peers),
+#                                             found through RUNPATH $ORIGIN/../lib
 #                                      data/  the bundled curves, toolpaths and baselines
 # The board needs only a glibc at least as new as the build's (Debian 12: 2.36). Static
 # linking is not the route: Debian ships Highway and Google Benchmark as shared libraries

@@ -2,7 +2,9 @@
 # Debian's cross compiler and Debian multiarch: the target's libraries are the arm64 builds
 # of the same packages, installed beside the host's (ci/install-deps --aarch64):
 #   dpkg --add-architecture arm64 && apt-get install g++-aarch64-linux-gnu libhwy-dev:arm64 ...
-# Header-only dependencies (Boost, CGAL, Eigen, nlohmann-json, CLI11) are the host's own.
+# Of the header-only ones, Boost and CGAL come as arm64 packages too (their CMake
+# configurations live in lib/aarch64-linux-gnu); Eigen, nlohmann-json and CLI11 are found
+# through their architecture-independent configurations (share/).
 # Used by the 'aarch64' presets (CMakePresets.json).
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
@@ -21,8 +23,8 @@ if(NURBS_QEMU_AARCH64)
   set(CMAKE_CROSSCOMPILING_EMULATOR ${NURBS_QEMU_AARCH64})
 endif()
 
-# Libraries and package configurations of the target only (lib/aarch64-linux-gnu); headers
-# and architecture-independent configurations (share/) from the host prefix.
+# Libraries and package configurations are searched in lib/aarch64-linux-gnu (the library
+# architecture above) before lib/; programs (qemu, objdump) are the host's.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 
 # install(RUNTIME_DEPENDENCY_SET) (the bundle target, cmake/bundle.cmake) reads the target's
