@@ -35,6 +35,17 @@ std::vector<std::filesystem::path> baseline_files() {
   return files;
 }
 
+/// The run configuration a baseline run was written with.
+nurbs_verify::RunConfig config_of(const nlohmann::json& b) {
+  nurbs_verify::RunConfig cfg;
+  cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
+  cfg.feed_mm_s = b["feed_mm_s"];
+  cfg.period_s = b["period_s"];
+  if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
+  cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+  return cfg;
+}
+
 class Baseline : public ::testing::TestWithParam<std::filesystem::path> {};
 
 TEST_P(Baseline, MetricsHold) {
@@ -46,12 +57,7 @@ TEST_P(Baseline, MetricsHold) {
     const std::string curve = b["curve"];
     const auto loaded = test_support::bundled(curve);
     const auto ref = nurbs_verify::make_reference(loaded.data);
-    nurbs_verify::RunConfig cfg;
-    cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
-    cfg.feed_mm_s = b["feed_mm_s"];
-    cfg.period_s = b["period_s"];
-    if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
-    cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+    const nurbs_verify::RunConfig cfg = config_of(b);
     const auto run = nurbs_verify::verify_run(loaded, ref, cfg);
     const auto now = nurbs_verify::run_to_json(run);
     const std::string where = GetParam().filename().string() + ": " + curve + " " + b["variant"].get<std::string>() +
@@ -118,12 +124,7 @@ TEST(CorePeriods, BitForBitAsRecorded) {
     const auto runs = doc.contains("runs") ? doc["runs"] : nlohmann::json::array({doc});
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& b = runs[i];
-      nurbs_verify::RunConfig cfg;
-      cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
-      cfg.feed_mm_s = b["feed_mm_s"];
-      cfg.period_s = b["period_s"];
-      if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
-      cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+      const nurbs_verify::RunConfig cfg = config_of(b);
       const auto periods = nurbs_verify::run_core(test_support::bundled(b["curve"]), cfg);
       const std::string key = file.filename().string() + "#" + std::to_string(i) + " " + b["curve"].get<std::string>() +
                               " " + b["variant"].get<std::string>() + " " + b["scalar"].get<std::string>() + " " +
