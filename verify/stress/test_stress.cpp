@@ -84,6 +84,38 @@ TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearP
   EXPECT_LT(abs(whole.length - (left.length + right.length)), whole.length * Real("1e-35"));
 }
 
+// Found by nurbs-stress --seed 7 (case 1,018,073 of the 10^7 run; degree 3, 23 um of
+// polygon): a slow span (|C'| ~ 2e-3) runs into a cluster of three knots where |C'| peaks at
+// 0.6, so most of a step's arc lies in a sliver at its end. The arc corrector's second Newton
+// step, taken from a residual of 46 %, landed at a tenth of the root and was returned;
+// chord-exact crept towards one point for 128 periods (139 against the bound of 108), arcs
+// down to 1e-19 mm. Fixed by iterating until the residual is trusted (arc_correction.hpp).
+TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd) {
+  const auto c = make_case(7, 1018073);
+  EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
+  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  for (auto variant : {nurbs::Variant::kPredictorCorrector, nurbs::Variant::kChordExact}) {
+    auto run = nurbs::make_interpolator(variant, curve, s);
+    int periods = 0;
+    double worst = 0;  // |arc / (V_k T) - 1| over the full, unflagged periods, arc from the reference
+    while (!run->finished() && periods < 1000) {
+      const auto p = run->step();
+      ++periods;
+      if (p.status != nurbs::StepStatus::kFull || p.flags != nurbs::kFlagNone) continue;
+      const auto arc = nurbs_verify::arc_length(ref, nurbs_verify::Real(p.u_start), nurbs_verify::Real(p.u_end));
+      worst = std::max(worst, std::abs(static_cast<double>(arc.length) / (p.feed * c.period_s) - 1));
+    }
+    EXPECT_LT(periods, 30) << nurbs::variant_name(variant);  // was 139 for chord-exact
+    // Was ~1 (arcs of 1e-19 mm planned as 1e-3 mm); what is left, 7e-5, is the corrector's
+    // 5-point Gauss-Legendre on a span whose |C'| rises 300-fold.
+    EXPECT_LT(worst, 1e-3) << nurbs::variant_name(variant);
+  }
+}
+
 TEST(Stress, CasesReplayFromSeedAndIndexAlone) {
   const auto a = make_case(7, 12345), b = make_case(7, 12345), other = make_case(7, 12346);
   EXPECT_EQ(a.curve.knots, b.curve.knots);

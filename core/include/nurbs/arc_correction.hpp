@@ -3,8 +3,8 @@
 // V T: Newton's method on L(u) - V T = 0, L the arc length from u_k (5-point
 // Gauss-Legendre per knot span, in the scalar type), L'(u) = |C'(u)|. Used by the
 // predictor-corrector and chord-exact variants. Bounded (two Newton steps, ten where the
-// prediction needed a safeguard; one quadrature per span crossed each), allocation-free,
-// noexcept.
+// prediction needed a safeguard, at most kArcMaxSteps until converged; one quadrature per
+// span crossed each), allocation-free, noexcept.
 
 #include <cmath>
 #include <cstddef>
@@ -20,6 +20,11 @@ namespace nurbs {
 inline constexpr int kArcNewtonSteps = 2;
 /// Steps once the prediction needed a safeguard (bisection halves the bracket each time).
 inline constexpr int kArcSafeguardedSteps = 10;
+/// Residual |L - V T| / (V T) at the last evaluated step below which the final Newton step
+/// is trusted (it squares the residual); above it the iteration goes on, to kArcMaxSteps.
+inline constexpr double kArcTrustedResidual = 1e-3;
+/// Hard bound on the steps of one correction (bisection alone narrows the bracket by 2^-48).
+inline constexpr int kArcMaxSteps = 48;
 
 /// Arc length of C over [a, b] (a <= b, a in knot span `span`), mm: 5-point
 /// Gauss-Legendre on each knot span the interval touches.
@@ -56,31 +61,49 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
 /// last span's polynomial beyond u_end is no part of the curve), every evaluated step
 /// narrows a bracket [lo, hi] of the root, and a Newton step that leaves it is replaced by
 /// the bisection of the bracket.
+///
+/// Converged, not just counted (found by nurbs-stress, seed 7 case 1,018,073: a span of
+/// |C'| ~ 2e-3 followed by a cluster of three knots where |C'| peaks at 0.6, so most of the
+/// step's arc lies in a sliver at its end): there the second Newton step, taken from a
+/// residual of 46 %, landed at a tenth of the root and was returned as the step; from the
+/// new u the same happened again, and chord-exact crept towards one point for 128 periods
+/// with arcs down to 1e-19 mm. The iteration now stops only once the last evaluated
+/// residual is below kArcTrustedResidual and the step taken from it was Newton's (on
+/// ordinary periods this is already true after kArcNewtonSteps, at no extra cost).
 template <class Scalar>
 Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
                            std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
                            const Scalar& arc) noexcept {
   using std::sqrt;
-  Scalar lo(0), hi = U[last_span + 1] - u_k;
+  const Scalar rest = U[last_span + 1] - u_k;  // the step to u_end
+  Scalar lo(0), hi = rest;
   // Two Newton steps where the prediction is good; where it had to be safeguarded (past
   // u_end, or a Newton step outside the bracket), up to kArcSafeguardedSteps.
   int steps = kArcNewtonSteps;
-  if (!(du < hi)) du = hi, steps = kArcSafeguardedSteps;
+  if (!(du < rest)) du = rest, steps = kArcSafeguardedSteps;
+  using std::abs;
   for (int iter = 0; iter < steps; ++iter) {
     const Scalar u = u_k + du;
     const std::size_t s = find_span(U, degree, u, span);
     const Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
     const Scalar speed = poly.speed(u, s);
     if (!(speed > Scalar(0))) break;
-    if (length < arc) lo = du;
-    else hi = du;
+    if (length < arc) {
+      if (du == rest) break;  // the curve ends within this arc
+      lo = du;
+    } else {
+      hi = du;
+    }
     const Scalar next = du - (length - arc) / speed;
-    if (next > Scalar(0) && next >= lo && next <= hi) {  // a converged step sits on the bracket
+    const bool newton = next > Scalar(0) && next >= lo && next <= hi;  // a converged step sits on the bracket
+    if (newton) {
       du = next;
     } else {
       du = (lo + hi) * Scalar(0.5);
-      steps = kArcSafeguardedSteps;
+      if (steps < kArcSafeguardedSteps) steps = kArcSafeguardedSteps;
     }
+    // The last planned step ends the iteration only if it was Newton's from a small residual.
+    if (iter + 1 == steps && !(newton && abs(length - arc) <= Scalar(kArcTrustedResidual) * arc)) steps = kArcMaxSteps;
   }
   return du;
 }
