@@ -10,6 +10,7 @@
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs/batched.hpp"
+#include "nurbs/feed_scan.hpp"
 
 namespace nurbs_verify {
 
@@ -51,6 +52,11 @@ std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunCon
   s.feed = static_cast<Scalar>(cfg.feed_mm_s);
   s.period = static_cast<Scalar>(cfg.period_s);
   s.chord_tolerance = static_cast<Scalar>(cfg.chord_tol_mm.value_or(0.0));
+  s.max_accel = static_cast<Scalar>(cfg.max_accel_mm_s2);
+  s.max_jerk = static_cast<Scalar>(cfg.max_jerk_mm_s3);
+  s.normal_accel = static_cast<Scalar>(cfg.normal_accel_mm_s2);
+  s.start_feed = static_cast<Scalar>(cfg.start_feed_mm_s);
+  s.end_feed = static_cast<Scalar>(cfg.end_feed_mm_s);
   auto interp = nurbs::make_interpolator(cfg.variant, curve, s);
   std::vector<CorePeriod> out;
   while (!interp->finished()) {
@@ -191,6 +197,21 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     m.accel_max_mm_s2 = std::max(m.accel_max_mm_s2, std::abs(a));
     if (i >= 2) m.jerk_max_mm_s3 = std::max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
     prev_a = a;
+  }
+  for (std::size_t i = 0; i < n; ++i) m.actual_feed_max_mm_s = std::max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
+  if (n) {
+    m.start_feed_mm_s = run.measures[0].arc_mm / T;
+    std::size_t last_full = n - 1;
+    while (last_full > 0 && run.periods[last_full].status != nurbs::StepStatus::kFull) --last_full;
+    m.end_feed_mm_s = run.measures[last_full].arc_mm / T;
+  }
+  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) {
+    // The core's sampled feed limit (speed, not accuracy, is what the bound measures).
+    const nurbs::FeedLimits<double> limits{cfg.feed_mm_s, cfg.chord_tol_mm.value_or(0.0), cfg.period_s,
+                                           cfg.normal_accel_mm_s2};
+    const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
+    m.time_bound_s =
+        nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
   }
   m.execution_rate = m.arc_length_mm > 0 ? traversed / m.arc_length_mm : 0;
   m.end_residual_mm = m.arc_length_mm - traversed;

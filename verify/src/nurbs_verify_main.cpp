@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -99,8 +100,9 @@ int main(int argc, char** argv) {
       ->required()
       ->delimiter(',');
   app.add_option("--format", format_name, "Read every --curve file as json, gcode or dxf, whatever its extension");
-  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, predictor-corrector, chord-exact, batched (SIMD "
-                 "lanes, one per curve x feed x period), or all (every scalar variant)")
+  app.add_option("--variant", variant_names, "Interpolator(s): taylor1, taylor2, chord-limited, taylor2-accel, predictor-corrector, "
+                 "chord-exact, lookahead (jerk-limited, needs --accel and --jerk), batched (SIMD lanes, one per curve x feed "
+                 "x period), or all (every scalar variant but lookahead)")
       ->required()->delimiter(',');
   app.add_option("--feed", feeds, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
   app.add_option("--period", periods, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")->required()->delimiter(',');
@@ -123,6 +125,18 @@ int main(int argc, char** argv) {
       app.add_option("--max-chord-error", max_chord, "Exit 1 if any step's chord error exceeds this, mm");
   auto* max_fluct_opt = app.add_option("--max-feed-fluctuation", max_fluct,
                                        "Exit 1 if any full step's |arc/(V T) - 1| exceeds this (dimensionless)");
+  double max_accel = 0, max_jerk = 0, normal_accel = 0, start_feed = 0, end_feed = 0;
+  auto* accel_opt = app.add_option("--accel", max_accel,
+                                   "A_max, tangential acceleration, mm/s^2: lookahead plans under it (required by it) "
+                                   "and its run fails (exit 1) if any period's exceeds 1.01 A_max");
+  auto* jerk_opt = app.add_option("--jerk", max_jerk,
+                                  "J_max, tangential jerk, mm/s^3: lookahead plans under it (required by it) and its "
+                                  "run fails if any period's exceeds 1.05 J_max");
+  auto* normal_opt = app.add_option("--normal-accel", normal_accel,
+                                    "A_n,max, normal acceleration, mm/s^2: lookahead's feed limit sqrt(A_n rho); its "
+                                    "run fails above 1.01 A_n,max");
+  auto* start_opt = app.add_option("--start-feed", start_feed, "lookahead: feed at the start, mm/s (default 0)");
+  auto* end_opt = app.add_option("--end-feed", end_feed, "lookahead: feed at the end, mm/s (default 0)");
   app.add_option("--threads", threads, "Threads measuring steps (default: all hardware threads)");
   app.add_flag("--quiet", quiet, "No table on stdout");
 
@@ -146,6 +160,15 @@ int main(int argc, char** argv) {
     if (*tol_opt) require_positive({chord_tol}, "--chord-tol", "mm");
     if (*max_chord_opt) require_positive({max_chord}, "--max-chord-error", "mm");
     if (*max_fluct_opt) require_positive({max_fluct}, "--max-feed-fluctuation", "dimensionless");
+    if (*accel_opt) require_positive({max_accel}, "--accel", "mm/s^2");
+    if (*jerk_opt) require_positive({max_jerk}, "--jerk", "mm/s^3");
+    if (*normal_opt) require_positive({normal_accel}, "--normal-accel", "mm/s^2");
+    for (auto [opt, value, name] : {std::tuple{start_opt, start_feed, "--start-feed"}, std::tuple{end_opt, end_feed, "--end-feed"}}) {
+      if (!*opt) continue;
+      if (!std::isfinite(value) || value < 0) throw BadInput(std::string(name) + ": must be a finite number >= 0 mm/s (got " + std::to_string(value) + ")");
+      for (double feed : feeds)
+        if (value > feed) throw BadInput(std::string(name) + ": " + std::to_string(value) + " mm/s is above --feed " + std::to_string(feed));
+    }
     std::vector<nurbs::Variant> variants;
     bool batched = false;
     for (const auto& name : variant_names) {
@@ -160,7 +183,9 @@ int main(int argc, char** argv) {
       }
       const auto v = nurbs::parse_variant(name);
       if (!v) throw BadInput("--variant: unknown variant '" + name +
-                       "' (taylor1, taylor2, chord-limited, predictor-corrector, chord-exact, batched, all)");
+                       "' (taylor1, taylor2, chord-limited, taylor2-accel, predictor-corrector, chord-exact, lookahead, batched, all)");
+      if (nurbs::variant_needs_motion_limits(*v) && !(*accel_opt && *jerk_opt))
+        throw BadInput("--variant " + name + " needs --accel MM_S2 and --jerk MM_S3");
       if (nurbs::variant_needs_chord_tolerance(*v) && !*tol_opt)
         throw BadInput("--variant " + name + " needs --chord-tol MM");
       variants.push_back(*v);
@@ -220,6 +245,11 @@ int main(int argc, char** argv) {
               cfg.period_s = period;
               if (*tol_opt) cfg.chord_tol_mm = chord_tol;
               cfg.scalar = scalar;
+              cfg.max_accel_mm_s2 = max_accel;
+              cfg.max_jerk_mm_s3 = max_jerk;
+              cfg.normal_accel_mm_s2 = normal_accel;
+              cfg.start_feed_mm_s = start_feed;
+              cfg.end_feed_mm_s = end_feed;
               const std::size_t index = runs.size() + 1;
               nurbs_verify::Progress progress;
               if (tty)
@@ -266,7 +296,10 @@ int main(int argc, char** argv) {
     return kExitGateFailed;
   }
 
-  if (!quiet) nurbs_verify::print_table(std::cout, runs);
+  if (!quiet) {
+    nurbs_verify::print_table(std::cout, runs);
+    nurbs_verify::print_motion(std::cout, runs);
+  }
 
   if (!markdown_out.empty()) {
     std::ofstream out(markdown_out);
@@ -385,6 +418,12 @@ int main(int argc, char** argv) {
       std::cerr << "nurbs-verify: FAIL " << what << ": chord error " << m.chord_error_max_mm
                 << " mm exceeds --max-chord-error " << max_chord << " mm\n";
       status = kExitGateFailed;
+    }
+    if (r.config.variant == nurbs::Variant::kLookahead && !r.config.batched) {
+      for (const auto& failure : nurbs_verify::motion_failures(r)) {
+        std::cerr << "nurbs-verify: FAIL " << what << ": " << failure << "\n";
+        status = kExitGateFailed;
+      }
     }
     if (*max_fluct_opt && m.feed_fluctuation_max > max_fluct) {
       std::cerr << "nurbs-verify: FAIL " << what << ": feed fluctuation " << m.feed_fluctuation_max

@@ -3,6 +3,7 @@
 #include <sys/utsname.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -90,6 +91,18 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["accel_max_mm_s2"] = m.accel_max_mm_s2;
   j["jerk_max_mm_s3"] = m.jerk_max_mm_s3;
   j["normal_accel_max_mm_s2"] = m.normal_accel_max_mm_s2;
+  j["actual_feed_max_mm_s"] = m.actual_feed_max_mm_s;
+  j["start_feed_mm_s"] = m.start_feed_mm_s;
+  j["end_feed_mm_s"] = m.end_feed_mm_s;
+  if (c.variant == nurbs::Variant::kLookahead && !c.batched) {
+    j["motion_limits"] = {{"accel_mm_s2", c.max_accel_mm_s2},
+                          {"jerk_mm_s3", c.max_jerk_mm_s3},
+                          {"normal_accel_mm_s2", c.normal_accel_mm_s2},
+                          {"start_feed_mm_s", c.start_feed_mm_s},
+                          {"end_feed_mm_s", c.end_feed_mm_s}};
+    j["time_bound_s"] = m.time_bound_s;
+    j["time_over_bound"] = m.time_bound_s > 0 ? m.duration_s / m.time_bound_s - 1 : 0.0;
+  }
   j["execution_rate"] = m.execution_rate;
   j["end_residual_mm"] = m.end_residual_mm;
   j["knot_crossing_steps"] = m.knot_crossing_steps;
@@ -152,6 +165,53 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
                   scalar_name(r.config.scalar), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
                   m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
                   m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
+    out << line;
+  }
+}
+
+std::vector<std::string> motion_failures(const VerifiedRun& r) {
+  const RunMetrics& m = r.metrics;
+  const RunConfig& c = r.config;
+  std::vector<std::string> out;
+  auto check = [&](bool ok, const std::string& what, double got, double limit, const char* unit) {
+    if (ok) return;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s %.6g %s (limit %.6g)", what.c_str(), got, unit, limit);
+    out.push_back(line);
+  };
+  check(m.accel_max_mm_s2 <= 1.01 * c.max_accel_mm_s2, "tangential acceleration", m.accel_max_mm_s2,
+        1.01 * c.max_accel_mm_s2, "mm/s^2");
+  check(m.jerk_max_mm_s3 <= 1.05 * c.max_jerk_mm_s3, "jerk", m.jerk_max_mm_s3, 1.05 * c.max_jerk_mm_s3, "mm/s^3");
+  if (c.chord_tol_mm)
+    check(m.chord_error_max_mm <= *c.chord_tol_mm, "chord error", m.chord_error_max_mm, *c.chord_tol_mm, "mm");
+  check(m.actual_feed_max_mm_s <= c.feed_mm_s * (1 + 1e-9), "feed", m.actual_feed_max_mm_s, c.feed_mm_s, "mm/s");
+  if (c.normal_accel_mm_s2 > 0)
+    check(m.normal_accel_max_mm_s2 <= 1.01 * c.normal_accel_mm_s2, "normal acceleration", m.normal_accel_max_mm_s2,
+          1.01 * c.normal_accel_mm_s2, "mm/s^2");
+  // A period's mean feed differs from the feed at its start by at most A T / 2.
+  const double slack = c.max_accel_mm_s2 * c.period_s;
+  check(std::abs(m.start_feed_mm_s - c.start_feed_mm_s) <= slack, "start feed", m.start_feed_mm_s, c.start_feed_mm_s,
+        "mm/s");
+  check(std::abs(m.end_feed_mm_s - c.end_feed_mm_s) <= slack, "end feed", m.end_feed_mm_s, c.end_feed_mm_s, "mm/s");
+  check(m.end_parameter_error == 0, "end parameter off u_end by", m.end_parameter_error, 0, "");
+  check(m.end_error_mm <= 1e-9, "end position off C(u_end) by", m.end_error_mm, 1e-9, "mm");
+  return out;
+}
+
+void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
+  char line[512];
+  for (const auto& r : runs) {
+    if (r.config.variant != nurbs::Variant::kLookahead || r.config.batched) continue;
+    const RunMetrics& m = r.metrics;
+    const RunConfig& c = r.config;
+    std::snprintf(line, sizeof line,
+                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%); accel max %.1f / %.6g, jerk max %.6g / "
+                  "%.6g, normal accel max %.1f%s; feeds start %.3f, end %.3f mm/s: %s\n",
+                  r.curve_name.c_str(), c.feed_mm_s, m.duration_s, m.time_bound_s,
+                  m.time_bound_s > 0 ? 100 * (m.duration_s / m.time_bound_s - 1) : 0.0, m.accel_max_mm_s2,
+                  c.max_accel_mm_s2, m.jerk_max_mm_s3, c.max_jerk_mm_s3, m.normal_accel_max_mm_s2,
+                  c.normal_accel_mm_s2 > 0 ? (" / " + std::to_string(c.normal_accel_mm_s2)).c_str() : "",
+                  m.start_feed_mm_s, m.end_feed_mm_s, motion_failures(r).empty() ? "every check holds" : "FAILED");
     out << line;
   }
 }

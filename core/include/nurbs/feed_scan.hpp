@@ -32,6 +32,7 @@ template <class Scalar>
 struct FeedSample {
   Scalar s;      ///< arc length from the start of the curve, mm (strictly increasing)
   Scalar limit;  ///< feed limit there, mm/s (> 0, or 0 where the tool must stop)
+  Scalar u{0};   ///< curve parameter there (sample_feed_limit fills it; 0 where unknown)
 };
 
 /// What limits the feed at a point of the curve.
@@ -73,7 +74,7 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
     const Scalar rho = g.bend > Scalar(0) ? g.speed2 * g.speed / g.bend : std::numeric_limits<Scalar>::infinity();
     return feed_limit_at(rho, limits);
   };
-  std::vector<FeedSample<Scalar>> out{{Scalar(0), limit_at(curve.u_begin(), p)}};
+  std::vector<FeedSample<Scalar>> out{{Scalar(0), limit_at(curve.u_begin(), p), curve.u_begin()}};
   Scalar s(0);
   for (std::size_t span = p; span <= last; ++span) {
     const Scalar a = U[span], b = U[span + 1];
@@ -87,8 +88,32 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
       lo = hi;
       if (!(ds > Scalar(0))) continue;  // a stationary stretch: no arc, no sample
       s += ds;
-      out.push_back({s, limit_at(hi, span)});
+      out.push_back({s, limit_at(hi, span), hi});
     }
+  }
+  return out;
+}
+
+/// The limits made to hold over a whole period's step, not only at its start: each sample's
+/// limit becomes the least limit within `half_width` mm of arc on either side (a sliding
+/// minimum, O(n)). With half_width = V_max T, a period starting at s with a feed at or below
+/// the widened limit there covers at most V T of arc, all of it inside the window, so the
+/// chord of its step deviates by at most (V T)^2 kappa_max / 8 <= e_max (the bound chord-exact
+/// uses; eq. 14 with kappa taken over the step rather than at its start).
+template <class Scalar>
+std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Scalar>>& samples,
+                                                 const Scalar& half_width) {
+  std::vector<FeedSample<Scalar>> out = samples;
+  std::vector<std::size_t> window;  // indices of increasing limit (a monotone deque)
+  window.reserve(samples.size());
+  std::size_t head = 0, next = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    while (next < samples.size() && samples[next].s <= samples[i].s + half_width) {
+      while (window.size() > head && samples[window.back()].limit >= samples[next].limit) window.pop_back();
+      window.push_back(next++);
+    }
+    while (samples[window[head]].s < samples[i].s - half_width) ++head;
+    out[i].limit = samples[window[head]].limit;
   }
   return out;
 }

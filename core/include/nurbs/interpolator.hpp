@@ -16,6 +16,12 @@ struct InterpolationSettings {
   Scalar feed{0};             ///< commanded feed V_c, mm/s, > 0
   Scalar period{0};           ///< interpolation period T, s, > 0
   Scalar chord_tolerance{0};  ///< e_max, mm; > 0 for chord-limited, ignored (0) otherwise
+  // The look-ahead variant's motion bounds (the others ignore them).
+  Scalar max_accel{0};     ///< A_max, tangential, mm/s^2, > 0 for lookahead
+  Scalar max_jerk{0};      ///< J_max, tangential, mm/s^3, > 0 for lookahead
+  Scalar normal_accel{0};  ///< A_n,max, mm/s^2 (0: no normal-acceleration limit)
+  Scalar start_feed{0};    ///< feed at the start of the curve, mm/s, in [0, V_c]
+  Scalar end_feed{0};      ///< feed at the end of the curve, mm/s, in [0, V_c]
 };
 
 /// Throws std::invalid_argument naming the setting when a value is not finite and > 0.

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "nurbs/basic_interpolator.hpp"
+#include "nurbs/lookahead.hpp"
 #include "nurbs/parameter_update.hpp"
 
 namespace nurbs {
@@ -125,9 +126,11 @@ struct Taylor2AccelRule : ChordLimitedRule<Scalar> {
   Scalar accel_{0};     ///< A, mm/s^2
 };
 
-enum class Variant { kTaylor1, kTaylor2, kChordLimited, kTaylor2Accel, kPredictorCorrector, kChordExact };
+enum class Variant { kTaylor1, kTaylor2, kChordLimited, kTaylor2Accel, kPredictorCorrector, kChordExact, kLookahead };
 
-/// Every variant, in the order tables list them.
+/// Every variant the commanded feed, period and chord tolerance alone define, in the order
+/// tables list them (`--variant all`). lookahead also needs the motion bounds
+/// (InterpolationSettings::max_accel, max_jerk) and is named on its own.
 inline constexpr std::array<Variant, 6> kAllVariants = {Variant::kTaylor1,      Variant::kTaylor2,
                                                         Variant::kChordLimited, Variant::kTaylor2Accel,
                                                         Variant::kPredictorCorrector, Variant::kChordExact};
@@ -140,19 +143,24 @@ constexpr const char* variant_name(Variant v) noexcept {
     case Variant::kTaylor2Accel: return Taylor2AccelRule<double>::kName;
     case Variant::kPredictorCorrector: return PredictorCorrectorRule<double>::kName;
     case Variant::kChordExact: return ChordExactRule<double>::kName;
+    case Variant::kLookahead: return LookaheadInterpolator<double>::kName;
   }
   return "?";
 }
 
 constexpr bool variant_needs_chord_tolerance(Variant v) noexcept {
   return v == Variant::kChordLimited || v == Variant::kTaylor2Accel || v == Variant::kPredictorCorrector ||
-         v == Variant::kChordExact;
+         v == Variant::kChordExact || v == Variant::kLookahead;
 }
+
+/// True for the variants that plan the feed under acceleration and jerk bounds.
+constexpr bool variant_needs_motion_limits(Variant v) noexcept { return v == Variant::kLookahead; }
 
 /// The variant called `name` on command lines, or nothing.
 inline std::optional<Variant> parse_variant(std::string_view name) noexcept {
   for (Variant v : kAllVariants)
     if (name == variant_name(v)) return v;
+  if (name == variant_name(Variant::kLookahead)) return Variant::kLookahead;
   return std::nullopt;
 }
 
@@ -171,6 +179,7 @@ std::unique_ptr<Interpolator<Scalar>> make_interpolator(Variant v, const NurbsCu
       return std::make_unique<BasicInterpolator<Scalar, PredictorCorrectorRule<Scalar>>>(curve, s);
     case Variant::kChordExact:
       return std::make_unique<BasicInterpolator<Scalar, ChordExactRule<Scalar>>>(curve, s);
+    case Variant::kLookahead: return std::make_unique<LookaheadInterpolator<Scalar>>(curve, s);
   }
   throw std::invalid_argument("unknown interpolator variant");
 }

@@ -29,6 +29,9 @@ struct RunConfig {
   /// The run was a lane of the batched (SIMD) interpolator, which follows chord-limited's
   /// rule; variant is then kChordLimited and the name printed is "batched".
   bool batched = false;
+  /// The look-ahead variant's motion bounds (0: not given); see nurbs::InterpolationSettings.
+  double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0, normal_accel_mm_s2 = 0;
+  double start_feed_mm_s = 0, end_feed_mm_s = 0;
 };
 
 /// "batched" for lanes of the batched interpolator, else the variant's name.
@@ -75,6 +78,12 @@ struct RunMetrics {
   double accel_max_mm_s2 = 0;         ///< max |v_{k+1} - v_k| / T over full periods
   double jerk_max_mm_s3 = 0;          ///< max |a_{k+1} - a_k| / T over full periods
   double normal_accel_max_mm_s2 = 0;  ///< max v_k^2 / rho(u_k)
+  double actual_feed_max_mm_s = 0;    ///< highest arc / T over the periods
+  double start_feed_mm_s = 0;         ///< arc / T of the first period
+  double end_feed_mm_s = 0;           ///< arc / T of the last full period (the first if there is none)
+  /// lookahead runs: the acceleration-limited, jerk-free time-optimal bound on the same feed
+  /// limit (nurbs::time_optimal_bound, limit sampled every kTimeBoundSpacingMm), s; 0 otherwise.
+  double time_bound_s = 0;
   // How much of the curve the run covered.
   double execution_rate = 0;   ///< reference length traversed / the curve's length
   double end_residual_mm = 0;  ///< the curve's length - length traversed
@@ -93,6 +102,9 @@ struct VerifiedRun {
   std::vector<StepMeasure> measures;
   RunMetrics metrics;
 };
+
+/// Arc between the feed-limit samples of the time-optimal bound, mm (1 um).
+inline constexpr double kTimeBoundSpacingMm = 1e-3;
 
 /// Most periods a run may take before it is declared stalled.
 inline constexpr std::size_t kMaxPeriods = 20'000'000;
