@@ -123,6 +123,10 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
   limit[0] = min(limit[0], m.start_feed);
   limit[n - 1] = min(limit[n - 1], m.end_feed);
 
+  // A piece whose limit is 0 throughout (only between two stop points with no sample
+  // between) still has to be crossed: at a thousandth of the largest limit.
+  const Scalar crawl = *std::max_element(limit.begin(), limit.end()) * Scalar(1e-3);
+
   // 1. Critical points.
   std::vector<std::size_t> critical{0};
   for (std::size_t i = 1; i + 1 < n; ++i) {
@@ -179,9 +183,7 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
       const Scalar d = distance(i), va = v[i], vb = v[i + 1];
       const Scalar low = max(va, vb);
       Scalar cap = max(largest_limit(a, b), low);
-      // The feed where the tool must stop (|C'| = 0) is 0 on both sides: it still has to
-      // cross the piece, so it crawls at the least feed of any piece that moves.
-      if (!(cap > Scalar(0))) cap = max(Scalar(1e-9), d);
+      if (!(cap > Scalar(0))) cap = crawl;
       auto fits = [&](const Scalar& peak) {
         return s_curve(va, peak, m.accel, m.jerk).distance + s_curve(peak, vb, m.accel, m.jerk).distance <= d;
       };

@@ -94,26 +94,41 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
   return out;
 }
 
-/// The limits made to hold over a whole period's step, not only at its start: each sample's
-/// limit becomes the least limit within `half_width` mm of arc on either side (a sliding
-/// minimum, O(n)). With half_width = V_max T, a period starting at s with a feed at or below
-/// the widened limit there covers at most V T of arc, all of it inside the window, so the
-/// chord of its step deviates by at most (V T)^2 kappa_max / 8 <= e_max (the bound chord-exact
-/// uses; eq. 14 with kappa taken over the step rather than at its start).
+/// The limits made to hold over a whole period's step, not only at its start: sample i gets
+/// the largest v such that no sample within v T of arc on either side has a limit below v
+/// (a period at feed v covers v T, so the chord of its step deviates by at most
+/// (v T)^2 kappa_max / 8 <= e_max over the arc it covers: the bound chord-exact uses, eq. 14
+/// with kappa taken over the step rather than at its start). The window shrinks with the
+/// feed, so the tool can still come close to a point where it must stop (limit 0): at
+/// distance d from it the feed is d / T, one period away. Walks outwards from each sample
+/// while the window reaches further: O(n) samples times the samples within one period's arc.
 template <class Scalar>
 std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Scalar>>& samples,
-                                                 const Scalar& half_width) {
+                                                 const Scalar& period) {
+  const std::size_t n = samples.size();
   std::vector<FeedSample<Scalar>> out = samples;
-  std::vector<std::size_t> window;  // indices of increasing limit (a monotone deque)
-  window.reserve(samples.size());
-  std::size_t head = 0, next = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    while (next < samples.size() && samples[next].s <= samples[i].s + half_width) {
-      while (window.size() > head && samples[window.back()].limit >= samples[next].limit) window.pop_back();
-      window.push_back(next++);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scalar s = samples[i].s;
+    Scalar least = samples[i].limit, v = least;
+    std::size_t left = i, right = i + 1;  // next candidates: left - 1 and right
+    for (;;) {
+      const Scalar dl = left > 0 ? s - samples[left - 1].s : std::numeric_limits<Scalar>::infinity();
+      const Scalar dr = right < n ? samples[right].s - s : std::numeric_limits<Scalar>::infinity();
+      const bool take_left = dl <= dr;
+      const Scalar d = take_left ? dl : dr;
+      if (!(d <= least * period)) {  // the window at v = least ends before the next sample
+        v = least;
+        break;
+      }
+      const Scalar limit = samples[take_left ? left - 1 : right].limit;
+      if (limit * period < d) {  // that sample caps the feed just short of reaching it
+        v = std::min(least, d / period);
+        break;
+      }
+      least = std::min(least, limit);
+      take_left ? --left : ++right;
     }
-    while (samples[window[head]].s < samples[i].s - half_width) ++head;
-    out[i].limit = samples[window[head]].limit;
+    out[i].limit = v;
   }
   return out;
 }

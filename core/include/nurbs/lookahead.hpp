@@ -52,7 +52,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     using std::max;
     const Scalar spacing = max(s.feed * s.period / Scalar(kLookaheadSamplesPerPeriod), length / Scalar(kLookaheadMaxSamples));
     samples_ = sample_feed_limit(curve, limits, spacing);
-    profile_ = plan_feed_profile(widen_feed_limit(samples_, s.feed * s.period),
+    profile_ = plan_feed_profile(widen_feed_limit(samples_, s.period),
                                  MotionLimits<Scalar>{s.max_accel, s.max_jerk, s.start_feed, s.end_feed});
     reset();
   }

@@ -1,0 +1,209 @@
+// The jerk-limited planner (s_curve.hpp, feed_profile.hpp) against closed forms, and the
+// lookahead interpolator's contract: bounded motion, exact arcs, exact end, no allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "fixture_curves.hpp"
+#include "nurbs/feed_profile.hpp"
+#include "nurbs/lookahead.hpp"
+#include "nurbs/variants.hpp"
+
+namespace {
+
+using Samples = std::vector<nurbs::FeedSample<double>>;
+
+Samples constant_limit(double length, double ds, double limit) {
+  Samples out;
+  const auto n = static_cast<std::size_t>(std::llround(length / ds));
+  for (std::size_t i = 0; i <= n; ++i) out.push_back({length * static_cast<double>(i) / static_cast<double>(n), limit});
+  return out;
+}
+
+TEST(SCurve, LongChangeHoldsTheAccelerationAndCoversTheMeanFeedTimesItsDuration) {
+  // 0 -> 100 mm/s at A = 2000, J = 50000: dv = 100 >= A^2/J = 80, so ramps of A/J = 0.04 s
+  // and a hold of dv/A - A/J = 0.01 s; 0.09 s in all, at a mean feed of 50 mm/s: 4.5 mm.
+  const auto c = nurbs::s_curve(0.0, 100.0, 2000.0, 50000.0);
+  EXPECT_DOUBLE_EQ(c.ramp, 0.04);
+  EXPECT_NEAR(c.hold, 0.01, 1e-15);
+  EXPECT_DOUBLE_EQ(c.peak_accel, 2000.0);
+  EXPECT_NEAR(c.duration, 0.09, 1e-15);
+  EXPECT_NEAR(c.distance, 4.5, 1e-13);
+}
+
+TEST(SCurve, ShortChangeNeverReachesTheAccelerationBound) {
+  // dv = 20 < 80: a triangle of jerk, ramps of sqrt(dv/J) = 0.02 s, peak sqrt(dv J) = 1000.
+  const auto c = nurbs::s_curve(50.0, 30.0, 2000.0, 50000.0);
+  EXPECT_NEAR(c.ramp, 0.02, 1e-15);
+  EXPECT_EQ(c.hold, 0.0);
+  EXPECT_NEAR(c.peak_accel, 1000.0, 1e-10);
+  EXPECT_NEAR(c.distance, 40.0 * 0.04, 1e-13);
+}
+
+TEST(SCurve, ReachInvertsTheDistance) {
+  const double w = nurbs::s_curve_reach(10.0, 3.0, 2000.0, 50000.0, 1000.0);
+  EXPECT_NEAR(nurbs::s_curve(10.0, w, 2000.0, 50000.0).distance, 3.0, 1e-12);
+  EXPECT_EQ(nurbs::s_curve_reach(10.0, 1e6, 2000.0, 50000.0, 100.0), 100.0);  // capped
+}
+
+// Integrates the plan's phases and returns the largest |a|, |jerk| and the feed at the
+// end; checks continuity of s, v and a at every join.
+struct Integrated {
+  double accel_max = 0, jerk_max = 0, v_end = 0, s_end = 0, join_gap = 0;
+};
+Integrated integrate(const nurbs::FeedProfile<double>& plan) {
+  Integrated r;
+  for (std::size_t i = 0; i < plan.phases.size(); ++i) {
+    const auto& p = plan.phases[i];
+    r.jerk_max = std::max(r.jerk_max, std::abs(p.jerk));
+    r.accel_max = std::max({r.accel_max, std::abs(p.a0), std::abs(p.a_at(p.duration))});
+    if (i + 1 < plan.phases.size()) {
+      const auto& q = plan.phases[i + 1];
+      r.join_gap = std::max({r.join_gap, std::abs(q.t0 - (p.t0 + p.duration)), std::abs(q.s0 - p.s_at(p.duration)),
+                             std::abs(q.v0 - p.v_at(p.duration)), std::abs(q.a0 - p.a_at(p.duration)) / 1000});
+    }
+  }
+  const auto& last = plan.phases.back();
+  r.v_end = last.v_at(last.duration);
+  r.s_end = last.s_at(last.duration);
+  return r;
+}
+
+TEST(FeedProfile, RestToRestOnAConstantLimitIsTheSevenPhaseProfile) {
+  // 100 mm at V = 100, A = 2000, J = 50000 from and to rest: two S-curves of 0.09 s and
+  // 4.5 mm each and a cruise of 91 mm at 100 mm/s: T = 0.18 + 0.91 = 1.09 s.
+  const auto plan = nurbs::plan_feed_profile(constant_limit(100, 0.01, 100), {2000.0, 50000.0, 0.0, 0.0});
+  EXPECT_NEAR(plan.duration, 1.09, 1e-12);
+  EXPECT_EQ(plan.rounds, 1);
+  const Integrated r = integrate(plan);
+  EXPECT_LE(r.accel_max, 2000.0 * (1 + 1e-12));
+  EXPECT_LE(r.jerk_max, 50000.0 * (1 + 1e-12));
+  EXPECT_NEAR(r.v_end, 0.0, 1e-9);
+  EXPECT_NEAR(r.s_end, 100.0, 1e-9);
+  EXPECT_LT(r.join_gap, 1e-9);
+}
+
+TEST(FeedProfile, DipIsMetAtItsLimitAndTheBoundIsNeverBeaten) {
+  // A 10 mm/s dip in the middle of 100 mm/s: the profile is at or below the limit at every
+  // sample, comes down to the dip exactly, and takes longer than the time-optimal bound.
+  Samples s = constant_limit(100, 0.05, 100);
+  for (std::size_t i = 990; i <= 1010; ++i) s[i].limit = 10 + std::abs(static_cast<double>(i) - 1000.0);
+  const nurbs::MotionLimits<double> m{2000.0, 50000.0, 0.0, 0.0};
+  const auto plan = nurbs::plan_feed_profile(s, m);
+  std::size_t cursor = 0;
+  double v_dip = 1e9;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double v = nurbs::detail::feed_at_arc(plan.phases, cursor, s[i].s);
+    EXPECT_LE(v, s[i].limit * (1 + 1e-9) + 1e-9) << "sample " << i;
+    if (i == 1000) v_dip = v;
+  }
+  EXPECT_NEAR(v_dip, 10.0, 1e-6);
+  const double bound = nurbs::time_optimal_bound(s, 2000.0, 0.0, 0.0);
+  EXPECT_GT(plan.duration, bound);
+  EXPECT_LT(plan.duration, 1.3 * bound);
+  const Integrated r = integrate(plan);
+  EXPECT_LE(r.accel_max, 2000.0 * (1 + 1e-12));
+  EXPECT_LE(r.jerk_max, 50000.0 * (1 + 1e-12));
+}
+
+TEST(FeedProfile, BumpyLimitBetweenMinimaIsRefinedUntilMet) {
+  // A limit that rises slowly after a dip (a ramp of 1 mm/s per mm): the S-curve up from
+  // the dip would overshoot it, so the planner adds critical points (more than one round).
+  Samples s = constant_limit(60, 0.05, 100);
+  for (auto& x : s) x.limit = std::min(100.0, 5.0 + std::abs(x.s - 30.0));
+  const auto plan = nurbs::plan_feed_profile(s, {2000.0, 50000.0, 0.0, 0.0});
+  EXPECT_GT(plan.rounds, 1);
+  std::size_t cursor = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    EXPECT_LE(nurbs::detail::feed_at_arc(plan.phases, cursor, s[i].s), s[i].limit * (1 + 1e-9) + 1e-9) << i;
+}
+
+TEST(FeedProfile, RejectsBadBounds) {
+  const Samples s = constant_limit(10, 1, 100);
+  EXPECT_THROW(nurbs::plan_feed_profile(s, {0.0, 50000.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(nurbs::plan_feed_profile(s, {2000.0, -1.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(nurbs::plan_feed_profile(s, {2000.0, 50000.0, std::nan(""), 0.0}), std::invalid_argument);
+}
+
+nurbs::InterpolationSettings<double> lookahead_settings() {
+  nurbs::InterpolationSettings<double> s{100.0, 1e-3, 1e-3};
+  s.max_accel = 2000;
+  s.max_jerk = 50000;
+  return s;
+}
+
+TEST(Lookahead, FollowsItsPlanWithExactArcsAndEndsExactly) {
+  // Straight 130 mm line: no chord limit acts, the plan is the seven-phase profile of
+  // 130 mm (1.39 s); every period's arc (here |delta C|, a line) is s(t_k+1) - s(t_k).
+  const auto curve = fixtures::line<double>();
+  nurbs::LookaheadInterpolator<double> run(curve, lookahead_settings());
+  EXPECT_NEAR(run.profile().duration, 1.39, 1e-9);
+  std::vector<double> arc;
+  arc.reserve(2000);
+  nurbs::Vec3<double> prev = nurbs::point(curve, curve.u_begin());
+  const std::size_t before = alloc_test::allocations();
+  nurbs::Period<double> p;
+  while (!run.finished()) {
+    p = run.step();
+    arc.push_back(nurbs::norm(p.position - prev));
+    prev = p.position;
+  }
+  EXPECT_EQ(alloc_test::allocations(), before);
+  EXPECT_EQ(p.status, nurbs::StepStatus::kLast);
+  EXPECT_EQ(p.u_end, curve.u_end());
+  EXPECT_EQ(arc.size(), 1390u);
+  double a_max = 0, j_max = 0, v_max = 0;
+  for (std::size_t k = 0; k + 1 < arc.size(); ++k) {
+    v_max = std::max(v_max, arc[k] / 1e-3);
+    if (k >= 1) a_max = std::max(a_max, std::abs(arc[k] - arc[k - 1]) / 1e-6);
+    if (k >= 2) j_max = std::max(j_max, std::abs(arc[k] - 2 * arc[k - 1] + arc[k - 2]) / 1e-9);
+  }
+  EXPECT_LE(v_max, 100.0 * (1 + 1e-9));
+  EXPECT_GT(v_max, 99.99);
+  EXPECT_LE(a_max, 2000.0 * (1 + 1e-6));
+  EXPECT_GT(a_max, 1990.0);
+  EXPECT_LE(j_max, 50000.0 * (1 + 1e-4));
+  // Reset replays the same run.
+  run.reset();
+  EXPECT_EQ(run.step().u_end > curve.u_begin(), true);
+}
+
+TEST(Lookahead, StopsAtACuspAndStillReachesTheEnd) {
+  // At the cusp |C'| = 0: the limit is 0 there and the tool comes to rest before going on.
+  const auto curve = fixtures::cusp<double>();
+  nurbs::LookaheadInterpolator<double> run(curve, lookahead_settings());
+  double u_prev = curve.u_begin(), v_near_cusp = 1e9;
+  std::size_t periods = 0;
+  while (!run.finished() && periods < 100000) {
+    const auto p = run.step();
+    ASSERT_GT(p.u_end, u_prev);
+    if (std::abs(p.u_end - 0.5) < 0.01) v_near_cusp = std::min(v_near_cusp, p.feed);
+    u_prev = p.u_end;
+    ++periods;
+  }
+  EXPECT_TRUE(run.finished());
+  EXPECT_LT(v_near_cusp, 1.0);
+}
+
+TEST(Lookahead, NamedOnItsOwnAndNeedsItsBounds) {
+  EXPECT_EQ(nurbs::parse_variant("lookahead"), nurbs::Variant::kLookahead);
+  EXPECT_TRUE(nurbs::variant_needs_motion_limits(nurbs::Variant::kLookahead));
+  for (auto v : nurbs::kAllVariants) EXPECT_NE(v, nurbs::Variant::kLookahead);
+  const auto curve = fixtures::quarter_circle<double>();
+  auto s = lookahead_settings();
+  EXPECT_NO_THROW(nurbs::make_interpolator(nurbs::Variant::kLookahead, curve, s));
+  for (auto bad : std::vector<std::function<void(nurbs::InterpolationSettings<double>&)>>{
+           [](auto& x) { x.max_accel = 0; }, [](auto& x) { x.max_jerk = std::nan(""); },
+           [](auto& x) { x.normal_accel = -1; }, [](auto& x) { x.start_feed = 101; },
+           [](auto& x) { x.end_feed = -1; }, [](auto& x) { x.chord_tolerance = 0; }}) {
+    auto b = s;
+    bad(b);
+    EXPECT_THROW(nurbs::make_interpolator(nurbs::Variant::kLookahead, curve, b), std::invalid_argument);
+  }
+}
+
+}  // namespace
