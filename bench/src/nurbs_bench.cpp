@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -41,6 +42,9 @@ using bench::CacheState;
 constexpr double kFeed = 100.0;          // mm/s
 constexpr double kPeriod = 1e-3;         // s
 constexpr double kChordTolerance = 1e-3; // mm
+// lookahead's motion bounds: the (A_max 2,000 mm/s^2, J_max 50,000 mm/s^3).
+constexpr double kMaxAccel = 2000.0;
+constexpr double kMaxJerk = 50000.0;
 constexpr int kWarmBatch = 16;           // periods per timed sample when warm
 constexpr int kColdIterations = 20000;   // samples (one period each) when cold
 constexpr int kPollutedIterations = 1000;
@@ -142,6 +146,49 @@ void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheS
         return true;
       },
       [&] { interp.for_each_buffer(bench::flush_range); });
+}
+
+nurbs::InterpolationSettings<double> lookahead_settings() {
+  nurbs::InterpolationSettings<double> s{kFeed, kPeriod, kChordTolerance};
+  s.max_accel = kMaxAccel;
+  s.max_jerk = kMaxJerk;
+  return s;
+}
+
+/// lookahead's period: the plan's s(t), the (s, u) table and the arc corrector.
+void bm_lookahead_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
+  nurbs::LookaheadInterpolator<double> interp(loaded->curve, lookahead_settings());
+  time_periods(
+      st, CacheState::kWarm,
+      [&] {
+        auto p = interp.step();
+        benchmark::DoNotOptimize(p);
+        if (p.status == nurbs::StepStatus::kFull) return false;
+        interp.reset();
+        return true;
+      },
+      [] {});
+}
+
+/// lookahead's scheduling before motion (sampling the feed limit, widening it over a step,
+/// planning): one iteration is one whole curve; also per 1,000 periods of the motion.
+void bm_lookahead_plan(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
+  double periods = 0, samples = 0, rounds = 0, seconds = 0;
+  for (auto _ : st) {
+    const auto t0 = bench::Clock::now();
+    nurbs::LookaheadInterpolator<double> interp(loaded->curve, lookahead_settings());
+    benchmark::DoNotOptimize(interp.profile().duration);
+    seconds += std::chrono::duration<double>(bench::Clock::now() - t0).count();
+    periods = std::ceil(interp.profile().duration / kPeriod);
+    samples = static_cast<double>(interp.samples().size());
+    rounds = interp.profile().rounds;
+  }
+  const double per_curve_ms = 1e3 * seconds / static_cast<double>(st.iterations());
+  st.counters["ms_per_curve"] = per_curve_ms;
+  st.counters["ms_per_1000_periods"] = periods > 0 ? per_curve_ms * 1000 / periods : 0.0;
+  st.counters["periods"] = periods;
+  st.counters["samples"] = samples;
+  st.counters["rounds"] = rounds;
 }
 
 /// The batched variant on one SIMD target: as many channels as lanes, all on this curve at
@@ -356,6 +403,12 @@ void register_all() {
       const nurbs::SpanPolynomials<double> poly(c.curve);
       bm_eval(st, &c, [&](double u) { return poly.derivatives(u, nurbs::find_span(c.curve.knots(), c.curve.degree(), u)); });
     })->UseManualTime();
+    benchmark::RegisterBenchmark(("period/lookahead/double/" + name + "/warm").c_str(),
+                                 [&c](benchmark::State& st) { bm_lookahead_period(st, &c); })
+        ->UseManualTime();
+    benchmark::RegisterBenchmark(("plan/lookahead/" + name).c_str(),
+                                 [&c](benchmark::State& st) { bm_lookahead_plan(st, &c); })
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("breakdown/update/" + name).c_str(), [&c](benchmark::State& st) { bm_update(st, &c); })
         ->UseManualTime();
     for (const auto target : hwy::SupportedAndGeneratedTargets()) {
