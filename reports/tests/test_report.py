@@ -53,6 +53,28 @@ class ReportTest(unittest.TestCase):
         self.assertIn('<td class="over">', page)  # the cells over tolerance are marked
         self.assertIn("AMD EPYC", page)  # context of the run
 
+    def test_lookahead_motion_table_and_figure_beside_chord_limited(self):
+        src = os.path.join(INPUTS, "verify-lookahead.json")
+        r = run("--verify", src, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        la = next(x for x in json.loads(read(src))["runs"] if x["variant"] == "lookahead")
+        self.assertIn("## Motion (lookahead)", md)
+        row = next(line for line in md.splitlines() if line.startswith("| paper-table1 | 100 | 2000 | 50000"))
+        self.assertIn(f"| {la['duration_s']:.3f} | {la['time_bound_s']:.3f} | {100 * la['time_over_bound']:+.1f} % |", row)
+        # The figure's acceleration comes from the trace's arcs as nurbs-verify's does: the
+        # largest |a| of the lookahead column equals the JSON's accel_max_mm_s2.
+        import importlib.machinery, importlib.util
+        loader = importlib.machinery.SourceFileLoader("nurbs_report", REPORT)
+        spec = importlib.util.spec_from_loader("nurbs_report", loader)
+        mod = importlib.util.module_from_spec(spec)
+        loader.exec_module(mod)
+        la["_source"] = src
+        m = mod.motion_of(la, mod.trace_of(la))
+        self.assertAlmostEqual(max(abs(m["a"])) / la["accel_max_mm_s2"], 1.0, places=6)
+        self.assertLessEqual(max(abs(m["j"])), 1.05 * la["motion_limits"]["jerk_mm_s3"])
+        self.assertTrue(os.path.getsize(os.path.join(self.out, "motion-paper-table1-100.png")) > 20000)
+
     def test_toolpath_totals_come_from_the_paths_of_the_json(self):
         src = os.path.join(INPUTS, "verify-toolpath.json")
         r = run("--verify", src, "--out", self.out)
