@@ -43,6 +43,14 @@ nurbs_verify::RunConfig config_of(const nlohmann::json& b) {
   cfg.period_s = b["period_s"];
   if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
   cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
+  if (b.contains("motion_limits")) {  // lookahead
+    const auto& m = b["motion_limits"];
+    cfg.max_accel_mm_s2 = m["accel_mm_s2"];
+    cfg.max_jerk_mm_s3 = m["jerk_mm_s3"];
+    cfg.normal_accel_mm_s2 = m["normal_accel_mm_s2"];
+    cfg.start_feed_mm_s = m["start_feed_mm_s"];
+    cfg.end_feed_mm_s = m["end_feed_mm_s"];
+  }
   return cfg;
 }
 
@@ -71,6 +79,15 @@ TEST_P(Baseline, MetricsHold) {
       const double want = b[key], got = now[key];
       const double rel = cfg.scalar == nurbs_verify::CoreScalar::kFloat ? kFloatMetricRelTol : kMetricRelTol;
       EXPECT_NEAR(got, want, kMetricAbsTol + rel * std::abs(want)) << where << ": " << key;
+    }
+    // lookahead: its motion and its time against the bound, pinned like the others.
+    if (b.contains("motion_limits")) {
+      for (const char* key : {"accel_max_mm_s2", "jerk_max_mm_s3", "normal_accel_max_mm_s2", "time_bound_s",
+                              "start_feed_mm_s", "end_feed_mm_s"}) {
+        const double want = b[key], got = now[key];
+        EXPECT_NEAR(got, want, kMetricAbsTol + kMetricRelTol * std::abs(want)) << where << ": " << key;
+      }
+      EXPECT_TRUE(nurbs_verify::motion_failures(run).empty()) << where;
     }
     // Rounding-level metrics: bounded, not pinned (they are ~1e-14 mm and vary with FMA).
     EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + 1e-12) << where;
