@@ -207,3 +207,19 @@ TEST(Lookahead, NamedOnItsOwnAndNeedsItsBounds) {
 }
 
 }  // namespace
+
+namespace {
+TEST(SCurve, ReachIsTheRootOfTheDistanceInBothRegimes) {
+  // Below the knee (dv < A^2/J = 80) and above it, from rest and from a feed.
+  for (double v : {0.0, 5.0, 60.0})
+    for (double d : {1e-4, 0.05, 0.7, 3.0, 40.0}) {
+      const double w = nurbs::s_curve_reach(v, d, 2000.0, 50000.0, 1e9);
+      // w fits, and 8 ulps more would not: the largest feed that fits, to the resolution
+      // of a feed (near v = 60 a distance of 0.1 um is a dv of 3.5e-8 mm/s, 5e6 ulps of w).
+      double above = w;
+      for (int k = 0; k < 8; ++k) above = std::nextafter(above, 1e300);
+      EXPECT_LE(nurbs::s_curve(v, w, 2000.0, 50000.0).distance, d) << v << " " << d;
+      EXPECT_GT(nurbs::s_curve(v, above, 2000.0, 50000.0).distance, d) << v << " " << d;
+    }
+}
+}  // namespace

@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   }
   std::vector<nurbs::Variant> variants;
   bool batched = variant_names.empty();
-  if (variant_names.empty()) variants.assign(nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+  if (variant_names.empty()) {
+    variants.assign(nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+    variants.push_back(nurbs::Variant::kLookahead);
+  }
   for (const auto& name : variant_names) {
     if (name == "batched") {
       batched = true;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -136,6 +137,14 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
     c.polygon_length_mm = polygon_length(d.control_points);
     planted << "shrunk x" << shrink << "; ";
   }
+  // Kept within what the case's size allows, so its motion stays within a few times
+  // L / (V T) periods (only the ratios V^2 / (A L) and A^2 / (J V) shape a plan): reaching V
+  // takes at most ~10 L / V, and the jerk phase at most ~10 times the acceleration phase.
+  c.max_accel = std::max(r.log_uniform(10, 1e5), 0.1 * c.feed_mm_s * c.feed_mm_s / std::max(c.polygon_length_mm, 1e-12));
+  c.max_jerk = std::max(r.log_uniform(1e2, 1e8), 0.1 * c.max_accel * c.max_accel / c.feed_mm_s);
+  c.normal_accel = r.u01() < 0.5 ? 0.0 : r.log_uniform(10, 1e5);
+  c.start_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
+  c.end_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
   d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index);
   d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index);
   c.degeneracies = planted.str();
@@ -149,6 +158,9 @@ std::string describe(const StressCase& c) {
      << c.curve.control_points.size() << " points" << (c.curve.planar ? " (2-D)" : " (3-D)") << ", polygon "
      << c.polygon_length_mm << " mm, feed " << c.feed_mm_s << " mm/s, T " << c.period_s * 1e6 << " us, e_max "
      << c.chord_tol_mm * 1e3 << " um" << (c.degeneracies.empty() ? "" : "; " + c.degeneracies);
+  os.precision(17);
+  os << " lookahead: --accel " << c.max_accel << " --jerk " << c.max_jerk << " --normal-accel " << c.normal_accel
+     << " --start-feed " << c.start_feed << " --end-feed " << c.end_feed;
   return os.str();
 }
 
@@ -156,12 +168,14 @@ namespace {
 
 struct RunRecord {
   std::vector<double> u;
+  std::size_t periods = 0;
   bool ok = true;
 };
 
 template <class MakeStep>
 RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve, const std::string& name,
-                    MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out) {
+                    MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out,
+                    double planned_periods = 0) {
   RunRecord rec;
   auto fail = [&](const std::string& what) {
     if (rec.ok) out.push_back({name, what});
@@ -169,8 +183,14 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   };
   const double feed = c.feed_mm_s, T = c.period_s;
   // A hard cap far above any legitimate run (the feed floor is 1e-3 V): a stall, not a hang.
-  const std::size_t cap =
-      static_cast<std::size_t>(50.0 * c.polygon_length_mm / (feed * T)) + 1000;
+  // A planned motion (lookahead) may legitimately take longer (low A_max and J_max): its cap
+  // is its plan's periods, with the same margin.
+  const double plain_cap = 50.0 * c.polygon_length_mm / (feed * T);
+  if (planned_periods > 100 * plain_cap + 1e5) {
+    fail("plan of " + std::to_string(planned_periods) + " periods, more than 100 x 50 L / (V T) + 1e5");
+    return rec;
+  }
+  const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) + 1000;
   double u_prev = curve.u_begin(), v_min = feed;
   const auto& last_point = c.curve.control_points.back();
   rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
@@ -198,7 +218,8 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
       fail(os.str());
       return rec;
     }
-    if (p.feed > feed * (1 + 1e-12) || !(p.feed > 0)) {
+    // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
+    if (p.feed > feed * (1 + 1e-12) || !(p.feed > 0 || (planned_periods > 0 && p.feed == 0))) {
       fail("feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n));
       return rec;
@@ -207,6 +228,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     u_prev = p.u_end;
     if (p.status != nurbs::StepStatus::kFull) break;
   }
+  rec.periods = n;
   if (allocations && allocations() != allocs_before)
     fail(std::to_string(allocations() - allocs_before) + " heap allocations in " + std::to_string(n) + " periods");
   if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
@@ -218,7 +240,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   // |C'|) and a few.
   const double spans = static_cast<double>(c.curve.control_points.size()) - c.curve.degree;
   const double bound = 3.0 * c.polygon_length_mm / (v_min * T) + 2 * spans + 8;
-  if (static_cast<double>(n) > bound)
+  if (planned_periods == 0 && static_cast<double>(n) > bound)
     fail("stall: " + std::to_string(n) + " periods, above 3 L / (V_min T) + 2 spans + 8 = " + std::to_string(bound));
   return rec;
 }
@@ -236,13 +258,42 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     return out;
   }
   const nurbs::NurbsCurve<double>& curve = *built;
-  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  s.max_accel = c.max_accel;
+  s.max_jerk = c.max_jerk;
+  s.normal_accel = c.normal_accel;
+  s.start_feed = c.start_feed;
+  s.end_feed = c.end_feed;
   std::vector<double> chord_limited_u;
   bool have_twin = false;
   for (nurbs::Variant v : variants) {
-    auto interp = nurbs::make_interpolator(v, curve, s);
-    const RunRecord rec =
-        check_run(c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out);
+    std::unique_ptr<nurbs::Interpolator<double>> interp;
+    try {
+      try {
+        interp = nurbs::make_interpolator(v, curve, s);
+      } catch (const nurbs::InfeasibleMotion&) {
+        // The drawn start or end feed cannot be kept on this curve (too fast for its
+        // length or its limit there): lookahead refuses it, rightly; run it from rest to rest.
+        auto rest = s;
+        rest.start_feed = rest.end_feed = 0;
+        interp = nurbs::make_interpolator(v, curve, rest);
+      }
+    } catch (const std::exception& e) {
+      out.push_back({nurbs::variant_name(v), std::string("setup threw: ") + e.what()});
+      continue;
+    }
+    const nurbs::FeedProfile<double>* plan =
+        v == nurbs::Variant::kLookahead ? &static_cast<const nurbs::LookaheadInterpolator<double>&>(*interp).profile()
+                                        : nullptr;
+    const RunRecord rec = check_run(c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations,
+                                    out, plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
+    if (plan && rec.ok) {
+      // The plan is followed period by period: no more periods than its duration allows.
+      const double allowed = std::ceil(plan->duration / c.period_s) + 2;
+      if (static_cast<double>(rec.periods) > allowed)
+        out.push_back({"lookahead", std::to_string(rec.periods) + " periods for a plan of " +
+                                        std::to_string(plan->duration) + " s (" + std::to_string(allowed) + " allowed)"});
+    }
     if (v == nurbs::Variant::kChordLimited && rec.ok) {
       chord_limited_u = rec.u;
       have_twin = true;

@@ -19,6 +19,10 @@ struct StressCase {
   nurbs_io::CurveData curve;
   double feed_mm_s = 0, period_s = 0, chord_tol_mm = 0;
   double polygon_length_mm = 0;  ///< control-polygon length: an upper bound of the curve's length
+  /// lookahead's bounds (drawn after everything else, so the rest of a case is what it was
+  /// before lookahead existed): A 10-1e5 mm/s^2, J 1e2-1e8 mm/s^3, A_n none or 10-1e5,
+  /// start and end feeds 0 or up to the commanded feed.
+  double max_accel = 0, max_jerk = 0, normal_accel = 0, start_feed = 0, end_feed = 0;
   std::string degeneracies;      ///< what the generator planted, for the report
 };
 
@@ -39,7 +43,8 @@ struct Failure {
 /// increasing, an end other than u_end or more than 1e-9 mm from the last control point,
 /// a stall (more periods than 3 L / (V_min T) + 2 spans + 8, L the control polygon's
 /// length, an upper bound of the curve's), a feed above the commanded one, an
-/// allocation in the per-period call, a batched lane unequal to its scalar twin.
+/// allocation in the per-period call, a batched lane unequal to its scalar twin; for
+/// lookahead also more periods than its plan's duration / T + 2.
 /// `allocations` counts heap allocations of the process (nullptr: not checked).
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
                                 std::size_t (*allocations)());

@@ -17,7 +17,11 @@ namespace {
 using nurbs_stress::check_case;
 using nurbs_stress::make_case;
 
-std::vector<nurbs::Variant> all() { return {nurbs::kAllVariants.begin(), nurbs::kAllVariants.end()}; }
+std::vector<nurbs::Variant> all() {
+  std::vector<nurbs::Variant> v(nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+  v.push_back(nurbs::Variant::kLookahead);
+  return v;
+}
 
 std::string failures_of(const nurbs_stress::StressCase& c) {
   std::string out;

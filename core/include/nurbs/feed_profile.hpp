@@ -11,15 +11,17 @@
 // 3. Between two critical points, an S-curve up to the highest feed the distance allows
 //    (at most the largest limit between them), a cruise, an S-curve down.
 // 4. Check the profile at every sample between; where it exceeds the limit, the worst
-//    sample of the piece becomes a critical point too, and 2-4 repeat.
+//    sample of each stretch above it becomes a critical point too, and 2-4 repeat.
 // Every join has zero acceleration, so the jerk is bounded by J and the acceleration by A
 // everywhere, and the profile meets the limit at every sample.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "nurbs/feed_scan.hpp"
@@ -59,7 +61,21 @@ struct MotionLimits {
   Scalar end_feed;    ///< mm/s (>= 0; capped by the limit at the end)
 };
 
-/// Most refinement rounds; each adds at least one critical point per offending piece.
+/// Raised when the start or end feed cannot be kept: above the feed limit where it applies,
+/// or too far from the other end's feed for the curve's length under A_max and J_max.
+class InfeasibleMotion : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Refinement rounds that add the worst sample of every run above the limit; after them a
+/// round adds every sample of such a run (a staircase of S-curves from sample to sample,
+/// slower but certain: a piece with no sample inside has nothing to exceed). Needed where
+/// the limit falls steeply right after a critical point (towards a point where |C'| -> 0),
+/// which an S-curve starting at zero acceleration cannot follow.
+inline constexpr int kWorstSampleRounds = 16;
+
+/// Most refinement rounds (the staircase rounds converge long before).
 inline constexpr int kMaxPlanRounds = 200;
 
 namespace detail {
@@ -89,17 +105,31 @@ Scalar append_s_curve(std::vector<ProfilePhase<Scalar>>& out, Scalar t, Scalar& 
 }
 
 /// The feed of the profile at arc length x: phases in order, the cursor moves forward only.
+/// Newton on s(tau) = x from the phase's middle, safeguarded by bisection (s is monotone
+/// within a phase); stops at the resolution of s or of tau.
 template <class Scalar>
 Scalar feed_at_arc(const std::vector<ProfilePhase<Scalar>>& phases, std::size_t& cursor, const Scalar& x) {
+  using std::abs;
+  using std::max;
   while (cursor + 1 < phases.size() && phases[cursor].s_at(phases[cursor].duration) < x) ++cursor;
   const ProfilePhase<Scalar>& p = phases[cursor];
   if (p.jerk == Scalar(0) && p.a0 == Scalar(0)) return p.v0;  // a cruise
-  Scalar lo(0), hi = p.duration;
-  for (int i = 0; i < 60 && hi > lo; ++i) {
-    const Scalar mid = (lo + hi) * Scalar(0.5);
-    (p.s_at(mid) < x ? lo : hi) = mid;
+  const Scalar s_resolution = Scalar(8) * std::numeric_limits<Scalar>::epsilon() * max(abs(x), Scalar(1e-300));
+  Scalar lo(0), hi = p.duration, tau = p.duration * Scalar(0.5);
+  for (int i = 0; i < 60; ++i) {
+    const Scalar f = p.s_at(tau) - x;
+    if (abs(f) <= s_resolution) break;
+    (f < Scalar(0) ? lo : hi) = tau;
+    const Scalar v = p.v_at(tau);
+    Scalar next = v > Scalar(0) ? tau - f / v : Scalar(-1);
+    if (!(next > lo && next < hi)) next = (lo + hi) * Scalar(0.5);
+    if (!(abs(next - tau) > p.duration * Scalar(1e-15))) {
+      tau = next;
+      break;
+    }
+    tau = next;
   }
-  return p.v_at((lo + hi) * Scalar(0.5));
+  return p.v_at(tau);
 }
 
 }  // namespace detail
@@ -120,11 +150,19 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
   const std::size_t n = samples.size();
   std::vector<Scalar> limit(n);
   for (std::size_t i = 0; i < n; ++i) limit[i] = samples[i].limit;
-  limit[0] = min(limit[0], m.start_feed);
-  limit[n - 1] = min(limit[n - 1], m.end_feed);
+  auto infeasible = [](const char* which, const Scalar& feed, const char* why, const Scalar& most) {
+    throw InfeasibleMotion(std::string(which) + " feed " + std::to_string(static_cast<double>(feed)) + " mm/s " +
+                           why + " (at most " + std::to_string(static_cast<double>(most)) + " mm/s)");
+  };
+  // A relative slack of 1e-12 lets a start feed equal to V_max pass the rounding of the limit.
+  if (m.start_feed > limit[0] * (1 + Scalar(1e-12))) infeasible("start", m.start_feed, "is above the feed limit at the start of the curve", limit[0]);
+  if (m.end_feed > limit[n - 1] * (1 + Scalar(1e-12))) infeasible("end", m.end_feed, "is above the feed limit at the end of the curve", limit[n - 1]);
+  limit[0] = m.start_feed;
+  limit[n - 1] = m.end_feed;
 
-  // A piece whose limit is 0 throughout (only between two stop points with no sample
-  // between) still has to be crossed: at a thousandth of the largest limit.
+  // The least feed a piece plans between its ends, as the other variants' floor
+  // (kMinFeedFraction): a thousandth of the largest limit. Limits below it (near a point
+  // where |C'| -> 0) are met only at the critical points, where the tool may stop.
   const Scalar crawl = *std::max_element(limit.begin(), limit.end()) * Scalar(1e-3);
 
   // 1. Critical points.
@@ -147,7 +185,14 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
   FeedProfile<Scalar> plan;
   plan.length = samples[n - 1].s;
   std::vector<Scalar> v;
-  std::vector<ProfilePhase<Scalar>> piece;
+  struct CachedPiece {
+    std::size_t b;
+    Scalar va, vb;
+    std::vector<ProfilePhase<Scalar>> phases;  ///< from t = 0
+    Scalar duration;
+    std::vector<std::size_t> worst;  ///< samples above the limit, the worst of each run
+  };
+  std::unordered_map<std::size_t, CachedPiece> cache;  // by the piece's first sample
   for (int round = 1;; ++round) {
     // 2. Scans over the critical points.
     const std::size_t c = critical.size();
@@ -158,6 +203,12 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
       if (v[i] > v[i + 1]) v[i] = s_curve_reach(v[i + 1], distance(i), m.accel, m.jerk, v[i]);
     for (std::size_t i = 0; i + 1 < c; ++i)
       if (v[i + 1] > v[i]) v[i + 1] = s_curve_reach(v[i], distance(i), m.accel, m.jerk, v[i + 1]);
+    if (v[0] < m.start_feed * (1 - Scalar(1e-12)))
+      infeasible("start", m.start_feed, "cannot come down in time to the limits ahead under A_max and J_max", v[0]);
+    if (v[c - 1] < m.end_feed * (1 - Scalar(1e-12)))
+      infeasible("end", m.end_feed, "cannot be reached in time from the limits before it under A_max and J_max", v[c - 1]);
+    v[0] = m.start_feed;
+    v[c - 1] = m.end_feed;
     // A minimum the scans pushed below its limit lies on a neighbour's slow-down or
     // speed-up: holding zero acceleration there would put a shoulder into that S-curve.
     // Drop such minima once (the first round); the check of step 4 puts back any that the
@@ -174,16 +225,30 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
       }
     }
 
-    // 3. The pieces, and 4. their check against the limit.
+    // 3. The pieces, and 4. their check against the limit. A piece whose ends and feeds
+    // are those of the round before is taken from the cache (its phases start at t = 0).
     plan.phases.clear();
     Scalar t(0);
     std::vector<std::size_t> added;
+    std::unordered_map<std::size_t, CachedPiece> next_cache;
     for (std::size_t i = 0; i + 1 < c; ++i) {
       const std::size_t a = critical[i], b = critical[i + 1];
       const Scalar d = distance(i), va = v[i], vb = v[i + 1];
+      if (auto hit = cache.find(a); hit != cache.end() && hit->second.b == b && hit->second.va == va &&
+                                    hit->second.vb == vb) {
+        CachedPiece& cp = hit->second;
+        for (ProfilePhase<Scalar> ph : cp.phases) {
+          ph.t0 += t;
+          plan.phases.push_back(ph);
+        }
+        t += cp.duration;
+        added.insert(added.end(), cp.worst.begin(), cp.worst.end());
+        next_cache.emplace(a, std::move(cp));
+        continue;
+      }
       const Scalar low = max(va, vb);
       Scalar cap = max(largest_limit(a, b), low);
-      if (!(cap > Scalar(0))) cap = crawl;
+      if (cap < crawl) cap = max(crawl, low);
       auto fits = [&](const Scalar& peak) {
         return s_curve(va, peak, m.accel, m.jerk).distance + s_curve(peak, vb, m.accel, m.jerk).distance <= d;
       };
@@ -197,28 +262,49 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
         peak = lo;
       }
       if (!(peak > Scalar(0))) peak = cap;
-      piece.clear();
-      Scalar s = samples[a].s;
-      t = detail::append_s_curve(piece, t, s, va, peak, m);
+      CachedPiece cp{b, va, vb, {}, Scalar(0), {}};
+      std::vector<ProfilePhase<Scalar>>& piece = cp.phases;
+      Scalar s = samples[a].s, tp(0);
+      tp = detail::append_s_curve(piece, tp, s, va, peak, m);
       const Scalar cruise = (d - (s - samples[a].s) - s_curve(peak, vb, m.accel, m.jerk).distance) / peak;
       if (cruise > Scalar(0)) {
-        piece.push_back({t, cruise, s, peak, Scalar(0), Scalar(0)});
-        t += cruise;
+        piece.push_back({tp, cruise, s, peak, Scalar(0), Scalar(0)});
+        tp += cruise;
         s += peak * cruise;
       }
-      t = detail::append_s_curve(piece, t, s, peak, vb, m);
-      if (piece.empty()) continue;  // a piece of no length (two samples at one feed)
-      // 4. The worst sample strictly inside the piece.
-      std::size_t worst = 0, cursor = 0;
-      Scalar worst_excess(0);
-      for (std::size_t k = a + 1; k < b; ++k) {
-        const Scalar feed = detail::feed_at_arc(piece, cursor, samples[k].s);
-        const Scalar excess = feed - limit[k];
-        if (excess > worst_excess && excess > Scalar(1e-9) * max(limit[k], Scalar(1))) worst = k, worst_excess = excess;
+      tp = detail::append_s_curve(piece, tp, s, peak, vb, m);
+      cp.duration = tp;
+      if (!piece.empty()) {  // else a piece of no length (two samples at one feed)
+        // 4. The samples strictly inside the piece where the excess over the limit peaks
+        // (each run of samples above the limit gives its worst one).
+        std::size_t cursor = 0, run_worst = 0;
+        Scalar run_excess(0);
+        for (std::size_t k = a + 1; k <= b; ++k) {
+          Scalar excess(0);
+          bool over = false;
+          if (k < b) {
+            const Scalar lim = max(limit[k], crawl);
+            excess = detail::feed_at_arc(piece, cursor, samples[k].s) - lim;
+            over = excess > Scalar(1e-9) * max(lim, Scalar(1));
+          }
+          if (over && round > kWorstSampleRounds) cp.worst.push_back(k);  // the whole run
+          if (over && excess > run_excess) run_worst = k, run_excess = excess;
+          if (!over && run_worst != 0) {
+            if (round <= kWorstSampleRounds) cp.worst.push_back(run_worst);
+            run_worst = 0;
+            run_excess = Scalar(0);
+          }
+        }
       }
-      if (worst != 0) added.push_back(worst);
-      plan.phases.insert(plan.phases.end(), piece.begin(), piece.end());
+      added.insert(added.end(), cp.worst.begin(), cp.worst.end());
+      for (ProfilePhase<Scalar> ph : piece) {
+        ph.t0 += t;
+        plan.phases.push_back(ph);
+      }
+      t += cp.duration;
+      next_cache.emplace(a, std::move(cp));
     }
+    cache.swap(next_cache);
     plan.duration = t;
     plan.rounds = round;
     plan.critical_points = c;

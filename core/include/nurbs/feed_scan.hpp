@@ -56,6 +56,9 @@ Scalar feed_limit_at(const Scalar& rho, const FeedLimits<Scalar>& l) {
   return v;
 }
 
+/// Fewest samples of a knot span in sample_feed_limit.
+inline constexpr int kMinSamplesPerSpan = 4;
+
 /// The feed limit sampled along the curve: every knot span cut into equal parameter steps,
 /// enough that no step is longer than `max_ds` (mm) of arc, each sample at its arc length
 /// (5-point Gauss-Legendre per step) with the limit of its curvature (eq. 15:
@@ -76,17 +79,30 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
   };
   std::vector<FeedSample<Scalar>> out{{Scalar(0), limit_at(curve.u_begin(), p), curve.u_begin()}};
   Scalar s(0);
+  const auto& P = curve.control_points();
+  auto stationary = [&](std::size_t span) {  // its p+1 control points coincide: C is constant
+    for (std::size_t i = span - p + 1; i <= span; ++i) {
+      const auto d = P[i] - P[span - p];
+      if (!(d.x == Scalar(0) && d.y == Scalar(0) && d.z == Scalar(0))) return false;
+    }
+    return true;
+  };
   for (std::size_t span = p; span <= last; ++span) {
     const Scalar a = U[span], b = U[span + 1];
-    if (!(b > a)) continue;
+    // A span of no length, or one where the curve stands still (whatever rounding makes of
+    // |C'| there): no arc, no sample.
+    if (!(b > a) || stationary(span)) continue;
     const Scalar span_arc = arc_length_gauss_legendre(poly, U, last, span, a, b);
-    const auto steps = static_cast<std::size_t>(std::max(Scalar(1), ceil(span_arc / max_ds)));
+    // At least kMinSamplesPerSpan: a span shorter than max_ds still shows what its
+    // curvature does between its ends.
+    const auto steps = static_cast<std::size_t>(std::max(Scalar(kMinSamplesPerSpan), ceil(span_arc / max_ds)));
     Scalar lo = a;
     for (std::size_t k = 1; k <= steps; ++k) {
       const Scalar hi = k == steps ? b : a + (b - a) * Scalar(k) / Scalar(steps);
       const Scalar ds = arc_length_gauss_legendre(poly, U, last, span, lo, hi);
       lo = hi;
-      if (!(ds > Scalar(0))) continue;  // a stationary stretch: no arc, no sample
+      // A stationary stretch (no arc), or one shorter than the resolution of s: no sample.
+      if (!(s + ds > s)) continue;
       s += ds;
       out.push_back({s, limit_at(hi, span), hi});
     }

@@ -52,8 +52,10 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     using std::max;
     const Scalar spacing = max(s.feed * s.period / Scalar(kLookaheadSamplesPerPeriod), length / Scalar(kLookaheadMaxSamples));
     samples_ = sample_feed_limit(curve, limits, spacing);
-    profile_ = plan_feed_profile(widen_feed_limit(samples_, s.period),
-                                 MotionLimits<Scalar>{s.max_accel, s.max_jerk, s.start_feed, s.end_feed});
+    // A curve of no length (every span stationary) has nothing to plan: one period ends it.
+    if (samples_.size() >= 2)
+      profile_ = plan_feed_profile(widen_feed_limit(samples_, s.period),
+                                   MotionLimits<Scalar>{s.max_accel, s.max_jerk, s.start_feed, s.end_feed});
     reset();
   }
 
@@ -82,14 +84,22 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     Scalar u_next = u_end;
     Scalar s_next = profile_.length;
     if (t_next < profile_.duration) {
-      s_next = profile_s(t_next);
-      const Scalar arc = s_next - s_;
-      Scalar du = predicted_u(s_next) - u_;
-      const Scalar rest = u_end - u_;
-      if (!(du > Scalar(0)) || !(du < rest)) du = rest * Scalar(0.5);
-      if (arc > Scalar(0))
+      // The plan's s never decreases and never exceeds V_max per period; where its pieces
+      // join, s rounds at ~1e-16 of its value (found by nurbs-stress, seed 1 case 9939: a
+      // step of -1e-19 mm), so both are enforced here.
+      using std::max;
+      using std::min;
+      s_next = max(profile_s(t_next), s_);
+      const Scalar arc = min(s_next - s_, settings_.feed * settings_.period);
+      Scalar du(0);
+      if (arc > Scalar(0)) {
+        const Scalar rest = u_end - u_;
+        du = predicted_u(s_next) - u_;
+        if (!(du > Scalar(0)) || !(du < rest)) du = rest * Scalar(0.5);
         du = correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du, arc);
+      }
       u_next = u_ + du;
+      // A period of no arc (at rest, or below the resolution of s) still moves u by one ulp.
       using std::abs;
       if (!(u_next > u_)) u_next = u_ + std::numeric_limits<Scalar>::epsilon() * (abs(u_) + Scalar(1));
       if (!(u_next < u_end)) u_next = u_end;
@@ -107,7 +117,9 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     }
     out.u_end = u_next;
     out.position = at_.d[0];
-    out.feed = (s_next - s_) / settings_.period;  // this period's mean feed
+    using std::max;
+    using std::min;
+    out.feed = max(min((s_next - s_) / settings_.period, settings_.feed), Scalar(0));  // this period's mean feed
     u_ = u_next;
     s_ = s_next;
     ++k_;
@@ -142,6 +154,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
   /// s(t) of the plan; t only grows between resets, so the phase cursor only moves forward.
   Scalar profile_s(const Scalar& t) noexcept {
     const auto& ph = profile_.phases;
+    if (ph.empty()) return Scalar(0);
     while (phase_ + 1 < ph.size() && !(t < ph[phase_].t0 + ph[phase_].duration)) ++phase_;
     const ProfilePhase<Scalar>& p = ph[phase_];
     using std::max;
@@ -151,6 +164,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
 
   /// u at arc length s, interpolated linearly between the planner's samples.
   Scalar predicted_u(const Scalar& s) noexcept {
+    if (samples_.size() < 2) return curve_->u_end();
     const std::size_t last = samples_.size() - 1;
     while (sample_ + 1 < last && samples_[sample_ + 1].s < s) ++sample_;
     const FeedSample<Scalar>& a = samples_[sample_];
