@@ -258,7 +258,11 @@ int main(int argc, char** argv) {
                                curve.data.name.c_str(), nurbs::variant_name(v), feed, done, n);
                   if (done == n) std::fprintf(stderr, "\r%*s\r", 79, "");
                 };
-              runs.push_back(nurbs_verify::verify_run(curve, reference, cfg, threads, progress));
+              try {
+                runs.push_back(nurbs_verify::verify_run(curve, reference, cfg, threads, progress));
+              } catch (const std::invalid_argument& e) {  // e.g. a start feed the curve cannot keep
+                throw BadInput(curve.path + ": --variant " + nurbs::variant_name(v) + ": " + e.what());
+              }
             }
     }
     if (batched) {

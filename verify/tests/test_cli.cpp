@@ -75,6 +75,36 @@ TEST(Cli, BadChoices) {
   expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0.001 --bogus", "bogus");
 }
 
+TEST(Cli, LookaheadNeedsItsBoundsAndRefusesFeedsTheCurveCannotKeep) {
+  const std::string la = kPaper + "--variant lookahead --feed 100 --period 0.001 --chord-tol 0.001 ";
+  expect_bad_input(la + "--jerk 50000", "--variant lookahead needs --accel MM_S2 and --jerk MM_S3");
+  expect_bad_input(la + "--accel 0 --jerk 50000", "--accel: value 0");
+  expect_bad_input(la + "--accel 2000 --jerk nan", "--jerk: value nan");
+  expect_bad_input(la + "--accel 2000 --jerk 50000 --start-feed 150", "--start-feed: 150.000000 mm/s is above --feed");
+  expect_bad_input(la + "--accel 2000 --jerk 50000 --end-feed -1", "--end-feed: must be a finite number >= 0");
+  // 100 mm/s cannot come down to the paper curve's 27 mm/s minimum 17 mm ahead at 10 mm/s^3.
+  expect_bad_input(la + "--accel 2000 --jerk 10 --start-feed 100", "paper-table1.json: --variant lookahead: start feed 100");
+}
+
+TEST(Cli, LookaheadRunHoldsEveryCheckAndReportsItsTimeAgainstTheBound) {
+  const std::string json = ::testing::TempDir() + "lookahead.json";
+  const Result r = run(kPaper + "--variant lookahead --feed 100 --period 0.001 --chord-tol 0.001 --accel 2000 --jerk 50000 "
+                                "--start-feed 20 --end-feed 10 --quiet --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["variant"], "lookahead");
+  EXPECT_LE(j["accel_max_mm_s2"].get<double>(), 1.01 * 2000);
+  EXPECT_LE(j["jerk_max_mm_s3"].get<double>(), 1.05 * 50000);
+  EXPECT_LE(j["chord_error_max_mm"].get<double>(), 0.001);
+  EXPECT_NEAR(j["start_feed_mm_s"].get<double>(), 20, 2);
+  EXPECT_NEAR(j["end_feed_mm_s"].get<double>(), 10, 2);
+  const double bound = j["time_bound_s"], time = j["duration_s"];
+  EXPECT_GT(bound, 0.5);  // L / V_max = 0.515 s
+  EXPECT_GT(time, bound);
+  EXPECT_NEAR(j["time_over_bound"].get<double>(), time / bound - 1, 1e-12);
+}
+
 TEST(Cli, BadCurveFiles) {
   expect_bad_input("--curve /nonexistent.json --variant taylor2 --feed 30 --period 0.001",
                    "/nonexistent.json: cannot open the curve file");
