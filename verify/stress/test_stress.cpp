@@ -23,9 +23,9 @@ std::vector<nurbs::Variant> all() {
   return v;
 }
 
-std::string failures_of(const nurbs_stress::StressCase& c) {
+std::string failures_of(const nurbs_stress::StressCase& c, const std::vector<nurbs::Variant>& variants = all()) {
   std::string out;
-  for (const auto& f : check_case(c, all(), true, &nurbs_stress::thread_allocations))
+  for (const auto& f : check_case(c, variants, true, &nurbs_stress::thread_allocations))
     out += f.variant + ": " + f.what + "\n";
   return out;
 }
@@ -165,9 +165,12 @@ TEST(Stress, GeneratorCoversTheRangesOfTheIssue) {
 }
 
 TEST(Stress, TwoHundredCasesKeepEveryInvariant) {
-  for (std::uint64_t i = 0; i < 200; ++i) {  // (ci/test runs 10^4 more through nurbs-stress)
+  // lookahead (whose planning dominates under the sanitizers and qemu) on every fifth case;
+  // ci/test runs 10^4 more through nurbs-stress, lookahead on every one.
+  const std::vector<nurbs::Variant> fixed(nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
+  for (std::uint64_t i = 0; i < 200; ++i) {
     const auto c = make_case(3, i);
-    EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+    EXPECT_EQ(failures_of(c, i % 5 == 0 ? all() : fixed), "") << nurbs_stress::describe(c);
   }
 }
 
