@@ -4,19 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "feed_samples.hpp"
 #include "fixture_curves.hpp"
 #include "nurbs/feed_scan.hpp"
 
 namespace {
 
-using Samples = std::vector<nurbs::FeedSample<double>>;
-
-Samples constant_limit(double length, double ds, double limit) {
-  Samples out;
-  const auto n = static_cast<std::size_t>(std::llround(length / ds));
-  for (std::size_t i = 0; i <= n; ++i) out.push_back({length * static_cast<double>(i) / static_cast<double>(n), limit});
-  return out;
-}
+using fixtures::constant_limit;
+using fixtures::Samples;
 
 TEST(FeedScan, ShortMoveIsATriangleExactly) {
   // 2 mm at A = 2000 mm/s^2 from and to rest: the feed never reaches 100 mm/s

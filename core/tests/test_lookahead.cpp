@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "feed_samples.hpp"
 #include "fixture_curves.hpp"
 #include "nurbs/feed_profile.hpp"
 #include "nurbs/lookahead.hpp"
@@ -15,14 +16,8 @@
 
 namespace {
 
-using Samples = std::vector<nurbs::FeedSample<double>>;
-
-Samples constant_limit(double length, double ds, double limit) {
-  Samples out;
-  const auto n = static_cast<std::size_t>(std::llround(length / ds));
-  for (std::size_t i = 0; i <= n; ++i) out.push_back({length * static_cast<double>(i) / static_cast<double>(n), limit});
-  return out;
-}
+using fixtures::constant_limit;
+using fixtures::Samples;
 
 TEST(SCurve, LongChangeHoldsTheAccelerationAndCoversTheMeanFeedTimesItsDuration) {
   // 0 -> 100 mm/s at A = 2000, J = 50000: dv = 100 >= A^2/J = 80, so ramps of A/J = 0.04 s
