@@ -131,6 +131,16 @@ void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& f
   export_counters(st, rec, periods, bench::heap_allocations() - allocs_before);
 }
 
+/// One period of `interp`; at the end of the curve it restarts and says so (time_periods).
+template <class Interp>
+bool step_or_restart(Interp& interp) {
+  auto p = interp.step();
+  benchmark::DoNotOptimize(p);
+  if (p.status == nurbs::StepStatus::kFull) return false;
+  interp.reset();
+  return true;
+}
+
 template <class Scalar, class Rule>
 void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheState cache) {
   const auto curve = loaded->curve.cast<Scalar>();
@@ -138,13 +148,7 @@ void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheS
   nurbs::BasicInterpolator<Scalar, Rule> interp(curve, s);
   time_periods(
       st, cache,
-      [&] {
-        auto p = interp.step();
-        benchmark::DoNotOptimize(p);
-        if (p.status == nurbs::StepStatus::kFull) return false;
-        interp.reset();
-        return true;
-      },
+      [&] { return step_or_restart(interp); },
       [&] { interp.for_each_buffer(bench::flush_range); });
 }
 
@@ -160,13 +164,7 @@ void bm_lookahead_period(benchmark::State& st, const nurbs_io::LoadedCurve* load
   nurbs::LookaheadInterpolator<double> interp(loaded->curve, lookahead_settings());
   time_periods(
       st, CacheState::kWarm,
-      [&] {
-        auto p = interp.step();
-        benchmark::DoNotOptimize(p);
-        if (p.status == nurbs::StepStatus::kFull) return false;
-        interp.reset();
-        return true;
-      },
+      [&] { return step_or_restart(interp); },
       [] {});
 }
 
