@@ -12,6 +12,7 @@ target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
 add_library(nurbs_verification STATIC
   src/measurement.cpp
+  src/jerk_time_bound.cpp
   src/run_output.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)

@@ -1,4 +1,5 @@
 #include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/jerk_time_bound.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -212,6 +213,10 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
     m.time_bound_s =
         nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
+    JerkBoundInput bound{{}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s,
+                         cfg.end_feed_mm_s};
+    for (const auto& x : samples) bound.s.push_back(x.s), bound.limit.push_back(x.limit);
+    m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
   }
   m.execution_rate = m.arc_length_mm > 0 ? traversed / m.arc_length_mm : 0;
   m.end_residual_mm = m.arc_length_mm - traversed;

@@ -102,6 +102,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
                           {"end_feed_mm_s", c.end_feed_mm_s}};
     j["time_bound_s"] = m.time_bound_s;
     j["time_over_bound"] = m.time_bound_s > 0 ? m.duration_s / m.time_bound_s - 1 : 0.0;
+    j["time_bound_jerk_s"] = m.time_bound_jerk_s;
+    j["time_over_jerk_bound"] = m.time_bound_jerk_s > 0 ? m.duration_s / m.time_bound_jerk_s - 1 : 0.0;
   }
   j["execution_rate"] = m.execution_rate;
   j["end_residual_mm"] = m.end_residual_mm;
@@ -205,10 +207,11 @@ void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const RunMetrics& m = r.metrics;
     const RunConfig& c = r.config;
     std::snprintf(line, sizeof line,
-                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%); accel max %.1f / %.6g, jerk max %.6g / "
+                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%), jerk-limited bound %.4f s (%+.1f %%); accel max %.1f / %.6g, jerk max %.6g / "
                   "%.6g, normal accel max %.1f%s; feeds start %.3f, end %.3f mm/s: %s\n",
                   r.curve_name.c_str(), c.feed_mm_s, m.duration_s, m.time_bound_s,
-                  m.time_bound_s > 0 ? 100 * (m.duration_s / m.time_bound_s - 1) : 0.0, m.accel_max_mm_s2,
+                  m.time_bound_s > 0 ? 100 * (m.duration_s / m.time_bound_s - 1) : 0.0, m.time_bound_jerk_s,
+                  m.time_bound_jerk_s > 0 ? 100 * (m.duration_s / m.time_bound_jerk_s - 1) : 0.0, m.accel_max_mm_s2,
                   c.max_accel_mm_s2, m.jerk_max_mm_s3, c.max_jerk_mm_s3, m.normal_accel_max_mm_s2,
                   c.normal_accel_mm_s2 > 0 ? (" / " + std::to_string(c.normal_accel_mm_s2)).c_str() : "",
                   m.start_feed_mm_s, m.end_feed_mm_s, motion_failures(r).empty() ? "every check holds" : "FAILED");

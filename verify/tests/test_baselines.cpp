@@ -83,11 +83,14 @@ TEST_P(Baseline, MetricsHold) {
     // lookahead: its motion and its time against the bound, pinned like the others.
     if (b.contains("motion_limits")) {
       for (const char* key : {"accel_max_mm_s2", "jerk_max_mm_s3", "normal_accel_max_mm_s2", "time_bound_s",
-                              "start_feed_mm_s", "end_feed_mm_s"}) {
+                              "time_bound_jerk_s", "start_feed_mm_s", "end_feed_mm_s"}) {
         const double want = b[key], got = now[key];
         EXPECT_NEAR(got, want, kMetricAbsTol + kMetricRelTol * std::abs(want)) << where << ": " << key;
       }
       EXPECT_TRUE(nurbs_verify::motion_failures(run).empty()) << where;
+      // No motion within the limits beats the jerk-limited bound: a run below it means the
+      // planner broke a limit the measured checks missed, or the bound is wrong.
+      EXPECT_GE(now["duration_s"].get<double>(), now["time_bound_jerk_s"].get<double>()) << where;
     }
     // Rounding-level metrics: bounded, not pinned (they are ~1e-14 mm and vary with FMA).
     EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + 1e-12) << where;

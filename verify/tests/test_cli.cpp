@@ -103,6 +103,12 @@ TEST(Cli, LookaheadRunHoldsEveryCheckAndReportsItsTimeAgainstTheBound) {
   EXPECT_GT(bound, 0.5);  // L / V_max = 0.515 s
   EXPECT_GT(time, bound);
   EXPECT_NEAR(j["time_over_bound"].get<double>(), time / bound - 1, 1e-12);
+  // The jerk-limited bound lies between the two: above the jerk-free one (it adds a limit),
+  // below the planned motion (which keeps every limit).
+  const double jerk_bound = j["time_bound_jerk_s"];
+  EXPECT_GT(jerk_bound, bound);
+  EXPECT_LE(jerk_bound, time);
+  EXPECT_NEAR(j["time_over_jerk_bound"].get<double>(), time / jerk_bound - 1, 1e-12);
 }
 
 TEST(Cli, BadCurveFiles) {

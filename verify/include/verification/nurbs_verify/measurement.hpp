@@ -84,6 +84,9 @@ struct RunMetrics {
   /// lookahead runs: the acceleration-limited, jerk-free time-optimal bound on the same feed
   /// limit (nurbs::time_optimal_bound, limit sampled every kTimeBoundSpacingMm), s; 0 otherwise.
   double time_bound_s = 0;
+  /// lookahead runs: the jerk-limited lower bound on the same samples (jerk_limited_time_bound:
+  /// no motion within A_max and J_max is faster), s; 0 otherwise.
+  double time_bound_jerk_s = 0;
   // How much of the curve the run covered.
   double execution_rate = 0;   ///< reference length traversed / the curve's length
   double end_residual_mm = 0;  ///< the curve's length - length traversed
