@@ -61,7 +61,8 @@ class ReportTest(unittest.TestCase):
         la = next(x for x in json.loads(read(src))["runs"] if x["variant"] == "lookahead")
         self.assertIn("## Motion (lookahead)", md)
         row = next(line for line in md.splitlines() if line.startswith("| paper-table1 | 100 | 2000 | 50000"))
-        self.assertIn(f"| {la['duration_s']:.3f} | {la['time_bound_s']:.3f} | {100 * la['time_over_bound']:+.1f} % |", row)
+        self.assertIn(f"| {la['duration_s']:.3f} | {la['time_bound_s']:.3f} | {100 * la['time_over_bound']:+.1f} % | "
+                      f"{la['time_bound_jerk_s']:.3f} | {100 * la['time_over_jerk_bound']:+.1f} % |", row)
         # The figure's acceleration comes from the trace's arcs as nurbs-verify's does: the
         # largest |a| of the lookahead column equals the JSON's accel_max_mm_s2.
         import importlib.machinery, importlib.util
