@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "feed_samples.hpp"
 #include "fixture_curves.hpp"
@@ -80,6 +81,41 @@ TEST(FeedScan, BadSamplesAreRefused) {
   EXPECT_THROW(nurbs::scan_feed(Samples{{0, 1}, {1, -1}}, 1.0, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(nurbs::scan_feed(Samples{{0, 1}, {1, 1}}, 0.0, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(nurbs::scan_feed(Samples{{0, 1}, {1, 1}}, 1.0, -1.0, 0.0), std::invalid_argument);
+}
+
+// widen_feed_limit against its definition, by brute force: the largest v <= limit_i such
+// that every sample within v T of arc has a limit >= v. The candidates are the limits and
+// the distances / T; the answer is the largest candidate that passes.
+TEST(FeedScan, WidenedLimitIsTheLargestFeedItsWindowAllows) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int trial = 0; trial < 40; ++trial) {
+    Samples s;
+    double x = 0;
+    const int n = 2 + trial * 5;
+    for (int i = 0; i < n; ++i) {
+      // Bunched and sparse stretches, limits with zeros and repeats.
+      x += u01(rng) < 0.3 ? 1e-4 * u01(rng) + 1e-9 : u01(rng);
+      const double pick = u01(rng);
+      s.push_back({x, pick < 0.1 ? 0.0 : pick < 0.2 ? 50.0 : 100 * u01(rng)});
+    }
+    const double T = 0.002 + 0.05 * u01(rng);
+    const Samples w = nurbs::widen_feed_limit(s, T);
+    for (int i = 0; i < n; ++i) {
+      double best = 0;
+      auto allowed = [&](double v) {
+        for (int j = 0; j < n; ++j)
+          if (std::abs(s[j].s - s[i].s) < v * T * (1 - 1e-12) && s[j].limit < v * (1 - 1e-12)) return false;
+        return v <= s[i].limit;
+      };
+      for (int j = 0; j < n; ++j) {
+        for (double v : {s[j].limit, std::abs(s[j].s - s[i].s) / T})
+          if (v > best && allowed(v)) best = v;
+      }
+      ASSERT_NEAR(w[i].limit, best, 1e-9 * (1 + best)) << "trial " << trial << ", sample " << i;
+      ASSERT_EQ(w[i].s, s[i].s);
+    }
+  }
 }
 
 }  // namespace

@@ -116,36 +116,51 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
 /// (v T)^2 kappa_max / 8 <= e_max over the arc it covers: the bound chord-exact uses, eq. 14
 /// with kappa taken over the step rather than at its start). The window shrinks with the
 /// feed, so the tool can still come close to a point where it must stop (limit 0): at
-/// distance d from it the feed is d / T, one period away. Walks outwards from each sample
-/// while the window reaches further: O(n) samples times the samples within one period's arc.
+/// distance d from it the feed is d / T, one period away.
+///
+/// Sample j allows v at sample i exactly when v <= limit_j or v <= d_ij / T (it lies outside
+/// the window), so v_i = min over j of max(limit_j, d_ij / T): a lower envelope of
+/// flat-bottomed cones, computed from each side with a stack. Looking left from i, a sample
+/// with a higher limit than a later one never wins again (the later is nearer and lower), so
+/// the stack holds limits rising towards i and distances falling: max(limit, d / T) along it
+/// falls then rises, and a binary search finds its least. O(n log n), where walking the
+/// window costs the samples within one period's arc for each sample (samples bunch up where
+/// the parametrisation is slow, which made that quadratic).
 template <class Scalar>
 std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Scalar>>& samples,
                                                  const Scalar& period) {
   const std::size_t n = samples.size();
   std::vector<FeedSample<Scalar>> out = samples;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Scalar s = samples[i].s;
-    Scalar least = samples[i].limit, v = least;
-    std::size_t left = i, right = i + 1;  // next candidates: left - 1 and right
-    for (;;) {
-      const Scalar dl = left > 0 ? s - samples[left - 1].s : std::numeric_limits<Scalar>::infinity();
-      const Scalar dr = right < n ? samples[right].s - s : std::numeric_limits<Scalar>::infinity();
-      const bool take_left = dl <= dr;
-      const Scalar d = take_left ? dl : dr;
-      if (!(d <= least * period)) {  // the window at v = least ends before the next sample
-        v = least;
-        break;
+  std::vector<std::size_t> stack;
+  stack.reserve(n);
+  // One side: `order(k)` the k-th sample walking away from the other side, `distance(i, j)`
+  // the arc from j (already passed) to i.
+  auto sweep = [&](auto order, auto distance) {
+    stack.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = order(k);
+      const Scalar limit = samples[i].limit;
+      if (!stack.empty()) {
+        // First stack entry whose limit reaches its distance term; before it the distance wins.
+        std::size_t lo = 0, hi = stack.size();
+        while (lo < hi) {
+          const std::size_t mid = (lo + hi) / 2;
+          const std::size_t j = stack[mid];
+          if (samples[j].limit >= distance(i, j) / period) hi = mid;
+          else lo = mid + 1;
+        }
+        Scalar best = out[i].limit;
+        if (lo < stack.size()) best = std::min(best, samples[stack[lo]].limit);
+        if (lo > 0) best = std::min(best, distance(i, stack[lo - 1]) / period);
+        out[i].limit = best;
       }
-      const Scalar limit = samples[take_left ? left - 1 : right].limit;
-      if (limit * period < d) {  // that sample caps the feed just short of reaching it
-        v = std::min(least, d / period);
-        break;
-      }
-      least = std::min(least, limit);
-      take_left ? --left : ++right;
+      while (!stack.empty() && samples[stack.back()].limit >= limit) stack.pop_back();
+      stack.push_back(i);
     }
-    out[i].limit = v;
-  }
+  };
+  sweep([](std::size_t k) { return k; }, [&](std::size_t i, std::size_t j) { return samples[i].s - samples[j].s; });
+  sweep([&](std::size_t k) { return n - 1 - k; },
+        [&](std::size_t i, std::size_t j) { return samples[j].s - samples[i].s; });
   return out;
 }
 
