@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
   app.add_option("--threads", threads, "Threads (cases are independent)");
   app.add_option("--save-failures", save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
-  app.add_flag("--quiet", quiet, "Only failures and the summary");
+  app.add_flag("--quiet", quiet, "Only failures and the summary (no progress lines on stderr)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -87,6 +87,14 @@ int main(int argc, char** argv) {
     for (std::uint64_t i; (i = next.fetch_add(1)) < first + count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(seed, i);
       const auto failures = nurbs_stress::check_case(c, variants, batched, &nurbs_stress::thread_allocations);
+      // Progress every tenth of a long run (a 10^7 run is hours).
+      if (!quiet && count >= 1000 && (i - first + 1) % (count / 10) == 0) {
+        std::lock_guard<std::mutex> lock(io);
+        std::fprintf(stderr, "nurbs-stress: case %llu of %llu started, %llu failed so far, %.0f s\n",
+                     static_cast<unsigned long long>(i - first + 1), static_cast<unsigned long long>(count),
+                     static_cast<unsigned long long>(failed_cases.load()),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
       if (failures.empty() && single < 0) continue;
       std::lock_guard<std::mutex> lock(io);
       if (single >= 0) std::printf("%s\n", nurbs_stress::describe(c).c_str());
@@ -109,10 +117,9 @@ int main(int argc, char** argv) {
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!quiet || failed_cases)
-    std::printf("nurbs-stress: seed %llu, cases %llu..%llu: %llu failed, %.1f s (%u threads)\n",
-                static_cast<unsigned long long>(seed), static_cast<unsigned long long>(first),
-                static_cast<unsigned long long>(first + count - 1), static_cast<unsigned long long>(failed_cases.load()),
-                seconds, threads);
+  std::printf("nurbs-stress: seed %llu, cases %llu..%llu: %llu failed, %.1f s (%u threads)\n",
+              static_cast<unsigned long long>(seed), static_cast<unsigned long long>(first),
+              static_cast<unsigned long long>(first + count - 1), static_cast<unsigned long long>(failed_cases.load()),
+              seconds, threads);
   return failed_cases ? 1 : 0;
 }
