@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       // Progress every tenth of a long run (a 10^7 run is hours).
       if (!quiet && count >= 1000 && (i - first + 1) % (count / 10) == 0) {
         std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "nurbs-stress: case %llu of %llu started, %llu failed so far, %.0f s\n",
+        std::fprintf(stderr, "nurbs-stress: case %llu of %llu checked, %llu failed so far, %.0f s\n",
                      static_cast<unsigned long long>(i - first + 1), static_cast<unsigned long long>(count),
                      static_cast<unsigned long long>(failed_cases.load()),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
