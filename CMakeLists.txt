@@ -23,7 +23,10 @@ if(NURBS_FUZZ)
 endif()
 
 if(NURBS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -O1, as the AddressSanitizer documentation advises for usable speed: the 50-digit
+  # reference runs 3-5x slower at -O0, which made this job most of CI's time. Assertions stay
+  # (Debug defines no NDEBUG).
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)

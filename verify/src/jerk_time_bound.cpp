@@ -116,6 +116,7 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
   if (!(in.max_feed > 0) || !(in.accel > 0) || !(in.jerk > 0) || !std::isfinite(in.max_feed) ||
       !std::isfinite(in.accel) || !std::isfinite(in.jerk))
     throw std::invalid_argument("jerk_limited_time_bound: V_max, A_max and J_max must be finite and > 0");
+  if (in.accel_cells < 1) throw std::invalid_argument("jerk_limited_time_bound: needs one acceleration cell or more");
   for (std::size_t i = 0; i < n; ++i) {
     if (!(in.limit[i] >= 0) || !std::isfinite(in.limit[i]))
       throw std::invalid_argument("jerk_limited_time_bound: sample " + std::to_string(i) + ": bad limit");
@@ -165,8 +166,8 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
   auto cells_of = [&](const Checkpoint& c) {
     std::vector<std::pair<double, double>> cells;
     if (c.at_rest) return std::vector<std::pair<double, double>>{{0.0, 0.0}};
-    for (int k = 0; k < kJerkBoundAccelCells; ++k)
-      cells.emplace_back(-A + 2 * A * k / kJerkBoundAccelCells, -A + 2 * A * (k + 1) / kJerkBoundAccelCells);
+    const int m = in.accel_cells;
+    for (int k = 0; k < m; ++k) cells.emplace_back(-A + 2 * A * k / m, -A + 2 * A * (k + 1) / m);
     return cells;
   };
   std::vector<std::pair<double, double>> cells = cells_of(cp[0]);

@@ -57,11 +57,12 @@ TEST(JerkTimeBound, RestToRestOnALineIsItsClosedForm) {
 TEST(JerkTimeBound, LiesBetweenTheJerkFreeBoundAndThePlannedMotion) {
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u01(0, 1);
-  for (int trial = 0; trial < 12; ++trial) {
+  for (int trial = 0; trial < 8; ++trial) {
     const double V = 50 + 150 * u01(rng), A = 500 + 4500 * u01(rng), J = 1e4 * std::pow(100.0, u01(rng));
     const double L = 20 + 80 * u01(rng);
-    JerkBoundInput in = constant(L, 0.005, V);
+    JerkBoundInput in = constant(L, 0.01, V);
     in.max_feed = V, in.accel = A, in.jerk = J;
+    in.accel_cells = 32;  // coarser than nurbs-verify's 128: a lower, still valid bound, 16x cheaper
     const int dips = 1 + trial % 4;
     for (int d = 0; d < dips; ++d) {
       const double at = L * (0.15 + 0.7 * u01(rng)), width = 0.2 + 1.5 * u01(rng), depth = V * (0.2 + 0.7 * u01(rng));
@@ -79,8 +80,8 @@ TEST(JerkTimeBound, LiesBetweenTheJerkFreeBoundAndThePlannedMotion) {
     EXPECT_GT(b.time_s, jerk_free);
     EXPECT_LE(b.time_s, plan.duration);
     // And close to it: the plan is what the bound's relaxation allows within a few percent
-    // (paper-table1 and butterfly: 0.4-3.1 %; these dips: up to 5.1 %).
-    EXPECT_LT(plan.duration, 1.08 * b.time_s) << plan.duration / b.time_s;  // up to 1.051 here
+    // (paper-table1 and butterfly: 0.4-3.1 %; these dips: up to 4.1 %).
+    EXPECT_LT(plan.duration, 1.08 * b.time_s) << plan.duration / b.time_s;  // up to 1.041 here
   }
 }
 

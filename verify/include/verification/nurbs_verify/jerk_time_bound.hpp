@@ -38,6 +38,7 @@ struct JerkBoundInput {
   double jerk = 0;            ///< J_max, mm/s^3
   double start_feed = 0;      ///< mm/s (the machine is at rest before a start at 0)
   double end_feed = 0;        ///< mm/s
+  int accel_cells = kJerkBoundAccelCells;  ///< cells of [-A, A] per checkpoint (>= 1)
 };
 
 struct JerkBound {
