@@ -104,8 +104,8 @@ double segment_time(const Envelope& out, const Envelope& in, double D) {
 
 struct Checkpoint {
   double s, m;
-  bool at_rest;         ///< feed 0 there: the acceleration is 0 too
-  std::size_t sample;   ///< its index among the samples
+  bool at_rest;        ///< feed 0 there: the acceleration is 0 too
+  std::size_t sample;  ///< its index among the samples
 };
 
 }  // namespace
