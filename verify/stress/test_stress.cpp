@@ -120,6 +120,42 @@ TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEn
   }
 }
 
+// Found by nurbs-stress --seed 7 (case 3,032,228 of the 10^7 run; degree 4, 0.57 mm of
+// polygon, end weights 1.6e-3 after 450 and a doubled last control point): |C'| peaks 100-fold
+// in the last 0.1 % of u, then falls to 0 at u_end. Two faults met there:
+// - the arc corrector's five Gauss-Legendre nodes over the rest of the curve missed the
+//   peak and put 0.26 mm of arc at 0.16 mm, so a period of V T = 0.17 mm went to u_end
+//   (predictor-corrector covered 1.5 V T in it); fixed by taking the chord where it is longer;
+// - chord-exact's curvature sample at u_end, where C' = 0, was rounding noise (2e25 /mm), and
+//   every step that reached u_end fell back to the feed floor: 1,338 periods (the stress cap
+//   is 1,165) for a curve of 10, chord error 1e-11 mm against 0.85 um. Fixed by the
+//   cusp-branch bound of look_ahead (kDegenerateEndSpeed).
+TEST(StressRegression, StepsIntoAnEndWhereCPrimeVanishesAfterASpeedPeakKeepTheirArcAndFeed) {
+  const auto c = make_case(7, 3032228);
+  EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
+  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
+  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  for (auto variant : {nurbs::Variant::kPredictorCorrector, nurbs::Variant::kChordExact}) {
+    auto run = nurbs::make_interpolator(variant, curve, s);
+    int periods = 0, at_floor = 0;
+    double longest = 0;  // max arc / (V_k T), arc from the reference
+    while (!run->finished() && periods < 2000) {
+      const auto p = run->step();
+      ++periods;
+      at_floor += p.feed <= c.feed_mm_s * nurbs::kMinFeedFraction;
+      const auto arc = nurbs_verify::arc_length(ref, nurbs_verify::Real(p.u_start), nurbs_verify::Real(p.u_end));
+      longest = std::max(longest, static_cast<double>(arc.length) / (p.feed * c.period_s));
+    }
+    EXPECT_LT(periods, 20) << nurbs::variant_name(variant);  // 10; chord-exact took 1,338
+    EXPECT_EQ(at_floor, 0) << nurbs::variant_name(variant);  // chord-exact had 1,328
+    // 1.0001 where the chord stands in for the quadrature (the arc bends 8 /mm at its peak).
+    EXPECT_LT(longest, 1 + 1e-3) << nurbs::variant_name(variant);  // predictor-corrector had 1.82
+  }
+}
+
 TEST(Stress, CasesReplayFromSeedAndIndexAlone) {
   const auto a = make_case(7, 12345), b = make_case(7, 12345), other = make_case(7, 12346);
   EXPECT_EQ(a.curve.knots, b.curve.knots);

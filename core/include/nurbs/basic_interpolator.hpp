@@ -26,6 +26,9 @@ inline constexpr double kTailMerge = 1e-9;
 /// plans with (the curvature is sampled at three points of the step, not maximised).
 inline constexpr int kLookaheadRounds = 3;
 inline constexpr double kLookaheadMargin = 0.98;
+/// chord-exact: a step whose end moves slower than this share of its mean speed ends at a
+/// point where C' = 0 (or within rounding of one), where the curvature formula is noise.
+inline constexpr double kDegenerateEndSpeed = 1e-6;
 
 /// Lowest feed a variant may plan, as a fraction of the commanded feed (chord-limited and
 /// its successors). Eq. 17 gives 0 at a cusp (rho = 0), which would stall the tool; the
@@ -224,12 +227,13 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     using std::max;
     using std::sqrt;
     const auto& U = curve_->knots();
-    auto curvature = [&](const Scalar& u) {
-      const std::size_t s = find_span(U, curve_->degree(), u, span_);
-      const LocalGeometry<Scalar> h = local_geometry(polynomials_.derivatives(u, s));
+    auto geometry = [&](const Scalar& u) {
+      return local_geometry(polynomials_.derivatives(u, find_span(U, curve_->degree(), u, span_)));
+    };
+    auto curvature = [](const LocalGeometry<Scalar>& h) {
       return h.speed2 > Scalar(0) ? h.bend * h.inv_speed2 * h.inv_speed : Scalar(0);
     };
-    const Scalar kappa_k = g.speed2 > Scalar(0) ? g.bend * g.inv_speed2 * g.inv_speed : Scalar(0);
+    const Scalar kappa_k = curvature(g);
     const Scalar e = settings_.chord_tolerance, T = settings_.period;
     for (int round = 0; round < kLookaheadRounds; ++round) {
       const Scalar u_end = curve_->u_end();
@@ -237,8 +241,18 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       // The chord's deviation of a short arc is s^2/8 times its curvature weighted towards
       // the middle (d'' = -kappa with d = 0 at both ends): (k_start + 2 k_mid + k_end) / 4.
       // Where the curvature peaks inside the step the middle's own value is the larger.
-      const Scalar kappa_mid = curvature((u_ + a) * Scalar(0.5));
-      const Scalar kappa = max(kappa_mid, (kappa_k + Scalar(2) * kappa_mid + curvature(a)) * Scalar(0.25));
+      const Scalar kappa_mid = curvature(geometry((u_ + a) * Scalar(0.5)));
+      const LocalGeometry<Scalar> at_a = geometry(a);
+      // Found by nurbs-stress (seed 7 case 3,032,228): a step ending where C' = 0 (here u_end
+      // after a doubled last control point). There the curvature grows like c / sqrt(sigma)
+      // (sigma the arc to the point) and the formula returns rounding noise (2e25 /mm), which
+      // held the feed at its floor for the last 0.11 mm (630 periods, chord error 1e-11 mm).
+      // Such an end (|C'(a)| du below 1e-6 of the step's arc) takes 2 kappa_mid instead: the
+      // chord of c / sqrt(sigma) deviates by 0.198 c s^1.5, and (k_start + 4 k_mid) / 4 with
+      // k_mid >= c / sqrt(s / 2) gives at least 0.208 c s^1.5.
+      const bool degenerate_end = at_a.speed * (a - u_) < Scalar(kDegenerateEndSpeed) * feed * T;
+      const Scalar kappa_a = degenerate_end ? Scalar(2) * kappa_mid : curvature(at_a);
+      const Scalar kappa = max(kappa_mid, (kappa_k + Scalar(2) * kappa_mid + kappa_a) * Scalar(0.25));
       if (!(kappa > Scalar(0))) return;
       const Scalar allowed = sqrt(Scalar(8) * e / kappa) / T * Scalar(kLookaheadMargin);
       if (!(allowed < feed)) return;
