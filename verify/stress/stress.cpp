@@ -182,9 +182,12 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     rec.ok = false;
   };
   const double feed = c.feed_mm_s, T = c.period_s;
-  // A hard cap far above any legitimate run (the feed floor is 1e-3 V): a stall, not a hang.
-  // A planned motion (lookahead) may legitimately take longer (low A_max and J_max): its cap
-  // is its plan's periods, with the same margin.
+  // A hard cap, so that a stall fails instead of hanging: 50 times the periods at V over a
+  // curve as long as its polygon. The feed floor (1e-3 V) is meant for cusps, not for stretches:
+  // a run that holds it over more than ~5 % of the curve hits the cap before the bound below
+  // (seed 7 case 3,032,228: chord-exact at the floor over 40 % of a curve, for a noisy
+  // curvature sample). A planned motion (lookahead) may legitimately take longer (low A_max
+  // and J_max): its cap is its plan's periods, with the same margin.
   const double plain_cap = 50.0 * c.polygon_length_mm / (feed * T);
   if (planned_periods > 100 * plain_cap + 1e5) {
     fail("plan of " + std::to_string(planned_periods) + " periods, more than 100 x 50 L / (V T) + 1e5");

@@ -124,8 +124,9 @@ TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEn
 // polygon, end weights 1.6e-3 after 450 and a doubled last control point): |C'| peaks 100-fold
 // in the last 0.1 % of u, then falls to 0 at u_end. Two faults met there:
 // - the arc corrector's five Gauss-Legendre nodes over the rest of the curve missed the
-//   peak and put 0.26 mm of arc at 0.16 mm, so a period of V T = 0.17 mm went to u_end
-//   (predictor-corrector covered 1.5 V T in it); fixed by taking the chord where it is longer;
+//   peak and put the rest at 0.128 mm (its chord is 0.315 mm), so a period of V T = 0.173 mm
+//   went to u_end (predictor-corrector covered 1.82 V T in one); fixed by taking the chord
+//   where it is longer;
 // - chord-exact's curvature sample at u_end, where C' = 0, was rounding noise (2e25 /mm), and
 //   every step that reached u_end fell back to the feed floor: 1,338 periods (the stress cap
 //   is 1,165) for a curve of 10, chord error 1e-11 mm against 0.85 um. Fixed by the

@@ -90,9 +90,8 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
     Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
     // An arc is never shorter than its chord. Found by nurbs-stress (seed 7 case 3,032,228:
     // end weights 1e-3 after 450, so |C'| peaks 100-fold in the last 0.1 % of u): five
-    // Gauss-Legendre nodes over the whole rest of the curve missed the peak, put 0.26 mm
-    // of arc at 0.16 mm, the step went to u_end and chord-exact crept at its feed floor
-    // for 1,328 periods. Where the iteration is safeguarded and the quadrature finds the
+    // Gauss-Legendre nodes over the whole rest of the curve missed the peak and put it at
+    // 0.128 mm, its chord being 0.315 mm, so a step of V T = 0.173 mm went to u_end. Where the iteration is safeguarded and the quadrature finds the
     // step short, the chord (one more evaluation) takes its place if it is longer.
     if (length < arc && !(steps < kArcSafeguardedSteps)) {
       if (!have_start) start = poly.derivatives(u_k, span)[0], have_start = true;
