@@ -30,6 +30,28 @@ std::string failures_of(const nurbs_stress::StressCase& c, const std::vector<nur
   return out;
 }
 
+std::vector<std::array<double, 3>> points_of(const nurbs_stress::StressCase& c) {
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
+  return points;
+}
+
+/// A case's curve in the core and in the 50-digit reference, with its run settings.
+struct Replayed {
+  explicit Replayed(const nurbs_stress::StressCase& c)
+      : curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights),
+        settings{c.feed_mm_s, c.period_s, c.chord_tol_mm},
+        reference(c.curve.degree, c.curve.knots, points_of(c), c.curve.weights) {}
+  /// The period's true arc length, mm.
+  double arc(const nurbs::Period<double>& p) const {
+    using nurbs_verify::Real;
+    return static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
+  }
+  nurbs::NurbsCurve<double> curve;
+  nurbs::InterpolationSettings<double> settings;
+  nurbs_verify::ReferenceCurve reference;
+};
+
 // Found by nurbs-stress --seed 1 --count 20000: on tiny knot spans far from u = 0 the
 // planned step rounded back to u (u + du == u) and the period stood still, for ever.
 // Fixed by the one-ulp step (kFlagParameterResolution); the batched kernel hands such a
@@ -58,9 +80,8 @@ TEST(StressRegression, ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed)
 TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) {
   const auto c = make_case(2, 10439);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
-  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-  auto taylor2 = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, s);
+  const Replayed r(c);
+  auto taylor2 = nurbs::make_interpolator(nurbs::Variant::kTaylor2, r.curve, r.settings);
   int periods = 0, limited = 0;
   while (!taylor2->finished() && periods < 1000) {
     limited += (taylor2->step().flags & nurbs::kFlagSeriesLimit) != 0;
@@ -76,9 +97,7 @@ TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) 
 // bisection now stops at that noise floor and goes deeper only where a feature is unresolved.
 TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearPole) {
   const auto c = make_case(2, 10439);
-  std::vector<std::array<double, 3>> points;
-  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
-  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points_of(c), c.curve.weights);
   using nurbs_verify::Real;
   const Real a(c.curve.knots.front()), b = a + (Real(c.curve.knots.back()) - a) / 100, mid = (a + b) / 2;
   const auto whole = nurbs_verify::arc_length(ref, a, b);
@@ -97,21 +116,16 @@ TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearP
 TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd) {
   const auto c = make_case(7, 1018073);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
-  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-  std::vector<std::array<double, 3>> points;
-  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
-  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  const Replayed r(c);
   for (auto variant : {nurbs::Variant::kPredictorCorrector, nurbs::Variant::kChordExact}) {
-    auto run = nurbs::make_interpolator(variant, curve, s);
+    auto run = nurbs::make_interpolator(variant, r.curve, r.settings);
     int periods = 0;
     double worst = 0;  // |arc / (V_k T) - 1| over the full, unflagged periods, arc from the reference
     while (!run->finished() && periods < 1000) {
       const auto p = run->step();
       ++periods;
       if (p.status != nurbs::StepStatus::kFull || p.flags != nurbs::kFlagNone) continue;
-      const auto arc = nurbs_verify::arc_length(ref, nurbs_verify::Real(p.u_start), nurbs_verify::Real(p.u_end));
-      worst = std::max(worst, std::abs(static_cast<double>(arc.length) / (p.feed * c.period_s) - 1));
+      worst = std::max(worst, std::abs(r.arc(p) / (p.feed * c.period_s) - 1));
     }
     EXPECT_LT(periods, 30) << nurbs::variant_name(variant);  // was 139 for chord-exact
     // Was ~1 (arcs of 1e-19 mm planned as 1e-3 mm); what is left, 7e-5, is the corrector's
@@ -134,21 +148,16 @@ TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEn
 TEST(StressRegression, StepsIntoAnEndWhereCPrimeVanishesAfterASpeedPeakKeepTheirArcAndFeed) {
   const auto c = make_case(7, 3032228);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
-  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-  const nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-  std::vector<std::array<double, 3>> points;
-  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
-  const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  const Replayed r(c);
   for (auto variant : {nurbs::Variant::kPredictorCorrector, nurbs::Variant::kChordExact}) {
-    auto run = nurbs::make_interpolator(variant, curve, s);
+    auto run = nurbs::make_interpolator(variant, r.curve, r.settings);
     int periods = 0, at_floor = 0;
     double longest = 0;  // max arc / (V_k T), arc from the reference
     while (!run->finished() && periods < 2000) {
       const auto p = run->step();
       ++periods;
       at_floor += p.feed <= c.feed_mm_s * nurbs::kMinFeedFraction;
-      const auto arc = nurbs_verify::arc_length(ref, nurbs_verify::Real(p.u_start), nurbs_verify::Real(p.u_end));
-      longest = std::max(longest, static_cast<double>(arc.length) / (p.feed * c.period_s));
+      longest = std::max(longest, r.arc(p) / (p.feed * c.period_s));
     }
     EXPECT_LT(periods, 20) << nurbs::variant_name(variant);  // 10; chord-exact took 1,338
     EXPECT_EQ(at_floor, 0) << nurbs::variant_name(variant);  // chord-exact had 1,328
