@@ -63,9 +63,9 @@ TEST(Batched, LanesMatchTheScalarChordLimitedOnEveryTarget) {
     std::size_t periods = 0, scalar_periods = 0, allocations = 0;
     double worst = 0;
     while (!batch.finished() && periods < 400000) {
-      const std::size_t before = alloc_test::allocations();
+      const std::size_t before = nurbs_testing::thread_allocations();
       batch.step();
-      allocations += alloc_test::allocations() - before;
+      allocations += nurbs_testing::thread_allocations() - before;
       scalar_periods += batch.scalar_periods();
       for (std::size_t i = 0; i < lanes.size(); ++i) {
         const nurbs::Period<double> b = batch.period(i);

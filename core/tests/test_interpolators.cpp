@@ -65,9 +65,9 @@ TEST_P(Battery, RunsCleanlyToTheExactEnd) {
 
   std::vector<nurbs::Period<double>> periods;
   periods.reserve(bound + 1);
-  const std::size_t allocations_before = alloc_test::allocations();
+  const std::size_t allocations_before = nurbs_testing::thread_allocations();
   while (!interp->finished() && periods.size() <= bound) periods.push_back(interp->step());
-  const std::size_t allocations = alloc_test::allocations() - allocations_before;
+  const std::size_t allocations = nurbs_testing::thread_allocations() - allocations_before;
 
   ASSERT_TRUE(interp->finished()) << fx.name << ": no end after " << bound << " periods (stall)";
   EXPECT_EQ(allocations, 0u) << fx.name << ": the per-period call allocated";
@@ -235,7 +235,7 @@ TEST(Interpolators, MultiprecisionRunTracksTheDoubleRun) {
   auto m = nurbs::make_interpolator(Variant::kChordLimited, cm,
                                     nurbs::InterpolationSettings<Mp>{Mp(400), Mp("0.001"), Mp("0.001")});
   std::size_t n = 0;
-  const std::size_t allocations_before = alloc_test::allocations();
+  const std::size_t allocations_before = nurbs_testing::thread_allocations();
   double worst = 0;
   while (!d->finished() && !m->finished()) {
     const auto pd = d->step();
@@ -243,7 +243,7 @@ TEST(Interpolators, MultiprecisionRunTracksTheDoubleRun) {
     worst = std::max(worst, std::abs(pd.u_end - static_cast<double>(pm.u_end)));
     ++n;
   }
-  EXPECT_EQ(alloc_test::allocations(), allocations_before) << "cpp_bin_float_50 steps allocated";
+  EXPECT_EQ(nurbs_testing::thread_allocations(), allocations_before) << "cpp_bin_float_50 steps allocated";
   EXPECT_TRUE(d->finished() && m->finished()) << "runs of different length";
   EXPECT_LT(worst, 1e-13) << "after " << n << " periods";
   EXPECT_GT(n, 50u);

@@ -140,14 +140,14 @@ TEST(Lookahead, FollowsItsPlanWithExactArcsAndEndsExactly) {
   std::vector<double> arc;
   arc.reserve(2000);
   nurbs::Vec3<double> prev = nurbs::point(curve, curve.u_begin());
-  const std::size_t before = alloc_test::allocations();
+  const std::size_t before = nurbs_testing::thread_allocations();
   nurbs::Period<double> p;
   while (!run.finished()) {
     p = run.step();
     arc.push_back(nurbs::norm(p.position - prev));
     prev = p.position;
   }
-  EXPECT_EQ(alloc_test::allocations(), before);
+  EXPECT_EQ(nurbs_testing::thread_allocations(), before);
   EXPECT_EQ(p.status, nurbs::StepStatus::kLast);
   EXPECT_EQ(p.u_end, curve.u_end());
   EXPECT_EQ(arc.size(), 1390u);

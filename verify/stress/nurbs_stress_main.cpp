@@ -16,11 +16,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "allocation_counter.hpp"
 #include "stress.hpp"
-
-namespace nurbs_stress {
-std::size_t thread_allocations();
-}
 
 int main(int argc, char** argv) {
   CLI::App app{"nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
@@ -86,7 +83,7 @@ int main(int argc, char** argv) {
   auto worker = [&] {
     for (std::uint64_t i; (i = next.fetch_add(1)) < first + count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(seed, i);
-      const auto failures = nurbs_stress::check_case(c, variants, batched, &nurbs_stress::thread_allocations);
+      const auto failures = nurbs_stress::check_case(c, variants, batched, &nurbs_testing::thread_allocations);
       // Progress every tenth of a long run (a 10^7 run is hours).
       if (!quiet && count >= 1000 && (i - first + 1) % (count / 10) == 0) {
         std::lock_guard<std::mutex> lock(io);

@@ -4,13 +4,10 @@
 #include <algorithm>
 #include <set>
 
+#include "allocation_counter.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "stress.hpp"
-
-namespace nurbs_stress {
-std::size_t thread_allocations();
-}
 
 namespace {
 
@@ -25,7 +22,7 @@ std::vector<nurbs::Variant> all() {
 
 std::string failures_of(const nurbs_stress::StressCase& c, const std::vector<nurbs::Variant>& variants = all()) {
   std::string out;
-  for (const auto& f : check_case(c, variants, true, &nurbs_stress::thread_allocations))
+  for (const auto& f : check_case(c, variants, true, &nurbs_testing::thread_allocations))
     out += f.variant + ": " + f.what + "\n";
   return out;
 }

@@ -1,23 +1,22 @@
 #include "allocation_counter.hpp"
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
 namespace {
-std::atomic<std::size_t> g_allocations{0};
+thread_local std::size_t t_allocations = 0;
 }
 
-std::size_t alloc_test::allocations() { return g_allocations.load(); }
+std::size_t nurbs_testing::thread_allocations() { return t_allocations; }
 
 void* operator new(std::size_t n) {
-  ++g_allocations;
+  ++t_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) { return operator new(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
+  ++t_allocations;
   return std::malloc(n == 0 ? 1 : n);
 }
 void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
