@@ -64,9 +64,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     Period<Scalar> out;
     out.u_start = u_;
     if (finished_) {
-      out.u_end = u_;
-      out.position = at_.d[0];
-      out.status = StepStatus::kFinished;
+      mark_finished(out, at_.d[0]);
       return out;
     }
     std::uint32_t flags = kFlagNone;

@@ -74,9 +74,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     Period<Scalar> out;
     out.u_start = u_;
     if (finished_) {
-      out.u_end = u_;
-      out.position = at_.d[0];
-      out.status = StepStatus::kFinished;
+      mark_finished(out, at_.d[0]);
       return out;
     }
     const Scalar t_next = Scalar(k_ + 1) * settings_.period;

@@ -51,4 +51,14 @@ struct Period {
   std::uint32_t flags{kFlagNone};  ///< StepFlag bits
 };
 
+/// What a period called after the end reports: no motion, at C(u_end). Fills the caller's
+/// `out` (already holding u_start) so that step() keeps returning one named object (NRVO:
+/// returning a second object instead costs ~10 instructions a period, the instruction gate saw).
+template <class Scalar>
+void mark_finished(Period<Scalar>& out, const Vec3<Scalar>& position) noexcept {
+  out.u_end = out.u_start;
+  out.position = position;
+  out.status = StepStatus::kFinished;
+}
+
 }  // namespace nurbs
