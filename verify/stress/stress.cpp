@@ -185,7 +185,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   // A hard cap, so that a stall fails instead of hanging: 50 times the periods at V over a
   // curve as long as its polygon. The feed floor (1e-3 V) is meant for cusps, not for stretches:
   // a run that holds it over more than ~5 % of the curve hits the cap before the bound below
-  // (seed 7 case 3,032,228: chord-exact at the floor over 40 % of a curve, for a noisy
+  // (seed 7 case 3,032,228: chord-exact at the floor over half of a curve, for a noisy
   // curvature sample). A planned motion (lookahead) may legitimately take longer (low A_max
   // and J_max): its cap is its plan's periods, with the same margin.
   const double plain_cap = 50.0 * c.polygon_length_mm / (feed * T);

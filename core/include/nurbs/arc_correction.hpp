@@ -91,8 +91,9 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
     // An arc is never shorter than its chord. Found by nurbs-stress (seed 7 case 3,032,228:
     // end weights 1e-3 after 450, so |C'| peaks 100-fold in the last 0.1 % of u): five
     // Gauss-Legendre nodes over the whole rest of the curve missed the peak and put it at
-    // 0.128 mm, its chord being 0.315 mm, so a step of V T = 0.173 mm went to u_end. Where the iteration is safeguarded and the quadrature finds the
-    // step short, the chord (one more evaluation) takes its place if it is longer.
+    // 0.128 mm, its chord being 0.315 mm, so a step of V T = 0.173 mm went to u_end. Where
+    // the iteration is safeguarded and the quadrature finds the step short, the chord (one
+    // more evaluation) takes its place if it is longer.
     if (length < arc && !(steps < kArcSafeguardedSteps)) {
       if (!have_start) start = poly.derivatives(u_k, span)[0], have_start = true;
       const Scalar chord = norm(poly.derivatives(u, s)[0] - start);
