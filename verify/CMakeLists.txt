@@ -8,29 +8,38 @@ add_library(nurbs::reference ALIAS nurbs_reference)
 target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/reference)
 target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
 
+# Every pass/fail tolerance (nurbs_verify/gates.hpp): nurbs-verify, nurbs-stress, the baseline tests.
+add_library(nurbs_gates INTERFACE)
+add_library(nurbs::gates ALIAS nurbs_gates)
+target_include_directories(nurbs_gates INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include/gates)
+
 # Measurement of core runs against the reference, and their JSON / CSV output.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
 add_library(nurbs_verification STATIC
   src/measurement.cpp
   src/jerk_time_bound.cpp
-  src/run_output.cpp)
+  src/run_gates.cpp
+  src/run_output.cpp
+  src/run_plan.cpp
+  src/output_files.cpp
+  src/plan_output.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification
-  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference Threads::Threads nlohmann_json::nlohmann_json)
+  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_definitions(nurbs_verification PRIVATE
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
   NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   NURBS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type}}")
 
-add_executable(nurbs-verify src/nurbs_verify_main.cpp)
+add_executable(nurbs-verify src/nurbs_verify_main.cpp src/verify_options.cpp)
 target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)
 
 # The seeded stress suite (nurbs-stress): random degenerate curves through every variant.
 add_library(nurbs_stress STATIC stress/stress.cpp)
 target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
-target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io)
+target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io PRIVATE nurbs::gates)
 add_executable(nurbs-stress stress/nurbs_stress_main.cpp)
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counter CLI11::CLI11 Threads::Threads)
 if(NURBS_BUILD_TESTS)

@@ -30,7 +30,9 @@ class LatencyRecorder {
     s.samples = samples_.size();
     if (samples_.empty()) return s;
     std::sort(samples_.begin(), samples_.end());
-    auto at = [&](double q) { return samples_[std::min(samples_.size() - 1, static_cast<std::size_t>(q * samples_.size()))]; };
+    auto at = [&](double q) {
+      return samples_[std::min(samples_.size() - 1, static_cast<std::size_t>(q * samples_.size()))];
+    };
     s.p50 = at(0.5);
     s.p99 = at(0.99);
     s.p999 = at(0.999);

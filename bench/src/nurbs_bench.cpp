@@ -24,10 +24,10 @@
 #include <utility>
 #include <vector>
 
+#include <hwy/targets.h>
 #include "cache_state.hpp"
 #include "latency.hpp"
 #include "malloc_counter.hpp"
-#include <hwy/targets.h>
 
 #include "nurbs/batched.hpp"
 #include "nurbs/nurbs.hpp"
@@ -39,14 +39,14 @@ namespace {
 
 using bench::CacheState;
 
-constexpr double kFeed = 100.0;          // mm/s
-constexpr double kPeriod = 1e-3;         // s
-constexpr double kChordTolerance = 1e-3; // mm
+constexpr double kFeed = 100.0;           // mm/s
+constexpr double kPeriod = 1e-3;          // s
+constexpr double kChordTolerance = 1e-3;  // mm
 // lookahead's motion bounds: the (A_max 2,000 mm/s^2, J_max 50,000 mm/s^3).
 constexpr double kMaxAccel = 2000.0;
 constexpr double kMaxJerk = 50000.0;
-constexpr int kWarmBatch = 16;           // periods per timed sample when warm
-constexpr int kColdIterations = 20000;   // samples (one period each) when cold
+constexpr int kWarmBatch = 16;          // periods per timed sample when warm
+constexpr int kColdIterations = 20000;  // samples (one period each) when cold
 constexpr int kPollutedIterations = 1000;
 
 /// The bundled curves: the source tree's data/ when it is there (a build tree), else the
@@ -147,9 +147,7 @@ void bm_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, CacheS
   const nurbs::InterpolationSettings<Scalar> s{Scalar(kFeed), Scalar(kPeriod), Scalar(kChordTolerance)};
   nurbs::BasicInterpolator<Scalar, Rule> interp(curve, s);
   time_periods(
-      st, cache,
-      [&] { return step_or_restart(interp); },
-      [&] { interp.for_each_buffer(bench::flush_range); });
+      st, cache, [&] { return step_or_restart(interp); }, [&] { interp.for_each_buffer(bench::flush_range); });
 }
 
 nurbs::InterpolationSettings<double> lookahead_settings() {
@@ -163,9 +161,7 @@ nurbs::InterpolationSettings<double> lookahead_settings() {
 void bm_lookahead_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
   nurbs::LookaheadInterpolator<double> interp(loaded->curve, lookahead_settings());
   time_periods(
-      st, CacheState::kWarm,
-      [&] { return step_or_restart(interp); },
-      [] {});
+      st, CacheState::kWarm, [&] { return step_or_restart(interp); }, [] {});
 }
 
 /// lookahead's scheduling before motion (sampling the feed limit, widening it over a step,
@@ -197,8 +193,9 @@ void bm_batched(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, std::
   const std::size_t lanes = nurbs::batched_lane_width();
   std::vector<nurbs::BatchedChordLimited::Channel> channels;
   for (std::size_t i = 0; i < lanes; ++i)
-    channels.push_back({&loaded->curve, {60.0 + 140.0 * static_cast<double>(i) / static_cast<double>(lanes), kPeriod,
-                                         kChordTolerance}});
+    channels.push_back(
+        {&loaded->curve,
+         {60.0 + 140.0 * static_cast<double>(i) / static_cast<double>(lanes), kPeriod, kChordTolerance}});
   nurbs::BatchedChordLimited batch(channels);
   time_periods(
       st, CacheState::kWarm,
@@ -263,8 +260,7 @@ void bm_update(benchmark::State& st, const nurbs_io::LoadedCurve* loaded) {
 class PeerChordLimited {
  public:
   PeerChordLimited(bench::PeerCurve& peer, double u_begin, double u_end)
-      : peer_(peer), u_begin_(u_begin), u_end_(u_end),
-        rho_c_(nurbs::critical_radius(kFeed, kPeriod, kChordTolerance)) {
+      : peer_(peer), u_begin_(u_begin), u_end_(u_end), rho_c_(nurbs::critical_radius(kFeed, kPeriod, kChordTolerance)) {
     reset();
   }
   void reset() {
@@ -293,10 +289,10 @@ class PeerChordLimited {
 std::string arm_core_name(const std::string& implementer, const std::string& part) {
   if (implementer != "0x41") return "Arm implementer " + implementer + " part " + part;
   static const std::pair<const char*, const char*> kParts[] = {
-      {"0xd03", "Cortex-A53"}, {"0xd04", "Cortex-A35"}, {"0xd05", "Cortex-A55"}, {"0xd07", "Cortex-A57"},
-      {"0xd08", "Cortex-A72"}, {"0xd09", "Cortex-A73"}, {"0xd0a", "Cortex-A75"}, {"0xd0b", "Cortex-A76"},
-      {"0xd0c", "Neoverse-N1"}, {"0xd0d", "Cortex-A77"}, {"0xd40", "Neoverse-V1"}, {"0xd41", "Cortex-A78"},
-      {"0xd44", "Cortex-X1"}, {"0xd46", "Cortex-A510"}, {"0xd47", "Cortex-A710"}, {"0xd49", "Neoverse-N2"},
+      {"0xd03", "Cortex-A53"},  {"0xd04", "Cortex-A35"},  {"0xd05", "Cortex-A55"},  {"0xd07", "Cortex-A57"},
+      {"0xd08", "Cortex-A72"},  {"0xd09", "Cortex-A73"},  {"0xd0a", "Cortex-A75"},  {"0xd0b", "Cortex-A76"},
+      {"0xd0c", "Neoverse-N1"}, {"0xd0d", "Cortex-A77"},  {"0xd40", "Neoverse-V1"}, {"0xd41", "Cortex-A78"},
+      {"0xd44", "Cortex-X1"},   {"0xd46", "Cortex-A510"}, {"0xd47", "Cortex-A710"}, {"0xd49", "Neoverse-N2"},
       {"0xd4f", "Neoverse-V2"}, {"0xd4b", "Cortex-A78C"}};
   for (const auto& [id, name] : kParts)
     if (part == id) return name;
@@ -304,8 +300,8 @@ std::string arm_core_name(const std::string& implementer, const std::string& par
 }
 
 struct CpuInfo {
-  std::string model;    ///< "AMD EPYC 9R14", "Cortex-A72 (Raspberry Pi 4 Model B Rev 1.4)"
-  std::string arch;     ///< the architecture /proc/cpuinfo describes: x86_64, aarch64, unknown
+  std::string model;  ///< "AMD EPYC 9R14", "Cortex-A72 (Raspberry Pi 4 Model B Rev 1.4)"
+  std::string arch;   ///< the architecture /proc/cpuinfo describes: x86_64, aarch64, unknown
 };
 
 CpuInfo cpu_info() {
@@ -323,9 +319,12 @@ CpuInfo cpu_info() {
   }
   CpuInfo out;
   out.arch = x86 ? "x86_64" : arm ? "aarch64" : "unknown";
-  if (!model_name.empty()) out.model = model_name;
-  else if (arm) out.model = arm_core_name(implementer, part);
-  else out.model = "unknown";
+  if (!model_name.empty())
+    out.model = model_name;
+  else if (arm)
+    out.model = arm_core_name(implementer, part);
+  else
+    out.model = "unknown";
   if (!board.empty()) out.model += " (" + board + ")";
   return out;
 }
@@ -367,8 +366,8 @@ void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
   for (CacheState cache : {CacheState::kWarm, CacheState::kCold, CacheState::kPolluted}) {
     const bool all_variants = cache == CacheState::kWarm;  // cold/polluted: the variant that matters
     auto add = [&](const char* variant, auto fn) {
-      auto* b = benchmark::RegisterBenchmark((std::string("period/") + variant + tail + bench::cache_state_name(cache)).c_str(),
-                                             fn, c, cache)
+      auto* b = benchmark::RegisterBenchmark(
+                    (std::string("period/") + variant + tail + bench::cache_state_name(cache)).c_str(), fn, c, cache)
                     ->UseManualTime();
       if (cache == CacheState::kCold) b->Iterations(kColdIterations);
       if (cache == CacheState::kPolluted) b->Iterations(kPollutedIterations);
@@ -399,23 +398,26 @@ void register_all() {
     })->UseManualTime();
     benchmark::RegisterBenchmark(("breakdown/C_C1_C2-span-polynomials/" + name).c_str(), [&c](benchmark::State& st) {
       const nurbs::SpanPolynomials<double> poly(c.curve);
-      bm_eval(st, &c, [&](double u) { return poly.derivatives(u, nurbs::find_span(c.curve.knots(), c.curve.degree(), u)); });
+      bm_eval(st, &c,
+              [&](double u) { return poly.derivatives(u, nurbs::find_span(c.curve.knots(), c.curve.degree(), u)); });
     })->UseManualTime();
-    benchmark::RegisterBenchmark(("period/lookahead/double/" + name + "/warm").c_str(),
-                                 [&c](benchmark::State& st) { bm_lookahead_period(st, &c); })
-        ->UseManualTime();
-    benchmark::RegisterBenchmark(("plan/lookahead/" + name).c_str(),
-                                 [&c](benchmark::State& st) { bm_lookahead_plan(st, &c); })
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("breakdown/update/" + name).c_str(), [&c](benchmark::State& st) { bm_update(st, &c); })
-        ->UseManualTime();
+    benchmark::RegisterBenchmark(("period/lookahead/double/" + name + "/warm").c_str(), [&c](benchmark::State& st) {
+      bm_lookahead_period(st, &c);
+    })->UseManualTime();
+    benchmark::RegisterBenchmark(("plan/lookahead/" + name).c_str(), [&c](benchmark::State& st) {
+      bm_lookahead_plan(st, &c);
+    })->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("breakdown/update/" + name).c_str(), [&c](benchmark::State& st) {
+      bm_update(st, &c);
+    })->UseManualTime();
     for (const auto target : hwy::SupportedAndGeneratedTargets()) {
       if (target == HWY_SCALAR || target == HWY_EMU128) continue;
       hwy::SetSupportedTargetsForTest(target);
       const std::string lanes = std::to_string(nurbs::batched_lane_width());
       hwy::SetSupportedTargetsForTest(0);
-      benchmark::RegisterBenchmark(("batched/" + std::string(hwy::TargetName(target)) + "-" + lanes + "lanes/" + name).c_str(),
-                                   [&c, target](benchmark::State& st) { bm_batched(st, &c, target); })
+      benchmark::RegisterBenchmark(
+          ("batched/" + std::string(hwy::TargetName(target)) + "-" + lanes + "lanes/" + name).c_str(),
+          [&c, target](benchmark::State& st) { bm_batched(st, &c, target); })
           ->UseManualTime();
     }
     for (const auto& peer : bench::available_peers()) {

@@ -25,8 +25,12 @@ Handle(Geom_BSplineCurve) make_bspline(const nurbs_io::CurveData& d) {
   std::vector<double> knots;
   std::vector<int> mults;
   for (double k : d.knots) {
-    if (!knots.empty() && knots.back() == k) ++mults.back();
-    else { knots.push_back(k); mults.push_back(1); }
+    if (!knots.empty() && knots.back() == k)
+      ++mults.back();
+    else {
+      knots.push_back(k);
+      mults.push_back(1);
+    }
   }
   TColStd_Array1OfReal k(1, static_cast<int>(knots.size()));
   TColStd_Array1OfInteger m(1, static_cast<int>(knots.size()));

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
   try {
     const auto loaded = nurbs_io::load_curve(argv[2]);
     const long periods = std::strtol(argv[3], nullptr, 10);
-    auto interp = nurbs::make_interpolator(*variant, loaded.curve,
-                                           nurbs::InterpolationSettings<double>{100.0, 1e-3, 1e-3});
+    auto interp =
+        nurbs::make_interpolator(*variant, loaded.curve, nurbs::InterpolationSettings<double>{100.0, 1e-3, 1e-3});
     double checksum = 0;
     for (long k = 0; k < periods; ++k) {
       const auto p = interp->step();

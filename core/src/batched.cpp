@@ -17,10 +17,15 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
   L.stride_shift = 2;
   while ((std::size_t{1} << L.stride_shift) < 4 * L.stride) ++L.stride_shift;
   auto sized = [&](auto& v) { v.assign(L.count, {}); };
-  for (auto* v : {&L.u, &L.c0x, &L.c0y, &L.c0z, &L.c1x, &L.c1y, &L.c1z, &L.c2x, &L.c2y, &L.c2z, &L.g_speed2, &L.g_speed,
-                  &L.g_inv_speed, &L.g_inv_speed2, &L.g_second_order, &L.g_bend, &L.feed, &L.period,
-                  &L.rho_c, &L.min_feed, &L.u_end, &L.end_snap, &L.out_u_start, &L.out_feed, &L.span_origin, &L.span_end,
-                  &L.span_stationary})
+  for (auto* v : {&L.u,           &L.c0x,          &L.c0y,
+                  &L.c0z,         &L.c1x,          &L.c1y,
+                  &L.c1z,         &L.c2x,          &L.c2y,
+                  &L.c2z,         &L.g_speed2,     &L.g_speed,
+                  &L.g_inv_speed, &L.g_inv_speed2, &L.g_second_order,
+                  &L.g_bend,      &L.feed,         &L.period,
+                  &L.rho_c,       &L.min_feed,     &L.u_end,
+                  &L.end_snap,    &L.out_u_start,  &L.out_feed,
+                  &L.span_origin, &L.span_end,     &L.span_stationary})
     sized(*v);
   for (auto* v : {&L.span, &L.active, &L.knot_offset, &L.coeff_offset, &L.slot_base, &L.rational, &L.out_status,
                   &L.out_flags, &L.needs_scalar})
@@ -29,7 +34,8 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
     // Padding lanes repeat channel 0 and stay inactive.
     const Channel& ch = channels_[i < n ? i : 0];
     const NurbsCurve<double>& curve = *ch.curve;
-    if (i < n) scalar_.push_back(std::make_unique<BasicInterpolator<double, ChordLimitedRule<double>>>(curve, ch.settings));
+    if (i < n)
+      scalar_.push_back(std::make_unique<BasicInterpolator<double, ChordLimitedRule<double>>>(curve, ch.settings));
     const auto& scalar = *scalar_[i < n ? i : 0];
     L.feed[i] = ch.settings.feed;
     L.period[i] = ch.settings.period;
@@ -41,8 +47,8 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
     L.knot_offset[i] = static_cast<std::int64_t>(L.knots.size());
     for (std::size_t k = 0; k < curve.knots().size(); ++k) {
       L.knots.push_back(curve.knots()[k]);
-      L.stationary.push_back(k <= curve.n() && k >= static_cast<std::size_t>(curve.degree()) && scalar.stationary_span(k)
-                                 ? 1.0 : 0.0);
+      L.stationary.push_back(
+          k <= curve.n() && k >= static_cast<std::size_t>(curve.degree()) && scalar.stationary_span(k) ? 1.0 : 0.0);
     }
     L.coeff_offset[i] = static_cast<std::int64_t>(L.coeffs.size());
     const auto p = static_cast<std::size_t>(curve.degree());
@@ -95,7 +101,8 @@ void BatchedChordLimited::reset() noexcept {
   }
 }
 
-void BatchedChordLimited::store_lane(std::size_t i, const BasicInterpolator<double, ChordLimitedRule<double>>::State& s) {
+void BatchedChordLimited::store_lane(std::size_t i,
+                                     const BasicInterpolator<double, ChordLimitedRule<double>>::State& s) {
   BatchedLanes& L = lanes_;
   L.u[i] = s.u;
   L.span[i] = static_cast<std::int64_t>(s.span);
@@ -114,7 +121,8 @@ void BatchedChordLimited::step() noexcept {
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     if (!L.needs_scalar[i]) continue;
     auto& s = *scalar_[i];
-    s.set_state({L.u[i], static_cast<std::size_t>(L.span[i]),
+    s.set_state({L.u[i],
+                 static_cast<std::size_t>(L.span[i]),
                  {Vec3<double>(L.c0x[i], L.c0y[i], L.c0z[i]), Vec3<double>(L.c1x[i], L.c1y[i], L.c1z[i]),
                   Vec3<double>(L.c2x[i], L.c2y[i], L.c2z[i])},
                  {L.g_speed2[i], L.g_speed[i], L.g_inv_speed[i], L.g_inv_speed2[i], L.g_second_order[i], L.g_bend[i]},

@@ -34,7 +34,8 @@ HWY_INLINE V EstrinTree(const V* c, const V* powers) {
     return c[First];
   } else {
     constexpr int m = detail::estrin_split(N);
-    return hn::Add(EstrinTree<First, m>(c, powers), hn::Mul(EstrinTree<First + m, N - m>(c, powers), powers[detail::log2_of(m)]));
+    return hn::Add(EstrinTree<First, m>(c, powers),
+                   hn::Mul(EstrinTree<First + m, N - m>(c, powers), powers[detail::log2_of(m)]));
   }
 }
 
@@ -140,7 +141,8 @@ void StepKernelFor(BatchedLanes& L) {
     for (int c = 0; c < 4; ++c) {
       V c0[kMaxDegree + 1], c1[kMaxDegree + 1], c2[kMaxDegree + 1];
       for (std::int64_t k = 0; k < terms; ++k) c0[k] = coeff(k, c);
-      for (std::int64_t k = 0; k + 1 < terms; ++k) c1[k] = hn::Mul(coeff(k + 1, c), hn::Set(d, static_cast<double>(k + 1)));
+      for (std::int64_t k = 0; k + 1 < terms; ++k)
+        c1[k] = hn::Mul(coeff(k + 1, c), hn::Set(d, static_cast<double>(k + 1)));
       for (std::int64_t k = 0; k + 2 < terms; ++k)
         c2[k] = hn::Mul(coeff(k + 2, c), hn::Set(d, static_cast<double>((k + 1) * (k + 2))));
       v[c] = estrin(c0, terms, t);
@@ -199,8 +201,8 @@ void StepKernelFor(BatchedLanes& L) {
     double* const c0p[3] = {&L.c0x[i], &L.c0y[i], &L.c0z[i]};
     double* const c1p[3] = {&L.c1x[i], &L.c1y[i], &L.c1z[i]};
     double* const c2p[3] = {&L.c2x[i], &L.c2y[i], &L.c2z[i]};
-    double* const gp[6] = {&L.g_speed2[i], &L.g_speed[i], &L.g_inv_speed[i], &L.g_inv_speed2[i], &L.g_second_order[i],
-                           &L.g_bend[i]};
+    double* const gp[6] = {&L.g_speed2[i],     &L.g_speed[i],        &L.g_inv_speed[i],
+                           &L.g_inv_speed2[i], &L.g_second_order[i], &L.g_bend[i]};
     for (int k = 0; k < 6; ++k) hn::StoreU(hn::IfThenElse(fast, G[k], hn::LoadU(d, gp[k])), d, gp[k]);
     for (int c = 0; c < 3; ++c) {
       hn::StoreU(hn::IfThenElse(fast, C0[c], hn::LoadU(d, c0p[c])), d, c0p[c]);

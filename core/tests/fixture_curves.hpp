@@ -34,36 +34,33 @@ Curve<S> quarter_circle() {
 /// Cubic whose polygon nearly folds back: a sharp but regular turn (rho ~ 0.01 mm).
 template <class S>
 Curve<S> near_cusp() {
-  return Curve<S>(3, {S(0), S(0), S(0), S(0), S(1), S(1), S(1), S(1)},
-                  {V<S>(S(0), S(0), S(0)), V<S>(S(10), S(10), S(0)), V<S>(S(10.01), S(10), S(0)),
-                   V<S>(S(0), S(20), S(0))});
+  return Curve<S>(
+      3, {S(0), S(0), S(0), S(0), S(1), S(1), S(1), S(1)},
+      {V<S>(S(0), S(0), S(0)), V<S>(S(10), S(10), S(0)), V<S>(S(10.01), S(10), S(0)), V<S>(S(0), S(20), S(0))});
 }
 
 /// Cubic with a true cusp: two equal middle control points make C' vanish at u = 0.5.
 template <class S>
 Curve<S> cusp() {
   return Curve<S>(3, {S(0), S(0), S(0), S(0), S(1), S(1), S(1), S(1)},
-                  {V<S>(S(0), S(0), S(0)), V<S>(S(10), S(10), S(0)), V<S>(S(0), S(10), S(0)),
-                   V<S>(S(10), S(0), S(0))});
+                  {V<S>(S(0), S(0), S(0)), V<S>(S(10), S(10), S(0)), V<S>(S(0), S(10), S(0)), V<S>(S(10), S(0), S(0))});
 }
 
 /// Cubic with a double interior knot (C1) and a triple one (C0, a corner).
 template <class S>
 Curve<S> repeated_knots() {
-  return Curve<S>(3,
-                  {S(0), S(0), S(0), S(0), S(0.3), S(0.3), S(0.6), S(0.6), S(0.6), S(1), S(1), S(1), S(1)},
-                  {V<S>(S(0), S(0), S(0)), V<S>(S(5), S(8), S(0)), V<S>(S(10), S(9), S(1)),
-                   V<S>(S(15), S(4), S(2)), V<S>(S(20), S(0), S(2)), V<S>(S(25), S(6), S(0)),
-                   V<S>(S(30), S(12), S(0)), V<S>(S(35), S(3), S(1)), V<S>(S(40), S(0), S(0))});
+  return Curve<S>(3, {S(0), S(0), S(0), S(0), S(0.3), S(0.3), S(0.6), S(0.6), S(0.6), S(1), S(1), S(1), S(1)},
+                  {V<S>(S(0), S(0), S(0)), V<S>(S(5), S(8), S(0)), V<S>(S(10), S(9), S(1)), V<S>(S(15), S(4), S(2)),
+                   V<S>(S(20), S(0), S(2)), V<S>(S(25), S(6), S(0)), V<S>(S(30), S(12), S(0)), V<S>(S(35), S(3), S(1)),
+                   V<S>(S(40), S(0), S(0))});
 }
 
 /// Cubic whose four middle control points coincide: the curve stands still over a span.
 template <class S>
 Curve<S> stationary_span() {
   return Curve<S>(3, {S(0), S(0), S(0), S(0), S(0.25), S(0.5), S(0.75), S(1), S(1), S(1), S(1)},
-                  {V<S>(S(0), S(0), S(0)), V<S>(S(5), S(5), S(0)), V<S>(S(5), S(5), S(0)),
-                   V<S>(S(5), S(5), S(0)), V<S>(S(5), S(5), S(0)), V<S>(S(10), S(0), S(0)),
-                   V<S>(S(15), S(5), S(0))});
+                  {V<S>(S(0), S(0), S(0)), V<S>(S(5), S(5), S(0)), V<S>(S(5), S(5), S(0)), V<S>(S(5), S(5), S(0)),
+                   V<S>(S(5), S(5), S(0)), V<S>(S(10), S(0), S(0)), V<S>(S(15), S(5), S(0))});
 }
 
 /// A seeded random 3-D rational curve: degree 2..5, 12 control points in a 50 mm box.

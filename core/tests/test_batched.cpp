@@ -39,7 +39,8 @@ std::vector<Lane> make_lanes() {
   add(fixtures::line<double>(), "line");
   add(fixtures::cusp<double>(), "cusp");
   add(fixtures::stationary_span<double>(), "stationary_span");
-  for (unsigned seed = 1; seed <= 5; ++seed) add(fixtures::random_curve<double>(seed), "random_" + std::to_string(seed));
+  for (unsigned seed = 1; seed <= 5; ++seed)
+    add(fixtures::random_curve<double>(seed), "random_" + std::to_string(seed));
   return lanes;  // 11 channels
 }
 
@@ -58,7 +59,8 @@ TEST(Batched, LanesMatchTheScalarChordLimitedOnEveryTarget) {
     std::printf("target %s: %zu lanes\n", tname.c_str(), width);
 
     std::vector<std::unique_ptr<nurbs::Interpolator<double>>> scalar;
-    for (const auto& l : lanes) scalar.push_back(nurbs::make_interpolator(nurbs::Variant::kChordLimited, l.curve, l.settings));
+    for (const auto& l : lanes)
+      scalar.push_back(nurbs::make_interpolator(nurbs::Variant::kChordLimited, l.curve, l.settings));
 
     std::size_t periods = 0, scalar_periods = 0, allocations = 0;
     double worst = 0;

@@ -28,8 +28,7 @@ CurveError error_of(const Bad& b) {
   return CurveError("none", std::nullopt, "", "");
 }
 
-void expect_error(const Bad& b, const std::string& field, std::optional<std::size_t> index,
-                  const std::string& text) {
+void expect_error(const Bad& b, const std::string& field, std::optional<std::size_t> index, const std::string& text) {
   const CurveError e = error_of(b);
   EXPECT_EQ(e.field(), field);
   EXPECT_EQ(e.index(), index);

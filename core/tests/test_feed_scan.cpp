@@ -45,7 +45,7 @@ TEST(FeedScan, BackwardScanStartsTheSlowDownEarlyEnough) {
   EXPECT_DOUBLE_EQ(v[101], std::sqrt(100.0 + 2000.0));
   EXPECT_DOUBLE_EQ(v[0], 0.0);
   EXPECT_DOUBLE_EQ(v[200], 0.0);
-  EXPECT_DOUBLE_EQ(v[50], 100.0);  // 25 mm from the dip and from the start: at the limit
+  EXPECT_DOUBLE_EQ(v[50], 100.0);             // 25 mm from the dip and from the start: at the limit
   for (std::size_t i = 1; i < v.size(); ++i)  // |d(v^2)/ds| <= 2 A everywhere
     EXPECT_LE(std::abs(v[i] * v[i] - v[i - 1] * v[i - 1]), 2 * 2000.0 * 0.5 * (1 + 1e-12));
 }

@@ -106,17 +106,17 @@ TEST_P(Battery, RunsCleanlyToTheExactEnd) {
   EXPECT_TRUE(interp->finished());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllVariantsAllFixtures, Battery,
-    ::testing::Combine(::testing::ValuesIn(nurbs::kAllVariants),
-                       ::testing::Range(0, static_cast<int>(std::size(kFixtures))), ::testing::Values(30.0, 200.0)),
-    [](const auto& info) {
-      std::string v = nurbs::variant_name(std::get<0>(info.param));
-      for (auto& ch : v)
-        if (ch == '-') ch = '_';
-      return v + "_" + kFixtures[std::get<1>(info.param)].name + "_" +
-             std::to_string(static_cast<int>(std::get<2>(info.param)));
-    });
+INSTANTIATE_TEST_SUITE_P(AllVariantsAllFixtures, Battery,
+                         ::testing::Combine(::testing::ValuesIn(nurbs::kAllVariants),
+                                            ::testing::Range(0, static_cast<int>(std::size(kFixtures))),
+                                            ::testing::Values(30.0, 200.0)),
+                         [](const auto& info) {
+                           std::string v = nurbs::variant_name(std::get<0>(info.param));
+                           for (auto& ch : v)
+                             if (ch == '-') ch = '_';
+                           return v + "_" + kFixtures[std::get<1>(info.param)].name + "_" +
+                                  std::to_string(static_cast<int>(std::get<2>(info.param)));
+                         });
 
 TEST(Interpolators, LineIsCutIntoExactlyEqualSteps) {
   // 130 mm at 100 mm/s and 1 ms: 1300 periods of 0.1 mm; the last lands on the end (its
@@ -183,26 +183,29 @@ TEST(Interpolators, ChordLimitedFeedFollowsEquation17) {
   // On the quarter circle rho = 10 mm everywhere. rho_c = V^2 T^2 / (8 e) with V = 400,
   // T = 1 ms, e = 1 um gives rho_c = 20 mm, so V = 400 sqrt(10/20) = 282.84 mm/s.
   const auto curve = fixtures::quarter_circle<double>();
-  auto interp = nurbs::make_interpolator(Variant::kChordLimited, curve,
-                                         nurbs::InterpolationSettings<double>{400.0, 1e-3, 1e-3});
+  auto interp =
+      nurbs::make_interpolator(Variant::kChordLimited, curve, nurbs::InterpolationSettings<double>{400.0, 1e-3, 1e-3});
   const auto p = interp->step();
   EXPECT_NEAR(p.feed, 400.0 * std::sqrt(0.5), 1e-9);
   // Below rho_c's threshold the command stands: e = 1 mm gives rho_c = 0.02 mm < 10 mm.
-  auto relaxed = nurbs::make_interpolator(Variant::kChordLimited, curve,
-                                          nurbs::InterpolationSettings<double>{400.0, 1e-3, 1.0});
+  auto relaxed =
+      nurbs::make_interpolator(Variant::kChordLimited, curve, nurbs::InterpolationSettings<double>{400.0, 1e-3, 1.0});
   EXPECT_EQ(relaxed->step().feed, 400.0);
 }
 
 TEST(Interpolators, BadSettingsAreRejectedAtConstruction) {
   const auto curve = fixtures::line<double>();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (auto s : {nurbs::InterpolationSettings<double>{0.0, 1e-3, 0}, nurbs::InterpolationSettings<double>{-5.0, 1e-3, 0},
-                 nurbs::InterpolationSettings<double>{nan, 1e-3, 0}, nurbs::InterpolationSettings<double>{10.0, 0.0, 0},
-                 nurbs::InterpolationSettings<double>{10.0, -1e-3, 0}, nurbs::InterpolationSettings<double>{10.0, nan, 0}})
+  for (auto s :
+       {nurbs::InterpolationSettings<double>{0.0, 1e-3, 0}, nurbs::InterpolationSettings<double>{-5.0, 1e-3, 0},
+        nurbs::InterpolationSettings<double>{nan, 1e-3, 0}, nurbs::InterpolationSettings<double>{10.0, 0.0, 0},
+        nurbs::InterpolationSettings<double>{10.0, -1e-3, 0}, nurbs::InterpolationSettings<double>{10.0, nan, 0}})
     EXPECT_THROW(nurbs::make_interpolator(Variant::kTaylor2, curve, s), std::invalid_argument);
-  EXPECT_THROW(nurbs::make_interpolator(Variant::kChordLimited, curve, nurbs::InterpolationSettings<double>{10.0, 1e-3, 0}),
-               std::invalid_argument);
-  EXPECT_NO_THROW(nurbs::make_interpolator(Variant::kTaylor2, curve, nurbs::InterpolationSettings<double>{10.0, 1e-3, 0}));
+  EXPECT_THROW(
+      nurbs::make_interpolator(Variant::kChordLimited, curve, nurbs::InterpolationSettings<double>{10.0, 1e-3, 0}),
+      std::invalid_argument);
+  EXPECT_NO_THROW(
+      nurbs::make_interpolator(Variant::kTaylor2, curve, nurbs::InterpolationSettings<double>{10.0, 1e-3, 0}));
 }
 
 TEST(Interpolators, VariantNamesRoundTrip) {
@@ -214,7 +217,8 @@ TEST(Interpolators, VariantNamesRoundTrip) {
 TEST(Interpolators, FloatAndMultiprecisionInstantiate) {
   // The same interpolator in float ends exactly at the float curve's end.
   const auto cf = fixtures::random_curve<float>(2);
-  auto f = nurbs::make_interpolator(Variant::kChordLimited, cf, nurbs::InterpolationSettings<float>{100.f, 1e-3f, 1e-3f});
+  auto f =
+      nurbs::make_interpolator(Variant::kChordLimited, cf, nurbs::InterpolationSettings<float>{100.f, 1e-3f, 1e-3f});
   std::size_t n = 0;
   while (!f->finished() && n < 100000) {
     const auto p = f->step();
@@ -231,7 +235,8 @@ TEST(Interpolators, MultiprecisionRunTracksTheDoubleRun) {
   using Mp = boost::multiprecision::cpp_bin_float_50;
   const auto cd = fixtures::quarter_circle<double>();
   const auto cm = fixtures::quarter_circle<Mp>();
-  auto d = nurbs::make_interpolator(Variant::kChordLimited, cd, nurbs::InterpolationSettings<double>{400.0, 1e-3, 1e-3});
+  auto d =
+      nurbs::make_interpolator(Variant::kChordLimited, cd, nurbs::InterpolationSettings<double>{400.0, 1e-3, 1e-3});
   auto m = nurbs::make_interpolator(Variant::kChordLimited, cm,
                                     nurbs::InterpolationSettings<Mp>{Mp(400), Mp("0.001"), Mp("0.001")});
   std::size_t n = 0;

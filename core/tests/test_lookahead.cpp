@@ -193,8 +193,8 @@ TEST(Lookahead, NamedOnItsOwnAndNeedsItsBounds) {
   EXPECT_NO_THROW(nurbs::make_interpolator(nurbs::Variant::kLookahead, curve, s));
   for (auto bad : std::vector<std::function<void(nurbs::InterpolationSettings<double>&)>>{
            [](auto& x) { x.max_accel = 0; }, [](auto& x) { x.max_jerk = std::nan(""); },
-           [](auto& x) { x.normal_accel = -1; }, [](auto& x) { x.start_feed = 101; },
-           [](auto& x) { x.end_feed = -1; }, [](auto& x) { x.chord_tolerance = 0; }}) {
+           [](auto& x) { x.normal_accel = -1; }, [](auto& x) { x.start_feed = 101; }, [](auto& x) { x.end_feed = -1; },
+           [](auto& x) { x.chord_tolerance = 0; }}) {
     auto b = s;
     bad(b);
     EXPECT_THROW(nurbs::make_interpolator(nurbs::Variant::kLookahead, curve, b), std::invalid_argument);

@@ -24,7 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     volatile double sink = 0;  // keeps the evaluations
     for (const auto& s : path.segments) {
       const auto& c = s.curve;
-      for (int i = 0; i <= 4; ++i) sink = sink + nurbs::derivatives<2>(c, c.u_begin() + (c.u_end() - c.u_begin()) * i / 4)[1].x;
+      for (int i = 0; i <= 4; ++i)
+        sink = sink + nurbs::derivatives<2>(c, c.u_begin() + (c.u_end() - c.u_begin()) * i / 4)[1].x;
     }
   } catch (const nurbs_io::CurveFileError&) {
   }

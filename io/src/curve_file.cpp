@@ -21,9 +21,7 @@ std::string shorten(const json& v) {
   return s;
 }
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw CurveFileError(path + ": " + what);
-}
+[[noreturn]] void fail(const std::string& path, const std::string& what) { throw CurveFileError(path + ": " + what); }
 
 const json& require(const json& root, const char* field, const std::string& path) {
   auto it = root.find(field);
@@ -32,8 +30,7 @@ const json& require(const json& root, const char* field, const std::string& path
 }
 
 double number_at(const json& v, const std::string& path, const std::string& where) {
-  if (!v.is_number())
-    fail(path, where + ": value " + shorten(v) + " is not a number");
+  if (!v.is_number()) fail(path, where + ": value " + shorten(v) + " is not a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) fail(path, where + ": value " + shorten(v) + " is not finite");
   return d;
@@ -43,8 +40,8 @@ const json& array_field(const json& root, const char* field, const std::string& 
   const json& a = require(root, field, path);
   if (!a.is_array()) fail(path, std::string("field '") + field + "': value " + shorten(a) + " is not an array");
   if (a.size() > kMaxControlPoints + 64)
-    fail(path, std::string("field '") + field + "': " + std::to_string(a.size()) +
-                   " entries exceed the limit of " + std::to_string(kMaxControlPoints));
+    fail(path, std::string("field '") + field + "': " + std::to_string(a.size()) + " entries exceed the limit of " +
+                   std::to_string(kMaxControlPoints));
   return a;
 }
 
@@ -82,8 +79,7 @@ LoadedCurve parse_curve(const std::string& text, const std::string& path) {
   }
 
   const json& degree = require(root, "degree", path);
-  if (!degree.is_number_integer())
-    fail(path, "field 'degree': value " + shorten(degree) + " is not an integer");
+  if (!degree.is_number_integer()) fail(path, "field 'degree': value " + shorten(degree) + " is not an integer");
   const auto deg = degree.get<long long>();
   if (deg < 1 || deg > nurbs::kMaxDegree)
     fail(path, "field 'degree': value " + std::to_string(deg) + ": degree must be between 1 and " +
@@ -135,8 +131,7 @@ LoadedCurve load_curve(const std::string& path) {
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::size_t>(in.tellg());
   if (size > kMaxCurveFileBytes)
-    fail(path, "file of " + std::to_string(size) + " bytes exceeds the limit of " +
-                   std::to_string(kMaxCurveFileBytes));
+    fail(path, "file of " + std::to_string(size) + " bytes exceeds the limit of " + std::to_string(kMaxCurveFileBytes));
   in.seekg(0);
   std::string text(size, '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));

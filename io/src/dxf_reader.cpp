@@ -46,7 +46,8 @@ class DxfReader {
         Pair u;
         if (!next(u)) break;
         const int units = integer(u, "$INSUNITS");
-        if (units == 1) scale = 25.4;  // inches
+        if (units == 1)
+          scale = 25.4;  // inches
         else if (units != 0 && units != 4)
           fail(u.line, "$INSUNITS " + std::to_string(units) + ": only millimetres (4), inches (1) or unitless (0)");
       }

@@ -62,8 +62,8 @@ class Reader {
       start = end + 1;
     }
     if (mode_ == Mode::kG62) {
-      fail(nurbs_line_, "G6.2: the program ends inside the NURBS block (" + std::to_string(trailing_.size()) +
-                            " of " + std::to_string(order_) + " trailing knot blocks)");
+      fail(nurbs_line_, "G6.2: the program ends inside the NURBS block (" + std::to_string(trailing_.size()) + " of " +
+                            std::to_string(order_) + " trailing knot blocks)");
     }
     if (mode_ == Mode::kG52) fail(nurbs_line_, "G5.2: the program ends before G5.3");
     if (out.segments.empty()) fail(line, "no NURBS block (G06.2, G6.2 or G5.2) in the program");
@@ -116,11 +116,13 @@ class Reader {
       }
       const char letter = static_cast<char>(std::toupper(c));
       std::size_t j = i + 1;
-      while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.' || s[j] == '+' || s[j] == '-'))
+      while (j < s.size() &&
+             (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.' || s[j] == '+' || s[j] == '-'))
         ++j;
       const std::string number = s.substr(i + 1, j - i - 1);
       if (number.empty()) fail(line, std::string("word '") + letter + "' has no number");
-      if (number.size() > 40) fail(line, std::string("word '") + letter + "': number '" + number.substr(0, 40) + "...' too long");
+      if (number.size() > 40)
+        fail(line, std::string("word '") + letter + "': number '" + number.substr(0, 40) + "...' too long");
       char* end = nullptr;
       const double v = std::strtod(number.c_str(), &end);
       if (end != number.c_str() + number.size() || !std::isfinite(v))
@@ -140,10 +142,14 @@ class Reader {
     for (const auto& w : b.words) {
       if (w.letter != 'G') continue;
       const double g = std::round(w.value * 10.0) / 10.0;
-      if (g == 17 || g == 18 || g == 19) plane_ = static_cast<int>(g);
-      else if (g == 20) inch_ = true;
-      else if (g == 21) inch_ = false;
-      else if (g == 90) incremental_ = false;
+      if (g == 17 || g == 18 || g == 19)
+        plane_ = static_cast<int>(g);
+      else if (g == 20)
+        inch_ = true;
+      else if (g == 21)
+        inch_ = false;
+      else if (g == 90)
+        incremental_ = false;
       else if (g == 91) {
         if (mode_ != Mode::kOther) fail(b.line, "G91 (incremental) inside a NURBS block is not supported");
         incremental_ = true;
@@ -157,7 +163,8 @@ class Reader {
 
   void refuse_unsupported_axes(const Block& b) const {
     for (const auto& w : b.words)
-      if (w.letter == 'A' || w.letter == 'B' || w.letter == 'C' || w.letter == 'U' || w.letter == 'V' || w.letter == 'W')
+      if (w.letter == 'A' || w.letter == 'B' || w.letter == 'C' || w.letter == 'U' || w.letter == 'V' ||
+          w.letter == 'W')
         fail(b.line, "axis word '" + w.text + "' (rotary or auxiliary axis) is not supported");
   }
 
@@ -174,9 +181,8 @@ class Reader {
     const auto motion = motion_of(b);
     if (mode_ == Mode::kG62) {
       if (motion && *motion != 6.2) {
-        fail(b.line, "G6.2: " + std::string(b.find('G') ? "motion code" : "block") +
-                         " ends the NURBS block after " + std::to_string(trailing_.size()) + " of " +
-                         std::to_string(order_) + " trailing knot blocks");
+        fail(b.line, "G6.2: " + std::string(b.find('G') ? "motion code" : "block") + " ends the NURBS block after " +
+                         std::to_string(trailing_.size()) + " of " + std::to_string(order_) + " trailing knot blocks");
       }
       g62_block(b, out);
       return;
@@ -213,7 +219,8 @@ class Reader {
     order_ = 4;
     if (const Word* p = b.find('P')) {
       if (p->value != std::floor(p->value) || p->value < 2 || p->value > nurbs::kMaxDegree + 1)
-        fail(b.line, "word '" + p->text + "': order must be an integer from 2 to " + std::to_string(nurbs::kMaxDegree + 1));
+        fail(b.line,
+             "word '" + p->text + "': order must be an integer from 2 to " + std::to_string(nurbs::kMaxDegree + 1));
       order_ = static_cast<int>(p->value);
     }
     mode_ = Mode::kG62;
@@ -238,7 +245,8 @@ class Reader {
       if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
     const Word* k = b.find('K');
     if (!k) fail(b.line, "G6.2: control point without its knot K");
-    if (points_.size() >= kMaxControlPoints) fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
+    if (points_.size() >= kMaxControlPoints)
+      fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
     knots_.push_back(knot(*k, b.line));
     if (const Word* x = b.find('X')) x_ = length(x->value);
     if (const Word* y = b.find('Y')) y_ = length(y->value);
@@ -268,7 +276,8 @@ class Reader {
     // The block is complete: knots = points + order, clamped at both ends.
     const auto n = points_.size();
     if (n < static_cast<std::size_t>(order_))
-      fail(nurbs_line_, "G6.2: " + std::to_string(n) + " control points, fewer than the order " + std::to_string(order_));
+      fail(nurbs_line_,
+           "G6.2: " + std::to_string(n) + " control points, fewer than the order " + std::to_string(order_));
     for (int i = 1; i < order_; ++i) {
       if (knots_[static_cast<std::size_t>(i)] != knots_[0])
         fail(nurbs_line_, "G6.2: the first " + std::to_string(order_) + " knots differ (knot " + std::to_string(i + 1) +
@@ -285,7 +294,8 @@ class Reader {
   // --- G5.2 ... G5.3 (LinuxCNC): no knots; the current position is the first control point.
   void start_g52(const Block& b) {
     if (incremental_) fail(b.line, "G5.2 under G91 (incremental) is not supported");
-    if (plane_ != 17) fail(b.line, "G5.2 in plane G" + std::to_string(plane_) + ": LinuxCNC reads G5.2 in the XY plane (G17) only");
+    if (plane_ != 17)
+      fail(b.line, "G5.2 in plane G" + std::to_string(plane_) + ": LinuxCNC reads G5.2 in the XY plane (G17) only");
     for (char c : {'X', 'Y', 'P', 'L'})
       if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
     if (b.find('Z')) fail(b.line, "G5.2: word '" + b.find('Z')->text + "': the spline lies in the XY plane");
@@ -317,9 +327,11 @@ class Reader {
 
   void g52_point(const Block& b) {
     for (const auto& w : b.words)
-      if (w.letter != 'X' && w.letter != 'Y' && w.letter != 'P' && w.letter != 'L' && w.letter != 'G' && w.letter != 'F')
+      if (w.letter != 'X' && w.letter != 'Y' && w.letter != 'P' && w.letter != 'L' && w.letter != 'G' &&
+          w.letter != 'F')
         fail(b.line, "G5.2: word '" + w.text + "' in a control-point block (X, Y, P only)");
-    if (points_.size() >= kMaxControlPoints) fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
+    if (points_.size() >= kMaxControlPoints)
+      fail(b.line, "more than " + std::to_string(kMaxControlPoints) + " control points");
     if (const Word* x = b.find('X')) x_ = length(x->value);
     if (const Word* y = b.find('Y')) y_ = length(y->value);
     const Word* p = b.find('P');
@@ -330,7 +342,8 @@ class Reader {
   void finish_g52(const Block& b, Toolpath& out) {
     const std::size_t count = points_.size();  // n + 1
     if (count < static_cast<std::size_t>(order_))
-      fail(b.line, "G5.3: " + std::to_string(count) + " control points, fewer than the order " + std::to_string(order_));
+      fail(b.line,
+           "G5.3: " + std::to_string(count) + " control points, fewer than the order " + std::to_string(order_));
     // Uniform clamped: 0 (order times), 1, 2, ..., n - order + 2 (order times).
     const int n = static_cast<int>(count) - 1;
     for (int i = 0; i < order_; ++i) knots_.push_back(0);

@@ -27,7 +27,8 @@ std::string output_path(const std::string& out, std::size_t index, std::size_t c
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Convert a toolpath (Fanuc G06.2, LinuxCNC G6.2 / G5.2 G-code; DXF SPLINE; curve JSON) to curve JSON files"};
+  CLI::App app{
+      "Convert a toolpath (Fanuc G06.2, LinuxCNC G6.2 / G5.2 G-code; DXF SPLINE; curve JSON) to curve JSON files"};
   std::string in, out, format_name;
   bool quiet = false;
   app.add_option("input", in, "G-code (.nc .ngc .tap .gcode .cnc), DXF (.dxf) or curve JSON (.json)")->required();

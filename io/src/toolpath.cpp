@@ -18,7 +18,8 @@ std::optional<ToolpathFormat> format_of_path(const std::string& path) {
   const auto slash = path.find_last_of("/\\");
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return std::nullopt;
   std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == "json") return ToolpathFormat::kJson;
   if (ext == "nc" || ext == "ngc" || ext == "tap" || ext == "gcode" || ext == "cnc") return ToolpathFormat::kGcode;
   if (ext == "dxf") return ToolpathFormat::kDxf;
@@ -63,7 +64,8 @@ std::string read_file_limited(const std::string& path) {
 Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> format) {
   if (!format) format = format_of_path(path);
   if (!format)
-    throw CurveFileError(path + ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
+    throw CurveFileError(path +
+                         ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
   const std::string text = read_file_limited(path);
   switch (*format) {
     case ToolpathFormat::kJson: {

@@ -74,7 +74,8 @@ TEST(CurveFile, MissingField) {
 }
 
 TEST(CurveFile, WrongTypes) {
-  expect_message(replace(kValid, R"("degree": 2)", R"("degree": "2")"), "field 'degree': value \"2\" is not an integer");
+  expect_message(replace(kValid, R"("degree": 2)", R"("degree": "2")"),
+                 "field 'degree': value \"2\" is not an integer");
   expect_message(replace(kValid, R"("degree": 2)", R"("degree": 2.5)"), "field 'degree': value 2.5");
   expect_message(replace(kValid, "[0, 0, 0, 0.5, 1, 1, 1]", "\"0 0 0\""), "field 'knots'");
   expect_message(replace(kValid, "[0, 0, 0, 0.5, 1, 1, 1]", "[0, 0, 0, \"x\", 1, 1, 1]"),

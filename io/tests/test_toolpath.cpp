@@ -41,8 +41,10 @@ std::string fanuc_program(const nurbs_io::CurveData& d, bool inch = false) {
 
 std::string error_of(const std::string& text, bool dxf = false) {
   try {
-    if (dxf) parse_dxf(text, "in.dxf");
-    else parse_gcode(text, "in.nc");
+    if (dxf)
+      parse_dxf(text, "in.dxf");
+    else
+      parse_gcode(text, "in.nc");
   } catch (const CurveFileError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.rfind(dxf ? "in.dxf:" : "in.nc:", 0), 0u) << m;
@@ -140,9 +142,11 @@ TEST(Gcode, EveryDefectIsOneLineWithFileLineAndWord) {
     EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
   };
   // A decreasing knot, with its line and word.
-  has(error_of(head + "G06.2 P3 K0 X0 Y0\nK0 X1 Y1\nK0 X2 Y0\nK-1 X3 Y1\nK1\nK1\nK1\n"), "in.nc:6: word 'K-1': knot decreases");
+  has(error_of(head + "G06.2 P3 K0 X0 Y0\nK0 X1 Y1\nK0 X2 Y0\nK-1 X3 Y1\nK1\nK1\nK1\n"),
+      "in.nc:6: word 'K-1': knot decreases");
   // The program ends before the trailing knots.
-  has(error_of(head + "G06.2 P3 K0 X0 Y0\n" + ok_tail.substr(0, 26)), "in.nc:3: G6.2: the program ends inside the NURBS block");
+  has(error_of(head + "G06.2 P3 K0 X0 Y0\n" + ok_tail.substr(0, 26)),
+      "in.nc:3: G6.2: the program ends inside the NURBS block");
   // Another motion code before the trailing knots are complete.
   has(error_of(head + "G06.2 P3 K0 X0 Y0\nK0 X1 Y1\nK0 X2 Y0\nK1 X3 Y1\nK1\nG01 X5\n"), "in.nc:8: G6.2:");
   has(error_of(head + "G06.2 P3 K0 X0 Y0\nK0 X1 Y1 R0\n"), "in.nc:4: word 'R0': weight must be > 0");
@@ -162,7 +166,8 @@ TEST(Gcode, EveryDefectIsOneLineWithFileLineAndWord) {
   has(error_of(head + "K3\n"), "in.nc:3: word 'K3': a knot outside a NURBS block");
   has(error_of(head + "G18\nG5.2 X1 Y1\nX2 Y2\nG5.3\n"), "in.nc:4: G5.2 in plane G18");
   has(error_of(head + std::string(70000, 'X') + "\n"), "in.nc:3: line longer than 65536 characters");
-  has(error_of(head + "G06.2 P3 K0 X0 Y0\nK1 X1 Y1\nK1 X2 Y0\nK1 X3 Y1\nK1\nK1\nK1\n"), "in.nc:3: G6.2: the first 3 knots differ");
+  has(error_of(head + "G06.2 P3 K0 X0 Y0\nK1 X1 Y1\nK1 X2 Y0\nK1 X3 Y1\nK1\nK1\nK1\n"),
+      "in.nc:3: G6.2: the first 3 knots differ");
 }
 
 const std::string kDxfSpline =
@@ -202,7 +207,8 @@ TEST(Dxf, EveryDefectIsOneLineWithItsPosition) {
   };
   has(error_of(replace(kDxfSpline, "40\n0.5\n", "40\n-0.5\n"), true), "in.dxf:24: knot 3 (group 40): -0.5 decreases");
   has(error_of(replace(kDxfSpline, "41\n2\n", "41\n0\n"), true), "weight 1 (group 41): 0 is not > 0");
-  has(error_of(replace(kDxfSpline, "73\n4\n", "73\n5\n"), true), "in.dxf:6: SPLINE: control-point count (group 73) 5, but 4");
+  has(error_of(replace(kDxfSpline, "73\n4\n", "73\n5\n"), true),
+      "in.dxf:6: SPLINE: control-point count (group 73) 5, but 4");
   has(error_of(replace(kDxfSpline, "72\n7\n", "72\n8\n"), true), "knot count (group 72) 8, but 7");
   has(error_of(replace(kDxfSpline, "71\n2\n", "71\n0\n"), true), "degree (group 71) 0 not between 1 and 9");
   has(error_of(replace(kDxfSpline, "10\n2\n", "10\n2x\n"), true), "control point x (group 10): '2x' is not a number");

@@ -88,7 +88,8 @@ ArcLength curve_length(const ReferenceCurve& curve) {
   for (std::size_t i = 0; i + 1 < bp.size(); ++i)
     for (int k = 0; k < kLengthPiecesPerSpan; ++k) {
       const Real a = bp[i] + (bp[i + 1] - bp[i]) * k / kLengthPiecesPerSpan;
-      const Real b = k + 1 == kLengthPiecesPerSpan ? bp[i + 1] : bp[i] + (bp[i + 1] - bp[i]) * (k + 1) / kLengthPiecesPerSpan;
+      const Real b =
+          k + 1 == kLengthPiecesPerSpan ? bp[i + 1] : bp[i] + (bp[i + 1] - bp[i]) * (k + 1) / kLengthPiecesPerSpan;
       const ArcLength piece = arc_length(curve, a, b);
       total.length += piece.length;
       total.error_estimate += piece.error_estimate;

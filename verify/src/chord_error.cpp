@@ -25,8 +25,7 @@ Point to_point(const RealVec3& v) { return Point(v.x, v.y, v.z); }
 class ChordProblem {
  public:
   ChordProblem(const ReferenceCurve& curve, const Real& a, const Real& b)
-      : curve_(curve), A_(curve.point(a)), B_(curve.point(b)),
-        segment_(to_point(A_), to_point(B_)) {
+      : curve_(curve), A_(curve.point(a)), B_(curve.point(b)), segment_(to_point(A_), to_point(B_)) {
     ab_ = {B_.x - A_.x, B_.y - A_.y, B_.z - A_.z};
     ab2_ = ab_.x * ab_.x + ab_.y * ab_.y + ab_.z * ab_.z;
   }
@@ -99,14 +98,18 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
     };
     std::vector<Node> nodes;
     const Real inset = (hi - lo) * Real("1e-20");
-    if (lo == a) nodes.push_back({a, Real(1), false});
-    else nodes.push_back({lo + inset, problem.slope(lo + inset), true});
+    if (lo == a)
+      nodes.push_back({a, Real(1), false});
+    else
+      nodes.push_back({lo + inset, problem.slope(lo + inset), true});
     for (int k = 1; k < kChordBracketSamples; ++k) {
       const Real u = lo + (hi - lo) * k / kChordBracketSamples;
       nodes.push_back({u, problem.slope(u), true});
     }
-    if (hi == b) nodes.push_back({b, Real(-1), false});
-    else nodes.push_back({hi - inset, problem.slope(hi - inset), true});
+    if (hi == b)
+      nodes.push_back({b, Real(-1), false});
+    else
+      nodes.push_back({hi - inset, problem.slope(hi - inset), true});
 
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       Node left = nodes[i], right = nodes[i + 1];
@@ -119,18 +122,24 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
       for (int halving = 0; !left.exact && halving < 100; ++halving) {
         const Real m = (left.u + right.u) / 2;
         const Real g = problem.slope(m);
-        if (g > 0) left = {m, g, true};
-        else right = {m, g, true};
+        if (g > 0)
+          left = {m, g, true};
+        else
+          right = {m, g, true};
       }
       for (int halving = 0; !right.exact && halving < 100; ++halving) {
         const Real m = (left.u + right.u) / 2;
         const Real g = problem.slope(m);
-        if (g <= 0) right = {m, g, true};
-        else left = {m, g, true};
+        if (g <= 0)
+          right = {m, g, true};
+        else
+          left = {m, g, true};
       }
       if (!left.exact || !right.exact) continue;  // a maximum closer than 2^-100 of the step to its end: distance ~0
-      if (right.g == 0) consider(right.u);
-      else polish(left.u, left.g, right.u, right.g);
+      if (right.g == 0)
+        consider(right.u);
+      else
+        polish(left.u, left.g, right.u, right.g);
     }
   }
   return best;

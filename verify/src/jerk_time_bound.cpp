@@ -182,7 +182,7 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
       // largest for the cell's lowest alpha.
       const Envelope arrive{cp[i + 1].m, -next_cells[b].first, A, J, V};
       for (std::size_t a = 0; a < cells.size(); ++a) {
-        if (!(cost[a] < next_cost[b])) continue;  // cannot improve (times are >= 0)
+        if (!(cost[a] < next_cost[b])) continue;                  // cannot improve (times are >= 0)
         const Envelope leave{cp[i].m, cells[a].second, A, J, V};  // largest for the highest alpha
         next_cost[b] = std::min(next_cost[b], cost[a] + std::max(jerk_free, segment_time(leave, arrive, D)));
       }

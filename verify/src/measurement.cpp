@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "nurbs_verify/arc_length.hpp"
-#include "nurbs_verify/chord_error.hpp"
 #include "nurbs/batched.hpp"
 #include "nurbs/feed_scan.hpp"
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/chord_error.hpp"
 
 namespace nurbs_verify {
 
@@ -63,13 +63,16 @@ std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunCon
   while (!interp->finished()) {
     if (out.size() >= kMaxPeriods)
       throw std::runtime_error(std::string(interp->name()) + " did not reach the end of the curve in " +
-                               std::to_string(kMaxPeriods) + " periods (stalled at u = " +
-                               std::to_string(static_cast<double>(interp->u())) + ")");
+                               std::to_string(kMaxPeriods) +
+                               " periods (stalled at u = " + std::to_string(static_cast<double>(interp->u())) + ")");
     const nurbs::Period<Scalar> p = interp->step();
-    out.push_back({static_cast<double>(p.u_start), static_cast<double>(p.u_end),
-                   {static_cast<double>(p.position.x), static_cast<double>(p.position.y),
-                    static_cast<double>(p.position.z)},
-                   static_cast<double>(p.feed), p.status, p.flags});
+    out.push_back(
+        {static_cast<double>(p.u_start),
+         static_cast<double>(p.u_end),
+         {static_cast<double>(p.position.x), static_cast<double>(p.position.y), static_cast<double>(p.position.z)},
+         static_cast<double>(p.feed),
+         p.status,
+         p.flags});
   }
   return out;
 }
@@ -199,7 +202,8 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     if (i >= 2) m.jerk_max_mm_s3 = std::max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
     prev_a = a;
   }
-  for (std::size_t i = 0; i < n; ++i) m.actual_feed_max_mm_s = std::max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
+  for (std::size_t i = 0; i < n; ++i)
+    m.actual_feed_max_mm_s = std::max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
   if (n) {
     m.start_feed_mm_s = run.measures[0].arc_mm / T;
     std::size_t last_full = n - 1;
@@ -211,10 +215,9 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     const nurbs::FeedLimits<double> limits{cfg.feed_mm_s, cfg.chord_tol_mm.value_or(0.0), cfg.period_s,
                                            cfg.normal_accel_mm_s2};
     const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
-    m.time_bound_s =
-        nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
-    JerkBoundInput bound{{}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s,
-                         cfg.end_feed_mm_s};
+    m.time_bound_s = nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
+    JerkBoundInput bound{
+        {}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s, cfg.end_feed_mm_s};
     for (const auto& x : samples) bound.s.push_back(x.s), bound.limit.push_back(x.limit);
     m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
   }
@@ -234,8 +237,8 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     ++m.knot_crossing_steps;
     m.knot_crossing_chord_error_max_mm = std::max(m.knot_crossing_chord_error_max_mm, run.measures[i].chord_mm);
     if (p.status == nurbs::StepStatus::kFull)
-      m.knot_crossing_feed_fluctuation_max = std::max(
-          m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
+      m.knot_crossing_feed_fluctuation_max =
+          std::max(m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
   }
   m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
   m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;

@@ -5,8 +5,7 @@
 namespace nurbs_verify {
 
 ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
-                               const std::vector<std::array<double, 3>>& points,
-                               const std::vector<double>& weights)
+                               const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights)
     : degree_(static_cast<std::size_t>(degree)) {
   knots_.reserve(knots.size());
   for (double k : knots) knots_.emplace_back(k);  // doubles convert exactly
@@ -71,9 +70,7 @@ ReferenceCurve::Homogeneous ReferenceCurve::de_boor(std::size_t k, std::size_t s
 }
 
 namespace {
-RealVec3 project(const std::array<Real, 4>& h) {
-  return {h[0] / h[3], h[1] / h[3], h[2] / h[3]};
-}
+RealVec3 project(const std::array<Real, 4>& h) { return {h[0] / h[3], h[1] / h[3], h[2] / h[3]}; }
 }  // namespace
 
 RealVec3 ReferenceCurve::point(const Real& u) const { return project(de_boor(0, span_of(u), u)); }

@@ -11,6 +11,7 @@
 
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -121,8 +122,8 @@ void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment,
   for (std::size_t k = 0; k < run.periods.size(); ++k) {
     const CorePeriod& p = run.periods[k];
     const StepMeasure& s = run.measures[k];
-    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n", k, p.u_start,
-                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm, segment);
+    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n", k, p.u_start, p.u_end,
+                  p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm, segment);
     out << line;
   }
 }
@@ -152,8 +153,8 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
   for (const auto& r : runs) width = std::max(width, std::min<std::size_t>(r.curve_name.size(), 28));
   const int w = static_cast<int>(width);
   std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", w, "curve",
-                "variant", "scalar", "feed", "T", "e_max", "chord_max", "chord_rms", "over", "fluct_max",
-                "fluct_rms", "feed_min", "duration");
+                "variant", "scalar", "feed", "T", "e_max", "chord_max", "chord_rms", "over", "fluct_max", "fluct_rms",
+                "feed_min", "duration");
   out << line;
   std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8s %8s %8s %10s %10s %7s %10s %10s %9s %9s\n", w, "", "", "",
                 "mm/s", "ms", "um", "um", "um", "steps", "", "", "mm/s", "s");
@@ -162,42 +163,13 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const RunMetrics& m = r.metrics;
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
-    std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n",
-                  w, r.curve_name.substr(0, width).c_str(), run_variant_name(r.config),
-                  scalar_name(r.config.scalar), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
-                  m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
-                  m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
+    std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n", w,
+                  r.curve_name.substr(0, width).c_str(), run_variant_name(r.config), scalar_name(r.config.scalar),
+                  r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3,
+                  m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms,
+                  m.feed_min_mm_s, m.duration_s);
     out << line;
   }
-}
-
-std::vector<std::string> motion_failures(const VerifiedRun& r) {
-  const RunMetrics& m = r.metrics;
-  const RunConfig& c = r.config;
-  std::vector<std::string> out;
-  auto check = [&](bool ok, const std::string& what, double got, double limit, const char* unit) {
-    if (ok) return;
-    char line[256];
-    std::snprintf(line, sizeof line, "%s %.6g %s (limit %.6g)", what.c_str(), got, unit, limit);
-    out.push_back(line);
-  };
-  check(m.accel_max_mm_s2 <= 1.01 * c.max_accel_mm_s2, "tangential acceleration", m.accel_max_mm_s2,
-        1.01 * c.max_accel_mm_s2, "mm/s^2");
-  check(m.jerk_max_mm_s3 <= 1.05 * c.max_jerk_mm_s3, "jerk", m.jerk_max_mm_s3, 1.05 * c.max_jerk_mm_s3, "mm/s^3");
-  if (c.chord_tol_mm)
-    check(m.chord_error_max_mm <= *c.chord_tol_mm, "chord error", m.chord_error_max_mm, *c.chord_tol_mm, "mm");
-  check(m.actual_feed_max_mm_s <= c.feed_mm_s * (1 + 1e-9), "feed", m.actual_feed_max_mm_s, c.feed_mm_s, "mm/s");
-  if (c.normal_accel_mm_s2 > 0)
-    check(m.normal_accel_max_mm_s2 <= 1.01 * c.normal_accel_mm_s2, "normal acceleration", m.normal_accel_max_mm_s2,
-          1.01 * c.normal_accel_mm_s2, "mm/s^2");
-  // A period's mean feed differs from the feed at its start by at most A T / 2.
-  const double slack = c.max_accel_mm_s2 * c.period_s;
-  check(std::abs(m.start_feed_mm_s - c.start_feed_mm_s) <= slack, "start feed", m.start_feed_mm_s, c.start_feed_mm_s,
-        "mm/s");
-  check(std::abs(m.end_feed_mm_s - c.end_feed_mm_s) <= slack, "end feed", m.end_feed_mm_s, c.end_feed_mm_s, "mm/s");
-  check(m.end_parameter_error == 0, "end parameter off u_end by", m.end_parameter_error, 0, "");
-  check(m.end_error_mm <= 1e-9, "end position off C(u_end) by", m.end_error_mm, 1e-9, "mm");
-  return out;
 }
 
 void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
@@ -207,7 +179,8 @@ void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const RunMetrics& m = r.metrics;
     const RunConfig& c = r.config;
     std::snprintf(line, sizeof line,
-                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%), jerk-limited bound %.4f s (%+.1f %%); accel max %.1f / %.6g, jerk max %.6g / "
+                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%), jerk-limited bound %.4f s (%+.1f %%); "
+                  "accel max %.1f / %.6g, jerk max %.6g / "
                   "%.6g, normal accel max %.1f%s; feeds start %.3f, end %.3f mm/s: %s\n",
                   r.curve_name.c_str(), c.feed_mm_s, m.duration_s, m.time_bound_s,
                   m.time_bound_s > 0 ? 100 * (m.duration_s / m.time_bound_s - 1) : 0.0, m.time_bound_jerk_s,
@@ -228,11 +201,11 @@ void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const RunMetrics& m = r.metrics;
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %g | %g | %s | %.4f | %.4f | %s | %.3e | %.3e | %.3f | %.3f | %zu |\n",
-                  r.curve_name.c_str(), run_variant_name(r.config), scalar_name(r.config.scalar),
-                  r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3,
-                  m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms,
-                  m.feed_min_mm_s, m.duration_s, m.steps);
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %s | %g | %g | %s | %.4f | %.4f | %s | %.3e | %.3e | %.3f | %.3f | %zu |\n",
+                  r.curve_name.c_str(), run_variant_name(r.config), scalar_name(r.config.scalar), r.config.feed_mm_s,
+                  r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3,
+                  over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s, m.steps);
     out << line;
   }
   const auto ctx = run_context();

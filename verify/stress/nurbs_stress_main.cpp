@@ -20,9 +20,10 @@
 #include "stress.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
-               "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
-               "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
+  CLI::App app{
+      "nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
+      "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
+      "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
   std::uint64_t seed = 1, count = 1000, first = 0;
   std::int64_t single = -1;
   std::vector<std::string> variant_names;
@@ -66,7 +67,8 @@ int main(int argc, char** argv) {
     } else if (auto v = nurbs::parse_variant(name)) {
       variants.push_back(*v);
     } else {
-      std::fprintf(stderr, "nurbs-stress: --variant: unknown variant '%s'\n", name.c_str());
+      std::fprintf(stderr, "nurbs-stress: --variant: unknown variant '%s' (%s, batched)\n", name.c_str(),
+                   nurbs::variant_names().c_str());
       return 2;
     }
   }

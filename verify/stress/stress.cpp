@@ -8,8 +8,11 @@
 #include <sstream>
 
 #include "nurbs/batched.hpp"
+#include "nurbs_verify/gates.hpp"
 
 namespace nurbs_stress {
+
+namespace gates = nurbs_verify::gates;
 namespace {
 
 // Portable draws from mt19937_64 (whose output the standard fixes).
@@ -80,7 +83,8 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
     std::size_t run = 1;
     while (i + run < d.knots.size() && d.knots[i + run] == d.knots[i]) ++run;
     if (run > static_cast<std::size_t>(p) && d.knots[i] != d.knots.back() && d.knots[i] != d.knots.front()) {
-      const std::size_t first = static_cast<std::size_t>(p) + 1, last = d.knots.size() - static_cast<std::size_t>(p) - 1;
+      const std::size_t first = static_cast<std::size_t>(p) + 1,
+                        last = d.knots.size() - static_cast<std::size_t>(p) - 1;
       for (std::size_t k = first; k < last; ++k)
         d.knots[k] = u0 + ulen * static_cast<double>(k - first + 1) / static_cast<double>(last - first + 1);
       planted << "knots respaced; ";
@@ -100,7 +104,8 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
     nurbs::Vec3<double> v(r.uniform(-1, 1), r.uniform(-1, 1), three_d ? r.uniform(-1, 1) : 0.0);
     return v * (size * r.uniform(0.05, 1.0));
   };
-  d.control_points.emplace_back(r.uniform(-1, 1) * size, r.uniform(-1, 1) * size, three_d ? r.uniform(-1, 1) * size : 0);
+  d.control_points.emplace_back(r.uniform(-1, 1) * size, r.uniform(-1, 1) * size,
+                                three_d ? r.uniform(-1, 1) * size : 0);
   while (static_cast<int>(d.control_points.size()) < count) {
     const nurbs::Vec3<double> last = d.control_points.back();  // a copy: push_back reallocates
     const std::size_t n = d.control_points.size();
@@ -129,8 +134,10 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   // Keep a case's run bounded: faster feed, then longer period, then a smaller curve.
   c.polygon_length_mm = polygon_length(d.control_points);
   auto estimate = [&] { return c.polygon_length_mm / (c.feed_mm_s * c.period_s); };
-  if (estimate() > kMaxEstimatedPeriods) c.feed_mm_s = std::min(1000.0, c.polygon_length_mm / (c.period_s * kMaxEstimatedPeriods));
-  if (estimate() > kMaxEstimatedPeriods) c.period_s = std::min(4e-3, c.polygon_length_mm / (c.feed_mm_s * kMaxEstimatedPeriods));
+  if (estimate() > kMaxEstimatedPeriods)
+    c.feed_mm_s = std::min(1000.0, c.polygon_length_mm / (c.period_s * kMaxEstimatedPeriods));
+  if (estimate() > kMaxEstimatedPeriods)
+    c.period_s = std::min(4e-3, c.polygon_length_mm / (c.feed_mm_s * kMaxEstimatedPeriods));
   if (estimate() > kMaxEstimatedPeriods) {
     const double shrink = kMaxEstimatedPeriods / estimate();
     for (auto& q : d.control_points) q = q * shrink;
@@ -140,7 +147,8 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   // Kept within what the case's size allows, so its motion stays within a few times
   // L / (V T) periods (only the ratios V^2 / (A L) and A^2 / (J V) shape a plan): reaching V
   // takes at most ~10 L / V, and the jerk phase at most ~10 times the acceleration phase.
-  c.max_accel = std::max(r.log_uniform(10, 1e5), 0.1 * c.feed_mm_s * c.feed_mm_s / std::max(c.polygon_length_mm, 1e-12));
+  c.max_accel =
+      std::max(r.log_uniform(10, 1e5), 0.1 * c.feed_mm_s * c.feed_mm_s / std::max(c.polygon_length_mm, 1e-12));
   c.max_jerk = std::max(r.log_uniform(1e2, 1e8), 0.1 * c.max_accel * c.max_accel / c.feed_mm_s);
   c.normal_accel = r.u01() < 0.5 ? 0.0 : r.log_uniform(10, 1e5);
   c.start_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
@@ -182,18 +190,17 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     rec.ok = false;
   };
   const double feed = c.feed_mm_s, T = c.period_s;
-  // A hard cap, so that a stall fails instead of hanging: 50 times the periods at V over a
-  // curve as long as its polygon. The feed floor (1e-3 V) is meant for cusps, not for stretches:
-  // a run that holds it over more than ~5 % of the curve hits the cap before the bound below
-  // (seed 7 case 3,032,228: chord-exact at the floor over half of a curve, for a noisy
-  // curvature sample). A planned motion (lookahead) may legitimately take longer (low A_max
-  // and J_max): its cap is its plan's periods, with the same margin.
-  const double plain_cap = 50.0 * c.polygon_length_mm / (feed * T);
-  if (planned_periods > 100 * plain_cap + 1e5) {
-    fail("plan of " + std::to_string(planned_periods) + " periods, more than 100 x 50 L / (V T) + 1e5");
+  // A hard cap, so that a stall fails instead of hanging (gates::kStallCapFactor). A planned
+  // motion (lookahead) may legitimately take longer (low A_max and J_max): its cap is its
+  // plan's periods, with the same margin.
+  const double plain_cap = gates::kStallCapFactor * c.polygon_length_mm / (feed * T);
+  if (planned_periods > gates::kPlanCapFactor * plain_cap + gates::kPlanCapSlack) {
+    fail("plan of " + std::to_string(planned_periods) + " periods, more than " + std::to_string(gates::kPlanCapFactor) +
+         " x the stall cap + " + std::to_string(gates::kPlanCapSlack));
     return rec;
   }
-  const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) + 1000;
+  const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) +
+                          static_cast<std::size_t>(gates::kStallCapSlack);
   double u_prev = curve.u_begin(), v_min = feed;
   const auto& last_point = c.curve.control_points.back();
   rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
@@ -222,7 +229,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
       return rec;
     }
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
-    if (p.feed > feed * (1 + 1e-12) || !(p.feed > 0 || (planned_periods > 0 && p.feed == 0))) {
+    if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned_periods > 0 && p.feed == 0))) {
       fail("feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n));
       return rec;
@@ -236,13 +243,14 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     fail(std::to_string(allocations() - allocs_before) + " heap allocations in " + std::to_string(n) + " periods");
   if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
   const double end_error = nurbs::norm(p.position - last_point);
-  if (!(end_error <= 1e-9)) fail("end " + std::to_string(end_error) + " mm from the last control point (limit 1e-9)");
+  if (!(end_error <= gates::kEndPositionTolMm))
+    fail("end " + std::to_string(end_error) + " mm from the last control point (limit " +
+         std::to_string(gates::kEndPositionTolMm) + ")");
   // L / (V_min T) periods if every period covered V T of a curve as long as its control
-  // polygon; x3 for the arcs eq. 10 falls short of V T near cusps and knots, plus two
-  // short periods per knot span (the step into a span planned with the previous span's
-  // |C'|) and a few.
+  // polygon, with the margins of gates::kStallBoundFactor.
   const double spans = static_cast<double>(c.curve.control_points.size()) - c.curve.degree;
-  const double bound = 3.0 * c.polygon_length_mm / (v_min * T) + 2 * spans + 8;
+  const double bound = gates::kStallBoundFactor * c.polygon_length_mm / (v_min * T) +
+                       gates::kStallBoundPerSpan * spans + gates::kStallBoundSlack;
   if (planned_periods == 0 && static_cast<double>(n) > bound)
     fail("stall: " + std::to_string(n) + " periods, above 3 L / (V_min T) + 2 spans + 8 = " + std::to_string(bound));
   return rec;
@@ -288,14 +296,16 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     const nurbs::FeedProfile<double>* plan =
         v == nurbs::Variant::kLookahead ? &static_cast<const nurbs::LookaheadInterpolator<double>&>(*interp).profile()
                                         : nullptr;
-    const RunRecord rec = check_run(c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations,
-                                    out, plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
+    const RunRecord rec = check_run(
+        c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out,
+        plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
     if (plan && rec.ok) {
       // The plan is followed period by period: no more periods than its duration allows.
-      const double allowed = std::ceil(plan->duration / c.period_s) + 2;
+      const double allowed = std::ceil(plan->duration / c.period_s) + gates::kPlanPeriodSlack;
       if (static_cast<double>(rec.periods) > allowed)
         out.push_back({"lookahead", std::to_string(rec.periods) + " periods for a plan of " +
-                                        std::to_string(plan->duration) + " s (" + std::to_string(allowed) + " allowed)"});
+                                        std::to_string(plan->duration) + " s (" + std::to_string(allowed) +
+                                        " allowed)"});
     }
     if (v == nurbs::Variant::kChordLimited && rec.ok) {
       chord_limited_u = rec.u;
@@ -306,7 +316,8 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     if (!have_twin) {
       auto interp = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, s);
       chord_limited_u.clear();
-      for (std::size_t k = 0; k < 50 * static_cast<std::size_t>(kMaxEstimatedPeriods) + 1000; ++k) {
+      for (std::size_t k = 0;
+           k < static_cast<std::size_t>(gates::kStallCapFactor * kMaxEstimatedPeriods + gates::kStallCapSlack); ++k) {
         const auto p = interp->step();
         chord_limited_u.push_back(p.u_end);
         if (p.status != nurbs::StepStatus::kFull) break;

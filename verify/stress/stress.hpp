@@ -23,7 +23,7 @@ struct StressCase {
   /// before lookahead existed): A 10-1e5 mm/s^2, J 1e2-1e8 mm/s^3, A_n none or 10-1e5,
   /// start and end feeds 0 or up to the commanded feed.
   double max_accel = 0, max_jerk = 0, normal_accel = 0, start_feed = 0, end_feed = 0;
-  std::string degeneracies;      ///< what the generator planted, for the report
+  std::string degeneracies;  ///< what the generator planted, for the report
 };
 
 /// Periods a case may plan at its commanded feed (the generator rescales to stay below).

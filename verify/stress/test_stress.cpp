@@ -168,7 +168,8 @@ TEST(Stress, CasesReplayFromSeedAndIndexAlone) {
   EXPECT_EQ(a.curve.knots, b.curve.knots);
   EXPECT_EQ(a.curve.weights, b.curve.weights);
   ASSERT_EQ(a.curve.control_points.size(), b.curve.control_points.size());
-  for (std::size_t i = 0; i < a.curve.control_points.size(); ++i) EXPECT_EQ(a.curve.control_points[i].x, b.curve.control_points[i].x);
+  for (std::size_t i = 0; i < a.curve.control_points.size(); ++i)
+    EXPECT_EQ(a.curve.control_points[i].x, b.curve.control_points[i].x);
   EXPECT_EQ(a.feed_mm_s, b.feed_mm_s);
   EXPECT_NE(a.feed_mm_s, other.feed_mm_s);
 }

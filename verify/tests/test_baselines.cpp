@@ -12,20 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "nurbs_verify/gates.hpp"
+#include "nurbs_verify/run_gates.hpp"
 #include "nurbs_verify/run_output.hpp"
 #include "test_support.hpp"
 
 namespace {
 
-/// Relative tolerance on the measured real-valued metrics. Legitimate changes of rounding
-/// (another compiler, FMA contraction, another CPU) move them by ~1e-13 relative; a
-/// change of algorithm moves them by far more than 1e-9.
-constexpr double kMetricRelTol = 1e-9;
-/// Absolute floor, mm (for metrics that are ~0, such as the chord error of a line).
-constexpr double kMetricAbsTol = 1e-12;
-/// Float runs: float rounding (24 bits) moves their metrics by ~1e-6 relative whenever the
-/// order of operations changes; a real regression moves them by more than 1e-3.
-constexpr double kFloatMetricRelTol = 1e-3;
+using namespace nurbs_verify::gates;
 
 std::vector<std::filesystem::path> baseline_files() {
   std::vector<std::filesystem::path> files;
@@ -73,19 +67,19 @@ TEST_P(Baseline, MetricsHold) {
 
     EXPECT_EQ(now["steps"], b["steps"]) << where;
     EXPECT_EQ(now["steps_over_tol"], b["steps_over_tol"]) << where;
-    for (const char* key : {"duration_s", "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm",
-                            "feed_fluctuation_max", "feed_fluctuation_rms", "feed_min_mm_s", "actual_feed_min_mm_s",
-                            "last_step_fraction"}) {
+    for (const char* key :
+         {"duration_s", "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm", "feed_fluctuation_max",
+          "feed_fluctuation_rms", "feed_min_mm_s", "actual_feed_min_mm_s", "last_step_fraction"}) {
       const double want = b[key], got = now[key];
-      const double rel = cfg.scalar == nurbs_verify::CoreScalar::kFloat ? kFloatMetricRelTol : kMetricRelTol;
-      EXPECT_NEAR(got, want, kMetricAbsTol + rel * std::abs(want)) << where << ": " << key;
+      const double rel = cfg.scalar == nurbs_verify::CoreScalar::kFloat ? kBaselineFloatRelTol : kBaselineRelTol;
+      EXPECT_NEAR(got, want, kBaselineAbsTolMm + rel * std::abs(want)) << where << ": " << key;
     }
     // lookahead: its motion and its time against the bound, pinned like the others.
     if (b.contains("motion_limits")) {
       for (const char* key : {"accel_max_mm_s2", "jerk_max_mm_s3", "normal_accel_max_mm_s2", "time_bound_s",
                               "time_bound_jerk_s", "start_feed_mm_s", "end_feed_mm_s"}) {
         const double want = b[key], got = now[key];
-        EXPECT_NEAR(got, want, kMetricAbsTol + kMetricRelTol * std::abs(want)) << where << ": " << key;
+        EXPECT_NEAR(got, want, kBaselineAbsTolMm + kBaselineRelTol * std::abs(want)) << where << ": " << key;
       }
       EXPECT_TRUE(nurbs_verify::motion_failures(run).empty()) << where;
       // No motion within the limits beats the jerk-limited bound: a run below it means the
@@ -93,8 +87,10 @@ TEST_P(Baseline, MetricsHold) {
       EXPECT_GE(now["duration_s"].get<double>(), now["time_bound_jerk_s"].get<double>()) << where;
     }
     // Rounding-level metrics: bounded, not pinned (they are ~1e-14 mm and vary with FMA).
-    EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + 1e-12) << where;
-    EXPECT_LE(now["eval_error_max_mm"].get<double>(), 10 * b["eval_error_max_mm"].get<double>() + 1e-13) << where;
+    EXPECT_LE(now["end_error_mm"].get<double>(), b["end_error_mm"].get<double>() + kBaselineEndErrorSlackMm) << where;
+    EXPECT_LE(now["eval_error_max_mm"].get<double>(),
+              kBaselineEvalErrorFactor * b["eval_error_max_mm"].get<double>() + kBaselineEvalErrorSlackMm)
+        << where;
   }
 }
 

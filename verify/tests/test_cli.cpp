@@ -13,7 +13,6 @@
 
 #include <nlohmann/json.hpp>
 
-
 namespace {
 
 struct Result {
@@ -83,13 +82,16 @@ TEST(Cli, LookaheadNeedsItsBoundsAndRefusesFeedsTheCurveCannotKeep) {
   expect_bad_input(la + "--accel 2000 --jerk 50000 --start-feed 150", "--start-feed: 150.000000 mm/s is above --feed");
   expect_bad_input(la + "--accel 2000 --jerk 50000 --end-feed -1", "--end-feed: must be a finite number >= 0");
   // 100 mm/s cannot come down to the paper curve's 27 mm/s minimum 17 mm ahead at 10 mm/s^3.
-  expect_bad_input(la + "--accel 2000 --jerk 10 --start-feed 100", "paper-table1.json: --variant lookahead: start feed 100");
+  expect_bad_input(la + "--accel 2000 --jerk 10 --start-feed 100",
+                   "paper-table1.json: --variant lookahead: start feed 100");
 }
 
 TEST(Cli, LookaheadRunHoldsEveryCheckAndReportsItsTimeAgainstTheBound) {
   const std::string json = ::testing::TempDir() + "lookahead.json";
-  const Result r = run(kPaper + "--variant lookahead --feed 100 --period 0.001 --chord-tol 0.001 --accel 2000 --jerk 50000 "
-                                "--start-feed 20 --end-feed 10 --quiet --json " + json);
+  const Result r = run(kPaper +
+                       "--variant lookahead --feed 100 --period 0.001 --chord-tol 0.001 --accel 2000 --jerk 50000 "
+                       "--start-feed 20 --end-feed 10 --quiet --json " +
+                       json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(json);
   const auto j = nlohmann::json::parse(in);
@@ -115,7 +117,8 @@ TEST(Cli, BadCurveFiles) {
   expect_bad_input("--curve /nonexistent.json --variant taylor2 --feed 30 --period 0.001",
                    "/nonexistent.json: cannot open the curve file");
   const std::string truncated = write_temp("truncated.json", R"({"name": "x", "units": "mm", "degree": 3, "kn)");
-  expect_bad_input("--curve " + truncated + " --variant taylor2 --feed 30 --period 0.001", "truncated.json: not valid JSON");
+  expect_bad_input("--curve " + truncated + " --variant taylor2 --feed 30 --period 0.001",
+                   "truncated.json: not valid JSON");
   const std::string decreasing = write_temp(
       "decreasing.json",
       R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 0.6, 0.4, 1, 1], "control_points": [[0,0],[1,0],[2,1],[3,0]]})");
@@ -127,7 +130,8 @@ TEST(Cli, BadCurveFiles) {
   expect_bad_input("--curve " + weight + " --variant taylor2 --feed 30 --period 0.001",
                    "weight.json: field 'weights', index 1, value -2");
   const std::string garbage = write_temp("garbage.json", std::string("\x7f\x45\x4c\x46\x02\x01\x00\x00", 8));
-  expect_bad_input("--curve " + garbage + " --variant taylor2 --feed 30 --period 0.001", "garbage.json: not valid JSON");
+  expect_bad_input("--curve " + garbage + " --variant taylor2 --feed 30 --period 0.001",
+                   "garbage.json: not valid JSON");
 }
 
 TEST(Cli, JsonTraceAndGates) {
@@ -137,22 +141,24 @@ TEST(Cli, JsonTraceAndGates) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("chord-limited"), std::string::npos);
   const auto doc = nlohmann::json::parse(read_file(json));
-  for (const char* key : {"curve", "variant", "feed_mm_s", "period_s", "chord_tol_mm", "steps", "duration_s",
-                          "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm", "steps_over_tol",
-                          "feed_fluctuation_max", "feed_fluctuation_rms", "feed_min_mm_s", "end_error_mm",
-                          "eval_error_max_mm", "context"})
+  for (const char* key :
+       {"curve", "variant", "feed_mm_s", "period_s", "chord_tol_mm", "steps", "duration_s", "arc_length_mm",
+        "chord_error_max_mm", "chord_error_rms_mm", "steps_over_tol", "feed_fluctuation_max", "feed_fluctuation_rms",
+        "feed_min_mm_s", "end_error_mm", "eval_error_max_mm", "context"})
     EXPECT_TRUE(doc.contains(key)) << key;
   const std::string csv = read_file(trace);
   EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n", 0), 0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), doc["steps"].get<std::size_t>() + 1);
 
   // The chord error of this run is about 1.34 um: a 1 um gate fails, a 2 um gate passes.
-  const Result tight = run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
-                                    "--max-chord-error 0.001 --quiet");
+  const Result tight = run(kPaper +
+                           "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
+                           "--max-chord-error 0.001 --quiet");
   EXPECT_EQ(tight.exit_code, 1);
   EXPECT_NE(tight.err.find("exceeds --max-chord-error"), std::string::npos) << tight.err;
-  const Result loose = run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
-                                    "--max-chord-error 0.002 --max-feed-fluctuation 0.05 --quiet");
+  const Result loose = run(kPaper +
+                           "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 "
+                           "--max-chord-error 0.002 --max-feed-fluctuation 0.05 --quiet");
   EXPECT_EQ(loose.exit_code, 0) << loose.err;
   const Result fluct = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-feed-fluctuation 1e-3 --quiet");
   EXPECT_EQ(fluct.exit_code, 1);
@@ -160,8 +166,10 @@ TEST(Cli, JsonTraceAndGates) {
 
 TEST(Cli, SeveralRunsInOneCall) {
   const std::string json = ::testing::TempDir() + "runs.json";
-  const Result r = run("--curve " + curve("circle-r10") + " --variant taylor1,taylor2 --feed 50,100 --period 0.001 "
-                       "--json " + json);
+  const Result r = run("--curve " + curve("circle-r10") +
+                       " --variant taylor1,taylor2 --feed 50,100 --period 0.001 "
+                       "--json " +
+                       json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(read_file(json));
   ASSERT_EQ(doc["runs"].size(), 4u);
@@ -176,9 +184,9 @@ TEST(Cli, BatchedLanesAreVerifiedLikeAnyRun) {
   expect_bad_input(kPaper + "--variant batched --feed 30 --period 0.001 --chord-tol 0.001 --scalar float",
                    "batched runs in double only");
   const std::string json = ::testing::TempDir() + "batched_" + std::to_string(getpid()) + ".json";
-  const Result r = run("--curve " + curve("paper-table1") + "," + curve("circle-r10") +
-                       " --variant chord-limited,batched --feed 60,200 --period 0.001 --chord-tol 0.001 --quiet --json " +
-                       json);
+  const Result r =
+      run("--curve " + curve("paper-table1") + "," + curve("circle-r10") +
+          " --variant chord-limited,batched --feed 60,200 --period 0.001 --chord-tol 0.001 --quiet --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(read_file(json));
   ASSERT_EQ(doc["runs"].size(), 8u);
@@ -212,8 +220,10 @@ std::string toolpath(const std::string& name) { return std::string(NURBS_DATA_DI
 TEST(Cli, ToolpathOfSeveralCurvesIsOnePathWithTotals) {
   const std::string json = ::testing::TempDir() + "path_" + std::to_string(getpid()) + ".json";
   const std::string trace = ::testing::TempDir() + "path_" + std::to_string(getpid()) + ".csv";
-  const Result r = run("--curve " + toolpath("two-lobes-g52.ngc") + " --variant chord-limited --feed 100 --period 0.001 "
-                       "--chord-tol 0.001 --quiet --json " + json + " --trace " + trace);
+  const Result r = run("--curve " + toolpath("two-lobes-g52.ngc") +
+                       " --variant chord-limited --feed 100 --period 0.001 "
+                       "--chord-tol 0.001 --quiet --json " +
+                       json + " --trace " + trace);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(read_file(json));
   ASSERT_EQ(doc["runs"].size(), 2u);
@@ -254,10 +264,65 @@ TEST(Cli, GcodeOfTheButterflyMeasuresAsTheButterfly) {
 
 TEST(Cli, BadToolpathsAreOneLineWithFileAndLine) {
   const std::string base = "--variant taylor2 --feed 100 --period 0.001 --curve ";
-  expect_bad_input(base + write_temp("bad.nc", "G21\nG06.2 P4 K0 X0 Y0\nK0 X1 Y1 R0\n"), "bad.nc:3: word 'R0': weight must be > 0");
+  expect_bad_input(base + write_temp("bad.nc", "G21\nG06.2 P4 K0 X0 Y0\nK0 X1 Y1 R0\n"),
+                   "bad.nc:3: word 'R0': weight must be > 0");
   expect_bad_input(base + write_temp("bad.dxf", "0\nSECTION\n2\n"), "bad.dxf:3: truncated");
   expect_bad_input(base + write_temp("bad.step", "x"), "bad.step: unknown file type");
   expect_bad_input("--format step " + base + toolpath("s-curve-g62.ngc"), "--format: unknown format 'step'");
+}
+
+}  // namespace
+
+namespace {
+
+/// A fresh folder under the test's temporary directory.
+std::string temp_folder(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + name + "_" + std::to_string(getpid());
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  return dir;
+}
+
+TEST(Cli, GeometryFilesTheJsonRecordsAreTheFilesWritten) {
+  const std::string dir = temp_folder("geometry_names");
+  const Result r = run("--curve " + toolpath("two-lobes-g52.ngc") +
+                       " --variant taylor2 --feed 100 --period 0.001 --quiet --geometry " + dir + "/geom.csv --json " +
+                       dir + "/out.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(dir + "/out.json"));
+  ASSERT_EQ(doc["runs"].size(), 2u);
+  EXPECT_EQ(doc["runs"][0]["geometry_file"], dir + "/geom-two-lobes-g52-1.csv");
+  EXPECT_EQ(doc["runs"][1]["geometry_file"], dir + "/geom-two-lobes-g52-2.csv");
+  for (const auto& run : doc["runs"])
+    EXPECT_EQ(read_file(run["geometry_file"].get<std::string>()).rfind("u,x,y,z,curvature_per_mm", 0), 0u)
+        << run["geometry_file"];
+}
+
+TEST(Cli, TwoToolpathsWithOneStemInDifferentFoldersKeepTheirOwnTraceAndTotals) {
+  const std::string dir = temp_folder("same_stem");
+  std::system(("mkdir -p '" + dir + "/a' '" + dir + "/b' && cp '" + toolpath("two-lobes-g52.ngc") + "' '" + dir +
+               "/a/part.ngc' && cp '" + toolpath("two-lobes-g52.ngc") + "' '" + dir + "/b/part.ngc'")
+                  .c_str());
+  const Result r = run("--curve " + dir + "/a/part.ngc," + dir +
+                       "/b/part.ngc --variant taylor2 --feed 100 --period 0.001 --quiet --trace " + dir +
+                       "/t.csv --json " + dir + "/out.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(dir + "/out.json"));
+  ASSERT_EQ(doc["runs"].size(), 4u);
+  ASSERT_EQ(doc["paths"].size(), 2u);
+  EXPECT_EQ(doc["paths"][0]["toolpath_file"], dir + "/a/part.ngc");
+  EXPECT_EQ(doc["paths"][1]["toolpath_file"], dir + "/b/part.ngc");
+  const std::string first = doc["paths"][0]["trace_file"], second = doc["paths"][1]["trace_file"];
+  EXPECT_NE(first, second);
+  for (const std::string& trace : {first, second}) {
+    const std::string csv = read_file(trace);
+    EXPECT_NE(csv.find(",1\n"), std::string::npos) << trace;
+    EXPECT_NE(csv.find(",2\n"), std::string::npos) << trace;
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(doc["runs"][i]["toolpath_file"], doc["paths"][i / 2]["toolpath_file"]) << i;
+    EXPECT_EQ(doc["runs"][i]["segment"], i % 2 + 1) << i;
+    EXPECT_EQ(doc["runs"][i]["trace_file"], doc["paths"][i / 2]["trace_file"]) << i;
+  }
 }
 
 }  // namespace

@@ -14,8 +14,8 @@
 
 namespace {
 
-using nurbs_verify::JerkBoundInput;
 using nurbs_verify::jerk_limited_time_bound;
+using nurbs_verify::JerkBoundInput;
 
 JerkBoundInput constant(double length, double ds, double limit) {
   JerkBoundInput in;

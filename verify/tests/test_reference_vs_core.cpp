@@ -89,11 +89,12 @@ void check_curve(const std::string& name, const nurbs::NurbsCurve<double>& curve
     worst_float = std::max(worst_float, ef);
     EXPECT_LE(ef, kFloatPositionEps * FLT_EPSILON * scale) << name << " float C(u) at u = " << u;
   }
-  std::printf("%-16s worst |C - ref|: double %.3g nm (%.2f eps*size), float %.3g nm (%.2f eps*size); "
-              "C' %.1f eps, C'' %.1f eps; span polynomials %.2f eps*size, derivatives %.1f eps\n",
-              name.c_str(), worst_double * 1e6, worst_double / (DBL_EPSILON * scale), worst_float * 1e6,
-              worst_float / (FLT_EPSILON * scale), worst_d1 / DBL_EPSILON, worst_d2 / DBL_EPSILON,
-              worst_poly / (DBL_EPSILON * scale), worst_poly_d / DBL_EPSILON);
+  std::printf(
+      "%-16s worst |C - ref|: double %.3g nm (%.2f eps*size), float %.3g nm (%.2f eps*size); "
+      "C' %.1f eps, C'' %.1f eps; span polynomials %.2f eps*size, derivatives %.1f eps\n",
+      name.c_str(), worst_double * 1e6, worst_double / (DBL_EPSILON * scale), worst_float * 1e6,
+      worst_float / (FLT_EPSILON * scale), worst_d1 / DBL_EPSILON, worst_d2 / DBL_EPSILON,
+      worst_poly / (DBL_EPSILON * scale), worst_poly_d / DBL_EPSILON);
 }
 
 TEST(ReferenceVsCore, BundledCurves) {
@@ -106,7 +107,8 @@ TEST(ReferenceVsCore, BundledCurves) {
 TEST(ReferenceVsCore, FixtureCurves) {
   check_curve("repeated_knots", fixtures::repeated_knots<double>());
   check_curve("near_cusp", fixtures::near_cusp<double>());
-  for (unsigned seed = 1; seed <= 8; ++seed) check_curve("random_" + std::to_string(seed), fixtures::random_curve<double>(seed));
+  for (unsigned seed = 1; seed <= 8; ++seed)
+    check_curve("random_" + std::to_string(seed), fixtures::random_curve<double>(seed));
 }
 
 TEST(ReferenceVsCore, ReferenceCatchesAPlantedCoreBug) {

@@ -29,8 +29,8 @@ inline constexpr int kArcMaxSteps = 48;
 /// Arc length of C over [a, b] (a <= b, a in knot span `span`), mm: 5-point
 /// Gauss-Legendre on each knot span the interval touches.
 template <class Scalar>
-Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last_span,
-                                 std::size_t span, const Scalar& a, const Scalar& b) noexcept {
+Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U,
+                                 std::size_t last_span, std::size_t span, const Scalar& a, const Scalar& b) noexcept {
   // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
   static constexpr double kNode[5] = {0.0, -0.5384693101056830910, 0.5384693101056830910, -0.9061798459386639928,
                                       0.9061798459386639928};

@@ -7,10 +7,9 @@
 //
 // The common period runs in SIMD: the feed and the update from the lane's local geometry,
 // Estrin's scheme on the lane's cached span coefficients, the quotient rule and the next local
-// geometry, written to match the scalar code operation for operation. A lane whose period needs a safeguard (degenerate speed,
-// feed floor, stationary span), crosses a knot or reaches the end of its curve is handed,
-// for that period, to a scalar BasicInterpolator holding the same state, so the two can
-// never diverge in those cases either.
+// geometry, written to match the scalar code operation for operation. A lane whose period needs a safeguard (degenerate
+// speed, feed floor, stationary span), crosses a knot or reaches the end of its curve is handed, for that period, to a
+// scalar BasicInterpolator holding the same state, so the two can never diverge in those cases either.
 
 #include <cstddef>
 #include <cstdint>
@@ -25,10 +24,10 @@ namespace nurbs {
 /// Structure-of-arrays state of every lane (padded to a multiple of B). Public for the
 /// SIMD kernel; users read results through BatchedChordLimited's accessors.
 struct BatchedLanes {
-  std::size_t count = 0;  ///< lanes, padded to a multiple of the lane width
-  std::size_t terms = 0;  ///< polynomial terms: max degree + 1 (lower degrees padded with zeros)
-  std::size_t stride = 0; ///< coefficient slots per span: terms rounded up to a power of two
-  int stride_shift = 0;   ///< log2(4 * stride): span slot to element index by a shift
+  std::size_t count = 0;   ///< lanes, padded to a multiple of the lane width
+  std::size_t terms = 0;   ///< polynomial terms: max degree + 1 (lower degrees padded with zeros)
+  std::size_t stride = 0;  ///< coefficient slots per span: terms rounded up to a power of two
+  int stride_shift = 0;    ///< log2(4 * stride): span slot to element index by a shift
   // State between periods.
   std::vector<double> u;
   std::vector<std::int64_t> span;
@@ -40,7 +39,7 @@ struct BatchedLanes {
   std::vector<double> feed, period, rho_c, min_feed, u_end, end_snap;
   std::vector<std::int64_t> knot_offset, coeff_offset;
   std::vector<std::int64_t> slot_base;  // (this lane's first span slot) - degree: slot = slot_base + span
-  std::vector<std::int64_t> rational;  // 0: all weights 1 (the scalar code then skips the quotient rule)
+  std::vector<std::int64_t> rational;   // 0: all weights 1 (the scalar code then skips the quotient rule)
   // All lanes' data, flat: knots; stationary flags per span (1.0 / 0.0, indexed like the
   // knots); span origins; coefficients (span-major, stride per span, 4 per coefficient).
   std::vector<double> knots, stationary, origins, coeffs;
@@ -66,7 +65,7 @@ void batched_step_kernel(BatchedLanes& lanes) noexcept;
 class BatchedChordLimited {
  public:
   struct Channel {
-    const NurbsCurve<double>* curve;        ///< must outlive the interpolator
+    const NurbsCurve<double>* curve;         ///< must outlive the interpolator
     InterpolationSettings<double> settings;  ///< feed, period and chord tolerance of this channel
   };
 

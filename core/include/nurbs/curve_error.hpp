@@ -14,8 +14,7 @@ class CurveError : public std::invalid_argument {
  public:
   /// field: the curve-file field ("degree", "knots", "control_points", "weights");
   /// index: the element, if the rule concerns one; value: the offending value as text.
-  CurveError(std::string field, std::optional<std::size_t> index, std::string value,
-             const std::string& rule)
+  CurveError(std::string field, std::optional<std::size_t> index, std::string value, const std::string& rule)
       : std::invalid_argument(compose(field, index, value, rule)),
         field_(std::move(field)),
         index_(index),
@@ -26,8 +25,8 @@ class CurveError : public std::invalid_argument {
   const std::string& value() const noexcept { return value_; }
 
  private:
-  static std::string compose(const std::string& field, std::optional<std::size_t> index,
-                             const std::string& value, const std::string& rule) {
+  static std::string compose(const std::string& field, std::optional<std::size_t> index, const std::string& value,
+                             const std::string& rule) {
     std::string s = "field '" + field + "'";
     if (index) s += ", index " + std::to_string(*index);
     if (!value.empty()) s += ", value " + value;

@@ -83,8 +83,8 @@ namespace detail {
 /// Appends the S-curve from v0 to v1 starting at (t, s) with zero acceleration; returns the
 /// time at its end and advances s.
 template <class Scalar>
-Scalar append_s_curve(std::vector<ProfilePhase<Scalar>>& out, Scalar t, Scalar& s, const Scalar& v0,
-                      const Scalar& v1, const MotionLimits<Scalar>& m) {
+Scalar append_s_curve(std::vector<ProfilePhase<Scalar>>& out, Scalar t, Scalar& s, const Scalar& v0, const Scalar& v1,
+                      const MotionLimits<Scalar>& m) {
   const SCurve<Scalar> c = s_curve(v0, v1, m.accel, m.jerk);
   if (!(c.duration > Scalar(0))) return t;
   const Scalar sign = v1 > v0 ? Scalar(1) : Scalar(-1);
@@ -151,12 +151,14 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
   std::vector<Scalar> limit(n);
   for (std::size_t i = 0; i < n; ++i) limit[i] = samples[i].limit;
   auto infeasible = [](const char* which, const Scalar& feed, const char* why, const Scalar& most) {
-    throw InfeasibleMotion(std::string(which) + " feed " + std::to_string(static_cast<double>(feed)) + " mm/s " +
-                           why + " (at most " + std::to_string(static_cast<double>(most)) + " mm/s)");
+    throw InfeasibleMotion(std::string(which) + " feed " + std::to_string(static_cast<double>(feed)) + " mm/s " + why +
+                           " (at most " + std::to_string(static_cast<double>(most)) + " mm/s)");
   };
   // A relative slack of 1e-12 lets a start feed equal to V_max pass the rounding of the limit.
-  if (m.start_feed > limit[0] * (1 + Scalar(1e-12))) infeasible("start", m.start_feed, "is above the feed limit at the start of the curve", limit[0]);
-  if (m.end_feed > limit[n - 1] * (1 + Scalar(1e-12))) infeasible("end", m.end_feed, "is above the feed limit at the end of the curve", limit[n - 1]);
+  if (m.start_feed > limit[0] * (1 + Scalar(1e-12)))
+    infeasible("start", m.start_feed, "is above the feed limit at the start of the curve", limit[0]);
+  if (m.end_feed > limit[n - 1] * (1 + Scalar(1e-12)))
+    infeasible("end", m.end_feed, "is above the feed limit at the end of the curve", limit[n - 1]);
   limit[0] = m.start_feed;
   limit[n - 1] = m.end_feed;
 
@@ -206,7 +208,8 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
     if (v[0] < m.start_feed * (1 - Scalar(1e-12)))
       infeasible("start", m.start_feed, "cannot come down in time to the limits ahead under A_max and J_max", v[0]);
     if (v[c - 1] < m.end_feed * (1 - Scalar(1e-12)))
-      infeasible("end", m.end_feed, "cannot be reached in time from the limits before it under A_max and J_max", v[c - 1]);
+      infeasible("end", m.end_feed, "cannot be reached in time from the limits before it under A_max and J_max",
+                 v[c - 1]);
     v[0] = m.start_feed;
     v[c - 1] = m.end_feed;
     // A minimum the scans pushed below its limit lies on a neighbour's slow-down or
@@ -234,8 +237,8 @@ FeedProfile<Scalar> plan_feed_profile(const std::vector<FeedSample<Scalar>>& sam
     for (std::size_t i = 0; i + 1 < c; ++i) {
       const std::size_t a = critical[i], b = critical[i + 1];
       const Scalar d = distance(i), va = v[i], vb = v[i + 1];
-      if (auto hit = cache.find(a); hit != cache.end() && hit->second.b == b && hit->second.va == va &&
-                                    hit->second.vb == vb) {
+      if (auto hit = cache.find(a);
+          hit != cache.end() && hit->second.b == b && hit->second.va == va && hit->second.vb == vb) {
         CachedPiece& cp = hit->second;
         for (ProfilePhase<Scalar> ph : cp.phases) {
           ph.t0 += t;

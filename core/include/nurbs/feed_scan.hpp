@@ -127,8 +127,7 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
 /// window costs the samples within one period's arc for each sample (samples bunch up where
 /// the parametrisation is slow, which made that quadratic).
 template <class Scalar>
-std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Scalar>>& samples,
-                                                 const Scalar& period) {
+std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Scalar>>& samples, const Scalar& period) {
   const std::size_t n = samples.size();
   std::vector<FeedSample<Scalar>> out = samples;
   std::vector<std::size_t> stack;
@@ -146,8 +145,10 @@ std::vector<FeedSample<Scalar>> widen_feed_limit(const std::vector<FeedSample<Sc
         while (lo < hi) {
           const std::size_t mid = (lo + hi) / 2;
           const std::size_t j = stack[mid];
-          if (samples[j].limit >= distance(i, j) / period) hi = mid;
-          else lo = mid + 1;
+          if (samples[j].limit >= distance(i, j) / period)
+            hi = mid;
+          else
+            lo = mid + 1;
         }
         Scalar best = out[i].limit;
         if (lo < stack.size()) best = std::min(best, samples[stack[lo]].limit);
@@ -206,8 +207,8 @@ std::vector<Scalar> scan_feed(const std::vector<FeedSample<Scalar>>& samples, co
 /// sampling, and tightens as the sampling gets finer. No jerk limit enters: a jerk-limited
 /// profile cannot beat it either.
 template <class Scalar>
-Scalar time_optimal_bound(const std::vector<FeedSample<Scalar>>& samples, const Scalar& accel,
-                          const Scalar& v_start, const Scalar& v_end) {
+Scalar time_optimal_bound(const std::vector<FeedSample<Scalar>>& samples, const Scalar& accel, const Scalar& v_start,
+                          const Scalar& v_end) {
   using std::sqrt;
   const std::vector<Scalar> v = scan_feed(samples, accel, v_start, v_end);
   Scalar t(0);

@@ -8,4 +8,3 @@
 #else
 #define NURBS_ALWAYS_INLINE inline
 #endif
-

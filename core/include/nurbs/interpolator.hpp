@@ -30,8 +30,8 @@ void validate_settings(const InterpolationSettings<Scalar>& s, bool needs_chord_
   using std::isfinite;
   auto check = [](const Scalar& v, const char* name, const char* unit) {
     if (!isfinite(v) || !(v > Scalar(0)))
-      throw std::invalid_argument(std::string(name) + " must be a finite number > 0 " + unit +
-                                  " (got " + std::to_string(static_cast<double>(v)) + ")");
+      throw std::invalid_argument(std::string(name) + " must be a finite number > 0 " + unit + " (got " +
+                                  std::to_string(static_cast<double>(v)) + ")");
   };
   check(s.feed, "feed", "mm/s");
   check(s.period, "period", "s");

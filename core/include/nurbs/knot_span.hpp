@@ -19,7 +19,10 @@ std::size_t find_span(const std::vector<Scalar>& U, int degree, const Scalar& u)
   std::size_t low = p, high = n + 1;  // invariant: U[low] <= u < U[high]
   while (high - low > 1) {
     const std::size_t mid = (low + high) / 2;
-    if (u < U[mid]) high = mid; else low = mid;
+    if (u < U[mid])
+      high = mid;
+    else
+      low = mid;
   }
   return low;
 }

@@ -2,7 +2,8 @@
 // What the paper's update formulas need from C'(u_k) and C''(u_k): |C'|, 1/|C'|, eq. 10's
 // second-order coefficient <C', C''> / (2 |C'|^4), |C' x C''|. They are computed where C'
 // and C'' are (in the previous period, beside its square root), so that this period's step
-// du = s / |C'| - s^2 <C', C''> / (2 |C'|^4) waits for two products, not for five. Two constructions of the same quantities:
+// du = s / |C'| - s^2 <C', C''> / (2 |C'|^4) waits for two products, not for five. Two constructions of the same
+// quantities:
 // - from the Cartesian derivatives (any evaluator: A2.3, the peers, the tests);
 // - from the homogeneous derivatives of a rational span polynomial, arranged so that the
 //   reciprocal 1/w is not on the path from u_k to u_{k+1}. Every period waits for 1/|C'|;
@@ -19,12 +20,12 @@ namespace nurbs {
 
 template <class Scalar>
 struct LocalGeometry {
-  Scalar speed2{0};     ///< |C'|^2, (mm/u)^2
-  Scalar speed{0};      ///< |C'|, mm/u
-  Scalar inv_speed{0};  ///< 1 / |C'|, 0 where |C'| = 0
-  Scalar inv_speed2{0}; ///< 1 / |C'|^2, 0 where |C'| = 0
-  Scalar second_order{0}; ///< <C', C''> / (2 |C'|^4), eq. 10's second-order coefficient, u/mm^2
-  Scalar bend{0};       ///< |C' x C''|, mm^2/u^3 (its root taken here, off the path eq. 17 waits on)
+  Scalar speed2{0};        ///< |C'|^2, (mm/u)^2
+  Scalar speed{0};         ///< |C'|, mm/u
+  Scalar inv_speed{0};     ///< 1 / |C'|, 0 where |C'| = 0
+  Scalar inv_speed2{0};    ///< 1 / |C'|^2, 0 where |C'| = 0
+  Scalar second_order{0};  ///< <C', C''> / (2 |C'|^4), eq. 10's second-order coefficient, u/mm^2
+  Scalar bend{0};          ///< |C' x C''|, mm^2/u^3 (its root taken here, off the path eq. 17 waits on)
 };
 
 /// From C', C'' (d[1], d[2]): one square root and one division, side by side.
@@ -49,8 +50,8 @@ NURBS_ALWAYS_INLINE LocalGeometry<Scalar> local_geometry(const Derivatives<2, Sc
 ///   |C'|^2 = q / w^4,  |C'| = sqrt(q) / w^2,  1/|C'|^2 = w^4 / q,  1/|C'| = sqrt(q) w^2 / q,
 ///   <C', C''> = <N1, N2> / w^5,  |C' x C''| = |(N1 x N2) / w^5|.
 template <class Scalar>
-NURBS_ALWAYS_INLINE LocalGeometry<Scalar> local_geometry_homogeneous(const Scalar& w, const Scalar& r, const Vec3<Scalar>& n1,
-                                                 const Vec3<Scalar>& n2) {
+NURBS_ALWAYS_INLINE LocalGeometry<Scalar> local_geometry_homogeneous(const Scalar& w, const Scalar& r,
+                                                                     const Vec3<Scalar>& n1, const Vec3<Scalar>& n2) {
   using std::sqrt;
   LocalGeometry<Scalar> g;
   const Scalar q = dot(n1, n1);

@@ -48,9 +48,11 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     Scalar length(0);
     const auto& U = curve.knots();
     for (std::size_t span = curve.degree(); span <= curve.n(); ++span)
-      if (U[span + 1] > U[span]) length += arc_length_gauss_legendre(polynomials_, U, curve.n(), span, U[span], U[span + 1]);
+      if (U[span + 1] > U[span])
+        length += arc_length_gauss_legendre(polynomials_, U, curve.n(), span, U[span], U[span + 1]);
     using std::max;
-    const Scalar spacing = max(s.feed * s.period / Scalar(kLookaheadSamplesPerPeriod), length / Scalar(kLookaheadMaxSamples));
+    const Scalar spacing =
+        max(s.feed * s.period / Scalar(kLookaheadSamplesPerPeriod), length / Scalar(kLookaheadMaxSamples));
     samples_ = sample_feed_limit(curve, limits, spacing);
     // A curve of no length (every span stationary) has nothing to plan: one period ends it.
     if (samples_.size() >= 2)

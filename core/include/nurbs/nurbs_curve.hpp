@@ -32,15 +32,12 @@ class NurbsCurve {
   /// points: n+1 control points in mm (2-D curves have z = 0); weights: n+1 values > 0, or
   /// empty for all 1. Throws CurveError naming the field, index and value of the first
   /// broken rule.
-  NurbsCurve(int degree, std::vector<Scalar> knots, std::vector<Vec3<Scalar>> points,
-             std::vector<Scalar> weights = {})
-      : degree_(degree), knots_(std::move(knots)), points_(std::move(points)),
-        weights_(std::move(weights)) {
+  NurbsCurve(int degree, std::vector<Scalar> knots, std::vector<Vec3<Scalar>> points, std::vector<Scalar> weights = {})
+      : degree_(degree), knots_(std::move(knots)), points_(std::move(points)), weights_(std::move(weights)) {
     if (weights_.empty()) weights_.assign(points_.size(), Scalar(1));
     validate();
     weighted_.reserve(points_.size());
-    for (std::size_t i = 0; i < points_.size(); ++i)
-      weighted_.push_back({points_[i] * weights_[i], weights_[i]});
+    for (std::size_t i = 0; i < points_.size(); ++i) weighted_.push_back({points_[i] * weights_[i], weights_[i]});
   }
 
   /// The same curve in another scalar type (each value converted once; validated again,
@@ -96,14 +93,13 @@ class NurbsCurve {
                        "degree must be between 1 and " + std::to_string(kMaxDegree));
     const auto p = static_cast<std::size_t>(degree_);
     if (points_.size() < p + 1)
-      throw CurveError("control_points", std::nullopt, std::to_string(points_.size()) + " points",
-                       "a degree-" + std::to_string(p) + " curve needs at least " +
-                           std::to_string(p + 1) + " control points");
+      throw CurveError(
+          "control_points", std::nullopt, std::to_string(points_.size()) + " points",
+          "a degree-" + std::to_string(p) + " curve needs at least " + std::to_string(p + 1) + " control points");
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const auto& c = points_[i];
       if (!isfinite(c.x) || !isfinite(c.y) || !isfinite(c.z))
-        throw CurveError("control_points", i,
-                         "[" + text(c.x) + ", " + text(c.y) + ", " + text(c.z) + "]",
+        throw CurveError("control_points", i, "[" + text(c.x) + ", " + text(c.y) + ", " + text(c.z) + "]",
                          "coordinates must be finite");
     }
     if (weights_.size() != points_.size())
@@ -134,8 +130,7 @@ class NurbsCurve {
                              " knots must be equal (clamped end; last knot is " + text(knots_[m]) + ")");
     }
     if (!(knots_[p] < knots_[m - p]))
-      throw CurveError("knots", p, text(knots_[p]),
-                       "empty parameter domain: first and last knots are equal");
+      throw CurveError("knots", p, text(knots_[p]), "empty parameter domain: first and last knots are equal");
     // Clamped means multiplicity exactly p+1 at each end: one more makes a basis function
     // vanish identically (its control point would have no effect).
     if (knots_[p + 1] == knots_[p])
@@ -150,9 +145,9 @@ class NurbsCurve {
       while (j + 1 < m - p && knots_[j + 1] == knots_[i]) ++j;
       const std::size_t mult = j - i + 1;
       if (mult > p)
-        throw CurveError("knots", i, text(knots_[i]),
-                         "interior knot multiplicity " + std::to_string(mult) +
-                             " exceeds the degree " + std::to_string(p));
+        throw CurveError(
+            "knots", i, text(knots_[i]),
+            "interior knot multiplicity " + std::to_string(mult) + " exceeds the degree " + std::to_string(p));
       i = j + 1;
     }
   }

@@ -86,8 +86,10 @@ class SpanPolynomials {
   /// C, C', C'' at u in knot span `span` (from find_span), mm, mm/u, mm/u^2.
   Derivatives<2, Scalar> derivatives(const Scalar& u, std::size_t span) const noexcept {
     SpanPoint<Scalar> out;
-    if (rational_) by_degree<true, false>(u, span, out);
-    else by_degree<false, false>(u, span, out);
+    if (rational_)
+      by_degree<true, false>(u, span, out);
+    else
+      by_degree<false, false>(u, span, out);
     return out.d;
   }
 
@@ -95,8 +97,10 @@ class SpanPolynomials {
   /// derivatives on a rational curve (local_geometry_homogeneous: the next u does not wait
   /// for 1/w), written in place. What the period step calls.
   void point(const Scalar& u, std::size_t span, SpanPoint<Scalar>& out) const noexcept {
-    if (rational_) by_degree<true, true>(u, span, out);
-    else by_degree<false, true>(u, span, out);
+    if (rational_)
+      by_degree<true, true>(u, span, out);
+    else
+      by_degree<false, true>(u, span, out);
   }
 
   /// |C'(u)| alone, mm/u, for quadrature: the same operations as derivatives() for C',
@@ -135,8 +139,10 @@ class SpanPolynomials {
   /// code for a compile-time degree P, the loop for the runtime degree (P = 0).
   template <int P, int Order>
   NURBS_ALWAYS_INLINE Scalar polynomial(Terms& c, const Scalar& t) const noexcept {
-    if constexpr (P > 0) return estrin<P + 1 - Order>(c, t);
-    else return estrin(c, degree_ + 1 - Order, t);
+    if constexpr (P > 0)
+      return estrin<P + 1 - Order>(c, t);
+    else
+      return estrin(c, degree_ + 1 - Order, t);
   }
 
   /// Component c of the span's Taylor coefficients a_k (the polynomial) and of those of its

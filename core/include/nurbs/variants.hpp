@@ -58,10 +58,8 @@ struct ChordLimitedRule : RuleOptions {
   static constexpr const char* kName = "chord-limited";
   static constexpr bool kNeedsChordTolerance = true;
   explicit ChordLimitedRule(const InterpolationSettings<Scalar>& s)
-      : rho_c(critical_radius(s.feed, s.period, s.chord_tolerance)),
-        min_feed(s.feed * Scalar(kMinFeedFraction)) {}
-  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s,
-              std::uint32_t& flags) const {
+      : rho_c(critical_radius(s.feed, s.period, s.chord_tolerance)), min_feed(s.feed * Scalar(kMinFeedFraction)) {}
+  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s, std::uint32_t& flags) const {
     const Scalar v = chord_limited_feed(g, s.feed, rho_c);
     if (v >= min_feed) return v;
     flags |= kFlagFeedFloor;
@@ -131,9 +129,12 @@ enum class Variant { kTaylor1, kTaylor2, kChordLimited, kTaylor2Accel, kPredicto
 /// Every variant the commanded feed, period and chord tolerance alone define, in the order
 /// tables list them (`--variant all`). lookahead also needs the motion bounds
 /// (InterpolationSettings::max_accel, max_jerk) and is named on its own.
-inline constexpr std::array<Variant, 6> kAllVariants = {Variant::kTaylor1,      Variant::kTaylor2,
-                                                        Variant::kChordLimited, Variant::kTaylor2Accel,
-                                                        Variant::kPredictorCorrector, Variant::kChordExact};
+inline constexpr std::array<Variant, 6> kAllVariants = {Variant::kTaylor1,
+                                                        Variant::kTaylor2,
+                                                        Variant::kChordLimited,
+                                                        Variant::kTaylor2Accel,
+                                                        Variant::kPredictorCorrector,
+                                                        Variant::kChordExact};
 
 constexpr const char* variant_name(Variant v) noexcept {
   switch (v) {
@@ -156,6 +157,14 @@ constexpr bool variant_needs_chord_tolerance(Variant v) noexcept {
 /// True for the variants that plan the feed under acceleration and jerk bounds.
 constexpr bool variant_needs_motion_limits(Variant v) noexcept { return v == Variant::kLookahead; }
 
+/// Every variant's command-line name, kAllVariants' order then lookahead, separated by ", "
+/// (for help texts and error messages).
+inline std::string variant_names() {
+  std::string out;
+  for (Variant v : kAllVariants) out += std::string(variant_name(v)) + ", ";
+  return out + variant_name(Variant::kLookahead);
+}
+
 /// The variant called `name` on command lines, or nothing.
 inline std::optional<Variant> parse_variant(std::string_view name) noexcept {
   for (Variant v : kAllVariants)
@@ -171,14 +180,11 @@ std::unique_ptr<Interpolator<Scalar>> make_interpolator(Variant v, const NurbsCu
   switch (v) {
     case Variant::kTaylor1: return std::make_unique<BasicInterpolator<Scalar, Taylor1Rule<Scalar>>>(curve, s);
     case Variant::kTaylor2: return std::make_unique<BasicInterpolator<Scalar, Taylor2Rule<Scalar>>>(curve, s);
-    case Variant::kChordLimited:
-      return std::make_unique<BasicInterpolator<Scalar, ChordLimitedRule<Scalar>>>(curve, s);
-    case Variant::kTaylor2Accel:
-      return std::make_unique<BasicInterpolator<Scalar, Taylor2AccelRule<Scalar>>>(curve, s);
+    case Variant::kChordLimited: return std::make_unique<BasicInterpolator<Scalar, ChordLimitedRule<Scalar>>>(curve, s);
+    case Variant::kTaylor2Accel: return std::make_unique<BasicInterpolator<Scalar, Taylor2AccelRule<Scalar>>>(curve, s);
     case Variant::kPredictorCorrector:
       return std::make_unique<BasicInterpolator<Scalar, PredictorCorrectorRule<Scalar>>>(curve, s);
-    case Variant::kChordExact:
-      return std::make_unique<BasicInterpolator<Scalar, ChordExactRule<Scalar>>>(curve, s);
+    case Variant::kChordExact: return std::make_unique<BasicInterpolator<Scalar, ChordExactRule<Scalar>>>(curve, s);
     case Variant::kLookahead: return std::make_unique<LookaheadInterpolator<Scalar>>(curve, s);
   }
   throw std::invalid_argument("unknown interpolator variant");

@@ -36,8 +36,8 @@ class ReferenceCurve {
  public:
   /// Built from a curve file's numbers (degree, knots, control points in mm, weights);
   /// the data must already be valid (the loader checked them), this class only evaluates.
-  ReferenceCurve(int degree, const std::vector<double>& knots,
-                 const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights);
+  ReferenceCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
+                 const std::vector<double>& weights);
 
   /// C(u) by de Boor on the homogeneous control points.
   RealVec3 point(const Real& u) const;

@@ -32,13 +32,13 @@ namespace nurbs_verify {
 inline constexpr int kJerkBoundAccelCells = 128;
 
 struct JerkBoundInput {
-  std::vector<double> s;      ///< arc length of each sample, mm (strictly increasing, from 0)
-  std::vector<double> limit;  ///< feed limit at each sample, mm/s (>= 0)
-  double max_feed = 0;        ///< V_max, mm/s
-  double accel = 0;           ///< A_max, mm/s^2
-  double jerk = 0;            ///< J_max, mm/s^3
-  double start_feed = 0;      ///< mm/s (the machine is at rest before a start at 0)
-  double end_feed = 0;        ///< mm/s
+  std::vector<double> s;                   ///< arc length of each sample, mm (strictly increasing, from 0)
+  std::vector<double> limit;               ///< feed limit at each sample, mm/s (>= 0)
+  double max_feed = 0;                     ///< V_max, mm/s
+  double accel = 0;                        ///< A_max, mm/s^2
+  double jerk = 0;                         ///< J_max, mm/s^3
+  double start_feed = 0;                   ///< mm/s (the machine is at rest before a start at 0)
+  double end_feed = 0;                     ///< mm/s
   int accel_cells = kJerkBoundAccelCells;  ///< cells of [-A, A] per checkpoint (>= 1)
 };
 

@@ -59,20 +59,20 @@ struct StepMeasure {
 };
 
 struct RunMetrics {
-  std::size_t steps = 0;  ///< periods, the partial last one included
-  double duration_s = 0;  ///< steps * T (a controller spends whole periods)
+  std::size_t steps = 0;     ///< periods, the partial last one included
+  double duration_s = 0;     ///< steps * T (a controller spends whole periods)
   double arc_length_mm = 0;  ///< reference length of the whole curve
   double chord_error_max_mm = 0, chord_error_rms_mm = 0;
-  std::optional<std::size_t> steps_over_tol;  ///< chord error > e_max; none without e_max
+  std::optional<std::size_t> steps_over_tol;                  ///< chord error > e_max; none without e_max
   double feed_fluctuation_max = 0, feed_fluctuation_rms = 0;  ///< |arc/(V_k T) - 1|, full steps
-  double feed_min_mm_s = 0;         ///< lowest planned V_k over full steps
-  double actual_feed_min_mm_s = 0;  ///< lowest arc / T over full steps
-  double end_error_mm = 0;          ///< |last commanded position - reference C(u_end)|
-  double end_parameter_error = 0;   ///< |last u - u_end|
+  double feed_min_mm_s = 0;                                   ///< lowest planned V_k over full steps
+  double actual_feed_min_mm_s = 0;                            ///< lowest arc / T over full steps
+  double end_error_mm = 0;                                    ///< |last commanded position - reference C(u_end)|
+  double end_parameter_error = 0;                             ///< |last u - u_end|
   double eval_error_max_mm = 0;
-  double chord_estimate_max_mm = 0;  ///< largest eq. 14 estimate over the steps
-  double last_step_fraction = 0;    ///< arc of the last (partial) period / (V_k T)
-  std::size_t safeguarded_steps = 0;  ///< periods with a StepFlag set (degenerate points)
+  double chord_estimate_max_mm = 0;    ///< largest eq. 14 estimate over the steps
+  double last_step_fraction = 0;       ///< arc of the last (partial) period / (V_k T)
+  std::size_t safeguarded_steps = 0;   ///< periods with a StepFlag set (degenerate points)
   double arc_quadrature_error_mm = 0;  ///< the quadrature's own error estimate, summed
   // Kinematics from the reference arc lengths of successive periods (v_k = arc_k / T):
   double accel_max_mm_s2 = 0;         ///< max |v_{k+1} - v_k| / T over full periods
@@ -132,8 +132,8 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
                            std::vector<CorePeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
 /// Runs and measures. threads = 0 uses every hardware thread.
-VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
-                       const RunConfig& config, unsigned threads = 0, const Progress& progress = {});
+VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
+                       unsigned threads = 0, const Progress& progress = {});
 
 /// Measures one step against the reference.
 StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period, double period_s);

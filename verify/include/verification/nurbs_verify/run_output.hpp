@@ -35,12 +35,6 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs);
 /// time-optimal bound, one line each (nothing when no run is a lookahead run).
 void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs);
 
-/// What a lookahead run broke of issue #10's checks, one line each (empty: all hold):
-/// tangential acceleration <= 1.01 A_max, jerk <= 1.05 J_max, chord error <= e_max, feed
-/// (arc / T) <= V_max, normal acceleration <= 1.01 A_n,max (when given), first and last full
-/// period at the start and end feeds (within one period of A_max), the end exactly at u_end.
-std::vector<std::string> motion_failures(const VerifiedRun& run);
-
 /// The same table in Markdown (um for chord errors), with the run context beneath.
 void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs);
 

@@ -1,0 +1,63 @@
+#pragma once
+// Every pass/fail rule of the suite in one place: the gates of nurbs-verify, the invariants
+// of nurbs-stress and the tolerances of the baseline tests, each a named constant with its
+// unit and the reason for its value. The README's "Numerical guarantees" table lists the
+// same names.
+
+#include <cstddef>
+
+namespace nurbs_verify::gates {
+
+// --- nurbs-verify: a lookahead run against the limits it was planned under -------------
+
+/// Measured tangential acceleration <= this x A_max (dimensionless): the finite difference
+/// of two period arcs sees the S-curve's acceleration averaged over a period, ~0.5 % off.
+inline constexpr double kAccelLimitFactor = 1.01;
+/// Measured jerk <= this x J_max (dimensionless): a second difference of period arcs, noisier.
+inline constexpr double kJerkLimitFactor = 1.05;
+/// Measured normal acceleration <= this x A_n,max (dimensionless): rho is taken at u_k only.
+inline constexpr double kNormalAccelLimitFactor = 1.01;
+/// Measured feed (arc / T) <= (1 + this) x V_max (dimensionless): rounding of the arc only.
+inline constexpr double kFeedLimitRelTol = 1e-9;
+/// The last commanded position within this of C(u_end), mm: the end is evaluated exactly.
+inline constexpr double kEndPositionTolMm = 1e-9;
+
+// --- nurbs-stress: the invariants every period of a random case keeps -------------------
+
+/// A planned feed may exceed the commanded one by this (dimensionless): rounding of V_c.
+inline constexpr double kStressFeedRelTol = 1e-12;
+/// Hard cap on periods, so a stall fails instead of hanging: kStallCapFactor L / (V T) +
+/// kStallCapSlack, L the control polygon's length (>= the curve's). A run that holds the
+/// feed floor over more than ~5 % of the curve meets it.
+inline constexpr double kStallCapFactor = 50;
+inline constexpr double kStallCapSlack = 1000;
+/// A lookahead plan longer than kPlanCapFactor x that cap + kPlanCapSlack periods is refused.
+inline constexpr double kPlanCapFactor = 100;
+inline constexpr double kPlanCapSlack = 1e5;
+/// Stall bound on a finished run: kStallBoundFactor L / (V_min T) + kStallBoundPerSpan
+/// periods per knot span + kStallBoundSlack. x3 for the arcs eq. 10 falls short of V T near
+/// cusps and knots; two short periods per span (a step into a span planned with the
+/// previous span's |C'|).
+inline constexpr double kStallBoundFactor = 3;
+inline constexpr double kStallBoundPerSpan = 2;
+inline constexpr double kStallBoundSlack = 8;
+/// lookahead follows its plan: at most ceil(duration / T) + this periods.
+inline constexpr double kPlanPeriodSlack = 2;
+
+// --- Baseline tests: a stored run measured again --------------------------------------
+
+/// Relative tolerance on the measured metrics (dimensionless): legitimate changes of
+/// rounding (compiler, FMA, CPU) move them ~1e-13; a change of algorithm far more.
+inline constexpr double kBaselineRelTol = 1e-9;
+/// Absolute floor of that comparison, mm (metrics that are ~0, a line's chord error).
+inline constexpr double kBaselineAbsTolMm = 1e-12;
+/// float runs (dimensionless): 24-bit rounding moves metrics ~1e-6 when the order of
+/// operations changes; a real regression moves them by more than this.
+inline constexpr double kBaselineFloatRelTol = 1e-3;
+/// Rounding-level metrics are bounded, not pinned: end error <= stored + this, mm.
+inline constexpr double kBaselineEndErrorSlackMm = 1e-12;
+/// Evaluation error <= kBaselineEvalErrorFactor x stored + kBaselineEvalErrorSlackMm.
+inline constexpr double kBaselineEvalErrorFactor = 10;
+inline constexpr double kBaselineEvalErrorSlackMm = 1e-13;
+
+}  // namespace nurbs_verify::gates

@@ -1,0 +1,39 @@
+#pragma once
+// The one place that names nurbs-verify's per-run and per-curve output files: the same
+// function names a file when it is written and when the JSON records it.
+//   --trace BASE      one run: BASE. Several: BASE-<key>-<variant>-f<feed>-T<period>-<scalar>.ext,
+//                     where <key> is the curve's name, or the toolpath file's stem for the
+//                     runs of a file of several segments (one trace for all of them).
+//   --geometry BASE   one curve: BASE. Several: BASE-<curve key>.ext.
+// Keys are unique within a plan (a repeated name gets -2, -3, ...) and safe as file-name
+// parts (no '/', no control characters, never "." or "..").
+
+#include <string>
+#include <vector>
+
+#include "nurbs_verify/run_plan.hpp"
+
+namespace nurbs_verify {
+
+/// `name` as a file-name part: '/', '\\' and control characters become '_', and "", "."
+/// or ".." becomes "_".
+std::string file_name_part(const std::string& name);
+
+class OutputNames {
+ public:
+  /// Empty bases write no trace or geometry.
+  OutputNames(const RunPlan& plan, std::string trace_base, std::string geometry_base);
+
+  /// The trace file of a run ("" without --trace).
+  std::string trace(const PlannedRun& run) const;
+  /// The geometry file of a curve ("" without --geometry).
+  std::string geometry(const RunPlace& place) const;
+
+ private:
+  const RunPlan* plan_;
+  std::string trace_base_, geometry_base_;
+  std::vector<std::string> file_keys_;                ///< per file: its trace key (several segments)
+  std::vector<std::vector<std::string>> curve_keys_;  ///< per file, per segment
+};
+
+}  // namespace nurbs_verify

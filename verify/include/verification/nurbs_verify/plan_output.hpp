@@ -1,0 +1,35 @@
+#pragma once
+// What a plan's runs write: the results JSON (each run with the files written beside it,
+// totals per toolpath of several segments), the traces and the geometry CSVs, under the
+// names OutputNames gives.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nurbs_verify/output_files.hpp"
+#include "nurbs_verify/run_plan.hpp"
+
+namespace nurbs_verify {
+
+/// An output that could not be written (exit 2): names the option and the file.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// One run: its object; several: {"runs": [...], "paths": [...]}; always with "context".
+nlohmann::json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names);
+
+/// Writes every run's trace; the runs of one toolpath under one configuration share a
+/// file, told apart by the segment column. Throws OutputError.
+void write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names);
+
+/// Writes every curve's geometry CSV (write_geometry). Throws OutputError.
+void write_geometries(const RunPlan& plan, const OutputNames& names, int samples);
+
+/// Writes `text` to `path`; Throws OutputError naming `option` if it cannot.
+void write_text(const std::string& path, const std::string& text, const char* option);
+
+}  // namespace nurbs_verify

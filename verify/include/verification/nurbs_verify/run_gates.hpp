@@ -1,0 +1,33 @@
+#pragma once
+// Whether a measured run passes: the gates a user sets on the command line (--max-*) and
+// the limits a lookahead run was planned under. The tolerances are nurbs_verify::gates.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nurbs_verify/measurement.hpp"
+
+namespace nurbs_verify {
+
+/// The gates of one nurbs-verify call; an empty one is not checked.
+struct GateLimits {
+  std::optional<double> max_chord_error_mm;    ///< --max-chord-error, mm
+  std::optional<double> max_feed_fluctuation;  ///< --max-feed-fluctuation, dimensionless
+};
+
+/// What a lookahead run broke of its planned limits, one line each (empty: all hold):
+/// tangential acceleration <= kAccelLimitFactor A_max, jerk <= kJerkLimitFactor J_max,
+/// chord error <= e_max, feed (arc / T) <= V_max, normal acceleration <=
+/// kNormalAccelLimitFactor A_n,max (when given), first and last full period at the start
+/// and end feeds (within A_max T), the end exactly at u_end and within kEndPositionTolMm of
+/// C(u_end).
+std::vector<std::string> motion_failures(const VerifiedRun& run);
+
+/// Every failure of a run, one line each: the user's gates, then (lookahead) its limits.
+std::vector<std::string> run_failures(const VerifiedRun& run, const GateLimits& limits);
+
+/// "paper-table1 chord-limited double at 100 mm/s": a run as failure lines name it.
+std::string describe_run(const VerifiedRun& run);
+
+}  // namespace nurbs_verify

@@ -1,0 +1,131 @@
+#include "nurbs_verify/plan_output.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <tuple>
+
+#include "nurbs_verify/run_output.hpp"
+
+namespace nurbs_verify {
+namespace {
+
+using nlohmann::json;
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optional_json(const std::optional<std::size_t>& v) { return v ? json(*v) : json(nullptr); }
+
+/// A run's metrics and, so nurbs-report finds them from the JSON alone, its files.
+json run_json(const RunPlan& plan, const PlannedRun& r, const OutputNames& names) {
+  json j = run_to_json(r.run);
+  const PlannedFile& file = plan.files[r.place.file];
+  if (file.segments.size() > 1) {
+    j["toolpath_file"] = file.path;
+    j["segment"] = r.place.segment + 1;
+    j["segments"] = file.segments.size();
+  }
+  if (const std::string trace = names.trace(r); !trace.empty()) j["trace_file"] = trace;
+  if (const std::string geometry = names.geometry(r.place); !geometry.empty()) j["geometry_file"] = geometry;
+  return j;
+}
+
+/// Totals over the segments of one toolpath file under one configuration.
+struct PathTotals {
+  json doc;
+  double chord_sq_sum = 0;  ///< sum of steps x rms^2
+
+  PathTotals(const PlannedFile& file, const RunConfig& c, const RunMetrics& m) {
+    doc = {{"toolpath_file", file.path},
+           {"variant", run_variant_name(c)},
+           {"scalar", scalar_name(c.scalar)},
+           {"feed_mm_s", c.feed_mm_s},
+           {"period_s", c.period_s},
+           {"chord_tol_mm", optional_json(c.chord_tol_mm)},
+           {"segments", 0},
+           {"steps", 0},
+           {"duration_s", 0.0},
+           {"arc_length_mm", 0.0},
+           {"chord_error_max_mm", 0.0},
+           {"feed_fluctuation_max", 0.0},
+           {"steps_over_tol", m.steps_over_tol ? json(0) : json(nullptr)}};
+  }
+
+  void add(const RunMetrics& m) {
+    doc["segments"] = doc["segments"].get<std::size_t>() + 1;
+    doc["steps"] = doc["steps"].get<std::size_t>() + m.steps;
+    doc["duration_s"] = doc["duration_s"].get<double>() + m.duration_s;
+    doc["arc_length_mm"] = doc["arc_length_mm"].get<double>() + m.arc_length_mm;
+    doc["chord_error_max_mm"] = std::max(doc["chord_error_max_mm"].get<double>(), m.chord_error_max_mm);
+    doc["feed_fluctuation_max"] = std::max(doc["feed_fluctuation_max"].get<double>(), m.feed_fluctuation_max);
+    if (m.steps_over_tol) doc["steps_over_tol"] = doc["steps_over_tol"].get<std::size_t>() + *m.steps_over_tol;
+    chord_sq_sum += static_cast<double>(m.steps) * m.chord_error_rms_mm * m.chord_error_rms_mm;
+    doc["chord_error_rms_mm"] = std::sqrt(chord_sq_sum / doc["steps"].get<double>());
+  }
+};
+
+/// The totals of every toolpath of several segments, in file order.
+json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names) {
+  using Key = std::tuple<std::size_t, std::string, double, double, int>;
+  std::map<Key, std::size_t> index;
+  std::vector<PathTotals> totals;
+  for (const auto& r : runs) {
+    const PlannedFile& file = plan.files[r.place.file];
+    if (file.segments.size() < 2) continue;
+    const RunConfig& c = r.run.config;
+    const Key key{r.place.file, run_variant_name(c), c.feed_mm_s, c.period_s, static_cast<int>(c.scalar)};
+    auto [it, fresh] = index.try_emplace(key, totals.size());
+    if (fresh) totals.emplace_back(file, c, r.run.metrics);
+    totals[it->second].add(r.run.metrics);
+    if (const std::string trace = names.trace(r); !trace.empty()) totals[it->second].doc["trace_file"] = trace;
+  }
+  json out = json::array();
+  for (auto& t : totals) out.push_back(std::move(t.doc));
+  return out;
+}
+
+std::ofstream open_output(const std::string& path) { return std::ofstream(path, std::ios::binary); }
+
+}  // namespace
+
+json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names) {
+  json doc;
+  if (runs.size() == 1) {
+    doc = run_json(plan, runs.front(), names);
+  } else {
+    doc["runs"] = json::array();
+    for (const auto& r : runs) doc["runs"].push_back(run_json(plan, r, names));
+  }
+  if (json paths = path_totals(plan, runs, names); !paths.empty()) doc["paths"] = std::move(paths);
+  doc["context"] = run_context();
+  return doc;
+}
+
+void write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names) {
+  std::map<std::string, std::ofstream> open;
+  for (const auto& r : runs) {
+    const std::string path = names.trace(r);
+    auto [it, fresh] = open.try_emplace(path);
+    if (fresh) it->second = open_output(path);
+    write_trace(it->second, r.run, r.place.segment + 1, fresh);
+    if (!it->second) throw OutputError("--trace: cannot write '" + path + "'");
+  }
+}
+
+void write_geometries(const RunPlan& plan, const OutputNames& names, int samples) {
+  for (std::size_t f = 0; f < plan.files.size(); ++f)
+    for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s) {
+      const std::string path = names.geometry({f, s});
+      std::ofstream out = open_output(path);
+      write_geometry(out, make_reference(plan.files[f].segments[s].data), samples);
+      if (!out) throw OutputError("--geometry: cannot write '" + path + "'");
+    }
+}
+
+void write_text(const std::string& path, const std::string& text, const char* option) {
+  std::ofstream out = open_output(path);
+  out << text;
+  out.close();
+  if (!out) throw OutputError(std::string(option) + ": cannot write '" + path + "'");
+}
+
+}  // namespace nurbs_verify

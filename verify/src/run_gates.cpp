@@ -1,0 +1,78 @@
+#include "nurbs_verify/run_gates.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "nurbs_verify/gates.hpp"
+
+namespace nurbs_verify {
+namespace {
+
+/// Appends "what got unit (limit L)" to out unless ok.
+void check(std::vector<std::string>& out, bool ok, const std::string& what, double got, double limit,
+           const char* unit) {
+  if (ok) return;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %.6g %s (limit %.6g)", what.c_str(), got, unit, limit);
+  out.push_back(line);
+}
+
+bool is_lookahead(const RunConfig& c) { return c.variant == nurbs::Variant::kLookahead && !c.batched; }
+
+}  // namespace
+
+std::vector<std::string> motion_failures(const VerifiedRun& r) {
+  using namespace gates;
+  const RunMetrics& m = r.metrics;
+  const RunConfig& c = r.config;
+  std::vector<std::string> out;
+  const double accel_limit = kAccelLimitFactor * c.max_accel_mm_s2;
+  check(out, m.accel_max_mm_s2 <= accel_limit, "tangential acceleration", m.accel_max_mm_s2, accel_limit, "mm/s^2");
+  const double jerk_limit = kJerkLimitFactor * c.max_jerk_mm_s3;
+  check(out, m.jerk_max_mm_s3 <= jerk_limit, "jerk", m.jerk_max_mm_s3, jerk_limit, "mm/s^3");
+  if (c.chord_tol_mm)
+    check(out, m.chord_error_max_mm <= *c.chord_tol_mm, "chord error", m.chord_error_max_mm, *c.chord_tol_mm, "mm");
+  check(out, m.actual_feed_max_mm_s <= c.feed_mm_s * (1 + kFeedLimitRelTol), "feed", m.actual_feed_max_mm_s,
+        c.feed_mm_s, "mm/s");
+  if (c.normal_accel_mm_s2 > 0) {
+    const double normal_limit = kNormalAccelLimitFactor * c.normal_accel_mm_s2;
+    check(out, m.normal_accel_max_mm_s2 <= normal_limit, "normal acceleration", m.normal_accel_max_mm_s2, normal_limit,
+          "mm/s^2");
+  }
+  // A period's mean feed differs from the feed at its start by at most A T / 2.
+  const double slack = c.max_accel_mm_s2 * c.period_s;
+  check(out, std::abs(m.start_feed_mm_s - c.start_feed_mm_s) <= slack, "start feed", m.start_feed_mm_s,
+        c.start_feed_mm_s, "mm/s");
+  check(out, std::abs(m.end_feed_mm_s - c.end_feed_mm_s) <= slack, "end feed", m.end_feed_mm_s, c.end_feed_mm_s,
+        "mm/s");
+  check(out, m.end_parameter_error == 0, "end parameter off u_end by", m.end_parameter_error, 0, "");
+  check(out, m.end_error_mm <= kEndPositionTolMm, "end position off C(u_end) by", m.end_error_mm, kEndPositionTolMm,
+        "mm");
+  return out;
+}
+
+std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& limits) {
+  const RunMetrics& m = r.metrics;
+  std::vector<std::string> out;
+  char line[256];
+  if (limits.max_chord_error_mm && m.chord_error_max_mm > *limits.max_chord_error_mm) {
+    std::snprintf(line, sizeof line, "chord error %g mm exceeds --max-chord-error %g mm", m.chord_error_max_mm,
+                  *limits.max_chord_error_mm);
+    out.push_back(line);
+  }
+  if (is_lookahead(r.config))
+    for (auto& failure : motion_failures(r)) out.push_back(std::move(failure));
+  if (limits.max_feed_fluctuation && m.feed_fluctuation_max > *limits.max_feed_fluctuation) {
+    std::snprintf(line, sizeof line, "feed fluctuation %g exceeds --max-feed-fluctuation %g", m.feed_fluctuation_max,
+                  *limits.max_feed_fluctuation);
+    out.push_back(line);
+  }
+  return out;
+}
+
+std::string describe_run(const VerifiedRun& r) {
+  return r.curve_name + " " + run_variant_name(r.config) + " " + scalar_name(r.config.scalar) + " at " +
+         std::to_string(r.config.feed_mm_s) + " mm/s";
+}
+
+}  // namespace nurbs_verify

@@ -1,0 +1,169 @@
+#include "verify_options.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+namespace nurbs_verify {
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+/// Every value finite and > 0, else PlanError naming the option, the item and the unit.
+void require_positive(const std::vector<double>& values, const char* option, const char* unit) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]) || !(values[i] > 0)) {
+      std::ostringstream os;
+      os << option << ": value " << values[i] << (values.size() > 1 ? " (item " + std::to_string(i) + ")" : "")
+         << " must be a finite number > 0 (" << unit << ")";
+      throw PlanError(os.str());
+    }
+}
+
+/// A given optional value finite and > 0.
+void require_positive(const std::optional<double>& value, const char* option, const char* unit) {
+  if (value) require_positive(std::vector<double>{*value}, option, unit);
+}
+
+/// lookahead's start or end feed: finite, >= 0 and not above any commanded feed.
+void require_boundary_feed(const std::optional<double>& value, const char* option, const std::vector<double>& feeds) {
+  if (!value) return;
+  if (!std::isfinite(*value) || *value < 0)
+    throw PlanError(std::string(option) + ": must be a finite number >= 0 mm/s (got " + std::to_string(*value) + ")");
+  for (double feed : feeds)
+    if (*value > feed)
+      throw PlanError(std::string(option) + ": " + std::to_string(*value) + " mm/s is above --feed " +
+                      std::to_string(feed));
+}
+
+std::vector<CoreScalar> scalars_of(const std::vector<std::string>& names) {
+  std::vector<CoreScalar> out;
+  for (const auto& s : names) {
+    if (s == "double")
+      out.push_back(CoreScalar::kDouble);
+    else if (s == "float")
+      out.push_back(CoreScalar::kFloat);
+    else
+      throw PlanError("--scalar: unknown scalar type '" + s + "' (double, float)");
+  }
+  return out;
+}
+
+/// The options whose presence matters (not only their value).
+struct GivenValues {
+  std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
+  std::vector<std::string> scalars{"double"};
+  std::string format;
+};
+
+void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
+  PlanRequest& r = o.request;
+  app.add_option("--curve", r.curve_files,
+                 "Curve or toolpath file(s): curve JSON (data/README.md), G-code with NURBS blocks (.nc .ngc .tap "
+                 ".gcode .cnc: Fanuc G06.2, LinuxCNC G6.2, G5.2), DXF splines (.dxf). A file of several curves is a "
+                 "path: its segments run in order, and the JSON gives totals")
+      ->required()
+      ->delimiter(',');
+  app.add_option("--format", g.format, "Read every --curve file as json, gcode or dxf, whatever its extension");
+  app.add_option("--variant", r.variant_names,
+                 "Interpolator(s): " + nurbs::variant_names() +
+                     " (lookahead is jerk-limited and needs --accel and --jerk), batched (SIMD lanes, one per curve x "
+                     "feed x period), or all (every scalar variant but lookahead)")
+      ->required()
+      ->delimiter(',');
+  app.add_option("--feed", r.feeds_mm_s, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
+  app.add_option("--period", r.periods_s, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")
+      ->required()
+      ->delimiter(',');
+  app.add_option("--chord-tol", g.chord_tol,
+                 "Chord tolerance e_max, mm: limits chord-limited's feed (required by it) and counts steps over it "
+                 "for every variant");
+  app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
+      ->delimiter(',');
+  app.add_option("--json", o.json_out, "Write the metrics as JSON to this file (one object, or {\"runs\": [...]})");
+  app.add_option("--trace", o.trace_out,
+                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment); with several "
+                 "runs, one file each, named after the run");
+  app.add_option("--markdown", o.markdown_out, "Write the table as Markdown to this file");
+  app.add_option("--geometry", o.geometry_out,
+                 "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "
+                 "from the reference); with several curves, one file each, named after the curve");
+  app.add_option("--geometry-samples", o.geometry_samples, "Parameter samples in --geometry (default 4000)")
+      ->check(CLI::Range(2, 10000000));
+  app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm");
+  app.add_option("--max-feed-fluctuation", g.max_fluct,
+                 "Exit 1 if any full step's |arc/(V T) - 1| exceeds this (dimensionless)");
+  app.add_option("--accel", g.accel,
+                 "A_max, tangential acceleration, mm/s^2: lookahead plans under it (required by it) and its run "
+                 "fails (exit 1) if any period's exceeds gates::kAccelLimitFactor (1.01) A_max");
+  app.add_option("--jerk", g.jerk,
+                 "J_max, tangential jerk, mm/s^3: lookahead plans under it (required by it) and its run fails if any "
+                 "period's exceeds gates::kJerkLimitFactor (1.05) J_max");
+  app.add_option("--normal-accel", g.normal_accel,
+                 "A_n,max, normal acceleration, mm/s^2: lookahead's feed limit sqrt(A_n rho); its run fails above "
+                 "gates::kNormalAccelLimitFactor (1.01) A_n,max");
+  app.add_option("--start-feed", g.start_feed, "lookahead: feed at the start, mm/s (default 0)");
+  app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)");
+  app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads)");
+  app.add_flag("--quiet", o.quiet, "No table on stdout");
+}
+
+/// Checks the values and fills the request's settings and the gates.
+void apply(const GivenValues& g, VerifyOptions& o) {
+  PlanRequest& r = o.request;
+  require_positive(r.feeds_mm_s, "--feed", "mm/s");
+  require_positive(r.periods_s, "--period", "s");
+  require_positive(g.chord_tol, "--chord-tol", "mm");
+  require_positive(g.max_chord, "--max-chord-error", "mm");
+  require_positive(g.max_fluct, "--max-feed-fluctuation", "dimensionless");
+  require_positive(g.accel, "--accel", "mm/s^2");
+  require_positive(g.jerk, "--jerk", "mm/s^3");
+  require_positive(g.normal_accel, "--normal-accel", "mm/s^2");
+  require_boundary_feed(g.start_feed, "--start-feed", r.feeds_mm_s);
+  require_boundary_feed(g.end_feed, "--end-feed", r.feeds_mm_s);
+  r.scalars = scalars_of(g.scalars);
+  if (!g.format.empty()) {
+    r.format = nurbs_io::parse_toolpath_format(g.format);
+    if (!r.format) throw PlanError("--format: unknown format '" + g.format + "' (json, gcode, dxf)");
+  }
+  RunConfig& s = r.settings;
+  s.chord_tol_mm = g.chord_tol;
+  s.max_accel_mm_s2 = g.accel.value_or(0);
+  s.max_jerk_mm_s3 = g.jerk.value_or(0);
+  s.normal_accel_mm_s2 = g.normal_accel.value_or(0);
+  s.start_feed_mm_s = g.start_feed.value_or(0);
+  s.end_feed_mm_s = g.end_feed.value_or(0);
+  o.gates = {g.max_chord, g.max_fluct};
+}
+
+}  // namespace
+
+std::optional<int> parse_verify_options(int argc, char** argv, VerifyOptions& out) {
+  CLI::App app{
+      "nurbs-verify: run NURBS interpolators period by period and measure every step against an independent\n"
+      "50-digit reference (true arc length, exact chord error, evaluation error).\n"
+      "Lists take commas or repeats (--feed 30,60,100); every combination of curve x variant x feed x period x\n"
+      "scalar is one run. Exit codes: 0 pass, 1 a --max-* gate failed or a run did not finish, 2 bad input."};
+  app.get_formatter()->column_width(34);
+  GivenValues given;
+  add_options(app, out, given);
+  try {
+    app.parse(argc, argv);
+    apply(given, out);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "nurbs-verify: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  } catch (const PlanError& e) {
+    std::cerr << "nurbs-verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return std::nullopt;
+}
+
+}  // namespace nurbs_verify
