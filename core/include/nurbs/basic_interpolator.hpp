@@ -1,7 +1,7 @@
 #pragma once
-// The machinery all variants share: state, end of curve, degenerate points. A variant
-// supplies a Rule with two static functions, feed() (the V_k of this period) and
-// increment() (the parameter step for that feed); everything else is here, once.
+// The machinery all variants share: state, end of curve, degenerate points. A variant is a
+// Rule (rule.hpp): feed() and increment() plan the period, an optional refine() improves
+// an ordinary period through the Planner; everything else is here, once.
 
 #include <cmath>
 #include <cstddef>
@@ -21,19 +21,6 @@ namespace nurbs {
 
 /// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
 inline constexpr double kTailMerge = 1e-9;
-
-/// chord-exact: re-planning rounds per period, and the share of the curvature-bound feed it
-/// plans with (the curvature is sampled at three points of the step, not maximised).
-inline constexpr int kLookaheadRounds = 3;
-inline constexpr double kLookaheadMargin = 0.98;
-/// chord-exact: a step whose end moves slower than this share of its mean speed ends at a
-/// point where C' = 0 (or within rounding of one), where the curvature formula is noise.
-inline constexpr double kDegenerateEndSpeed = 1e-6;
-
-/// Lowest feed a variant may plan, as a fraction of the commanded feed (chord-limited and
-/// its successors). Eq. 17 gives 0 at a cusp (rho = 0), which would stall the tool; the
-/// floor keeps it moving and the period says so (kFlagFeedFloor).
-inline constexpr double kMinFeedFraction = 1e-3;
 
 template <class Scalar, class Rule>
 class BasicInterpolator final : public Interpolator<Scalar> {
@@ -73,19 +60,13 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     Scalar feed = rule_.feed(g, settings_, flags);
     Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
     // A period shaped by a safeguard keeps its safeguarded step: Newton on the arc length
-    // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded. The series
-    // limit only replaces eq. 10's predictor, so the corrector still runs after it.
-    if constexpr (Rule::kArcCorrection) {
-      if (correctable(flags)) du = arc_corrected(du, feed);
-    }
-    if constexpr (Rule::kCurvatureLookahead) {
-      if (correctable(flags)) look_ahead(g, feed, du);
-    }
+    // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded.
+    if (correctable(flags)) rule_.refine(Planner{*this}, g, feed, du);
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
-    // Found by nurbs-stress: a step below the resolution of u rounds back to u and the
-    // period would stand still (for ever, at the same point). Move by one ulp instead.
+    // A step below the resolution of u rounds back to u and the period would stand still
+    // for ever: move by one ulp (StressRegression.StepBelowTheResolutionOfUStillAdvances).
     if (!(u_next > u_) && du > Scalar(0)) {
       u_next = next_up(u_);
       flags |= kFlagParameterResolution;
@@ -151,6 +132,34 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   const SpanPolynomials<Scalar>& polynomials() const noexcept { return polynomials_; }
   bool stationary_span(std::size_t span) const noexcept { return stationary_span_[span] != 0; }
 
+  /// What a Rule's refine() may ask of the period being planned.
+  class Planner {
+   public:
+    explicit Planner(const BasicInterpolator& interp) noexcept : interp_(interp) {}
+    /// u_k, the parameter at the period's start.
+    const Scalar& u() const noexcept { return interp_.u_; }
+    const Scalar& u_end() const noexcept { return interp_.curve_->u_end(); }
+    const InterpolationSettings<Scalar>& settings() const noexcept { return interp_.settings_; }
+    /// The local geometry at u (u_k <= u <= u_end), by the span polynomials.
+    LocalGeometry<Scalar> geometry_at(const Scalar& u) const noexcept {
+      const auto& c = *interp_.curve_;
+      return local_geometry(interp_.polynomials_.derivatives(u, find_span(c.knots(), c.degree(), u, interp_.span_)));
+    }
+    /// du passed through the degenerate-speed and series-limit safeguards for this feed.
+    Scalar safeguarded(const Scalar& du, const Scalar& feed, std::uint32_t& flags) const noexcept {
+      return interp_.safeguarded_increment(du, feed, flags);
+    }
+    /// Whether a period with these flags may be refined (no safeguard but the series limit).
+    static constexpr bool correctable(std::uint32_t flags) noexcept { return BasicInterpolator::correctable(flags); }
+    /// du corrected by Newton on the step's arc length so that it covers feed T (arc_correction.hpp).
+    Scalar arc_corrected(const Scalar& du, const Scalar& feed) const noexcept {
+      return interp_.arc_corrected(du, feed);
+    }
+
+   private:
+    const BasicInterpolator& interp_;
+  };
+
   Scalar u() const noexcept override { return u_; }
   bool finished() const noexcept override { return finished_; }
   const char* name() const noexcept override { return Rule::kName; }
@@ -167,13 +176,11 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     using std::sqrt;
     const Scalar arc = feed * settings_.period;
     const LocalGeometry<Scalar>& g = at_.g;
-    // Eq. 10 is du = (V T / |C'|)(1 - y), y = V T <C',C''> / (2 |C'|^3): found by nurbs-stress
-    // (seed 2 case 10439, weights 1e-3 next to 1e3), where y -> 1 the step shrinks by a
-    // constant factor each period and the tool creeps towards a point for ~90 periods. Past
-    // y = 1/2 the series is outside its range; the arc model it inverts is solved instead:
-    // du = (V T / |C'|) 2 / (1 + sqrt(1 + 4 y)), which is above eq. 10 for every y > 0.
-    // The test costs one multiply and a compare on ordinary periods.
-    // The root then meets the degenerate-speed bound below like any step.
+    // Eq. 10 is du = (V T / |C'|)(1 - y), y = V T <C',C''> / (2 |C'|^3); where y -> 1 the
+    // step shrinks by a constant factor each period and the tool creeps. Past y = 1/2 the
+    // series is outside its range and the arc model it inverts is solved instead:
+    // du = (V T / |C'|) 2 / (1 + sqrt(1 + 4 y)), above eq. 10 for every y > 0
+    // (StressRegression.Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst).
     const Scalar first_order = arc * g.inv_speed;
     if (du < Scalar(0.5) * first_order && isfinite(first_order) && first_order > Scalar(0)) {
       const Scalar y = arc * g.second_order * g.speed;
@@ -210,55 +217,10 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     return next;
   }
 
-  /// predictor-corrector, chord-exact: Newton on the step's arc length (arc_correction.hpp).
+  /// Newton on the step's arc length (arc_correction.hpp), for the rules that refine by it.
   Scalar arc_corrected(const Scalar& du, const Scalar& feed) const noexcept {
     return correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du,
                                feed * settings_.period);
-  }
-
-  /// chord-exact: the chord of an arc of length s whose curvature stays below kappa deviates
-  /// from it by at most s^2 kappa / 8 (the circle of curvature kappa is the worst case; eq. 14
-  /// is this bound with kappa taken at u_k only). Sample the curvature at the middle and the
-  /// end of the coming step too, and where it is larger than at u_k, lower the feed to
-  /// V = sqrt(8 e_max / kappa_max) / T and plan the step again (at most kLookaheadRounds).
-  void look_ahead(const LocalGeometry<Scalar>& g, Scalar& feed, Scalar& du) const noexcept {
-    using std::max;
-    using std::sqrt;
-    const auto& U = curve_->knots();
-    auto geometry = [&](const Scalar& u) {
-      return local_geometry(polynomials_.derivatives(u, find_span(U, curve_->degree(), u, span_)));
-    };
-    auto curvature = [](const LocalGeometry<Scalar>& h) {
-      return h.speed2 > Scalar(0) ? h.bend * h.inv_speed2 * h.inv_speed : Scalar(0);
-    };
-    const Scalar kappa_k = curvature(g);
-    const Scalar e = settings_.chord_tolerance, T = settings_.period;
-    for (int round = 0; round < kLookaheadRounds; ++round) {
-      const Scalar u_end = curve_->u_end();
-      const Scalar a = u_ + du < u_end ? u_ + du : u_end;
-      // The chord's deviation of a short arc is s^2/8 times its curvature weighted towards
-      // the middle (d'' = -kappa with d = 0 at both ends): (k_start + 2 k_mid + k_end) / 4.
-      // Where the curvature peaks inside the step the middle's own value is the larger.
-      const Scalar kappa_mid = curvature(geometry((u_ + a) * Scalar(0.5)));
-      const LocalGeometry<Scalar> at_a = geometry(a);
-      // Found by nurbs-stress (seed 7 case 3,032,228): a step ending where C' = 0 (here u_end
-      // after a doubled last control point). There the curvature grows like c / sqrt(sigma)
-      // (sigma the arc to the point) and the formula returns rounding noise (2e25 /mm), which
-      // held the feed at its floor for the last 0.11 mm (630 periods, chord error 1e-11 mm).
-      // Such an end (|C'(a)| du below 1e-6 of the step's arc) takes 2 kappa_mid instead: the
-      // chord of c / sqrt(sigma) deviates by 0.198 c s^1.5, and (k_start + 4 k_mid) / 4 with
-      // k_mid >= c / sqrt(s / 2) gives at least 0.208 c s^1.5.
-      const bool degenerate_end = at_a.speed * (a - u_) < Scalar(kDegenerateEndSpeed) * feed * T;
-      const Scalar kappa_a = degenerate_end ? Scalar(2) * kappa_mid : curvature(at_a);
-      const Scalar kappa = max(kappa_mid, (kappa_k + Scalar(2) * kappa_mid + kappa_a) * Scalar(0.25));
-      if (!(kappa > Scalar(0))) return;
-      const Scalar allowed = sqrt(Scalar(8) * e / kappa) / T * Scalar(kLookaheadMargin);
-      if (!(allowed < feed)) return;
-      feed = max(allowed, settings_.feed * Scalar(kMinFeedFraction));
-      std::uint32_t flags = kFlagNone;
-      du = safeguarded_increment(taylor2_increment(g, feed, T), feed, flags);
-      if (correctable(flags)) du = arc_corrected(du, feed);
-    }
   }
 
   /// A span over which the curve stands still (its p+1 control points coincide, e.g.
@@ -282,17 +244,9 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   /// stationary_span_[i]: span i has all p+1 control points equal, so C is constant on it.
   void mark_stationary_spans() {
-    const auto& P = curve_->control_points();
     const auto p = static_cast<std::size_t>(curve_->degree());
     stationary_span_.assign(curve_->n() + 1, 0);
-    for (std::size_t span = p; span <= curve_->n(); ++span) {
-      bool same = true;
-      for (std::size_t i = span - p + 1; i <= span && same; ++i) {
-        const auto d = P[i] - P[span - p];
-        same = d.x == Scalar(0) && d.y == Scalar(0) && d.z == Scalar(0);
-      }
-      stationary_span_[span] = same ? 1 : 0;
-    }
+    for (std::size_t span = p; span <= curve_->n(); ++span) stationary_span_[span] = is_stationary_span(*curve_, span);
   }
 
   const NurbsCurve<Scalar>* curve_;

@@ -24,6 +24,7 @@
 
 #include "nurbs/arc_correction.hpp"
 #include "nurbs/local_geometry.hpp"
+#include "nurbs/parameter_update.hpp"
 #include "nurbs/span_polynomials.hpp"
 
 namespace nurbs {
@@ -51,7 +52,7 @@ Scalar feed_limit_at(const Scalar& rho, const FeedLimits<Scalar>& l) {
   using std::min;
   using std::sqrt;
   Scalar v = l.max_feed;
-  if (l.chord_tolerance > Scalar(0)) v = min(v, sqrt(Scalar(8) * l.chord_tolerance * rho) / l.period);
+  if (l.chord_tolerance > Scalar(0)) v = min(v, chord_error_feed(rho, l.chord_tolerance, l.period));
   if (l.normal_accel > Scalar(0)) v = min(v, sqrt(l.normal_accel * rho));
   return v;
 }
@@ -74,24 +75,15 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
   auto limit_at = [&](const Scalar& u, std::size_t span) {
     const LocalGeometry<Scalar> g = local_geometry(poly.derivatives(u, span));
     if (!(g.speed > Scalar(0))) return Scalar(0);
-    const Scalar rho = g.bend > Scalar(0) ? g.speed2 * g.speed / g.bend : std::numeric_limits<Scalar>::infinity();
-    return feed_limit_at(rho, limits);
+    return feed_limit_at(curvature_radius(g), limits);
   };
   std::vector<FeedSample<Scalar>> out{{Scalar(0), limit_at(curve.u_begin(), p), curve.u_begin()}};
   Scalar s(0);
-  const auto& P = curve.control_points();
-  auto stationary = [&](std::size_t span) {  // its p+1 control points coincide: C is constant
-    for (std::size_t i = span - p + 1; i <= span; ++i) {
-      const auto d = P[i] - P[span - p];
-      if (!(d.x == Scalar(0) && d.y == Scalar(0) && d.z == Scalar(0))) return false;
-    }
-    return true;
-  };
   for (std::size_t span = p; span <= last; ++span) {
     const Scalar a = U[span], b = U[span + 1];
     // A span of no length, or one where the curve stands still (whatever rounding makes of
     // |C'| there): no arc, no sample.
-    if (!(b > a) || stationary(span)) continue;
+    if (!(b > a) || is_stationary_span(curve, span)) continue;
     const Scalar span_arc = arc_length_gauss_legendre(poly, U, last, span, a, b);
     // At least kMinSamplesPerSpan: a span shorter than max_ds still shows what its
     // curvature does between its ends.

@@ -159,4 +159,17 @@ class NurbsCurve {
   std::vector<WeightedPoint<Scalar>> weighted_;
 };
 
+/// Whether knot span `span` (p <= span <= n) is stationary: its p+1 control points
+/// coincide, so C is constant over it (repeated control points).
+template <class Scalar>
+bool is_stationary_span(const NurbsCurve<Scalar>& curve, std::size_t span) noexcept {
+  const auto& P = curve.control_points();
+  const auto p = static_cast<std::size_t>(curve.degree());
+  for (std::size_t i = span - p + 1; i <= span; ++i) {
+    const auto d = P[i] - P[span - p];
+    if (!(d.x == Scalar(0) && d.y == Scalar(0) && d.z == Scalar(0))) return false;
+  }
+  return true;
+}
+
 }  // namespace nurbs

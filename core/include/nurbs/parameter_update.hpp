@@ -35,6 +35,27 @@ Scalar curvature_radius(const LocalGeometry<Scalar>& g) {
   return g.speed2 * g.speed / g.bend;
 }
 
+/// Curvature, the reciprocal of eq. 15: kappa = |C' x C''| / |C'|^3 (1/mm); 0 where |C'| = 0.
+template <class Scalar>
+Scalar curvature(const LocalGeometry<Scalar>& g) {
+  return g.speed2 > Scalar(0) ? g.bend * g.inv_speed2 * g.inv_speed : Scalar(0);
+}
+
+/// Eq. 14 solved for the feed: the V whose chord error e = (V T)^2 / (8 rho) on a circle of
+/// radius rho is e_max, V = sqrt(8 e_max rho) / T (mm/s).
+template <class Scalar>
+Scalar chord_error_feed(const Scalar& rho, const Scalar& chord_tolerance, const Scalar& period) {
+  using std::sqrt;
+  return sqrt(Scalar(8) * chord_tolerance * rho) / period;
+}
+
+/// The same at curvature kappa = 1 / rho (1/mm): V = sqrt(8 e_max / kappa) / T.
+template <class Scalar>
+Scalar chord_error_feed_at_curvature(const Scalar& kappa, const Scalar& chord_tolerance, const Scalar& period) {
+  using std::sqrt;
+  return sqrt(Scalar(8) * chord_tolerance / kappa) / period;
+}
+
 /// Critical radius of eq. 16: rho_c = V_c^2 T^2 / (8 e_max) (mm).
 template <class Scalar>
 Scalar critical_radius(const Scalar& commanded_feed, const Scalar& period, const Scalar& chord_tolerance) {

@@ -1,7 +1,7 @@
 #pragma once
-// The scalar interpolator variants (the paper's section 3) and the one place that maps
-// their names to implementations. Each Rule says how this period's feed is chosen and how
-// far u moves for it; BasicInterpolator does the rest.
+// The interpolator variants and the one place that maps their names to implementations.
+// Each scalar variant is a Rule of its own header (rule.hpp says what a Rule is);
+// BasicInterpolator runs it.
 
 #include <array>
 #include <cstdint>
@@ -12,117 +12,14 @@
 #include <string_view>
 
 #include "nurbs/basic_interpolator.hpp"
+#include "nurbs/chord_exact_rule.hpp"
+#include "nurbs/chord_limited_rule.hpp"
 #include "nurbs/lookahead.hpp"
-#include "nurbs/parameter_update.hpp"
+#include "nurbs/predictor_corrector_rule.hpp"
+#include "nurbs/taylor2_accel_rule.hpp"
+#include "nurbs/taylor_rules.hpp"
 
 namespace nurbs {
-
-/// What a rule asks of BasicInterpolator beyond feed() and increment().
-struct RuleOptions {
-  static constexpr bool kArcCorrection = false;       ///< correct the step to arc = V T
-  static constexpr bool kCurvatureLookahead = false;  ///< lower V by the curvature over the step
-  void reset() noexcept {}                            ///< a rule with memory forgets it here
-};
-
-/// taylor1: u_{k+1} = u_k + V T / |C'(u_k)|, the first term of eq. 10, at the commanded feed.
-template <class Scalar>
-struct Taylor1Rule : RuleOptions {
-  static constexpr const char* kName = "taylor1";
-  static constexpr bool kNeedsChordTolerance = false;
-  explicit Taylor1Rule(const InterpolationSettings<Scalar>&) {}
-  Scalar feed(const LocalGeometry<Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
-    return s.feed;
-  }
-  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
-    return taylor1_increment(g, feed, T);
-  }
-};
-
-/// taylor2: the paper's eq. 10 at the commanded feed.
-template <class Scalar>
-struct Taylor2Rule : RuleOptions {
-  static constexpr const char* kName = "taylor2";
-  static constexpr bool kNeedsChordTolerance = false;
-  explicit Taylor2Rule(const InterpolationSettings<Scalar>&) {}
-  Scalar feed(const LocalGeometry<Scalar>&, const InterpolationSettings<Scalar>& s, std::uint32_t&) const {
-    return s.feed;
-  }
-  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
-    return taylor2_increment(g, feed, T);
-  }
-};
-
-/// chord-limited: eq. 10 with the feed of eq. 16-17 (rho from eq. 15).
-template <class Scalar>
-struct ChordLimitedRule : RuleOptions {
-  static constexpr const char* kName = "chord-limited";
-  static constexpr bool kNeedsChordTolerance = true;
-  explicit ChordLimitedRule(const InterpolationSettings<Scalar>& s)
-      : rho_c(critical_radius(s.feed, s.period, s.chord_tolerance)), min_feed(s.feed * Scalar(kMinFeedFraction)) {}
-  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s, std::uint32_t& flags) const {
-    const Scalar v = chord_limited_feed(g, s.feed, rho_c);
-    if (v >= min_feed) return v;
-    flags |= kFlagFeedFloor;
-    return min_feed;
-  }
-  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& T) const {
-    return taylor2_increment(g, feed, T);
-  }
-  Scalar rho_c;     ///< critical radius of eq. 16, mm
-  Scalar min_feed;  ///< kMinFeedFraction * V_c, mm/s
-};
-
-/// predictor-corrector: chord-limited's feed, eq. 10's step as the prediction, then Newton
-/// on the step's arc length (Gauss-Legendre) so that it covers exactly V_k T.
-template <class Scalar>
-struct PredictorCorrectorRule : ChordLimitedRule<Scalar> {
-  static constexpr const char* kName = "predictor-corrector";
-  static constexpr bool kArcCorrection = true;
-  using ChordLimitedRule<Scalar>::ChordLimitedRule;
-};
-
-/// chord-exact: predictor-corrector whose feed also respects the curvature sampled over the
-/// coming step (middle and end), so the true chord error stays at or below e_max.
-template <class Scalar>
-struct ChordExactRule : ChordLimitedRule<Scalar> {
-  static constexpr const char* kName = "chord-exact";
-  static constexpr bool kArcCorrection = true;
-  static constexpr bool kCurvatureLookahead = true;
-  using ChordLimitedRule<Scalar>::ChordLimitedRule;
-};
-
-/// taylor2-accel: chord-limited's feed with eq. 10 completed by the tangential acceleration
-/// term the paper's eq. 8 drops (Farouki & Tsai 2001): with V changing by A = dV/dt,
-///   d^2u/dt^2 = A / |C'| - V^2 <C', C''> / |C'|^4,
-/// A taken as (V_k - V_{k-1}) / T, the feed schedule's slope into this period (the feed it
-/// leads to clamped to [floor, V_c]). The period
-/// then plans V_k T + A T^2 / 2, and reports its mean feed V_k + A T / 2 (the feed the
-/// fluctuation is measured against).
-template <class Scalar>
-struct Taylor2AccelRule : ChordLimitedRule<Scalar> {
-  static constexpr const char* kName = "taylor2-accel";
-  using ChordLimitedRule<Scalar>::ChordLimitedRule;
-  Scalar feed(const LocalGeometry<Scalar>& g, const InterpolationSettings<Scalar>& s, std::uint32_t& flags) noexcept {
-    const Scalar v = ChordLimitedRule<Scalar>::feed(g, s, flags);
-    // The slope continues into this period, but the feed it leads to stays within
-    // [floor, V_c]: the schedule never asks for more than the command.
-    Scalar v_end = previous_ > Scalar(0) ? v + (v - previous_) : v;
-    if (v_end > s.feed) v_end = s.feed;
-    if (v_end < this->min_feed) v_end = this->min_feed;
-    accel_ = (v_end - v) / s.period;
-    previous_ = v;
-    return v + accel_ * s.period * Scalar(0.5);
-  }
-  Scalar increment(const LocalGeometry<Scalar>& g, const Scalar& mean_feed, const Scalar& T) const noexcept {
-    const Scalar v = mean_feed - accel_ * T * Scalar(0.5);  // V_k at the period's start
-    return taylor2_increment(g, v, T) + accel_ * T * T * Scalar(0.5) * g.inv_speed;
-  }
-  void reset() noexcept { previous_ = Scalar(0), accel_ = Scalar(0); }
-
- private:
-  Scalar previous_{0};  ///< V_{k-1}, mm/s (0 before the first period)
-  Scalar accel_{0};     ///< A, mm/s^2
-};
 
 enum class Variant { kTaylor1, kTaylor2, kChordLimited, kTaylor2Accel, kPredictorCorrector, kChordExact, kLookahead };
 
