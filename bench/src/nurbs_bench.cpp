@@ -31,6 +31,7 @@
 
 #include "nurbs/batched.hpp"
 #include "nurbs/nurbs.hpp"
+#include "nurbs_io/cpu_info.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/toolpath.hpp"
 #include "peers.hpp"
@@ -284,51 +285,6 @@ class PeerChordLimited {
   nurbs::Derivatives<2, double> d_;
 };
 
-/// The name of an Arm core from /proc/cpuinfo's "CPU part" (aarch64 kernels print no model
-/// name; the boards CNC retrofits use).
-std::string arm_core_name(const std::string& implementer, const std::string& part) {
-  if (implementer != "0x41") return "Arm implementer " + implementer + " part " + part;
-  static const std::pair<const char*, const char*> kParts[] = {
-      {"0xd03", "Cortex-A53"},  {"0xd04", "Cortex-A35"},  {"0xd05", "Cortex-A55"},  {"0xd07", "Cortex-A57"},
-      {"0xd08", "Cortex-A72"},  {"0xd09", "Cortex-A73"},  {"0xd0a", "Cortex-A75"},  {"0xd0b", "Cortex-A76"},
-      {"0xd0c", "Neoverse-N1"}, {"0xd0d", "Cortex-A77"},  {"0xd40", "Neoverse-V1"}, {"0xd41", "Cortex-A78"},
-      {"0xd44", "Cortex-X1"},   {"0xd46", "Cortex-A510"}, {"0xd47", "Cortex-A710"}, {"0xd49", "Neoverse-N2"},
-      {"0xd4f", "Neoverse-V2"}, {"0xd4b", "Cortex-A78C"}};
-  for (const auto& [id, name] : kParts)
-    if (part == id) return name;
-  return "Arm part " + part;
-}
-
-struct CpuInfo {
-  std::string model;  ///< "AMD EPYC 9R14", "Cortex-A72 (Raspberry Pi 4 Model B Rev 1.4)"
-  std::string arch;   ///< the architecture /proc/cpuinfo describes: x86_64, aarch64, unknown
-};
-
-CpuInfo cpu_info() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line, model_name, board, implementer, part;
-  bool x86 = false, arm = false;
-  auto value = [&] { return line.substr(line.find(':') + 2); };
-  while (std::getline(in, line)) {
-    if (line.find(':') == std::string::npos) continue;
-    if (line.rfind("model name", 0) == 0 && model_name.empty()) model_name = value();
-    if (line.rfind("vendor_id", 0) == 0) x86 = true;
-    if (line.rfind("Model", 0) == 0) board = value();  // Raspberry Pi and other device-tree boards
-    if (line.rfind("CPU implementer", 0) == 0 && implementer.empty()) implementer = value(), arm = true;
-    if (line.rfind("CPU part", 0) == 0 && part.empty()) part = value();
-  }
-  CpuInfo out;
-  out.arch = x86 ? "x86_64" : arm ? "aarch64" : "unknown";
-  if (!model_name.empty())
-    out.model = model_name;
-  else if (arm)
-    out.model = arm_core_name(implementer, part);
-  else
-    out.model = "unknown";
-  if (!board.empty()) out.model += " (" + board + ")";
-  return out;
-}
-
 #if defined(__aarch64__)
 constexpr const char* kTargetArch = "aarch64";
 #elif defined(__x86_64__)
@@ -340,7 +296,7 @@ constexpr const char* kTargetArch = "unknown";
 /// Whether this binary runs under an emulator, so its timings are no hardware figures:
 /// qemu-user hands the host's /proc/cpuinfo through (an aarch64 binary reading an x86 CPU's
 /// description), or NURBS_EMULATED says so (for emulators that describe a CPU of their own).
-std::string emulation(const CpuInfo& cpu) {
+std::string emulation(const nurbs_io::CpuInfo& cpu) {
   if (const char* e = std::getenv("NURBS_EMULATED"); e && *e && std::string(e) != "0")
     return std::string("yes (NURBS_EMULATED=") + e + ")";
   if (cpu.arch != "unknown" && cpu.arch != kTargetArch)
@@ -475,7 +431,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("nurbs_compiler", __VERSION__);
   benchmark::AddCustomContext("nurbs_flags", NURBS_CXX_FLAGS);
   benchmark::AddCustomContext("nurbs_build_type", NURBS_BUILD_TYPE);
-  const CpuInfo cpu = cpu_info();
+  const nurbs_io::CpuInfo cpu = nurbs_io::cpu_info();
   const std::string emulated = emulation(cpu);
   benchmark::AddCustomContext("nurbs_cpu", cpu.model);
   benchmark::AddCustomContext("nurbs_emulated", emulated);

@@ -1,5 +1,7 @@
 #include "nurbs_io/curve_file.hpp"
 
+#include "nurbs_io/read_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -126,17 +128,7 @@ LoadedCurve parse_curve(const std::string& text, const std::string& path) {
 }
 
 LoadedCurve load_curve(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the curve file");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  if (size > kMaxCurveFileBytes)
-    fail(path, "file of " + std::to_string(size) + " bytes exceeds the limit of " + std::to_string(kMaxCurveFileBytes));
-  in.seekg(0);
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (!in) fail(path, "cannot read the curve file");
-  return parse_curve(text, path);
+  return parse_curve(read_file_limited(path, kMaxCurveFileBytes), path);
 }
 
 std::string curve_to_json(const CurveData& d) {

@@ -1,5 +1,7 @@
 #include "nurbs_io/toolpath.hpp"
 
+#include "nurbs_io/read_file.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -44,29 +46,12 @@ std::string path_stem(const std::string& path) {
   return s;
 }
 
-std::string read_file_limited(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CurveFileError(path + ": cannot open the curve file");
-  in.seekg(0, std::ios::end);
-  const auto end = in.tellg();
-  if (end < 0) throw CurveFileError(path + ": cannot read the curve file (not a regular file?)");
-  const auto size = static_cast<std::size_t>(end);
-  if (size > kMaxCurveFileBytes)
-    throw CurveFileError(path + ": file of " + std::to_string(size) + " bytes exceeds the limit of " +
-                         std::to_string(kMaxCurveFileBytes));
-  in.seekg(0);
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (!in) throw CurveFileError(path + ": cannot read the curve file");
-  return text;
-}
-
 Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> format) {
   if (!format) format = format_of_path(path);
   if (!format)
     throw CurveFileError(path +
                          ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
-  const std::string text = read_file_limited(path);
+  const std::string text = read_file_limited(path, kMaxCurveFileBytes);
   switch (*format) {
     case ToolpathFormat::kJson: {
       Toolpath t;

@@ -125,7 +125,7 @@ TEST(CurveFile, MissingAndOversizedFiles) {
     nurbs_io::load_curve("/nonexistent/dir/curve.json");
     ADD_FAILURE();
   } catch (const CurveFileError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/curve.json: cannot open the curve file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/curve.json: cannot open the curve file (No such file or directory)");
   }
   const std::string path = ::testing::TempDir() + "oversized_curve.json";
   {
@@ -140,6 +140,13 @@ TEST(CurveFile, MissingAndOversizedFiles) {
     EXPECT_NE(std::string(e.what()).find("exceeds the limit"), std::string::npos) << e.what();
   }
   std::remove(path.c_str());
+  // A directory or a FIFO is no curve file (a FIFO would block the reader for ever).
+  try {
+    nurbs_io::load_curve(::testing::TempDir());
+    ADD_FAILURE();
+  } catch (const CurveFileError& e) {
+    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + ": not a regular file");
+  }
 }
 
 TEST(CurveFile, WriteThenReadIsExact) {

@@ -13,7 +13,6 @@ namespace {
 using nlohmann::json;
 
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-json optional_json(const std::optional<std::size_t>& v) { return v ? json(*v) : json(nullptr); }
 
 /// A run's metrics and, so nurbs-report finds them from the JSON alone, its files.
 json run_json(const RunPlan& plan, const PlannedRun& r, const OutputNames& names) {

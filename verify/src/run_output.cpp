@@ -9,25 +9,13 @@
 #include <fstream>
 #include <iomanip>
 
+#include "nurbs_io/cpu_info.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
 namespace {
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    // x86: "model name"; aarch64 kernels print no model name, only "CPU part".
-    if (line.rfind("model name", 0) == 0 || line.rfind("Model", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
-    }
-  }
-  return "unknown";
-}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -49,7 +37,7 @@ nlohmann::json run_context() {
           {"compiler", NURBS_COMPILER},
           {"build_type", NURBS_BUILD_TYPE},
           {"flags", NURBS_CXX_FLAGS},
-          {"cpu", cpu_model()},
+          {"cpu", nurbs_io::cpu_info().model},
           {"machine", u.machine},
           {"host", u.nodename},
           {"date_utc", utc_now()},

@@ -49,10 +49,7 @@ struct Replayed {
   nurbs_verify::ReferenceCurve reference;
 };
 
-// Found by nurbs-stress --seed 1 --count 20000: on tiny knot spans far from u = 0 the
-// planned step rounded back to u (u + du == u) and the period stood still, for ever.
-// Fixed by the one-ulp step (kFlagParameterResolution); the batched kernel hands such a
-// lane to the scalar code.
+// Pins kFlagParameterResolution: a step below the resolution of u still advances.
 TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
   for (std::uint64_t index : {399u, 600u, 649u, 2224u, 2342u, 2622u, 4087u, 5027u, 5814u}) {
     const auto c = make_case(1, index);
@@ -60,20 +57,13 @@ TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
   }
 }
 
-// Found by nurbs-stress --seed 2: predictor-corrector's two plain Newton steps on the arc
-// length, on a polyline whose spans differ in |C'| by 1e4, left each period a third of the
-// one before (36 periods for a curve 2.4 periods long). Fixed by the bracketed Newton of
-// arc_correction.hpp.
+// Pins the bracketed Newton of arc_correction.hpp across spans whose |C'| differs by 1e4.
 TEST(StressRegression, ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed) {
   const auto c = make_case(2, 2823);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
 }
 
-// Found by nurbs-stress --seed 2 --count 20000 (degree 7, weights 1e-3 next to 1e3): where
-// |C'| rises steeply eq. 10's second-order term approached its first-order one, the step
-// shrank by a constant factor each period and taylor2 crept towards one point for ~90
-// periods (105 periods against a bound of 102). Fixed by kFlagSeriesLimit: past half the
-// first-order step, the root of the arc model eq. 10 inverts.
+// Pins kFlagSeriesLimit: eq. 10 past half its first-order step is replaced by the root.
 TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) {
   const auto c = make_case(2, 10439);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
@@ -88,10 +78,7 @@ TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) 
   EXPECT_LT(periods, 40);  // 0.248 mm of control polygon at 11 um a period: 22.5 periods at most
 }
 
-// The same case sent the reference's quadrature to the bottom of its bisection: the 50-digit
-// noise of |C'| there is near 1e-36 of the length, above the 1e-40 Boost's recursion was
-// asked for, so it filled all 2^20 pieces and nurbs-verify took minutes a step. The
-// bisection now stops at that noise floor and goes deeper only where a feature is unresolved.
+// Pins the reference quadrature's stop at its 50-digit noise floor (the same case as above).
 TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearPole) {
   const auto c = make_case(2, 10439);
   const nurbs_verify::ReferenceCurve ref(c.curve.degree, c.curve.knots, points_of(c), c.curve.weights);
@@ -104,12 +91,7 @@ TEST(StressRegression, ReferenceArcLengthStopsAtItsNoiseFloorAndResolvesTheNearP
   EXPECT_LT(abs(whole.length - (left.length + right.length)), whole.length * Real("1e-35"));
 }
 
-// Found by nurbs-stress --seed 7 (case 1,018,073 of the 10^7 run; degree 3, 23 um of
-// polygon): a slow span (|C'| ~ 2e-3) runs into a cluster of three knots where |C'| peaks at
-// 0.6, so most of a step's arc lies in a sliver at its end. The arc corrector's second Newton
-// step, taken from a residual of 46 %, landed at a tenth of the root and was returned;
-// chord-exact crept towards one point for 128 periods (139 against the bound of 108), arcs
-// down to 1e-19 mm. Fixed by iterating until the residual is trusted (arc_correction.hpp).
+// Pins the arc corrector's convergence test (kArcTrustedResidual).
 TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd) {
   const auto c = make_case(7, 1018073);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);
@@ -131,17 +113,7 @@ TEST(StressRegression, ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEn
   }
 }
 
-// Found by nurbs-stress --seed 7 (case 3,032,228 of the 10^7 run; degree 4, 0.57 mm of
-// polygon, end weights 1.6e-3 after 450 and a doubled last control point): |C'| peaks 100-fold
-// in the last 0.1 % of u, then falls to 0 at u_end. Two faults met there:
-// - the arc corrector's five Gauss-Legendre nodes over the rest of the curve missed the
-//   peak and put the rest at 0.128 mm (its chord is 0.315 mm), so a period of V T = 0.173 mm
-//   went to u_end (predictor-corrector covered 1.82 V T in one); fixed by taking the chord
-//   where it is longer;
-// - chord-exact's curvature sample at u_end, where C' = 0, was rounding noise (2e25 /mm), and
-//   every step that reached u_end fell back to the feed floor: 1,338 periods (the stress cap
-//   is 1,165) for a curve of 10, chord error 1e-11 mm against 0.85 um. Fixed by the
-//   cusp-branch bound of look_ahead (kDegenerateEndSpeed).
+// Pins the chord as the arc's lower bound and chord-exact's cusp-branch bound (kDegenerateEndSpeed).
 TEST(StressRegression, StepsIntoAnEndWhereCPrimeVanishesAfterASpeedPeakKeepTheirArcAndFeed) {
   const auto c = make_case(7, 3032228);
   EXPECT_EQ(failures_of(c), "") << nurbs_stress::describe(c);

@@ -55,21 +55,16 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
 /// The step du from u_k (in span `span`) corrected so that the arc length is `arc` (mm).
 /// Returns the prediction unchanged where the correction cannot improve it (|C'| = 0).
 ///
-/// Safeguarded Newton (found by nurbs-stress, seed 2 case 2823: a polyline whose spans
-/// differ in |C'| by 1e4, where plain Newton jumped between spans and each period covered a
-/// third of the one before, for 30 periods): the step stays within (0, u_end - u_k] (the
-/// last span's polynomial beyond u_end is no part of the curve), every evaluated step
-/// narrows a bracket [lo, hi] of the root, and a Newton step that leaves it is replaced by
-/// the bisection of the bracket.
+/// Safeguarded Newton, since plain Newton jumps between spans whose |C'| differs by orders
+/// (StressRegression.ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed): the step
+/// stays within (0, u_end - u_k] (the last span's polynomial beyond u_end is no part of the
+/// curve), every evaluated step narrows a bracket [lo, hi] of the root, and a Newton step
+/// that leaves it is replaced by the bisection of the bracket.
 ///
-/// Converged, not just counted (found by nurbs-stress, seed 7 case 1,018,073: a span of
-/// |C'| ~ 2e-3 followed by a cluster of three knots where |C'| peaks at 0.6, so most of the
-/// step's arc lies in a sliver at its end): there the second Newton step, taken from a
-/// residual of 46 %, landed at a tenth of the root and was returned as the step; from the
-/// new u the same happened again, and chord-exact crept towards one point for 128 periods
-/// with arcs down to 1e-19 mm. The iteration now stops only once the last evaluated
-/// residual is below kArcTrustedResidual and the step taken from it was Newton's (on
-/// ordinary periods this is already true after kArcNewtonSteps, at no extra cost).
+/// Converged, not just counted: the iteration stops only once the last evaluated residual
+/// is below kArcTrustedResidual and the step taken from it was Newton's; on ordinary periods
+/// that holds after kArcNewtonSteps, at no extra cost
+/// (StressRegression.ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd).
 template <class Scalar>
 Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
                            std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
@@ -88,12 +83,10 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
     const Scalar u = u_k + du;
     const std::size_t s = find_span(U, degree, u, span);
     Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
-    // An arc is never shorter than its chord. Found by nurbs-stress (seed 7 case 3,032,228:
-    // end weights 1e-3 after 450, so |C'| peaks 100-fold in the last 0.1 % of u): five
-    // Gauss-Legendre nodes over the whole rest of the curve missed the peak and put it at
-    // 0.128 mm, its chord being 0.315 mm, so a step of V T = 0.173 mm went to u_end. Where
-    // the iteration is safeguarded and the quadrature finds the step short, the chord (one
-    // more evaluation) takes its place if it is longer.
+    // An arc is never shorter than its chord: where the iteration is safeguarded and five
+    // Gauss-Legendre nodes find the step short (they can miss a sharp peak of |C'|), the
+    // chord takes its place if it is longer
+    // (StressRegression.StepsIntoAnEndWhereCPrimeVanishesAfterASpeedPeakKeepTheirArcAndFeed).
     if (length < arc && !(steps < kArcSafeguardedSteps)) {
       if (!have_start) start = poly.derivatives(u_k, span)[0], have_start = true;
       const Scalar chord = norm(poly.derivatives(u, s)[0] - start);

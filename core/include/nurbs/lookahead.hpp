@@ -85,8 +85,8 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     Scalar s_next = profile_.length;
     if (t_next < profile_.duration) {
       // The plan's s never decreases and never exceeds V_max per period; where its pieces
-      // join, s rounds at ~1e-16 of its value (found by nurbs-stress, seed 1 case 9939: a
-      // step of -1e-19 mm), so both are enforced here.
+      // join, s rounds at ~1e-16 of its value, so both are enforced here (nurbs-stress's
+      // strictly increasing u, run on lookahead in ci/test).
       using std::max;
       using std::min;
       s_next = max(profile_s(t_next), s_);

@@ -44,7 +44,4 @@ Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> fo
 /// The file name without folder and extension ("a/b/part.nc" -> "part"): curve names.
 std::string path_stem(const std::string& path);
 
-/// Reads a whole file, refusing one over kMaxCurveFileBytes. Throws CurveFileError.
-std::string read_file_limited(const std::string& path);
-
 }  // namespace nurbs_io
