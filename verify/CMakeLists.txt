@@ -26,7 +26,8 @@ add_library(nurbs_verification STATIC
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification
-  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates Threads::Threads nlohmann_json::nlohmann_json)
+  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates Threads::Threads
+         nlohmann_json::nlohmann_json)
 target_compile_definitions(nurbs_verification PRIVATE
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
   NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

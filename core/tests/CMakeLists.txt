@@ -6,6 +6,7 @@ add_executable(core_tests
   test_feed_scan.cpp
   test_lookahead.cpp
   test_allocation_counter.cpp)
-target_link_libraries(core_tests PRIVATE nurbs::core nurbs::allocation_counter nurbs::batched hwy::hwy Boost::boost GTest::gtest_main Threads::Threads)
+target_link_libraries(core_tests PRIVATE
+  nurbs::core nurbs::allocation_counter nurbs::batched hwy::hwy Boost::boost GTest::gtest_main Threads::Threads)
 include(GoogleTest)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

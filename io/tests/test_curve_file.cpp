@@ -125,7 +125,8 @@ TEST(CurveFile, MissingAndOversizedFiles) {
     nurbs_io::load_curve("/nonexistent/dir/curve.json");
     ADD_FAILURE();
   } catch (const CurveFileError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/curve.json: cannot open the curve file (No such file or directory)");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/dir/curve.json: cannot open the curve file (No such file or directory)");
   }
   const std::string path = ::testing::TempDir() + "oversized_curve.json";
   {

@@ -119,14 +119,15 @@ TEST(Cli, BadCurveFiles) {
   const std::string truncated = write_temp("truncated.json", R"({"name": "x", "units": "mm", "degree": 3, "kn)");
   expect_bad_input("--curve " + truncated + " --variant taylor2 --feed 30 --period 0.001",
                    "truncated.json: not valid JSON");
-  const std::string decreasing = write_temp(
-      "decreasing.json",
-      R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 0.6, 0.4, 1, 1], "control_points": [[0,0],[1,0],[2,1],[3,0]]})");
+  const std::string decreasing =
+      write_temp("decreasing.json", R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 0.6, 0.4, 1, 1], )"
+                                    R"("control_points": [[0,0],[1,0],[2,1],[3,0]]})");
   expect_bad_input("--curve " + decreasing + " --variant taylor2 --feed 30 --period 0.001",
                    "decreasing.json: field 'knots', index 3, value 0.4: knots must not decrease");
-  const std::string weight = write_temp(
-      "weight.json",
-      R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0,0],[1,0]], "weights": [1, -2]})");
+  const std::string weight =
+      write_temp("weight.json",
+                 R"({"name": "x", "units": "mm", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0,0],[1,0]], )"
+                 R"("weights": [1, -2]})");
   expect_bad_input("--curve " + weight + " --variant taylor2 --feed 30 --period 0.001",
                    "weight.json: field 'weights', index 1, value -2");
   const std::string garbage = write_temp("garbage.json", std::string("\x7f\x45\x4c\x46\x02\x01\x00\x00", 8));
