@@ -65,13 +65,11 @@ class ReportTest(unittest.TestCase):
                       f"{la['time_bound_jerk_s']:.3f} | {100 * la['time_over_jerk_bound']:+.1f} % |", row)
         # The figure's acceleration comes from the trace's arcs as nurbs-verify's does: the
         # largest |a| of the lookahead column equals the JSON's accel_max_mm_s2.
-        import importlib.machinery, importlib.util
-        loader = importlib.machinery.SourceFileLoader("nurbs_report", REPORT)
-        spec = importlib.util.spec_from_loader("nurbs_report", loader)
-        mod = importlib.util.module_from_spec(spec)
-        loader.exec_module(mod)
+        sys.path.insert(0, os.path.dirname(os.path.realpath(REPORT)))
+        from nurbs_report.figures import motion_of
+        from nurbs_report.inputs import trace_of
         la["_source"] = src
-        m = mod.motion_of(la, mod.trace_of(la))
+        m = motion_of(la, trace_of(la))
         self.assertAlmostEqual(max(abs(m["a"])) / la["accel_max_mm_s2"], 1.0, places=6)
         self.assertLessEqual(max(abs(m["j"])), 1.05 * la["motion_limits"]["jerk_mm_s3"])
         self.assertTrue(os.path.getsize(os.path.join(self.out, "motion-paper-table1-100.png")) > 20000)
@@ -102,13 +100,15 @@ class ReportTest(unittest.TestCase):
         """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
         chromium = shutil.which("chromium")
         self.assertIsNotNone(chromium, "chromium is not installed (ci/install-deps installs it)")
-        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--bench", os.path.join(INPUTS, "bench-base.json"),
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"),
+                "--bench", os.path.join(INPUTS, "bench-base.json"),
                 "--out", self.out)
         self.assertEqual(r.returncode, 0, r.stderr)
         shot = os.path.join(self.out, "shot.png")
         profile = os.path.join(self.out, "profile")
         c = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                            "--no-first-run", "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}",
+                            "--no-first-run", "--disable-component-update", "--disable-sync",
+                            f"--user-data-dir={profile}",
                             "--enable-logging=stderr", "--v=0", "--window-size=1200,3000", f"--screenshot={shot}",
                             "file://" + os.path.join(os.path.abspath(self.out), "index.html")],
                            capture_output=True, text=True, timeout=120)
@@ -122,17 +122,20 @@ class ReportTest(unittest.TestCase):
         # A page whose images are broken shows only text: the same check must fail there.
         broken = os.path.join(self.out, "broken.html")
         with open(broken, "w") as f:
-            f.write(re.sub(r'src="data:image/png;base64,[^"]*"', 'src="missing.png"', read(os.path.join(self.out, "index.html"))))
+            page = read(os.path.join(self.out, "index.html"))
+            f.write(re.sub(r'src="data:image/png;base64,[^"]*"', 'src="missing.png"', page))
         shot2 = os.path.join(self.out, "shot2.png")
         subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                        "--no-first-run", f"--user-data-dir={profile}", "--window-size=1200,3000", f"--screenshot={shot2}",
+                        "--no-first-run", f"--user-data-dir={profile}", "--window-size=1200,3000",
+                        f"--screenshot={shot2}",
                         "file://" + broken], capture_output=True, timeout=120)
         img2 = matplotlib.image.imread(shot2)[:, :, :3]
         self.assertLess(int(((img2.max(axis=2) - img2.min(axis=2)) > 0.3).sum()), int(colourful.sum()) // 4)
 
     def test_extra_traces_are_plotted(self):
         trace = os.path.join(INPUTS, "trace-paper-table1-taylor2-f200-T0.001-double.csv")
-        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--trace", trace, os.path.join(INPUTS, "geometry.csv"),
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"),
+                "--trace", trace, os.path.join(INPUTS, "geometry.csv"),
                 "--out", self.out)
         self.assertEqual(r.returncode, 2)  # geometry.csv is no trace
         self.assertIn("geometry.csv: not a nurbs-verify trace", r.stderr)

@@ -1,0 +1,138 @@
+"""The nurbs-report command: parse -> read -> figures -> sections -> write.
+
+  nurbs-report [--verify FILE|DIR ...] [--trace FILE ...] [--bench FILE|DIR ...]
+               [--baseline FILE|DIR ...] [--fail-on-regression PCT] --out DIR
+
+Reads only the tools' JSON, traces and geometry CSVs (never their logs). Writes
+DIR/index.html (figures embedded, and also beside it as PNG), DIR/summary.md and prints the
+path of index.html. Exit codes: 0 done, 1 --fail-on-regression exceeded, 2 bad input.
+"""
+import argparse
+import math
+import os
+import sys
+
+from . import tables
+from .compare import COMPARE_HEAD, compare
+from .figures import Figures, curve_figures, extra_traces_figure, motion_figure
+from .inputs import BadInput, bench_docs, expand, resolve, verify_runs
+from .render import Document
+
+DEFAULT_REGRESSION_PCT = 5.0  # flagged in the comparison table without --fail-on-regression
+
+MOTION_NOTE = ("lookahead's machining time against two lower bounds on the same feed limit: the "
+               "acceleration-limited, jerk-free time-optimal profile, and the jerk-limited bound (the feed "
+               "around each binding minimum of the limit as far as A_max and J_max let it rise; no motion "
+               "within both limits is faster than either).")
+PATHS_NOTE = "Totals over the segments of each toolpath file (G-code NURBS blocks, DXF splines), in file order."
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="nurbs-report", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--verify", nargs="+", default=[], metavar="FILE|DIR", help="nurbs-verify --json output")
+    ap.add_argument("--trace", nargs="+", default=[], metavar="FILE",
+                    help="traces to plot besides those the verify JSON files name (found on their own)")
+    ap.add_argument("--bench", nargs="+", default=[], metavar="FILE|DIR", help="nurbs-bench JSON (contender)")
+    ap.add_argument("--baseline", nargs="+", default=[], metavar="FILE|DIR",
+                    help="nurbs-bench JSON to compare against")
+    ap.add_argument("--fail-on-regression", type=float, metavar="PCT",
+                    help="exit 1 if a benchmark is slower than the baseline by more than PCT percent")
+    ap.add_argument("--out", required=True, metavar="DIR")
+    ap.add_argument("--title", default="NURBS interpolation report")
+    return ap.parse_args(argv)
+
+
+class Inputs:
+    """Everything the report reads, checked."""
+
+    def __init__(self, args):
+        verify_files = expand(args.verify, "*.json")
+        self.runs, self.contexts, self.paths = verify_runs(verify_files)
+        self.benches = bench_docs(expand(args.bench, "*.json") + [f for f in verify_files if f.endswith(".json")])
+        self.baselines = bench_docs(expand(args.baseline, "*.json"))
+        for t in args.trace:
+            if not os.path.isfile(t):
+                raise BadInput(f"{t}: no such trace")
+        if not self.runs and not self.benches:
+            raise BadInput("nothing to report: give --verify and/or --bench files")
+        pct = args.fail_on_regression
+        if pct is not None and not (math.isfinite(pct) and pct >= 0):
+            raise BadInput(f"--fail-on-regression: value {pct} must be a number >= 0")
+        named = {os.path.realpath(p) for p in (resolve(r["trace_file"], r["_source"]) for r in self.runs
+                                               if r.get("trace_file")) if p}
+        self.extra_traces = [t for t in args.trace if os.path.realpath(t) not in named]
+
+
+def make_figures(inputs, out_dir):
+    figs = Figures(out_dir)
+    for curve in sorted({r["curve"] for r in inputs.runs}):
+        runs = [r for r in inputs.runs if r["curve"] == curve]
+        curve_figures(figs, curve, runs)
+        motion_figure(figs, curve, runs)
+    if inputs.extra_traces:
+        extra_traces_figure(figs, inputs.extra_traces)
+    return figs
+
+
+def accuracy_sections(doc, inputs):
+    acc = tables.accuracy_rows(inputs.runs)
+    over = sum(1 for r in acc if r["flag"])
+    note = f"{over} of {len(acc)} runs exceed their chord tolerance (flagged)." if over else \
+        "No run exceeds its chord tolerance."
+    doc.section("Accuracy", tables.ACCURACY_HEAD, acc, note)
+    if inputs.paths:
+        doc.section("Toolpaths", tables.PATHS_HEAD, tables.path_rows(inputs.paths), PATHS_NOTE)
+    kin = tables.kinematics_rows(inputs.runs)
+    if kin:
+        doc.section("Kinematics", tables.KINEMATICS_HEAD, kin)
+    mot = tables.motion_rows(inputs.runs)
+    if mot:
+        doc.section("Motion (lookahead)", tables.MOTION_HEAD, mot, MOTION_NOTE)
+
+
+def timing_sections(doc, inputs):
+    for path, bench in inputs.benches:
+        rows = tables.timing_rows(bench)
+        if rows:
+            label = os.path.basename(path) + (", emulated: not a hardware figure" if tables.is_emulated(bench) else "")
+            doc.section(f"Timing ({label})", tables.TIMING_HEAD, rows)
+    if len(inputs.benches) >= 2:
+        head, rows, note = tables.targets_table(inputs.benches)
+        doc.section("Targets", head, rows, note)
+
+
+def comparison_sections(doc, inputs, fail_pct):
+    """Every baseline against every contender; returns the exit status (1: a regression over fail_pct)."""
+    status = 0
+    for bpath, bdoc in inputs.baselines:
+        for npath, ndoc in inputs.benches:
+            rows, regressions = compare(bdoc, ndoc, fail_pct if fail_pct is not None else DEFAULT_REGRESSION_PCT)
+            note = "Regressions: " + ", ".join(f"{n} ({c:+.1f}%)" for n, c in regressions) if regressions else None
+            doc.section(f"Comparison: {os.path.basename(bpath)} → {os.path.basename(npath)}", COMPARE_HEAD, rows,
+                        note, "over")
+            if regressions and fail_pct is not None:
+                status = 1
+                for n, c in regressions:
+                    print(f"nurbs-report: regression {n}: {c:+.1f}% (limit {fail_pct:g}%)", file=sys.stderr)
+    return status
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    try:
+        inputs = Inputs(args)
+        os.makedirs(args.out, exist_ok=True)
+        figs = make_figures(inputs, args.out)
+    except BadInput as e:
+        print(f"nurbs-report: {e}", file=sys.stderr)
+        return 2
+    doc = Document(args.title)
+    doc.section("Runs", tables.CONTEXT_HEAD, tables.context_rows(inputs.contexts, inputs.benches + inputs.baselines))
+    if inputs.runs:
+        accuracy_sections(doc, inputs)
+    doc.figures(figs.items)
+    timing_sections(doc, inputs)
+    status = comparison_sections(doc, inputs, args.fail_on_regression)
+    print(doc.write(args.out))
+    return status

@@ -1,0 +1,163 @@
+"""The report's figures (matplotlib, files only): the paper's Fig. 2-5 per curve, lookahead's
+motion, extra traces. Each is saved as PNG beside the report and kept for embedding."""
+import base64
+import io
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .inputs import BadInput, control_polygon, geometry_of, read_csv, trace_of  # noqa: E402
+
+# Figures readable on screen and in print: 150 dpi, labelled axes with units.
+plt.rcParams.update({"figure.dpi": 150, "savefig.dpi": 150, "font.size": 9, "axes.grid": True,
+                     "grid.alpha": 0.3, "figure.figsize": (7.0, 3.6)})
+
+
+class Figures:
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.items = []  # (title, file name, base64 png)
+
+    def add(self, fig, name, title):
+        buf = io.BytesIO()
+        fig.tight_layout()
+        fig.savefig(buf, format="png")
+        fig.savefig(os.path.join(self.out_dir, name))
+        plt.close(fig)
+        self.items.append((title, name, base64.b64encode(buf.getvalue()).decode()))
+
+
+def motion_of(run, tr):
+    """Feed, tangential acceleration and jerk per period from the reference arcs, as
+    nurbs-verify measures them (v_k = arc_k / T, differences over the full periods; the
+    last, partial period is left out)."""
+    T = run["period_s"]
+    arc = tr["arc"][:-1] if len(tr["arc"]) > 1 else tr["arc"]
+    t = tr["t"][: len(arc)]
+    v = arc / T
+    a = np.diff(v) / T
+    j = np.diff(a) / T
+    return {"t": t, "v": v, "ta": t[1:], "a": a, "tj": t[2:], "j": j}
+
+
+def motion_figure(figs, curve, runs):
+    """Feed, acceleration and jerk against time: chord-limited beside lookahead, per feed."""
+    safe = curve.replace("/", "_")
+    planned = [r for r in runs if r["variant"] == "lookahead" and (trace_of(r) or {}).get("arc") is not None]
+    for la in sorted(planned, key=lambda r: (r["feed_mm_s"], r["period_s"])):
+        peers = [r for r in runs if r["variant"] == "chord-limited" and r["feed_mm_s"] == la["feed_mm_s"]
+                 and r["period_s"] == la["period_s"] and (trace_of(r) or {}).get("arc") is not None]
+        columns = [(p, "chord-limited") for p in peers[:1]] + [(la, "lookahead")]
+        lim = la.get("motion_limits", {})
+        fig, axes = plt.subplots(3, len(columns), sharex="col", figsize=(5.0 * len(columns), 6.4), squeeze=False)
+        for c, (r, name) in enumerate(columns):
+            m = motion_of(r, trace_of(r))
+            ax_v, ax_a, ax_j = axes[0][c], axes[1][c], axes[2][c]
+            ax_v.plot(m["t"], m["v"], lw=0.8, color="C2")
+            ax_v.axhline(r["feed_mm_s"], color="0.5", ls=":", lw=0.8)
+            ax_a.plot(m["ta"], m["a"], lw=0.8, color="C0")
+            ax_j.plot(m["tj"], m["j"], lw=0.8, color="C1")
+            for ax, key in ((ax_a, "accel_mm_s2"), (ax_j, "jerk_mm_s3")):
+                if lim.get(key):
+                    for sign in (1, -1):
+                        ax.axhline(sign * lim[key], color="C3", ls="--", lw=0.8)
+            ax_v.set_title(f"{name}: {r['duration_s']:.3f} s"
+                           + (f" (bounds {r['time_bound_s']:.3f} s jerk-free, {r['time_bound_jerk_s']:.3f} s "
+                              "jerk-limited)" if r.get("time_bound_jerk_s") else
+                              f" (bound {r['time_bound_s']:.3f} s)" if r.get("time_bound_s") else ""), fontsize=9)
+            ax_j.set_xlabel("time (s)")
+            if c == 0:
+                ax_v.set_ylabel("feed (mm/s)")
+                ax_a.set_ylabel("accel. (mm/s²)")
+                ax_j.set_ylabel("jerk (mm/s³)")
+        fig.suptitle(f"{curve} at {la['feed_mm_s']:g} mm/s: A_max = {lim.get('accel_mm_s2', 0):g} mm/s², "
+                     f"J_max = {lim.get('jerk_mm_s3', 0):g} mm/s³ (dashed; each column on its own scale)", fontsize=9)
+        figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}.png",
+                 f"{curve}: feed, acceleration and jerk against time, chord-limited and lookahead at "
+                 f"{la['feed_mm_s']:g} mm/s")
+
+
+def high_curvature_zones(geo, count=6):
+    """Local maxima of curvature at least 5x the median: the paper's A, B, C."""
+    kappa = geo["curvature_per_mm"]
+    med = np.median(kappa)
+    idx = [i for i in range(1, len(kappa) - 1)
+           if kappa[i] >= kappa[i - 1] and kappa[i] >= kappa[i + 1] and kappa[i] > 5 * med]
+    idx = sorted(idx, key=lambda i: -kappa[i])[:count]
+    return sorted(idx, key=lambda i: geo["u"][i])
+
+
+def curve_figures(figs, curve, runs):
+    geo = next((g for g in (geometry_of(r) for r in runs) if g is not None), None)
+    safe = curve.replace("/", "_")
+    if geo is not None:
+        zones = high_curvature_zones(geo)
+        fig, ax = plt.subplots(figsize=(5.5, 5.0))
+        poly = control_polygon(runs[0])
+        if poly is not None and len(poly):
+            ax.plot(poly[:, 0], poly[:, 1], "--o", color="0.6", lw=0.8, ms=3, label="control polygon")
+        ax.plot(geo["x"], geo["y"], color="C0", lw=1.4, label=curve)
+        for n, i in enumerate(zones):
+            ax.plot(geo["x"][i], geo["y"][i], "o", color="C3", ms=5)
+            ax.annotate(chr(ord("A") + n), (geo["x"][i], geo["y"][i]), textcoords="offset points", xytext=(5, 5),
+                        color="C3", weight="bold")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.legend(loc="best", fontsize=8)
+        figs.add(fig, f"fig2-{safe}.png", f"{curve}: curve, control polygon and high-curvature zones (Fig. 2)")
+
+        fig, ax = plt.subplots()
+        ax.semilogy(geo["u"], np.maximum(geo["curvature_per_mm"], 1e-12), color="C0")
+        for n, i in enumerate(zones):
+            ax.annotate(chr(ord("A") + n), (geo["u"][i], geo["curvature_per_mm"][i]), color="C3", weight="bold")
+        ax.set_xlabel("parameter u")
+        ax.set_ylabel("curvature (1/mm)")
+        figs.add(fig, f"fig3-{safe}.png", f"{curve}: curvature against u (Fig. 3)")
+
+    unlimited = [r for r in runs if r["variant"] == "taylor2" and trace_of(r) is not None]
+    if unlimited:
+        fig, ax = plt.subplots()
+        for r in sorted(unlimited, key=lambda r: r["feed_mm_s"]):
+            tr = trace_of(r)
+            ax.plot(tr["t"], tr["chord_um"], lw=0.8, label=f"{r['feed_mm_s']:g} mm/s")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("chord error (µm)")
+        ax.set_title("taylor2, no chord limit")
+        ax.legend(fontsize=8)
+        figs.add(fig, f"fig4-{safe}.png", f"{curve}: chord error against time without limit (Fig. 4)")
+
+    limited = [r for r in runs
+               if r["variant"] not in ("taylor1", "taylor2") and r.get("chord_tol_mm") and trace_of(r) is not None]
+    for r in sorted(limited, key=lambda r: (r["variant"], r["feed_mm_s"])):
+        tr = trace_of(r)
+        fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 4.6))
+        a1.plot(tr["t"], tr["chord_um"], lw=0.8, color="C0")
+        a1.axhline(r["chord_tol_mm"] * 1e3, color="C3", ls="--", lw=0.8, label="e_max")
+        a1.set_ylabel("chord error (µm)")
+        a1.legend(fontsize=8)
+        a2.plot(tr["t"], tr["feed"], lw=0.8, color="C2")
+        a2.set_ylabel("feed (mm/s)")
+        a2.set_xlabel("time (s)")
+        a1.set_title(f"{r['variant']} at {r['feed_mm_s']:g} mm/s, e_max = {r['chord_tol_mm'] * 1e3:g} µm")
+        figs.add(fig, f"fig5-{safe}-{r['variant']}-{r['feed_mm_s']:g}.png",
+                 f"{curve}: chord error and feed, {r['variant']} at {r['feed_mm_s']:g} mm/s (Fig. 5)")
+
+
+def extra_traces_figure(figs, paths):
+    """Traces no verify JSON names: chord error per period, labelled by file."""
+    fig, ax = plt.subplots()
+    for path in paths:
+        rows = read_csv(path)
+        if not rows or "chord_mm" not in rows[0]:
+            raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
+        ax.plot([int(r["k"]) for r in rows], [float(r["chord_mm"]) * 1e3 for r in rows], lw=0.8,
+                label=os.path.basename(path))
+    ax.set_xlabel("period k")
+    ax.set_ylabel("chord error (µm)")
+    ax.legend(fontsize=7)
+    figs.add(fig, "traces.png", "Chord error of the traces given with --trace")

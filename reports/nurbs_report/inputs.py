@@ -1,0 +1,121 @@
+"""What the tools wrote, read: nurbs-verify's JSON with its traces and geometry CSVs,
+nurbs-bench's JSON. Every defect is a BadInput naming the file."""
+import csv
+import glob
+import json
+import os
+
+import numpy as np
+
+
+class BadInput(Exception):
+    """Bad input: one line naming the file and what is wrong (exit 2)."""
+
+
+def expand(paths, pattern):
+    """Files named, or the matching files inside named directories."""
+    out = []
+    for p in paths or []:
+        if os.path.isdir(p):
+            out.extend(sorted(glob.glob(os.path.join(p, "**", pattern), recursive=True)))
+        elif os.path.isfile(p):
+            out.append(p)
+        else:
+            raise BadInput(f"{p}: no such file or directory")
+    return out
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        raise BadInput(f"{path}: not readable JSON ({e})")
+
+
+def read_csv(path):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise BadInput(f"{path}: {e}")
+    return rows
+
+
+def resolve(path, relative_to):
+    """A path recorded in a JSON file: as written, else beside the JSON, else by basename."""
+    for candidate in (path, os.path.join(os.path.dirname(relative_to), path),
+                      os.path.join(os.path.dirname(relative_to), os.path.basename(path))):
+        if candidate and os.path.isfile(candidate):
+            return candidate
+    return None
+
+
+def verify_runs(files):
+    """Every run of every nurbs-verify JSON, with the file it came from and its context, and
+    the totals of every path (a G-code or DXF file of several curves)."""
+    runs, contexts, paths = [], [], []
+    for path in files:
+        doc = load_json(path)
+        if "benchmarks" in doc:
+            continue  # a bench file inside a directory of verify results
+        entries = doc["runs"] if "runs" in doc else [doc]
+        for r in entries:
+            for key in ("curve", "variant", "feed_mm_s", "period_s", "chord_error_max_mm", "steps"):
+                if key not in r:
+                    raise BadInput(f"{path}: run without '{key}' (not nurbs-verify --json output?)")
+            r = dict(r)
+            r["_source"] = path
+            runs.append(r)
+        for p in doc.get("paths", []):
+            for key in ("toolpath_file", "variant", "feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm"):
+                if key not in p:
+                    raise BadInput(f"{path}: path without '{key}' (not nurbs-verify --json output?)")
+            paths.append(p)
+        contexts.append((path, doc.get("context", {})))
+    return runs, contexts, paths
+
+
+def bench_docs(files):
+    docs = []
+    for path in files:
+        doc = load_json(path)
+        if "benchmarks" not in doc:
+            continue
+        docs.append((path, doc))
+    return docs
+
+
+def trace_of(run):
+    f = run.get("trace_file")
+    if not f:
+        return None
+    path = resolve(f, run["_source"])
+    if not path:
+        return None
+    rows = read_csv(path)
+    if not rows or "chord_mm" not in rows[0]:
+        raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
+    k = np.array([int(r["k"]) for r in rows])
+    out = {"t": (k + 1) * run["period_s"], "chord_um": np.array([float(r["chord_mm"]) for r in rows]) * 1e3,
+           "feed": np.array([float(r["feed_mm_s"]) for r in rows])}
+    if "arc_mm" in rows[0]:
+        out["arc"] = np.array([float(r["arc_mm"]) for r in rows])
+    return out
+
+
+def geometry_of(run):
+    f = run.get("geometry_file")
+    path = resolve(f, run["_source"]) if f else None
+    if not path:
+        return None
+    rows = read_csv(path)
+    return {c: np.array([float(r[c]) for r in rows]) for c in ("u", "x", "y", "z", "curvature_per_mm")}
+
+
+def control_polygon(run):
+    path = resolve(run.get("curve_file", ""), run["_source"])
+    if not path or not path.endswith(".json"):
+        return None  # a G-code or DXF toolpath: its curve is drawn from the geometry alone
+    doc = load_json(path)
+    return np.array([[p[0], p[1]] for p in doc.get("control_points", [])])

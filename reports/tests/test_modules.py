@@ -1,0 +1,90 @@
+"""nurbs_report's modules on saved inputs (inputs/README.md says how each was made): the
+table building and the benchmark comparison, imported, without running the command."""
+import copy
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+INPUTS = os.path.join(HERE, "inputs")
+sys.path.insert(0, os.path.dirname(HERE))
+
+from nurbs_report import compare, render, tables  # noqa: E402
+from nurbs_report.inputs import BadInput, verify_runs  # noqa: E402
+
+
+def load(name):
+    with open(os.path.join(INPUTS, name)) as f:
+        return json.load(f)
+
+
+class TablesTest(unittest.TestCase):
+    def test_accuracy_rows_carry_the_json_numbers_in_um_and_flag_runs_over_tolerance(self):
+        runs, _, _ = verify_runs([os.path.join(INPUTS, "verify-paper.json")])
+        rows = tables.accuracy_rows(runs)
+        self.assertEqual(len(rows), len(runs))
+        for row in rows:
+            cells = row["cells"]
+            self.assertEqual(len(cells), len(tables.ACCURACY_HEAD))
+            run = next(r for r in runs if r["curve"] == cells[0] and r["variant"] == cells[1]
+                       and format(r["feed_mm_s"], "g") == cells[3])
+            self.assertEqual(cells[6], format(run["chord_error_max_mm"] * 1e3, ".4f"))
+            tol = run.get("chord_tol_mm")
+            self.assertEqual(row["flag"], tol is not None and run["chord_error_max_mm"] > tol)
+        # The saved chord-limited runs exceed 1 um (the paper's Fig. 5): at least one flag.
+        self.assertTrue(any(r["flag"] for r in rows))
+
+    def test_path_rows_are_the_totals_of_the_toolpath(self):
+        _, _, paths = verify_runs([os.path.join(INPUTS, "verify-toolpath.json")])
+        rows = tables.path_rows(paths)
+        self.assertEqual(len(rows), len(paths))
+        self.assertEqual(rows[0]["cells"][4], str(paths[0]["segments"]))
+        self.assertEqual(rows[0]["cells"][5], str(paths[0]["steps"]))
+
+    def test_a_run_without_a_required_key_is_bad_input(self):
+        doc = load("verify-paper.json")
+        del doc["runs"][0]["steps"]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "broken-verify.json")
+            with open(path, "w") as f:
+                json.dump(doc, f)
+            with self.assertRaises(BadInput):
+                verify_runs([path])
+
+    def test_markdown_and_html_render_the_same_cells(self):
+        rows = [{"cells": ["a", "1.5"], "flag": True, "flag_cells": (1,)}, ["b", "2"]]
+        md = render.md_table(["name", "value"], rows)
+        self.assertIn("| a | **1.5** |", md)
+        self.assertIn("| b | 2 |", md)
+        page = render.html_table(["name", "value"], rows)
+        self.assertIn("<td class=\"over\">1.5</td>", page)
+        self.assertIn("<td>b</td>", page)
+
+
+class CompareTest(unittest.TestCase):
+    def test_a_run_against_itself_has_no_change_and_no_regression(self):
+        base = load("bench-base.json")
+        rows, regressions = compare.compare(base, base, 5.0)
+        self.assertTrue(rows)
+        self.assertEqual(regressions, [])
+        for row in rows:
+            self.assertEqual(row["cells"][3], "+0.0%")
+
+    def test_a_slowed_benchmark_is_a_regression_with_its_change(self):
+        base = load("bench-base.json")
+        slow = copy.deepcopy(base)
+        name = next(b["name"] for b in slow["benchmarks"] if b["name"].startswith("period/chord-limited/double/"))
+        for b in slow["benchmarks"]:
+            if b["name"] == name:
+                for key in ("ns_per_period", "real_time"):
+                    if key in b:
+                        b[key] *= 1.5
+        rows, regressions = compare.compare(base, slow, 10.0)
+        self.assertEqual([n for n, _ in regressions], [name.replace("/manual_time", "").split("/iterations:")[0]])
+        self.assertAlmostEqual(regressions[0][1], 50.0, places=6)
+
+
+if __name__ == "__main__":
+    unittest.main()
