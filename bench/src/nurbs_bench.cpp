@@ -43,7 +43,7 @@ using bench::CacheState;
 constexpr double kFeed = 100.0;           // mm/s
 constexpr double kPeriod = 1e-3;          // s
 constexpr double kChordTolerance = 1e-3;  // mm
-// lookahead's motion bounds: the (A_max 2,000 mm/s^2, J_max 50,000 mm/s^3).
+// lookahead's motion bounds: those of docs/lookahead.md (A_max 2,000 mm/s^2, J_max 50,000 mm/s^3).
 constexpr double kMaxAccel = 2000.0;
 constexpr double kMaxJerk = 50000.0;
 constexpr int kWarmBatch = 16;          // periods per timed sample when warm

@@ -26,7 +26,7 @@
 namespace nurbs_verify {
 
 /// Cells of [-A, A] the dynamic programme splits each checkpoint's acceleration into: the
-/// bound rises towards the exact relaxation as they get finer (paper-table1 at the issue's
+/// bound rises towards the exact relaxation as they get finer (paper-table1 at the documented
 /// setting: 0.7417 s with 16 cells, 0.7462 s with 32, 0.7486 s with 64, 0.7499 s with 128
 /// (0.36 s), 0.7505 s with 256 (1.5 s); the exact relaxation lies a little above).
 inline constexpr int kJerkBoundAccelCells = 128;
