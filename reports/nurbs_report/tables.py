@@ -85,7 +85,8 @@ def motion_rows(runs):
 
 
 MOTION_HEAD = ["curve", "V_max (mm/s)", "A_max (mm/s²)", "J_max (mm/s³)", "A_n,max (mm/s²)", "time (s)",
-               "jerk-free bound (s)", "over it", "jerk-limited bound (s)", "over it", "max accel (mm/s²)", "max jerk (mm/s³)",
+               "jerk-free bound (s)", "over it", "jerk-limited bound (s)", "over it", "max accel (mm/s²)",
+               "max jerk (mm/s³)",
                "max chord (µm)", "start feed (mm/s)", "end feed (mm/s)"]
 
 
