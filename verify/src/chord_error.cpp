@@ -55,6 +55,57 @@ class ChordProblem {
   Segment segment_;
 };
 
+/// A sample of g along a smooth piece: exact where computed, "virtual" at a chord end, where
+/// g is rounding noise and carries its known sign instead.
+struct Node {
+  Real u, g;
+  bool exact;  ///< g computed (not the known sign at a chord end)
+};
+
+/// Nodes along the piece [lo, hi] of the step [a, b]: its two ends and kChordBracketSamples-1
+/// interior samples. At the chord's own ends the distance is 0, so g is + just after a and -
+/// just before b. An end at an interior knot is sampled a hair inside the piece, so the
+/// knot's one-sided derivative of this piece is used.
+std::vector<Node> piece_nodes(const ChordProblem& problem, const Real& lo, const Real& hi, const Real& a,
+                              const Real& b) {
+  std::vector<Node> nodes;
+  const Real inset = (hi - lo) * Real("1e-20");
+  if (lo == a)
+    nodes.push_back({a, Real(1), false});
+  else
+    nodes.push_back({lo + inset, problem.slope(lo + inset), true});
+  for (int k = 1; k < kChordBracketSamples; ++k) {
+    const Real u = lo + (hi - lo) * k / kChordBracketSamples;
+    nodes.push_back({u, problem.slope(u), true});
+  }
+  if (hi == b)
+    nodes.push_back({b, Real(-1), false});
+  else
+    nodes.push_back({hi - inset, problem.slope(hi - inset), true});
+  return nodes;
+}
+
+/// Replaces a chord end of the bracket [left, right] by a computed point of the same sign,
+/// halving towards it (at most 100 times).
+void make_bracket_exact(const ChordProblem& problem, Node& left, Node& right) {
+  for (int halving = 0; !left.exact && halving < 100; ++halving) {
+    const Real m = (left.u + right.u) / 2;
+    const Real g = problem.slope(m);
+    if (g > 0)
+      left = {m, g, true};
+    else
+      right = {m, g, true};
+  }
+  for (int halving = 0; !right.exact && halving < 100; ++halving) {
+    const Real m = (left.u + right.u) / 2;
+    const Real g = problem.slope(m);
+    if (g <= 0)
+      right = {m, g, true};
+    else
+      left = {m, g, true};
+  }
+}
+
 }  // namespace
 
 ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b) {
@@ -87,30 +138,7 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
 
   for (std::size_t piece = 0; piece + 1 < cuts.size(); ++piece) {
     const Real lo = cuts[piece], hi = cuts[piece + 1];
-    // Nodes along the piece: its two ends and kChordBracketSamples-1 interior samples. At
-    // the chord's own ends the distance is 0, so g is + just after a and - just before b;
-    // there g is rounding noise, so those two ends carry that known sign ("virtual")
-    // instead of a computed one. An end at an interior knot is sampled a hair inside the
-    // piece, so the knot's one-sided derivative of this piece is used.
-    struct Node {
-      Real u, g;
-      bool exact;  // g computed (not the known sign at a chord end)
-    };
-    std::vector<Node> nodes;
-    const Real inset = (hi - lo) * Real("1e-20");
-    if (lo == a)
-      nodes.push_back({a, Real(1), false});
-    else
-      nodes.push_back({lo + inset, problem.slope(lo + inset), true});
-    for (int k = 1; k < kChordBracketSamples; ++k) {
-      const Real u = lo + (hi - lo) * k / kChordBracketSamples;
-      nodes.push_back({u, problem.slope(u), true});
-    }
-    if (hi == b)
-      nodes.push_back({b, Real(-1), false});
-    else
-      nodes.push_back({hi - inset, problem.slope(hi - inset), true});
-
+    const std::vector<Node> nodes = piece_nodes(problem, lo, hi, a, b);
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       Node left = nodes[i], right = nodes[i + 1];
       if (!(left.g > 0 && right.g <= 0)) continue;  // a maximum is a + to - change of g
@@ -118,23 +146,7 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
         consider(right.u);
         continue;
       }
-      // Replace a chord end by a computed point of the same sign, halving towards it.
-      for (int halving = 0; !left.exact && halving < 100; ++halving) {
-        const Real m = (left.u + right.u) / 2;
-        const Real g = problem.slope(m);
-        if (g > 0)
-          left = {m, g, true};
-        else
-          right = {m, g, true};
-      }
-      for (int halving = 0; !right.exact && halving < 100; ++halving) {
-        const Real m = (left.u + right.u) / 2;
-        const Real g = problem.slope(m);
-        if (g <= 0)
-          right = {m, g, true};
-        else
-          left = {m, g, true};
-      }
+      make_bracket_exact(problem, left, right);
       if (!left.exact || !right.exact) continue;  // a maximum closer than 2^-100 of the step to its end: distance ~0
       if (right.g == 0)
         consider(right.u);

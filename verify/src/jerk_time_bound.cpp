@@ -108,9 +108,8 @@ struct Checkpoint {
   std::size_t sample;  ///< its index among the samples
 };
 
-}  // namespace
-
-JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
+/// Refuses inputs the bound is not defined for (std::invalid_argument naming the sample).
+void check_input(const JerkBoundInput& in) {
   const std::size_t n = in.s.size();
   if (n < 2 || in.limit.size() != n) throw std::invalid_argument("jerk_limited_time_bound: needs two samples or more");
   if (!(in.max_feed > 0) || !(in.accel > 0) || !(in.jerk > 0) || !std::isfinite(in.max_feed) ||
@@ -123,9 +122,13 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
     if (i > 0 && !(in.s[i] > in.s[i - 1]))
       throw std::invalid_argument("jerk_limited_time_bound: sample " + std::to_string(i) + ": s does not increase");
   }
-  const double A = in.accel, J = in.jerk, V = in.max_feed;
-  // The jerk-free profile (backward and forward scans, d(v^2)/ds in [-2A, 2A]) tells which
-  // minima bind: where it runs below the limit, the limit there constrains nothing.
+}
+
+/// The jerk-free profile (backward and forward scans, d(v^2)/ds in [-2A, 2A]); it tells
+/// which minima bind: where it runs below the limit, the limit there constrains nothing.
+std::vector<double> jerk_free_profile(const JerkBoundInput& in) {
+  const std::size_t n = in.s.size();
+  const double A = in.accel, V = in.max_feed;
   std::vector<double> free(n);
   for (std::size_t i = 0; i < n; ++i) free[i] = std::min(in.limit[i], V);
   free[0] = std::min(free[0], in.start_feed);
@@ -134,11 +137,17 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
     free[i] = std::min(free[i], std::sqrt(free[i + 1] * free[i + 1] + 2 * A * (in.s[i + 1] - in.s[i])));
   for (std::size_t i = 1; i < n; ++i)
     free[i] = std::min(free[i], std::sqrt(free[i - 1] * free[i - 1] + 2 * A * (in.s[i] - in.s[i - 1])));
+  return free;
+}
 
+/// The start, the binding minima of the limit (at most kMaxInteriorCheckpoints, the lowest)
+/// and the end.
+std::vector<Checkpoint> checkpoints(const JerkBoundInput& in, const std::vector<double>& free) {
+  const std::size_t n = in.s.size();
   std::vector<Checkpoint> interior;
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const double l = in.limit[i];
-    const bool minimum = l < in.limit[i - 1] && l <= in.limit[i + 1] && l < V;
+    const bool minimum = l < in.limit[i - 1] && l <= in.limit[i + 1] && l < in.max_feed;
     if (minimum && free[i] >= l * (1 - 1e-9)) interior.push_back({in.s[i] - in.s[0], l, l == 0, i});
   }
   if (interior.size() > kMaxInteriorCheckpoints) {
@@ -150,30 +159,51 @@ JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
   std::vector<Checkpoint> cp{{0.0, free[0], free[0] == 0, 0}};
   cp.insert(cp.end(), interior.begin(), interior.end());
   cp.push_back({in.s[n - 1] - in.s[0], free[n - 1], free[n - 1] == 0, n - 1});
-  // The jerk-free profile is the fastest feed any acceleration-limited motion can have at
-  // each s, so a stretch takes at least its time there: between two samples, the "tent"
-  // of +A then -A from feed to feed (the same argument as nurbs::time_optimal_bound, done
-  // here on this file's own scans). Each segment takes the larger of the two bounds: the
-  // envelopes see only the checkpoints, the jerk-free profile only the acceleration.
-  std::vector<double> free_time(n, 0.0);  // from sample 0 to sample i
+  return cp;
+}
+
+/// The jerk-free profile is the fastest feed any acceleration-limited motion can have at
+/// each s, so a stretch takes at least its time there: between two samples, the "tent" of
+/// +A then -A from feed to feed (the same argument as nurbs::time_optimal_bound, done here
+/// on this file's own scans). Time from sample 0 to sample i.
+std::vector<double> jerk_free_times(const JerkBoundInput& in, const std::vector<double>& free) {
+  const std::size_t n = in.s.size();
+  const double A = in.accel;
+  std::vector<double> free_time(n, 0.0);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double a = free[i], b = free[i + 1], ds = in.s[i + 1] - in.s[i];
     const double peak = std::sqrt(std::max({(a * a + b * b) * 0.5 + A * ds, a * a, b * b}));
     free_time[i + 1] = free_time[i] + ((peak - a) + (peak - b)) / A;
   }
+  return free_time;
+}
 
-  // Acceleration cells [lo, hi] of each checkpoint: one cell {0} at rest.
-  auto cells_of = [&](const Checkpoint& c) {
-    std::vector<std::pair<double, double>> cells;
-    if (c.at_rest) return std::vector<std::pair<double, double>>{{0.0, 0.0}};
-    const int m = in.accel_cells;
-    for (int k = 0; k < m; ++k) cells.emplace_back(-A + 2 * A * k / m, -A + 2 * A * (k + 1) / m);
-    return cells;
-  };
-  std::vector<std::pair<double, double>> cells = cells_of(cp[0]);
+/// Acceleration cells [lo, hi] of a checkpoint: accel_cells of [-A, A], one cell {0} at rest.
+std::vector<std::pair<double, double>> cells_of(const JerkBoundInput& in, const Checkpoint& c) {
+  const double A = in.accel;
+  std::vector<std::pair<double, double>> cells;
+  if (c.at_rest) return std::vector<std::pair<double, double>>{{0.0, 0.0}};
+  const int m = in.accel_cells;
+  for (int k = 0; k < m; ++k) cells.emplace_back(-A + 2 * A * k / m, -A + 2 * A * (k + 1) / m);
+  return cells;
+}
+
+}  // namespace
+
+JerkBound jerk_limited_time_bound(const JerkBoundInput& in) {
+  check_input(in);
+  const std::size_t n = in.s.size();
+  const double A = in.accel, J = in.jerk, V = in.max_feed;
+  const std::vector<double> free = jerk_free_profile(in);
+  const std::vector<Checkpoint> cp = checkpoints(in, free);
+  const std::vector<double> free_time = jerk_free_times(in, free);
+  // The dynamic programme over the checkpoints' acceleration cells. Each segment takes the
+  // larger of two bounds: the envelopes see only the checkpoints, the jerk-free profile only
+  // the acceleration.
+  std::vector<std::pair<double, double>> cells = cells_of(in, cp[0]);
   std::vector<double> cost(cells.size(), 0.0);
   for (std::size_t i = 0; i + 1 < cp.size(); ++i) {
-    const auto next_cells = cells_of(cp[i + 1]);
+    const auto next_cells = cells_of(in, cp[i + 1]);
     std::vector<double> next_cost(next_cells.size(), std::numeric_limits<double>::infinity());
     const double D = cp[i + 1].s - cp[i].s;
     const double jerk_free = free_time[cp[i + 1].sample] - free_time[cp[i].sample];

@@ -120,16 +120,13 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
   return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
 }
 
-VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                           std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
-  VerifiedRun run;
-  run.curve_name = curve.data.name;
-  run.curve_path = curve.path;
-  run.config = cfg;
-  run.periods = std::move(periods);
-  const std::size_t n = run.periods.size();
-  run.measures.resize(n);
+namespace {
 
+/// Every step measured against the reference, spread over `threads` threads.
+std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CorePeriod>& periods,
+                                       double period_s, unsigned threads, const Progress& progress) {
+  const std::size_t n = periods.size();
+  std::vector<StepMeasure> measures(n);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   std::atomic<std::size_t> next{0}, done{0};
   constexpr std::size_t kChunk = 8;
@@ -138,7 +135,7 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
       const std::size_t first = next.fetch_add(kChunk);
       if (first >= n) return;
       const std::size_t last = std::min(n, first + kChunk);
-      for (std::size_t i = first; i < last; ++i) run.measures[i] = measure_step(ref, run.periods[i], cfg.period_s);
+      for (std::size_t i = first; i < last; ++i) measures[i] = measure_step(ref, periods[i], period_s);
       done += last - first;
     }
   };
@@ -152,14 +149,13 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     progress(n, n);
   }
   for (auto& t : pool) t.join();
+  return measures;
+}
 
-  // Whole-curve metrics.
-  RunMetrics& m = run.metrics;
-  m.steps = n;
-  m.duration_s = static_cast<double>(n) * cfg.period_s;
-  const ArcLength whole = curve_length(ref);
-  m.arc_length_mm = whole.length.convert_to<double>();
-  m.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
+/// Chord errors, feed fluctuations and feeds over the steps.
+void step_metrics(const VerifiedRun& run, RunMetrics& m) {
+  const RunConfig& cfg = run.config;
+  const std::size_t n = run.periods.size();
   if (cfg.chord_tol_mm) m.steps_over_tol = 0;
   double chord_sq = 0, fluct_sq = 0;
   std::size_t full = 0;
@@ -186,9 +182,15 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     }
   }
   if (full == 0) m.feed_min_mm_s = m.actual_feed_min_mm_s = 0;
+  m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
+  m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;
+}
 
-  // Kinematics over the full periods: v_k = arc_k / T, a_k, j_k by differences.
-  const double T = cfg.period_s;
+/// Kinematics over the full periods (v_k = arc_k / T, a_k, j_k by differences) and how much
+/// of the curve the run covered.
+void kinematics(const VerifiedRun& run, RunMetrics& m) {
+  const double T = run.config.period_s;
+  const std::size_t n = run.periods.size();
   double traversed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     traversed += run.measures[i].arc_mm;
@@ -210,27 +212,32 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
     while (last_full > 0 && run.periods[last_full].status != nurbs::StepStatus::kFull) --last_full;
     m.end_feed_mm_s = run.measures[last_full].arc_mm / T;
   }
-  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) {
-    // The core's sampled feed limit (speed, not accuracy, is what the bound measures).
-    const nurbs::FeedLimits<double> limits{cfg.feed_mm_s, cfg.chord_tol_mm.value_or(0.0), cfg.period_s,
-                                           cfg.normal_accel_mm_s2};
-    const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
-    m.time_bound_s = nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
-    JerkBoundInput bound{
-        {}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s, cfg.end_feed_mm_s};
-    for (const auto& x : samples) bound.s.push_back(x.s), bound.limit.push_back(x.limit);
-    m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
-  }
   m.execution_rate = m.arc_length_mm > 0 ? traversed / m.arc_length_mm : 0;
   m.end_residual_mm = m.arc_length_mm - traversed;
+}
 
-  // Steps across a knot of multiplicity >= p.
+/// lookahead: the jerk-free and jerk-limited lower bounds on the time, on the core's
+/// sampled feed limit (speed, not accuracy, is what the bounds measure).
+void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMetrics& m) {
+  const nurbs::FeedLimits<double> limits{cfg.feed_mm_s, cfg.chord_tol_mm.value_or(0.0), cfg.period_s,
+                                         cfg.normal_accel_mm_s2};
+  const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
+  m.time_bound_s = nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
+  JerkBoundInput bound{
+      {}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s, cfg.end_feed_mm_s};
+  for (const auto& x : samples) bound.s.push_back(x.s), bound.limit.push_back(x.limit);
+  m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
+}
+
+/// Steps whose (u_start, u_end] holds a knot of multiplicity >= p, reported apart.
+void knot_crossings(const ReferenceCurve& ref, const VerifiedRun& run, RunMetrics& m) {
+  const double T = run.config.period_s;
   const auto& bp = ref.breakpoints();
   const auto& mult = ref.breakpoint_multiplicity();
   std::vector<double> heavy_knots;
   for (std::size_t k = 1; k + 1 < bp.size(); ++k)
     if (mult[k] >= static_cast<int>(ref.degree())) heavy_knots.push_back(bp[k].convert_to<double>());
-  for (std::size_t i = 0; i < n && !heavy_knots.empty(); ++i) {
+  for (std::size_t i = 0; i < run.periods.size() && !heavy_knots.empty(); ++i) {
     const CorePeriod& p = run.periods[i];
     const auto it = std::upper_bound(heavy_knots.begin(), heavy_knots.end(), p.u_start);
     if (it == heavy_knots.end() || *it > p.u_end) continue;
@@ -240,8 +247,29 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
       m.knot_crossing_feed_fluctuation_max =
           std::max(m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
   }
-  m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
-  m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;
+}
+
+}  // namespace
+
+VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                           std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
+  VerifiedRun run;
+  run.curve_name = curve.data.name;
+  run.curve_path = curve.path;
+  run.config = cfg;
+  run.periods = std::move(periods);
+  run.measures = measure_steps(ref, run.periods, cfg.period_s, threads, progress);
+  RunMetrics& m = run.metrics;
+  const std::size_t n = run.periods.size();
+  m.steps = n;
+  m.duration_s = static_cast<double>(n) * cfg.period_s;
+  const ArcLength whole = curve_length(ref);
+  m.arc_length_mm = whole.length.convert_to<double>();
+  m.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
+  step_metrics(run, m);
+  kinematics(run, m);
+  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, m);
+  knot_crossings(ref, run, m);
   if (n) {
     const CorePeriod& last = run.periods.back();
     m.end_error_mm = distance(ref.point(ref.u_end()), last.position).convert_to<double>();

@@ -36,26 +36,11 @@ double polygon_length(const std::vector<nurbs::Vec3<double>>& p) {
   return l;
 }
 
-}  // namespace
-
-StressCase make_case(std::uint64_t seed, std::uint64_t index) {
-  Rng r(seed, index);
-  StressCase c;
-  c.seed = seed;
-  c.index = index;
-  auto& d = c.curve;
-  d.units = "mm";
-  const int p = r.integer(1, 7);
-  d.degree = p;
-  const bool three_d = r.chance(0.5);
-  d.planar = !three_d;
-  const int count = p + 1 + r.integer(0, 3 * p + 6);  // n + 1 control points
-
-  // Clamped knots: interior values with multiplicities up to p, span lengths up to 1e6 apart.
+/// Clamped knots: interior values with multiplicities up to p, span lengths up to 1e6 apart.
+void draw_knots(Rng& r, int p, int count, nurbs_io::CurveData& d, std::ostringstream& planted) {
   std::vector<double> spans;
   std::vector<int> mult;
   int remaining = count - 1 - p;
-  std::ostringstream planted;
   while (remaining > 0) {
     int m = 1;
     if (p >= 2 && remaining >= 2 && r.chance(0.2)) m = r.integer(2, std::min(p, remaining));
@@ -91,14 +76,21 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
       break;
     }
   }
+}
 
+/// Weights 1e-3..1e3 (60 % of cases), else all 1.
+void draw_weights(Rng& r, int count, nurbs_io::CurveData& d, std::ostringstream& planted) {
   if (r.chance(0.6)) {
     for (int i = 0; i < count; ++i) d.weights.push_back(r.log_uniform(1e-3, 1e3));
     planted << "weights 1e-3..1e3; ";
   } else {
     d.weights.assign(static_cast<std::size_t>(count), 1.0);
   }
+}
 
+/// Control points a micrometre to a metre apart, with repeated, doubling-back, collinear and
+/// stationary runs planted.
+void draw_control_points(Rng& r, int p, int count, bool three_d, nurbs_io::CurveData& d, std::ostringstream& planted) {
   const double size = r.log_uniform(1e-3, 1e3);  // mm: a micrometre to a metre
   auto random_step = [&] {
     nurbs::Vec3<double> v(r.uniform(-1, 1), r.uniform(-1, 1), three_d ? r.uniform(-1, 1) : 0.0);
@@ -127,11 +119,15 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
       d.control_points.push_back(last + random_step());
     }
   }
+}
 
+/// Feed, period and tolerance, then kept to kMaxEstimatedPeriods: faster feed, then longer
+/// period, then a smaller curve.
+void draw_run_settings(Rng& r, StressCase& c, std::ostringstream& planted) {
+  auto& d = c.curve;
   c.feed_mm_s = r.log_uniform(1, 1000);
   c.period_s = r.log_uniform(31.25e-6, 4e-3);
   c.chord_tol_mm = r.log_uniform(1e-4, 1e-1);
-  // Keep a case's run bounded: faster feed, then longer period, then a smaller curve.
   c.polygon_length_mm = polygon_length(d.control_points);
   auto estimate = [&] { return c.polygon_length_mm / (c.feed_mm_s * c.period_s); };
   if (estimate() > kMaxEstimatedPeriods)
@@ -144,6 +140,10 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
     c.polygon_length_mm = polygon_length(d.control_points);
     planted << "shrunk x" << shrink << "; ";
   }
+}
+
+/// lookahead's bounds, drawn last so the rest of a case is what it was before lookahead.
+void draw_motion_limits(Rng& r, StressCase& c) {
   // Kept within what the case's size allows, so its motion stays within a few times
   // L / (V T) periods (only the ratios V^2 / (A L) and A^2 / (J V) shape a plan): reaching V
   // takes at most ~10 L / V, and the jerk phase at most ~10 times the acceleration phase.
@@ -153,6 +153,28 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   c.normal_accel = r.u01() < 0.5 ? 0.0 : r.log_uniform(10, 1e5);
   c.start_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
   c.end_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
+}
+
+}  // namespace
+
+StressCase make_case(std::uint64_t seed, std::uint64_t index) {
+  Rng r(seed, index);
+  StressCase c;
+  c.seed = seed;
+  c.index = index;
+  auto& d = c.curve;
+  d.units = "mm";
+  const int p = r.integer(1, 7);
+  d.degree = p;
+  const bool three_d = r.chance(0.5);
+  d.planar = !three_d;
+  const int count = p + 1 + r.integer(0, 3 * p + 6);  // n + 1 control points
+  std::ostringstream planted;
+  draw_knots(r, p, count, d, planted);
+  draw_weights(r, count, d, planted);
+  draw_control_points(r, p, count, three_d, d, planted);
+  draw_run_settings(r, c, planted);
+  draw_motion_limits(r, c);
   d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index);
   d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index);
   c.degeneracies = planted.str();
@@ -256,6 +278,81 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   return rec;
 }
 
+/// The case's run settings, lookahead's bounds included.
+nurbs::InterpolationSettings<double> settings_of(const StressCase& c) {
+  nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+  s.max_accel = c.max_accel;
+  s.max_jerk = c.max_jerk;
+  s.normal_accel = c.normal_accel;
+  s.start_feed = c.start_feed;
+  s.end_feed = c.end_feed;
+  return s;
+}
+
+/// The variant's interpolator; a start or end feed lookahead cannot keep on this curve (too
+/// fast for its length or its limit there) is refused, rightly, and the case runs it from rest.
+std::unique_ptr<nurbs::Interpolator<double>> make_for_case(nurbs::Variant v, const nurbs::NurbsCurve<double>& curve,
+                                                           const nurbs::InterpolationSettings<double>& s) {
+  try {
+    return nurbs::make_interpolator(v, curve, s);
+  } catch (const nurbs::InfeasibleMotion&) {
+    auto rest = s;
+    rest.start_feed = rest.end_feed = 0;
+    return nurbs::make_interpolator(v, curve, rest);
+  }
+}
+
+/// lookahead follows its plan period by period: no more periods than its duration allows.
+void check_plan_followed(const StressCase& c, const nurbs::FeedProfile<double>& plan, const RunRecord& rec,
+                         std::vector<Failure>& out) {
+  const double allowed = std::ceil(plan.duration / c.period_s) + gates::kPlanPeriodSlack;
+  if (static_cast<double>(rec.periods) > allowed)
+    out.push_back({"lookahead", std::to_string(rec.periods) + " periods for a plan of " +
+                                    std::to_string(plan.duration) + " s (" + std::to_string(allowed) + " allowed)"});
+}
+
+/// chord-limited's u, period by period, up to the stall cap (the batched lane's twin).
+std::vector<double> chord_limited_track(const nurbs::NurbsCurve<double>& curve,
+                                        const nurbs::InterpolationSettings<double>& s) {
+  auto interp = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, s);
+  std::vector<double> u;
+  for (std::size_t k = 0;
+       k < static_cast<std::size_t>(gates::kStallCapFactor * kMaxEstimatedPeriods + gates::kStallCapSlack); ++k) {
+    const auto p = interp->step();
+    u.push_back(p.u_end);
+    if (p.status != nurbs::StepStatus::kFull) break;
+  }
+  return u;
+}
+
+/// The batched lane, checked like any run and then against its scalar twin's u.
+void check_batched(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
+                   const nurbs::InterpolationSettings<double>& s, const std::vector<double>& twin,
+                   std::size_t (*allocations)(), std::vector<Failure>& out) {
+  nurbs::BatchedChordLimited batch({{&curve, s}});
+  const RunRecord rec = check_run(
+      c, curve, "batched",
+      [&] {
+        batch.step();
+        return batch.period(0);
+      },
+      allocations, out);
+  if (!rec.ok) return;
+  if (rec.u.size() != twin.size()) {
+    out.push_back({"batched", "lane ran " + std::to_string(rec.u.size()) + " periods, its scalar twin " +
+                                  std::to_string(twin.size())});
+    return;
+  }
+  for (std::size_t k = 0; k < twin.size(); ++k)
+    if (rec.u[k] != twin[k]) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "lane differs from its scalar twin in period " << k + 1 << ": u " << rec.u[k] << " vs " << twin[k];
+      out.push_back({"batched", os.str()});
+      return;
+    }
+}
+
 }  // namespace
 
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
@@ -269,26 +366,12 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     return out;
   }
   const nurbs::NurbsCurve<double>& curve = *built;
-  nurbs::InterpolationSettings<double> s{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-  s.max_accel = c.max_accel;
-  s.max_jerk = c.max_jerk;
-  s.normal_accel = c.normal_accel;
-  s.start_feed = c.start_feed;
-  s.end_feed = c.end_feed;
-  std::vector<double> chord_limited_u;
-  bool have_twin = false;
+  const nurbs::InterpolationSettings<double> s = settings_of(c);
+  std::optional<std::vector<double>> chord_limited_u;
   for (nurbs::Variant v : variants) {
     std::unique_ptr<nurbs::Interpolator<double>> interp;
     try {
-      try {
-        interp = nurbs::make_interpolator(v, curve, s);
-      } catch (const nurbs::InfeasibleMotion&) {
-        // The drawn start or end feed cannot be kept on this curve (too fast for its
-        // length or its limit there): lookahead refuses it, rightly; run it from rest to rest.
-        auto rest = s;
-        rest.start_feed = rest.end_feed = 0;
-        interp = nurbs::make_interpolator(v, curve, rest);
-      }
+      interp = make_for_case(v, curve, s);
     } catch (const std::exception& e) {
       out.push_back({nurbs::variant_name(v), std::string("setup threw: ") + e.what()});
       continue;
@@ -299,55 +382,12 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     const RunRecord rec = check_run(
         c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out,
         plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
-    if (plan && rec.ok) {
-      // The plan is followed period by period: no more periods than its duration allows.
-      const double allowed = std::ceil(plan->duration / c.period_s) + gates::kPlanPeriodSlack;
-      if (static_cast<double>(rec.periods) > allowed)
-        out.push_back({"lookahead", std::to_string(rec.periods) + " periods for a plan of " +
-                                        std::to_string(plan->duration) + " s (" + std::to_string(allowed) +
-                                        " allowed)"});
-    }
-    if (v == nurbs::Variant::kChordLimited && rec.ok) {
-      chord_limited_u = rec.u;
-      have_twin = true;
-    }
+    if (plan && rec.ok) check_plan_followed(c, *plan, rec, out);
+    if (v == nurbs::Variant::kChordLimited && rec.ok) chord_limited_u = rec.u;
   }
   if (batched) {
-    if (!have_twin) {
-      auto interp = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, s);
-      chord_limited_u.clear();
-      for (std::size_t k = 0;
-           k < static_cast<std::size_t>(gates::kStallCapFactor * kMaxEstimatedPeriods + gates::kStallCapSlack); ++k) {
-        const auto p = interp->step();
-        chord_limited_u.push_back(p.u_end);
-        if (p.status != nurbs::StepStatus::kFull) break;
-      }
-    }
-    nurbs::BatchedChordLimited batch({{&curve, s}});
-    const RunRecord rec = check_run(
-        c, curve, "batched",
-        [&] {
-          batch.step();
-          return batch.period(0);
-        },
-        allocations, out);
-    if (rec.ok) {
-      const std::size_t m = std::min(rec.u.size(), chord_limited_u.size());
-      if (rec.u.size() != chord_limited_u.size()) {
-        out.push_back({"batched", "lane ran " + std::to_string(rec.u.size()) + " periods, its scalar twin " +
-                                      std::to_string(chord_limited_u.size())});
-      } else {
-        for (std::size_t k = 0; k < m; ++k)
-          if (rec.u[k] != chord_limited_u[k]) {
-            std::ostringstream os;
-            os.precision(17);
-            os << "lane differs from its scalar twin in period " << k + 1 << ": u " << rec.u[k] << " vs "
-               << chord_limited_u[k];
-            out.push_back({"batched", os.str()});
-            break;
-          }
-      }
-    }
+    if (!chord_limited_u) chord_limited_u = chord_limited_track(curve, s);
+    check_batched(c, curve, s, *chord_limited_u, allocations, out);
   }
   return out;
 }
