@@ -91,46 +91,54 @@ def high_curvature_zones(geo, count=6):
     return sorted(idx, key=lambda i: geo["u"][i])
 
 
-def curve_figures(figs, curve, runs):
+def geometry_figures(figs, curve, runs, safe):
+    """Fig. 2 (curve, control polygon, high-curvature zones) and Fig. 3 (curvature against u)."""
     geo = next((g for g in (geometry_of(r) for r in runs) if g is not None), None)
-    safe = curve.replace("/", "_")
-    if geo is not None:
-        zones = high_curvature_zones(geo)
-        fig, ax = plt.subplots(figsize=(5.5, 5.0))
-        poly = control_polygon(runs[0])
-        if poly is not None and len(poly):
-            ax.plot(poly[:, 0], poly[:, 1], "--o", color="0.6", lw=0.8, ms=3, label="control polygon")
-        ax.plot(geo["x"], geo["y"], color="C0", lw=1.4, label=curve)
-        for n, i in enumerate(zones):
-            ax.plot(geo["x"][i], geo["y"][i], "o", color="C3", ms=5)
-            ax.annotate(chr(ord("A") + n), (geo["x"][i], geo["y"][i]), textcoords="offset points", xytext=(5, 5),
-                        color="C3", weight="bold")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
-        ax.legend(loc="best", fontsize=8)
-        figs.add(fig, f"fig2-{safe}.png", f"{curve}: curve, control polygon and high-curvature zones (Fig. 2)")
+    if geo is None:
+        return
+    zones = high_curvature_zones(geo)
+    fig, ax = plt.subplots(figsize=(5.5, 5.0))
+    poly = control_polygon(runs[0])
+    if poly is not None and len(poly):
+        ax.plot(poly[:, 0], poly[:, 1], "--o", color="0.6", lw=0.8, ms=3, label="control polygon")
+    ax.plot(geo["x"], geo["y"], color="C0", lw=1.4, label=curve)
+    for n, i in enumerate(zones):
+        ax.plot(geo["x"][i], geo["y"][i], "o", color="C3", ms=5)
+        ax.annotate(chr(ord("A") + n), (geo["x"][i], geo["y"][i]), textcoords="offset points", xytext=(5, 5),
+                    color="C3", weight="bold")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.legend(loc="best", fontsize=8)
+    figs.add(fig, f"fig2-{safe}.png", f"{curve}: curve, control polygon and high-curvature zones (Fig. 2)")
 
-        fig, ax = plt.subplots()
-        ax.semilogy(geo["u"], np.maximum(geo["curvature_per_mm"], 1e-12), color="C0")
-        for n, i in enumerate(zones):
-            ax.annotate(chr(ord("A") + n), (geo["u"][i], geo["curvature_per_mm"][i]), color="C3", weight="bold")
-        ax.set_xlabel("parameter u")
-        ax.set_ylabel("curvature (1/mm)")
-        figs.add(fig, f"fig3-{safe}.png", f"{curve}: curvature against u (Fig. 3)")
+    fig, ax = plt.subplots()
+    ax.semilogy(geo["u"], np.maximum(geo["curvature_per_mm"], 1e-12), color="C0")
+    for n, i in enumerate(zones):
+        ax.annotate(chr(ord("A") + n), (geo["u"][i], geo["curvature_per_mm"][i]), color="C3", weight="bold")
+    ax.set_xlabel("parameter u")
+    ax.set_ylabel("curvature (1/mm)")
+    figs.add(fig, f"fig3-{safe}.png", f"{curve}: curvature against u (Fig. 3)")
 
+
+def unlimited_figure(figs, curve, runs, safe):
+    """Fig. 4: taylor2's chord error against time at each feed, no chord limit."""
     unlimited = [r for r in runs if r["variant"] == "taylor2" and trace_of(r) is not None]
-    if unlimited:
-        fig, ax = plt.subplots()
-        for r in sorted(unlimited, key=lambda r: r["feed_mm_s"]):
-            tr = trace_of(r)
-            ax.plot(tr["t"], tr["chord_um"], lw=0.8, label=f"{r['feed_mm_s']:g} mm/s")
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("chord error (µm)")
-        ax.set_title("taylor2, no chord limit")
-        ax.legend(fontsize=8)
-        figs.add(fig, f"fig4-{safe}.png", f"{curve}: chord error against time without limit (Fig. 4)")
+    if not unlimited:
+        return
+    fig, ax = plt.subplots()
+    for r in sorted(unlimited, key=lambda r: r["feed_mm_s"]):
+        tr = trace_of(r)
+        ax.plot(tr["t"], tr["chord_um"], lw=0.8, label=f"{r['feed_mm_s']:g} mm/s")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("chord error (µm)")
+    ax.set_title("taylor2, no chord limit")
+    ax.legend(fontsize=8)
+    figs.add(fig, f"fig4-{safe}.png", f"{curve}: chord error against time without limit (Fig. 4)")
 
+
+def limited_figures(figs, curve, runs, safe):
+    """Fig. 5: chord error and feed against time, one figure per chord-limited run."""
     limited = [r for r in runs
                if r["variant"] not in ("taylor1", "taylor2") and r.get("chord_tol_mm") and trace_of(r) is not None]
     for r in sorted(limited, key=lambda r: (r["variant"], r["feed_mm_s"])):
@@ -146,6 +154,14 @@ def curve_figures(figs, curve, runs):
         a1.set_title(f"{r['variant']} at {r['feed_mm_s']:g} mm/s, e_max = {r['chord_tol_mm'] * 1e3:g} µm")
         figs.add(fig, f"fig5-{safe}-{r['variant']}-{r['feed_mm_s']:g}.png",
                  f"{curve}: chord error and feed, {r['variant']} at {r['feed_mm_s']:g} mm/s (Fig. 5)")
+
+
+def curve_figures(figs, curve, runs):
+    """The paper's Fig. 2-5 for one curve, from the runs that name their files."""
+    safe = curve.replace("/", "_")
+    geometry_figures(figs, curve, runs, safe)
+    unlimited_figure(figs, curve, runs, safe)
+    limited_figures(figs, curve, runs, safe)
 
 
 def extra_traces_figure(figs, paths):

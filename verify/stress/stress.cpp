@@ -202,6 +202,24 @@ struct RunRecord {
   bool ok = true;
 };
 
+/// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
+/// increasing, a feed outside (0, commanded] (a planned motion may stand at rest).
+std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, bool planned) {
+  if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
+      !std::isfinite(p.feed) || !std::isfinite(p.u_end))
+    return "non-finite value in period " + std::to_string(n);
+  if (!(p.u_end > u_prev)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "u not strictly increasing in period " << n << ": " << u_prev << " -> " << p.u_end;
+    return os.str();
+  }
+  if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned && p.feed == 0)))
+    return "feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
+           std::to_string(n);
+  return "";
+}
+
 template <class MakeStep>
 RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve, const std::string& name,
                     MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out,
@@ -238,22 +256,9 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     p = step();
     ++n;
     if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
-    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
-        !std::isfinite(p.feed) || !std::isfinite(p.u_end)) {
-      fail("non-finite value in period " + std::to_string(n));
-      return rec;
-    }
-    if (!(p.u_end > u_prev)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "u not strictly increasing in period " << n << ": " << u_prev << " -> " << p.u_end;
-      fail(os.str());
-      return rec;
-    }
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
-    if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned_periods > 0 && p.feed == 0))) {
-      fail("feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
-           std::to_string(n));
+    if (const std::string fault = period_fault(p, n, u_prev, feed, planned_periods > 0); !fault.empty()) {
+      fail(fault);
       return rec;
     }
     v_min = std::min(v_min, p.feed);
