@@ -1,8 +1,7 @@
-// ASCII DXF: the SPLINE entities of the ENTITIES section (AutoCAD DXF reference, SPLINE):
-// 70 flags (1 closed, 2 periodic, 4 rational, 8 planar), 71 degree, 72 knot count,
-// 73 control-point count, 74 fit-point count, 40 knot values, 41 weights (only when not all
-// 1), 10/20/30 control points, 11/21/31 fit points. A file is a list of (group code,
-// value) line pairs; positions in messages are the value's line.
+// ASCII DXF: the SPLINE entities of the ENTITIES section (block definitions are not expanded; AutoCAD DXF reference,
+// SPLINE): 70 flags (1 closed, 2 periodic, 4 rational, 8 planar), 71 degree, 72 knot count, 73 control-point count, 74
+// fit-point count, 40 knot values, 41 weights (only when not all 1), 10/20/30 control points, 11/21/31 fit points. A
+// file is a list of (group code, value) line pairs; positions in messages are the value's line.
 
 #include <cctype>
 #include <cmath>
@@ -51,9 +50,26 @@ class DxfReader {
         else if (units != 0 && units != 4)
           fail(u.line, "$INSUNITS " + std::to_string(units) + ": only millimetres (4), inches (1) or unitless (0)");
       }
-      if (p.code == 0 && p.value == "SPLINE") spline(p.line, scale, out);
+      if (p.code == 0 && p.value == "SECTION") {
+        Pair name;
+        if (next(name) && name.code == 2) section_ = name.value;
+        sectioned_ = true;
+      }
+      if (p.code == 0 && p.value == "ENDSEC") section_.clear();
+      if (p.code == 0 && p.value == "SPLINE") {
+        // Only what is drawn: a SPLINE of the BLOCKS section is a block definition, drawn
+        // where an INSERT places it (with its own transform, not expanded here).
+        if (!sectioned_ || section_ == "ENTITIES")
+          spline(p.line, scale, out);
+        else
+          ++splines_elsewhere_;
+      }
     }
-    if (out.segments.empty()) fail(line_no_, "no SPLINE entity in the file");
+    if (out.segments.empty())
+      fail(line_no_, splines_elsewhere_
+                         ? "no SPLINE entity in the ENTITIES section (" + std::to_string(splines_elsewhere_) +
+                               " in block definitions, which are not expanded)"
+                         : std::string("no SPLINE entity in the file"));
     const std::string base = stem();
     for (std::size_t k = 0; k < out.segments.size(); ++k)
       out.segments[k].data.name = out.segments.size() > 1 ? base + "-" + std::to_string(k + 1) : base;
@@ -216,6 +232,9 @@ class DxfReader {
   std::size_t pos_ = 0, line_no_ = 0;
   Pair peek_{};
   bool peeked_ = false;
+  std::string section_;                ///< the SECTION being read ("ENTITIES", "BLOCKS", ...)
+  bool sectioned_ = false;             ///< the file has sections (a bare entity list has none)
+  std::size_t splines_elsewhere_ = 0;  ///< SPLINEs outside ENTITIES (block definitions), not read
 };
 
 }  // namespace

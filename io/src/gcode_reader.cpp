@@ -51,15 +51,17 @@ class Reader {
     out.format = ToolpathFormat::kGcode;
     std::size_t start = 0, line = 0;
     while (start <= text_.size()) {
-      std::size_t end = text_.find('\n', start);
+      // A line ends at LF, CR LF or a lone CR (old Mac and some controllers' files).
+      std::size_t end = text_.find_first_of("\r\n", start);
       if (end == std::string::npos) end = text_.size();
+      const std::size_t next = end + (text_.compare(end, 2, "\r\n") == 0 ? 2 : 1);
       ++line;
       // A block is a few dozen words; a longer line is not G-code (and would cost memory).
       if (end - start > kMaxLine) fail(line, "line longer than " + std::to_string(kMaxLine) + " characters");
       Block b = tokenize(text_.substr(start, end - start), line);
       process(b, out);
       if (end == text_.size()) break;
-      start = end + 1;
+      start = next;
     }
     if (mode_ == Mode::kG62) {
       fail(nurbs_line_, "G6.2: the program ends inside the NURBS block (" + std::to_string(trailing_.size()) + " of " +
@@ -115,6 +117,11 @@ class Reader {
         fail(line, "unexpected character '" + shown + "' (a word is a letter and a number)");
       }
       const char letter = static_cast<char>(std::toupper(c));
+      if (!known_word(letter)) {
+        const bool exponent = letter == 'E' && i > 0 && std::isdigit(static_cast<unsigned char>(s[i - 1]));
+        fail(line, std::string("unknown word '") + letter + "'" +
+                       (exponent ? " (G-code has no exponent notation: write 150, not 1.5E2)" : ""));
+      }
       std::size_t j = i + 1;
       while (j < s.size() &&
              (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.' || s[j] == '+' || s[j] == '-'))
@@ -132,6 +139,10 @@ class Reader {
     }
     return b;
   }
+
+  /// The RS-274 word letters (A-D, F-Z but E, and O for program numbers): E is no word of
+  /// RS-274NGC or Fanuc milling, so "X1.5E2" is refused rather than read as X1.5.
+  static bool known_word(char letter) { return letter >= 'A' && letter <= 'Z' && letter != 'E'; }
 
   double length(double v) const { return v * (inch_ ? 25.4 : 1.0); }
 

@@ -221,6 +221,36 @@ TEST(Dxf, EveryDefectIsOneLineWithItsPosition) {
   has(error_of("0\nSECTION\n0\nEOF\n", true), "no SPLINE entity");
 }
 
+TEST(Dxf, SplinesOfBlockDefinitionsAreNotToolpathSegments) {
+  // The same spline as a block definition (BLOCKS) and as a drawn entity (ENTITIES): one segment.
+  const auto from = kDxfSpline.find("0\nSPLINE"), to = kDxfSpline.find("0\nENDSEC");
+  const std::string block =
+      "0\nSECTION\n2\nBLOCKS\n0\nBLOCK\n2\nPART\n" + kDxfSpline.substr(from, to - from) + "0\nENDBLK\n0\nENDSEC\n";
+  const auto both = parse_dxf(block + kDxfSpline, "both.dxf");
+  ASSERT_EQ(both.segments.size(), 1u);
+  EXPECT_EQ(both.segments[0].data.weights, (std::vector<double>{1, 2, 1, 1}));
+  // Only in a block definition: refused, saying where the splines are.
+  EXPECT_NE(error_of(block + "0\nEOF\n", true).find("no SPLINE entity in the ENTITIES section (1 in block definitions"),
+            std::string::npos);
+}
+
+TEST(Gcode, ExponentNotationAndUnknownWordsAreRefused) {
+  const std::string program = "G21\nG06.2 P4 K0 X0 Y0\nK0 X1.5E2 Y1\n";
+  EXPECT_NE(error_of(program).find("in.nc:3: unknown word 'E' (G-code has no exponent notation"), std::string::npos)
+      << error_of(program);
+}
+
+TEST(Gcode, LoneCarriageReturnsEndLines) {
+  const auto& butterfly = nurbs_io::load_curve(std::string(NURBS_DATA_DIR) + "/curves/butterfly.json").data;
+  std::string cr = fanuc_program(butterfly);
+  for (char& c : cr)
+    if (c == '\n') c = '\r';
+  const auto path = parse_gcode(cr, "cr.nc");
+  ASSERT_EQ(path.segments.size(), 1u);
+  EXPECT_EQ(path.segments[0].data.control_points.size(), butterfly.control_points.size());
+  EXPECT_NE(error_of("G21\rG06.2 P4 K0 X0 Y0\rK0 X1 Y1 R0\r").find("in.nc:3: word 'R0'"), std::string::npos);
+}
+
 TEST(Toolpath, FormatByExtensionOrName) {
   EXPECT_EQ(nurbs_io::format_of_path("a/b.NGC"), nurbs_io::ToolpathFormat::kGcode);
   EXPECT_EQ(nurbs_io::format_of_path("a/b.tap"), nurbs_io::ToolpathFormat::kGcode);
