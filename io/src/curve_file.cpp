@@ -2,6 +2,7 @@
 
 #include "nurbs_io/read_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -17,11 +18,21 @@ namespace {
 
 using nlohmann::json;
 
+/// A value as an error message shows it: scalars and flat short containers as written (cut
+/// to 40 characters, bytes that are not UTF-8 replaced), others by their size, never dumped whole.
 std::string shorten(const json& v) {
-  std::string s = v.dump();
+  if (v.is_structured()) {
+    const bool flat =
+        v.size() <= 8 && std::none_of(v.begin(), v.end(), [](const json& e) { return e.is_structured(); });
+    if (!flat) return (v.is_array() ? "an array of " : "an object of ") + std::to_string(v.size()) + " entries";
+  }
+  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
   if (s.size() > 40) s = s.substr(0, 37) + "...";
   return s;
 }
+
+/// A parser's message cut to 200 characters (it quotes the offending token whole).
+std::string cut(const std::string& s) { return s.size() > 200 ? s.substr(0, 197) + "..." : s; }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw CurveFileError(path + ": " + what); }
 
@@ -56,12 +67,22 @@ std::string index_of(const char* field, std::size_t i) {
 LoadedCurve parse_curve(const std::string& text, const std::string& path) {
   json root;
   try {
-    root = json::parse(text);
+    // Nesting is bounded while parsing: a curve file is three levels deep, and a value
+    // nested 10^5 deep would exhaust the stack of whatever walks it.
+    std::size_t too_deep_at = 0;
+    const json::parser_callback_t bounded = [&](int depth, json::parse_event_t event, json&) {
+      if (depth > kMaxJsonDepth && too_deep_at == 0 &&
+          (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
+        too_deep_at = 1;
+      return too_deep_at == 0;
+    };
+    root = json::parse(text, bounded);
+    if (too_deep_at) fail(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   } catch (const json::parse_error& e) {
     // nlohmann's message is one line and names the byte offset.
-    fail(path, std::string("not valid JSON (") + e.what() + ")");
+    fail(path, "not valid JSON (" + cut(e.what()) + ")");
   } catch (const json::exception& e) {  // e.g. out_of_range: a number literal overflows a double
-    fail(path, std::string("unreadable number in JSON (") + e.what() + ")");
+    fail(path, "unreadable number in JSON (" + cut(e.what()) + ")");
   }
   if (!root.is_object()) fail(path, "top level: value " + shorten(root) + " is not an object");
 

@@ -150,6 +150,34 @@ TEST(CurveFile, MissingAndOversizedFiles) {
   }
 }
 
+TEST(CurveFile, DeepNestingIsRefusedWhileParsing) {
+  // 10^5 levels in 200 KB: walking such a value (to print it) would overflow the stack.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  expect_message(deep, "JSON nested deeper than 64 levels");
+  expect_message("{\"name\": " + std::string(70, '[') + std::string(70, ']') + "}", "nested deeper than 64");
+}
+
+TEST(CurveFile, MessagesShowValuesCutShortAndBytesThatAreNotUtf8Replaced) {
+  std::string big = "[0";
+  for (int i = 0; i < 10000; ++i) big += ",1";
+  expect_message(replace(kValid, "[0, 0, 0, 0.5, 1, 1, 1]", "{\"a\": " + big + "]}"),
+                 "field 'knots': value an object of 1 entries is not an array");
+  // A number literal too long for a double: the parser's message quotes it, cut short.
+  try {
+    parse_curve(replace(kValid, "0.5", std::string(20000, '1')), "in.json");
+    ADD_FAILURE();
+  } catch (const CurveFileError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u);
+  }
+  const std::string latin1 = replace(kValid, "\"units\": \"mm\"", "\"units\": \"m\xe4\"");
+  try {
+    parse_curve(latin1, "in.json");
+    ADD_FAILURE();
+  } catch (const CurveFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CurveFile, WriteThenReadIsExact) {
   auto c = parse_curve(kValid, "in.json");
   c.data.knots[3] = 0.1 + 0.2;  // a value that needs all 17 digits
