@@ -155,8 +155,8 @@ LoadedCurve load_curve(const std::string& path) {
 std::string curve_to_json(const CurveData& d) {
   std::ostringstream os;
   os.precision(17);
-  os << "{\n \"name\": " << json(d.name).dump() << ",\n \"units\": \"mm\",\n \"degree\": " << d.degree
-     << ",\n \"knots\": [";
+  os << "{\n \"name\": " << json(d.name).dump(-1, ' ', false, json::error_handler_t::replace)
+     << ",\n \"units\": \"mm\",\n \"degree\": " << d.degree << ",\n \"knots\": [";
   for (std::size_t i = 0; i < d.knots.size(); ++i) os << (i ? ", " : "") << d.knots[i];
   os << "],\n \"control_points\": [\n";
   for (std::size_t i = 0; i < d.control_points.size(); ++i) {
@@ -167,7 +167,7 @@ std::string curve_to_json(const CurveData& d) {
   }
   os << " ],\n \"weights\": [";
   for (std::size_t i = 0; i < d.weights.size(); ++i) os << (i ? ", " : "") << d.weights[i];
-  os << "],\n \"source\": " << json(d.source).dump() << "\n}\n";
+  os << "],\n \"source\": " << json(d.source).dump(-1, ' ', false, json::error_handler_t::replace) << "\n}\n";
   return os.str();
 }
 

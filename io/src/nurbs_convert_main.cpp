@@ -3,12 +3,14 @@
 // Exit codes: 0 written, 2 bad input (one line on stderr).
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "nurbs_io/output_file.hpp"
 #include "nurbs_io/toolpath.hpp"
 
 namespace {
@@ -50,17 +52,22 @@ int main(int argc, char** argv) {
       if (!format) throw nurbs_io::CurveFileError("--format: unknown format '" + format_name + "' (json, gcode, dxf)");
     }
     const nurbs_io::Toolpath path = nurbs_io::load_toolpath(in, format);
+    std::vector<std::pair<std::string, std::string>> outputs;
+    for (std::size_t i = 0; i < path.segments.size(); ++i)
+      outputs.emplace_back("--out", output_path(out, i, path.segments.size()));
+    nurbs_io::refuse_collisions(outputs, {in});  // before anything is written
     for (std::size_t i = 0; i < path.segments.size(); ++i) {
-      const std::string file = output_path(out, i, path.segments.size());
-      std::ofstream os(file);
-      os << nurbs_io::curve_to_json(path.segments[i].data);
-      if (!os) throw nurbs_io::CurveFileError("--out: cannot write '" + file + "'");
+      const std::string& file = outputs[i].second;
+      nurbs_io::write_file(file, nurbs_io::curve_to_json(path.segments[i].data), "--out");
       if (!quiet)
         std::printf("%s: %s, degree %d, %zu control points (%s)\n", file.c_str(), path.segments[i].data.name.c_str(),
                     path.segments[i].data.degree, path.segments[i].data.control_points.size(),
                     path.segments[i].data.source.c_str());
     }
   } catch (const nurbs_io::CurveFileError& e) {
+    std::cerr << "nurbs-convert: " << e.what() << "\n";
+    return 2;
+  } catch (const nurbs_io::OutputError& e) {
     std::cerr << "nurbs-convert: " << e.what() << "\n";
     return 2;
   }

@@ -43,7 +43,11 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
   }
   if (!o.trace_out.empty()) nurbs_verify::write_traces(runs, names);
   if (!o.json_out.empty())
-    nurbs_verify::write_text(o.json_out, nurbs_verify::results_json(plan, runs, names).dump(1) + "\n", "--json");
+    nurbs_verify::write_text(
+        o.json_out,
+        nurbs_verify::results_json(plan, runs, names).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) +
+            "\n",
+        "--json");
 }
 
 /// Exit 1 if any run fails a gate, each failure one line on stderr.
@@ -65,6 +69,7 @@ int main(int argc, char** argv) {
   try {
     const nurbs_verify::RunPlan plan = nurbs_verify::make_plan(options.request);
     const nurbs_verify::OutputNames names(plan, options.trace_out, options.geometry_out);
+    nurbs_verify::refuse_colliding_outputs(plan, names, options.json_out, options.markdown_out);
     if (!options.geometry_out.empty()) nurbs_verify::write_geometries(plan, names, options.geometry_samples);
     if (plan.batched)
       std::fprintf(stderr, "nurbs-verify: batched: %s, %zu lanes of double\n", nurbs::batched_target_name(),

@@ -52,12 +52,11 @@ OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::strin
   }
 }
 
-std::string OutputNames::trace(const PlannedRun& r) const {
+std::string OutputNames::trace(const RunPlace& place, const RunConfig& c) const {
   if (trace_base_.empty()) return "";
   if (plan_->run_count() == 1) return trace_base_;
-  const RunConfig& c = r.run.config;
   std::ostringstream suffix;
-  suffix << "-" << file_keys_[r.place.file] << "-" << run_variant_name(c) << "-f" << c.feed_mm_s << "-T" << c.period_s
+  suffix << "-" << file_keys_[place.file] << "-" << run_variant_name(c) << "-f" << c.feed_mm_s << "-T" << c.period_s
          << "-" << scalar_name(c.scalar);
   return with_suffix(trace_base_, suffix.str());
 }
@@ -66,6 +65,40 @@ std::string OutputNames::geometry(const RunPlace& place) const {
   if (geometry_base_.empty()) return "";
   if (plan_->curve_count() == 1) return geometry_base_;
   return with_suffix(geometry_base_, "-" + curve_keys_[place.file][place.segment]);
+}
+
+std::vector<std::pair<std::string, std::string>> OutputNames::all_files() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::set<std::string> seen;
+  const char* option = "--trace";
+  auto add = [&](const std::string& name) {
+    if (!name.empty() && seen.insert(name).second) out.emplace_back(option, name);
+  };
+  for (std::size_t f = 0; f < plan_->files.size(); ++f)
+    for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s)
+      for (double feed : plan_->feeds_mm_s)
+        for (double period : plan_->periods_s) {
+          RunConfig c = plan_->settings;
+          c.feed_mm_s = feed;
+          c.period_s = period;
+          for (auto variant : plan_->variants)
+            for (auto scalar : plan_->scalars) {
+              c.variant = variant;
+              c.scalar = scalar;
+              add(trace({f, s}, c));
+            }
+          if (plan_->batched) {
+            c.variant = nurbs::Variant::kChordLimited;
+            c.batched = true;
+            c.scalar = CoreScalar::kDouble;
+            add(trace({f, s}, c));
+            c.batched = false;
+          }
+        }
+  option = "--geometry";
+  for (std::size_t f = 0; f < plan_->files.size(); ++f)
+    for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s) add(geometry({f, s}));
+  return out;
 }
 
 }  // namespace nurbs_verify

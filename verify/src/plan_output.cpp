@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <tuple>
 
 #include "nurbs_verify/run_output.hpp"
@@ -82,8 +83,6 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
   return out;
 }
 
-std::ofstream open_output(const std::string& path) { return std::ofstream(path, std::ios::binary); }
-
 }  // namespace
 
 json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names) {
@@ -99,32 +98,39 @@ json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, cons
   return doc;
 }
 
+void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, const std::string& json_out,
+                              const std::string& markdown_out) {
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!json_out.empty()) outputs.emplace_back("--json", json_out);
+  if (!markdown_out.empty()) outputs.emplace_back("--markdown", markdown_out);
+  for (auto& file : names.all_files()) outputs.push_back(std::move(file));
+  std::vector<std::string> inputs;
+  for (const auto& file : plan.files) inputs.push_back(file.path);
+  nurbs_io::refuse_collisions(outputs, inputs);
+}
+
 void write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names) {
-  std::map<std::string, std::ofstream> open;
+  std::map<std::string, std::unique_ptr<nurbs_io::OutputFile>> open;
   for (const auto& r : runs) {
     const std::string path = names.trace(r);
     auto [it, fresh] = open.try_emplace(path);
-    if (fresh) it->second = open_output(path);
-    write_trace(it->second, r.run, r.place.segment + 1, fresh);
-    if (!it->second) throw OutputError("--trace: cannot write '" + path + "'");
+    if (fresh) it->second = std::make_unique<nurbs_io::OutputFile>(path, "--trace");
+    write_trace(it->second->stream(), r.run, r.place.segment + 1, fresh);
   }
+  for (auto& [path, file] : open) file->commit();
 }
 
 void write_geometries(const RunPlan& plan, const OutputNames& names, int samples) {
   for (std::size_t f = 0; f < plan.files.size(); ++f)
     for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s) {
-      const std::string path = names.geometry({f, s});
-      std::ofstream out = open_output(path);
-      write_geometry(out, make_reference(plan.files[f].segments[s].data), samples);
-      if (!out) throw OutputError("--geometry: cannot write '" + path + "'");
+      nurbs_io::OutputFile out(names.geometry({f, s}), "--geometry");
+      write_geometry(out.stream(), make_reference(plan.files[f].segments[s].data), samples);
+      out.commit();
     }
 }
 
 void write_text(const std::string& path, const std::string& text, const char* option) {
-  std::ofstream out = open_output(path);
-  out << text;
-  out.close();
-  if (!out) throw OutputError(std::string(option) + ": cannot write '" + path + "'");
+  nurbs_io::write_file(path, text, option);
 }
 
 }  // namespace nurbs_verify

@@ -327,3 +327,21 @@ TEST(Cli, TwoToolpathsWithOneStemInDifferentFoldersKeepTheirOwnTraceAndTotals) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, OutputsThatWouldDestroyAnInputOrEachOtherAreRefusedBeforeAnythingIsWritten) {
+  const std::string dir = temp_folder("collide");
+  std::system(("cp '" + curve("paper-table1") + "' '" + dir + "/c.json'").c_str());
+  const std::string before = read_file(dir + "/c.json");
+  const std::string run_c = "--curve " + dir + "/c.json --variant taylor2 --feed 100 --period 0.001 --quiet ";
+  expect_bad_input(run_c + "--trace " + dir + "/c.json", "--trace: '" + dir + "/c.json' is the input file");
+  expect_bad_input(run_c + "--json " + dir + "/c.json", "is the input file");
+  expect_bad_input(run_c + "--geometry " + dir + "/c.json", "--geometry: '" + dir + "/c.json' is the input file");
+  expect_bad_input(run_c + "--json " + dir + "/o.json --trace " + dir + "/o.json", "is the --json file");
+  EXPECT_EQ(read_file(dir + "/c.json"), before);
+  EXPECT_FALSE(std::ifstream(dir + "/o.json")) << "nothing is written when a call is refused";
+  expect_bad_input(run_c + "--markdown /dev/full", "--markdown: cannot write '/dev/full'");
+}
+
+}  // namespace

@@ -9,6 +9,7 @@
 // parts (no '/', no control characters, never "." or "..").
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nurbs_verify/run_plan.hpp"
@@ -25,7 +26,11 @@ class OutputNames {
   OutputNames(const RunPlan& plan, std::string trace_base, std::string geometry_base);
 
   /// The trace file of a run ("" without --trace).
-  std::string trace(const PlannedRun& run) const;
+  std::string trace(const PlannedRun& run) const { return trace(run.place, run.run.config); }
+  std::string trace(const RunPlace& place, const RunConfig& config) const;
+  /// Every file the plan's runs and curves will write, with its option (traces once each,
+  /// then geometry).
+  std::vector<std::pair<std::string, std::string>> all_files() const;
   /// The geometry file of a curve ("" without --geometry).
   std::string geometry(const RunPlace& place) const;
 

@@ -9,15 +9,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "nurbs_io/output_file.hpp"
 #include "nurbs_verify/output_files.hpp"
 #include "nurbs_verify/run_plan.hpp"
 
 namespace nurbs_verify {
 
-/// An output that could not be written (exit 2): names the option and the file.
-struct OutputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// An output that could not be written, or would destroy an input (exit 2).
+using OutputError = nurbs_io::OutputError;
+
+/// Throws OutputError, before anything is written, if an output of the call (--json,
+/// --markdown, every trace and geometry file) resolves to a curve file or to another output.
+void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, const std::string& json_out,
+                              const std::string& markdown_out);
 
 /// One run: its object; several: {"runs": [...], "paths": [...]}; always with "context".
 nlohmann::json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names);
