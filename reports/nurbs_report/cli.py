@@ -122,10 +122,16 @@ def main(argv=None):
     args = parse_args(argv)
     try:
         inputs = Inputs(args)
+        if os.path.exists(args.out) and not os.path.isdir(args.out):
+            raise BadInput(f"--out: '{args.out}' is a file, not a folder")
         os.makedirs(args.out, exist_ok=True)
         figs = make_figures(inputs, args.out)
     except BadInput as e:
         print(f"nurbs-report: {e}", file=sys.stderr)
+        return 2
+    except (KeyError, TypeError, ValueError, IndexError, OSError, RecursionError) as e:
+        # Inputs the checks above let through (an odd field deep in a trace or a bench file).
+        print(f"nurbs-report: cannot read the inputs: {type(e).__name__}: {str(e)[:200]}", file=sys.stderr)
         return 2
     doc = Document(args.title)
     doc.section("Runs", tables.CONTEXT_HEAD, tables.context_rows(inputs.contexts, inputs.benches + inputs.baselines))

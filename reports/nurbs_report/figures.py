@@ -13,8 +13,9 @@ import numpy as np  # noqa: E402
 from .inputs import BadInput, control_polygon, geometry_of, read_csv, trace_of  # noqa: E402
 
 # Figures readable on screen and in print: 150 dpi, labelled axes with units.
+# Names are text: "$" in a curve's name is no mathtext.
 plt.rcParams.update({"figure.dpi": 150, "savefig.dpi": 150, "font.size": 9, "axes.grid": True,
-                     "grid.alpha": 0.3, "figure.figsize": (7.0, 3.6)})
+                     "grid.alpha": 0.3, "figure.figsize": (7.0, 3.6), "text.parse_math": False})
 
 
 class Figures:

@@ -3,6 +3,7 @@ nurbs-bench's JSON. Every defect is a BadInput naming the file."""
 import csv
 import glob
 import json
+import math
 import os
 
 import numpy as np
@@ -27,10 +28,30 @@ def expand(paths, pattern):
 
 def load_json(path):
     try:
-        with open(path) as f:
+        with open(path, encoding="utf-8") as f:
             return json.load(f)
     except (OSError, ValueError) as e:
-        raise BadInput(f"{path}: not readable JSON ({e})")
+        raise BadInput(f"{path}: not readable JSON ({str(e)[:200]})")
+    except RecursionError:
+        raise BadInput(f"{path}: JSON nested too deep")
+
+
+# The numbers every table reads from a run; a null (a failed run's NaN) or a string is bad input.
+RUN_NUMBERS = ("feed_mm_s", "period_s", "chord_error_max_mm", "chord_error_rms_mm", "feed_fluctuation_max",
+               "feed_fluctuation_rms", "feed_min_mm_s", "duration_s", "steps")
+PATH_NUMBERS = ("feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm")
+
+
+def check_numbers(path, what, index, entry, keys):
+    for key in keys:
+        v = entry.get(key)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            shown = "null" if v is None else repr(v)[:40]
+            raise BadInput(f"{path}: {what} {index}: '{key}' is {shown}, not a finite number"
+                           + (" (a failed run: see its nurbs-verify exit code)" if v is None else ""))
+    for key in ("curve", "variant"):
+        if key in entry and not isinstance(entry[key], str):
+            raise BadInput(f"{path}: {what} {index}: '{key}' is {repr(entry[key])[:40]}, not a string")
 
 
 def read_csv(path):
@@ -59,18 +80,24 @@ def verify_runs(files):
         doc = load_json(path)
         if "benchmarks" in doc:
             continue  # a bench file inside a directory of verify results
+        if not isinstance(doc, dict):
+            raise BadInput(f"{path}: not nurbs-verify --json output (the top level is no object)")
         entries = doc["runs"] if "runs" in doc else [doc]
-        for r in entries:
+        if not isinstance(entries, list) or not all(isinstance(r, dict) for r in entries):
+            raise BadInput(f"{path}: 'runs' is not a list of objects")
+        for index, r in enumerate(entries):
             for key in ("curve", "variant", "feed_mm_s", "period_s", "chord_error_max_mm", "steps"):
                 if key not in r:
                     raise BadInput(f"{path}: run without '{key}' (not nurbs-verify --json output?)")
+            check_numbers(path, "run", index, r, RUN_NUMBERS)
             r = dict(r)
             r["_source"] = path
             runs.append(r)
-        for p in doc.get("paths", []):
+        for index, p in enumerate(doc.get("paths", [])):
             for key in ("toolpath_file", "variant", "feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm"):
                 if key not in p:
                     raise BadInput(f"{path}: path without '{key}' (not nurbs-verify --json output?)")
+            check_numbers(path, "path", index, p, PATH_NUMBERS)
             paths.append(p)
         contexts.append((path, doc.get("context", {})))
     return runs, contexts, paths
@@ -96,7 +123,10 @@ def trace_of(run):
     rows = read_csv(path)
     if not rows or "chord_mm" not in rows[0]:
         raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
-    k = np.array([int(r["k"]) for r in rows])
+    try:
+        k = np.array([int(r["k"]) for r in rows])
+    except (KeyError, TypeError, ValueError) as e:
+        raise BadInput(f"{path}: column 'k' is not a whole number in every row ({e})")
     out = {"t": (k + 1) * run["period_s"], "chord_um": np.array([float(r["chord_mm"]) for r in rows]) * 1e3,
            "feed": np.array([float(r["feed_mm_s"]) for r in rows])}
     if "arc_mm" in rows[0]:

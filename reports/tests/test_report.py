@@ -214,5 +214,50 @@ class ReportTest(unittest.TestCase):
             self.assertIn(text, r.stderr)
 
 
+
+class HostileInputTest(unittest.TestCase):
+    """Every bad input is one line on stderr and exit 2, never a traceback."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write(self, name, doc):
+        path = os.path.join(self.tmp.name, name)
+        with open(path, "w") as f:
+            f.write(doc if isinstance(doc, str) else json.dumps(doc))
+        return path
+
+    def expect_bad(self, args, part):
+        r = run(*args)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertIn(part, r.stderr)
+
+    def test_nulls_wrong_types_deep_nesting_and_a_file_as_out(self):
+        doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        out = os.path.join(self.tmp.name, "out")
+        doc["runs"][1]["chord_error_max_mm"] = None  # what nurbs-verify writes for a NaN
+        self.expect_bad(["--verify", self.write("null.json", doc), "--out", out],
+                        "run 1: 'chord_error_max_mm' is null, not a finite number (a failed run")
+        doc["runs"][1]["chord_error_max_mm"] = "1.3"
+        self.expect_bad(["--verify", self.write("string.json", doc), "--out", out], "is '1.3', not a finite number")
+        self.expect_bad(["--verify", self.write("deep.json", "[" * 100000 + "]" * 100000), "--out", out],
+                        "deep.json:")
+        self.expect_bad(["--verify", os.path.join(INPUTS, "verify-paper.json"), "--out",
+                         self.write("a-file", "x")], "--out: ")
+
+    def test_a_curve_name_with_dollars_is_text(self):
+        doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        for r in doc["runs"]:
+            r["curve"] = "$x^2$ part"
+            r.pop("trace_file", None)
+        r = run("--verify", self.write("dollar.json", doc), "--out", os.path.join(self.tmp.name, "out"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("$x^2$ part", read(os.path.join(self.tmp.name, "out", "summary.md")))
+
 if __name__ == "__main__":
     unittest.main()

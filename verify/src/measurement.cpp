@@ -122,6 +122,16 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
 
 namespace {
 
+/// max and min that keep a NaN, the worst value, instead of skipping it (std::max(a, NaN) is a).
+double worst_max(double a, double b) { return std::isnan(b) || b > a ? b : a; }
+double worst_min(double a, double b) { return std::isnan(b) || b < a ? b : a; }
+
+/// Whether a period's commanded values are all finite (else the reference does not measure it).
+bool finite_period(const CorePeriod& p) {
+  return std::isfinite(p.u_start) && std::isfinite(p.u_end) && std::isfinite(p.position.x) &&
+         std::isfinite(p.position.y) && std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s);
+}
+
 /// Every step measured against the reference, spread over `threads` threads.
 std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CorePeriod>& periods,
                                        double period_s, unsigned threads, const Progress& progress) {
@@ -135,7 +145,11 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
       const std::size_t first = next.fetch_add(kChunk);
       if (first >= n) return;
       const std::size_t last = std::min(n, first + kChunk);
-      for (std::size_t i = first; i < last; ++i) measures[i] = measure_step(ref, periods[i], period_s);
+      for (std::size_t i = first; i < last; ++i) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        measures[i] =
+            finite_period(periods[i]) ? measure_step(ref, periods[i], period_s) : StepMeasure{nan, nan, nan, nan, nan};
+      }
       done += last - first;
     }
   };
@@ -163,20 +177,20 @@ void step_metrics(const VerifiedRun& run, RunMetrics& m) {
   for (std::size_t i = 0; i < n; ++i) {
     const CorePeriod& p = run.periods[i];
     const StepMeasure& s = run.measures[i];
-    m.chord_error_max_mm = std::max(m.chord_error_max_mm, s.chord_mm);
+    m.chord_error_max_mm = worst_max(m.chord_error_max_mm, s.chord_mm);
     chord_sq += s.chord_mm * s.chord_mm;
     if (cfg.chord_tol_mm && s.chord_mm > *cfg.chord_tol_mm) ++*m.steps_over_tol;
-    m.eval_error_max_mm = std::max(m.eval_error_max_mm, s.eval_error_mm);
-    m.chord_estimate_max_mm = std::max(m.chord_estimate_max_mm, s.chord_estimate_mm);
+    m.eval_error_max_mm = worst_max(m.eval_error_max_mm, s.eval_error_mm);
+    m.chord_estimate_max_mm = worst_max(m.chord_estimate_max_mm, s.chord_estimate_mm);
     if (p.flags != 0) ++m.safeguarded_steps;
     const double planned = p.feed_mm_s * cfg.period_s;
     if (p.status == nurbs::StepStatus::kFull) {
       const double f = std::abs(s.arc_mm / planned - 1.0);
-      m.feed_fluctuation_max = std::max(m.feed_fluctuation_max, f);
+      m.feed_fluctuation_max = worst_max(m.feed_fluctuation_max, f);
       fluct_sq += f * f;
       ++full;
-      m.feed_min_mm_s = std::min(m.feed_min_mm_s, p.feed_mm_s);
-      m.actual_feed_min_mm_s = std::min(m.actual_feed_min_mm_s, s.arc_mm / cfg.period_s);
+      m.feed_min_mm_s = worst_min(m.feed_min_mm_s, p.feed_mm_s);
+      m.actual_feed_min_mm_s = worst_min(m.actual_feed_min_mm_s, s.arc_mm / cfg.period_s);
     } else {
       m.last_step_fraction = s.arc_mm / planned;
     }
@@ -194,18 +208,18 @@ void kinematics(const VerifiedRun& run, RunMetrics& m) {
   double traversed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     traversed += run.measures[i].arc_mm;
-    m.normal_accel_max_mm_s2 = std::max(m.normal_accel_max_mm_s2, run.measures[i].normal_accel_mm_s2);
+    m.normal_accel_max_mm_s2 = worst_max(m.normal_accel_max_mm_s2, run.measures[i].normal_accel_mm_s2);
   }
   double prev_a = 0;
   for (std::size_t i = 1; i < n; ++i) {
     if (run.periods[i].status != nurbs::StepStatus::kFull) break;  // the last, partial period is no speed
     const double a = (run.measures[i].arc_mm - run.measures[i - 1].arc_mm) / (T * T);
-    m.accel_max_mm_s2 = std::max(m.accel_max_mm_s2, std::abs(a));
-    if (i >= 2) m.jerk_max_mm_s3 = std::max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
+    m.accel_max_mm_s2 = worst_max(m.accel_max_mm_s2, std::abs(a));
+    if (i >= 2) m.jerk_max_mm_s3 = worst_max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
     prev_a = a;
   }
   for (std::size_t i = 0; i < n; ++i)
-    m.actual_feed_max_mm_s = std::max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
+    m.actual_feed_max_mm_s = worst_max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
   if (n) {
     m.start_feed_mm_s = run.measures[0].arc_mm / T;
     std::size_t last_full = n - 1;
@@ -242,10 +256,10 @@ void knot_crossings(const ReferenceCurve& ref, const VerifiedRun& run, RunMetric
     const auto it = std::upper_bound(heavy_knots.begin(), heavy_knots.end(), p.u_start);
     if (it == heavy_knots.end() || *it > p.u_end) continue;
     ++m.knot_crossing_steps;
-    m.knot_crossing_chord_error_max_mm = std::max(m.knot_crossing_chord_error_max_mm, run.measures[i].chord_mm);
+    m.knot_crossing_chord_error_max_mm = worst_max(m.knot_crossing_chord_error_max_mm, run.measures[i].chord_mm);
     if (p.status == nurbs::StepStatus::kFull)
       m.knot_crossing_feed_fluctuation_max =
-          std::max(m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
+          worst_max(m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "nurbs_verify/gates.hpp"
 
@@ -51,9 +52,45 @@ std::vector<std::string> motion_failures(const VerifiedRun& r) {
   return out;
 }
 
+std::vector<std::string> integrity_failures(const VerifiedRun& r) {
+  std::vector<std::string> out;
+  char line[256];
+  for (std::size_t k = 0; k < r.periods.size(); ++k) {
+    const CorePeriod& p = r.periods[k];
+    if (!(std::isfinite(p.u_end) && std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
+          std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s))) {
+      std::snprintf(line, sizeof line, "period %zu: non-finite value (u %g, position %g %g %g mm, feed %g mm/s)", k,
+                    p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s);
+      out.push_back(line);
+      break;
+    }
+  }
+  for (std::size_t k = 0; k < r.periods.size(); ++k) {
+    const double planned = r.periods[k].feed_mm_s * r.config.period_s;
+    if (r.measures[k].arc_mm > gates::kMaxStepArcFactor * planned) {
+      std::snprintf(line, sizeof line, "period %zu covers %.6g mm, %.3g x its V T of %.6g mm (limit %g x)", k,
+                    r.measures[k].arc_mm, r.measures[k].arc_mm / planned, planned, gates::kMaxStepArcFactor);
+      out.push_back(line);
+      break;
+    }
+  }
+  const RunMetrics& m = r.metrics;
+  for (const auto& [name, value] : {std::pair{"chord_error_max_mm", m.chord_error_max_mm},
+                                    {"feed_fluctuation_max", m.feed_fluctuation_max},
+                                    {"eval_error_max_mm", m.eval_error_max_mm},
+                                    {"end_error_mm", m.end_error_mm},
+                                    {"arc_length_mm", m.arc_length_mm},
+                                    {"actual_feed_max_mm_s", m.actual_feed_max_mm_s}})
+    if (!std::isfinite(value)) {
+      std::snprintf(line, sizeof line, "metric %s is %g", name, value);
+      out.push_back(line);
+    }
+  return out;
+}
+
 std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& limits) {
   const RunMetrics& m = r.metrics;
-  std::vector<std::string> out;
+  std::vector<std::string> out = integrity_failures(r);
   char line[256];
   if (limits.max_chord_error_mm && m.chord_error_max_mm > *limits.max_chord_error_mm) {
     std::snprintf(line, sizeof line, "chord error %g mm exceeds --max-chord-error %g mm", m.chord_error_max_mm,

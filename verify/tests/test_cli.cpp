@@ -345,3 +345,31 @@ TEST(Cli, OutputsThatWouldDestroyAnInputOrEachOtherAreRefusedBeforeAnythingIsWri
 }
 
 }  // namespace
+
+namespace {
+
+/// The paper curve with one change of its numbers, as a file.
+std::string paper_variant(const std::string& name, const std::string& field, const nlohmann::json& value) {
+  nlohmann::json doc = nlohmann::json::parse(read_file(curve("paper-table1")));
+  doc[field] = value;
+  doc["name"] = name;
+  return write_temp(name + ".json", doc.dump());
+}
+
+TEST(Cli, ANonFinitePositionOrARunawayPeriodFailsWithoutAnyGate) {
+  nlohmann::json knots = nlohmann::json::parse(read_file(curve("paper-table1")))["knots"];
+  for (auto& k : knots) k = k.get<double>() * 1e300;
+  const Result nan_run = run("--curve " + paper_variant("knots-1e300", "knots", knots) +
+                             " --variant taylor2 --feed 100 --period 0.001 --quiet");
+  EXPECT_EQ(nan_run.exit_code, 1) << nan_run.err;
+  EXPECT_NE(nan_run.err.find("period 0: non-finite value"), std::string::npos) << nan_run.err;
+  EXPECT_NE(nan_run.err.find("metric chord_error_max_mm is nan"), std::string::npos) << nan_run.err;
+  // A weight of 1e17: the first period covers 20 mm, 200 V T.
+  const Result runaway = run("--curve " + paper_variant("weight-1e17", "weights", {1, 1, 1, 1e17, 1, 1, 1}) +
+                             " --variant taylor2 --feed 100 --period 0.001 --quiet");
+  EXPECT_EQ(runaway.exit_code, 1) << runaway.err;
+  EXPECT_NE(runaway.err.find("period 0 covers 20 mm, 200 x its V T of 0.1 mm (limit 3 x)"), std::string::npos)
+      << runaway.err;
+}
+
+}  // namespace

@@ -8,6 +8,13 @@
 
 namespace nurbs_verify::gates {
 
+// --- nurbs-verify: every run, without any option ----------------------------------------
+
+/// A period covering more than this x V_k T is a failed run (dimensionless): the first-order
+/// Taylor step overshoots by up to 71 % on the bundled curves (taylor1, butterfly, 100 mm/s),
+/// a runaway step by orders (an interior weight of 1e4: 80 V T in one period).
+inline constexpr double kMaxStepArcFactor = 3;
+
 // --- nurbs-verify: a lookahead run against the limits it was planned under -------------
 
 /// Measured tangential acceleration <= this x A_max (dimensionless): the finite difference

@@ -24,7 +24,13 @@ struct GateLimits {
 /// C(u_end).
 std::vector<std::string> motion_failures(const VerifiedRun& run);
 
-/// Every failure of a run, one line each: the user's gates, then (lookahead) its limits.
+/// What fails every run, whatever the options (one line each, empty: none): a non-finite
+/// position, parameter or feed (the first such period), a period covering more than
+/// gates::kMaxStepArcFactor x its V_k T (the first), a non-finite metric.
+std::vector<std::string> integrity_failures(const VerifiedRun& run);
+
+/// Every failure of a run, one line each: its integrity, the user's gates, then
+/// (lookahead) its limits.
 std::vector<std::string> run_failures(const VerifiedRun& run, const GateLimits& limits);
 
 /// "paper-table1 chord-limited double at 100 mm/s": a run as failure lines name it.
