@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "nurbs/batched.hpp"
@@ -154,7 +155,11 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {  // the system starts fewer threads: go on with those
+    if (pool.empty()) worker();
+  }
   if (progress) {
     while (done.load() < n) {
       progress(done.load(), n);

@@ -106,7 +106,8 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "gates::kNormalAccelLimitFactor (1.01) A_n,max");
   app.add_option("--start-feed", g.start_feed, "lookahead: feed at the start, mm/s (default 0)");
   app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)");
-  app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads)");
+  app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads; at most 1024)")
+      ->check(CLI::Range(0u, 1024u));
   app.add_flag("--quiet", o.quiet, "No table on stdout");
 }
 

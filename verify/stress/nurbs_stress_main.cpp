@@ -5,13 +5,16 @@
 // 2 bad input.
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -21,6 +24,11 @@
 #include "stress.hpp"
 
 namespace {
+
+/// Most threads a run may ask for (cases are independent; beyond the machine's cores it only costs memory).
+constexpr unsigned kMaxThreads = 1024;
+/// Most cases one call may run: 10^9 is about a year of this 2-core machine (3-6 ms a case).
+constexpr std::uint64_t kMaxCases = 1'000'000'000;
 
 struct StressOptions {
   std::uint64_t seed = 1, count = 1000, first = 0;
@@ -60,10 +68,22 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
       "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
       "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
   std::vector<std::string> variant_names;
-  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)");
-  app.add_option("--count", o.count, "Cases to run");
-  app.add_option("--first", o.first, "Index of the first case");
-  app.add_option("--case", o.single, "Run only this case, and describe it");
+  // CLI11 reads "-1" into an unsigned number as 2^64 - 1 and clamps 2^64: both are refused here.
+  const CLI::Validator unsigned_number(
+      [](std::string& v) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        std::strtoull(v.c_str(), &end, 10);
+        if (v.empty() || v.find('-') != std::string::npos || end != v.c_str() + v.size())
+          return "'" + v.substr(0, 40) + "' is not a whole number >= 0";
+        if (errno == ERANGE) return "'" + v.substr(0, 40) + "' does not fit in 64 bits";
+        return "";
+      },
+      "UINT");
+  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)")->check(unsigned_number);
+  app.add_option("--count", o.count, "Cases to run")->check(unsigned_number);
+  app.add_option("--first", o.first, "Index of the first case")->check(unsigned_number);
+  app.add_option("--case", o.single, "Run only this case, and describe it")->check(unsigned_number);
   app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
   app.add_option("--threads", o.threads, "Threads (cases are independent)");
   app.add_option("--save-failures", o.save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
@@ -86,6 +106,20 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
     }
   }
   if (!variants_of(variant_names, o)) return 2;
+  if (o.threads > kMaxThreads) {
+    std::fprintf(stderr, "nurbs-stress: --threads: %u is more than %u\n", o.threads, kMaxThreads);
+    return 2;
+  }
+  if (o.count > kMaxCases) {
+    std::fprintf(stderr, "nurbs-stress: --count: %llu cases is more than %llu (shard a longer run with --first)\n",
+                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(kMaxCases));
+    return 2;
+  }
+  if (o.count == 0 || o.first + o.count < o.first) {
+    std::fprintf(stderr, "nurbs-stress: --count: %llu cases from --first %llu is no range of case indices\n",
+                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(o.first));
+    return 2;
+  }
   if (o.single >= 0) {
     o.first = static_cast<std::uint64_t>(o.single);
     o.count = 1;
@@ -137,7 +171,11 @@ std::uint64_t run_cases(const StressOptions& o) {
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < o.threads; ++t) pool.emplace_back(worker);
+  try {
+    for (unsigned t = 0; t < o.threads; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {  // the system starts fewer threads: go on with those
+    if (pool.empty()) worker();
+  }
   for (auto& t : pool) t.join();
   return failed_cases.load();
 }

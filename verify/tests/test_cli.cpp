@@ -27,12 +27,16 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-Result run(const std::string& args) {
+Result run_tool(const std::string& tool, const std::string& args);
+
+Result run(const std::string& args) { return run_tool(NURBS_VERIFY_BIN, args); }
+
+Result run_tool(const std::string& tool, const std::string& args) {
   const std::string dir = ::testing::TempDir();
   // ctest runs tests as parallel processes: name the capture files after this one.
   const std::string tag = std::to_string(getpid());
   const std::string out = dir + "cli_out_" + tag + ".txt", err = dir + "cli_err_" + tag + ".txt";
-  const std::string cmd = std::string(NURBS_VERIFY_BIN) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const std::string cmd = tool + " " + args + " >" + out + " 2>" + err + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
 }
@@ -370,6 +374,30 @@ TEST(Cli, ANonFinitePositionOrARunawayPeriodFailsWithoutAnyGate) {
   EXPECT_EQ(runaway.exit_code, 1) << runaway.err;
   EXPECT_NE(runaway.err.find("period 0 covers 20 mm, 200 x its V T of 0.1 mm (limit 3 x)"), std::string::npos)
       << runaway.err;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, StressRefusesCountsAndIndicesThatDoNotFit) {
+  for (const auto& [args, part] : std::vector<std::pair<std::string, std::string>>{
+           {"--count -1", "--count: '-1' is not a whole number >= 0"},
+           {"--count 99999999999999999999", "does not fit in 64 bits"},
+           {"--count 0", "--count: 0 cases from --first 0 is no range of case indices"},
+           {"--first 18446744073709551615 --count 2", "is no range of case indices"},
+           {"--case -1", "--case: '-1' is not a whole number >= 0"},
+           {"--seed 18446744073709551616", "--seed: '18446744073709551616' does not fit in 64 bits"},
+           {"--threads 100000", "--threads: 100000 is more than 1024"},
+           {"--variant taylor3", "unknown variant 'taylor3'"}}) {
+    const Result r = run_tool(NURBS_STRESS_BIN, args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(part), std::string::npos) << args << ": " << r.err;
+  }
+  const Result threads =
+      run("--curve " + curve("line-3d") + " --variant taylor2 --feed 100 --period 0.001 --threads 100000");
+  EXPECT_EQ(threads.exit_code, 2) << threads.err;
+  EXPECT_NE(threads.err.find("--threads"), std::string::npos) << threads.err;
 }
 
 }  // namespace
