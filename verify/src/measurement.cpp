@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <system_error>
 #include <thread>
@@ -30,11 +31,14 @@ std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_i
   }
   nurbs::BatchedChordLimited batch(channels);
   std::vector<std::vector<CorePeriod>> out(curves.size());
-  std::size_t steps = 0;
+  std::size_t lane_periods = 0;  // over every lane: what the records cost
+  std::size_t max_periods = 0;
+  for (const auto& c : configs) max_periods += c.max_periods;
   while (!batch.finished()) {
-    if (++steps > kMaxPeriods)
-      throw std::runtime_error("batched did not reach the end of every curve in " + std::to_string(kMaxPeriods) +
-                               " periods");
+    lane_periods += curves.size();
+    if (lane_periods > max_periods)
+      throw std::runtime_error("batched did not reach the end of every curve in " + std::to_string(max_periods) +
+                               " lane periods (--max-periods raises the limit per run)");
     batch.step();
     for (std::size_t i = 0; i < curves.size(); ++i) {
       const nurbs::Period<double> p = batch.period(i);
@@ -62,10 +66,14 @@ std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunCon
   auto interp = nurbs::make_interpolator(cfg.variant, curve, s);
   std::vector<CorePeriod> out;
   while (!interp->finished()) {
-    if (out.size() >= kMaxPeriods)
+    if (out.size() >= cfg.max_periods) {
+      char where[160];
+      std::snprintf(where, sizeof where, " periods (at u = %.17g of [%.17g, %.17g]); --max-periods raises the limit",
+                    static_cast<double>(interp->u()), static_cast<double>(curve.u_begin()),
+                    static_cast<double>(curve.u_end()));
       throw std::runtime_error(std::string(interp->name()) + " did not reach the end of the curve in " +
-                               std::to_string(kMaxPeriods) +
-                               " periods (stalled at u = " + std::to_string(static_cast<double>(interp->u())) + ")");
+                               std::to_string(cfg.max_periods) + where);
+    }
     const nurbs::Period<Scalar> p = interp->step();
     out.push_back(
         {static_cast<double>(p.u_start),

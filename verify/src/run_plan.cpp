@@ -1,5 +1,6 @@
 #include "nurbs_verify/run_plan.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 namespace nurbs_verify {
@@ -53,6 +54,7 @@ void execute_batched(const RunPlan& plan, unsigned threads, std::vector<PlannedR
           cfg.feed_mm_s = feed;
           cfg.period_s = period;
           cfg.chord_tol_mm = plan.settings.chord_tol_mm;
+          cfg.max_periods = plan.settings.max_periods;
           lane_places.push_back({f, s});
           lane_curves.push_back(&plan.curve(lane_places.back()));
           lane_configs.push_back(cfg);
@@ -63,6 +65,36 @@ void execute_batched(const RunPlan& plan, unsigned threads, std::vector<PlannedR
     out.push_back({lane_places[i],
                    verify_periods(*lane_curves[i], reference, lane_configs[i], std::move(lane_periods[i]), threads)});
   }
+}
+
+/// Length of the control polygon, mm: what a run's estimate of its periods starts from.
+double polygon_length(const nurbs_io::CurveData& d) {
+  double l = 0;
+  for (std::size_t i = 1; i < d.control_points.size(); ++i)
+    l += nurbs::norm(d.control_points[i] - d.control_points[i - 1]);
+  return l;
+}
+
+/// Refuses, before the first period, a run whose estimate L / (V T) (L the control polygon's
+/// length) is over its limit of periods: it could not end within it.
+void refuse_endless_runs(const RunPlan& plan) {
+  for (const auto& file : plan.files)
+    for (const auto& segment : file.segments) {
+      const double length = polygon_length(segment.data);
+      for (double feed : plan.feeds_mm_s)
+        for (double period : plan.periods_s) {
+          const double estimate = length / (feed * period);
+          if (!(estimate <= static_cast<double>(plan.settings.max_periods))) {
+            char line[400];
+            std::snprintf(line, sizeof line,
+                          "%s: %s at %g mm/s, T = %g s: about %.3g periods (control polygon %.6g mm / (V T)), over "
+                          "the limit of %zu (--max-periods raises it)",
+                          file.path.c_str(), segment.data.name.c_str(), feed, period, estimate, length,
+                          plan.settings.max_periods);
+            throw PlanError(line);
+          }
+        }
+    }
 }
 
 }  // namespace
@@ -95,6 +127,7 @@ RunPlan make_plan(const PlanRequest& request) {
       throw PlanError(e.what());
     }
   }
+  refuse_endless_runs(plan);
   return plan;
 }
 

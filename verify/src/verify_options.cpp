@@ -106,6 +106,10 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "gates::kNormalAccelLimitFactor (1.01) A_n,max");
   app.add_option("--start-feed", g.start_feed, "lookahead: feed at the start, mm/s (default 0)");
   app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)");
+  app.add_option("--max-periods", o.request.settings.max_periods,
+                 "Most periods one run may take (default 20000000); a run whose estimate from the control "
+                 "polygon's length, L / (V T), is above it is refused before it starts")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
   app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads; at most 1024)")
       ->check(CLI::Range(0u, 1024u));
   app.add_flag("--quiet", o.quiet, "No table on stdout");

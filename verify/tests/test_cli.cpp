@@ -401,3 +401,18 @@ TEST(Cli, StressRefusesCountsAndIndicesThatDoNotFit) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RunsThatCannotEndAreRefusedBeforeTheyStartWithTheEstimate) {
+  expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 1e-12",
+                   "paper-table1 at 100 mm/s, T = 1e-12 s: about 1.05e+12 periods (control polygon 104.912 mm / (V "
+                   "T)), over the limit of 20000000 (--max-periods raises it)");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 1e-12 --period 0.001", "about 1.05e+17 periods");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 100", "over the limit of 100");
+  // A run that starts but does not end within the limit stops there, saying where.
+  const Result r = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 1100 --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.err;  // 516 periods: within the limit
+}
+
+}  // namespace

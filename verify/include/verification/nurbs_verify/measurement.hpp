@@ -32,6 +32,8 @@ struct RunConfig {
   /// The look-ahead variant's motion bounds (0: not given); see nurbs::InterpolationSettings.
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0, normal_accel_mm_s2 = 0;
   double start_feed_mm_s = 0, end_feed_mm_s = 0;
+  /// Most periods the run may take before it is stopped (--max-periods).
+  std::size_t max_periods = 20'000'000;
 };
 
 /// "batched" for lanes of the batched interpolator, else the variant's name.
@@ -109,11 +111,8 @@ struct VerifiedRun {
 /// Arc between the feed-limit samples of the time-optimal bound, mm (1 um).
 inline constexpr double kTimeBoundSpacingMm = 1e-3;
 
-/// Most periods a run may take before it is declared stalled.
-inline constexpr std::size_t kMaxPeriods = 20'000'000;
-
 /// Runs the core interpolator to the end of the curve. Throws std::invalid_argument for
-/// bad settings and std::runtime_error if the run exceeds kMaxPeriods.
+/// bad settings and std::runtime_error if the run exceeds config.max_periods.
 std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& config);
 
 /// Progress callback: (steps measured, steps in all); called from the calling thread.
