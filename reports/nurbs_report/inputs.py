@@ -1,7 +1,7 @@
 """What the tools wrote, read: nurbs-verify's JSON with its traces and geometry CSVs,
 nurbs-bench's JSON. Every defect is a BadInput naming the file."""
 import csv
-import glob
+import fnmatch
 import json
 import math
 import os
@@ -18,7 +18,11 @@ def expand(paths, pattern):
     out = []
     for p in paths or []:
         if os.path.isdir(p):
-            out.extend(sorted(glob.glob(os.path.join(p, "**", pattern), recursive=True)))
+            # Links to folders are not followed: two links to "." would make the walk endless.
+            found = []
+            for root, _, files in os.walk(p, followlinks=False):
+                found.extend(os.path.join(root, f) for f in fnmatch.filter(files, pattern))
+            out.extend(sorted(found))
         elif os.path.isfile(p):
             out.append(p)
         else:

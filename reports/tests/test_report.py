@@ -250,6 +250,22 @@ class HostileInputTest(unittest.TestCase):
         self.expect_bad(["--verify", os.path.join(INPUTS, "verify-paper.json"), "--out",
                          self.write("a-file", "x")], "--out: ")
 
+    def test_links_to_folders_are_not_followed(self):
+        folder = os.path.join(self.tmp.name, "runs")
+        os.makedirs(folder)
+        shutil.copy(os.path.join(INPUTS, "verify-paper.json"), folder)
+        os.symlink(".", os.path.join(folder, "again"))
+        os.symlink("..", os.path.join(folder, "up"))
+        r = run("--verify", folder, "--out", os.path.join(self.tmp.name, "out"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.tmp.name, "out", "summary.md"))
+        self.assertEqual(md.count("verify-paper.json"), 1)  # its context row once, not once per link
+        single = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", os.path.join(self.tmp.name, "one"))
+        self.assertEqual(single.returncode, 0, single.stderr)
+        rows = [line for line in md.splitlines() if line.startswith("| paper-table1 |")]
+        self.assertEqual(rows, [line for line in read(os.path.join(self.tmp.name, "one", "summary.md")).splitlines()
+                                if line.startswith("| paper-table1 |")])
+
     def test_a_curve_name_with_dollars_is_text(self):
         doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
         for r in doc["runs"]:
