@@ -1,6 +1,7 @@
 #include "verify_options.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -51,6 +52,17 @@ std::vector<CoreScalar> scalars_of(const std::vector<std::string>& names) {
   return out;
 }
 
+/// A number as written: CLI11 reads "" as 0, so an empty or partial value is refused here.
+const CLI::Validator kNumberText(
+    [](std::string& v) -> std::string {
+      char* end = nullptr;
+      std::strtod(v.c_str(), &end);
+      if (v.empty()) return "an empty value is no number";
+      if (end != v.c_str() + v.size()) return "'" + v.substr(0, 40) + "' is not a number";
+      return "";
+    },
+    "NUMBER");
+
 /// The options whose presence matters (not only their value).
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
@@ -73,13 +85,15 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                      "feed x period), or all (every scalar variant but lookahead)")
       ->required()
       ->delimiter(',');
-  app.add_option("--feed", r.feeds_mm_s, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',');
+  app.add_option("--feed", r.feeds_mm_s, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',')->check(kNumberText);
   app.add_option("--period", r.periods_s, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")
       ->required()
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(kNumberText);
   app.add_option("--chord-tol", g.chord_tol,
                  "Chord tolerance e_max, mm: limits chord-limited's feed (required by it) and counts steps over it "
-                 "for every variant");
+                 "for every variant")
+      ->check(kNumberText);
   app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
       ->delimiter(',');
   app.add_option("--json", o.json_out, "Write the metrics as JSON to this file (one object, or {\"runs\": [...]})");
@@ -92,20 +106,25 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "from the reference); with several curves, one file each, named after the curve");
   app.add_option("--geometry-samples", o.geometry_samples, "Parameter samples in --geometry (default 4000)")
       ->check(CLI::Range(2, 10000000));
-  app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm");
+  app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm")
+      ->check(kNumberText);
   app.add_option("--max-feed-fluctuation", g.max_fluct,
-                 "Exit 1 if any full step's |arc/(V T) - 1| exceeds this (dimensionless)");
+                 "Exit 1 if any full step's |arc/(V T) - 1| exceeds this (dimensionless)")
+      ->check(kNumberText);
   app.add_option("--accel", g.accel,
                  "A_max, tangential acceleration, mm/s^2: lookahead plans under it (required by it) and its run "
-                 "fails (exit 1) if any period's exceeds gates::kAccelLimitFactor (1.01) A_max");
+                 "fails (exit 1) if any period's exceeds gates::kAccelLimitFactor (1.01) A_max")
+      ->check(kNumberText);
   app.add_option("--jerk", g.jerk,
                  "J_max, tangential jerk, mm/s^3: lookahead plans under it (required by it) and its run fails if any "
-                 "period's exceeds gates::kJerkLimitFactor (1.05) J_max");
+                 "period's exceeds gates::kJerkLimitFactor (1.05) J_max")
+      ->check(kNumberText);
   app.add_option("--normal-accel", g.normal_accel,
                  "A_n,max, normal acceleration, mm/s^2: lookahead's feed limit sqrt(A_n rho); its run fails above "
-                 "gates::kNormalAccelLimitFactor (1.01) A_n,max");
-  app.add_option("--start-feed", g.start_feed, "lookahead: feed at the start, mm/s (default 0)");
-  app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)");
+                 "gates::kNormalAccelLimitFactor (1.01) A_n,max")
+      ->check(kNumberText);
+  app.add_option("--start-feed", g.start_feed, "lookahead: feed at the start, mm/s (default 0)")->check(kNumberText);
+  app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)")->check(kNumberText);
   app.add_option("--max-periods", o.request.settings.max_periods,
                  "Most periods one run may take (default 20000000); a run whose estimate from the control "
                  "polygon's length, L / (V T), is above it is refused before it starts")

@@ -68,6 +68,7 @@ TEST(Cli, BadNumbers) {
   expect_bad_input(kPaper + "--variant taylor2 --feed abc --period 0.001", "--feed");
   expect_bad_input(kPaper + "--variant chord-limited --feed 30 --period 0.001 --chord-tol 0", "--chord-tol: value 0");
   expect_bad_input(kPaper + "--variant taylor2 --feed 30,0 --period 0.001", "(item 1)");
+  expect_bad_input(kPaper + "--variant taylor2 --feed '' --period 0.001", "--feed: an empty value is no number");
 }
 
 TEST(Cli, BadChoices) {
