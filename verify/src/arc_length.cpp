@@ -83,6 +83,7 @@ ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) 
 }
 
 ArcLength curve_length(const ReferenceCurve& curve) {
+  if (const auto& known = curve.whole_length()) return {known->length, known->error_estimate, known->pieces};
   ArcLength total{Real(0), Real(0)};
   const auto& bp = curve.breakpoints();
   for (std::size_t i = 0; i + 1 < bp.size(); ++i)
@@ -95,6 +96,7 @@ ArcLength curve_length(const ReferenceCurve& curve) {
       total.error_estimate += piece.error_estimate;
       total.pieces += piece.pieces;
     }
+  curve.remember_whole_length({total.length, total.error_estimate, total.pieces});
   return total;
 }
 

@@ -37,7 +37,10 @@ ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
   for (std::size_t i = degree_; i + degree_ < knots_.size(); ++i) {
     if (breakpoints_.empty() || knots_[i] != breakpoints_.back()) {
       breakpoints_.push_back(knots_[i]);
-      multiplicity_.push_back(static_cast<int>(std::count(knots_.begin(), knots_.end(), knots_[i])));
+      // The knots are sorted: a value's copies are one run (equal_range, not a count over all
+      // knots, which made building the reference quadratic in the control points).
+      const auto run = std::equal_range(knots_.begin(), knots_.end(), knots_[i]);
+      multiplicity_.push_back(static_cast<int>(run.second - run.first));
     }
   }
 }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "nurbs_verify/real.hpp"
@@ -54,6 +55,15 @@ class ReferenceCurve {
   const std::vector<int>& breakpoint_multiplicity() const { return multiplicity_; }
   std::size_t degree() const { return degree_; }
 
+  /// The whole curve's length as curve_length() last computed it (length, error estimate,
+  /// pieces), kept so that many runs on one curve compute it once; set from one thread.
+  struct WholeLength {
+    Real length, error_estimate;
+    long pieces;
+  };
+  const std::optional<WholeLength>& whole_length() const { return whole_length_; }
+  void remember_whole_length(const WholeLength& w) const { whole_length_ = w; }
+
  private:
   using Homogeneous = std::array<Real, 4>;  // (w x, w y, w z, w)
   /// Span s with U[s] <= u < U[s+1], s in [p, n] (its own search, std::upper_bound).
@@ -66,6 +76,7 @@ class ReferenceCurve {
   std::vector<std::vector<Homogeneous>> nets_;  // nets_[k]: control points of Cw^(k)
   std::vector<Real> breakpoints_;
   std::vector<int> multiplicity_;
+  mutable std::optional<WholeLength> whole_length_;
 };
 
 }  // namespace nurbs_verify
