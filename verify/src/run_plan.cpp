@@ -1,5 +1,6 @@
 #include "nurbs_verify/run_plan.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -81,6 +82,9 @@ void refuse_endless_runs(const RunPlan& plan) {
   for (const auto& file : plan.files)
     for (const auto& segment : file.segments) {
       const double length = polygon_length(segment.data);
+      if (!std::isfinite(length))
+        throw PlanError(file.path + ": " + segment.data.name +
+                        ": the control polygon's length overflows a double (coordinates too large for a run)");
       for (double feed : plan.feeds_mm_s)
         for (double period : plan.periods_s) {
           const double estimate = length / (feed * period);

@@ -410,6 +410,11 @@ TEST(Cli, RunsThatCannotEndAreRefusedBeforeTheyStartWithTheEstimate) {
                    "paper-table1 at 100 mm/s, T = 1e-12 s: about 1.05e+12 periods (control polygon 104.912 mm / (V "
                    "T)), over the limit of 20000000 (--max-periods raises it)");
   expect_bad_input(kPaper + "--variant taylor2 --feed 1e-12 --period 0.001", "about 1.05e+17 periods");
+  nlohmann::json huge = nlohmann::json::parse(read_file(curve("paper-table1")))["control_points"];
+  for (auto& p : huge) p = {p[0].get<double>() * 1e306, p[1].get<double>() * 1e306};
+  expect_bad_input("--curve " + paper_variant("coords-1e306", "control_points", huge) +
+                       " --variant taylor2 --feed 100 --period 0.001",
+                   "coords-1e306: the control polygon's length overflows a double");
   expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 100", "over the limit of 100");
   // A run that starts but does not end within the limit stops there, saying where.
   const Result r = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 1100 --quiet");
