@@ -416,9 +416,18 @@ TEST(Cli, RunsThatCannotEndAreRefusedBeforeTheyStartWithTheEstimate) {
                        " --variant taylor2 --feed 100 --period 0.001",
                    "coords-1e306: the control polygon's length overflows a double");
   expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 100", "over the limit of 100");
-  // A run that starts but does not end within the limit stops there, saying where.
-  const Result r = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 1100 --quiet");
-  EXPECT_EQ(r.exit_code, 0) << r.err;  // 516 periods: within the limit
+  // Within the limit: taylor2 takes 516 periods, the estimate is 1,049.
+  const Result within = run(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-periods 1100 --quiet");
+  EXPECT_EQ(within.exit_code, 0) << within.err;
+  // An estimate within the limit, a run that is not (a 1 nm tolerance slows chord-limited): it stops there,
+  // saying where.
+  const Result stopped =
+      run(kPaper + "--variant chord-limited --chord-tol 1e-6 --feed 100 --period 0.001 --max-periods 1100 --quiet");
+  EXPECT_EQ(stopped.exit_code, 1) << stopped.err;
+  EXPECT_NE(stopped.err.find("chord-limited did not reach the end of the curve in 1100 periods (at u = 0.2104"),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_NE(stopped.err.find("of [0, 1]); --max-periods raises the limit"), std::string::npos) << stopped.err;
 }
 
 }  // namespace
