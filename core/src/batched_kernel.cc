@@ -114,7 +114,6 @@ void StepKernelFor(BatchedLanes& L) {
     // A period that crosses into the next span is the scalar code's too (find_span, and the
     // new span's coefficients loaded into this lane's cache afterwards).
     slow = hn::Or(slow, hn::Not(hn::Lt(u_next, hn::LoadU(d, &L.span_end[i]))));
-    const auto fast = hn::Not(slow);
 
     // SpanPolynomials::evaluate: Estrin's scheme (estrin.hpp) on the lane's cached span
     // coefficients and on those of the derivatives, (k + 1) a_{k+1} and (k + 1)(k + 2) a_{k+2}.
@@ -196,6 +195,16 @@ void StepKernelFor(BatchedLanes& L) {
       G[4] = hn::Mul(hn::Mul(hn::Mul(hn::Mul(dot3(n1, n2), r5), G[3]), G[3]), half);
       G[5] = hn::Sqrt(dot3(b, b));
     }
+
+    // A chord over kMaxPeriodChordFactor V_k T is the scalar code's to bound (BasicInterpolator::bounded_step).
+    {
+      const V longest = hn::Mul(feed, hn::Mul(hn::Set(d, kMaxPeriodChordFactor), T));
+      const V dx = hn::Sub(C0[0], hn::LoadU(d, &L.c0x[i])), dy = hn::Sub(C0[1], hn::LoadU(d, &L.c0y[i]));
+      const V dz = hn::Sub(C0[2], hn::LoadU(d, &L.c0z[i]));
+      const V chord2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+      slow = hn::Or(slow, hn::Gt(chord2, hn::Mul(longest, longest)));
+    }
+    const auto fast = hn::Not(slow);
 
     // Fast lanes take the new state; the others keep theirs for the scalar code.
     double* const c0p[3] = {&L.c0x[i], &L.c0y[i], &L.c0z[i]};

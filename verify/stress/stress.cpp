@@ -155,6 +155,20 @@ void draw_motion_limits(Rng& r, StressCase& c) {
   c.end_feed = r.u01() < 0.5 ? 0.0 : c.feed_mm_s * r.u01();
 }
 
+/// One interior weight raised by 1e3..1e8 (5 % of cases), drawn from a stream of its own so
+/// that every other draw, and the cases of earlier runs without it, stay as they were.
+void plant_heavy_weight(std::uint64_t seed, std::uint64_t index, nurbs_io::CurveData& d, std::ostringstream& planted) {
+  Rng r(seed ^ 0x68656176797765ull, index);  // "heavywe"
+  if (d.weights.size() < 3 || !r.chance(0.05)) return;
+  const auto i = static_cast<std::size_t>(r.integer(1, static_cast<int>(d.weights.size()) - 2));
+  const double factor = r.log_uniform(1e3, 1e8);
+  d.weights[i] *= factor;
+  std::ostringstream os;
+  os.precision(3);
+  os << "weight " << i << " x " << factor << "; ";
+  planted << os.str();
+}
+
 }  // namespace
 
 StressCase make_case(std::uint64_t seed, std::uint64_t index) {
@@ -175,6 +189,7 @@ StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   draw_control_points(r, p, count, three_d, d, planted);
   draw_run_settings(r, c, planted);
   draw_motion_limits(r, c);
+  plant_heavy_weight(seed, index, d, planted);
   d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index);
   d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index);
   c.degeneracies = planted.str();
@@ -203,8 +218,11 @@ struct RunRecord {
 };
 
 /// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
-/// increasing, a feed outside (0, commanded] (a planned motion may stand at rest).
-std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, bool planned) {
+/// increasing, a feed outside (0, commanded] (a planned motion may stand at rest), a chord from
+/// `from` over gates::kMaxStepArcFactor x V_k T but for a one-ulp step (the chord bounds the
+/// arc from below; planned motions report the feed at a period's end, so only plain runs are held to it).
+std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, const nurbs::Vec3<double>& from,
+                         double feed, double T, bool planned) {
   if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
       !std::isfinite(p.feed) || !std::isfinite(p.u_end))
     return "non-finite value in period " + std::to_string(n);
@@ -217,6 +235,15 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned && p.feed == 0)))
     return "feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n);
+  const double chord = nurbs::norm(p.position - from);
+  const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0;  // nothing shorter exists
+  if (!planned && !one_ulp && chord > gates::kMaxStepArcFactor * p.feed * T) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "period " << n << " covers a chord of " << chord << " mm, " << chord / (p.feed * T) << " x its V T (limit "
+       << gates::kMaxStepArcFactor << ")";
+    return os.str();
+  }
   return "";
 }
 
@@ -242,6 +269,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) +
                           static_cast<std::size_t>(gates::kStallCapSlack);
   double u_prev = curve.u_begin(), v_min = feed;
+  nurbs::Vec3<double> from = nurbs::point(curve, curve.u_begin());
   const auto& last_point = c.curve.control_points.back();
   rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
   const std::size_t reserved = rec.u.capacity();
@@ -257,12 +285,13 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     ++n;
     if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
-    if (const std::string fault = period_fault(p, n, u_prev, feed, planned_periods > 0); !fault.empty()) {
+    if (const std::string fault = period_fault(p, n, u_prev, from, feed, T, planned_periods > 0); !fault.empty()) {
       fail(fault);
       return rec;
     }
     v_min = std::min(v_min, p.feed);
     u_prev = p.u_end;
+    from = p.position;
     if (p.status != nurbs::StepStatus::kFull) break;
   }
   rec.periods = n;

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "allocation_counter.hpp"
+#include "nurbs/batched.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "stress.hpp"
@@ -76,6 +77,48 @@ TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) 
   }
   EXPECT_GT(limited, 0);
   EXPECT_LT(periods, 40);  // 0.248 mm of control polygon at 11 um a period: 22.5 periods at most
+}
+
+// Pins kMaxPeriodChordFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
+// varies by orders within one step. The last period of taylor2 covered 20 mm (203 V T) before the
+// bound; the batched lanes hand such a period to the scalar code.
+TEST(StressRegression, AHeavyWeightDoesNotLetAPeriodJump) {
+  const std::vector<double> knots{0, 0, 0, 0, 0.25, 0.5, 0.75, 1, 1, 1, 1};
+  const std::vector<std::array<double, 3>> points{{10, 0, 0}, {20, 22, 0}, {12, 8, 0}, {10, 20, 0},
+                                                  {8, 8, 0},  {0, 22, 0},  {10, 0, 0}};
+  const std::vector<double> weights{1, 1, 1, 1e4, 1, 1, 1};
+  std::vector<nurbs::Vec3<double>> core_points;
+  for (const auto& p : points) core_points.emplace_back(p[0], p[1], p[2]);
+  const nurbs::NurbsCurve<double> curve(3, knots, core_points, weights);
+  const nurbs_verify::ReferenceCurve reference(3, knots, points, weights);
+  const nurbs::InterpolationSettings<double> settings{100, 0.001, 0.001};
+  for (auto variant : {nurbs::Variant::kTaylor2, nurbs::Variant::kChordLimited, nurbs::Variant::kPredictorCorrector,
+                       nurbs::Variant::kChordExact}) {
+    auto run = nurbs::make_interpolator(variant, curve, settings);
+    int periods = 0, bounded = 0;
+    double worst = 0;  // the longest period's reference arc, in units of its V_k T
+    while (!run->finished() && periods < 100000) {
+      const auto p = run->step();
+      ++periods;
+      bounded += (p.flags & nurbs::kFlagStepBounded) != 0;
+      using nurbs_verify::Real;
+      const double arc =
+          static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
+      worst = std::max(worst, arc / (p.feed * settings.period));
+    }
+    EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
+    if (variant == nurbs::Variant::kTaylor2) EXPECT_GT(bounded, 0);  // the others' feed and arc corrections hold
+    EXPECT_LE(worst, nurbs::kMaxPeriodChordFactor * 1.05) << nurbs::variant_name(variant);
+  }
+  // The batched lanes follow the scalar chord-limited period for period.
+  nurbs::BatchedChordLimited batch({{&curve, settings}});
+  auto scalar = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, settings);
+  for (int k = 0; k < 100000 && !scalar->finished(); ++k) {
+    batch.step();
+    const auto s = scalar->step();
+    ASSERT_EQ(batch.period(0).u_end, s.u_end) << "period " << k;
+  }
+  EXPECT_TRUE(batch.finished());
 }
 
 // Pins the reference quadrature's stop at its 50-digit noise floor (the same case as above).

@@ -369,12 +369,18 @@ TEST(Cli, ANonFinitePositionOrARunawayPeriodFailsWithoutAnyGate) {
   EXPECT_EQ(nan_run.exit_code, 1) << nan_run.err;
   EXPECT_NE(nan_run.err.find("period 0: non-finite value"), std::string::npos) << nan_run.err;
   EXPECT_NE(nan_run.err.find("metric chord_error_max_mm is nan"), std::string::npos) << nan_run.err;
-  // A weight of 1e17: the first period covers 20 mm, 200 V T.
-  const Result runaway = run("--curve " + paper_variant("weight-1e17", "weights", {1, 1, 1, 1e17, 1, 1, 1}) +
-                             " --variant taylor2 --feed 100 --period 0.001 --quiet");
-  EXPECT_EQ(runaway.exit_code, 1) << runaway.err;
-  EXPECT_NE(runaway.err.find("period 0 covers 20 mm, 200 x its V T of 0.1 mm (limit 3 x)"), std::string::npos)
-      << runaway.err;
+}
+
+TEST(Cli, WeightsBeyondWhatADoubleResolvesAreRefused) {
+  // A weight of 1e17 made the first period cover 20 mm (200 V T), and the reference then took minutes.
+  expect_bad_input(
+      "--curve " + paper_variant("weight-1e17", "weights", {1, 1, 1, 1e17, 1, 1, 1}) +
+          " --variant taylor2 --feed 100 --period 0.001",
+      "field 'weights', index 3, value 1e+17: weights span more than kMaxWeightRatio = 1e+14 (lightest 1)");
+  // 1e14 itself is a curve like any other (every period within 2 V T, kMaxPeriodChordFactor).
+  const Result heavy = run("--curve " + paper_variant("weight-1e14", "weights", {1, 1, 1, 1e14, 1, 1, 1}) +
+                           " --variant taylor2 --feed 100 --period 0.001 --quiet");
+  EXPECT_EQ(heavy.exit_code, 0) << heavy.err;
 }
 
 }  // namespace

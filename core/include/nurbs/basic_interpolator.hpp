@@ -11,6 +11,7 @@
 
 #include "nurbs/arc_correction.hpp"
 #include "nurbs/evaluate.hpp"
+#include "nurbs/inline.hpp"
 #include "nurbs/interpolator.hpp"
 #include "nurbs/knot_span.hpp"
 #include "nurbs/nurbs_curve.hpp"
@@ -21,6 +22,13 @@ namespace nurbs {
 
 /// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
 inline constexpr double kTailMerge = 1e-9;
+
+/// Longest chord a period may cover, in units of its V_k T (a step's chord is a lower bound on
+/// its arc; ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
+inline constexpr double kMaxPeriodChordFactor = 2;
+
+/// Most halvings of one step while bounding its chord (each halves du: far below a ulp of u).
+inline constexpr int kMaxStepHalvings = 128;
 
 template <class Scalar, class Rule>
 class BasicInterpolator final : public Interpolator<Scalar> {
@@ -35,6 +43,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // ulps for an extra, near-zero-length period.
     const Scalar scale = max(abs(curve.u_end()), curve.u_end() - curve.u_begin());
     end_snap_ = Scalar(8) * std::numeric_limits<Scalar>::epsilon() * scale;
+    longest_per_feed_ = Scalar(kMaxPeriodChordFactor) * settings.period;  // in the batched kernel's order
     mark_stationary_spans();
     reset();
   }
@@ -81,14 +90,16 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       finished_ = true;
       out.status = StepStatus::kLast;
     }
-    span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
-    // Ordinary periods evaluate the span polynomials (Estrin) and the next period's
-    // geometry with them; the last one evaluates by A2.3 so it lands on exactly the
-    // C(u_end) that nurbs::point gives.
-    if (finished_) {
-      set_point(derivatives_in_span<2>(*curve_, u_next, span_));
-    } else {
-      polynomials_.point(u_next, span_, at_);
+    const Vec3<Scalar> start = at_.d[0];
+    move_to(u_next);
+    // Where |C'| varies by orders within one step (a heavy weight, a curve doubling back) the
+    // local update misjudges its arc: a chord over kMaxPeriodChordFactor V_k T is halved until
+    // within (StressRegression.AHeavyWeightDoesNotLetAPeriodJump). A NaN is the verifier's to report.
+    const Scalar longest = feed * longest_per_feed_;
+    const Vec3<Scalar> chord = at_.d[0] - start;
+    if (dot(chord, chord) > longest * longest) {
+      u_next = bounded_step(start, u_next, longest, flags);
+      if (!finished_) out.status = StepStatus::kFull;
     }
     u_ = u_next;
 
@@ -207,6 +218,38 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   static constexpr bool correctable(std::uint32_t flags) noexcept { return (flags & ~kFlagSeriesLimit) == 0; }
 
+  /// Evaluates the state at u_next. Ordinary periods use the span polynomials (Estrin) and
+  /// the next period's geometry with them; the last one evaluates by A2.3 so it lands on
+  /// exactly the C(u_end) that nurbs::point gives.
+  NURBS_ALWAYS_INLINE void move_to(const Scalar& u_next) noexcept {
+    span_ = find_span(curve_->knots(), curve_->degree(), u_next, span_);
+    if (finished_) {
+      set_point(derivatives_in_span<2>(*curve_, u_next, span_));
+    } else {
+      polynomials_.point(u_next, span_, at_);
+    }
+  }
+
+  /// u_next moved back towards u_ by halving the step until its chord from `start` is at most
+  /// `longest`, the step reaches the resolution of u, or kMaxStepHalvings are spent.
+  NURBS_NOINLINE Scalar bounded_step(const Vec3<Scalar> start, Scalar u_next, const Scalar longest,
+                                     std::uint32_t& flags) noexcept {
+    flags |= kFlagStepBounded;
+    for (int i = 0; i < kMaxStepHalvings; ++i) {
+      const Scalar half = u_ + (u_next - u_) * Scalar(0.5);
+      if (!(half > u_ && half < u_next)) {  // one ulp of u already covers more: nothing shorter exists
+        flags |= kFlagParameterResolution;
+        break;
+      }
+      u_next = half;
+      finished_ = false;
+      move_to(u_next);
+      const Vec3<Scalar> chord = at_.d[0] - start;
+      if (!(dot(chord, chord) > longest * longest)) break;
+    }
+    return u_next;
+  }
+
   /// The next representable parameter above u (one unit in the last place).
   static Scalar next_up(const Scalar& u) noexcept {
     using std::abs;
@@ -254,6 +297,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   InterpolationSettings<Scalar> settings_;
   Rule rule_;
   Scalar end_snap_{0};
+  Scalar longest_per_feed_{0};  ///< kMaxPeriodChordFactor T, s: the longest chord per mm/s of feed
   Scalar u_{0};
   std::size_t span_{0};
   SpanPoint<Scalar> at_;  ///< C, C', C'' at u_ and their local geometry

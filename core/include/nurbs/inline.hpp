@@ -5,6 +5,8 @@
 
 #if defined(__GNUC__) || defined(__clang__)
 #define NURBS_ALWAYS_INLINE inline __attribute__((always_inline))
+#define NURBS_NOINLINE __attribute__((noinline, cold))
 #else
 #define NURBS_ALWAYS_INLINE inline
+#define NURBS_NOINLINE
 #endif

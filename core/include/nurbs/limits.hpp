@@ -11,4 +11,9 @@ inline constexpr int kMaxDegree = 9;
 /// Highest derivative order the core evaluates (C, C', C'', C''').
 inline constexpr int kMaxDerivative = 3;
 
+/// Largest ratio of a curve's heaviest weight to its lightest (dimensionless). Near 1 / epsilon
+/// (4.5e15) the light points vanish in the rounding of sum N_i w_i, and the 50-digit reference's
+/// quadrature takes minutes from 1e16 (Cli.WeightsBeyondWhatADoubleResolvesAreRefused).
+inline constexpr double kMaxWeightRatio = 1e14;
+
 }  // namespace nurbs

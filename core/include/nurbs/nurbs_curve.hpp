@@ -3,6 +3,7 @@
 //   C(u) = sum_i N_{i,p}(u) w_i P_i / sum_i N_{i,p}(u) w_i,   u in [u_p, u_{m-p}].
 // Built once, before motion; construction validates every rule and throws CurveError.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -108,6 +109,14 @@ class NurbsCurve {
     for (std::size_t i = 0; i < weights_.size(); ++i)
       if (!isfinite(weights_[i]) || !(weights_[i] > Scalar(0)))
         throw CurveError("weights", i, text(weights_[i]), "weights must be finite and > 0");
+    const auto [lightest, heaviest] = std::minmax_element(weights_.begin(), weights_.end());
+    if (*heaviest > *lightest * Scalar(kMaxWeightRatio)) {
+      const auto i = static_cast<std::size_t>(heaviest - weights_.begin());
+      throw CurveError("weights", i, text(*heaviest),
+                       "weights span more than kMaxWeightRatio = " + (std::ostringstream() << kMaxWeightRatio).str() +
+                           " (lightest " + text(*lightest) +
+                           "): a double cannot resolve the lighter control points beside it");
+    }
     const std::size_t expected = points_.size() + p + 1;
     if (knots_.size() != expected)
       throw CurveError("knots", std::nullopt, std::to_string(knots_.size()) + " knots",

@@ -39,6 +39,10 @@ enum StepFlag : std::uint32_t {
   /// point it never passes), so the step is the root of the arc model eq. 10 inverts,
   /// |C'| du + <C',C''> / (2 |C'|) du^2 = V T.
   kFlagSeriesLimit = 1u << 4,
+  /// The step's chord came out longer than kMaxPeriodChordFactor x V_k T (a rational curve
+  /// whose speed |C'| varies by orders within one step, so the local update misjudged it):
+  /// the step was halved until its chord is within that bound.
+  kFlagStepBounded = 1u << 5,
 };
 
 template <class Scalar>

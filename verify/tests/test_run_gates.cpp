@@ -1,0 +1,53 @@
+// The gates every run passes whatever the options (run_gates.hpp), on runs made by hand.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "nurbs_verify/run_gates.hpp"
+
+namespace {
+
+/// Three periods of 0.1 mm at 100 mm/s and T = 1 ms, every metric finite.
+nurbs_verify::VerifiedRun three_good_periods() {
+  nurbs_verify::VerifiedRun r;
+  r.config.period_s = 0.001;
+  for (int k = 0; k < 3; ++k) {
+    nurbs_verify::CorePeriod p;
+    p.u_start = k / 3.0;
+    p.u_end = (k + 1) / 3.0;
+    p.position = {0.1 * (k + 1), 0, 0};
+    p.feed_mm_s = 100;
+    r.periods.push_back(p);
+    nurbs_verify::StepMeasure m;
+    m.arc_mm = 0.1;
+    r.measures.push_back(m);
+  }
+  r.metrics.arc_length_mm = 0.3;
+  return r;
+}
+
+TEST(RunGates, AGoodRunPassesTheIntegrityGate) {
+  EXPECT_TRUE(nurbs_verify::integrity_failures(three_good_periods()).empty());
+}
+
+TEST(RunGates, APeriodOverThreeTimesItsVTFailsWhateverTheOptions) {
+  auto r = three_good_periods();
+  r.measures[1].arc_mm = 0.31;
+  const auto failures = nurbs_verify::integrity_failures(r);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0], "period 1 covers 0.31 mm, 3.1 x its V T of 0.1 mm (limit 3 x)");
+  r.measures[1].arc_mm = 0.3;  // at the limit: not over it
+  EXPECT_TRUE(nurbs_verify::integrity_failures(r).empty());
+}
+
+TEST(RunGates, ANonFinitePeriodOrMetricFails) {
+  auto r = three_good_periods();
+  r.periods[2].position.y = std::numeric_limits<double>::quiet_NaN();
+  r.metrics.feed_fluctuation_max = std::numeric_limits<double>::infinity();
+  const auto failures = nurbs_verify::integrity_failures(r);
+  ASSERT_EQ(failures.size(), 2u);
+  EXPECT_EQ(failures[0].rfind("period 2: non-finite value", 0), 0u) << failures[0];
+  EXPECT_EQ(failures[1], "metric feed_fluctuation_max is inf");
+}
+
+}  // namespace
