@@ -148,4 +148,17 @@ TEST(CurveValidation, CastToFloatRevalidates) {
   EXPECT_THROW(c.cast<float>(), CurveError);
 }
 
+TEST(CurveValidation, CastToFloatRefusesAValueBeyondItsRangeAsTheFileWroteIt) {
+  NurbsCurve<double> c(1, {0, 0, 1, 1}, {P(0, 0, 0), P(1e200, 0, 0)});
+  try {
+    (void)c.cast<float>();
+    FAIL() << "no error";
+  } catch (const CurveError& e) {
+    EXPECT_NE(std::string(e.what()).find("index 1, value 1e+200: beyond the range of the chosen scalar type"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(NurbsCurve<double>(1, {0, 0, 1, 1}, {P(0, 0, 0), P(1e30, 0, 0)}).cast<float>());
+}
+
 }  // namespace

@@ -16,6 +16,7 @@ from . import tables
 from .compare import COMPARE_HEAD, compare
 from .figures import Figures, curve_figures, extra_traces_figure, motion_figure
 from .inputs import BadInput, bench_docs, expand, resolve, verify_runs
+from .outputs import OutputDir
 from .render import Document
 
 DEFAULT_REGRESSION_PCT = 5.0  # flagged in the comparison table without --fail-on-regression
@@ -64,8 +65,8 @@ class Inputs:
         self.extra_traces = [t for t in args.trace if os.path.realpath(t) not in named]
 
 
-def make_figures(inputs, out_dir):
-    figs = Figures(out_dir)
+def make_figures(inputs, out):
+    figs = Figures(out)
     for curve in sorted({r["curve"] for r in inputs.runs}):
         runs = [r for r in inputs.runs if r["curve"] == curve]
         curve_figures(figs, curve, runs)
@@ -125,7 +126,8 @@ def main(argv=None):
         if os.path.exists(args.out) and not os.path.isdir(args.out):
             raise BadInput(f"--out: '{args.out}' is a file, not a folder")
         os.makedirs(args.out, exist_ok=True)
-        figs = make_figures(inputs, args.out)
+        out = OutputDir(args.out)
+        figs = make_figures(inputs, out)
     except BadInput as e:
         print(f"nurbs-report: {e}", file=sys.stderr)
         return 2
@@ -140,5 +142,11 @@ def main(argv=None):
     doc.figures(figs.items)
     timing_sections(doc, inputs)
     status = comparison_sections(doc, inputs, args.fail_on_regression)
-    print(doc.write(args.out))
+    try:
+        print(doc.write(out))
+    except OSError as e:
+        print(f"nurbs-report: --out: cannot write the report: {e}", file=sys.stderr)
+        return 2
+    if out.replaced_note():
+        print(out.replaced_note(), file=sys.stderr)
     return status

@@ -19,15 +19,15 @@ plt.rcParams.update({"figure.dpi": 150, "savefig.dpi": 150, "font.size": 9, "axe
 
 
 class Figures:
-    def __init__(self, out_dir):
-        self.out_dir = out_dir
+    def __init__(self, out):
+        self.out = out  # an OutputDir
         self.items = []  # (title, file name, base64 png)
 
     def add(self, fig, name, title):
         buf = io.BytesIO()
         fig.tight_layout()
         fig.savefig(buf, format="png")
-        fig.savefig(os.path.join(self.out_dir, name))
+        self.out.write(name, buf.getvalue())
         plt.close(fig)
         self.items.append((title, name, base64.b64encode(buf.getvalue()).decode()))
 

@@ -64,12 +64,10 @@ class Document:
             self.md.append(f"- [{title}]({name})")
         self.md.append("")
 
-    def write(self, out_dir):
-        """DIR/summary.md and DIR/index.html; returns the page's path."""
-        with open(os.path.join(out_dir, "summary.md"), "w") as f:
-            f.write("\n".join(self.md) + "\n")
-        page = os.path.join(out_dir, "index.html")
-        with open(page, "w") as f:
-            f.write(f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(self.title)}</title>"
-                    f"<style>{CSS}</style></head><body>\n" + "\n".join(self.body) + "\n</body></html>\n")
+    def write(self, out):
+        """summary.md and index.html into the OutputDir `out`; returns the page's path."""
+        out.write("summary.md", "\n".join(self.md) + "\n")
+        page = out.write("index.html",
+                         f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(self.title)}</title>"
+                         f"<style>{CSS}</style></head><body>\n" + "\n".join(self.body) + "\n</body></html>\n")
         return os.path.abspath(page)

@@ -250,6 +250,17 @@ class HostileInputTest(unittest.TestCase):
         self.expect_bad(["--verify", os.path.join(INPUTS, "verify-paper.json"), "--out",
                          self.write("a-file", "x")], "--out: ")
 
+    def test_the_files_a_report_replaces_are_named_and_none_is_left_half_written(self):
+        out = os.path.join(self.tmp.name, "out")
+        first = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", out)
+        self.assertEqual(first.returncode, 0, first.stderr)
+        self.assertNotIn("replaced", first.stderr)
+        again = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", out)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertIn(f"replaced {len(os.listdir(out))} existing file(s) in {out}: ", again.stderr)
+        self.assertIn("summary.md", again.stderr)
+        self.assertEqual([n for n in os.listdir(out) if n.endswith(".tmp")], [])
+
     def test_links_to_folders_are_not_followed(self):
         folder = os.path.join(self.tmp.name, "runs")
         os.makedirs(folder)

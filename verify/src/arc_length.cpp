@@ -15,11 +15,15 @@ Real speed(const ReferenceCurve& curve, const Real& u) {
 
 using Rule = boost::math::quadrature::gauss_kronrod<Real, 31>;
 
-/// G15/K31 on [a, b] alone: the Kronrod value, and |K31 - G15| as its error.
+/// G15/K31 on [a, b] alone: the Kronrod value, and |K31 - G15| as its error. Boost reports
+/// that error for the rule on [-1, 1], before the change of variable, so it is scaled here by
+/// (b - a) / 2; unscaled it grew as 1 / (knot span) and knots scaled by 1e-20 never converged
+/// (ReferenceTruth.ArcLengthDoesNotDependOnTheScaleOfTheKnots).
 template <class F>
 ArcLength kronrod_piece(const F& f, const Real& a, const Real& b) {
   ArcLength piece{Real(0), Real(0), 1};
   piece.length = Rule::integrate(f, a, b, 0, Real(0), &piece.error_estimate);
+  piece.error_estimate *= (b - a) / 2;
   return piece;
 }
 

@@ -371,6 +371,14 @@ TEST(Cli, ANonFinitePositionOrARunawayPeriodFailsWithoutAnyGate) {
   EXPECT_NE(nan_run.err.find("metric chord_error_max_mm is nan"), std::string::npos) << nan_run.err;
 }
 
+TEST(Cli, AChordToleranceBelowAnyMachinesResolutionIsRefused) {
+  // 1e-300 mm ran for minutes (eq. 17's feed goes as sqrt(e_max)); 1e-6 mm is the floor.
+  expect_bad_input(kPaper + "--variant chord-limited --chord-tol 1e-300 --feed 100 --period 0.001",
+                   "chord tolerance 1e-300 mm is below kMinChordToleranceMm = 1e-06 mm");
+  const Result finest = run(kPaper + "--variant chord-exact --chord-tol 1e-6 --feed 100 --period 0.001 --quiet");
+  EXPECT_EQ(finest.exit_code, 0) << finest.err;
+}
+
 TEST(Cli, WeightsBeyondWhatADoubleResolvesAreRefused) {
   // A weight of 1e17 made the first period cover 20 mm (200 V T), and the reference then took minutes.
   expect_bad_input(

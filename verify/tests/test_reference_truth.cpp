@@ -106,6 +106,22 @@ double order_ratio(bool second_order) {
   return ratios[ratios.size() / 2];
 }
 
+TEST(ReferenceTruth, ArcLengthDoesNotDependOnTheScaleOfTheKnots) {
+  // The paper's curve, and the same curve with its knots scaled by 2^-70 (exact in binary):
+  // the same arc over the same stretch, to the reference's tolerance, in as many pieces.
+  const std::vector<std::array<double, 3>> pts{{10, 0, 0}, {20, 22, 0}, {12, 8, 0}, {10, 20, 0},
+                                               {8, 8, 0},  {0, 22, 0},  {10, 0, 0}};
+  const std::vector<double> knots{0, 0, 0, 0, 0.25, 0.5, 0.75, 1, 1, 1, 1};
+  std::vector<double> tiny = knots;
+  for (auto& k : tiny) k = std::ldexp(k, -70);
+  const auto whole = planar(3, knots, pts), scaled = planar(3, tiny, pts);
+  const Real a("0.1"), b("0.301"), f = ldexp(Real(1), -70);
+  const auto plain = nurbs_verify::arc_length(whole, a, b), small = nurbs_verify::arc_length(scaled, a * f, b * f);
+  EXPECT_LT(abs(plain.length - small.length), plain.length * Real("1e-40"));
+  EXPECT_LT(small.error_estimate, small.length * Real("1e-40"));  // was 1e-24 of it, over 8,193 pieces
+  EXPECT_EQ(small.pieces, plain.pieces);
+}
+
 TEST(TaylorOrder, HalvingThePeriodCutsTaylor1ErrorFourfold) {
   const double r = order_ratio(false);
   std::printf("taylor1 per-step parameter error ratio e(T)/e(T/2): %.3f\n", r);

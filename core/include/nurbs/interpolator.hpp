@@ -3,9 +3,11 @@
 // may throw), then step() once per period (never allocates, never throws).
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "nurbs/limits.hpp"
 #include "nurbs/period.hpp"
 
 namespace nurbs {
@@ -36,6 +38,11 @@ void validate_settings(const InterpolationSettings<Scalar>& s, bool needs_chord_
   check(s.feed, "feed", "mm/s");
   check(s.period, "period", "s");
   if (needs_chord_tolerance) check(s.chord_tolerance, "chord tolerance", "mm");
+  if (s.chord_tolerance > Scalar(0) && s.chord_tolerance < Scalar(kMinChordToleranceMm))
+    throw std::invalid_argument(
+        "chord tolerance " + (std::ostringstream() << s.chord_tolerance).str() +
+        " mm is below kMinChordToleranceMm = " + (std::ostringstream() << kMinChordToleranceMm).str() +
+        " mm (1 nm: no machine resolves less)");
 }
 
 template <class Scalar>

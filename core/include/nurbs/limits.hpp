@@ -16,4 +16,8 @@ inline constexpr int kMaxDerivative = 3;
 /// quadrature takes minutes from 1e16 (Cli.WeightsBeyondWhatADoubleResolvesAreRefused).
 inline constexpr double kMaxWeightRatio = 1e14;
 
+/// Smallest chord tolerance e_max, mm (1 nm, the finest linear scales' resolution). Eq. 17's feed
+/// goes as sqrt(e_max): 1e-12 mm takes a thousand times the periods of 1e-6 and did not end in 60 s.
+inline constexpr double kMinChordToleranceMm = 1e-6;
+
 }  // namespace nurbs

@@ -45,6 +45,16 @@ class NurbsCurve {
   /// since rounding to float can merge knots).
   template <class Other>
   NurbsCurve<Other> cast() const {
+    // A value beyond Other's range is refused as the file wrote it, not as the inf it became.
+    auto fits = [](const char* field, std::size_t i, const Scalar& v) {
+      using std::abs;
+      if (abs(v) > Scalar(std::numeric_limits<Other>::max()))
+        throw CurveError(field, i, text(v), "beyond the range of the chosen scalar type");
+    };
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      for (const Scalar& v : {points_[i].x, points_[i].y, points_[i].z}) fits("control_points", i, v);
+    for (std::size_t i = 0; i < knots_.size(); ++i) fits("knots", i, knots_[i]);
+    for (std::size_t i = 0; i < weights_.size(); ++i) fits("weights", i, weights_[i]);
     std::vector<Other> k(knots_.begin(), knots_.end());
     std::vector<Other> w(weights_.begin(), weights_.end());
     std::vector<Vec3<Other>> pts;

@@ -1,0 +1,32 @@
+"""The report's folder: every file written to a temporary name beside its target and renamed
+when complete, so a failed run never leaves half a file; the files it replaced are named."""
+import os
+import tempfile
+
+
+class OutputDir:
+    def __init__(self, path):
+        self.path = path
+        self.replaced = []  # names of files that existed before this run wrote them
+
+    def write(self, name, data):
+        """Writes bytes or text to DIR/name."""
+        target = os.path.join(self.path, name)
+        if os.path.lexists(target) and name not in self.replaced:
+            self.replaced.append(name)
+        fd, tmp = tempfile.mkstemp(dir=self.path, prefix=f".{name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data.encode() if isinstance(data, str) else data)
+            os.replace(tmp, target)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+        return target
+
+    def replaced_note(self):
+        """One line naming the files replaced, or None."""
+        if not self.replaced:
+            return None
+        shown = ", ".join(self.replaced[:8]) + (f" and {len(self.replaced) - 8} more" if len(self.replaced) > 8 else "")
+        return f"nurbs-report: replaced {len(self.replaced)} existing file(s) in {self.path}: {shown}"
