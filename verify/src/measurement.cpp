@@ -14,6 +14,7 @@
 #include "nurbs/feed_scan.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
 
@@ -51,8 +52,9 @@ std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_i
 
 namespace {
 
-template <class Scalar>
-std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg) {
+/// Runs the core to the end of the curve, handing each period to sink(const CorePeriod&).
+template <class Scalar, class Sink>
+void run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg, Sink&& sink) {
   const nurbs::NurbsCurve<Scalar> curve = loaded.curve.template cast<Scalar>();
   nurbs::InterpolationSettings<Scalar> s;
   s.feed = static_cast<Scalar>(cfg.feed_mm_s);
@@ -64,9 +66,8 @@ std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunCon
   s.start_feed = static_cast<Scalar>(cfg.start_feed_mm_s);
   s.end_feed = static_cast<Scalar>(cfg.end_feed_mm_s);
   auto interp = nurbs::make_interpolator(cfg.variant, curve, s);
-  std::vector<CorePeriod> out;
-  while (!interp->finished()) {
-    if (out.size() >= cfg.max_periods) {
+  for (std::size_t k = 0; !interp->finished(); ++k) {
+    if (k >= cfg.max_periods) {
       char where[160];
       std::snprintf(where, sizeof where, " periods (at u = %.17g of [%.17g, %.17g]); --max-periods raises the limit",
                     static_cast<double>(interp->u()), static_cast<double>(curve.u_begin()),
@@ -75,15 +76,24 @@ std::vector<CorePeriod> run_in(const nurbs_io::LoadedCurve& loaded, const RunCon
                                std::to_string(cfg.max_periods) + where);
     }
     const nurbs::Period<Scalar> p = interp->step();
-    out.push_back(
-        {static_cast<double>(p.u_start),
-         static_cast<double>(p.u_end),
-         {static_cast<double>(p.position.x), static_cast<double>(p.position.y), static_cast<double>(p.position.z)},
-         static_cast<double>(p.feed),
-         p.status,
-         p.flags});
+    sink(CorePeriod{
+        static_cast<double>(p.u_start),
+        static_cast<double>(p.u_end),
+        {static_cast<double>(p.position.x), static_cast<double>(p.position.y), static_cast<double>(p.position.z)},
+        static_cast<double>(p.feed),
+        p.status,
+        p.flags});
   }
-  return out;
+}
+
+template <class Sink>
+void run_core_into(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, Sink&& sink) {
+  if (nurbs::variant_needs_chord_tolerance(cfg.variant) && !cfg.chord_tol_mm)
+    throw std::invalid_argument(std::string(nurbs::variant_name(cfg.variant)) + " needs a chord tolerance");
+  if (cfg.scalar == CoreScalar::kFloat)
+    run_in<float>(curve, cfg, sink);
+  else
+    run_in<double>(curve, cfg, sink);
 }
 
 Real distance(const RealVec3& a, const nurbs::Vec3<double>& b) {
@@ -94,9 +104,9 @@ Real distance(const RealVec3& a, const nurbs::Vec3<double>& b) {
 }  // namespace
 
 std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
-  if (nurbs::variant_needs_chord_tolerance(cfg.variant) && !cfg.chord_tol_mm)
-    throw std::invalid_argument(std::string(nurbs::variant_name(cfg.variant)) + " needs a chord tolerance");
-  return cfg.scalar == CoreScalar::kFloat ? run_in<float>(curve, cfg) : run_in<double>(curve, cfg);
+  std::vector<CorePeriod> out;
+  run_core_into(curve, cfg, [&](const CorePeriod& p) { out.push_back(p); });
+  return out;
 }
 
 ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
@@ -122,11 +132,6 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double 
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
   return m;
-}
-
-VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                       unsigned threads, const Progress& progress) {
-  return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
 }
 
 namespace {
@@ -179,76 +184,13 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
   return measures;
 }
 
-/// Chord errors, feed fluctuations and feeds over the steps.
-void step_metrics(const VerifiedRun& run, RunMetrics& m) {
-  const RunConfig& cfg = run.config;
-  const std::size_t n = run.periods.size();
-  if (cfg.chord_tol_mm) m.steps_over_tol = 0;
-  double chord_sq = 0, fluct_sq = 0;
-  std::size_t full = 0;
-  m.feed_min_mm_s = m.actual_feed_min_mm_s = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    const CorePeriod& p = run.periods[i];
-    const StepMeasure& s = run.measures[i];
-    m.chord_error_max_mm = worst_max(m.chord_error_max_mm, s.chord_mm);
-    chord_sq += s.chord_mm * s.chord_mm;
-    if (cfg.chord_tol_mm && s.chord_mm > *cfg.chord_tol_mm) ++*m.steps_over_tol;
-    m.eval_error_max_mm = worst_max(m.eval_error_max_mm, s.eval_error_mm);
-    m.chord_estimate_max_mm = worst_max(m.chord_estimate_max_mm, s.chord_estimate_mm);
-    if (p.flags != 0) ++m.safeguarded_steps;
-    const double planned = p.feed_mm_s * cfg.period_s;
-    if (p.status == nurbs::StepStatus::kFull) {
-      const double f = std::abs(s.arc_mm / planned - 1.0);
-      m.feed_fluctuation_max = worst_max(m.feed_fluctuation_max, f);
-      fluct_sq += f * f;
-      ++full;
-      m.feed_min_mm_s = worst_min(m.feed_min_mm_s, p.feed_mm_s);
-      m.actual_feed_min_mm_s = worst_min(m.actual_feed_min_mm_s, s.arc_mm / cfg.period_s);
-    } else {
-      m.last_step_fraction = s.arc_mm / planned;
-    }
-  }
-  if (full == 0) m.feed_min_mm_s = m.actual_feed_min_mm_s = 0;
-  m.chord_error_rms_mm = n ? std::sqrt(chord_sq / static_cast<double>(n)) : 0;
-  m.feed_fluctuation_rms = full ? std::sqrt(fluct_sq / static_cast<double>(full)) : 0;
-}
-
-/// Kinematics over the full periods (v_k = arc_k / T, a_k, j_k by differences) and how much
-/// of the curve the run covered.
-void kinematics(const VerifiedRun& run, RunMetrics& m) {
-  const double T = run.config.period_s;
-  const std::size_t n = run.periods.size();
-  double traversed = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    traversed += run.measures[i].arc_mm;
-    m.normal_accel_max_mm_s2 = worst_max(m.normal_accel_max_mm_s2, run.measures[i].normal_accel_mm_s2);
-  }
-  double prev_a = 0;
-  for (std::size_t i = 1; i < n; ++i) {
-    if (run.periods[i].status != nurbs::StepStatus::kFull) break;  // the last, partial period is no speed
-    const double a = (run.measures[i].arc_mm - run.measures[i - 1].arc_mm) / (T * T);
-    m.accel_max_mm_s2 = worst_max(m.accel_max_mm_s2, std::abs(a));
-    if (i >= 2) m.jerk_max_mm_s3 = worst_max(m.jerk_max_mm_s3, std::abs(a - prev_a) / T);
-    prev_a = a;
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    m.actual_feed_max_mm_s = worst_max(m.actual_feed_max_mm_s, run.measures[i].arc_mm / T);
-  if (n) {
-    m.start_feed_mm_s = run.measures[0].arc_mm / T;
-    std::size_t last_full = n - 1;
-    while (last_full > 0 && run.periods[last_full].status != nurbs::StepStatus::kFull) --last_full;
-    m.end_feed_mm_s = run.measures[last_full].arc_mm / T;
-  }
-  m.execution_rate = m.arc_length_mm > 0 ? traversed / m.arc_length_mm : 0;
-  m.end_residual_mm = m.arc_length_mm - traversed;
-}
-
 /// lookahead: the jerk-free and jerk-limited lower bounds on the time, on the core's
 /// sampled feed limit (speed, not accuracy, is what the bounds measure).
 void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMetrics& m) {
   const nurbs::FeedLimits<double> limits{cfg.feed_mm_s, cfg.chord_tol_mm.value_or(0.0), cfg.period_s,
                                          cfg.normal_accel_mm_s2};
-  const auto samples = nurbs::sample_feed_limit(curve.curve, limits, kTimeBoundSpacingMm);
+  const double spacing = std::max(kTimeBoundSpacingMm, m.arc_length_mm / kTimeBoundMaxSamples);
+  const auto samples = nurbs::sample_feed_limit(curve.curve, limits, spacing);
   m.time_bound_s = nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
   JerkBoundInput bound{
       {}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s, cfg.end_feed_mm_s};
@@ -256,52 +198,147 @@ void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMe
   m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
 }
 
-/// Steps whose (u_start, u_end] holds a knot of multiplicity >= p, reported apart.
-void knot_crossings(const ReferenceCurve& ref, const VerifiedRun& run, RunMetrics& m) {
-  const double T = run.config.period_s;
-  const auto& bp = ref.breakpoints();
-  const auto& mult = ref.breakpoint_multiplicity();
-  std::vector<double> heavy_knots;
-  for (std::size_t k = 1; k + 1 < bp.size(); ++k)
-    if (mult[k] >= static_cast<int>(ref.degree())) heavy_knots.push_back(bp[k].convert_to<double>());
-  for (std::size_t i = 0; i < run.periods.size() && !heavy_knots.empty(); ++i) {
-    const CorePeriod& p = run.periods[i];
-    const auto it = std::upper_bound(heavy_knots.begin(), heavy_knots.end(), p.u_start);
-    if (it == heavy_knots.end() || *it > p.u_end) continue;
-    ++m.knot_crossing_steps;
-    m.knot_crossing_chord_error_max_mm = worst_max(m.knot_crossing_chord_error_max_mm, run.measures[i].chord_mm);
-    if (p.status == nurbs::StepStatus::kFull)
-      m.knot_crossing_feed_fluctuation_max =
-          worst_max(m.knot_crossing_feed_fluctuation_max, std::abs(run.measures[i].arc_mm / (p.feed_mm_s * T) - 1.0));
+/// The run's metrics, folded period by period in order, so that a run's periods can be
+/// measured a chunk at a time and dropped: chord errors, feed fluctuations and feeds;
+/// kinematics over the full periods (v_k = arc_k / T, a_k, j_k by differences) and how much
+/// of the curve the run covered; steps whose (u_start, u_end] holds a knot of multiplicity
+/// >= p, reported apart; the period faults of run_gates.hpp.
+class RunFold {
+ public:
+  RunFold(const ReferenceCurve& ref, VerifiedRun& run) : run_(run), cfg_(run.config), m_(run.metrics) {
+    if (cfg_.chord_tol_mm) m_.steps_over_tol = 0;
+    m_.feed_min_mm_s = m_.actual_feed_min_mm_s = std::numeric_limits<double>::infinity();
+    const auto& bp = ref.breakpoints();
+    const auto& mult = ref.breakpoint_multiplicity();
+    for (std::size_t k = 1; k + 1 < bp.size(); ++k)
+      if (mult[k] >= static_cast<int>(ref.degree())) heavy_knots_.push_back(bp[k].convert_to<double>());
   }
+
+  void add(const CorePeriod& p, const StepMeasure& s) {
+    const std::size_t k = n_++;
+    const double T = cfg_.period_s, planned = p.feed_mm_s * T;
+    const bool full = p.status == nurbs::StepStatus::kFull;
+    note_period_faults(k, p, s, T, run_.period_faults);
+    m_.chord_error_max_mm = worst_max(m_.chord_error_max_mm, s.chord_mm);
+    chord_sq_ += s.chord_mm * s.chord_mm;
+    if (cfg_.chord_tol_mm && s.chord_mm > *cfg_.chord_tol_mm) ++*m_.steps_over_tol;
+    m_.eval_error_max_mm = worst_max(m_.eval_error_max_mm, s.eval_error_mm);
+    m_.chord_estimate_max_mm = worst_max(m_.chord_estimate_max_mm, s.chord_estimate_mm);
+    if (p.flags != 0) ++m_.safeguarded_steps;
+    if (full) {
+      const double f = std::abs(s.arc_mm / planned - 1.0);
+      m_.feed_fluctuation_max = worst_max(m_.feed_fluctuation_max, f);
+      fluct_sq_ += f * f;
+      ++full_;
+      m_.feed_min_mm_s = worst_min(m_.feed_min_mm_s, p.feed_mm_s);
+      m_.actual_feed_min_mm_s = worst_min(m_.actual_feed_min_mm_s, s.arc_mm / T);
+      m_.end_feed_mm_s = s.arc_mm / T;
+    } else {
+      m_.last_step_fraction = s.arc_mm / planned;
+    }
+    traversed_ += s.arc_mm;
+    m_.normal_accel_max_mm_s2 = worst_max(m_.normal_accel_max_mm_s2, s.normal_accel_mm_s2);
+    m_.actual_feed_max_mm_s = worst_max(m_.actual_feed_max_mm_s, s.arc_mm / T);
+    if (k == 0) {
+      m_.start_feed_mm_s = m_.end_feed_mm_s = s.arc_mm / T;
+    } else if (in_motion_ && full) {  // the last, partial period is no speed
+      const double a = (s.arc_mm - prev_arc_) / (T * T);
+      m_.accel_max_mm_s2 = worst_max(m_.accel_max_mm_s2, std::abs(a));
+      if (k >= 2) m_.jerk_max_mm_s3 = worst_max(m_.jerk_max_mm_s3, std::abs(a - prev_a_) / T);
+      prev_a_ = a;
+    } else {
+      in_motion_ = false;
+    }
+    prev_arc_ = s.arc_mm;
+    knot_crossing(p, s);
+    last_ = p;
+  }
+
+  /// The totals, once every period was added.
+  void finish(const ReferenceCurve& ref) {
+    m_.steps = n_;
+    m_.duration_s = static_cast<double>(n_) * cfg_.period_s;
+    if (full_ == 0) m_.feed_min_mm_s = m_.actual_feed_min_mm_s = 0;
+    m_.chord_error_rms_mm = n_ ? std::sqrt(chord_sq_ / static_cast<double>(n_)) : 0;
+    m_.feed_fluctuation_rms = full_ ? std::sqrt(fluct_sq_ / static_cast<double>(full_)) : 0;
+    m_.execution_rate = m_.arc_length_mm > 0 ? traversed_ / m_.arc_length_mm : 0;
+    m_.end_residual_mm = m_.arc_length_mm - traversed_;
+    if (n_) {
+      m_.end_error_mm = distance(ref.point(ref.u_end()), last_.position).convert_to<double>();
+      m_.end_parameter_error = std::abs((Real(last_.u_end) - ref.u_end()).convert_to<double>());
+    }
+  }
+
+ private:
+  void knot_crossing(const CorePeriod& p, const StepMeasure& s) {
+    const auto it = std::upper_bound(heavy_knots_.begin(), heavy_knots_.end(), p.u_start);
+    if (it == heavy_knots_.end() || *it > p.u_end) return;
+    ++m_.knot_crossing_steps;
+    m_.knot_crossing_chord_error_max_mm = worst_max(m_.knot_crossing_chord_error_max_mm, s.chord_mm);
+    if (p.status == nurbs::StepStatus::kFull)
+      m_.knot_crossing_feed_fluctuation_max =
+          worst_max(m_.knot_crossing_feed_fluctuation_max, std::abs(s.arc_mm / (p.feed_mm_s * cfg_.period_s) - 1.0));
+  }
+
+  VerifiedRun& run_;
+  const RunConfig& cfg_;
+  RunMetrics& m_;
+  std::vector<double> heavy_knots_;
+  std::size_t n_ = 0, full_ = 0;
+  double chord_sq_ = 0, fluct_sq_ = 0, traversed_ = 0, prev_arc_ = 0, prev_a_ = 0;
+  bool in_motion_ = true;  ///< no partial period yet: accelerations are still measured
+  CorePeriod last_;
+};
+
+/// A run of `curve` with its name, settings and the curve's whole length, nothing measured yet.
+VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg) {
+  VerifiedRun run;
+  run.curve_name = curve.data.name;
+  run.curve_path = curve.path;
+  run.config = cfg;
+  const ArcLength whole = curve_length(ref);
+  run.metrics.arc_length_mm = whole.length.convert_to<double>();
+  run.metrics.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
+  return run;
 }
 
 }  // namespace
 
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                            std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
-  VerifiedRun run;
-  run.curve_name = curve.data.name;
-  run.curve_path = curve.path;
-  run.config = cfg;
+  VerifiedRun run = new_run(curve, ref, cfg);
   run.periods = std::move(periods);
   run.measures = measure_steps(ref, run.periods, cfg.period_s, threads, progress);
-  RunMetrics& m = run.metrics;
-  const std::size_t n = run.periods.size();
-  m.steps = n;
-  m.duration_s = static_cast<double>(n) * cfg.period_s;
-  const ArcLength whole = curve_length(ref);
-  m.arc_length_mm = whole.length.convert_to<double>();
-  m.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
-  step_metrics(run, m);
-  kinematics(run, m);
-  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, m);
-  knot_crossings(ref, run, m);
-  if (n) {
-    const CorePeriod& last = run.periods.back();
-    m.end_error_mm = distance(ref.point(ref.u_end()), last.position).convert_to<double>();
-    m.end_parameter_error = std::abs((Real(last.u_end) - ref.u_end()).convert_to<double>());
-  }
+  RunFold fold(ref, run);
+  for (std::size_t k = 0; k < run.periods.size(); ++k) fold.add(run.periods[k], run.measures[k]);
+  fold.finish(ref);
+  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, run.metrics);
+  return run;
+}
+
+VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                       unsigned threads, const Progress& progress) {
+  if (cfg.keep_records) return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
+  VerifiedRun run = new_run(curve, ref, cfg);
+  RunFold fold(ref, run);
+  std::vector<CorePeriod> chunk;
+  chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
+  std::size_t measured = 0;
+  const auto measure_chunk = [&] {
+    Progress chunk_progress;
+    if (progress) chunk_progress = [&](std::size_t done, std::size_t n) { progress(measured + done, measured + n); };
+    const auto measures = measure_steps(ref, chunk, cfg.period_s, threads, chunk_progress);
+    for (std::size_t k = 0; k < chunk.size(); ++k) fold.add(chunk[k], measures[k]);
+    measured += chunk.size();
+    chunk.clear();
+  };
+  run_core_into(curve, cfg, [&](const CorePeriod& p) {
+    chunk.push_back(p);
+    if (chunk.size() >= cfg.record_chunk) measure_chunk();
+  });
+  measure_chunk();
+  fold.finish(ref);
+  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, run.metrics);
   return run;
 }
 

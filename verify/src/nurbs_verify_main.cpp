@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   nurbs_verify::VerifyOptions options;
   if (const auto exit_code = nurbs_verify::parse_verify_options(argc, argv, options)) return *exit_code;
   try {
+    options.request.settings.keep_records = !options.trace_out.empty();  // else memory bounded, whatever the run
     const nurbs_verify::RunPlan plan = nurbs_verify::make_plan(options.request);
     const nurbs_verify::OutputNames names(plan, options.trace_out, options.geometry_out);
     nurbs_verify::refuse_colliding_outputs(plan, names, options.json_out, options.markdown_out);

@@ -52,28 +52,32 @@ std::vector<std::string> motion_failures(const VerifiedRun& r) {
   return out;
 }
 
-std::vector<std::string> integrity_failures(const VerifiedRun& r) {
-  std::vector<std::string> out;
+void note_period_faults(std::size_t k, const CorePeriod& p, const StepMeasure& s, double period_s,
+                        std::vector<std::string>& faults) {
+  const auto noted = [&](const char* start) {
+    for (const auto& f : faults)
+      if (f.find(start) != std::string::npos) return true;
+    return false;
+  };
   char line[256];
-  for (std::size_t k = 0; k < r.periods.size(); ++k) {
-    const CorePeriod& p = r.periods[k];
-    if (!(std::isfinite(p.u_end) && std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
-          std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s))) {
-      std::snprintf(line, sizeof line, "period %zu: non-finite value (u %g, position %g %g %g mm, feed %g mm/s)", k,
-                    p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s);
-      out.push_back(line);
-      break;
-    }
+  if (!(std::isfinite(p.u_end) && std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
+        std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s)) &&
+      !noted(": non-finite value")) {
+    std::snprintf(line, sizeof line, "period %zu: non-finite value (u %g, position %g %g %g mm, feed %g mm/s)", k,
+                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s);
+    faults.push_back(line);
   }
-  for (std::size_t k = 0; k < r.periods.size(); ++k) {
-    const double planned = r.periods[k].feed_mm_s * r.config.period_s;
-    if (r.measures[k].arc_mm > gates::kMaxStepArcFactor * planned) {
-      std::snprintf(line, sizeof line, "period %zu covers %.6g mm, %.3g x its V T of %.6g mm (limit %g x)", k,
-                    r.measures[k].arc_mm, r.measures[k].arc_mm / planned, planned, gates::kMaxStepArcFactor);
-      out.push_back(line);
-      break;
-    }
+  const double planned = p.feed_mm_s * period_s;
+  if (s.arc_mm > gates::kMaxStepArcFactor * planned && !noted(" x its V T of ")) {
+    std::snprintf(line, sizeof line, "period %zu covers %.6g mm, %.3g x its V T of %.6g mm (limit %g x)", k, s.arc_mm,
+                  s.arc_mm / planned, planned, gates::kMaxStepArcFactor);
+    faults.push_back(line);
   }
+}
+
+std::vector<std::string> integrity_failures(const VerifiedRun& r) {
+  std::vector<std::string> out = r.period_faults;
+  char line[256];
   const RunMetrics& m = r.metrics;
   for (const auto& [name, value] : {std::pair{"chord_error_max_mm", m.chord_error_max_mm},
                                     {"feed_fluctuation_max", m.feed_fluctuation_max},

@@ -9,6 +9,7 @@
 #include "nurbs/parameter_update.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/run_output.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -132,6 +133,32 @@ TEST(TaylorOrder, HalvingThePeriodCutsTaylor2ErrorEightfold) {
   const double r = order_ratio(true);
   std::printf("taylor2 per-step parameter error ratio e(T)/e(T/2): %.3f\n", r);
   EXPECT_NEAR(r, 8.0, 0.8);
+}
+
+TEST(Measurement, RunsMeasuredInChunksWithoutRecordsGiveTheSameResultsBitForBit) {
+  // Chunks of 7 periods (every boundary case of the fold: a chunk ending mid-acceleration,
+  // the partial last period alone in its chunk) against the whole run kept in memory.
+  const auto loaded = test_support::bundled("paper-table1");
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  for (auto variant : {nurbs::Variant::kTaylor2, nurbs::Variant::kChordExact, nurbs::Variant::kLookahead}) {
+    nurbs_verify::RunConfig cfg;
+    cfg.variant = variant;
+    cfg.feed_mm_s = 100;
+    cfg.period_s = 1e-3;
+    cfg.chord_tol_mm = 1e-3;
+    cfg.max_accel_mm_s2 = 2000;
+    cfg.max_jerk_mm_s3 = 1e5;
+    const auto kept = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+    cfg.keep_records = false;
+    cfg.record_chunk = 7;
+    const auto folded = nurbs_verify::verify_run(loaded, ref, cfg, 2);
+    EXPECT_TRUE(folded.periods.empty());
+    EXPECT_NE(kept.periods.size() % 7, 0u) << "a partial last chunk";
+    cfg.keep_records = true;
+    EXPECT_EQ(nurbs_verify::run_to_json(folded).dump(), nurbs_verify::run_to_json(kept).dump())
+        << nurbs::variant_name(variant);
+    EXPECT_GT(kept.metrics.steps, 100u);
+  }
 }
 
 TEST(Measurement, StraightLineIsExact) {

@@ -1,4 +1,4 @@
-// The gates every run passes whatever the options (run_gates.hpp), on runs made by hand.
+// The gates every run passes whatever the options (run_gates.hpp), on periods made by hand.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -7,8 +7,10 @@
 
 namespace {
 
-/// Three periods of 0.1 mm at 100 mm/s and T = 1 ms, every metric finite.
-nurbs_verify::VerifiedRun three_good_periods() {
+/// Three periods of 0.1 mm at 100 mm/s and T = 1 ms, every metric finite; `change` alters
+/// them before their faults are noted, as nurbs-verify notes them while measuring.
+template <class Change>
+nurbs_verify::VerifiedRun three_periods(Change&& change) {
   nurbs_verify::VerifiedRun r;
   r.config.period_s = 0.001;
   for (int k = 0; k < 3; ++k) {
@@ -23,27 +25,30 @@ nurbs_verify::VerifiedRun three_good_periods() {
     r.measures.push_back(m);
   }
   r.metrics.arc_length_mm = 0.3;
+  change(r);
+  for (std::size_t k = 0; k < 3; ++k)
+    nurbs_verify::note_period_faults(k, r.periods[k], r.measures[k], r.config.period_s, r.period_faults);
   return r;
 }
 
 TEST(RunGates, AGoodRunPassesTheIntegrityGate) {
-  EXPECT_TRUE(nurbs_verify::integrity_failures(three_good_periods()).empty());
+  EXPECT_TRUE(nurbs_verify::integrity_failures(three_periods([](auto&) {})).empty());
 }
 
 TEST(RunGates, APeriodOverThreeTimesItsVTFailsWhateverTheOptions) {
-  auto r = three_good_periods();
-  r.measures[1].arc_mm = 0.31;
-  const auto failures = nurbs_verify::integrity_failures(r);
-  ASSERT_EQ(failures.size(), 1u);
+  auto over = three_periods([](auto& r) { r.measures[1].arc_mm = 0.31, r.measures[2].arc_mm = 0.5; });
+  const auto failures = nurbs_verify::integrity_failures(over);
+  ASSERT_EQ(failures.size(), 1u);  // the first such period
   EXPECT_EQ(failures[0], "period 1 covers 0.31 mm, 3.1 x its V T of 0.1 mm (limit 3 x)");
-  r.measures[1].arc_mm = 0.3;  // at the limit: not over it
-  EXPECT_TRUE(nurbs_verify::integrity_failures(r).empty());
+  auto at = three_periods([](auto& r) { r.measures[1].arc_mm = 0.3; });  // at the limit: not over it
+  EXPECT_TRUE(nurbs_verify::integrity_failures(at).empty());
 }
 
 TEST(RunGates, ANonFinitePeriodOrMetricFails) {
-  auto r = three_good_periods();
-  r.periods[2].position.y = std::numeric_limits<double>::quiet_NaN();
-  r.metrics.feed_fluctuation_max = std::numeric_limits<double>::infinity();
+  auto r = three_periods([](auto& r) {
+    r.periods[2].position.y = std::numeric_limits<double>::quiet_NaN();
+    r.metrics.feed_fluctuation_max = std::numeric_limits<double>::infinity();
+  });
   const auto failures = nurbs_verify::integrity_failures(r);
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_EQ(failures[0].rfind("period 2: non-finite value", 0), 0u) << failures[0];

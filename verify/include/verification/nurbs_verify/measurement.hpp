@@ -34,6 +34,12 @@ struct RunConfig {
   double start_feed_mm_s = 0, end_feed_mm_s = 0;
   /// Most periods the run may take before it is stopped (--max-periods).
   std::size_t max_periods = 20'000'000;
+  /// Keep every period's record in VerifiedRun (a trace needs them, ~110 bytes a period).
+  /// Without, periods are measured record_chunk at a time and folded into the metrics: the
+  /// run's memory is bounded whatever its length.
+  bool keep_records = true;
+  /// Periods run, measured and folded into the metrics at a time when records are not kept.
+  std::size_t record_chunk = 1 << 16;
 };
 
 /// "batched" for lanes of the batched interpolator, else the variant's name.
@@ -103,13 +109,18 @@ struct VerifiedRun {
   std::string curve_name;
   std::string curve_path;
   RunConfig config;
-  std::vector<CorePeriod> periods;
-  std::vector<StepMeasure> measures;
+  std::vector<CorePeriod> periods;    ///< every period, if config.keep_records
+  std::vector<StepMeasure> measures;  ///< their measures, likewise
   RunMetrics metrics;
+  /// The first period with a non-finite value and the first covering more than
+  /// gates::kMaxStepArcFactor x its V_k T, as one line each (run_gates.hpp fails the run on them).
+  std::vector<std::string> period_faults;
 };
 
-/// Arc between the feed-limit samples of the time-optimal bound, mm (1 um).
+/// Arc between the feed-limit samples of the time-optimal bound, mm (1 um), and the most
+/// samples of one curve (beyond it, on curves longer than 1 m, the spacing grows).
 inline constexpr double kTimeBoundSpacingMm = 1e-3;
+inline constexpr double kTimeBoundMaxSamples = 1 << 20;
 
 /// Runs the core interpolator to the end of the curve. Throws std::invalid_argument for
 /// bad settings and std::runtime_error if the run exceeds config.max_periods.

@@ -24,9 +24,14 @@ struct GateLimits {
 /// C(u_end).
 std::vector<std::string> motion_failures(const VerifiedRun& run);
 
-/// What fails every run, whatever the options (one line each, empty: none): a non-finite
-/// position, parameter or feed (the first such period), a period covering more than
-/// gates::kMaxStepArcFactor x its V_k T (the first), a non-finite metric.
+/// Adds to `faults` what period k breaks of the rules every period keeps: a non-finite
+/// position, parameter or feed, an arc over gates::kMaxStepArcFactor x its V_k T; only the
+/// first period to break each rule is noted. Called for every period as it is measured.
+void note_period_faults(std::size_t k, const CorePeriod& period, const StepMeasure& measure, double period_s,
+                        std::vector<std::string>& faults);
+
+/// What fails every run, whatever the options (one line each, empty: none): its period
+/// faults (note_period_faults), a non-finite metric.
 std::vector<std::string> integrity_failures(const VerifiedRun& run);
 
 /// Every failure of a run, one line each: its integrity, the user's gates, then
