@@ -3,7 +3,8 @@
 add_library(nurbs_reference STATIC
   src/reference_curve.cpp
   src/arc_length.cpp
-  src/chord_error.cpp)
+  src/chord_error.cpp
+  src/foot_point.cpp)
 add_library(nurbs::reference ALIAS nurbs_reference)
 target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/reference)
 target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)

@@ -1,0 +1,45 @@
+#pragma once
+// The foot point of a position on the curve: the closest point C(u*), the global minimum of
+// |C(u) - q| over the whole domain, in the reference's 50-digit arithmetic. Used to measure a
+// recorded stream, whose samples carry no parameter.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs_verify/reference_curve.hpp"
+
+namespace nurbs_verify {
+
+struct FootPoint {
+  Real u;         ///< parameter of the closest point
+  Real distance;  ///< |C(u) - q|, mm
+};
+
+/// Pieces each breakpoint interval is cut into for the coarse search (a polyline in double).
+inline constexpr int kFootSearchPiecesPerSpan = 32;
+
+class FootPointFinder {
+ public:
+  /// Samples the curve once (kFootSearchPiecesPerSpan pieces per breakpoint interval).
+  explicit FootPointFinder(const ReferenceCurve& curve);
+
+  /// The closest point to q. Every polyline piece that could hold a point closer than the
+  /// best found (its distance minus the piece's deviation from the curve) is refined by a
+  /// bracketed Newton on <C(u) - q, C'(u)> = 0; the domain's ends are candidates too.
+  FootPoint closest(const std::array<double, 3>& q) const;
+
+ private:
+  struct Piece {
+    std::array<double, 3> a, b;  ///< the curve at the piece's ends (double)
+    double deviation;            ///< bound on the curve's distance from the chord a-b, mm
+    std::size_t first;           ///< index of its start in u_
+  };
+  FootPoint refine(const std::array<double, 3>& q, const Real& lo, const Real& hi) const;
+
+  const ReferenceCurve& curve_;
+  std::vector<Real> u_;  ///< sample parameters, increasing
+  std::vector<Piece> pieces_;
+};
+
+}  // namespace nurbs_verify
