@@ -23,7 +23,8 @@ add_library(nurbs_verification STATIC
   src/run_output.cpp
   src/run_plan.cpp
   src/output_files.cpp
-  src/plan_output.cpp)
+  src/plan_output.cpp
+  src/recorded.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification

@@ -24,8 +24,8 @@ Point to_point(const RealVec3& v) { return Point(v.x, v.y, v.z); }
 
 class ChordProblem {
  public:
-  ChordProblem(const ReferenceCurve& curve, const Real& a, const Real& b)
-      : curve_(curve), A_(curve.point(a)), B_(curve.point(b)), segment_(to_point(A_), to_point(B_)) {
+  ChordProblem(const ReferenceCurve& curve, const RealVec3& A, const RealVec3& B)
+      : curve_(curve), A_(A), B_(B), segment_(to_point(A_), to_point(B_)) {
     ab_ = {B_.x - A_.x, B_.y - A_.y, B_.z - A_.z};
     ab2_ = ab_.x * ab_.x + ab_.y * ab_.y + ab_.z * ab_.z;
   }
@@ -63,14 +63,14 @@ struct Node {
 };
 
 /// Nodes along the piece [lo, hi] of the step [a, b]: its two ends and kChordBracketSamples-1
-/// interior samples. At the chord's own ends the distance is 0, so g is + just after a and -
-/// just before b. An end at an interior knot is sampled a hair inside the piece, so the
-/// knot's one-sided derivative of this piece is used.
-std::vector<Node> piece_nodes(const ChordProblem& problem, const Real& lo, const Real& hi, const Real& a,
-                              const Real& b) {
+/// interior samples. Where the segment ends on the curve at C(a), C(b) the distance is 0 there,
+/// so g is + just after a and - just before b (`ends_on_curve`). An end at an interior knot is
+/// sampled a hair inside the piece, so the knot's one-sided derivative of this piece is used.
+std::vector<Node> piece_nodes(const ChordProblem& problem, const Real& lo, const Real& hi, const Real& a, const Real& b,
+                              bool ends_on_curve) {
   std::vector<Node> nodes;
   const Real inset = (hi - lo) * Real("1e-20");
-  if (lo == a)
+  if (lo == a && ends_on_curve)
     nodes.push_back({a, Real(1), false});
   else
     nodes.push_back({lo + inset, problem.slope(lo + inset), true});
@@ -78,7 +78,7 @@ std::vector<Node> piece_nodes(const ChordProblem& problem, const Real& lo, const
     const Real u = lo + (hi - lo) * k / kChordBracketSamples;
     nodes.push_back({u, problem.slope(u), true});
   }
-  if (hi == b)
+  if (hi == b && ends_on_curve)
     nodes.push_back({b, Real(-1), false});
   else
     nodes.push_back({hi - inset, problem.slope(hi - inset), true});
@@ -108,14 +108,16 @@ void make_bracket_exact(const ChordProblem& problem, Node& left, Node& right) {
 
 }  // namespace
 
-ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b) {
+namespace {
+
+ChordError largest_distance(const ReferenceCurve& curve, const Real& a, const Real& b, const ChordProblem& problem,
+                            bool ends_on_curve) {
   ChordError best{Real(0), a};
-  if (!(b > a)) return best;
-  const ChordProblem problem(curve, a, b);
   auto consider = [&](const Real& u) {
     const Real d = problem.distance(u);
     if (d > best.distance) best = {d, u};
   };
+  if (!ends_on_curve) consider(a), consider(b);
 
   // Smooth pieces between the knots inside (a, b); each knot is a candidate itself.
   std::vector<Real> cuts{a};
@@ -138,7 +140,7 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
 
   for (std::size_t piece = 0; piece + 1 < cuts.size(); ++piece) {
     const Real lo = cuts[piece], hi = cuts[piece + 1];
-    const std::vector<Node> nodes = piece_nodes(problem, lo, hi, a, b);
+    const std::vector<Node> nodes = piece_nodes(problem, lo, hi, a, b, ends_on_curve);
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       Node left = nodes[i], right = nodes[i + 1];
       if (!(left.g > 0 && right.g <= 0)) continue;  // a maximum is a + to - change of g
@@ -155,6 +157,19 @@ ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b
     }
   }
   return best;
+}
+
+}  // namespace
+
+ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b) {
+  if (!(b > a)) return {Real(0), a};
+  return largest_distance(curve, a, b, ChordProblem(curve, curve.point(a), curve.point(b)), true);
+}
+
+ChordError chord_error_to_segment(const ReferenceCurve& curve, const Real& a, const Real& b, const RealVec3& A,
+                                  const RealVec3& B) {
+  if (!(b > a)) return {ChordProblem(curve, A, B).distance(a), a};
+  return largest_distance(curve, a, b, ChordProblem(curve, A, B), false);
 }
 
 }  // namespace nurbs_verify

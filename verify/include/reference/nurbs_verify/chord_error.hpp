@@ -24,4 +24,9 @@ inline constexpr int kChordBracketSamples = 6;
 /// 50-digit Simple_cartesian kernel.
 ChordError chord_error(const ReferenceCurve& curve, const Real& a, const Real& b);
 
+/// As chord_error, against the segment [A, B] whose ends need not lie on the curve (two samples
+/// of a recorded stream, a and b their foot parameters): the ends of [a, b] are candidates too.
+ChordError chord_error_to_segment(const ReferenceCurve& curve, const Real& a, const Real& b, const RealVec3& A,
+                                  const RealVec3& B);
+
 }  // namespace nurbs_verify
