@@ -232,8 +232,8 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   /// u_next moved back towards u_ by halving the step until its chord from `start` is at most
   /// `longest`, the step reaches the resolution of u, or kMaxStepHalvings are spent.
-  NURBS_NOINLINE Scalar bounded_step(const Vec3<Scalar> start, Scalar u_next, const Scalar longest,
-                                     std::uint32_t& flags) noexcept {
+  NURBS_COLD Scalar bounded_step(const Vec3<Scalar> start, Scalar u_next, const Scalar longest,
+                                 std::uint32_t& flags) noexcept {
     flags |= kFlagStepBounded;
     for (int i = 0; i < kMaxStepHalvings; ++i) {
       const Scalar half = u_ + (u_next - u_) * Scalar(0.5);
