@@ -11,13 +11,14 @@ inline constexpr int kMaxDegree = 9;
 /// Highest derivative order the core evaluates (C, C', C'', C''').
 inline constexpr int kMaxDerivative = 3;
 
-/// Largest ratio of a curve's heaviest weight to its lightest (dimensionless). Near 1 / epsilon
-/// (4.5e15) the light points vanish in the rounding of sum N_i w_i, and the 50-digit reference's
-/// quadrature takes minutes from 1e16 (Cli.WeightsBeyondWhatADoubleResolvesAreRefused).
+/// Largest ratio of a curve's heaviest weight to its lightest (dimensionless): near 1 / epsilon
+/// (4.5e15) the light points vanish in the rounding of sum N_i w_i
+/// (Cli.WeightsBeyondWhatADoubleResolvesAreRefused).
 inline constexpr double kMaxWeightRatio = 1e14;
 
-/// Smallest chord tolerance e_max, mm (1 nm, the finest linear scales' resolution). Eq. 17's feed
-/// goes as sqrt(e_max): 1e-12 mm takes a thousand times the periods of 1e-6 and did not end in 60 s.
+/// Smallest chord tolerance e_max, mm (1 nm, the finest linear scales' resolution): eq. 17's feed
+/// goes as sqrt(e_max), so the periods grow without bound below it
+/// (Cli.AChordToleranceBelowAnyMachinesResolutionIsRefused).
 inline constexpr double kMinChordToleranceMm = 1e-6;
 
 }  // namespace nurbs
