@@ -142,7 +142,7 @@ LoadedCurve parse_curve(const std::string& text, const std::string& path) {
 
   try {
     nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
-    return LoadedCurve{path, std::move(d), std::move(curve)};
+    return LoadedCurve{path, std::move(d), std::move(curve), 0, 0, std::nullopt};
   } catch (const nurbs::CurveError& e) {
     fail(path, e.what());
   }

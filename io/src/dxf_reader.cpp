@@ -221,7 +221,7 @@ class DxfReader {
     d.source = path_ + ":" + std::to_string(first_line) + " (DXF SPLINE, flags " + std::to_string(flags) + ")";
     try {
       nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
-      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve)});
+      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve), 0, 0, std::nullopt});
     } catch (const nurbs::CurveError& e) {
       fail(first_line, std::string("SPLINE: ") + e.what());
     }

@@ -179,6 +179,12 @@ class Reader {
         fail(b.line, "axis word '" + w.text + "' (rotary or auxiliary axis) is not supported");
   }
 
+  /// F is modal: mm/min (G21) or inch/min (G20), kept as mm/s for the blocks that follow.
+  void modal_feed(const Block& b) {
+    if (b.count('F') > 1) fail(b.line, "word 'F' twice in one block");
+    if (const Word* f = b.find('F'); f && f->value > 0) feed_mm_s_ = length(f->value) / 60.0;  // F0: none
+  }
+
   void move_to(const Block& b) {
     double* axes[3] = {&x_, &y_, &z_};
     const char letters[3] = {'X', 'Y', 'Z'};
@@ -189,6 +195,7 @@ class Reader {
   void process(const Block& b, Toolpath& out) {
     if (b.words.empty()) return;
     refuse_unsupported_axes(b);
+    modal_feed(b);
     const auto motion = motion_of(b);
     if (mode_ == Mode::kG62) {
       if (motion && *motion != 6.2) {
@@ -297,7 +304,7 @@ class Reader {
       if (trailing_[static_cast<std::size_t>(i)] != trailing_[0])
         fail(b.line, "G6.2: the last " + std::to_string(order_) + " knots differ");
     }
-    add_segment(out, order_ - 1, "G6.2");
+    add_segment(out, order_ - 1, "G6.2", b.line);
     mode_ = Mode::kOther;
     motion_mode_ = 0;  // a knot block after the last one is an error, not a no-op
   }
@@ -360,12 +367,12 @@ class Reader {
     for (int i = 0; i < order_; ++i) knots_.push_back(0);
     for (int v = 1; v <= n - order_ + 1; ++v) knots_.push_back(v);
     for (int i = 0; i < order_; ++i) knots_.push_back(n - order_ + 2);
-    add_segment(out, order_ - 1, "G5.2");
+    add_segment(out, order_ - 1, "G5.2", b.line);
     mode_ = Mode::kOther;
     motion_mode_ = 5.3;
   }
 
-  void add_segment(Toolpath& out, int degree, const char* what) {
+  void add_segment(Toolpath& out, int degree, const char* what, std::size_t last_line) {
     if (out.segments.size() >= kMaxSegments) fail(nurbs_line_, "more than " + std::to_string(kMaxSegments) + " curves");
     CurveData d;
     d.units = "mm";
@@ -379,7 +386,7 @@ class Reader {
                " control points, order " + std::to_string(degree + 1) + ")";
     try {
       nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
-      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve)});
+      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve), nurbs_line_, last_line, feed_mm_s_});
     } catch (const nurbs::CurveError& e) {
       fail(nurbs_line_, std::string(what) + ": " + e.what());
     }
@@ -391,6 +398,7 @@ class Reader {
   bool inch_ = false, incremental_ = false;
   int plane_ = 17;
   double x_ = 0, y_ = 0, z_ = 0;
+  std::optional<double> feed_mm_s_;
   double motion_mode_ = 0;
   Mode mode_ = Mode::kOther;
   int order_ = 4;

@@ -74,7 +74,9 @@ FootPoint FootPointFinder::refine(const std::array<double, 3>& q, const Real& lo
   return best;
 }
 
-FootPoint FootPointFinder::closest(const std::array<double, 3>& q) const {
+FootPoint FootPointFinder::closest(const std::array<double, 3>& q) const { return closest_ties(q).front(); }
+
+std::vector<FootPoint> FootPointFinder::closest_ties(const std::array<double, 3>& q) const {
   double bound = std::numeric_limits<double>::infinity();  // the best piece's far side
   std::vector<std::pair<double, std::size_t>> near(pieces_.size());
   for (std::size_t i = 0; i < pieces_.size(); ++i) {
@@ -82,13 +84,24 @@ FootPoint FootPointFinder::closest(const std::array<double, 3>& q) const {
     near[i] = {d - pieces_[i].deviation, i};
     bound = std::min(bound, d + pieces_[i].deviation);
   }
-  FootPoint best{curve_.u_begin(), Real(std::numeric_limits<double>::infinity())};
+  std::vector<std::pair<FootPoint, std::size_t>> refined;  // with its piece
+  std::size_t best = 0;
   for (const auto& [lower, i] : near) {
     if (lower > bound) continue;  // no point of this piece can beat the best piece
-    const FootPoint f = refine(q, u_[pieces_[i].first], u_[pieces_[i].first + 1]);
-    if (f.distance < best.distance) best = f;
+    refined.emplace_back(refine(q, u_[pieces_[i].first], u_[pieces_[i].first + 1]), i);
+    if (refined.back().first.distance < refined[best].first.distance) best = refined.size() - 1;
   }
-  return best;
+  std::vector<FootPoint> out{refined[best].first};
+  std::vector<std::size_t> places{refined[best].second};
+  const Real tie = refined[best].first.distance + Real(kFootTieMm);
+  for (const auto& [f, i] : refined) {
+    if (!(f.distance < tie)) continue;
+    const bool listed = std::any_of(places.begin(), places.end(), [i = i](std::size_t p) { return i + 1 >= p && i <= p + 1; });
+    if (listed) continue;
+    out.push_back(f);
+    places.push_back(i);
+  }
+  return out;
 }
 
 }  // namespace nurbs_verify

@@ -15,12 +15,16 @@
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/run_gates.hpp"
+#include "parallel_for.hpp"
 
 namespace nurbs_verify {
 
 const char* scalar_name(CoreScalar s) { return s == CoreScalar::kFloat ? "float" : "double"; }
 
-const char* run_variant_name(const RunConfig& c) { return c.batched ? "batched" : nurbs::variant_name(c.variant); }
+const char* run_variant_name(const RunConfig& c) {
+  if (c.recorded) return "recorded";
+  return c.batched ? "batched" : nurbs::variant_name(c.variant);
+}
 
 std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
                                                  const std::vector<RunConfig>& configs) {
@@ -116,19 +120,26 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
   return ReferenceCurve(d.degree, d.knots, points, d.weights);
 }
 
+CurvatureMeasures curvature_measures(const ReferenceCurve& ref, const Real& a, const Real& arc, double feed_mm_s,
+                                     double period_s) {
+  // Eq. 15 and 14 in the reference's arithmetic: rho = |C'|^3 / |C' x C''|.
+  const auto [speed, bend] = speed_and_bend(ref.derivatives(a));
+  CurvatureMeasures m;
+  if (!(speed > 0)) return m;
+  const Real s = Real(feed_mm_s) * Real(period_s), v = arc / Real(period_s);
+  m.chord_estimate_mm = (s * s * bend / (8 * speed * speed * speed)).convert_to<double>();
+  m.normal_accel_mm_s2 = (v * v * bend / (speed * speed * speed)).convert_to<double>();
+  return m;
+}
+
 StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double period_s) {
   const Real a(p.u_start), b(p.u_end);
   StepMeasure m;
-  // Eq. 15 and 14 in the reference's arithmetic: rho = |C'|^3 / |C' x C''|.
-  const auto [speed, bend] = speed_and_bend(ref.derivatives(a));
-  const Real s = Real(p.feed_mm_s) * Real(period_s);
-  if (speed > 0) m.chord_estimate_mm = (s * s * bend / (8 * speed * speed * speed)).convert_to<double>();
   const Real arc = arc_length(ref, a, b).length;
   m.arc_mm = arc.convert_to<double>();
-  if (speed > 0) {
-    const Real v = arc / Real(period_s);
-    m.normal_accel_mm_s2 = (v * v * bend / (speed * speed * speed)).convert_to<double>();
-  }
+  const CurvatureMeasures c = curvature_measures(ref, a, arc, p.feed_mm_s, period_s);
+  m.chord_estimate_mm = c.chord_estimate_mm;
+  m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
   return m;
@@ -149,39 +160,21 @@ bool finite_period(const CorePeriod& p) {
 /// Every step measured against the reference, spread over `threads` threads.
 std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CorePeriod>& periods,
                                        double period_s, unsigned threads, const Progress& progress) {
-  const std::size_t n = periods.size();
-  std::vector<StepMeasure> measures(n);
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  std::atomic<std::size_t> next{0}, done{0};
-  constexpr std::size_t kChunk = 8;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t first = next.fetch_add(kChunk);
-      if (first >= n) return;
-      const std::size_t last = std::min(n, first + kChunk);
-      for (std::size_t i = first; i < last; ++i) {
-        const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<StepMeasure> measures(periods.size());
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  parallel_for(
+      periods.size(), threads, 8,
+      [&](std::size_t i) {
         measures[i] =
             finite_period(periods[i]) ? measure_step(ref, periods[i], period_s) : StepMeasure{nan, nan, nan, nan, nan};
-      }
-      done += last - first;
-    }
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  } catch (const std::system_error&) {  // the system starts fewer threads: go on with those
-    if (pool.empty()) worker();
-  }
-  if (progress) {
-    while (done.load() < n) {
-      progress(done.load(), n);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    progress(n, n);
-  }
-  for (auto& t : pool) t.join();
+      },
+      progress);
   return measures;
+}
+
+bool has_time_bounds(const RunConfig& c) {
+  if (c.recorded) return c.max_accel_mm_s2 > 0 && c.max_jerk_mm_s3 > 0;
+  return c.variant == nurbs::Variant::kLookahead && !c.batched;
 }
 
 /// lookahead: the jerk-free and jerk-limited lower bounds on the time, on the core's
@@ -306,13 +299,19 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
 
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                            std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
+  auto measures = measure_steps(ref, periods, cfg.period_s, threads, progress);
+  return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures));
+}
+
+VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                                std::vector<CorePeriod> periods, std::vector<StepMeasure> measures) {
   VerifiedRun run = new_run(curve, ref, cfg);
   run.periods = std::move(periods);
-  run.measures = measure_steps(ref, run.periods, cfg.period_s, threads, progress);
+  run.measures = std::move(measures);
   RunFold fold(ref, run);
   for (std::size_t k = 0; k < run.periods.size(); ++k) fold.add(run.periods[k], run.measures[k]);
   fold.finish(ref);
-  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, run.metrics);
+  if (has_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
   return run;
 }
 
@@ -338,7 +337,7 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
   });
   measure_chunk();
   fold.finish(ref);
-  if (cfg.variant == nurbs::Variant::kLookahead && !cfg.batched) time_bounds(curve, cfg, run.metrics);
+  if (has_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
   return run;
 }
 

@@ -1,5 +1,5 @@
 // nurbs-verify: runs core interpolators on curve files and measures every period against
-// the independent 50-digit reference. Exit codes: 0 pass, 1 a gate (--max-*) failed or a
+// the independent 50-digit reference; with --recorded, a controller's stream instead. Exit codes: 0 pass, 1 a gate (--max-*) failed or a
 // run did not finish, 2 bad input.
 
 #include <unistd.h>
@@ -11,6 +11,7 @@
 #include "nurbs/batched.hpp"
 #include "nurbs_verify/plan_output.hpp"
 #include "nurbs_verify/run_output.hpp"
+#include "recorded_cli.hpp"
 #include "verify_options.hpp"
 
 namespace {
@@ -64,6 +65,7 @@ int gate(const std::vector<nurbs_verify::PlannedRun>& runs, const nurbs_verify::
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (nurbs_verify::is_recorded_call(argc, argv)) return nurbs_verify::recorded_main(argc, argv);
   nurbs_verify::VerifyOptions options;
   if (const auto exit_code = nurbs_verify::parse_verify_options(argc, argv, options)) return *exit_code;
   try {

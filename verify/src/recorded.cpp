@@ -1,36 +1,192 @@
 #include "nurbs_verify/recorded.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <system_error>
-#include <thread>
+#include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/foot_point.hpp"
+#include "parallel_for.hpp"
 
 namespace nurbs_verify {
 
 namespace {
 
-/// Runs job(i) for i in [0, n) over `threads` threads (fewer if the system starts fewer).
-template <class Job>
-void parallel_for(std::size_t n, unsigned threads, const Job& job) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) job(i);
-  };
-  std::vector<std::thread> pool;
-  try {
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  } catch (const std::system_error&) {
-    if (pool.empty()) worker();
-  }
-  for (auto& t : pool) t.join();
+RealVec3 real(const nurbs_io::StreamSample& s) { return {Real(s.x), Real(s.y), Real(s.z)}; }
+std::array<double, 3> array(const nurbs_io::StreamSample& s) { return {s.x, s.y, s.z}; }
+
+std::array<double, 3> array(const RealVec3& p) {
+  return {p.x.convert_to<double>(), p.y.convert_to<double>(), p.z.convert_to<double>()};
 }
 
-RealVec3 real(const nurbs_io::StreamSample& s) { return {Real(s.x), Real(s.y), Real(s.z)}; }
+double distance(const nurbs_io::StreamSample& s, const std::array<double, 3>& p) {
+  return std::hypot(s.x - p[0], s.y - p[1], s.z - p[2]);
+}
+
+/// The first sample from `from` within kRecordedMatchToleranceMm of p, or the stream's size.
+std::size_t first_near(const std::vector<nurbs_io::StreamSample>& s, std::size_t from, const std::array<double, 3>& p) {
+  while (from < s.size() && distance(s[from], p) > kRecordedMatchToleranceMm) ++from;
+  return from;
+}
+
+/// The feet of samples [first, last) on one curve: every sample's ties, in parallel.
+std::vector<std::vector<FootPoint>> tied_feet(const FootPointFinder& finder,
+                                              const std::vector<nurbs_io::StreamSample>& samples, std::size_t first,
+                                              std::size_t last, unsigned threads) {
+  std::vector<std::vector<FootPoint>> out(last - first);
+  parallel_for(out.size(), threads, 4, [&](std::size_t i) { out[i] = finder.closest_ties(array(samples[first + i])); });
+  return out;
+}
+
+/// Feet chosen by continuity: of a sample's ties, the one nearest the previous foot.
+class FootTrack {
+ public:
+  explicit FootTrack(Real start) : previous_(std::move(start)) {}
+  const FootPoint& next(const std::vector<FootPoint>& ties) {
+    const FootPoint* pick = &ties.front();
+    for (const auto& t : ties)
+      if (abs(t.u - previous_) < abs(pick->u - previous_)) pick = &t;
+    previous_ = pick->u;
+    return *pick;
+  }
+
+ private:
+  Real previous_;
+};
+
+/// One step between two samples whose feet are known: the period as the run records it and
+/// its measures (arc signed by the feet's order, chord error against the samples' segment).
+std::pair<CorePeriod, StepMeasure> measure_sample_step(const ReferenceCurve& curve, const nurbs_io::StreamSample& from,
+                                                       const nurbs_io::StreamSample& to, const Real& u_from,
+                                                       const Real& u_to, double contour_to, double feed_mm_s,
+                                                       double period_s) {
+  const bool back = u_to < u_from;
+  const Real &lo = back ? u_to : u_from, &hi = back ? u_from : u_to;
+  const Real arc = arc_length(curve, lo, hi).length;
+  StepMeasure m;
+  m.arc_mm = (back ? -arc : arc).convert_to<double>();
+  m.chord_mm = chord_error_to_segment(curve, lo, hi, real(back ? to : from), real(back ? from : to))
+                   .distance.convert_to<double>();
+  m.eval_error_mm = contour_to;
+  const CurvatureMeasures c = curvature_measures(curve, lo, arc, feed_mm_s, period_s);
+  m.chord_estimate_mm = c.chord_estimate_mm;
+  m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
+  CorePeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
+  return {p, m};
+}
+
+std::string segment_label(const nurbs_io::LoadedCurve& seg, std::size_t index) {
+  std::string s = "segment " + std::to_string(index + 1) + " (" + seg.data.name;
+  if (seg.first_line) s += ", lines " + std::to_string(seg.first_line) + "-" + std::to_string(seg.last_line);
+  return s + ")";
+}
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
+  char line[256];
+  std::snprintf(line, sizeof line, fmt, a, b, c, d);
+  return line;
+}
+
+/// The samples of one segment and their feet, before they are measured.
+struct Candidates {
+  std::size_t first = 0, end = 0;  ///< samples [first, end)
+  std::vector<Real> feet;
+  std::vector<double> contour;
+};
+
+/// By line: the samples on the segment's program lines, with the one before when it lies within
+/// the tolerance of the curve's start (where the previous move left the machine).
+std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref,
+                                  const FootPointFinder& finder, const nurbs_io::PositionStream& stream,
+                                  std::size_t cursor, unsigned threads) {
+  const auto& s = stream.samples;
+  const auto on = [&](std::size_t i) {
+    return *s[i].line >= static_cast<long>(seg.first_line) && *s[i].line <= static_cast<long>(seg.last_line);
+  };
+  std::size_t j0 = cursor;
+  while (j0 < s.size() && !on(j0)) ++j0;
+  if (j0 == s.size()) return std::nullopt;
+  std::size_t j1 = j0;
+  while (j1 < s.size() && on(j1)) ++j1;
+  if (j0 > 0 && distance(s[j0 - 1], array(ref.point(ref.u_begin()))) <= kRecordedMatchToleranceMm) --j0;
+  Candidates c{j0, j1, {}, {}};
+  FootTrack track(ref.u_begin());
+  for (const auto& ties : tied_feet(finder, s, j0, j1, threads)) {
+    const FootPoint& f = track.next(ties);
+    c.feet.push_back(f.u);
+    c.contour.push_back(f.distance.convert_to<double>());
+  }
+  return c;
+}
+
+/// By the curve: from the first sample within the tolerance of its start, while the samples
+/// stay within the tolerance of it (feet found a block at a time, in parallel).
+std::optional<Candidates> by_curve(const ReferenceCurve& ref, const FootPointFinder& finder,
+                                   const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
+  const auto& s = stream.samples;
+  const std::size_t j0 = first_near(s, cursor, array(ref.point(ref.u_begin())));
+  if (j0 == s.size()) return std::nullopt;
+  Candidates c{j0, j0, {}, {}};
+  FootTrack track(ref.u_begin());
+  const std::size_t block = 64 * std::max(1u, threads);
+  for (bool on = true; on && c.end < s.size();) {
+    const std::size_t to = std::min(s.size(), c.end + block);
+    for (const auto& ties : tied_feet(finder, s, c.end, to, threads)) {
+      const FootPoint& f = track.next(ties);
+      const double contour = f.distance.convert_to<double>();
+      if (!(contour <= kRecordedMatchToleranceMm)) {
+        on = false;
+        break;
+      }
+      c.feet.push_back(f.u);
+      c.contour.push_back(contour);
+      ++c.end;
+    }
+  }
+  return c;
+}
+
+/// The segment runs from its lowest foot (the last sample there: rest at the start stays
+/// outside) to its highest after it (the first there: rest at the end, and samples of the next
+/// move whose feet clamp to u_end, stay outside). "There" is within kFootEndSlack of the domain.
+std::pair<std::size_t, std::size_t> trim(const Candidates& c, const ReferenceCurve& ref) {
+  const Real slack = (ref.u_end() - ref.u_begin()) * kFootEndSlack;
+  const Real lowest = *std::min_element(c.feet.begin(), c.feet.end());
+  std::size_t lo = 0;
+  while (lo + 1 < c.feet.size() && !(c.feet[lo] <= lowest + slack)) ++lo;
+  while (lo + 1 < c.feet.size() && c.feet[lo + 1] <= lowest + slack) ++lo;
+  const Real highest = *std::max_element(c.feet.begin() + static_cast<std::ptrdiff_t>(lo), c.feet.end());
+  std::size_t hi = lo;
+  while (hi + 1 < c.feet.size() && !(c.feet[hi] >= highest - slack)) ++hi;
+  return {lo, hi};
+}
+
+/// Steps whose foot goes back along the curve (beyond rounding) among the candidates, and
+/// whether they outnumber those that go forward: the stream runs the segment backwards.
+void note_direction(const Candidates& c, const std::string& label, std::vector<std::string>& faults) {
+  std::size_t back = 0, forward = 0;
+  for (std::size_t i = 1; i < c.feet.size(); ++i) {
+    if (c.feet[i] < c.feet[i - 1]) ++back;
+    if (c.feet[i] > c.feet[i - 1]) ++forward;
+  }
+  if (back > forward)
+    faults.push_back(label + ": the stream runs it backwards (" + std::to_string(back) + " of " +
+                     std::to_string(c.feet.size() - 1) + " steps from sample " + std::to_string(c.first + 1) +
+                     " move the foot back)");
+}
+
+/// By the curve, an open curve whose end the stream reaches before its start is run backwards.
+void note_end_before_start(const ReferenceCurve& ref, const std::vector<nurbs_io::StreamSample>& s,
+                           std::size_t cursor, const std::string& label, std::vector<std::string>& faults) {
+  const auto start = array(ref.point(ref.u_begin())), end = array(ref.point(ref.u_end()));
+  if (std::hypot(start[0] - end[0], start[1] - end[1], start[2] - end[2]) <= kRecordedMatchToleranceMm) return;
+  const std::size_t at_start = first_near(s, cursor, start), at_end = first_near(s, cursor, end);
+  if (at_end < at_start)
+    faults.push_back(label + ": the stream reaches its end (sample " + std::to_string(at_end + 1) +
+                     ") before its start (sample " + std::to_string(at_start + 1) + "): it runs it backwards");
+}
 
 }  // namespace
 
@@ -38,29 +194,124 @@ RecordedMeasures measure_recorded(const ReferenceCurve& curve, const std::vector
                                   unsigned threads) {
   const FootPointFinder finder(curve);
   const std::size_t n = samples.size();
-  std::vector<Real> feet(n);
+  std::vector<Real> feet;
   RecordedMeasures m;
-  m.u_foot.resize(n);
-  m.contour_mm.resize(n);
-  parallel_for(n, threads, [&](std::size_t i) {
-    const FootPoint f = finder.closest({samples[i].x, samples[i].y, samples[i].z});
-    feet[i] = f.u;
-    m.u_foot[i] = f.u.convert_to<double>();
-    m.contour_mm[i] = f.distance.convert_to<double>();
-  });
+  FootTrack track(curve.u_begin());
+  for (const auto& ties : tied_feet(finder, samples, 0, n, threads)) {
+    const FootPoint& f = track.next(ties);
+    feet.push_back(f.u);
+    m.u_foot.push_back(f.u.convert_to<double>());
+    m.contour_mm.push_back(f.distance.convert_to<double>());
+  }
   const std::size_t steps = n ? n - 1 : 0;
   m.arc_mm.resize(steps);
   m.chord_mm.resize(steps);
-  parallel_for(steps, threads, [&](std::size_t k) {
-    const Real &a = feet[k], &b = feet[k + 1];
-    const Real lo = std::min(a, b), hi = std::max(a, b);
-    const Real arc = arc_length(curve, lo, hi).length;
-    m.arc_mm[k] = (b < a ? -arc : arc).convert_to<double>();
-    m.chord_mm[k] =
-        chord_error_to_segment(curve, lo, hi, real(samples[b < a ? k + 1 : k]), real(samples[b < a ? k : k + 1]))
-            .distance.convert_to<double>();
+  parallel_for(steps, threads, 4, [&](std::size_t k) {
+    const auto [p, s] = measure_sample_step(curve, samples[k], samples[k + 1], feet[k], feet[k + 1],
+                                            m.contour_mm[k + 1], 1.0, 1.0);
+    m.arc_mm[k] = s.arc_mm;
+    m.chord_mm[k] = s.chord_mm;
   });
   return m;
+}
+
+RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
+                            const RecordedSettings& settings, unsigned threads) {
+  if (!(stream.period_s > 0)) throw RecordedError(stream.path + ": no period (give --period or a t column)");
+  const auto& s = stream.samples;
+  RecordedRun out;
+  out.stream_path = stream.path;
+  out.samples = s.size();
+  out.segment_of_sample.assign(s.size(), -1);
+  bool lines = stream.has_line;
+  for (const auto& seg : program.segments) lines = lines && seg.first_line > 0;
+  std::size_t cursor = 0;
+  for (std::size_t i = 0; i < program.segments.size(); ++i) {
+    const nurbs_io::LoadedCurve& seg = program.segments[i];
+    const std::string label = segment_label(seg, i);
+    const std::optional<double> feed = settings.feed_mm_s ? settings.feed_mm_s : seg.feed_mm_s;
+    if (!feed) throw RecordedError(program.path + ": " + label + ": no feed (no F word before it); give --feed");
+    const ReferenceCurve ref = make_reference(seg.data);
+    const FootPointFinder finder(ref);
+    const auto c = lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
+    if (!c) {
+      out.faults.push_back(label + (lines ? ": no sample on its program lines" : ": no sample within " +
+                                                format("%g mm of its start (%.6g, %.6g, %.6g)", kRecordedMatchToleranceMm,
+                                                       ref.point(ref.u_begin()).x.convert_to<double>(),
+                                                       ref.point(ref.u_begin()).y.convert_to<double>(),
+                                                       ref.point(ref.u_begin()).z.convert_to<double>())) +
+                           " after sample " + std::to_string(cursor + 1));
+      continue;
+    }
+    RecordedSegment r;
+    r.segment = i;
+    r.matched_by = lines ? "line" : "curve";
+    note_direction(*c, label, r.faults);
+    if (!lines) note_end_before_start(ref, s, cursor, label, r.faults);
+    const auto [lo, hi] = trim(*c, ref);
+    r.first = c->first + lo;
+    r.last = c->first + hi;
+    for (std::size_t k = lo; k <= hi; ++k) {
+      r.u_foot.push_back(c->feet[k].convert_to<double>());
+      r.contour_mm.push_back(c->contour[k]);
+    }
+    RunConfig cfg;
+    cfg.recorded = true;
+    cfg.feed_mm_s = *feed;
+    cfg.period_s = stream.period_s;
+    cfg.chord_tol_mm = settings.chord_tol_mm;
+    cfg.max_accel_mm_s2 = settings.max_accel_mm_s2;
+    cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
+    std::vector<CorePeriod> periods(hi - lo);
+    std::vector<StepMeasure> measures(hi - lo);
+    parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
+      std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k],
+                                                              c->feet[lo + k + 1], c->contour[lo + k + 1], *feed,
+                                                              stream.period_s);
+    });
+    r.run = fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
+    r.run.curve_path = program.path;
+    double sq = 0;
+    for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
+    r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
+    r.start_gap_mm = arc_length(ref, ref.u_begin(), c->feet[lo]).length.convert_to<double>();
+    r.end_gap_mm = arc_length(ref, c->feet[hi], ref.u_end()).length.convert_to<double>();
+    const double allowed = kCoverageGapPeriods * *feed * stream.period_s;
+    const double length = r.run.metrics.arc_length_mm;
+    if (r.start_gap_mm > allowed)
+      r.faults.push_back(label + ": the stream starts " + format("%.6g mm (%.1f %% of its length)", r.start_gap_mm,
+                                                                  100 * r.start_gap_mm / length) +
+                         " after its start, at sample " + std::to_string(r.first + 1) +
+                         format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods));
+    if (r.end_gap_mm > allowed)
+      r.faults.push_back(label + ": the stream stops " +
+                         format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm,
+                                100 * (1 - r.end_gap_mm / length)) +
+                         ", sample " + std::to_string(r.last + 1) +
+                         format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods));
+    for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
+      if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
+        r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
+                           format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm,
+                                  r.u_foot[k], r.u_foot[k + 1]));
+        break;
+      }
+    for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);
+    cursor = r.last;
+    out.segments.push_back(std::move(r));
+  }
+  out.samples_outside =
+      static_cast<std::size_t>(std::count(out.segment_of_sample.begin(), out.segment_of_sample.end(), -1));
+  return out;
+}
+
+std::vector<std::string> recorded_failures(const RecordedRun& run) {
+  std::vector<std::string> out = run.faults;
+  for (const auto& seg : run.segments) {
+    out.insert(out.end(), seg.faults.begin(), seg.faults.end());
+    for (const auto& f : seg.run.period_faults) out.push_back("segment " + std::to_string(seg.segment + 1) + ": " + f);
+  }
+  return out;
 }
 
 }  // namespace nurbs_verify

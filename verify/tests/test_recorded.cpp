@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "nurbs_verify/measurement.hpp"
@@ -10,66 +11,199 @@
 
 namespace {
 
-/// The first 300 periods of the suite's own chord-limited run on `name` as a stream: C(u_begin),
-/// then each commanded position; beside it, those periods as nurbs-verify measures them.
+nurbs_io::StreamSample sample(double x, double y, double z, std::optional<long> line = std::nullopt) {
+  return {x, y, z, std::nullopt, line};
+}
+
+nurbs_io::StreamSample sample(const nurbs_verify::RealVec3& p) {
+  return sample(p.x.convert_to<double>(), p.y.convert_to<double>(), p.z.convert_to<double>());
+}
+
+nurbs_verify::RunConfig chord_limited(double feed_mm_s) {
+  nurbs_verify::RunConfig cfg;
+  cfg.variant = nurbs::Variant::kChordLimited;
+  cfg.feed_mm_s = feed_mm_s;
+  cfg.period_s = 1e-3;
+  cfg.chord_tol_mm = 1e-3;
+  return cfg;
+}
+
+/// The suite's own chord-limited run on `loaded` as a stream: C(u_begin), then each commanded
+/// position (the first `periods` of them, all when 0).
 struct OwnRunAsStream {
-  explicit OwnRunAsStream(const std::string& name)
-      : loaded(test_support::bundled(name)), ref(nurbs_verify::make_reference(loaded.data)) {
-    nurbs_verify::RunConfig cfg;
-    cfg.variant = nurbs::Variant::kChordLimited;
-    cfg.feed_mm_s = 100;
-    cfg.period_s = 1e-3;
-    cfg.chord_tol_mm = 1e-3;
+  OwnRunAsStream(nurbs_io::LoadedCurve curve, std::size_t periods_kept, double feed_mm_s = 100)
+      : loaded(std::move(curve)), ref(nurbs_verify::make_reference(loaded.data)), cfg(chord_limited(feed_mm_s)) {
     periods = nurbs_verify::run_core(loaded, cfg);
-    periods.resize(300);
-    const auto start = ref.point(ref.u_begin());
-    samples.push_back({start.x.convert_to<double>(), start.y.convert_to<double>(), start.z.convert_to<double>()});
-    for (const auto& p : periods) {
-      samples.push_back({p.position.x, p.position.y, p.position.z});
-      internal.push_back(nurbs_verify::measure_step(ref, p, cfg.period_s));
-    }
+    if (periods_kept) periods.resize(periods_kept);
+    samples.push_back(sample(ref.point(ref.u_begin())));
+    for (const auto& p : periods) samples.push_back(sample(p.position.x, p.position.y, p.position.z));
+  }
+  nurbs_verify::VerifiedRun internal() const {
+    return nurbs_verify::verify_periods(loaded, ref, cfg, periods, 2);
+  }
+  nurbs_io::PositionStream stream() const {
+    nurbs_io::PositionStream s;
+    s.path = "own-run.csv";
+    s.samples = samples;
+    s.period_s = cfg.period_s;
+    return s;
+  }
+  nurbs_io::Toolpath program() const { return {"own.json", nurbs_io::ToolpathFormat::kJson, {loaded}}; }
+  nurbs_verify::RecordedRun verify() const {
+    return nurbs_verify::verify_recorded(program(), stream(), {cfg.feed_mm_s, cfg.chord_tol_mm, 0, 0}, 2);
   }
   nurbs_io::LoadedCurve loaded;
   nurbs_verify::ReferenceCurve ref;
+  nurbs_verify::RunConfig cfg;
   std::vector<nurbs_verify::CorePeriod> periods;
-  std::vector<nurbs_verify::StepMeasure> internal;
   std::vector<nurbs_io::StreamSample> samples;
 };
 
+bool has_fault(const nurbs_verify::RecordedRun& r, const std::string& part) {
+  const auto all = nurbs_verify::recorded_failures(r);
+  return std::any_of(all.begin(), all.end(), [&](const std::string& f) { return f.find(part) != std::string::npos; });
+}
+
 TEST(Recorded, TheSuitesOwnRunAsAStreamMeasuresAsTheInternalRun) {
-  const OwnRunAsStream own("butterfly");
+  const OwnRunAsStream own(test_support::bundled("butterfly"), 300);
   const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
-  ASSERT_EQ(m.arc_mm.size(), own.internal.size());
+  const auto internal = own.internal();
+  ASSERT_EQ(m.arc_mm.size(), internal.measures.size());
   double worst_arc = 0, worst_chord = 0, worst_contour = 0;
   for (std::size_t k = 0; k < m.arc_mm.size(); ++k) {
-    worst_arc = std::max(worst_arc, std::abs(m.arc_mm[k] - own.internal[k].arc_mm));
-    worst_chord = std::max(worst_chord, std::abs(m.chord_mm[k] - own.internal[k].chord_mm));
+    worst_arc = std::max(worst_arc, std::abs(m.arc_mm[k] - internal.measures[k].arc_mm));
+    worst_chord = std::max(worst_chord, std::abs(m.chord_mm[k] - internal.measures[k].chord_mm));
     worst_contour = std::max(worst_contour, m.contour_mm[k + 1]);
     ASSERT_GT(m.arc_mm[k], 0) << "period " << k;
   }
   EXPECT_LT(worst_arc, 1e-12);
   EXPECT_LT(worst_chord, 1e-12);
   EXPECT_LT(worst_contour, 1e-12);  // the commanded positions are C(u) rounded to double
-  double chord_max = 0;
-  for (const auto& i : own.internal) chord_max = std::max(chord_max, i.chord_mm);
-  EXPECT_GT(chord_max, 1e-4) << "a run with chord errors to compare";
+  EXPECT_GT(internal.metrics.chord_error_max_mm, 1e-4) << "a run with chord errors to compare";
+}
+
+TEST(Recorded, ThePaperCurveClosedAsItIsVerifiesWholeToTheInternalRunsErrorsAndFeeds) {
+  // The paper's curve starts and ends at one point: the first sample's foot is u_begin, the last u_end.
+  const OwnRunAsStream own(test_support::bundled("paper-table1"), 0);
+  const auto internal = own.internal();
+  const auto r = own.verify();
+  ASSERT_EQ(r.segments.size(), 1u);
+  const auto& seg = r.segments[0];
+  EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
+  EXPECT_EQ(seg.first, 0u);
+  EXPECT_EQ(seg.last, own.samples.size() - 1);
+  EXPECT_EQ(r.samples_outside, 0u);
+  EXPECT_EQ(seg.u_foot.front(), own.ref.u_begin().convert_to<double>());
+  EXPECT_NEAR(seg.u_foot.back(), own.ref.u_end().convert_to<double>(), 1e-12);
+  ASSERT_EQ(seg.run.measures.size(), internal.measures.size());
+  for (std::size_t k = 0; k < internal.measures.size(); ++k) {
+    ASSERT_NEAR(seg.run.measures[k].chord_mm, internal.measures[k].chord_mm, 1e-12) << "step " << k;
+    ASSERT_NEAR(seg.run.measures[k].arc_mm / 1e-3, internal.measures[k].arc_mm / 1e-3, 1e-9) << "feed, step " << k;
+  }
+  EXPECT_NEAR(seg.run.metrics.chord_error_max_mm, internal.metrics.chord_error_max_mm, 1e-12);
+  EXPECT_EQ(seg.run.metrics.steps_over_tol, internal.metrics.steps_over_tol);
+  EXPECT_NEAR(seg.run.metrics.execution_rate, 1.0, 1e-12);
+  EXPECT_LT(seg.contour_max_mm, 1e-12);
+}
+
+TEST(Recorded, ACirclesSamplesDisplacedRadiallyReportTheirDisplacementAsContourError) {
+  const auto circle = test_support::bundled("circle-r10");
+  const auto ref = nurbs_verify::make_reference(circle.data);
+  const auto centre = ref.point((ref.u_begin() + ref.u_end()) / 2);  // opposite the start: centre = mid
+  const auto start = ref.point(ref.u_begin());
+  const double cx = (start.x + centre.x).convert_to<double>() / 2, cy = (start.y + centre.y).convert_to<double>() / 2;
+  const double r = 10, d = 3e-3;
+  std::vector<nurbs_io::StreamSample> samples;
+  for (int i = 0; i <= 400; ++i) {
+    const double a = std::atan2(start.y.convert_to<double>() - cy, start.x.convert_to<double>() - cx) +
+                     2 * M_PI * i / 400.0 * 0.999;
+    samples.push_back(sample(cx + (r + d) * std::cos(a), cy + (r + d) * std::sin(a), 0));
+  }
+  const auto m = nurbs_verify::measure_recorded(ref, samples, 2);
+  for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_NEAR(m.contour_mm[i], d, 1e-12) << "sample " << i;
 }
 
 TEST(Recorded, ADroppedSampleShowsAsTheFeedSpikeOfItsStep) {
-  OwnRunAsStream own("butterfly");
+  OwnRunAsStream own(test_support::bundled("butterfly"), 300);
+  const auto internal = own.internal();
   own.samples.erase(own.samples.begin() + 200);
-  const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
+  const auto r = own.verify();
+  ASSERT_EQ(r.segments.size(), 1u);
+  const auto& steps = r.segments[0].run.measures;
   // Step 199 now spans periods 199 and 200 of the run: twice the arc, the feed doubled.
-  EXPECT_NEAR(m.arc_mm[199], own.internal[199].arc_mm + own.internal[200].arc_mm, 1e-12);
-  EXPECT_GT(m.arc_mm[199] / 1e-3, 1.9 * own.internal[199].arc_mm / 1e-3);
-  EXPECT_NEAR(m.arc_mm[200], own.internal[201].arc_mm, 1e-12);
+  EXPECT_NEAR(steps[199].arc_mm, internal.measures[199].arc_mm + internal.measures[200].arc_mm, 1e-12);
+  EXPECT_NEAR(steps[200].arc_mm, internal.measures[201].arc_mm, 1e-12);
+  EXPECT_GT(r.segments[0].run.metrics.actual_feed_max_mm_s, 1.9 * own.cfg.feed_mm_s);
+  EXPECT_GT(r.segments[0].run.metrics.feed_fluctuation_max, 0.9);
 }
 
-TEST(Recorded, AReversedStreamHasItsFeetMovingBackwards) {
-  OwnRunAsStream own("butterfly");
-  std::reverse(own.samples.begin(), own.samples.end());
-  const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
-  for (std::size_t k = 0; k < m.arc_mm.size(); ++k) ASSERT_LT(m.arc_mm[k], 0) << k;
+TEST(Recorded, AStreamThatStopsAt60PercentFailsWithItsCoverage) {
+  const OwnRunAsStream whole(test_support::bundled("butterfly"), 0);
+  OwnRunAsStream own(test_support::bundled("butterfly"), whole.periods.size() * 6 / 10);
+  const auto r = own.verify();
+  ASSERT_EQ(r.segments.size(), 1u);
+  EXPECT_NEAR(r.segments[0].run.metrics.execution_rate, 0.6, 0.02);
+  EXPECT_TRUE(has_fault(r, "the stream stops")) << "failures: " << nurbs_verify::recorded_failures(r).size();
+  EXPECT_TRUE(has_fault(r, "% of its length"));
+}
+
+TEST(Recorded, AReversedStreamIsRefusedAsRunningTheCurveBackwards) {
+  for (const char* name : {"butterfly", "paper-table1"}) {  // open, and closed
+    OwnRunAsStream own(test_support::bundled(name), 0);
+    std::reverse(own.samples.begin(), own.samples.end());
+    EXPECT_TRUE(has_fault(own.verify(), "backwards")) << name;
+    const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
+    std::size_t back = 0;
+    for (double a : m.arc_mm) back += a < 0;
+    EXPECT_GT(back, m.arc_mm.size() * 9 / 10) << name;
+  }
+}
+
+/// data/toolpaths/two-lobes-g52.ngc run by the suite: G0 to the start (samples off both lobes),
+/// then each lobe's chord-limited run; program lines on every sample when `lines`.
+nurbs_io::PositionStream two_lobes_stream(const nurbs_io::Toolpath& program, bool lines, std::size_t& approach) {
+  nurbs_io::PositionStream s;
+  s.path = "two-lobes.csv";
+  s.period_s = 1e-3;
+  for (int i = 0; i <= 20; ++i) s.samples.push_back(sample(-20 + i, -5 + 0.25 * i, 0, lines ? 4 : 0));  // G0
+  approach = s.samples.size();
+  for (const auto& seg : program.segments) {
+    const auto periods = nurbs_verify::run_core(seg, chord_limited(100));
+    for (const auto& p : periods)
+      s.samples.push_back(sample(p.position.x, p.position.y, p.position.z,
+                                 lines ? std::optional<long>(static_cast<long>(seg.first_line)) : std::nullopt));
+  }
+  for (auto& q : s.samples)
+    if (!lines) q.line.reset();
+  s.has_line = lines;
+  return s;
+}
+
+TEST(Recorded, AProgramWithAG0ApproachAndTwoNurbsBlocksMatchesBoth) {
+  const auto program = nurbs_io::load_toolpath(test_support::data_path("toolpaths/two-lobes-g52.ngc"));
+  ASSERT_EQ(program.segments.size(), 2u);
+  EXPECT_EQ(program.segments[0].first_line, 6u);  // G5.2 ... G5.3
+  EXPECT_EQ(program.segments[0].last_line, 9u);
+  EXPECT_EQ(program.segments[1].first_line, 10u);
+  ASSERT_TRUE(program.segments[1].feed_mm_s);
+  EXPECT_DOUBLE_EQ(*program.segments[1].feed_mm_s, 5.0);  // F300 mm/min
+  for (bool lines : {true, false}) {
+    std::size_t approach = 0;
+    const auto stream = two_lobes_stream(program, lines, approach);
+    const auto r = nurbs_verify::verify_recorded(program, stream, {100.0, 1e-3, 0, 0}, 2);
+    ASSERT_EQ(r.segments.size(), 2u) << "by " << (lines ? "line" : "curve");
+    EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
+    EXPECT_STREQ(r.segments[0].matched_by, lines ? "line" : "curve");
+    // The approach ends at the first lobe's start (0, 0): its last sample is the lobe's first.
+    EXPECT_EQ(r.samples_outside, approach - 1);
+    EXPECT_EQ(r.segments[0].first, approach - 1);
+    EXPECT_EQ(r.segments[1].first, r.segments[0].last);
+    EXPECT_EQ(r.segments[1].last, stream.samples.size() - 1);
+    for (const auto& seg : r.segments) {
+      EXPECT_LT(seg.contour_max_mm, 1e-12);
+      EXPECT_LE(seg.run.metrics.chord_error_max_mm, 1e-3 * (1 + 1e-9));
+    }
+  }
 }
 
 }  // namespace

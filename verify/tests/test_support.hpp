@@ -34,7 +34,7 @@ inline nurbs_io::LoadedCurve loaded_of(const std::string& name, const nurbs::Nur
   d.knots = c.knots();
   d.control_points = c.control_points();
   d.weights = c.weights();
-  return nurbs_io::LoadedCurve{name, d, c};
+  return nurbs_io::LoadedCurve{name, d, c, 0, 0, std::nullopt};
 }
 
 }  // namespace test_support

@@ -3,6 +3,7 @@
 // CurveFileError line naming the file, the field, the index and the value.
 
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +29,11 @@ struct LoadedCurve {
   std::string path;
   CurveData data;
   nurbs::NurbsCurve<double> curve;
+  /// Where a G-code program says it (else 0 and nothing): the block's first and last program
+  /// lines, as a controller reports them while it runs the block (LinuxCNC's motion.program-line),
+  /// and the feed its modal F word commands, mm/s.
+  std::size_t first_line = 0, last_line = 0;
+  std::optional<double> feed_mm_s;
 };
 
 /// Raised for every defect of a curve file; what() is one line starting with the path.

@@ -19,6 +19,10 @@ struct FootPoint {
 /// Pieces each breakpoint interval is cut into for the coarse search (a polyline in double).
 inline constexpr int kFootSearchPiecesPerSpan = 32;
 
+/// Two closest points whose distances differ by less than this are a tie, mm: the curve passes
+/// the position twice (the start and end of a closed curve), and the caller picks by continuity.
+inline constexpr double kFootTieMm = 1e-9;
+
 class FootPointFinder {
  public:
   /// Samples the curve once (kFootSearchPiecesPerSpan pieces per breakpoint interval).
@@ -28,6 +32,10 @@ class FootPointFinder {
   /// best found (its distance minus the piece's deviation from the curve) is refined by a
   /// bracketed Newton on <C(u) - q, C'(u)> = 0; the domain's ends are candidates too.
   FootPoint closest(const std::array<double, 3>& q) const;
+
+  /// closest() first, then every other point as close within kFootTieMm that lies on a piece
+  /// not next to one already listed (one point per place the curve passes q).
+  std::vector<FootPoint> closest_ties(const std::array<double, 3>& q) const;
 
  private:
   struct Piece {

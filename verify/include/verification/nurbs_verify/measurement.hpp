@@ -29,6 +29,9 @@ struct RunConfig {
   /// The run was a lane of the batched (SIMD) interpolator, which follows chord-limited's
   /// rule; variant is then kChordLimited and the name printed is "batched".
   bool batched = false;
+  /// The periods are a recorded stream's steps (recorded.hpp), not a core variant's; the name
+  /// printed is "recorded" and variant is unused.
+  bool recorded = false;
   /// The look-ahead variant's motion bounds (0: not given); see nurbs::InterpolationSettings.
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0, normal_accel_mm_s2 = 0;
   double start_feed_mm_s = 0, end_feed_mm_s = 0;
@@ -42,7 +45,7 @@ struct RunConfig {
   std::size_t record_chunk = 1 << 16;
 };
 
-/// "batched" for lanes of the batched interpolator, else the variant's name.
+/// "batched" for lanes of the batched interpolator, "recorded" for a stream, else the variant's name.
 const char* run_variant_name(const RunConfig& config);
 
 /// One period as the core commanded it (converted exactly to double).
@@ -141,9 +144,25 @@ std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_i
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
                            std::vector<CorePeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
+/// Folds steps measured elsewhere into a run's metrics as verify_periods folds the core's:
+/// a recorded stream's (recorded.hpp), whose periods carry foot parameters. With motion
+/// limits in config (max_accel and max_jerk), also the time bounds on the same curve.
+VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
+                                const RunConfig& config, std::vector<CorePeriod> periods,
+                                std::vector<StepMeasure> measures);
+
 /// Runs and measures. threads = 0 uses every hardware thread.
 VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
                        unsigned threads = 0, const Progress& progress = {});
+
+/// A step from u_start = a of the given arc, planned at feed V: eq. 14's chord estimate
+/// (V T)^2 / (8 rho) and the normal acceleration (arc / T)^2 / rho, with rho (eq. 15) the
+/// reference's at a (both 0 where C' vanishes).
+struct CurvatureMeasures {
+  double chord_estimate_mm = 0, normal_accel_mm_s2 = 0;
+};
+CurvatureMeasures curvature_measures(const ReferenceCurve& reference, const Real& a, const Real& arc_mm,
+                                     double feed_mm_s, double period_s);
 
 /// Measures one step against the reference.
 StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period, double period_s);
