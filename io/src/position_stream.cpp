@@ -14,8 +14,12 @@ namespace {
 /// Where each read column sits in a row (-1: absent).
 struct ColumnMap {
   int x = -1, y = -1, z = -1, t = -1, line = -1;
-  std::size_t count = 0;  ///< fields a row has
+  double x_mm = 1, y_mm = 1, z_mm = 1;  ///< mm per unit of the column: 1, or 1e-3 for x_um etc.
+  std::size_t count = 0;                ///< fields a row has
 };
+
+/// mm per micrometre: a column named x_um (y_um, z_um) holds micrometres.
+constexpr double kMmPerUm = 1e-3;
 
 std::string quoted(std::string_view v) {
   constexpr std::size_t kShown = 40;
@@ -63,18 +67,21 @@ ColumnMap map_columns(const std::vector<std::string_view>& names, const std::str
   ColumnMap m;
   m.count = names.size();
   for (std::size_t i = 0; i < names.size(); ++i) {
-    int* slot = names[i] == "x"      ? &m.x
-                : names[i] == "y"    ? &m.y
-                : names[i] == "z"    ? &m.z
-                : names[i] == "t"    ? &m.t
-                : names[i] == "line" ? &m.line
-                                     : nullptr;
+    const std::string_view n = names[i];
+    int* slot = n == "x" || n == "x_um"   ? &m.x
+                : n == "y" || n == "y_um" ? &m.y
+                : n == "z" || n == "z_um" ? &m.z
+                : n == "t"                ? &m.t
+                : n == "line"             ? &m.line
+                                          : nullptr;
     if (!slot) continue;  // a column the verifier does not read (halsampler's tag, a velocity, ...)
+    if (slot == &m.x || slot == &m.y || slot == &m.z)
+      (slot == &m.x ? m.x_mm : slot == &m.y ? m.y_mm : m.z_mm) = n.size() > 1 ? kMmPerUm : 1.0;
     if (*slot >= 0) fail(path, row, std::string(source) + " names column " + quoted(names[i]) + " twice");
     *slot = static_cast<int>(i);
   }
   if (m.x < 0 || m.y < 0)
-    fail(path, row, std::string(source) + " has no x and y columns (it needs x, y; z, t, line optional)");
+    fail(path, row, std::string(source) + " has no x and y columns (it needs x, y; z, t, line optional; x_um, y_um, z_um for micrometres)");
   return m;
 }
 
@@ -150,9 +157,9 @@ PositionStream parse_position_stream(const std::string& text, const std::string&
            std::to_string(fields.size()) + " fields where " + (csv ? "the header" : "--columns") + " names " +
                std::to_string(map->count));
     StreamSample sample;
-    sample.x = number(fields[map->x], "x", path, row);
-    sample.y = number(fields[map->y], "y", path, row);
-    if (map->z >= 0) sample.z = number(fields[map->z], "z", path, row);
+    sample.x = number(fields[map->x], "x", path, row) * map->x_mm;
+    sample.y = number(fields[map->y], "y", path, row) * map->y_mm;
+    if (map->z >= 0) sample.z = number(fields[map->z], "z", path, row) * map->z_mm;
     if (map->t >= 0) sample.t = number(fields[map->t], "t", path, row);
     if (map->line >= 0) sample.line = whole_number(fields[map->line], path, row);
     s.samples.push_back(sample);

@@ -47,6 +47,17 @@ TEST(PositionStream, HalsamplersTableIsReadThroughAColumnMap) {
   EXPECT_EQ(planar.samples[1].z, 0.0);
 }
 
+TEST(PositionStream, MicrometreColumnsAreReadAsMillimetres) {
+  // ci/linuxcnc scales the positions to um in HAL: halsampler's 6 decimals are then picometres.
+  StreamFormat f{{"tag", "x_um", "y_um", "z", "line"}, 0.001};
+  const auto s = parse_position_stream("0 10000.414213 -2500.5 1.5 7\n1 10001.000001 0 1.5 7\n", "h.txt", f);
+  EXPECT_DOUBLE_EQ(s.samples[0].x, 10.000414213);
+  EXPECT_DOUBLE_EQ(s.samples[0].y, -2.5005);
+  EXPECT_EQ(s.samples[0].z, 1.5);  // mm: the unit is per column
+  EXPECT_DOUBLE_EQ(s.samples[1].x, 10.001000001);
+  EXPECT_NE(error_of("x_um,x\n1,2\n3,4\n", {{}, 0.001}).find("names column 'x' twice"), std::string::npos);
+}
+
 TEST(PositionStream, EveryDefectNamesTheFileRowAndValue) {
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,abc,2\n"), "s.csv:3: column x: 'abc' is not a finite number");
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,nan,2\n"), "s.csv:3: column x: 'nan' is not a finite number");
@@ -66,7 +77,8 @@ TEST(PositionStream, EveryDefectNamesTheFileRowAndValue) {
   EXPECT_EQ(error_of("t,x,y\n0,0,0\n-0.001,1,0\n0.001,2,0\n").rfind("s.csv:3: t steps by -0.001 s", 0), 0u);
   EXPECT_EQ(error_of("1 2\n3 4\n", {{"tag", "x", "y"}, 0.001}), "s.csv:1: 2 fields where --columns names 3");
   EXPECT_EQ(error_of("1 2\n3 4\n", {{"tag", "v"}, 0.001}),
-            "s.csv: --columns has no x and y columns (it needs x, y; z, t, line optional)");
+            "s.csv: --columns has no x and y columns (it needs x, y; z, t, line optional; x_um, y_um, z_um for "
+            "micrometres)");
   EXPECT_EQ(error_of("x,y\n0,1\n1,2\n", {{}, -1.0}), "s.csv: --period must be a finite number > 0 s");
 }
 

@@ -26,7 +26,8 @@ struct PositionStream {
 };
 
 /// How to read a stream: `columns` names the columns of a table without a header (halsampler's:
-/// e.g. tag,x,y,z,v,line,type; x, y, z, t and line are read, every other name is skipped);
+/// e.g. tag,x,y,z,v,line,type; x, y, z, t and line are read, every other name is skipped; x_um,
+/// y_um, z_um are positions in micrometres, for tables printed to a fixed 6 decimals);
 /// empty: the file is CSV whose header names them. `period_s`: the servo period, else from t.
 struct StreamFormat {
   std::vector<std::string> columns;
