@@ -63,7 +63,8 @@ TEST(PositionStream, EveryDefectNamesTheFileRowAndValue) {
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,nan,2\n"), "s.csv:3: column x: 'nan' is not a finite number");
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,1\n"), "s.csv:3: 2 fields where the header names 3");
   EXPECT_EQ(error_of("t,x,z\n0,1,2\n"),
-            "s.csv:1: the header has no x and y columns (it needs x, y; z, t, line optional)");
+            "s.csv:1: the header has no x and y columns (it needs x, y; z, t, line optional; x_um, y_um, z_um for "
+            "micrometres)");
   EXPECT_EQ(error_of("x,y,x\n0,1,2\n"), "s.csv:1: the header names column 'x' twice");
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n"), "s.csv: 1 samples: a stream needs at least 2");
   EXPECT_EQ(error_of("x,y\n0,1\n1,2\n"), "s.csv: no period: give --period S or a t column");
