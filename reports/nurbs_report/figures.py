@@ -144,17 +144,28 @@ def limited_figures(figs, curve, runs, safe):
                if r["variant"] not in ("taylor1", "taylor2") and r.get("chord_tol_mm") and trace_of(r) is not None]
     for r in sorted(limited, key=lambda r: (r["variant"], r["feed_mm_s"])):
         tr = trace_of(r)
-        fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 4.6))
-        a1.plot(tr["t"], tr["chord_um"], lw=0.8, color="C0")
+        # A recorded stream: its contour error too, and everything along the arc it covered.
+        recorded = "contour_um" in tr
+        x = np.cumsum(tr["arc"]) if recorded else tr["t"]
+        fig, axes = plt.subplots(3 if recorded else 2, 1, sharex=True, figsize=(7.0, 6.4 if recorded else 4.6))
+        a1, a2 = axes[0], axes[-1]
+        a1.plot(x, tr["chord_um"], lw=0.8, color="C0")
         a1.axhline(r["chord_tol_mm"] * 1e3, color="C3", ls="--", lw=0.8, label="e_max")
         a1.set_ylabel("chord error (µm)")
         a1.legend(fontsize=8)
-        a2.plot(tr["t"], tr["feed"], lw=0.8, color="C2")
+        if recorded:
+            axes[1].plot(x, tr["contour_um"], lw=0.8, color="C1")
+            axes[1].set_ylabel("contour error (µm)")
+        a2.plot(x, tr["feed"], lw=0.8, color="C2")
         a2.set_ylabel("feed (mm/s)")
-        a2.set_xlabel("time (s)")
-        a1.set_title(f"{r['variant']} at {r['feed_mm_s']:g} mm/s, e_max = {r['chord_tol_mm'] * 1e3:g} µm")
-        figs.add(fig, f"fig5-{safe}-{r['variant']}-{r['feed_mm_s']:g}.png",
-                 f"{curve}: chord error and feed, {r['variant']} at {r['feed_mm_s']:g} mm/s (Fig. 5)")
+        a2.set_xlabel("arc length along the curve (mm)" if recorded else "time (s)")
+        where = f", segment {r['segment']}" if r.get("segment") else ""
+        stream = f" ({os.path.basename(r['stream_file'])}{where})" if recorded else ""
+        a1.set_title(f"{r['variant']}{stream} at {r['feed_mm_s']:g} mm/s, e_max = {r['chord_tol_mm'] * 1e3:g} µm")
+        tag = f"-s{r['segment']}" if r.get("segment") else ""
+        figs.add(fig, f"fig5-{safe}-{r['variant']}-{r['feed_mm_s']:g}{tag}.png",
+                 f"{curve}: chord error{', contour error' if recorded else ''} and feed, {r['variant']}{stream} at "
+                 f"{r['feed_mm_s']:g} mm/s" + ("" if recorded else " (Fig. 5)"))
 
 
 def curve_figures(figs, curve, runs):

@@ -127,6 +127,12 @@ def trace_of(run):
     rows = read_csv(path)
     if not rows or "chord_mm" not in rows[0]:
         raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
+    recorded = "contour_mm" in rows[0]
+    if recorded:  # a recorded stream's trace: this segment's steps (samples outside it have no measures)
+        segment = str(run.get("segment", 1))
+        rows = [r for r in rows if r.get("segment") == segment and r["chord_mm"] != ""]
+        if not rows:
+            return None
     try:
         k = np.array([int(r["k"]) for r in rows])
     except (KeyError, TypeError, ValueError) as e:
@@ -135,6 +141,9 @@ def trace_of(run):
            "feed": np.array([float(r["feed_mm_s"]) for r in rows])}
     if "arc_mm" in rows[0]:
         out["arc"] = np.array([float(r["arc_mm"]) for r in rows])
+    if recorded:
+        out["t"] = out["t"] - out["t"][0]
+        out["contour_um"] = np.array([float(r["contour_mm"]) for r in rows]) * 1e3
     return out
 
 

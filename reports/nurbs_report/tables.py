@@ -18,15 +18,22 @@ def accuracy_rows(runs):
             "cells": [r["curve"], r["variant"], r.get("scalar", "double"), fmt(r["feed_mm_s"], "g"),
                       fmt(r["period_s"] * 1e3, "g"), fmt(tol * 1e3 if tol else None, "g"),
                       fmt(r["chord_error_max_mm"] * 1e3, ".4f"), fmt(r["chord_error_rms_mm"] * 1e3, ".4f"),
+                      fmt(contour_max_um(r), ".4g"),
                       fmt(r.get("steps_over_tol"), "d"), fmt(r["feed_fluctuation_max"], ".3e"),
                       fmt(r["feed_fluctuation_rms"], ".3e"), fmt(r["feed_min_mm_s"], ".3f"),
                       fmt(r["duration_s"], ".3f")],
-            "flag": over_tol, "flag_cells": (6, 8)})  # max chord, steps over tol
+            "flag": over_tol, "flag_cells": (6, 9)})  # max chord, steps over tol
     return rows
 
 
+def contour_max_um(run):
+    """A recorded stream's largest distance from the curve; a variant's commanded points' (rounding)."""
+    v = run.get("contour_error_max_mm", run.get("eval_error_max_mm"))
+    return None if v is None else v * 1e3
+
+
 ACCURACY_HEAD = ["curve", "variant", "scalar", "feed (mm/s)", "T (ms)", "e_max (µm)", "max chord (µm)",
-                 "RMS chord (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.", "min feed (mm/s)",
+                 "RMS chord (µm)", "max contour (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.", "min feed (mm/s)",
                  "duration (s)"]
 
 

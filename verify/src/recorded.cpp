@@ -276,19 +276,20 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
     r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
     r.start_gap_mm = arc_length(ref, ref.u_begin(), c->feet[lo]).length.convert_to<double>();
     r.end_gap_mm = arc_length(ref, c->feet[hi], ref.u_end()).length.convert_to<double>();
-    const double allowed = kCoverageGapPeriods * *feed * stream.period_s;
+    const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * *feed * stream.period_s);
+    const std::string limit = settings.coverage_gap_mm
+                                  ? format(" (limit %g mm, --coverage-tol)", allowed)
+                                  : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
     const double length = r.run.metrics.arc_length_mm;
     if (r.start_gap_mm > allowed)
       r.faults.push_back(label + ": the stream starts " + format("%.6g mm (%.1f %% of its length)", r.start_gap_mm,
                                                                   100 * r.start_gap_mm / length) +
-                         " after its start, at sample " + std::to_string(r.first + 1) +
-                         format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods));
+                         " after its start, at sample " + std::to_string(r.first + 1) + limit);
     if (r.end_gap_mm > allowed)
       r.faults.push_back(label + ": the stream stops " +
                          format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm,
                                 100 * (1 - r.end_gap_mm / length)) +
-                         ", sample " + std::to_string(r.last + 1) +
-                         format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods));
+                         ", sample " + std::to_string(r.last + 1) + limit);
     for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
       if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
         r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +

@@ -23,7 +23,7 @@ constexpr int kExitBadInput = 2;
 struct RecordedOptions {
   std::string curve_file, stream_file, format, json_out, trace_out, markdown_out;
   std::vector<std::string> columns;
-  std::optional<double> period_s, feed_mm_s, chord_tol_mm, accel, jerk, max_chord, max_contour;
+  std::optional<double> period_s, feed_mm_s, chord_tol_mm, accel, jerk, max_chord, max_contour, coverage_tol;
   unsigned threads = 0;
   bool quiet = false;
 };
@@ -53,6 +53,9 @@ void add_options(CLI::App& app, RecordedOptions& o) {
   app.add_option("--chord-tol", o.chord_tol_mm, "Chord tolerance, mm: counts the steps over it");
   app.add_option("--accel", o.accel, "A_max, mm/s^2: with --jerk, the machining time against the time bounds");
   app.add_option("--jerk", o.jerk, "J_max, mm/s^3: with --accel, the jerk-limited time bound");
+  app.add_option("--coverage-tol", o.coverage_tol,
+                 "Arc of each segment's start and end the stream may leave uncovered, mm (default 2 periods at the "
+                 "feed; a controller that blends moves leaves the curve early)");
   app.add_option("--max-chord-error", o.max_chord, "Exit 1 if any step's chord error exceeds this, mm");
   app.add_option("--max-contour-error", o.max_contour, "Exit 1 if any sample's contour error exceeds this, mm");
   app.add_option("--json", o.json_out, "Write the metrics as JSON to this file");
@@ -73,6 +76,7 @@ void check(const RecordedOptions& o) {
   require_positive(o.jerk, "--jerk", "mm/s^3");
   require_positive(o.max_chord, "--max-chord-error", "mm");
   require_positive(o.max_contour, "--max-contour-error", "mm");
+  require_positive(o.coverage_tol, "--coverage-tol", "mm");
   if (o.accel.has_value() != o.jerk.has_value()) throw PlanError("--accel and --jerk go together (the time bounds)");
 }
 
@@ -101,7 +105,8 @@ nlohmann::json coverage_json(const RecordedSegment& s) {
           {"failures", s.faults}};
 }
 
-nlohmann::json recorded_json(const RecordedPlan& p, const RecordedRun& r, const nurbs_io::PositionStream& stream) {
+nlohmann::json recorded_json(const RecordedPlan& p, const RecordedRun& r, const nurbs_io::PositionStream& stream,
+                             const std::string& trace_out) {
   const OutputNames names(p.plan, "", "");
   nlohmann::json doc = results_json(p.plan, p.runs, names);
   double contour_max = 0, contour_sq = 0;
@@ -114,6 +119,7 @@ nlohmann::json recorded_json(const RecordedPlan& p, const RecordedRun& r, const 
     j["contour_error_rms_mm"] = s.contour_rms_mm;
     j["coverage"] = coverage_json(s);
     j["samples_outside_curves"] = r.samples_outside;
+    if (!trace_out.empty()) j["trace_file"] = trace_out;
     contour_max = std::max(contour_max, s.contour_max_mm);
     contour_sq += s.contour_rms_mm * s.contour_rms_mm * static_cast<double>(s.contour_mm.size());
     counted += s.contour_mm.size();
@@ -206,7 +212,7 @@ int run(const RecordedOptions& o) {
   nurbs_io::refuse_collisions(outputs, {o.curve_file, o.stream_file});
   const nurbs_io::Toolpath program = nurbs_io::load_toolpath(o.curve_file, format);
   const nurbs_io::PositionStream stream = nurbs_io::read_position_stream(o.stream_file, {o.columns, o.period_s});
-  RecordedSettings settings{o.feed_mm_s, o.chord_tol_mm, o.accel.value_or(0), o.jerk.value_or(0)};
+  RecordedSettings settings{o.feed_mm_s, o.chord_tol_mm, o.accel.value_or(0), o.jerk.value_or(0), o.coverage_tol};
   const RecordedRun recorded = verify_recorded(program, stream, settings, o.threads);
   const RecordedPlan plan = as_plan(program, recorded);
   std::vector<VerifiedRun> runs;
@@ -224,7 +230,7 @@ int run(const RecordedOptions& o) {
   if (!o.trace_out.empty()) write_recorded_trace(o.trace_out, stream, recorded);
   if (!o.json_out.empty())
     nurbs_io::write_file(o.json_out,
-                         recorded_json(plan, recorded, stream)
+                         recorded_json(plan, recorded, stream, o.trace_out)
                                  .dump(1, ' ', false, nlohmann::json::error_handler_t::replace) +
                              "\n",
                          "--json");

@@ -50,7 +50,7 @@ struct OwnRunAsStream {
   }
   nurbs_io::Toolpath program() const { return {"own.json", nurbs_io::ToolpathFormat::kJson, {loaded}}; }
   nurbs_verify::RecordedRun verify() const {
-    return nurbs_verify::verify_recorded(program(), stream(), {cfg.feed_mm_s, cfg.chord_tol_mm, 0, 0}, 2);
+    return nurbs_verify::verify_recorded(program(), stream(), {cfg.feed_mm_s, cfg.chord_tol_mm, 0, 0, std::nullopt}, 2);
   }
   nurbs_io::LoadedCurve loaded;
   nurbs_verify::ReferenceCurve ref;
@@ -190,7 +190,7 @@ TEST(Recorded, AProgramWithAG0ApproachAndTwoNurbsBlocksMatchesBoth) {
   for (bool lines : {true, false}) {
     std::size_t approach = 0;
     const auto stream = two_lobes_stream(program, lines, approach);
-    const auto r = nurbs_verify::verify_recorded(program, stream, {100.0, 1e-3, 0, 0}, 2);
+    const auto r = nurbs_verify::verify_recorded(program, stream, {100.0, 1e-3, 0, 0, std::nullopt}, 2);
     ASSERT_EQ(r.segments.size(), 2u) << "by " << (lines ? "line" : "curve");
     EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
     EXPECT_STREQ(r.segments[0].matched_by, lines ? "line" : "curve");

@@ -45,6 +45,10 @@ struct RecordedSettings {
   std::optional<double> feed_mm_s;     ///< --feed: else each segment's F word
   std::optional<double> chord_tol_mm;  ///< counts steps over it
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0;  ///< both given: the time bounds
+  /// Arc of each segment's ends the stream may leave uncovered, mm (--coverage-tol): a
+  /// controller that blends moves (LinuxCNC's G64) leaves the curve before its end. Default
+  /// kCoverageGapPeriods x V T.
+  std::optional<double> coverage_gap_mm;
 };
 
 /// One NURBS segment of the program and the samples that ran it.

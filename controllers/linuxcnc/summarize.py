@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""The table of ci/linuxcnc (docs/linuxcnc.md): LinuxCNC's recordings beside the suite's variants.
+
+  summarize.py OUT      reads OUT/NAME-linuxcnc.json and OUT/NAME-suite.json (nurbs-verify --json)
+                        and prints one Markdown table, a row per program x interpolator.
+
+Every figure is nurbs-verify's, over the NURBS segments of the program (the moves between them
+are not machining of the curve): contour error (a sample's distance from the curve; for the
+suite's variants the commanded point's, rounding only), chord error (the curve's largest distance
+from the segment between two successive samples), steps over 1 um, machining time (periods in the
+segments x T), feed fluctuation |arc / (V T) - 1| and tangential acceleration from the arcs.
+"""
+
+import json
+import math
+import pathlib
+import sys
+
+
+def runs_of(doc):
+    return doc["runs"] if "runs" in doc else [doc]
+
+
+def totals(runs):
+    """One row's figures over the segment runs of one interpolator."""
+    steps = sum(r["steps"] for r in runs)
+    recorded = runs[0]["variant"] == "recorded"
+    contour_max = max(r["contour_error_max_mm"] if recorded else r["eval_error_max_mm"] for r in runs)
+    contour_rms = (math.sqrt(sum(r["contour_error_rms_mm"] ** 2 * (r["steps"] + 1) for r in runs) /
+                             sum(r["steps"] + 1 for r in runs)) if recorded else None)
+    return {
+        "contour_max_um": contour_max * 1e3,
+        "contour_rms_um": None if contour_rms is None else contour_rms * 1e3,
+        "chord_max_um": max(r["chord_error_max_mm"] for r in runs) * 1e3,
+        "chord_rms_um": math.sqrt(sum(r["chord_error_rms_mm"] ** 2 * r["steps"] for r in runs) / steps) * 1e3,
+        "over": sum(r["steps_over_tol"] or 0 for r in runs),
+        "time_s": sum(r["duration_s"] for r in runs),
+        "fluct_max": max(r["feed_fluctuation_max"] for r in runs),
+        "fluct_rms": math.sqrt(sum(r["feed_fluctuation_rms"] ** 2 * r["steps"] for r in runs) / steps),
+        "accel_max": max(r["accel_max_mm_s2"] for r in runs),
+        "segments": len(runs),
+    }
+
+
+def rows(out):
+    for recorded_file in sorted(out.glob("*-linuxcnc.json")):
+        name = recorded_file.name[: -len("-linuxcnc.json")]
+        recorded = json.loads(recorded_file.read_text())
+        runs = runs_of(recorded)
+        yield name, runs[0]["feed_mm_s"], "LinuxCNC 2.9", totals(runs), recorded["recorded"]
+        suite_file = out / f"{name}-suite.json"
+        if suite_file.exists():
+            suite = runs_of(json.loads(suite_file.read_text()))
+            for variant in ("chord-limited", "chord-exact"):
+                mine = [r for r in suite if r["variant"] == variant]
+                if mine:
+                    yield name, mine[0]["feed_mm_s"], variant, totals(mine), None
+
+
+def number(v, fmt):
+    return "-" if v is None else format(v, fmt)
+
+
+def main():
+    if len(sys.argv) != 2 or not pathlib.Path(sys.argv[1]).is_dir():
+        print("usage: summarize.py OUT (the folder ci/linuxcnc writes)", file=sys.stderr)
+        sys.exit(2)
+    out = pathlib.Path(sys.argv[1])
+    print("| program | feed (mm/s) | interpolator | max contour (um) | RMS contour (um) | max chord (um) | "
+          "RMS chord (um) | steps over 1 um | time (s) | max feed fluct. | RMS feed fluct. | max tang. accel (mm/s^2) |")
+    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    notes = []
+    for name, feed, who, t, rec in rows(out):
+        print(f"| {name} | {feed:g} | {who} | {number(t['contour_max_um'], '.4g')} | "
+              f"{number(t['contour_rms_um'], '.4g')} | {t['chord_max_um']:.4g} | {t['chord_rms_um']:.4g} | "
+              f"{t['over']} | {t['time_s']:.3f} | {t['fluct_max']:.3g} | {t['fluct_rms']:.3g} | "
+              f"{t['accel_max']:.4g} |")
+        if rec:
+            notes.append(f"{name}: {rec['samples']} samples, {rec['segments_matched']} of "
+                         f"{rec['segments_in_program']} NURBS segments matched, {rec['samples_outside_curves']} "
+                         f"samples outside them{'; FAILED: ' + '; '.join(rec['failures']) if rec['failures'] else ''}")
+    print()
+    for n in notes:
+        print(f"- {n}")
+
+
+if __name__ == "__main__":
+    main()
