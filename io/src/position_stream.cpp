@@ -113,6 +113,12 @@ void settle_period(PositionStream& s, const std::vector<std::size_t>& rows, cons
     return;
   }
   const double mean = (*v.back().t - *v.front().t) / static_cast<double>(v.size() - 1);
+  if (!format.period_s && !(mean > 0)) {  // t that never advances gives no period (regression: fuzz-stream)
+    char what[160];
+    std::snprintf(what, sizeof what, "t does not advance (from %.9g s to %.9g s over the stream): no period",
+                  *v.front().t, *v.back().t);
+    fail(s.path, rows.back(), what);
+  }
   s.period_s = format.period_s.value_or(mean);
   for (std::size_t k = 1; k < v.size(); ++k) {
     const double step = *v[k].t - *v[k - 1].t;

@@ -58,6 +58,13 @@ TEST(PositionStream, MicrometreColumnsAreReadAsMillimetres) {
   EXPECT_NE(error_of("x_um,x\n1,2\n3,4\n", {{}, 0.001}).find("names column 'x' twice"), std::string::npos);
 }
 
+TEST(PositionStream, ATimeColumnThatNeverAdvancesGivesNoPeriodAndIsRefused) {
+  // Found by fuzz-stream: every t equal made the mean step, the period, 0.
+  EXPECT_EQ(error_of("t,x,y,z,line\n0,10,0,0,7\n0.0,10.0016,0.0036,0,8\n"),
+            "s.csv:3: t does not advance (from 0 s to 0 s over the stream): no period");
+  EXPECT_NE(error_of("t,x,y\n5,0,0\n4,1,1\n"), "no error");
+}
+
 TEST(PositionStream, EveryDefectNamesTheFileRowAndValue) {
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,abc,2\n"), "s.csv:3: column x: 'abc' is not a finite number");
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n0.001,nan,2\n"), "s.csv:3: column x: 'nan' is not a finite number");

@@ -83,7 +83,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["actual_feed_max_mm_s"] = m.actual_feed_max_mm_s;
   j["start_feed_mm_s"] = m.start_feed_mm_s;
   j["end_feed_mm_s"] = m.end_feed_mm_s;
-  if (c.variant == nurbs::Variant::kLookahead && !c.batched) {
+  // lookahead's time against its bounds; a recorded stream's when --accel and --jerk were given.
+  if ((c.variant == nurbs::Variant::kLookahead && !c.batched && !c.recorded) || (c.recorded && m.time_bound_s > 0)) {
     j["motion_limits"] = {{"accel_mm_s2", c.max_accel_mm_s2},
                           {"jerk_mm_s3", c.max_jerk_mm_s3},
                           {"normal_accel_mm_s2", c.normal_accel_mm_s2},
