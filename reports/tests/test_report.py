@@ -96,6 +96,28 @@ class ReportTest(unittest.TestCase):
             self.assertEqual(p["steps"], sum(x["steps"] for x in segs))
             self.assertEqual(p["chord_error_max_mm"], max(x["chord_error_max_mm"] for x in segs))
 
+    def test_a_recorded_stream_shows_beside_the_variants_with_its_contour_error_along_the_arc(self):
+        src = os.path.join(INPUTS, "verify-recorded.json")
+        r = run("--verify", src, os.path.join(INPUTS, "verify-paper.json"), "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        rec = json.loads(read(src))
+        row = next(line for line in md.splitlines() if line.startswith("| paper-table1 | recorded |"))
+        self.assertIn(f"{rec['chord_error_max_mm'] * 1e3:.4f}", row)  # over 1 um: bold
+        self.assertIn(f"| {rec['contour_error_max_mm'] * 1e3:.4g} |", row)  # the max contour column
+        self.assertTrue(any(line.startswith("| paper-table1 | chord-limited |") for line in md.splitlines()))
+        fig = os.path.join(self.out, "fig5-paper-table1-recorded-100.png")
+        self.assertTrue(os.path.getsize(fig) > 20000)
+        self.assertIn("chord error, contour error and feed, recorded (own100-stream.csv)", read(os.path.join(
+            self.out, "index.html")))
+        # Its steps are the trace's rows that carry measures: the first sample has none.
+        sys.path.insert(0, os.path.dirname(os.path.realpath(REPORT)))
+        from nurbs_report.inputs import trace_of
+        rec["_source"] = src
+        tr = trace_of(rec)
+        self.assertEqual(len(tr["arc"]), rec["steps"])
+        self.assertAlmostEqual(max(tr["contour_um"]), rec["contour_error_max_mm"] * 1e3, places=9)
+
     def test_page_renders_in_headless_chromium(self):
         """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
         chromium = shutil.which("chromium")

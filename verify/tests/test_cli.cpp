@@ -445,3 +445,71 @@ TEST(Cli, RunsThatCannotEndAreRefusedBeforeTheyStartWithTheEstimate) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The suite's own chord-limited run of the paper curve at 100 mm/s, as a stream CSV (t,x,y,z)
+/// starting at C(0) = (10, 0); the first `keep` of its periods (all when 0).
+std::string own_run_stream(const std::string& name, std::size_t keep = 0) {
+  const std::string trace = ::testing::TempDir() + name + "-trace.csv";
+  const Result r =
+      run(kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 --quiet --trace " + trace);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(read_file(trace));
+  std::string line, out = "t,x,y,z\n0,10,0,0\n";
+  std::getline(in, line);  // header
+  for (std::size_t k = 0; std::getline(in, line) && (keep == 0 || k < keep); ++k) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    out += std::to_string((k + 1) * 1e-3) + "," + f[3] + "," + f[4] + "," + f[5] + "\n";
+  }
+  return write_temp(name + ".csv", out);
+}
+
+}  // namespace
+
+TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
+  const std::string stream = own_run_stream("own-paper");
+  const std::string json = ::testing::TempDir() + "recorded.json", trace = ::testing::TempDir() + "recorded.csv";
+  const Result r =
+      run(kPaper + "--recorded " + stream + " --feed 100 --chord-tol 0.001 --json " + json + " --trace " + trace);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("recorded"), std::string::npos);
+  const auto doc = nlohmann::json::parse(read_file(json));
+  EXPECT_EQ(doc["variant"], "recorded");
+  EXPECT_DOUBLE_EQ(doc["period_s"].get<double>(), 1e-3);  // the mean step of t
+  EXPECT_LT(doc["contour_error_max_mm"].get<double>(), 1e-12);
+  EXPECT_GT(doc["chord_error_max_mm"].get<double>(), 1.3e-3);  // the internal run's 1.34 um
+  EXPECT_LT(doc["chord_error_max_mm"].get<double>(), 1.4e-3);
+  EXPECT_EQ(doc["steps_over_tol"], 20);  // as the internal run: docs/paper.md
+  EXPECT_EQ(doc["coverage"]["matched_by"], "curve");
+  EXPECT_EQ(doc["recorded"]["samples_outside_curves"], 0);
+  EXPECT_TRUE(doc["recorded"]["failures"].empty());
+  const std::string csv = read_file(trace);
+  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment\n", 0), 0u);
+
+  const std::string short_stream = own_run_stream("own-paper-short", 320);  // 60 % of its 533 periods
+  const Result stops = run(kPaper + "--recorded " + short_stream + " --feed 100 --quiet");
+  EXPECT_EQ(stops.exit_code, 1);
+  EXPECT_NE(stops.err.find("the stream stops"), std::string::npos) << stops.err;
+  EXPECT_NE(stops.err.find("sample 321"), std::string::npos) << stops.err;
+}
+
+TEST(Cli, BadRecordedStreamsAreOneLineNamingTheFileRowAndValue) {
+  const std::string nan = write_temp("nan.csv", "x,y\n10,0\nnan,1\n");
+  expect_bad_input(kPaper + "--recorded " + nan + " --period 0.001 --feed 100", "nan.csv:3: column x: 'nan'");
+  const std::string uneven = write_temp("uneven.csv", "t,x,y\n0,10,0\n0.001,10.1,0\n0.0035,10.2,0\n");
+  expect_bad_input(kPaper + "--recorded " + uneven + " --period 0.001 --feed 100", "uneven.csv:4: t steps by 0.0025");
+  const std::string one = write_temp("one.csv", "x,y\n10,0\n");
+  expect_bad_input(kPaper + "--recorded " + one + " --period 0.001 --feed 100", "1 samples");
+  expect_bad_input(kPaper + "--recorded " + one + " --columns tag,v --period 0.001 --feed 100",
+                   "--columns has no x and y columns");
+  const std::string two = write_temp("two.csv", "x,y\n10,0\n10.1,0\n");
+  expect_bad_input(kPaper + "--recorded " + two + " --feed 100", "no period");
+  expect_bad_input(kPaper + "--recorded " + two + " --period -1 --feed 100", "--period");
+  // The paper's curve file has no F word: a feed is needed.
+  expect_bad_input(kPaper + "--recorded " + two + " --period 0.001", "no feed");
+  expect_bad_input(kPaper + "--recorded " + two + " --period 0.001 --feed 100 --json " + two, "two.csv");
+  EXPECT_EQ(read_file(two), "x,y\n10,0\n10.1,0\n");  // the input is not overwritten
+}
