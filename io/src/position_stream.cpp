@@ -81,7 +81,9 @@ ColumnMap map_columns(const std::vector<std::string_view>& names, const std::str
     *slot = static_cast<int>(i);
   }
   if (m.x < 0 || m.y < 0)
-    fail(path, row, std::string(source) + " has no x and y columns (it needs x, y; z, t, line optional; x_um, y_um, z_um for micrometres)");
+    fail(path, row,
+         std::string(source) +
+             " has no x and y columns (it needs x, y; z, t, line optional; x_um, y_um, z_um for micrometres)");
   return m;
 }
 

@@ -33,8 +33,8 @@ def contour_max_um(run):
 
 
 ACCURACY_HEAD = ["curve", "variant", "scalar", "feed (mm/s)", "T (ms)", "e_max (µm)", "max chord (µm)",
-                 "RMS chord (µm)", "max contour (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.", "min feed (mm/s)",
-                 "duration (s)"]
+                 "RMS chord (µm)", "max contour (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.",
+                 "min feed (mm/s)", "duration (s)"]
 
 
 def path_rows(paths):

@@ -13,8 +13,7 @@ std::array<double, 3> to_double(const RealVec3& p) {
 }
 
 /// Where q projects on the segment a-b, as a fraction of it (0 for a segment of no length).
-double chord_parameter(const std::array<double, 3>& q, const std::array<double, 3>& a,
-                       const std::array<double, 3>& b) {
+double chord_parameter(const std::array<double, 3>& q, const std::array<double, 3>& a, const std::array<double, 3>& b) {
   double len2 = 0, t = 0;
   for (int i = 0; i < 3; ++i) len2 += (b[i] - a[i]) * (b[i] - a[i]), t += (b[i] - a[i]) * (q[i] - a[i]);
   return len2 > 0 ? std::clamp(t / len2, 0.0, 1.0) : 0.0;
@@ -64,8 +63,7 @@ FootPointFinder::FootPointFinder(const ReferenceCurve& curve) : curve_(curve) {
     const auto mid = to_double(curve.point((u_[i] + u_[i + 1]) / 2));
     const double dev = distance_to_segment(mid, at[i], at[i + 1]);
     pieces_.push_back({at[i], at[i + 1], tangent[i], tangent[i + 1], (u_[i + 1] - u_[i]).convert_to<double>(),
-                       2 * dev + 1e-9, i,
-                       !corner[i] && !corner[i + 1], i == 0, i + 2 == u_.size()});
+                       2 * dev + 1e-9, i, !corner[i] && !corner[i + 1], i == 0, i + 2 == u_.size()});
   }
 }
 
@@ -194,7 +192,8 @@ std::vector<FootPoint> FootPointFinder::closest_ties(const std::array<double, 3>
   const Real tie = refined[best].first.distance + Real(kFootTieMm);
   for (const auto& [f, i] : refined) {
     if (!(f.distance < tie)) continue;
-    const bool listed = std::any_of(places.begin(), places.end(), [i = i](std::size_t p) { return i + 1 >= p && i <= p + 1; });
+    const bool listed =
+        std::any_of(places.begin(), places.end(), [i = i](std::size_t p) { return i + 1 >= p && i <= p + 1; });
     if (listed) continue;
     out.push_back(f);
     places.push_back(i);

@@ -1,6 +1,6 @@
 // nurbs-verify: runs core interpolators on curve files and measures every period against
-// the independent 50-digit reference; with --recorded, a controller's stream instead. Exit codes: 0 pass, 1 a gate (--max-*) failed or a
-// run did not finish, 2 bad input.
+// the independent 50-digit reference; with --recorded, a controller's stream instead. Exit codes: 0 pass, 1 a gate
+// (--max-*) failed or a run did not finish, 2 bad input.
 
 #include <unistd.h>
 

@@ -178,8 +178,8 @@ void note_direction(const Candidates& c, const std::string& label, std::vector<s
 }
 
 /// By the curve, an open curve whose end the stream reaches before its start is run backwards.
-void note_end_before_start(const ReferenceCurve& ref, const std::vector<nurbs_io::StreamSample>& s,
-                           std::size_t cursor, const std::string& label, std::vector<std::string>& faults) {
+void note_end_before_start(const ReferenceCurve& ref, const std::vector<nurbs_io::StreamSample>& s, std::size_t cursor,
+                           const std::string& label, std::vector<std::string>& faults) {
   const auto start = array(ref.point(ref.u_begin())), end = array(ref.point(ref.u_end()));
   if (std::hypot(start[0] - end[0], start[1] - end[1], start[2] - end[2]) <= kRecordedMatchToleranceMm) return;
   const std::size_t at_start = first_near(s, cursor, start), at_end = first_near(s, cursor, end);
@@ -207,8 +207,8 @@ RecordedMeasures measure_recorded(const ReferenceCurve& curve, const std::vector
   m.arc_mm.resize(steps);
   m.chord_mm.resize(steps);
   parallel_for(steps, threads, 4, [&](std::size_t k) {
-    const auto [p, s] = measure_sample_step(curve, samples[k], samples[k + 1], feet[k], feet[k + 1],
-                                            m.contour_mm[k + 1], 1.0, 1.0);
+    const auto [p, s] =
+        measure_sample_step(curve, samples[k], samples[k + 1], feet[k], feet[k + 1], m.contour_mm[k + 1], 1.0, 1.0);
     m.arc_mm[k] = s.arc_mm;
     m.chord_mm[k] = s.chord_mm;
   });
@@ -233,14 +233,17 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
     if (!feed) throw RecordedError(program.path + ": " + label + ": no feed (no F word before it); give --feed");
     const ReferenceCurve ref = make_reference(seg.data);
     const FootPointFinder finder(ref);
-    const auto c = lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
+    const auto c =
+        lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
     if (!c) {
-      out.faults.push_back(label + (lines ? ": no sample on its program lines" : ": no sample within " +
-                                                format("%g mm of its start (%.6g, %.6g, %.6g)", kRecordedMatchToleranceMm,
-                                                       ref.point(ref.u_begin()).x.convert_to<double>(),
-                                                       ref.point(ref.u_begin()).y.convert_to<double>(),
-                                                       ref.point(ref.u_begin()).z.convert_to<double>())) +
-                           " after sample " + std::to_string(cursor + 1));
+      out.faults.push_back(
+          label +
+          (lines ? ": no sample on its program lines"
+                 : ": no sample within " + format("%g mm of its start (%.6g, %.6g, %.6g)", kRecordedMatchToleranceMm,
+                                                  ref.point(ref.u_begin()).x.convert_to<double>(),
+                                                  ref.point(ref.u_begin()).y.convert_to<double>(),
+                                                  ref.point(ref.u_begin()).z.convert_to<double>())) +
+          " after sample " + std::to_string(cursor + 1));
       continue;
     }
     RecordedSegment r;
@@ -265,9 +268,9 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
     std::vector<CorePeriod> periods(hi - lo);
     std::vector<StepMeasure> measures(hi - lo);
     parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
-      std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k],
-                                                              c->feet[lo + k + 1], c->contour[lo + k + 1], *feed,
-                                                              stream.period_s);
+      std::tie(periods[k], measures[k]) =
+          measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k], c->feet[lo + k + 1],
+                              c->contour[lo + k + 1], *feed, stream.period_s);
     });
     r.run = fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
     r.run.curve_path = program.path;
@@ -282,19 +285,19 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
                                   : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
     const double length = r.run.metrics.arc_length_mm;
     if (r.start_gap_mm > allowed)
-      r.faults.push_back(label + ": the stream starts " + format("%.6g mm (%.1f %% of its length)", r.start_gap_mm,
-                                                                  100 * r.start_gap_mm / length) +
+      r.faults.push_back(label + ": the stream starts " +
+                         format("%.6g mm (%.1f %% of its length)", r.start_gap_mm, 100 * r.start_gap_mm / length) +
                          " after its start, at sample " + std::to_string(r.first + 1) + limit);
     if (r.end_gap_mm > allowed)
-      r.faults.push_back(label + ": the stream stops " +
-                         format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm,
-                                100 * (1 - r.end_gap_mm / length)) +
-                         ", sample " + std::to_string(r.last + 1) + limit);
+      r.faults.push_back(
+          label + ": the stream stops " +
+          format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm, 100 * (1 - r.end_gap_mm / length)) +
+          ", sample " + std::to_string(r.last + 1) + limit);
     for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
       if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
         r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
-                           format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm,
-                                  r.u_foot[k], r.u_foot[k + 1]));
+                           format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm, r.u_foot[k],
+                                  r.u_foot[k + 1]));
         break;
       }
     for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);

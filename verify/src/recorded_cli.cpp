@@ -95,14 +95,9 @@ RecordedPlan as_plan(const nurbs_io::Toolpath& program, const RecordedRun& recor
 }
 
 nlohmann::json coverage_json(const RecordedSegment& s) {
-  return {{"matched_by", s.matched_by},
-          {"first_sample", s.first + 1},
-          {"last_sample", s.last + 1},
-          {"u_first", s.u_foot.front()},
-          {"u_last", s.u_foot.back()},
-          {"start_gap_mm", s.start_gap_mm},
-          {"end_gap_mm", s.end_gap_mm},
-          {"failures", s.faults}};
+  return {{"matched_by", s.matched_by},  {"first_sample", s.first + 1}, {"last_sample", s.last + 1},
+          {"u_first", s.u_foot.front()}, {"u_last", s.u_foot.back()},   {"start_gap_mm", s.start_gap_mm},
+          {"end_gap_mm", s.end_gap_mm},  {"failures", s.faults}};
 }
 
 nlohmann::json recorded_json(const RecordedPlan& p, const RecordedRun& r, const nurbs_io::PositionStream& stream,
@@ -156,8 +151,7 @@ void write_recorded_trace(const std::string& path, const nurbs_io::PositionStrea
       const std::size_t i = k - s->first;
       const StepMeasure& m = s->run.measures[i - 1];
       std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n",
-                    s->u_foot[i], s->contour_mm[i], m.arc_mm, m.chord_mm, m.arc_mm / stream.period_s,
-                    s->segment + 1);
+                    s->u_foot[i], s->contour_mm[i], m.arc_mm, m.chord_mm, m.arc_mm / stream.period_s, s->segment + 1);
     }
     out.stream() << line;
   }
@@ -185,8 +179,8 @@ int gate(const RecordedRun& r, const RecordedOptions& o) {
   char line[256];
   for (const auto& s : r.segments) {
     if (o.max_chord && s.run.metrics.chord_error_max_mm > *o.max_chord) {
-      std::snprintf(line, sizeof line, "segment %zu: chord error %g mm exceeds --max-chord-error %g mm",
-                    s.segment + 1, s.run.metrics.chord_error_max_mm, *o.max_chord);
+      std::snprintf(line, sizeof line, "segment %zu: chord error %g mm exceeds --max-chord-error %g mm", s.segment + 1,
+                    s.run.metrics.chord_error_max_mm, *o.max_chord);
       failures.push_back(line);
     }
     if (o.max_contour && s.contour_max_mm > *o.max_contour) {

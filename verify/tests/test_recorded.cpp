@@ -38,9 +38,7 @@ struct OwnRunAsStream {
     samples.push_back(sample(ref.point(ref.u_begin())));
     for (const auto& p : periods) samples.push_back(sample(p.position.x, p.position.y, p.position.z));
   }
-  nurbs_verify::VerifiedRun internal() const {
-    return nurbs_verify::verify_periods(loaded, ref, cfg, periods, 2);
-  }
+  nurbs_verify::VerifiedRun internal() const { return nurbs_verify::verify_periods(loaded, ref, cfg, periods, 2); }
   nurbs_io::PositionStream stream() const {
     nurbs_io::PositionStream s;
     s.path = "own-run.csv";
@@ -115,8 +113,8 @@ TEST(Recorded, ACirclesSamplesDisplacedRadiallyReportTheirDisplacementAsContourE
   const double r = 10, d = 3e-3;
   std::vector<nurbs_io::StreamSample> samples;
   for (int i = 0; i <= 400; ++i) {
-    const double a = std::atan2(start.y.convert_to<double>() - cy, start.x.convert_to<double>() - cx) +
-                     2 * M_PI * i / 400.0 * 0.999;
+    const double a =
+        std::atan2(start.y.convert_to<double>() - cy, start.x.convert_to<double>() - cx) + 2 * M_PI * i / 400.0 * 0.999;
     samples.push_back(sample(cx + (r + d) * std::cos(a), cy + (r + d) * std::sin(a), 0));
   }
   const auto m = nurbs_verify::measure_recorded(ref, samples, 2);

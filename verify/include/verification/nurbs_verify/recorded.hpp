@@ -42,8 +42,8 @@ inline constexpr double kFootEndSlack = 1e-12;
 inline constexpr double kBackwardsToleranceMm = 1e-9;
 
 struct RecordedSettings {
-  std::optional<double> feed_mm_s;     ///< --feed: else each segment's F word
-  std::optional<double> chord_tol_mm;  ///< counts steps over it
+  std::optional<double> feed_mm_s;                 ///< --feed: else each segment's F word
+  std::optional<double> chord_tol_mm;              ///< counts steps over it
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0;  ///< both given: the time bounds
   /// Arc of each segment's ends the stream may leave uncovered, mm (--coverage-tol): a
   /// controller that blends moves (LinuxCNC's G64) leaves the curve before its end. Default
@@ -53,9 +53,9 @@ struct RecordedSettings {
 
 /// One NURBS segment of the program and the samples that ran it.
 struct RecordedSegment {
-  std::size_t segment = 0;          ///< in the toolpath, from 0
-  std::size_t first = 0, last = 0;  ///< the samples, inclusive
-  const char* matched_by = "";      ///< "line" (the stream's line column) or "curve"
+  std::size_t segment = 0;                 ///< in the toolpath, from 0
+  std::size_t first = 0, last = 0;         ///< the samples, inclusive
+  const char* matched_by = "";             ///< "line" (the stream's line column) or "curve"
   std::vector<double> u_foot, contour_mm;  ///< per sample first..last
   /// Its steps as a run: periods from foot to foot, ending at the sample; measures with the
   /// arc, the chord error against the samples' segment and the sample's contour error as its
