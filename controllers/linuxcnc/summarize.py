@@ -67,7 +67,8 @@ def main():
         sys.exit(2)
     out = pathlib.Path(sys.argv[1])
     print("| program | feed (mm/s) | interpolator | max contour (um) | RMS contour (um) | max chord (um) | "
-          "RMS chord (um) | steps over 1 um | time (s) | max feed fluct. | RMS feed fluct. | max tang. accel (mm/s^2) |")
+          "RMS chord (um) | steps over 1 um | time (s) | max feed fluct. | RMS feed fluct. | "
+          "max tang. accel (mm/s^2) |")
     print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     notes = []
     for name, feed, who, t, rec in rows(out):
