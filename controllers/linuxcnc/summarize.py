@@ -8,7 +8,8 @@ Every figure is nurbs-verify's, over the NURBS segments of the program (the move
 are not machining of the curve): contour error (a sample's distance from the curve; for the
 suite's variants the commanded point's, rounding only), chord error (the curve's largest distance
 from the segment between two successive samples), steps over 1 um, machining time (periods in the
-segments x T), feed fluctuation |arc / (V T) - 1| and tangential acceleration from the arcs.
+segments x T) and, for LinuxCNC, the time-optimal bound on the same curves under its 2,000 mm/s^2
+(nurbs-verify --accel), feed fluctuation |arc / (V T) - 1| and tangential acceleration from the arcs.
 """
 
 import json
@@ -35,6 +36,7 @@ def totals(runs):
         "chord_rms_um": math.sqrt(sum(r["chord_error_rms_mm"] ** 2 * r["steps"] for r in runs) / steps) * 1e3,
         "over": sum(r["steps_over_tol"] or 0 for r in runs),
         "time_s": sum(r["duration_s"] for r in runs),
+        "bound_s": sum(r["time_bound_s"] for r in runs) if all("time_bound_s" in r for r in runs) else None,
         "fluct_max": max(r["feed_fluctuation_max"] for r in runs),
         "fluct_rms": math.sqrt(sum(r["feed_fluctuation_rms"] ** 2 * r["steps"] for r in runs) / steps),
         "accel_max": max(r["accel_max_mm_s2"] for r in runs),
@@ -67,14 +69,15 @@ def main():
         sys.exit(2)
     out = pathlib.Path(sys.argv[1])
     print("| program | feed (mm/s) | interpolator | max contour (um) | RMS contour (um) | max chord (um) | "
-          "RMS chord (um) | steps over 1 um | time (s) | max feed fluct. | RMS feed fluct. | "
+          "RMS chord (um) | steps over 1 um | time (s) | time bound (s) | max feed fluct. | RMS feed fluct. | "
           "max tang. accel (mm/s^2) |")
-    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     notes = []
     for name, feed, who, t, rec in rows(out):
         print(f"| {name} | {feed:g} | {who} | {number(t['contour_max_um'], '.4g')} | "
               f"{number(t['contour_rms_um'], '.4g')} | {t['chord_max_um']:.4g} | {t['chord_rms_um']:.4g} | "
-              f"{t['over']} | {t['time_s']:.3f} | {t['fluct_max']:.3g} | {t['fluct_rms']:.3g} | "
+              f"{t['over']} | {t['time_s']:.3f} | {number(t['bound_s'], '.3f')} | {t['fluct_max']:.3g} | "
+              f"{t['fluct_rms']:.3g} | "
               f"{t['accel_max']:.4g} |")
         if rec:
             notes.append(f"{name}: {rec['samples']} samples, {rec['segments_matched']} of "

@@ -173,7 +173,7 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
 }
 
 bool has_time_bounds(const RunConfig& c) {
-  if (c.recorded) return c.max_accel_mm_s2 > 0 && c.max_jerk_mm_s3 > 0;
+  if (c.recorded) return c.max_accel_mm_s2 > 0;
   return c.variant == nurbs::Variant::kLookahead && !c.batched;
 }
 
@@ -185,6 +185,7 @@ void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMe
   const double spacing = std::max(kTimeBoundSpacingMm, m.arc_length_mm / kTimeBoundMaxSamples);
   const auto samples = nurbs::sample_feed_limit(curve.curve, limits, spacing);
   m.time_bound_s = nurbs::time_optimal_bound(samples, cfg.max_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s);
+  if (!(cfg.max_jerk_mm_s3 > 0)) return;  // a recorded stream measured under A_max alone
   JerkBoundInput bound{
       {}, {}, cfg.feed_mm_s, cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3, cfg.start_feed_mm_s, cfg.end_feed_mm_s};
   for (const auto& x : samples) bound.s.push_back(x.s), bound.limit.push_back(x.limit);

@@ -51,8 +51,8 @@ void add_options(CLI::App& app, RecordedOptions& o) {
   app.add_option("--period", o.period_s, "Servo period T of the stream, s (else from its t column)");
   app.add_option("--feed", o.feed_mm_s, "Commanded feed V, mm/s (else each segment's F word)");
   app.add_option("--chord-tol", o.chord_tol_mm, "Chord tolerance, mm: counts the steps over it");
-  app.add_option("--accel", o.accel, "A_max, mm/s^2: with --jerk, the machining time against the time bounds");
-  app.add_option("--jerk", o.jerk, "J_max, mm/s^3: with --accel, the jerk-limited time bound");
+  app.add_option("--accel", o.accel, "A_max, mm/s^2: the machining time against the time-optimal bound under it");
+  app.add_option("--jerk", o.jerk, "J_max, mm/s^3: with --accel, also the jerk-limited time bound");
   app.add_option("--coverage-tol", o.coverage_tol,
                  "Arc of each segment's start and end the stream may leave uncovered, mm (default 2 periods at the "
                  "feed; a controller that blends moves leaves the curve early)");
@@ -77,7 +77,7 @@ void check(const RecordedOptions& o) {
   require_positive(o.max_chord, "--max-chord-error", "mm");
   require_positive(o.max_contour, "--max-contour-error", "mm");
   require_positive(o.coverage_tol, "--coverage-tol", "mm");
-  if (o.accel.has_value() != o.jerk.has_value()) throw PlanError("--accel and --jerk go together (the time bounds)");
+  if (o.jerk && !o.accel) throw PlanError("--jerk needs --accel (the jerk-limited time bound is under both)");
 }
 
 /// The program as a plan of one file whose matched segments are its runs, so the JSON and the

@@ -104,6 +104,21 @@ TEST(Recorded, ThePaperCurveClosedAsItIsVerifiesWholeToTheInternalRunsErrorsAndF
   EXPECT_LT(seg.contour_max_mm, 1e-12);
 }
 
+TEST(Recorded, UnderAMaximumAccelerationTheTimeIsSetAgainstItsBounds) {
+  const OwnRunAsStream own(test_support::bundled("paper-table1"), 0);
+  const auto with = [&](double jerk) {
+    return nurbs_verify::verify_recorded(own.program(), own.stream(), {100.0, 1e-3, 2000, jerk, std::nullopt}, 2)
+        .segments.at(0)
+        .run.metrics;
+  };
+  const auto a = with(0), aj = with(50000);
+  // From rest to rest under 2,000 mm/s^2: slower than the run, which starts at full feed (0.533 s).
+  EXPECT_GT(a.time_bound_s, a.duration_s);
+  EXPECT_EQ(a.time_bound_jerk_s, 0);  // no J_max, no jerk-limited bound
+  EXPECT_EQ(aj.time_bound_s, a.time_bound_s);
+  EXPECT_GT(aj.time_bound_jerk_s, aj.time_bound_s);  // a jerk limit only adds time
+}
+
 TEST(Recorded, ACirclesSamplesDisplacedRadiallyReportTheirDisplacementAsContourError) {
   const auto circle = test_support::bundled("circle-r10");
   const auto ref = nurbs_verify::make_reference(circle.data);

@@ -145,8 +145,8 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
                            std::vector<CorePeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
 /// Folds steps measured elsewhere into a run's metrics as verify_periods folds the core's:
-/// a recorded stream's (recorded.hpp), whose periods carry foot parameters. With motion
-/// limits in config (max_accel and max_jerk), also the time bounds on the same curve.
+/// a recorded stream's (recorded.hpp), whose periods carry foot parameters. With max_accel in
+/// config, also the time bound on the same curve (and the jerk-limited one with max_jerk).
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
                                 const RunConfig& config, std::vector<CorePeriod> periods,
                                 std::vector<StepMeasure> measures);

@@ -44,7 +44,7 @@ inline constexpr double kBackwardsToleranceMm = 1e-9;
 struct RecordedSettings {
   std::optional<double> feed_mm_s;                 ///< --feed: else each segment's F word
   std::optional<double> chord_tol_mm;              ///< counts steps over it
-  double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0;  ///< both given: the time bounds
+  double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0;  ///< the time bounds: A_max, and J_max for the jerk-limited one
   /// Arc of each segment's ends the stream may leave uncovered, mm (--coverage-tol): a
   /// controller that blends moves (LinuxCNC's G64) leaves the curve before its end. Default
   /// kCoverageGapPeriods x V T.
