@@ -46,13 +46,15 @@ def motion_of(run, tr):
 
 
 def motion_figure(figs, curve, runs):
-    """Feed, acceleration and jerk against time: chord-limited beside lookahead, per feed."""
+    """Feed, acceleration and jerk against time: chord-limited beside lookahead, or beside a
+    recorded stream (a controller's motion), per feed."""
     safe = curve.replace("/", "_")
-    planned = [r for r in runs if r["variant"] == "lookahead" and (trace_of(r) or {}).get("arc") is not None]
+    planned = [r for r in runs if r["variant"] in ("lookahead", "recorded")
+               and (trace_of(r) or {}).get("arc") is not None]
     for la in sorted(planned, key=lambda r: (r["feed_mm_s"], r["period_s"])):
         peers = [r for r in runs if r["variant"] == "chord-limited" and r["feed_mm_s"] == la["feed_mm_s"]
                  and r["period_s"] == la["period_s"] and (trace_of(r) or {}).get("arc") is not None]
-        columns = [(p, "chord-limited") for p in peers[:1]] + [(la, "lookahead")]
+        columns = [(p, "chord-limited") for p in peers[:1]] + [(la, la["variant"])]
         lim = la.get("motion_limits", {})
         fig, axes = plt.subplots(3, len(columns), sharex="col", figsize=(5.0 * len(columns), 6.4), squeeze=False)
         for c, (r, name) in enumerate(columns):
@@ -77,9 +79,10 @@ def motion_figure(figs, curve, runs):
                 ax_j.set_ylabel("jerk (mm/s³)")
         fig.suptitle(f"{curve} at {la['feed_mm_s']:g} mm/s: A_max = {lim.get('accel_mm_s2', 0):g} mm/s², "
                      f"J_max = {lim.get('jerk_mm_s3', 0):g} mm/s³ (dashed; each column on its own scale)", fontsize=9)
-        figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}.png",
-                 f"{curve}: feed, acceleration and jerk against time, chord-limited and lookahead at "
-                 f"{la['feed_mm_s']:g} mm/s")
+        tag = "" if la["variant"] == "lookahead" else "-recorded" + (f"-s{la['segment']}" if la.get("segment") else "")
+        figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}{tag}.png",
+                 f"{curve}: feed, acceleration and jerk against time, "
+                 f"{'chord-limited and ' if peers else ''}{la['variant']} at {la['feed_mm_s']:g} mm/s")
 
 
 def high_curvature_zones(geo, count=6):

@@ -110,6 +110,10 @@ class ReportTest(unittest.TestCase):
         self.assertTrue(os.path.getsize(fig) > 20000)
         self.assertIn("chord error, contour error and feed, recorded (own100-stream.csv)", read(os.path.join(
             self.out, "index.html")))
+        # The motion figure puts it beside the suite's chord-limited on the same curve and feed.
+        self.assertIn("feed, acceleration and jerk against time, recorded at 100 mm/s", read(os.path.join(
+            self.out, "index.html")))
+        self.assertTrue(os.path.getsize(os.path.join(self.out, "motion-paper-table1-100-recorded.png")) > 20000)
         # Its steps are the trace's rows that carry measures: the first sample has none.
         sys.path.insert(0, os.path.dirname(os.path.realpath(REPORT)))
         from nurbs_report.inputs import trace_of
