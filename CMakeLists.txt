@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(nurbs_interp VERSION 0.1.0 LANGUAGES CXX)
+project(nurbs_interp VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,6 +56,7 @@ find_package(CGAL REQUIRED)                  # squared_distance in the reference
 find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json
 find_package(CLI11 REQUIRED)                 # command lines
 find_package(hwy REQUIRED)                   # Google Highway: the batched variant's SIMD
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 naming each plug-in measured
 if(NURBS_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -78,6 +79,7 @@ if(NURBS_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(plugin)
 add_subdirectory(io)
 if(NURBS_FUZZ)
   add_subdirectory(io/fuzz)
@@ -92,6 +94,9 @@ endif()
 include(bundle)  # the self-contained archive for a target machine (cmake/bundle.cmake)
 
 if(NURBS_BUILD_TESTS)
+  # The example plug-ins, built in-tree for the tests (out of tree against the package: ci/test).
+  add_subdirectory(examples/plugin-c)
+  add_subdirectory(examples/plugin-misbehaving)
   add_subdirectory(core/tests)
   add_subdirectory(io/tests)
   add_subdirectory(verify/tests)

@@ -24,12 +24,14 @@ add_library(nurbs_verification STATIC
   src/run_plan.cpp
   src/output_files.cpp
   src/plan_output.cpp
-  src/recorded.cpp)
+  src/recorded.cpp
+  src/plugin.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification
-  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates Threads::Threads
-         nlohmann_json::nlohmann_json)
+  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates nurbs::plugin_abi Threads::Threads
+         nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto ${CMAKE_DL_LIBS})
 target_compile_definitions(nurbs_verification PRIVATE
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
   NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

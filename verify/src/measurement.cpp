@@ -14,6 +14,7 @@
 #include "nurbs/feed_scan.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/plugin.hpp"
 #include "nurbs_verify/run_gates.hpp"
 #include "parallel_for.hpp"
 
@@ -23,6 +24,7 @@ const char* scalar_name(CoreScalar s) { return s == CoreScalar::kFloat ? "float"
 
 const char* run_variant_name(const RunConfig& c) {
   if (c.recorded) return "recorded";
+  if (c.plugin) return c.plugin->name().c_str();
   return c.batched ? "batched" : nurbs::variant_name(c.variant);
 }
 
@@ -174,6 +176,7 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
 
 bool has_time_bounds(const RunConfig& c) {
   if (c.recorded) return c.max_accel_mm_s2 > 0;
+  if (c.plugin) return false;
   return c.variant == nurbs::Variant::kLookahead && !c.batched;
 }
 

@@ -103,6 +103,11 @@ std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& li
   }
   if (is_lookahead(r.config))
     for (auto& failure : motion_failures(r)) out.push_back(std::move(failure));
+  if (r.config.plugin && m.eval_error_max_mm > gates::kPluginPositionTolMm) {
+    std::snprintf(line, sizeof line, "commanded position off C(u) by %g mm (limit %g mm)", m.eval_error_max_mm,
+                  gates::kPluginPositionTolMm);
+    out.push_back(line);
+  }
   if (limits.max_feed_fluctuation && m.feed_fluctuation_max > *limits.max_feed_fluctuation) {
     std::snprintf(line, sizeof line, "feed fluctuation %g exceeds --max-feed-fluctuation %g", m.feed_fluctuation_max,
                   *limits.max_feed_fluctuation);

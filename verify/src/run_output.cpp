@@ -12,6 +12,7 @@
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/plugin.hpp"
 #include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
@@ -56,6 +57,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["curve"] = run.curve_name;
   j["curve_file"] = run.curve_path;
   j["variant"] = run_variant_name(c);
+  if (c.plugin) j["plugin"] = {{"file", c.plugin->path()}, {"name", c.plugin->name()}, {"sha256", c.plugin->sha256()}};
   j["scalar"] = scalar_name(c.scalar);
   j["feed_mm_s"] = c.feed_mm_s;
   j["period_s"] = c.period_s;

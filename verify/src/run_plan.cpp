@@ -13,6 +13,7 @@ std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batche
   const bool has_limits = request.settings.max_accel_mm_s2 > 0 && request.settings.max_jerk_mm_s3 > 0;
   std::vector<nurbs::Variant> variants;
   for (const auto& name : request.variant_names) {
+    if (parse_plugin_variant(name)) continue;  // loaded by make_plan
     if (name == "all") {
       variants.insert(variants.end(), nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
       continue;
@@ -68,6 +69,28 @@ void execute_batched(const RunPlan& plan, unsigned threads, std::vector<PlannedR
   }
 }
 
+/// A plug-in's run, checked period by period as it ran (plugin.hpp), then measured; its fault,
+/// if any, fails the run with the periods up to it measured.
+VerifiedRun run_plugin_verified(const RunPlan& plan, const Plugin& plugin, const RunPlace& place, double feed,
+                                double period, unsigned threads) {
+  const nurbs_io::LoadedCurve& curve = plan.curve(place);
+  RunConfig cfg = plan.settings;
+  cfg.plugin = plan.plugins[0];
+  for (const auto& p : plan.plugins)
+    if (p.get() == &plugin) cfg.plugin = p;
+  cfg.feed_mm_s = feed;
+  cfg.period_s = period;
+  PluginRun run;
+  try {
+    run = run_plugin(plugin, curve, cfg, plan.isolate);
+  } catch (const PluginError& e) {
+    throw PlanError(curve.path + ": " + e.what());
+  }
+  VerifiedRun verified = verify_periods(curve, make_reference(curve.data), cfg, std::move(run.periods), threads);
+  if (run.fault) verified.period_faults.push_back(plugin.name() + ": " + *run.fault);
+  return verified;
+}
+
 /// Length of the control polygon, mm: what a run's estimate of its periods starts from.
 double polygon_length(const nurbs_io::CurveData& d) {
   double l = 0;
@@ -110,7 +133,8 @@ std::size_t RunPlan::curve_count() const {
 }
 
 std::size_t RunPlan::run_count() const {
-  return curve_count() * (variants.size() * scalars.size() + (batched ? 1 : 0)) * feeds_mm_s.size() * periods_s.size();
+  return curve_count() * (variants.size() * scalars.size() + (batched ? 1 : 0) + plugins.size()) * feeds_mm_s.size() *
+         periods_s.size();
 }
 
 RunPlan make_plan(const PlanRequest& request) {
@@ -120,6 +144,15 @@ RunPlan make_plan(const PlanRequest& request) {
   plan.periods_s = request.periods_s;
   plan.scalars = request.scalars;
   plan.settings = request.settings;
+  plan.isolate = request.isolate;
+  for (const auto& name : request.variant_names)
+    if (const auto spec = parse_plugin_variant(name)) {
+      try {
+        plan.plugins.push_back(std::make_shared<const Plugin>(spec->first, spec->second));
+      } catch (const PluginError& e) {
+        throw PlanError(std::string("--variant ") + name + ": " + e.what());
+      }
+    }
   if (plan.batched)
     for (auto scalar : plan.scalars)
       if (scalar != CoreScalar::kDouble) throw PlanError("--variant batched runs in double only (--scalar double)");
@@ -163,6 +196,9 @@ std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const Pla
                 throw PlanError(curve.path + ": --variant " + nurbs::variant_name(variant) + ": " + e.what());
               }
             }
+      for (const auto& plugin : plan.plugins)
+        for (double feed : plan.feeds_mm_s)
+          for (double period : plan.periods_s) out.push_back({place, run_plugin_verified(plan, *plugin, place, feed, period, threads)});
     }
   if (plan.batched) execute_batched(plan, threads, out);
   return out;

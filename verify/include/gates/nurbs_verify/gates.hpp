@@ -15,6 +15,16 @@ namespace nurbs_verify::gates {
 /// a runaway step by orders (an interior weight of 1e4: 80 V T in one period).
 inline constexpr double kMaxStepArcFactor = 3;
 
+// --- nurbs-verify: a plug-in's run (plugin.hpp), never trusted ---------------------------
+
+/// Periods a plug-in's run may take: this x the estimate L / (V T) (L the control polygon's
+/// length, >= the curve's) + kPluginPeriodCapMargin; beyond, it "never finishes" (exit 1).
+inline constexpr double kPluginPeriodCapFactor = 4;
+inline constexpr std::size_t kPluginPeriodCapMargin = 1000;
+/// A plug-in's commanded position within this of the reference's C(u_end), mm: far above a
+/// double evaluation's rounding (1e-13 on the bundled curves), far below any machine's resolution.
+inline constexpr double kPluginPositionTolMm = 1e-6;
+
 // --- nurbs-verify: a lookahead run against the limits it was planned under -------------
 
 /// Measured tangential acceleration <= this x A_max (dimensionless): the finite difference

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@
 #include "nurbs_verify/reference_curve.hpp"
 
 namespace nurbs_verify {
+
+class Plugin;  // plugin.hpp
 
 /// Scalar type the core runs in.
 enum class CoreScalar { kDouble, kFloat };
@@ -32,6 +35,8 @@ struct RunConfig {
   /// The periods are a recorded stream's steps (recorded.hpp), not a core variant's; the name
   /// printed is "recorded" and variant is unused.
   bool recorded = false;
+  /// The periods are a plug-in's (plugin.hpp); its own name is printed and variant is unused.
+  std::shared_ptr<const Plugin> plugin;
   /// The look-ahead variant's motion bounds (0: not given); see nurbs::InterpolationSettings.
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0, normal_accel_mm_s2 = 0;
   double start_feed_mm_s = 0, end_feed_mm_s = 0;

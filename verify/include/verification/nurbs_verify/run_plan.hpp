@@ -12,6 +12,7 @@
 
 #include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/plugin.hpp"
 
 namespace nurbs_verify {
 
@@ -30,6 +31,7 @@ struct PlanRequest {
   std::vector<CoreScalar> scalars;
   /// chord tolerance and lookahead's motion limits; variant, feed, period, scalar unset.
   RunConfig settings;
+  bool isolate = false;  ///< --isolate: plug-ins run in a child process each
 };
 
 /// One toolpath file as read: its segments in file order.
@@ -47,13 +49,15 @@ struct RunPlan {
   std::vector<PlannedFile> files;
   std::vector<nurbs::Variant> variants;  ///< scalar variants, in the order asked
   bool batched = false;                  ///< also every segment x feed x period as a batched lane
+  std::vector<std::shared_ptr<const Plugin>> plugins;  ///< --variant plugin:PATH[:NAME], loaded
+  bool isolate = false;
   std::vector<double> feeds_mm_s, periods_s;
   std::vector<CoreScalar> scalars;
   RunConfig settings;
 
   /// Segments over every file.
   std::size_t curve_count() const;
-  /// Runs the plan makes: segments x (variants x scalars + batched) x feeds x periods.
+  /// Runs the plan makes: segments x (variants x scalars + batched + plug-ins) x feeds x periods.
   std::size_t run_count() const;
   const nurbs_io::LoadedCurve& curve(const RunPlace& place) const { return files[place.file].segments[place.segment]; }
 };

@@ -1,0 +1,10 @@
+# A plug-in that misbehaves on purpose, one way per name: the suite's tests load it to show each
+# misbehaviour caught (verify/tests/test_cli.cpp, Cli.APluginThatMisbehaves*).
+cmake_minimum_required(VERSION 3.22)
+project(nurbs_plugin_misbehaving LANGUAGES C)
+if(NOT TARGET nurbs::plugin_abi)
+  find_package(nurbs_interp CONFIG REQUIRED)
+endif()
+add_library(misbehaving MODULE misbehaving_plugin.c)
+set_target_properties(misbehaving PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
+target_link_libraries(misbehaving PRIVATE nurbs::plugin_abi m)

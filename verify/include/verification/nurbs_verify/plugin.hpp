@@ -1,0 +1,61 @@
+#pragma once
+// An interpolator its user compiled as a plug-in (plugin/include/nurbs_interp/plugin.h), loaded
+// at run time and run like a core variant; never trusted: every period it returns is checked
+// before the reference measures it.
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nurbs_interp/plugin.h"
+#include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/measurement.hpp"
+
+namespace nurbs_verify {
+
+/// A plug-in that cannot be used at all (exit 2): a file that is no shared library, a missing
+/// symbol, another ABI version, no interpolator of the name asked, create() refusing.
+class PluginError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class Plugin {
+ public:
+  /// Loads `path` and the interpolator `name` of it (its default when empty). Throws PluginError.
+  Plugin(const std::string& path, const std::string& name);
+  ~Plugin();
+  Plugin(const Plugin&) = delete;
+  Plugin& operator=(const Plugin&) = delete;
+
+  const nurbs_plugin_api& api() const { return *api_; }
+  const std::string& path() const { return path_; }
+  const std::string& name() const { return name_; }      ///< the interpolator's own name
+  const std::string& sha256() const { return sha256_; }  ///< of the file, hex
+
+ private:
+  std::string path_, name_, sha256_;
+  void* handle_ = nullptr;
+  const nurbs_plugin_api* api_ = nullptr;
+};
+
+/// "plugin:PATH[:NAME]" split into path and name, or nothing when `variant` is no plug-in.
+std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const std::string& variant);
+
+/// A plug-in's run: its periods up to the end, or up to the first that breaks a rule (the fault,
+/// one line naming the period and the value; the run is then measured up to there and fails).
+struct PluginRun {
+  std::vector<CorePeriod> periods;
+  std::optional<std::string> fault;
+};
+
+/// Runs the plug-in over the curve under config (feed, period, chord tolerance, limits). In
+/// `isolated` mode the plug-in runs in a child process: a crash is a fault naming its signal
+/// and period, and the caller goes on. Throws PluginError when create() refuses.
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config,
+                     bool isolated);
+
+}  // namespace nurbs_verify

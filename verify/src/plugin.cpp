@@ -1,0 +1,266 @@
+#include "nurbs_verify/plugin.hpp"
+
+#include <dlfcn.h>
+#include <openssl/evp.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+
+#include "nurbs_verify/gates.hpp"
+
+namespace nurbs_verify {
+namespace {
+
+/// The file's SHA-256 (OpenSSL's EVP), lower-case hex: what a report names the plug-in by.
+std::string sha256_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw PluginError(path + ": cannot read the plug-in: " + std::strerror(errno));
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) EVP_DigestUpdate(ctx, buf, static_cast<std::size_t>(in.gcount()));
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int size = 0;
+  EVP_DigestFinal_ex(ctx, digest, &size);
+  EVP_MD_CTX_free(ctx);
+  std::string hex;
+  char byte[3];
+  for (unsigned int i = 0; i < size; ++i) std::snprintf(byte, sizeof byte, "%02x", digest[i]), hex += byte;
+  return hex;
+}
+
+std::string format(const char* fmt, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char line[256];
+  std::snprintf(line, sizeof line, fmt, a, b, c, d);
+  return line;
+}
+
+/// The curve and settings as the ABI hands them over (views of `curve`, which outlives the run).
+struct AbiInput {
+  std::vector<double> points;
+  nurbs_plugin_curve curve{};
+  nurbs_plugin_settings settings{};
+  AbiInput(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+    for (const auto& p : c.data.control_points) points.insert(points.end(), {p.x, p.y, p.z});
+    curve = {c.data.degree,       c.data.knots.size(), c.data.knots.data(), c.data.control_points.size(),
+             points.data(),       c.data.weights.data()};
+    settings = {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3};
+  }
+};
+
+/// Most periods a run may take (gates::kPluginPeriodCapFactor x the estimate, within --max-periods).
+std::size_t period_cap(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+  double length = 0;
+  for (std::size_t i = 1; i < c.data.control_points.size(); ++i)
+    length += nurbs::norm(c.data.control_points[i] - c.data.control_points[i - 1]);
+  const double cap = gates::kPluginPeriodCapFactor * length / (cfg.feed_mm_s * cfg.period_s) + gates::kPluginPeriodCapMargin;
+  return cap < static_cast<double>(cfg.max_periods) ? static_cast<std::size_t>(cap) : cfg.max_periods;
+}
+
+/// Runs the plug-in, each period checked: step() succeeding, finite values, u continuing from
+/// the previous period and not going back or beyond the domain, the end within the cap.
+/// `period` receives each good period, `fault` the first broken rule. Throws PluginError when
+/// create() refuses.
+void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg,
+           const std::function<void(const CorePeriod&)>& period, const std::function<void(const std::string&)>& fault) {
+  const AbiInput in(c, cfg);
+  char error[512] = "";
+  nurbs_plugin_instance* self = plugin.api().create(&in.curve, &in.settings, error, sizeof error);
+  if (!self) {
+    error[sizeof error - 1] = '\0';
+    throw PluginError(plugin.path() + ": " + plugin.name() + ": create() refused the run: " +
+                      (error[0] ? error : "(no message)"));
+  }
+  const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
+  const std::size_t cap = period_cap(c, cfg);
+  double u = u_begin;
+  for (std::size_t k = 0;; ++k) {
+    if (k >= cap) {
+      fault("did not finish within " + std::to_string(cap) + " periods (" +
+            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)", gates::kPluginPeriodCapFactor, u,
+                   u_end));
+      break;
+    }
+    nurbs_plugin_period p{};
+    if (const int rc = plugin.api().step(self, &p); rc != 0) {
+      fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc));
+      break;
+    }
+    const std::string at = "period " + std::to_string(k) + ": ";
+    if (!(std::isfinite(p.u_start) && std::isfinite(p.u_end) && std::isfinite(p.position[0]) &&
+          std::isfinite(p.position[1]) && std::isfinite(p.position[2]) && std::isfinite(p.feed_mm_s))) {
+      fault(at + format("non-finite value (u %g -> %g, feed %g mm/s)", p.u_start, p.u_end, p.feed_mm_s) +
+            format(", position %g %g %g mm", p.position[0], p.position[1], p.position[2]));
+      break;
+    }
+    if (p.status == NURBS_PLUGIN_FINISHED) break;
+    if (p.status != NURBS_PLUGIN_FULL && p.status != NURBS_PLUGIN_LAST) {
+      fault(at + "status " + std::to_string(p.status) + " is none of FULL, LAST, FINISHED");
+      break;
+    }
+    if (p.u_start != u || p.u_end < p.u_start) {
+      fault(at + format("u goes from %.17g to %.17g (the previous period ended at %.17g)", p.u_start, p.u_end, u));
+      break;
+    }
+    if (p.u_end > u_end) {
+      fault(at + format("u = %.17g is beyond the curve's end %.17g", p.u_end, u_end));
+      break;
+    }
+    u = p.u_end;
+    period({p.u_start,
+            p.u_end,
+            {p.position[0], p.position[1], p.position[2]},
+            p.feed_mm_s,
+            p.status == NURBS_PLUGIN_LAST ? nurbs::StepStatus::kLast : nurbs::StepStatus::kFull,
+            p.flags});
+    if (p.status == NURBS_PLUGIN_LAST) break;
+  }
+  plugin.api().destroy(self);
+}
+
+// --- isolation: the plug-in in a child process, its periods through a pipe.
+enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E' };
+
+bool write_all(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w <= 0) return false;
+    p += w, n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+bool read_all(int fd, void* data, std::size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n) {
+    const ssize_t r = ::read(fd, p, n);
+    if (r <= 0) return false;
+    p += r, n -= static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+void write_text(int fd, Record kind, const std::string& text) {
+  const auto n = static_cast<std::uint32_t>(text.size());
+  write_all(fd, &kind, 1) && write_all(fd, &n, sizeof n) && write_all(fd, text.data(), n);
+}
+
+[[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+  try {
+    drive(
+        plugin, c, cfg,
+        [&](const CorePeriod& p) {
+          const char kind = kPeriod;
+          if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
+        },
+        [&](const std::string& f) { write_text(fd, kFault, f); });
+  } catch (const PluginError& e) {
+    write_text(fd, kRefused, e.what());
+  }
+  _exit(0);
+}
+
+PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(fds[0]);
+    child(fds[1], plugin, c, cfg);
+  }
+  close(fds[1]);
+  PluginRun run;
+  std::optional<std::string> refused;
+  for (char kind; read_all(fds[0], &kind, 1);) {
+    if (kind == kPeriod) {
+      CorePeriod p;
+      if (!read_all(fds[0], &p, sizeof p)) break;
+      run.periods.push_back(p);
+      continue;
+    }
+    std::uint32_t n = 0;
+    if (!read_all(fds[0], &n, sizeof n) || n > (1u << 16)) break;
+    std::string text(n, '\0');
+    if (!read_all(fds[0], text.data(), n)) break;
+    (kind == kRefused ? refused : run.fault) = text;
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (refused) throw PluginError(*refused);
+  if (WIFSIGNALED(status))
+    run.fault = "crashed with signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
+                ") in period " + std::to_string(run.periods.size()) + " (--isolate)";
+  else if (!run.fault && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
+    run.fault = "its process exited with status " + std::to_string(WEXITSTATUS(status)) + " in period " +
+                std::to_string(run.periods.size()) + " (--isolate)";
+  return run;
+}
+
+}  // namespace
+
+Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
+  sha256_ = sha256_of(path);
+  // A path without '/' would be searched for in the library path: load the file named.
+  const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+  handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle_) throw PluginError(path + ": not a loadable plug-in: " + dlerror());
+  const auto entry = reinterpret_cast<nurbs_plugin_entry_fn>(dlsym(handle_, NURBS_PLUGIN_ENTRY_SYMBOL));
+  if (!entry) {
+    dlclose(handle_);
+    throw PluginError(path + ": no symbol " NURBS_PLUGIN_ENTRY_SYMBOL " (a plug-in exports it; see nurbs_interp/plugin.h)");
+  }
+  api_ = entry(name.empty() ? nullptr : name.c_str());
+  std::string why;
+  if (!api_)
+    why = name.empty() ? "it returned no interpolator" : "it has no interpolator named '" + name + "'";
+  else if (api_->abi_version != NURBS_PLUGIN_ABI_VERSION)
+    why = "ABI version " + std::to_string(api_->abi_version) + ", this suite's is " +
+          std::to_string(NURBS_PLUGIN_ABI_VERSION) + " (rebuild it against this nurbs_interp/plugin.h)";
+  else if (!api_->name || !api_->create || !api_->step || !api_->reset || !api_->destroy)
+    why = "its table lacks " + std::string(!api_->name ? "name" : !api_->create ? "create" : !api_->step ? "step"
+                                                                   : !api_->reset ? "reset" : "destroy");
+  if (!why.empty()) {
+    dlclose(handle_);
+    throw PluginError(path + ": " + why);
+  }
+  name_ = api_->name;
+}
+
+Plugin::~Plugin() {
+  if (handle_) dlclose(handle_);
+}
+
+std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const std::string& variant) {
+  constexpr const char* kPrefix = "plugin:";
+  if (variant.rfind(kPrefix, 0) != 0) return std::nullopt;
+  const std::string rest = variant.substr(std::strlen(kPrefix));
+  // PATH:NAME, where PATH ends in .so (a name never holds '/').
+  const std::size_t colon = rest.rfind(':');
+  if (colon != std::string::npos && rest.find('/', colon) == std::string::npos && colon >= 3 &&
+      rest.compare(colon - 3, 3, ".so") == 0)
+    return std::pair{rest.substr(0, colon), rest.substr(colon + 1)};
+  return std::pair{rest, std::string()};
+}
+
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config,
+                     bool isolated) {
+  if (isolated) return run_isolated(plugin, curve, config);
+  PluginRun run;
+  drive(
+      plugin, curve, config, [&](const CorePeriod& p) { run.periods.push_back(p); },
+      [&](const std::string& f) { run.fault = f; });
+  return run;
+}
+
+}  // namespace nurbs_verify
