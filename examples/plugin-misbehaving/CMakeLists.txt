@@ -8,3 +8,6 @@ endif()
 add_library(misbehaving MODULE misbehaving_plugin.c)
 set_target_properties(misbehaving PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 target_link_libraries(misbehaving PRIVATE nurbs::plugin_abi m)
+# A shared library without the entry symbol.
+add_library(no_entry MODULE no_entry.c)
+set_target_properties(no_entry PROPERTIES PREFIX "lib")

@@ -49,8 +49,8 @@ struct AbiInput {
   nurbs_plugin_settings settings{};
   AbiInput(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
     for (const auto& p : c.data.control_points) points.insert(points.end(), {p.x, p.y, p.z});
-    curve = {c.data.degree,       c.data.knots.size(), c.data.knots.data(), c.data.control_points.size(),
-             points.data(),       c.data.weights.data()};
+    curve = {c.data.degree, c.data.knots.size(),  c.data.knots.data(), c.data.control_points.size(),
+             points.data(), c.data.weights.data()};
     settings = {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3};
   }
 };
@@ -60,7 +60,8 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
   double length = 0;
   for (std::size_t i = 1; i < c.data.control_points.size(); ++i)
     length += nurbs::norm(c.data.control_points[i] - c.data.control_points[i - 1]);
-  const double cap = gates::kPluginPeriodCapFactor * length / (cfg.feed_mm_s * cfg.period_s) + gates::kPluginPeriodCapMargin;
+  const double cap =
+      gates::kPluginPeriodCapFactor * length / (cfg.feed_mm_s * cfg.period_s) + gates::kPluginPeriodCapMargin;
   return cap < static_cast<double>(cfg.max_periods) ? static_cast<std::size_t>(cap) : cfg.max_periods;
 }
 
@@ -75,8 +76,8 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig
   nurbs_plugin_instance* self = plugin.api().create(&in.curve, &in.settings, error, sizeof error);
   if (!self) {
     error[sizeof error - 1] = '\0';
-    throw PluginError(plugin.path() + ": " + plugin.name() + ": create() refused the run: " +
-                      (error[0] ? error : "(no message)"));
+    throw PluginError(plugin.path() + ": " + plugin.name() +
+                      ": create() refused the run: " + (error[0] ? error : "(no message)"));
   }
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
@@ -84,8 +85,8 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig
   for (std::size_t k = 0;; ++k) {
     if (k >= cap) {
       fault("did not finish within " + std::to_string(cap) + " periods (" +
-            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)", gates::kPluginPeriodCapFactor, u,
-                   u_end));
+            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)", gates::kPluginPeriodCapFactor,
+                   u, u_end));
       break;
     }
     nurbs_plugin_period p{};
@@ -218,7 +219,8 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
   const auto entry = reinterpret_cast<nurbs_plugin_entry_fn>(dlsym(handle_, NURBS_PLUGIN_ENTRY_SYMBOL));
   if (!entry) {
     dlclose(handle_);
-    throw PluginError(path + ": no symbol " NURBS_PLUGIN_ENTRY_SYMBOL " (a plug-in exports it; see nurbs_interp/plugin.h)");
+    throw PluginError(path + ": no symbol " NURBS_PLUGIN_ENTRY_SYMBOL
+                             " (a plug-in exports it; see nurbs_interp/plugin.h)");
   }
   api_ = entry(name.empty() ? nullptr : name.c_str());
   std::string why;
@@ -228,8 +230,11 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
     why = "ABI version " + std::to_string(api_->abi_version) + ", this suite's is " +
           std::to_string(NURBS_PLUGIN_ABI_VERSION) + " (rebuild it against this nurbs_interp/plugin.h)";
   else if (!api_->name || !api_->create || !api_->step || !api_->reset || !api_->destroy)
-    why = "its table lacks " + std::string(!api_->name ? "name" : !api_->create ? "create" : !api_->step ? "step"
-                                                                   : !api_->reset ? "reset" : "destroy");
+    why = "its table lacks " + std::string(!api_->name     ? "name"
+                                           : !api_->create ? "create"
+                                           : !api_->step   ? "step"
+                                           : !api_->reset  ? "reset"
+                                                           : "destroy");
   if (!why.empty()) {
     dlclose(handle_);
     throw PluginError(path + ": " + why);
@@ -253,8 +258,7 @@ std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const st
   return std::pair{rest, std::string()};
 }
 
-PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config,
-                     bool isolated) {
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config, bool isolated) {
   if (isolated) return run_isolated(plugin, curve, config);
   PluginRun run;
   drive(

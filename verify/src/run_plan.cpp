@@ -198,7 +198,8 @@ std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const Pla
             }
       for (const auto& plugin : plan.plugins)
         for (double feed : plan.feeds_mm_s)
-          for (double period : plan.periods_s) out.push_back({place, run_plugin_verified(plan, *plugin, place, feed, period, threads)});
+          for (double period : plan.periods_s)
+            out.push_back({place, run_plugin_verified(plan, *plugin, place, feed, period, threads)});
     }
   if (plan.batched) execute_batched(plan, threads, out);
   return out;

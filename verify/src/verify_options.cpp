@@ -82,7 +82,8 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--variant", r.variant_names,
                  "Interpolator(s): " + nurbs::variant_names() +
                      " (lookahead is jerk-limited and needs --accel and --jerk), batched (SIMD lanes, one per curve x "
-                     "feed x period), or all (every scalar variant but lookahead)")
+                     "feed x period), all (every scalar variant but lookahead), or plugin:PATH.so[:NAME] (an "
+                     "interpolator compiled against nurbs_interp/plugin.h)")
       ->required()
       ->delimiter(',');
   app.add_option("--feed", r.feeds_mm_s, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',')->check(kNumberText);
@@ -132,6 +133,9 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads; at most 1024)")
       ->check(CLI::Range(0u, 1024u));
   app.add_flag("--quiet", o.quiet, "No table on stdout");
+  app.add_flag("--isolate", o.request.isolate,
+               "Run each plug-in (--variant plugin:...) in a child process: a crash is reported with its signal and "
+               "period, and the next run goes on");
 }
 
 /// Checks the values and fills the request's settings and the gates.

@@ -22,6 +22,7 @@ add_executable(cli_tests test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   NURBS_VERIFY_BIN="$<TARGET_FILE:nurbs-verify>" NURBS_STRESS_BIN="$<TARGET_FILE:nurbs-stress>"
-  NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>")
-add_dependencies(cli_tests nurbs-verify nurbs-stress c_taylor2 misbehaving)
+  NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
+  NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>")
+add_dependencies(cli_tests nurbs-verify nurbs-stress c_taylor2 misbehaving no_entry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

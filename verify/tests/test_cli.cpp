@@ -513,3 +513,62 @@ TEST(Cli, BadRecordedStreamsAreOneLineNamingTheFileRowAndValue) {
   expect_bad_input(kPaper + "--recorded " + two + " --period 0.001 --feed 100 --json " + two, "two.csv");
   EXPECT_EQ(read_file(two), "x,y\n10,0\n10.1,0\n");  // the input is not overwritten
 }
+
+TEST(Cli, ACPluginAgreesWithTheBuiltInTaylor2AndIsNamedByItsDigest) {
+  const std::string json = ::testing::TempDir() + "plugin.json";
+  const Result r =
+      run(kPaper + "--variant taylor2,plugin:" NURBS_C_PLUGIN " --feed 30,100 --period 0.001 --quiet --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto runs = nlohmann::json::parse(read_file(json))["runs"];
+  ASSERT_EQ(runs.size(), 4u);
+  for (const auto& mine : runs) {
+    if (mine["variant"] != "c-taylor2") continue;
+    EXPECT_EQ(mine["plugin"]["name"], "c-taylor2");
+    EXPECT_EQ(mine["plugin"]["sha256"].get<std::string>().size(), 64u);
+    EXPECT_EQ(mine["plugin"]["file"], NURBS_C_PLUGIN);
+    const auto& builtin = *std::find_if(runs.begin(), runs.end(), [&](const auto& x) {
+      return x["variant"] == "taylor2" && x["feed_mm_s"] == mine["feed_mm_s"];
+    });
+    EXPECT_EQ(mine["steps"], builtin["steps"]);
+    EXPECT_NEAR(mine["chord_error_max_mm"].get<double>(), builtin["chord_error_max_mm"].get<double>(), 1e-12);
+    EXPECT_LT(mine["eval_error_max_mm"].get<double>(), 1e-12);
+  }
+}
+
+TEST(Cli, APluginThatCannotBeUsedIsRefusedSayingWhy) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --variant plugin:";
+  expect_bad_input(paper + "/nonexistent/x.so", "cannot read the plug-in");
+  expect_bad_input(paper + NURBS_NO_ENTRY_PLUGIN, "no symbol nurbs_plugin_entry");
+  expect_bad_input(paper + NURBS_BAD_PLUGIN ":old-abi", "ABI version 0, this suite's is 1");
+  expect_bad_input(paper + NURBS_BAD_PLUGIN ":nonesuch", "no interpolator named 'nonesuch'");
+  expect_bad_input(paper + NURBS_BAD_PLUGIN ":refuses", "create() refused the run: this interpolator refuses");
+}
+
+TEST(Cli, APluginThatMisbehavesFailsNamingThePeriod) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet --variant plugin:" NURBS_BAD_PLUGIN ":";
+  for (const auto& [name, message] :
+       std::vector<std::pair<std::string, std::string>>{{"backwards", "period 50: u goes from"},
+                                                        {"nan", "period 50: non-finite value"},
+                                                        {"never-ends", "did not finish within"},
+                                                        {"off-curve", "commanded position off C(u) by"}}) {
+    const Result r = run(paper + name);
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << name << ": " << r.err;
+  }
+}
+
+TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {
+  const std::string json = ::testing::TempDir() + "isolate.json";
+  const Result r = run(kPaper +
+                       "--feed 100 --period 0.001 --quiet --isolate --variant plugin:" NURBS_BAD_PLUGIN
+                       ":crash,plugin:" NURBS_C_PLUGIN " --json " +
+                       json);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // Its signal (SIGSEGV); under the sanitizers their handler reports it and exits instead.
+  EXPECT_NE(r.err.find("in period 50 (--isolate)"), std::string::npos) << r.err;
+  const auto runs = nlohmann::json::parse(read_file(json))["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["steps"], 50);  // measured up to the crash
+  EXPECT_EQ(runs[1]["variant"], "c-taylor2");
+  EXPECT_EQ(runs[1]["steps"], 516);
+}

@@ -55,7 +55,6 @@ struct PluginRun {
 /// Runs the plug-in over the curve under config (feed, period, chord tolerance, limits). In
 /// `isolated` mode the plug-in runs in a child process: a crash is a fault naming its signal
 /// and period, and the caller goes on. Throws PluginError when create() refuses.
-PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config,
-                     bool isolated);
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config, bool isolated);
 
 }  // namespace nurbs_verify
