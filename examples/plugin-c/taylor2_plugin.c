@@ -20,9 +20,9 @@ struct nurbs_plugin_instance {
   nurbs_plugin_curve curve;
   nurbs_plugin_settings settings;
   int drifting;
-  long k;                  /* periods done */
+  long k; /* periods done */
   double u, u_begin, u_end, end_snap;
-  double d[3][3];          /* C, C', C'' at u */
+  double d[3][3]; /* C, C', C'' at u */
   int finished;
 };
 
@@ -33,7 +33,10 @@ static size_t find_span(const nurbs_plugin_curve* c, double u) {
   size_t lo = p, hi = n + 1;
   while (hi - lo > 1) {
     const size_t mid = (lo + hi) / 2;
-    if (u < c->knots[mid]) hi = mid; else lo = mid;
+    if (u < c->knots[mid])
+      hi = mid;
+    else
+      lo = mid;
   }
   return lo;
 }
@@ -185,10 +188,9 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
 
 static void destroy(nurbs_plugin_instance* self) { free(self); }
 
-static const nurbs_plugin_api kTaylor2 = {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_taylor2, step, reset,
-                                          destroy};
-static const nurbs_plugin_api kDrifting = {NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step,
-                                           reset, destroy};
+static const nurbs_plugin_api kTaylor2 = {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_taylor2, step, reset, destroy};
+static const nurbs_plugin_api kDrifting = {
+    NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step, reset, destroy};
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {
   if (!name || strcmp(name, kTaylor2.name) == 0) return &kTaylor2;

@@ -36,11 +36,10 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   return self;
 }
 
-#define MODE(NAME, FN)                                                                                         \
-  static nurbs_plugin_instance* FN(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,      \
-                                   size_t n) {                                                                 \
-    (void)s;                                                                                                   \
-    return create_named(c, NAME, e, n);                                                                        \
+#define MODE(NAME, FN)                                                                                               \
+  static nurbs_plugin_instance* FN(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, size_t n) { \
+    (void)s;                                                                                                         \
+    return create_named(c, NAME, e, n);                                                                              \
   }
 MODE("backwards", create_backwards)
 MODE("nan", create_nan)
@@ -83,7 +82,8 @@ static void reset(nurbs_plugin_instance* self) {
 
 static void destroy(nurbs_plugin_instance* self) { free(self); }
 
-#define API(VAR, VERSION, NAME, CREATE) static const nurbs_plugin_api VAR = {VERSION, NAME, CREATE, step, reset, destroy};
+#define API(VAR, VERSION, NAME, CREATE) \
+  static const nurbs_plugin_api VAR = {VERSION, NAME, CREATE, step, reset, destroy};
 API(kBackwards, NURBS_PLUGIN_ABI_VERSION, "backwards", create_backwards)
 API(kNan, NURBS_PLUGIN_ABI_VERSION, "nan", create_nan)
 API(kCrash, NURBS_PLUGIN_ABI_VERSION, "crash", create_crash)

@@ -29,48 +29,48 @@ extern "C" {
 
 /* The curve, read-only for the plug-in's whole life (the suite keeps it alive until destroy). */
 typedef struct nurbs_plugin_curve {
-  int degree;                  /* p >= 1 */
-  size_t knot_count;           /* n + p + 2 for n + 1 control points; clamped (p + 1 equal at each end) */
-  const double* knots;         /* non-decreasing */
-  size_t point_count;          /* n + 1 */
-  const double* points;        /* point_count x 3: x, y, z of each control point, mm */
-  const double* weights;       /* point_count, each > 0 */
+  int degree;            /* p >= 1 */
+  size_t knot_count;     /* n + p + 2 for n + 1 control points; clamped (p + 1 equal at each end) */
+  const double* knots;   /* non-decreasing */
+  size_t point_count;    /* n + 1 */
+  const double* points;  /* point_count x 3: x, y, z of each control point, mm */
+  const double* weights; /* point_count, each > 0 */
 } nurbs_plugin_curve;
 
 /* The run's settings; a limit of 0 is "not given". */
 typedef struct nurbs_plugin_settings {
-  double feed_mm_s;            /* commanded feed V_c, > 0 */
-  double period_s;             /* interpolation period T, > 0 */
-  double chord_tol_mm;         /* chord tolerance e_max, or 0 */
-  double max_accel_mm_s2;      /* tangential acceleration limit, or 0 */
-  double max_jerk_mm_s3;       /* tangential jerk limit, or 0 */
+  double feed_mm_s;       /* commanded feed V_c, > 0 */
+  double period_s;        /* interpolation period T, > 0 */
+  double chord_tol_mm;    /* chord tolerance e_max, or 0 */
+  double max_accel_mm_s2; /* tangential acceleration limit, or 0 */
+  double max_jerk_mm_s3;  /* tangential jerk limit, or 0 */
 } nurbs_plugin_settings;
 
 /* What a period is, as the suite's own variants say it. */
 typedef enum nurbs_plugin_status {
-  NURBS_PLUGIN_FULL = 0,       /* an ordinary period */
-  NURBS_PLUGIN_LAST = 1,       /* the period that lands on the curve's end (often partial) */
-  NURBS_PLUGIN_FINISHED = 2    /* called after the end: no motion */
+  NURBS_PLUGIN_FULL = 0,    /* an ordinary period */
+  NURBS_PLUGIN_LAST = 1,    /* the period that lands on the curve's end (often partial) */
+  NURBS_PLUGIN_FINISHED = 2 /* called after the end: no motion */
 } nurbs_plugin_status;
 
 /* One period, filled by step(). */
 typedef struct nurbs_plugin_period {
-  double u_start, u_end;       /* the parameter before and after the period */
-  double position[3];          /* the commanded position C(u_end), mm */
-  double feed_mm_s;            /* the feed V_k the period was planned with */
-  int32_t status;              /* a nurbs_plugin_status */
-  uint32_t flags;              /* the plug-in's own safeguard bits, reported as a count; 0 if none */
+  double u_start, u_end; /* the parameter before and after the period */
+  double position[3];    /* the commanded position C(u_end), mm */
+  double feed_mm_s;      /* the feed V_k the period was planned with */
+  int32_t status;        /* a nurbs_plugin_status */
+  uint32_t flags;        /* the plug-in's own safeguard bits, reported as a count; 0 if none */
 } nurbs_plugin_period;
 
 typedef struct nurbs_plugin_instance nurbs_plugin_instance; /* the plug-in's own state */
 
 typedef struct nurbs_plugin_api {
-  int abi_version;             /* NURBS_PLUGIN_ABI_VERSION */
-  const char* name;            /* the interpolator's name, as outputs show it */
+  int abi_version;  /* NURBS_PLUGIN_ABI_VERSION */
+  const char* name; /* the interpolator's name, as outputs show it */
   /* A new interpolator at the start of the curve, or NULL with a one-line reason written into
    * error (at most error_size bytes, NUL-terminated). */
-  nurbs_plugin_instance* (*create)(const nurbs_plugin_curve* curve, const nurbs_plugin_settings* settings,
-                                   char* error, size_t error_size);
+  nurbs_plugin_instance* (*create)(const nurbs_plugin_curve* curve, const nurbs_plugin_settings* settings, char* error,
+                                   size_t error_size);
   /* The next period; returns 0, or nonzero for a failure the plug-in detects itself. */
   int (*step)(nurbs_plugin_instance* self, nurbs_plugin_period* out);
   /* Back to the start of the curve, with the same settings. */

@@ -47,8 +47,8 @@ struct RunPlace {
 
 struct RunPlan {
   std::vector<PlannedFile> files;
-  std::vector<nurbs::Variant> variants;  ///< scalar variants, in the order asked
-  bool batched = false;                  ///< also every segment x feed x period as a batched lane
+  std::vector<nurbs::Variant> variants;                ///< scalar variants, in the order asked
+  bool batched = false;                                ///< also every segment x feed x period as a batched lane
   std::vector<std::shared_ptr<const Plugin>> plugins;  ///< --variant plugin:PATH[:NAME], loaded
   bool isolate = false;
   std::vector<double> feeds_mm_s, periods_s;
