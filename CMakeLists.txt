@@ -8,8 +8,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every tool lands in <build>/bin (build/release/bin/nurbs-verify, ...).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR and the rest: the targets' install interfaces
 
-option(NURBS_BUILD_TESTS "Build the GoogleTest suites" ON)
+# Tests and tools default on only when this is the top-level project: a project that embeds
+# the core (add_subdirectory, FetchContent) gets nurbs::core without their dependencies.
+option(NURBS_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(NURBS_BUILD_TOOLS "Build nurbs-verify, nurbs-stress, nurbs-bench, nurbs-report (CGAL, Boost, CLI11, ...)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(NURBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NURBS_FUZZ "Build only the readers' libFuzzer harnesses (clang; preset 'fuzz', run by ci/fuzz)" OFF)
 
@@ -49,14 +54,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # Every dependency is REQUIRED: a missing one fails the configure step, naming the package
-# (ci/install-deps installs them all).
+# (ci/install-deps installs them all). nurbs::core itself needs none of them.
 find_package(Threads REQUIRED)
-find_package(Boost 1.74 REQUIRED)            # Multiprecision and Math: header-only
-find_package(CGAL REQUIRED)                  # squared_distance in the reference
-find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json
-find_package(CLI11 REQUIRED)                 # command lines
+find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json (nurbs::io)
 find_package(hwy REQUIRED)                   # Google Highway: the batched variant's SIMD
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 naming each plug-in measured
+if(NURBS_BUILD_TOOLS OR NURBS_BUILD_TESTS)
+  find_package(Boost 1.74 REQUIRED)            # Multiprecision and Math: header-only
+  find_package(CGAL REQUIRED)                  # squared_distance in the reference
+  find_package(CLI11 REQUIRED)                 # command lines
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 naming each plug-in measured
+endif()
 if(NURBS_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -85,13 +92,15 @@ if(NURBS_FUZZ)
   add_subdirectory(io/fuzz)
   return()  # the fuzz build is the readers alone
 endif()
-add_subdirectory(verify)
-add_subdirectory(reports)
-if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
-  add_subdirectory(bench)
+if(NURBS_BUILD_TOOLS OR NURBS_BUILD_TESTS)
+  add_subdirectory(verify)
+  add_subdirectory(reports)
+  if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing
+    add_subdirectory(bench)
+  endif()
+  include(bundle)  # the self-contained archive for a target machine (cmake/bundle.cmake)
 endif()
-
-include(bundle)  # the self-contained archive for a target machine (cmake/bundle.cmake)
+include(install)  # cmake --install: headers, libraries, tools, find_package(nurbs_interp) (cmake/install.cmake)
 
 if(NURBS_BUILD_TESTS)
   # The example plug-ins, built in-tree for the tests (out of tree against the package: ci/test).
