@@ -44,7 +44,7 @@ target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)
 # The seeded stress suite (nurbs-stress): random degenerate curves through every variant.
 add_library(nurbs_stress STATIC stress/stress.cpp)
 target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
-target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io PRIVATE nurbs::gates)
+target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::verification PRIVATE nurbs::gates)
 add_executable(nurbs-stress stress/nurbs_stress_main.cpp)
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counter CLI11::CLI11 Threads::Threads)
 if(NURBS_BUILD_TESTS)

@@ -42,19 +42,6 @@ std::string format(const char* fmt, double a = 0, double b = 0, double c = 0, do
   return line;
 }
 
-/// The curve and settings as the ABI hands them over (views of `curve`, which outlives the run).
-struct AbiInput {
-  std::vector<double> points;
-  nurbs_plugin_curve curve{};
-  nurbs_plugin_settings settings{};
-  AbiInput(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
-    for (const auto& p : c.data.control_points) points.insert(points.end(), {p.x, p.y, p.z});
-    curve = {c.data.degree, c.data.knots.size(),  c.data.knots.data(), c.data.control_points.size(),
-             points.data(), c.data.weights.data()};
-    settings = {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3};
-  }
-};
-
 /// Most periods a run may take (gates::kPluginPeriodCapFactor x the estimate, within --max-periods).
 std::size_t period_cap(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
   double length = 0;
@@ -71,14 +58,9 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
 /// create() refuses.
 void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg,
            const std::function<void(const CorePeriod&)>& period, const std::function<void(const std::string&)>& fault) {
-  const AbiInput in(c, cfg);
-  char error[512] = "";
-  nurbs_plugin_instance* self = plugin.api().create(&in.curve, &in.settings, error, sizeof error);
-  if (!self) {
-    error[sizeof error - 1] = '\0';
-    throw PluginError(plugin.path() + ": " + plugin.name() +
-                      ": create() refused the run: " + (error[0] ? error : "(no message)"));
-  }
+  PluginInstance instance(
+      plugin, c.data,
+      {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3});
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
   double u = u_begin;
@@ -90,7 +72,7 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig
       break;
     }
     nurbs_plugin_period p{};
-    if (const int rc = plugin.api().step(self, &p); rc != 0) {
+    if (const int rc = instance.step(p); rc != 0) {
       fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc));
       break;
     }
@@ -123,7 +105,6 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig
             p.flags});
     if (p.status == NURBS_PLUGIN_LAST) break;
   }
-  plugin.api().destroy(self);
 }
 
 // --- isolation: the plug-in in a child process, its periods through a pipe.
@@ -241,6 +222,22 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
   }
   name_ = api_->name;
 }
+
+PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& c,
+                               const nurbs_plugin_settings& settings)
+    : plugin_(plugin), settings_(settings) {
+  for (const auto& p : c.control_points) points_.insert(points_.end(), {p.x, p.y, p.z});
+  curve_ = {c.degree, c.knots.size(), c.knots.data(), c.control_points.size(), points_.data(), c.weights.data()};
+  char error[512] = "";
+  self_ = plugin.api().create(&curve_, &settings_, error, sizeof error);
+  if (!self_) {
+    error[sizeof error - 1] = '\0';
+    throw PluginError(plugin.path() + ": " + plugin.name() +
+                      ": create() refused the run: " + (error[0] ? error : "(no message)"));
+  }
+}
+
+PluginInstance::~PluginInstance() { plugin_.api().destroy(self_); }
 
 Plugin::~Plugin() {
   if (handle_) dlclose(handle_);

@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "allocation_counter.hpp"
+#include "nurbs_verify/plugin.hpp"
 #include "stress.hpp"
 
 namespace {
@@ -38,6 +39,7 @@ struct StressOptions {
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::string save_dir;
   bool quiet = false;
+  std::vector<std::unique_ptr<nurbs_verify::Plugin>> plugins;  ///< --plugin PATH.so[:NAME], each case through each
 };
 
 /// The variants named (default: every variant, lookahead and batched); false for an unknown name.
@@ -48,6 +50,7 @@ bool variants_of(const std::vector<std::string>& names, StressOptions& o) {
     o.variants.push_back(nurbs::Variant::kLookahead);
   }
   for (const auto& name : names) {
+    if (name == "none") continue;  // --plugin alone: no built-in variant
     if (name == "batched") {
       o.batched = true;
     } else if (auto v = nurbs::parse_variant(name)) {
@@ -85,6 +88,11 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   app.add_option("--first", o.first, "Index of the first case")->check(unsigned_number);
   app.add_option("--case", o.single, "Run only this case, and describe it")->check(unsigned_number);
   app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
+  std::vector<std::string> plugin_names;
+  app.add_option("--plugin", plugin_names,
+                 "Also run each case through this plug-in, PATH.so[:NAME] (nurbs_interp/plugin.h); with --plugin "
+                 "and no --variant, only the plug-ins run")
+      ->delimiter(',');
   app.add_option("--threads", o.threads, "Threads (cases are independent)");
   app.add_option("--save-failures", o.save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
   app.add_flag("--quiet", o.quiet, "Only failures and the summary (no progress lines on stderr)");
@@ -105,7 +113,17 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
       return 2;
     }
   }
+  if (!plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
   if (!variants_of(variant_names, o)) return 2;
+  for (const auto& spec : plugin_names) {
+    const auto parsed = nurbs_verify::parse_plugin_variant("plugin:" + spec);
+    try {
+      o.plugins.push_back(std::make_unique<nurbs_verify::Plugin>(parsed->first, parsed->second));
+    } catch (const nurbs_verify::PluginError& e) {
+      std::fprintf(stderr, "nurbs-stress: --plugin: %s\n", e.what());
+      return 2;
+    }
+  }
   if (o.threads > kMaxThreads) {
     std::fprintf(stderr, "nurbs-stress: --threads: %u is more than %u\n", o.threads, kMaxThreads);
     return 2;
@@ -152,7 +170,10 @@ std::uint64_t run_cases(const StressOptions& o) {
   auto worker = [&] {
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
-      const auto failures = nurbs_stress::check_case(c, o.variants, o.batched, &nurbs_testing::thread_allocations);
+      auto failures = nurbs_stress::check_case(c, o.variants, o.batched, &nurbs_testing::thread_allocations);
+      for (const auto& plugin : o.plugins)
+        for (auto& f : nurbs_stress::check_plugin_case(c, *plugin, &nurbs_testing::thread_allocations))
+          failures.push_back(std::move(f));
       // Progress every tenth of a long run (a 10^7 run is hours).
       if (!o.quiet && o.count >= 1000 && (i - o.first + 1) % (o.count / 10) == 0) {
         std::lock_guard<std::mutex> lock(io);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -9,6 +10,7 @@
 
 #include "nurbs/batched.hpp"
 #include "nurbs_verify/gates.hpp"
+#include "nurbs_verify/plugin.hpp"
 
 namespace nurbs_stress {
 
@@ -423,6 +425,41 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     if (!chord_limited_u) chord_limited_u = chord_limited_track(curve, s);
     check_batched(c, curve, s, *chord_limited_u, allocations, out);
   }
+  return out;
+}
+
+std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
+                                       std::size_t (*allocations)()) {
+  std::vector<Failure> out;
+  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  std::optional<nurbs_verify::PluginInstance> instance;
+  try {
+    instance.emplace(plugin, c.curve, nurbs_plugin_settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0});
+  } catch (const nurbs_verify::PluginError& e) {
+    out.push_back({plugin.name(), e.what()});
+    return out;
+  }
+  std::size_t n = 0;
+  check_run(
+      c, curve, plugin.name(),
+      [&] {
+        nurbs_plugin_period q{};
+        const int rc = instance->step(q);
+        ++n;
+        if (rc != 0)
+          out.push_back({plugin.name(), "step() returned " + std::to_string(rc) + " in period " + std::to_string(n)});
+        nurbs::Period<double> p;
+        p.u_start = q.u_start;
+        p.u_end = rc == 0 ? q.u_end : std::numeric_limits<double>::quiet_NaN();
+        p.position = {q.position[0], q.position[1], q.position[2]};
+        p.feed = q.feed_mm_s;
+        p.status = q.status == NURBS_PLUGIN_LAST       ? nurbs::StepStatus::kLast
+                   : q.status == NURBS_PLUGIN_FINISHED ? nurbs::StepStatus::kFinished
+                                                       : nurbs::StepStatus::kFull;
+        p.flags = q.flags;
+        return p;
+      },
+      allocations, out);
   return out;
 }
 

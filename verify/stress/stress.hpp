@@ -12,6 +12,10 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
 
+namespace nurbs_verify {
+class Plugin;  // nurbs_verify/plugin.hpp
+}
+
 namespace nurbs_stress {
 
 struct StressCase {
@@ -48,6 +52,11 @@ struct Failure {
 /// `allocations` counts heap allocations of the process (nullptr: not checked).
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
                                 std::size_t (*allocations)());
+
+/// The case through a plug-in's interpolator (nurbs-stress --plugin), every period held to the
+/// invariants of the built-ins (allocations: operator new only; create() refusing is a failure).
+std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
+                                       std::size_t (*allocations)());
 
 /// One line describing a case (for failure reports).
 std::string describe(const StressCase& c);

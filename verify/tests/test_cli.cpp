@@ -572,3 +572,19 @@ TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {
   EXPECT_EQ(runs[1]["variant"], "c-taylor2");
   EXPECT_EQ(runs[1]["steps"], 516);
 }
+
+TEST(Cli, StressRunsThePluginThroughEveryInvariant) {
+  // The C plug-in is eq. 10 without the built-ins' safeguards: the random degenerate cases break it
+  // (docs/plugins.md has the 10^4-case figures), and each failure names the plug-in and the period.
+  const Result r = run_tool(NURBS_STRESS_BIN, "--seed 1 --count 50 --threads 1 --plugin " NURBS_C_PLUGIN);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("  c-taylor2: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in period"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("  taylor2: "), std::string::npos) << "only the plug-in runs: " << r.out;
+  const Result refused = run_tool(NURBS_STRESS_BIN, "--seed 1 --count 3 --plugin " NURBS_BAD_PLUGIN ":refuses");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.out.find("create() refused the run"), std::string::npos) << refused.out;
+  const Result missing = run_tool(NURBS_STRESS_BIN, "--count 3 --plugin /nonexistent/p.so");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("cannot read the plug-in"), std::string::npos) << missing.err;
+}

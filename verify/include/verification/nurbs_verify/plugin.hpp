@@ -42,6 +42,26 @@ class Plugin {
   const nurbs_plugin_api* api_ = nullptr;
 };
 
+/// One interpolator of a plug-in over one curve: create() on construction (PluginError with its
+/// message when it refuses), destroy() on destruction; the curve is viewed, not copied, and must
+/// outlive it.
+class PluginInstance {
+ public:
+  PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& curve, const nurbs_plugin_settings& settings);
+  ~PluginInstance();
+  PluginInstance(const PluginInstance&) = delete;
+  PluginInstance& operator=(const PluginInstance&) = delete;
+  /// The plug-in's step(): its return code (0 is success), the period filled.
+  int step(nurbs_plugin_period& out) { return plugin_.api().step(self_, &out); }
+
+ private:
+  const Plugin& plugin_;
+  std::vector<double> points_;  ///< x, y, z of each control point, as the ABI lays them out
+  nurbs_plugin_curve curve_{};
+  nurbs_plugin_settings settings_{};
+  nurbs_plugin_instance* self_ = nullptr;
+};
+
 /// "plugin:PATH[:NAME]" split into path and name, or nothing when `variant` is no plug-in.
 std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const std::string& variant);
 
