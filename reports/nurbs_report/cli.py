@@ -90,6 +90,9 @@ def accuracy_sections(doc, inputs):
     mot = tables.motion_rows(inputs.runs)
     if mot:
         doc.section("Motion (lookahead)", tables.MOTION_HEAD, mot, MOTION_NOTE)
+    plugins = tables.plugin_rows(inputs.runs)
+    if plugins:
+        doc.section("Plug-ins", tables.PLUGIN_HEAD, plugins, "What was measured: each plug-in by its file's SHA-256.")
 
 
 def timing_sections(doc, inputs):

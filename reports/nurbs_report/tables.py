@@ -26,6 +26,19 @@ def accuracy_rows(runs):
     return rows
 
 
+def plugin_rows(runs):
+    """Each plug-in measured, once: its name, file and SHA-256 (nurbs-verify --variant plugin:...)."""
+    seen = {}
+    for r in runs:
+        p = r.get("plugin")
+        if isinstance(p, dict) and p.get("sha256"):
+            seen[(p.get("name"), p["sha256"])] = [str(p.get("name")), str(p.get("file")), p["sha256"]]
+    return [seen[k] for k in sorted(seen)]
+
+
+PLUGIN_HEAD = ["plug-in", "file", "SHA-256"]
+
+
 def contour_max_um(run):
     """A recorded stream's largest distance from the curve; a variant's commanded points' (rounding)."""
     v = run.get("contour_error_max_mm", run.get("eval_error_max_mm"))

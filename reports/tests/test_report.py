@@ -122,6 +122,24 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(len(tr["arc"]), rec["steps"])
         self.assertAlmostEqual(max(tr["contour_um"]), rec["contour_error_max_mm"] * 1e3, places=9)
 
+    def test_a_plugin_run_is_named_by_its_digest(self):
+        doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        doc["runs"][1]["variant"] = "c-taylor2"
+        doc["runs"][1]["plugin"] = {"file": "/opt/p/libc_taylor2.so", "name": "c-taylor2", "sha256": "ab" * 32}
+        for r in doc["runs"]:  # the saved traces and geometry stay where they are
+            for key in ("trace_file", "geometry_file", "curve_file"):
+                if key in r:
+                    r[key] = os.path.join(INPUTS, os.path.basename(r[key]))
+        src = os.path.join(self.out, "plugin.json")
+        with open(src, "w") as f:
+            json.dump(doc, f)
+        r = run("--verify", src, "--out", os.path.join(self.out, "report"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "report", "summary.md"))
+        self.assertIn("## Plug-ins", md)
+        self.assertIn("| c-taylor2 | /opt/p/libc_taylor2.so | " + "ab" * 32 + " |", md)
+        self.assertTrue(any(line.startswith("| paper-table1 | c-taylor2 |") for line in md.splitlines()))
+
     def test_page_renders_in_headless_chromium(self):
         """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
         chromium = shutil.which("chromium")
