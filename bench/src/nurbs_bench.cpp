@@ -34,6 +34,7 @@
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/toolpath.hpp"
+#include "nurbs_verify/plugin.hpp"
 #include "peers.hpp"
 
 namespace {
@@ -65,7 +66,8 @@ std::string default_data_dir() {
 }
 
 std::string g_data_dir = default_data_dir();
-std::vector<std::string> g_curve_files;  // --curve=FILE[,FILE...]: instead of the bundled curves
+std::vector<std::string> g_curve_files;                        // --curve=FILE[,FILE...]: instead of the bundled curves
+std::vector<std::unique_ptr<nurbs_verify::Plugin>> g_plugins;  // --plugin=PATH.so[:NAME], timed beside the built-ins
 
 struct LoadedCurves {
   std::vector<nurbs_io::LoadedCurve> curves;
@@ -140,6 +142,24 @@ bool step_or_restart(Interp& interp) {
   if (p.status == nurbs::StepStatus::kFull) return false;
   interp.reset();
   return true;
+}
+
+/// A plug-in's period (nurbs_interp/plugin.h) on the built-ins' settings, in the same harness;
+/// the allocation counter sees its malloc too. No cold state: its buffers are its own.
+void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, const nurbs_verify::Plugin* plugin,
+                      CacheState cache) {
+  nurbs_verify::PluginInstance interp(*plugin, loaded->data, {kFeed, kPeriod, kChordTolerance, 0, 0});
+  nurbs_plugin_period p{};
+  time_periods(
+      st, cache,
+      [&] {
+        interp.step(p);
+        benchmark::DoNotOptimize(p);
+        if (p.status == NURBS_PLUGIN_FULL) return false;
+        interp.reset();
+        return true;
+      },
+      [] {});
 }
 
 template <class Scalar, class Rule>
@@ -376,6 +396,14 @@ void register_all() {
           [&c, target](benchmark::State& st) { bm_batched(st, &c, target); })
           ->UseManualTime();
     }
+    for (const auto& plugin : g_plugins)
+      for (CacheState cache : {CacheState::kWarm, CacheState::kPolluted}) {
+        auto* b = benchmark::RegisterBenchmark(
+                      ("period/" + plugin->name() + "/double/" + name + "/" + bench::cache_state_name(cache)).c_str(),
+                      bm_plugin_period, &c, plugin.get(), cache)
+                      ->UseManualTime();
+        if (cache == CacheState::kPolluted) b->Iterations(kPollutedIterations);
+      }
     for (const auto& peer : bench::available_peers()) {
       benchmark::RegisterBenchmark(("peer/" + peer.name + "/eval/" + name).c_str(), [&c, peer](benchmark::State& st) {
         auto p = peer.make(c.data);
@@ -404,8 +432,16 @@ int main(int argc, char** argv) {
   // --curve=FILE[,FILE...]: benchmark these curve / G-code / DXF files instead.
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--data-dir=", 0) == 0 || a.rfind("--curve=", 0) == 0) {
-      if (a[2] == 'd') {
+    if (a.rfind("--data-dir=", 0) == 0 || a.rfind("--curve=", 0) == 0 || a.rfind("--plugin=", 0) == 0) {
+      if (a[2] == 'p') {
+        const auto spec = nurbs_verify::parse_plugin_variant("plugin:" + a.substr(9));
+        try {
+          g_plugins.push_back(std::make_unique<nurbs_verify::Plugin>(spec->first, spec->second));
+        } catch (const nurbs_verify::PluginError& e) {
+          std::fprintf(stderr, "nurbs-bench: --plugin: %s\n", e.what());
+          return 2;
+        }
+      } else if (a[2] == 'd') {
         g_data_dir = a.substr(11);
       } else {
         std::string list = a.substr(8);
@@ -454,6 +490,10 @@ int main(int argc, char** argv) {
   std::string missing;
   for (const auto& m : bench::missing_peers()) missing += (missing.empty() ? "" : ", ") + m;
   benchmark::AddCustomContext("nurbs_missing_peers", missing.empty() ? "none" : missing);
+  std::string plugins;
+  for (const auto& p : g_plugins)
+    plugins += (plugins.empty() ? "" : ", ") + p->name() + " " + p->path() + " sha256 " + p->sha256();
+  benchmark::AddCustomContext("nurbs_plugins", plugins.empty() ? "none" : plugins);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

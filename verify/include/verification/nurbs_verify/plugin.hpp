@@ -53,6 +53,8 @@ class PluginInstance {
   PluginInstance& operator=(const PluginInstance&) = delete;
   /// The plug-in's step(): its return code (0 is success), the period filled.
   int step(nurbs_plugin_period& out) { return plugin_.api().step(self_, &out); }
+  /// The plug-in's reset(): back to the curve's start.
+  void reset() { plugin_.api().reset(self_); }
 
  private:
   const Plugin& plugin_;
