@@ -71,23 +71,21 @@ void execute_batched(const RunPlan& plan, unsigned threads, std::vector<PlannedR
 
 /// A plug-in's run, checked period by period as it ran (plugin.hpp), then measured; its fault,
 /// if any, fails the run with the periods up to it measured.
-VerifiedRun run_plugin_verified(const RunPlan& plan, const Plugin& plugin, const RunPlace& place, double feed,
-                                double period, unsigned threads) {
+VerifiedRun run_plugin_verified(const RunPlan& plan, const std::shared_ptr<const Plugin>& plugin, const RunPlace& place,
+                                double feed, double period, unsigned threads) {
   const nurbs_io::LoadedCurve& curve = plan.curve(place);
   RunConfig cfg = plan.settings;
-  cfg.plugin = plan.plugins[0];
-  for (const auto& p : plan.plugins)
-    if (p.get() == &plugin) cfg.plugin = p;
+  cfg.plugin = plugin;
   cfg.feed_mm_s = feed;
   cfg.period_s = period;
   PluginRun run;
   try {
-    run = run_plugin(plugin, curve, cfg, plan.isolate);
+    run = run_plugin(*plugin, curve, cfg, plan.isolate);
   } catch (const PluginError& e) {
     throw PlanError(curve.path + ": " + e.what());
   }
   VerifiedRun verified = verify_periods(curve, make_reference(curve.data), cfg, std::move(run.periods), threads);
-  if (run.fault) verified.period_faults.push_back(plugin.name() + ": " + *run.fault);
+  if (run.fault) verified.period_faults.push_back(plugin->name() + ": " + *run.fault);
   return verified;
 }
 
@@ -199,7 +197,7 @@ std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const Pla
       for (const auto& plugin : plan.plugins)
         for (double feed : plan.feeds_mm_s)
           for (double period : plan.periods_s)
-            out.push_back({place, run_plugin_verified(plan, *plugin, place, feed, period, threads)});
+            out.push_back({place, run_plugin_verified(plan, plugin, place, feed, period, threads)});
     }
   if (plan.batched) execute_batched(plan, threads, out);
   return out;
