@@ -26,6 +26,9 @@ endif()
 # Libraries and package configurations are searched in lib/aarch64-linux-gnu (the library
 # architecture above) before lib/; programs (qemu, objdump) are the host's.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+# pkg-config (FindOpenSSL asks it first) reads the target's .pc files, not the host's: else
+# it hands the x86-64 libcrypto to the arm64 link.
+set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
 
 # install(RUNTIME_DEPENDENCY_SET) (the bundle target, cmake/bundle.cmake) reads the target's
 # ELF files with the target's objdump.
