@@ -1,28 +1,41 @@
 /* A plug-in in plain C: the paper's second-order Taylor update (eq. 10) at the commanded feed,
- * over its own rational de Boor evaluation (Piegl & Tiller A2.2, A2.3 and eq. 4.8). It shares
- * no code with the suite: nurbs-verify measures it like the built-in taylor2, which it follows
- * period for period on ordinary curves (it has none of the built-in's safeguards for degenerate
- * points, so it is a door, not a replacement).
+ * over its own rational de Boor evaluation (Piegl & Tiller A2.2, A2.3 and eq. 4.8), with the
+ * safeguards the built-in taylor2 documents for degenerate points (a stationary span, |C'| = 0,
+ * eq. 10's series past its range, a step below the resolution of u, a chord over 2 V T). It shares
+ * no code with the suite: nurbs-verify and nurbs-stress measure it like the built-in taylor2,
+ * which it follows period for period.
  *
  * Built against the installed package: find_package(nurbs_interp) gives nurbs::plugin_abi.
- * Also exports "taylor2-drifting", a copy whose planned feed creeps upwards by 1 % a period
- * after period 100 (plugin:PATH.so:taylor2-drifting), for the suite's tests. */
+ * Also exports "c-taylor2-bare" (eq. 10 alone, no safeguard: what the stress cases break) and
+ * "taylor2-drifting", whose planned feed creeps upwards by 1 % a period after period 100, for
+ * the suite's tests. */
+#include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "nurbs_interp/plugin.h"
 
-enum { kMaxOrder = 16 }; /* degree <= 15, the suite's kMaxDegree */
+enum { kMaxOrder = 16 };     /* degree <= 15, the suite's kMaxDegree */
+enum { kMaxDerivative = 3 }; /* the third only where the first two vanish */
+enum { kMaxStepHalvings = 128 };
+static const double kTailMerge = 1e-9;           /* leftover merged into the last step, of its du */
+static const double kMaxPeriodChordFactor = 2.0; /* longest chord of a period, in V T */
+static const uint32_t kFlagSafeguard = 1u;       /* a safeguard shaped the period */
+
+enum variant { kSafeguarded, kBare, kDrifting };
 
 struct nurbs_plugin_instance {
   nurbs_plugin_curve curve;
   nurbs_plugin_settings settings;
-  int drifting;
-  long k; /* periods done */
+  enum variant variant;
+  unsigned char* stationary; /* stationary[s]: span s has its p+1 control points equal */
+  long k;                    /* periods done */
   double u, u_begin, u_end, end_snap;
-  double d[3][3]; /* C, C', C'' at u */
+  size_t span;
+  double d[kMaxDerivative + 1][3]; /* C, C', C'' (the third on demand) at u */
   int finished;
 };
 
@@ -41,9 +54,11 @@ static size_t find_span(const nurbs_plugin_curve* c, double u) {
   return lo;
 }
 
-/* Basis functions and their first two derivatives at u in span s (A2.3). */
-static void basis_derivatives(const nurbs_plugin_curve* c, size_t s, double u, double ders[3][kMaxOrder]) {
-  const int p = c->degree;
+/* Basis functions and their derivatives up to order nd at u in span s (A2.3); orders above
+ * the degree are zero. */
+static void basis_derivatives(const nurbs_plugin_curve* c, size_t s, double u, int nd,
+                              double ders[kMaxDerivative + 1][kMaxOrder]) {
+  const int p = c->degree, top = nd < p ? nd : p;
   double ndu[kMaxOrder][kMaxOrder], left[kMaxOrder], right[kMaxOrder], a[2][kMaxOrder];
   ndu[0][0] = 1.0;
   for (int j = 1; j <= p; ++j) {
@@ -59,10 +74,12 @@ static void basis_derivatives(const nurbs_plugin_curve* c, size_t s, double u, d
     ndu[j][j] = saved;
   }
   for (int j = 0; j <= p; ++j) ders[0][j] = ndu[j][p];
+  for (int k = top + 1; k <= nd; ++k)
+    for (int j = 0; j <= p; ++j) ders[k][j] = 0.0;
   for (int r = 0; r <= p; ++r) {
     int s1 = 0, s2 = 1;
     a[0][0] = 1.0;
-    for (int k = 1; k <= 2; ++k) {
+    for (int k = 1; k <= top; ++k) {
       double dk = 0.0;
       const int rk = r - k, pk = p - k;
       if (r >= k) {
@@ -83,117 +100,217 @@ static void basis_derivatives(const nurbs_plugin_curve* c, size_t s, double u, d
       s1 = s2, s2 = t;
     }
   }
-  for (int k = 1, f = p; k <= 2; ++k, f *= p - k + 1)
+  for (int k = 1, f = p; k <= top; ++k, f *= p - k + 1)
     for (int j = 0; j <= p; ++j) ders[k][j] *= f;
 }
 
-/* C, C', C'' of the rational curve at u: homogeneous derivatives, then eq. 4.8. */
-static void evaluate(nurbs_plugin_instance* self, double u) {
+/* C and its derivatives up to order nd (2 or 3) of the rational curve at u in span s:
+ * homogeneous derivatives, then eq. 4.8, C^(k) = (A^(k) - sum_i binom(k, i) w^(i) C^(k-i)) / w. */
+static void evaluate(nurbs_plugin_instance* self, double u, size_t s, int nd) {
+  static const double binom[kMaxDerivative + 1][kMaxDerivative + 1] = {{1}, {1, 1}, {1, 2, 1}, {1, 3, 3, 1}};
   const nurbs_plugin_curve* c = &self->curve;
-  const size_t s = find_span(c, u), p = (size_t)c->degree;
-  double ders[3][kMaxOrder], A[3][3] = {{0}}, w[3] = {0};
-  basis_derivatives(c, s, u, ders);
+  const size_t p = (size_t)c->degree;
+  double ders[kMaxDerivative + 1][kMaxOrder], A[kMaxDerivative + 1][3] = {{0}}, w[kMaxDerivative + 1] = {0};
+  basis_derivatives(c, s, u, nd, ders);
   for (size_t j = 0; j <= p; ++j) {
     const size_t i = s - p + j;
     const double wi = c->weights[i];
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k <= nd; ++k) {
       w[k] += ders[k][j] * wi;
       for (int x = 0; x < 3; ++x) A[k][x] += ders[k][j] * wi * c->points[3 * i + (size_t)x];
     }
   }
-  for (int x = 0; x < 3; ++x) {
-    const double C = A[0][x] / w[0];
-    const double C1 = (A[1][x] - w[1] * C) / w[0];
-    self->d[0][x] = C;
-    self->d[1][x] = C1;
-    self->d[2][x] = (A[2][x] - 2.0 * w[1] * C1 - w[2] * C) / w[0];
-  }
+  for (int k = 0; k <= nd; ++k)
+    for (int x = 0; x < 3; ++x) {
+      double v = A[k][x];
+      for (int i = 1; i <= k; ++i) v -= binom[k][i] * w[i] * self->d[k - i][x];
+      self->d[k][x] = v / w[0];
+    }
 }
 
+static void move_to(nurbs_plugin_instance* self, double u) {
+  self->span = find_span(&self->curve, u);
+  evaluate(self, u, self->span, 2);
+}
+
+static double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
 static void reset(nurbs_plugin_instance* self) {
-  self->u = self->u_begin;
   self->k = 0;
   self->finished = 0;
-  evaluate(self, self->u);
+  self->u = self->u_begin;
+  move_to(self, self->u);
+}
+
+static int is_stationary_span(const nurbs_plugin_curve* c, size_t s) {
+  const double* first = c->points + 3 * (s - (size_t)c->degree);
+  for (size_t i = s - (size_t)c->degree + 1; i <= s; ++i)
+    for (size_t x = 0; x < 3; ++x)
+      if (c->points[3 * i + x] != first[x]) return 0;
+  return 1;
 }
 
 static nurbs_plugin_instance* create(const nurbs_plugin_curve* curve, const nurbs_plugin_settings* settings,
-                                     char* error, size_t error_size, int drifting) {
+                                     char* error, size_t error_size, enum variant variant) {
   if (curve->degree < 1 || curve->degree >= kMaxOrder) {
     snprintf(error, error_size, "degree %d: this plug-in takes 1 to %d", curve->degree, kMaxOrder - 1);
     return NULL;
   }
   nurbs_plugin_instance* self = calloc(1, sizeof *self);
-  if (!self) {
+  unsigned char* stationary = calloc(curve->point_count, 1);
+  if (!self || !stationary) {
+    free(self);
+    free(stationary);
     snprintf(error, error_size, "out of memory");
     return NULL;
   }
   self->curve = *curve;
   self->settings = *settings;
-  self->drifting = drifting;
+  self->variant = variant;
+  self->stationary = stationary;
+  for (size_t s = (size_t)curve->degree; s < curve->point_count; ++s) stationary[s] = is_stationary_span(curve, s);
   self->u_begin = curve->knots[curve->degree];
   self->u_end = curve->knots[curve->point_count];
-  /* Steps landing within this of u_end finish the curve (8 ulps of its scale), or within 1e-9
-   * of the step: the built-in's rule, so both end on the same period. */
+  /* Steps landing within this of u_end finish the curve (8 ulps of its scale), or within
+   * kTailMerge of the step: the built-in's rule, so both end on the same period. */
   const double scale = fmax(fabs(self->u_end), self->u_end - self->u_begin);
-  self->end_snap = 8.0 * 2.220446049250313e-16 * scale;
+  self->end_snap = 8.0 * DBL_EPSILON * scale;
   reset(self);
   return self;
 }
 
-static nurbs_plugin_instance* create_taylor2(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
-                                             size_t n) {
-  return create(c, s, e, n, 0);
+static nurbs_plugin_instance* create_safeguarded(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
+                                                 size_t n) {
+  return create(c, s, e, n, kSafeguarded);
 }
-
+static nurbs_plugin_instance* create_bare(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
+                                          size_t n) {
+  return create(c, s, e, n, kBare);
+}
 static nurbs_plugin_instance* create_drifting(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
                                               size_t n) {
-  return create(c, s, e, n, 1);
+  return create(c, s, e, n, kDrifting);
+}
+
+/* A span over which the curve stands still costs no time: jump over it within this period. */
+static void skip_stationary_spans(nurbs_plugin_instance* self, uint32_t* flags) {
+  const size_t n = self->curve.point_count - 1;
+  while (self->span < n && self->stationary[self->span]) {
+    self->u = self->curve.knots[self->span + 1];
+    move_to(self, self->u);
+    *flags |= kFlagSafeguard;
+  }
+}
+
+/* du through the safeguards for degenerate points, each the built-in's (basic_interpolator.hpp). */
+static double safeguarded(nurbs_plugin_instance* self, double du, double arc, uint32_t* flags) {
+  const double *d1 = self->d[1], *d2 = self->d[2];
+  const double speed2 = dot3(d1, d1), speed = sqrt(speed2);
+  /* Eq. 10 is du = (V T / |C'|)(1 - y), y = V T <C',C''> / (2 |C'|^3); past y = 1/2 the series is
+   * out of its range and the arc model it inverts is solved: du = (V T / |C'|) 2 / (1 + sqrt(1 + 4 y)). */
+  const double first_order = arc / speed;
+  if (du < 0.5 * first_order && isfinite(first_order) && first_order > 0.0) {
+    const double y = arc * dot3(d1, d2) / (2.0 * speed2 * speed);
+    *flags |= kFlagSafeguard;
+    du = 2.0 * first_order / (1.0 + sqrt(1.0 + 4.0 * y));
+  }
+  /* Where |C'| -> 0 the step is capped by the arc's leading term: s ~ |C''| du^2 / 2, so
+   * du <= sqrt(2 V T / |C''|); with C'' = 0 too, s ~ |C'''| du^3 / 6, du = cbrt(6 V T / |C'''|). */
+  const int usable = isfinite(du) && du > 0.0;
+  const double accel2 = dot3(d2, d2);
+  if (usable && !(du * du * du * du * accel2 > 4.0 * arc * arc)) return du;
+  *flags |= kFlagSafeguard;
+  if (accel2 > 0.0) return sqrt(2.0 * arc / sqrt(accel2));
+  if (usable) return du;
+  evaluate(self, self->u, self->span, 3);
+  const double jerk = sqrt(dot3(self->d[3], self->d[3]));
+  if (jerk > 0.0) return cbrt(6.0 * arc / jerk);
+  return self->curve.knots[self->span + 1] - self->u; /* C', C'', C''' all 0 (p > 3): to the span's end */
+}
+
+/* u_next halved towards u until its chord from start is at most longest or u's resolution is hit. */
+static double bounded_step(nurbs_plugin_instance* self, const double* start, double u_next, double longest,
+                           uint32_t* flags) {
+  *flags |= kFlagSafeguard;
+  for (int i = 0; i < kMaxStepHalvings; ++i) {
+    const double half = self->u + (u_next - self->u) * 0.5;
+    if (!(half > self->u && half < u_next)) { /* one ulp of u already covers more: nothing shorter */
+      *flags |= NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION;
+      break;
+    }
+    u_next = half;
+    self->finished = 0;
+    move_to(self, u_next);
+    const double chord[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
+    if (!(dot3(chord, chord) > longest * longest)) break;
+  }
+  return u_next;
 }
 
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
+  uint32_t flags = 0;
   out->u_start = self->u;
-  out->flags = 0;
   if (self->finished) {
     memcpy(out->position, self->d[0], sizeof out->position);
     out->u_end = self->u;
     out->feed_mm_s = 0.0;
     out->status = NURBS_PLUGIN_FINISHED;
+    out->flags = 0;
     return 0;
   }
+  const int guarded = self->variant == kSafeguarded;
+  if (guarded) skip_stationary_spans(self, &flags);
   double feed = self->settings.feed_mm_s;
-  if (self->drifting && self->k > 100) feed *= pow(1.01, (double)(self->k - 100));
+  if (self->variant == kDrifting && self->k > 100) feed *= pow(1.01, (double)(self->k - 100));
   const double *d1 = self->d[1], *d2 = self->d[2];
-  const double speed2 = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
-  const double dot12 = d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2];
+  const double speed2 = dot3(d1, d1);
   const double s = feed * self->settings.period_s; /* V T, mm */
   /* Eq. 10: du = V T / |C'| - (V T)^2 <C', C''> / (2 |C'|^4). */
-  const double du = s / sqrt(speed2) - s * s * dot12 / (2.0 * speed2 * speed2);
+  double du = s / sqrt(speed2) - s * s * dot3(d1, d2) / (2.0 * speed2 * speed2);
+  if (guarded) du = safeguarded(self, du, s, &flags);
   double u_next = self->u + du;
-  const double snap = fmax(self->end_snap, du * 1e-9);
+  if (guarded && !(u_next > self->u) && du > 0.0) { /* below u's resolution: one ulp */
+    u_next = nextafter(self->u, INFINITY);
+    flags |= NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION;
+  }
+  const double snap = fmax(self->end_snap, du * kTailMerge);
   out->status = NURBS_PLUGIN_FULL;
   if (!(u_next < self->u_end - snap)) {
     u_next = self->u_end;
     self->finished = 1;
     out->status = NURBS_PLUGIN_LAST;
   }
-  evaluate(self, u_next);
+  const double start[3] = {self->d[0][0], self->d[0][1], self->d[0][2]};
+  move_to(self, u_next);
+  const double longest = kMaxPeriodChordFactor * s;
+  const double chord[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
+  if (guarded && dot3(chord, chord) > longest * longest) { /* a step that misjudged its arc: halved */
+    u_next = bounded_step(self, start, u_next, longest, &flags);
+    if (!self->finished) out->status = NURBS_PLUGIN_FULL;
+  }
   self->u = u_next;
   ++self->k;
   out->u_end = u_next;
   memcpy(out->position, self->d[0], sizeof out->position);
   out->feed_mm_s = feed;
+  out->flags = flags;
   return 0;
 }
 
-static void destroy(nurbs_plugin_instance* self) { free(self); }
+static void destroy(nurbs_plugin_instance* self) {
+  if (self) free(self->stationary);
+  free(self);
+}
 
-static const nurbs_plugin_api kTaylor2 = {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_taylor2, step, reset, destroy};
-static const nurbs_plugin_api kDrifting = {
-    NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step, reset, destroy};
+static const nurbs_plugin_api kInterpolators[] = {
+    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_safeguarded, step, reset, destroy},
+    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2-bare", create_bare, step, reset, destroy},
+    {NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step, reset, destroy},
+};
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {
-  if (!name || strcmp(name, kTaylor2.name) == 0) return &kTaylor2;
-  if (strcmp(name, kDrifting.name) == 0) return &kDrifting;
+  if (!name) return &kInterpolators[0];
+  for (size_t i = 0; i < sizeof kInterpolators / sizeof kInterpolators[0]; ++i)
+    if (strcmp(name, kInterpolators[i].name) == 0) return &kInterpolators[i];
   return NULL;
 }

@@ -249,6 +249,9 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   return "";
 }
 
+static_assert(NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION == nurbs::kFlagParameterResolution,
+              "a plug-in's one-ulp step is excused like a built-in's");
+
 template <class MakeStep>
 RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve, const std::string& name,
                     MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out,
@@ -456,7 +459,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::
         p.status = q.status == NURBS_PLUGIN_LAST       ? nurbs::StepStatus::kLast
                    : q.status == NURBS_PLUGIN_FINISHED ? nurbs::StepStatus::kFinished
                                                        : nurbs::StepStatus::kFull;
-        p.flags = q.flags;
+        p.flags = q.flags;  // NURBS_PLUGIN_FLAG_* bits mean what the built-ins' do
         return p;
       },
       allocations, out);

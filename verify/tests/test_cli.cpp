@@ -515,23 +515,25 @@ TEST(Cli, BadRecordedStreamsAreOneLineNamingTheFileRowAndValue) {
 }
 
 TEST(Cli, ACPluginAgreesWithTheBuiltInTaylor2AndIsNamedByItsDigest) {
-  const std::string json = ::testing::TempDir() + "plugin.json";
-  const Result r =
-      run(kPaper + "--variant taylor2,plugin:" NURBS_C_PLUGIN " --feed 30,100 --period 0.001 --quiet --json " + json);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto runs = nlohmann::json::parse(read_file(json))["runs"];
-  ASSERT_EQ(runs.size(), 4u);
-  for (const auto& mine : runs) {
-    if (mine["variant"] != "c-taylor2") continue;
-    EXPECT_EQ(mine["plugin"]["name"], "c-taylor2");
-    EXPECT_EQ(mine["plugin"]["sha256"].get<std::string>().size(), 64u);
-    EXPECT_EQ(mine["plugin"]["file"], NURBS_C_PLUGIN);
-    const auto& builtin = *std::find_if(runs.begin(), runs.end(), [&](const auto& x) {
-      return x["variant"] == "taylor2" && x["feed_mm_s"] == mine["feed_mm_s"];
-    });
-    EXPECT_EQ(mine["steps"], builtin["steps"]);
-    EXPECT_NEAR(mine["chord_error_max_mm"].get<double>(), builtin["chord_error_max_mm"].get<double>(), 1e-12);
-    EXPECT_LT(mine["eval_error_max_mm"].get<double>(), 1e-12);
+  // The paper curve, and the butterfly at 100 mm/s where the safeguards shape periods.
+  for (const std::string& args : {kPaper + "--feed 30,100", "--curve " + curve("butterfly") + " --feed 100"}) {
+    const std::string json = ::testing::TempDir() + "plugin.json";
+    const Result r = run(args + " --variant taylor2,plugin:" NURBS_C_PLUGIN " --period 0.001 --quiet --json " + json);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto runs = nlohmann::json::parse(read_file(json))["runs"];
+    ASSERT_EQ(runs.size() % 2, 0u);
+    for (const auto& mine : runs) {
+      if (mine["variant"] != "c-taylor2") continue;
+      EXPECT_EQ(mine["plugin"]["name"], "c-taylor2");
+      EXPECT_EQ(mine["plugin"]["sha256"].get<std::string>().size(), 64u);
+      EXPECT_EQ(mine["plugin"]["file"], NURBS_C_PLUGIN);
+      const auto& builtin = *std::find_if(runs.begin(), runs.end(), [&](const auto& x) {
+        return x["variant"] == "taylor2" && x["feed_mm_s"] == mine["feed_mm_s"];
+      });
+      EXPECT_EQ(mine["steps"], builtin["steps"]) << args;
+      EXPECT_NEAR(mine["chord_error_max_mm"].get<double>(), builtin["chord_error_max_mm"].get<double>(), 1e-12);
+      EXPECT_LT(mine["eval_error_max_mm"].get<double>(), 1e-12);
+    }
   }
 }
 
@@ -574,13 +576,17 @@ TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {
 }
 
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {
-  // The C plug-in is eq. 10 without the built-ins' safeguards: the random degenerate cases break it
-  // (docs/plugins.md has the 10^4-case figures), and each failure names the plug-in and the period.
-  const Result r = run_tool(NURBS_STRESS_BIN, "--seed 1 --count 50 --threads 1 --plugin " NURBS_C_PLUGIN);
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.out.find("  c-taylor2: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("in period"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("  taylor2: "), std::string::npos) << "only the plug-in runs: " << r.out;
+  // With the built-in's safeguards the C plug-in passes the random cases; eq. 10 alone breaks
+  // on them (docs/plugins.md has the 10^4-case figures), each failure naming the plug-in and period.
+  const Result r = run_tool(NURBS_STRESS_BIN, "--seed 1 --count 50 --threads 1 --quiet --plugin " NURBS_C_PLUGIN);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("cases 0..49: 0 failed"), std::string::npos) << r.out;
+  const Result bare =
+      run_tool(NURBS_STRESS_BIN, "--seed 1 --count 50 --threads 1 --plugin " NURBS_C_PLUGIN ":c-taylor2-bare");
+  EXPECT_EQ(bare.exit_code, 1) << bare.err;
+  EXPECT_NE(bare.out.find("  c-taylor2-bare: "), std::string::npos) << bare.out;
+  EXPECT_NE(bare.out.find("in period"), std::string::npos) << bare.out;
+  EXPECT_EQ(bare.out.find("  taylor2: "), std::string::npos) << "only the plug-in runs: " << bare.out;
   const Result refused = run_tool(NURBS_STRESS_BIN, "--seed 1 --count 3 --plugin " NURBS_BAD_PLUGIN ":refuses");
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_NE(refused.out.find("create() refused the run"), std::string::npos) << refused.out;

@@ -59,8 +59,13 @@ typedef struct nurbs_plugin_period {
   double position[3];    /* the commanded position C(u_end), mm */
   double feed_mm_s;      /* the feed V_k the period was planned with */
   int32_t status;        /* a nurbs_plugin_status */
-  uint32_t flags;        /* the plug-in's own safeguard bits, reported as a count; 0 if none */
+  uint32_t flags;        /* safeguard bits, 0 if none: NURBS_PLUGIN_FLAG_* or the plug-in's own */
 } nurbs_plugin_period;
+
+/* flags: the step is one unit in the last place of u, the shortest there is, so the suite does
+ * not hold its chord to the 3 V T a period may cover (a huge |C'| over a tiny knot span). The
+ * built-ins' kFlagParameterResolution; other bits are the plug-in's and only counted. */
+#define NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION (1u << 3)
 
 typedef struct nurbs_plugin_instance nurbs_plugin_instance; /* the plug-in's own state */
 
