@@ -55,8 +55,9 @@ if(NURBS_BUILD_TESTS)
   add_executable(bench_tests tests/test_bench_output.cpp)
   target_link_libraries(bench_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(bench_tests PRIVATE NURBS_BENCH_BIN="$<TARGET_FILE:nurbs-bench>"
+    NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
     $<$<BOOL:${SISL_FOUND}>:NURBS_HAVE_SISL>)
-  add_dependencies(bench_tests nurbs-bench)
+  add_dependencies(bench_tests nurbs-bench c_taylor2 misbehaving)
   include(GoogleTest)
   gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
 endif()

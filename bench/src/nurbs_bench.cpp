@@ -145,7 +145,8 @@ bool step_or_restart(Interp& interp) {
 }
 
 /// A plug-in's period (nurbs_interp/plugin.h) on the built-ins' settings, in the same harness;
-/// the allocation counter sees its malloc too. No cold state: its buffers are its own.
+/// the allocation counter sees its malloc too. Cold flushes what the suite hands it (the curve's
+/// arrays); the plug-in's own state is beyond the suite's reach and stays where it is.
 void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, const nurbs_verify::Plugin* plugin,
                       CacheState cache) {
   nurbs_verify::PluginInstance interp(*plugin, loaded->data, {kFeed, kPeriod, kChordTolerance, 0, 0});
@@ -159,7 +160,7 @@ void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded,
         interp.reset();
         return true;
       },
-      [] {});
+      [&] { interp.for_each_buffer(bench::flush_range); });
 }
 
 template <class Scalar, class Rule>
@@ -397,11 +398,12 @@ void register_all() {
           ->UseManualTime();
     }
     for (const auto& plugin : g_plugins)
-      for (CacheState cache : {CacheState::kWarm, CacheState::kPolluted}) {
+      for (CacheState cache : {CacheState::kWarm, CacheState::kCold, CacheState::kPolluted}) {
         auto* b = benchmark::RegisterBenchmark(
                       ("period/" + plugin->name() + "/double/" + name + "/" + bench::cache_state_name(cache)).c_str(),
                       bm_plugin_period, &c, plugin.get(), cache)
                       ->UseManualTime();
+        if (cache == CacheState::kCold) b->Iterations(kColdIterations);
         if (cache == CacheState::kPolluted) b->Iterations(kPollutedIterations);
       }
     for (const auto& peer : bench::available_peers()) {

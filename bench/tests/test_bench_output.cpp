@@ -14,9 +14,9 @@
 
 namespace {
 
-nlohmann::json run_bench(const std::string& filter) {
+nlohmann::json run_bench(const std::string& filter, const std::string& options = "") {
   const std::string out = ::testing::TempDir() + "bench_" + std::to_string(getpid()) + ".json";
-  const std::string cmd = std::string(NURBS_BENCH_BIN) + " --benchmark_filter='" + filter +
+  const std::string cmd = std::string(NURBS_BENCH_BIN) + options + " --benchmark_filter='" + filter +
                           "' --benchmark_min_time=0.01 --benchmark_out_format=json --benchmark_out=" + out +
                           " >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
@@ -47,6 +47,27 @@ TEST(BenchOutput, ColdAndPollutedStatesRun) {
   const auto doc = run_bench("period/chord-limited/double/circle-r10/(cold|polluted)");
   ASSERT_EQ(doc["benchmarks"].size(), 2u);
   for (const auto& b : doc["benchmarks"]) EXPECT_EQ(b["allocs_per_period"].get<double>(), 0.0);
+}
+
+TEST(BenchOutput, APluginIsTimedInEveryCacheStateAndItsAllocationsCounted) {
+  const auto doc = run_bench("period/(c-taylor2|allocates)/double/paper-table1/",
+                             " --plugin=" NURBS_C_PLUGIN " --plugin=" NURBS_BAD_PLUGIN ":allocates");
+  ASSERT_EQ(doc["benchmarks"].size(), 6u);
+  for (const auto& b : doc["benchmarks"]) {
+    const std::string name = b["name"];
+    const bool allocates = name.find("/allocates/") != std::string::npos;
+    // One malloc a period, less the batches holding a restart (left out of the distribution).
+    if (allocates)
+      EXPECT_GE(b["allocs_per_period"].get<double>(), 0.9) << name;
+    else
+      EXPECT_EQ(b["allocs_per_period"].get<double>(), 0.0) << name;
+    EXPECT_LE(b["p50_ns"].get<double>(), b["p99_ns"].get<double>()) << name;
+  }
+  for (const char* state : {"/warm", "/cold", "/polluted"})
+    EXPECT_NE(doc["benchmarks"].dump().find(std::string("c-taylor2/double/paper-table1") + state), std::string::npos);
+  const std::string plugins = doc["context"]["nurbs_plugins"];
+  EXPECT_NE(plugins.find("c-taylor2 " NURBS_C_PLUGIN " sha256 "), std::string::npos) << plugins;
+  EXPECT_NE(plugins.find("allocates "), std::string::npos) << plugins;
 }
 
 #ifdef NURBS_HAVE_SISL

@@ -8,7 +8,8 @@
  *   never-ends  stops advancing at period 50
  *   off-curve   every position 0.01 mm off the curve (it returns the control polygon's points)
  *   refuses     create() fails with a message
- *   old-abi     declares ABI version 0 */
+ *   old-abi     declares ABI version 0
+ *   allocates   mallocs and frees a block in every period (nurbs-bench counts it) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,6 +49,7 @@ MODE("never-ends", create_never_ends)
 MODE("off-curve", create_off_curve)
 MODE("refuses", create_refuses)
 MODE("old-abi", create_old_abi)
+MODE("allocates", create_allocates)
 
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
   const double du = (self->u_end - self->u_begin) / 200.0;
@@ -60,6 +62,10 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
   if (self->k == 50 && strcmp(self->mode, "crash") == 0) {
     volatile int* nowhere = NULL;
     *nowhere = 1;
+  }
+  if (strcmp(self->mode, "allocates") == 0) {
+    char* volatile block = malloc(64);
+    free(block);
   }
   out->status = NURBS_PLUGIN_FULL;
   if (u_next >= self->u_end) {
@@ -91,9 +97,11 @@ API(kNeverEnds, NURBS_PLUGIN_ABI_VERSION, "never-ends", create_never_ends)
 API(kOffCurve, NURBS_PLUGIN_ABI_VERSION, "off-curve", create_off_curve)
 API(kRefuses, NURBS_PLUGIN_ABI_VERSION, "refuses", create_refuses)
 API(kOldAbi, 0, "old-abi", create_old_abi)
+API(kAllocates, NURBS_PLUGIN_ABI_VERSION, "allocates", create_allocates)
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {
-  const nurbs_plugin_api* all[] = {&kBackwards, &kNan, &kCrash, &kNeverEnds, &kOffCurve, &kRefuses, &kOldAbi};
+  const nurbs_plugin_api* all[] = {&kBackwards, &kNan,     &kCrash,  &kNeverEnds,
+                                   &kOffCurve,  &kRefuses, &kOldAbi, &kAllocates};
   if (!name) return &kOffCurve;
   for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i)
     if (strcmp(name, all[i]->name) == 0) return all[i];

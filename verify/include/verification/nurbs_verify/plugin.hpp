@@ -55,6 +55,15 @@ class PluginInstance {
   int step(nurbs_plugin_period& out) { return plugin_.api().step(self_, &out); }
   /// The plug-in's reset(): back to the curve's start.
   void reset() { plugin_.api().reset(self_); }
+  /// Calls f(pointer, bytes) for the memory the suite hands the plug-in (this object, the knots,
+  /// control points and weights), for cold-cache benchmarks; the plug-in's own state is its own.
+  template <class F>
+  void for_each_buffer(F&& f) const {
+    f(static_cast<const void*>(this), sizeof(*this));
+    f(static_cast<const void*>(curve_.knots), curve_.knot_count * sizeof(double));
+    f(static_cast<const void*>(curve_.points), curve_.point_count * 3 * sizeof(double));
+    f(static_cast<const void*>(curve_.weights), curve_.point_count * sizeof(double));
+  }
 
  private:
   const Plugin& plugin_;
