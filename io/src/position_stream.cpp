@@ -115,7 +115,8 @@ void settle_period(PositionStream& s, const std::vector<std::size_t>& rows, cons
     return;
   }
   const double mean = (*v.back().t - *v.front().t) / static_cast<double>(v.size() - 1);
-  if (!format.period_s && !(mean > 0)) {  // t that never advances gives no period (regression: fuzz-stream)
+  // A t that never advances gives no period (PositionStream.ATimeColumnThatNeverAdvancesGivesNoPeriodAndIsRefused).
+  if (!format.period_s && !(mean > 0)) {
     char what[160];
     std::snprintf(what, sizeof what, "t does not advance (from %.9g s to %.9g s over the stream): no period",
                   *v.front().t, *v.back().t);

@@ -59,7 +59,7 @@ TEST(PositionStream, MicrometreColumnsAreReadAsMillimetres) {
 }
 
 TEST(PositionStream, ATimeColumnThatNeverAdvancesGivesNoPeriodAndIsRefused) {
-  // Found by fuzz-stream: every t equal made the mean step, the period, 0.
+  // Every t equal makes the mean step, the period, 0: refused, not divided by.
   EXPECT_EQ(error_of("t,x,y,z,line\n0,10,0,0,7\n0.0,10.0016,0.0036,0,8\n"),
             "s.csv:3: t does not advance (from 0 s to 0 s over the stream): no period");
   EXPECT_NE(error_of("t,x,y\n5,0,0\n4,1,1\n"), "no error");
