@@ -25,7 +25,8 @@ add_library(nurbs_verification STATIC
   src/output_files.cpp
   src/plan_output.cpp
   src/recorded.cpp
-  src/plugin.cpp)
+  src/plugin.cpp
+  src/sweep.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification
@@ -47,6 +48,13 @@ target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stres
 target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::verification PRIVATE nurbs::gates)
 add_executable(nurbs-stress stress/nurbs_stress_main.cpp)
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counter CLI11::CLI11 Threads::Threads)
+
+# nurbs-merge: shard results of one sweep checked and merged into the unsharded run's result.
+add_library(nurbs_merge STATIC merge/merge.cpp)
+target_include_directories(nurbs_merge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/merge)
+target_link_libraries(nurbs_merge PUBLIC nurbs::verification nlohmann_json::nlohmann_json)
+add_executable(nurbs-merge merge/nurbs_merge_main.cpp)
+target_link_libraries(nurbs-merge PRIVATE nurbs_merge nurbs::io CLI11::CLI11)
 if(NURBS_BUILD_TESTS)
   add_executable(stress_tests stress/test_stress.cpp)
   target_link_libraries(stress_tests PRIVATE nurbs_stress nurbs::allocation_counter nurbs::reference GTest::gtest_main)

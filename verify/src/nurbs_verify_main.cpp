@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "nurbs/batched.hpp"
 #include "nurbs_verify/plan_output.hpp"
 #include "nurbs_verify/run_output.hpp"
+#include "nurbs_verify/sweep.hpp"
 #include "recorded_cli.hpp"
 #include "verify_options.hpp"
 
@@ -28,9 +30,22 @@ nurbs_verify::PlanProgress terminal_progress() {
   };
 }
 
+/// Every gate failure, with the command that replays its run alone (what nurbs-merge lists).
+nlohmann::json failures_json(const nurbs_verify::VerifyOptions& o, const std::vector<nurbs_verify::PlannedRun>& runs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : runs)
+    for (const auto& failure : nurbs_verify::run_failures(r.run, o.gates))
+      out.push_back({{"run_index", r.index},
+                     {"run", nurbs_verify::describe_run(r.run)},
+                     {"what", failure},
+                     {"replay", o.command + " --run " + std::to_string(r.index)}});
+  return out;
+}
+
 /// Every output the options ask for.
 void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::RunPlan& plan,
-                   const std::vector<nurbs_verify::PlannedRun>& runs, const nurbs_verify::OutputNames& names) {
+                   const std::vector<nurbs_verify::PlannedRun>& runs, const nurbs_verify::OutputNames& names,
+                   double wall_s) {
   std::vector<nurbs_verify::VerifiedRun> measured;
   for (const auto& r : runs) measured.push_back(r.run);
   if (!o.quiet) {
@@ -43,12 +58,15 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
     nurbs_verify::write_text(o.markdown_out, md.str(), "--markdown");
   }
   if (!o.trace_out.empty()) nurbs_verify::write_traces(runs, names);
-  if (!o.json_out.empty())
-    nurbs_verify::write_text(
-        o.json_out,
-        nurbs_verify::results_json(plan, runs, names).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) +
-            "\n",
-        "--json");
+  if (!o.json_out.empty()) {
+    auto doc = nurbs_verify::results_json(plan, runs, names);
+    doc["failures"] = failures_json(o, runs);
+    doc["shard"] = nurbs_verify::shard_record("nurbs-verify", o.command, o.selection.shard, o.threads, wall_s,
+                                              nurbs_verify::process_cpu_seconds());
+    doc["runs_total"] = plan.run_count();
+    nurbs_verify::write_text(o.json_out, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                             "--json");
+  }
 }
 
 /// Exit 1 if any run fails a gate, each failure one line on stderr.
@@ -77,8 +95,13 @@ int main(int argc, char** argv) {
     if (plan.batched)
       std::fprintf(stderr, "nurbs-verify: batched: %s, %zu lanes of double\n", nurbs::batched_target_name(),
                    nurbs::batched_lane_width());
-    const auto runs = nurbs_verify::execute(plan, options.threads, terminal_progress());
-    write_outputs(options, plan, runs, names);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (options.selection.only_run && *options.selection.only_run >= plan.run_count())
+      throw nurbs_verify::PlanError("--run " + std::to_string(*options.selection.only_run) +
+                                    ": the plan has runs 0 to " + std::to_string(plan.run_count() - 1));
+    const auto runs = nurbs_verify::execute(plan, options.threads, terminal_progress(), options.selection);
+    write_outputs(options, plan, runs, names,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return gate(runs, options.gates);
   } catch (const nurbs_verify::OutputError& e) {
     std::cerr << "nurbs-verify: " << e.what() << "\n";

@@ -18,6 +18,7 @@ json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(
 /// A run's metrics and, so nurbs-report finds them from the JSON alone, its files.
 json run_json(const RunPlan& plan, const PlannedRun& r, const OutputNames& names) {
   json j = run_to_json(r.run);
+  j["run_index"] = r.index;
   const PlannedFile& file = plan.files[r.place.file];
   if (file.segments.size() > 1) {
     j["toolpath_file"] = file.path;
@@ -74,7 +75,10 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
     const RunConfig& c = r.run.config;
     const Key key{r.place.file, run_variant_name(c), c.feed_mm_s, c.period_s, static_cast<int>(c.scalar)};
     auto [it, fresh] = index.try_emplace(key, totals.size());
-    if (fresh) totals.emplace_back(file, c, r.run.metrics);
+    if (fresh) {
+      totals.emplace_back(file, c, r.run.metrics);
+      totals.back().doc["first_run_index"] = r.index;  // its place in the plan, for nurbs-merge
+    }
     totals[it->second].add(r.run.metrics);
     if (const std::string trace = names.trace(r); !trace.empty()) totals[it->second].doc["trace_file"] = trace;
   }

@@ -40,32 +40,42 @@ std::string run_label(std::size_t index, std::size_t total, const std::string& c
   return os.str();
 }
 
-/// Every segment x feed x period as one lane of one batched interpolator; each lane is then
-/// measured like any other run.
-void execute_batched(const RunPlan& plan, unsigned threads, std::vector<PlannedRun>& out) {
+/// The selected lanes (segment x feed x period) as lanes of one batched interpolator; each lane
+/// is then measured like any other run. Lanes are independent: a lane's periods are those of its
+/// scalar twin whichever lanes run beside it.
+void execute_batched(const RunPlan& plan, unsigned threads, const RunSelection& selection, std::size_t unit_base,
+                     std::size_t index_base, std::vector<PlannedRun>& out) {
   std::vector<const nurbs_io::LoadedCurve*> lane_curves;
   std::vector<RunConfig> lane_configs;
   std::vector<RunPlace> lane_places;
+  std::vector<std::size_t> lane_indices;
+  std::size_t index = index_base;
+  const std::size_t units_per_file = plan.feeds_mm_s.size() * plan.periods_s.size();
   for (std::size_t f = 0; f < plan.files.size(); ++f)
     for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s)
-      for (double feed : plan.feeds_mm_s)
-        for (double period : plan.periods_s) {
+      for (std::size_t i = 0; i < plan.feeds_mm_s.size(); ++i)
+        for (std::size_t j = 0; j < plan.periods_s.size(); ++j, ++index) {
+          const std::size_t unit = unit_base + f * plan.unit_kinds() * units_per_file + i * plan.periods_s.size() + j;
+          if (!selection.takes(unit, index)) continue;
           RunConfig cfg;
           cfg.variant = nurbs::Variant::kChordLimited;
           cfg.batched = true;
-          cfg.feed_mm_s = feed;
-          cfg.period_s = period;
+          cfg.feed_mm_s = plan.feeds_mm_s[i];
+          cfg.period_s = plan.periods_s[j];
           cfg.chord_tol_mm = plan.settings.chord_tol_mm;
           cfg.max_periods = plan.settings.max_periods;
           lane_places.push_back({f, s});
           lane_curves.push_back(&plan.curve(lane_places.back()));
           lane_configs.push_back(cfg);
+          lane_indices.push_back(index);
         }
+  if (lane_curves.empty()) return;
   auto lane_periods = run_batched(lane_curves, lane_configs);
   for (std::size_t i = 0; i < lane_curves.size(); ++i) {
     const auto reference = make_reference(lane_curves[i]->data);
     out.push_back({lane_places[i],
-                   verify_periods(*lane_curves[i], reference, lane_configs[i], std::move(lane_periods[i]), threads)});
+                   verify_periods(*lane_curves[i], reference, lane_configs[i], std::move(lane_periods[i]), threads),
+                   lane_indices[i]});
   }
 }
 
@@ -166,40 +176,59 @@ RunPlan make_plan(const PlanRequest& request) {
   return plan;
 }
 
-std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress) {
+std::size_t RunPlan::unit_kinds() const {
+  return variants.size() * scalars.size() + plugins.size() + (batched ? 1 : 0);
+}
+
+std::size_t RunPlan::unit_count() const { return files.size() * unit_kinds() * feeds_mm_s.size() * periods_s.size(); }
+
+std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress,
+                                const RunSelection& selection) {
   std::vector<PlannedRun> out;
   const std::size_t total = plan.run_count();
+  const std::size_t F = plan.feeds_mm_s.size(), P = plan.periods_s.size(), S = plan.scalars.size();
+  // Unit of file f, kind k (variant x scalar, then each plug-in, then batched), feed i, period j.
+  auto unit = [&](std::size_t f, std::size_t kind, std::size_t i, std::size_t j) {
+    return ((f * plan.unit_kinds() + kind) * F + i) * P + j;
+  };
+  std::size_t index = 0;
   for (std::size_t f = 0; f < plan.files.size(); ++f)
     for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s) {
       const RunPlace place{f, s};
       const nurbs_io::LoadedCurve& curve = plan.curve(place);
-      const ReferenceCurve reference = make_reference(curve.data);
-      for (auto variant : plan.variants)
-        for (double feed : plan.feeds_mm_s)
-          for (double period : plan.periods_s)
-            for (auto scalar : plan.scalars) {
+      std::optional<ReferenceCurve> reference;  // built for the segment's first selected run
+      for (std::size_t v = 0; v < plan.variants.size(); ++v)
+        for (std::size_t i = 0; i < F; ++i)
+          for (std::size_t j = 0; j < P; ++j)
+            for (std::size_t k = 0; k < S; ++k, ++index) {
+              if (!selection.takes(unit(f, v * S + k, i, j), index)) continue;
+              if (!reference) reference.emplace(make_reference(curve.data));
               RunConfig cfg = plan.settings;
-              cfg.variant = variant;
-              cfg.feed_mm_s = feed;
-              cfg.period_s = period;
-              cfg.scalar = scalar;
+              cfg.variant = plan.variants[v];
+              cfg.feed_mm_s = plan.feeds_mm_s[i];
+              cfg.period_s = plan.periods_s[j];
+              cfg.scalar = plan.scalars[k];
               Progress step_progress;
               if (progress) {
-                const std::string label = run_label(out.size() + 1, total, curve.data.name, cfg);
+                const std::string label = run_label(index + 1, total, curve.data.name, cfg);
                 step_progress = [&progress, label](std::size_t done, std::size_t n) { progress(label, done, n); };
               }
               try {
-                out.push_back({place, verify_run(curve, reference, cfg, threads, step_progress)});
+                out.push_back({place, verify_run(curve, *reference, cfg, threads, step_progress), index});
               } catch (const std::invalid_argument& e) {  // e.g. a start feed the curve cannot keep
-                throw PlanError(curve.path + ": --variant " + nurbs::variant_name(variant) + ": " + e.what());
+                throw PlanError(curve.path + ": --variant " + nurbs::variant_name(cfg.variant) + ": " + e.what());
               }
             }
-      for (const auto& plugin : plan.plugins)
-        for (double feed : plan.feeds_mm_s)
-          for (double period : plan.periods_s)
-            out.push_back({place, run_plugin_verified(plan, plugin, place, feed, period, threads)});
+      for (std::size_t p = 0; p < plan.plugins.size(); ++p)
+        for (std::size_t i = 0; i < F; ++i)
+          for (std::size_t j = 0; j < P; ++j, ++index)
+            if (selection.takes(unit(f, plan.variants.size() * S + p, i, j), index))
+              out.push_back(
+                  {place,
+                   run_plugin_verified(plan, plan.plugins[p], place, plan.feeds_mm_s[i], plan.periods_s[j], threads),
+                   index});
     }
-  if (plan.batched) execute_batched(plan, threads, out);
+  if (plan.batched) execute_batched(plan, threads, selection, unit(0, plan.unit_kinds() - 1, 0, 0), index, out);
   return out;
 }
 

@@ -67,7 +67,7 @@ const CLI::Validator kNumberText(
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
   std::vector<std::string> scalars{"double"};
-  std::string format;
+  std::string format, shard;
 };
 
 void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
@@ -133,6 +133,11 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads; at most 1024)")
       ->check(CLI::Range(0u, 1024u));
   app.add_flag("--quiet", o.quiet, "No table on stdout");
+  app.add_option(
+      "--shard", g.shard,
+      "Run shard K of N (K from 0) of the runs, for nurbs-merge: unit u (a file's runs of one variant, feed, "
+      "period and scalar) goes to shard u mod N");
+  app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay");
   app.add_flag("--isolate", o.request.isolate,
                "Run each plug-in (--variant plugin:...) in a child process: a crash is reported with its signal and "
                "period, and the next run goes on");
@@ -149,6 +154,14 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   require_positive(g.accel, "--accel", "mm/s^2");
   require_positive(g.jerk, "--jerk", "mm/s^3");
   require_positive(g.normal_accel, "--normal-accel", "mm/s^2");
+  if (!g.shard.empty()) {
+    if (o.selection.only_run) throw PlanError("--shard and --run: a replay of one run is no shard");
+    try {
+      o.selection.shard = parse_shard(g.shard);
+    } catch (const SweepError& e) {
+      throw PlanError(e.what());
+    }
+  }
   require_boundary_feed(g.start_feed, "--start-feed", r.feeds_mm_s);
   require_boundary_feed(g.end_feed, "--end-feed", r.feeds_mm_s);
   r.scalars = scalars_of(g.scalars);
@@ -180,6 +193,7 @@ std::optional<int> parse_verify_options(int argc, char** argv, VerifyOptions& ou
   try {
     app.parse(argc, argv);
     apply(given, out);
+    out.command = sweep_command("nurbs-verify", argc, argv, {"--shard", "--json", "--threads", "--run"}, {"--quiet"});
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

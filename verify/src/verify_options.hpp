@@ -16,6 +16,8 @@ struct VerifyOptions {
   int geometry_samples = 4000;
   unsigned threads = 0;  ///< 0: every hardware thread
   bool quiet = false;
+  RunSelection selection;  ///< --shard K/N or --run I
+  std::string command;     ///< the sweep's command (sweep.hpp), the same for each of its shards
 };
 
 /// Parses and checks the command line. Returns the exit code when the call ends here

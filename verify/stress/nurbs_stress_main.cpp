@@ -1,9 +1,11 @@
 // nurbs-stress: the seeded stress suite. Runs --count random cases of stream --seed through
 // every variant (and the batched one) and checks the invariants of every period; prints
 // each failure with the seed and case that replay it (--case) and, with --save-failures,
-// writes the failing curve as a curve file. Exit codes: 0 all cases pass, 1 a failure,
-// 2 bad input.
+// writes the failing curve as a curve file. --shard K/N runs the K-th of N contiguous blocks
+// of the cases and --json writes the result nurbs-merge reads. Exit codes: 0 all cases pass,
+// 1 a failure, 2 bad input.
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -16,12 +18,17 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "allocation_counter.hpp"
+#include "nurbs_io/output_file.hpp"
 #include "nurbs_verify/plugin.hpp"
+#include "nurbs_verify/sweep.hpp"
 #include "stress.hpp"
 
 namespace {
@@ -33,13 +40,30 @@ constexpr std::uint64_t kMaxCases = 1'000'000'000;
 
 struct StressOptions {
   std::uint64_t seed = 1, count = 1000, first = 0;
-  std::int64_t single = -1;  ///< --case, or -1
+  std::uint64_t sweep_first = 0, sweep_count = 0;  ///< the whole sweep's cases; first/count are this shard's
+  std::int64_t single = -1;                        ///< --case, or -1
   std::vector<nurbs::Variant> variants;
   bool batched = false;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::string save_dir;
   bool quiet = false;
   std::vector<std::unique_ptr<nurbs_verify::Plugin>> plugins;  ///< --plugin PATH.so[:NAME], each case through each
+  std::string replay_options;  ///< --variant and --plugin as given, for the replay commands
+  nurbs_verify::Shard shard;
+  std::string json_out, command;
+};
+
+/// A failed case as the result file records it.
+struct CaseFailure {
+  std::uint64_t index = 0;
+  std::string description;
+  std::vector<nurbs_stress::Failure> failures;
+};
+
+/// What a call measured.
+struct StressResult {
+  std::vector<CaseFailure> failed;  ///< by case index
+  nurbs_stress::StressFigures figures;
 };
 
 /// The variants named (default: every variant, lookahead and batched); false for an unknown name.
@@ -96,6 +120,11 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   app.add_option("--threads", o.threads, "Threads (cases are independent)");
   app.add_option("--save-failures", o.save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
   app.add_flag("--quiet", o.quiet, "Only failures and the summary (no progress lines on stderr)");
+  std::string shard;
+  app.add_option("--shard", shard,
+                 "Run shard K of N (K from 0): the K-th of N contiguous blocks of the cases, for nurbs-merge");
+  app.add_option("--json", o.json_out,
+                 "Write the result (cases, failures with their replay commands, worst figures, times) as JSON");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -113,6 +142,9 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
       return 2;
     }
   }
+  o.command = nurbs_verify::sweep_command("nurbs-stress", argc, argv, {"--shard", "--json", "--threads"}, {"--quiet"});
+  if (!variant_names.empty()) o.replay_options += " --variant " + CLI::detail::join(variant_names, ",");
+  for (const auto& spec : plugin_names) o.replay_options += " --plugin " + spec;
   if (!plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
   if (!variants_of(variant_names, o)) return 2;
   for (const auto& spec : plugin_names) {
@@ -133,18 +165,38 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
                  static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(kMaxCases));
     return 2;
   }
-  if (o.count == 0 || o.first + o.count < o.first) {
+  if (o.count == 0 || o.first + o.count < o.first) {  // before sharding: a shard may hold no case
     std::fprintf(stderr, "nurbs-stress: --count: %llu cases from --first %llu is no range of case indices\n",
                  static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(o.first));
     return 2;
   }
   if (o.single >= 0) {
+    if (!shard.empty()) {
+      std::fprintf(stderr, "nurbs-stress: --shard: a single --case is no sweep to shard\n");
+      return 2;
+    }
     o.first = static_cast<std::uint64_t>(o.single);
     o.count = 1;
     o.threads = 1;
   }
+  o.sweep_first = o.first;
+  o.sweep_count = o.count;
+  try {
+    if (!shard.empty()) o.shard = nurbs_verify::parse_shard(shard);
+    std::vector<std::string> inputs;
+    for (const auto& p : o.plugins) inputs.push_back(p->path());
+    if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, inputs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+    return 2;
+  }
+  std::tie(o.first, o.count) = nurbs_verify::shard_block(o.shard, o.sweep_first, o.sweep_count);
   if (o.threads == 0) o.threads = 1;
   return std::nullopt;
+}
+
+std::string replay_command(const StressOptions& o, std::uint64_t index) {
+  return "nurbs-stress --seed " + std::to_string(o.seed) + " --case " + std::to_string(index) + o.replay_options;
 }
 
 /// A failing case on stdout: what broke, the command that replays it, and its saved curve.
@@ -152,8 +204,7 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c,
                    const std::vector<nurbs_stress::Failure>& failures) {
   std::printf("FAIL %s\n", nurbs_stress::describe(c).c_str());
   for (const auto& f : failures) std::printf("  %s: %s\n", f.variant.c_str(), f.what.c_str());
-  std::printf("  replay: nurbs-stress --seed %llu --case %llu\n", static_cast<unsigned long long>(o.seed),
-              static_cast<unsigned long long>(c.index));
+  std::printf("  replay: %s\n", replay_command(o, c.index).c_str());
   if (!o.save_dir.empty()) {
     const std::string path = o.save_dir + "/" + c.curve.name + ".json";
     std::ofstream(path) << nurbs_io::curve_to_json(c.curve);
@@ -162,17 +213,19 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c,
   }
 }
 
-/// Runs every case on o.threads threads; returns the number of failed cases.
-std::uint64_t run_cases(const StressOptions& o) {
+/// Runs every case on o.threads threads.
+StressResult run_cases(const StressOptions& o) {
   std::mutex io;
   std::atomic<std::uint64_t> next{o.first}, failed_cases{0};
+  StressResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
+    nurbs_stress::StressFigures figures;  // this thread's, folded in at the end
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
-      auto failures = nurbs_stress::check_case(c, o.variants, o.batched, &nurbs_testing::thread_allocations);
+      auto failures = nurbs_stress::check_case(c, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
       for (const auto& plugin : o.plugins)
-        for (auto& f : nurbs_stress::check_plugin_case(c, *plugin, &nurbs_testing::thread_allocations))
+        for (auto& f : nurbs_stress::check_plugin_case(c, *plugin, &nurbs_testing::thread_allocations, &figures))
           failures.push_back(std::move(f));
       // Progress every tenth of a long run (a 10^7 run is hours).
       if (!o.quiet && o.count >= 1000 && (i - o.first + 1) % (o.count / 10) == 0) {
@@ -189,7 +242,10 @@ std::uint64_t run_cases(const StressOptions& o) {
       ++failed_cases;
       print_failure(o, c, failures);
       std::fflush(stdout);
+      result.failed.push_back({c.index, nurbs_stress::describe(c), std::move(failures)});
     }
+    std::lock_guard<std::mutex> lock(io);
+    result.figures.fold(figures);
   };
   std::vector<std::thread> pool;
   try {
@@ -198,7 +254,40 @@ std::uint64_t run_cases(const StressOptions& o) {
     if (pool.empty()) worker();
   }
   for (auto& t : pool) t.join();
-  return failed_cases.load();
+  std::sort(result.failed.begin(), result.failed.end(),
+            [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; });
+  return result;
+}
+
+nlohmann::json worst_json(const nurbs_stress::Worst& w) {
+  if (w.variant.empty()) return nullptr;
+  return {{"value", w.value}, {"case", w.case_index}, {"variant", w.variant}};
+}
+
+/// The result file nurbs-merge reads: the sweep's record, the cases covered, every failure with
+/// its replay command, the counts and worst figures.
+nlohmann::json result_json(const StressOptions& o, const StressResult& r, double wall_s) {
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& f : r.failed) {
+    nlohmann::json faults = nlohmann::json::array();
+    for (const auto& x : f.failures) faults.push_back({{"variant", x.variant}, {"what", x.what}});
+    failures.push_back({{"case", f.index},
+                        {"description", f.description},
+                        {"replay", replay_command(o, f.index)},
+                        {"faults", faults}});
+  }
+  return {{"shard", nurbs_verify::shard_record("nurbs-stress", o.command, o.shard, o.threads, wall_s,
+                                               nurbs_verify::process_cpu_seconds())},
+          {"seed", o.seed},
+          {"sweep", {{"first", o.sweep_first}, {"count", o.sweep_count}}},
+          {"cases", {{"first", o.first}, {"count", o.count}}},
+          {"failed_cases", r.failed.size()},
+          {"failures", failures},
+          {"figures",
+           {{"runs", r.figures.runs},
+            {"periods", r.figures.periods},
+            {"chord_per_feed_period", worst_json(r.figures.chord_per_feed_period)},
+            {"periods_per_stall_bound", worst_json(r.figures.periods_per_stall_bound)}}}};
 }
 
 }  // namespace
@@ -207,11 +296,23 @@ int main(int argc, char** argv) {
   StressOptions options;
   if (const auto exit_code = parse_options(argc, argv, options)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::uint64_t failed = run_cases(options);
+  const StressResult result = run_cases(options);
+  const std::uint64_t failed = result.failed.size();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("nurbs-stress: seed %llu, cases %llu..%llu: %llu failed, %.1f s (%u threads)\n",
+  if (!options.json_out.empty()) {
+    try {
+      nurbs_io::write_file(options.json_out, result_json(options, result, seconds).dump(1) + "\n", "--json");
+    } catch (const nurbs_io::OutputError& e) {
+      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+      return 2;
+    }
+  }
+  const std::string shard = options.shard.count > 1 ? " (shard " + std::to_string(options.shard.index) + "/" +
+                                                          std::to_string(options.shard.count) + ")"
+                                                    : "";
+  std::printf("nurbs-stress: seed %llu, cases %llu..%llu%s: %llu failed, %.1f s (%u threads)\n",
               static_cast<unsigned long long>(options.seed), static_cast<unsigned long long>(options.first),
-              static_cast<unsigned long long>(options.first + options.count - 1),
+              static_cast<unsigned long long>(options.first + options.count) - 1, shard.c_str(),
               static_cast<unsigned long long>(failed), seconds, options.threads);
   return failed ? 1 : 0;
 }

@@ -217,6 +217,8 @@ struct RunRecord {
   std::vector<double> u;
   std::size_t periods = 0;
   bool ok = true;
+  double chord_per_feed_period = 0;    ///< largest chord / (V_k T) of a held period
+  double periods_per_stall_bound = 0;  ///< periods / the stall bound (plain runs)
 };
 
 /// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
@@ -294,6 +296,8 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
       fail(fault);
       return rec;
     }
+    if (planned_periods == 0 && (p.flags & nurbs::kFlagParameterResolution) == 0)
+      rec.chord_per_feed_period = std::max(rec.chord_per_feed_period, nurbs::norm(p.position - from) / (p.feed * T));
     v_min = std::min(v_min, p.feed);
     u_prev = p.u_end;
     from = p.position;
@@ -312,6 +316,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   const double spans = static_cast<double>(c.curve.control_points.size()) - c.curve.degree;
   const double bound = gates::kStallBoundFactor * c.polygon_length_mm / (v_min * T) +
                        gates::kStallBoundPerSpan * spans + gates::kStallBoundSlack;
+  if (planned_periods == 0) rec.periods_per_stall_bound = static_cast<double>(n) / bound;
   if (planned_periods == 0 && static_cast<double>(n) > bound)
     fail("stall: " + std::to_string(n) + " periods, above 3 L / (V_min T) + 2 spans + 8 = " + std::to_string(bound));
   return rec;
@@ -350,6 +355,15 @@ void check_plan_followed(const StressCase& c, const nurbs::FeedProfile<double>& 
                                     std::to_string(plan.duration) + " s (" + std::to_string(allowed) + " allowed)"});
 }
 
+/// A run's figures folded into the sweep's (nothing when not asked for).
+void fold_run(StressFigures* figures, const StressCase& c, const std::string& variant, const RunRecord& rec) {
+  if (!figures) return;
+  ++figures->runs;
+  figures->periods += rec.periods;
+  figures->chord_per_feed_period.fold(rec.chord_per_feed_period, c.index, variant);
+  figures->periods_per_stall_bound.fold(rec.periods_per_stall_bound, c.index, variant);
+}
+
 /// chord-limited's u, period by period, up to the stall cap (the batched lane's twin).
 std::vector<double> chord_limited_track(const nurbs::NurbsCurve<double>& curve,
                                         const nurbs::InterpolationSettings<double>& s) {
@@ -367,7 +381,7 @@ std::vector<double> chord_limited_track(const nurbs::NurbsCurve<double>& curve,
 /// The batched lane, checked like any run and then against its scalar twin's u.
 void check_batched(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
                    const nurbs::InterpolationSettings<double>& s, const std::vector<double>& twin,
-                   std::size_t (*allocations)(), std::vector<Failure>& out) {
+                   std::size_t (*allocations)(), std::vector<Failure>& out, StressFigures* figures) {
   nurbs::BatchedChordLimited batch({{&curve, s}});
   const RunRecord rec = check_run(
       c, curve, "batched",
@@ -376,6 +390,7 @@ void check_batched(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
         return batch.period(0);
       },
       allocations, out);
+  fold_run(figures, c, "batched", rec);
   if (!rec.ok) return;
   if (rec.u.size() != twin.size()) {
     out.push_back({"batched", "lane ran " + std::to_string(rec.u.size()) + " periods, its scalar twin " +
@@ -394,8 +409,17 @@ void check_batched(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
 
 }  // namespace
 
+void Worst::fold(double v, std::uint64_t index, const std::string& name) {
+  const bool better =
+      variant.empty() || v > value || (v == value && (index < case_index || (index == case_index && name < variant)));
+  if (!better) return;
+  value = v;
+  case_index = index;
+  variant = name;
+}
+
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
-                                std::size_t (*allocations)()) {
+                                std::size_t (*allocations)(), StressFigures* figures) {
   std::vector<Failure> out;
   std::optional<nurbs::NurbsCurve<double>> built;
   try {
@@ -421,18 +445,19 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     const RunRecord rec = check_run(
         c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out,
         plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
+    fold_run(figures, c, nurbs::variant_name(v), rec);
     if (plan && rec.ok) check_plan_followed(c, *plan, rec, out);
     if (v == nurbs::Variant::kChordLimited && rec.ok) chord_limited_u = rec.u;
   }
   if (batched) {
     if (!chord_limited_u) chord_limited_u = chord_limited_track(curve, s);
-    check_batched(c, curve, s, *chord_limited_u, allocations, out);
+    check_batched(c, curve, s, *chord_limited_u, allocations, out, figures);
   }
   return out;
 }
 
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
-                                       std::size_t (*allocations)()) {
+                                       std::size_t (*allocations)(), StressFigures* figures) {
   std::vector<Failure> out;
   const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
   std::optional<nurbs_verify::PluginInstance> instance;
@@ -443,7 +468,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::
     return out;
   }
   std::size_t n = 0;
-  check_run(
+  const RunRecord rec = check_run(
       c, curve, plugin.name(),
       [&] {
         nurbs_plugin_period q{};
@@ -463,6 +488,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::
         return p;
       },
       allocations, out);
+  fold_run(figures, c, plugin.name(), rec);
   return out;
 }
 

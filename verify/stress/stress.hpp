@@ -42,6 +42,35 @@ struct Failure {
   std::string what;
 };
 
+/// The largest value of one figure over a sweep, with the case and variant it came from; ties
+/// go to the lower case, then the variant name, so that any split of the cases gives the same.
+struct Worst {
+  double value = 0;
+  std::uint64_t case_index = 0;
+  std::string variant;  ///< empty: no value yet
+  /// Keeps the larger of this and (value, case_index, variant).
+  void fold(double v, std::uint64_t index, const std::string& name);
+  void fold(const Worst& w) {
+    if (!w.variant.empty()) fold(w.value, w.case_index, w.variant);
+  }
+};
+
+/// What the runs of a set of cases measured, besides their failures: counts and worst figures.
+struct StressFigures {
+  std::uint64_t runs = 0, periods = 0;
+  /// Largest chord of a period over its V_k T (plain runs, one-ulp steps aside; limit
+  /// gates::kMaxStepArcFactor).
+  Worst chord_per_feed_period;
+  /// Largest number of periods over the stall bound 3 L / (V_min T) + 2 spans + 8 (plain runs; limit 1).
+  Worst periods_per_stall_bound;
+  void fold(const StressFigures& f) {
+    runs += f.runs;
+    periods += f.periods;
+    chord_per_feed_period.fold(f.chord_per_feed_period);
+    periods_per_stall_bound.fold(f.periods_per_stall_bound);
+  }
+};
+
 /// Runs the case through every variant in `variants` (and the batched variant when
 /// `batched`) and returns every broken invariant: a NaN or infinity, u not strictly
 /// increasing, an end other than u_end or more than 1e-9 mm from the last control point,
@@ -49,14 +78,15 @@ struct Failure {
 /// length, an upper bound of the curve's), a feed above the commanded one, an
 /// allocation in the per-period call, a batched lane unequal to its scalar twin; for
 /// lookahead also more periods than its plan's duration / T + 2.
-/// `allocations` counts heap allocations of the process (nullptr: not checked).
+/// `allocations` counts heap allocations of the process (nullptr: not checked); `figures`, when
+/// given, gets the case's runs folded in.
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
-                                std::size_t (*allocations)());
+                                std::size_t (*allocations)(), StressFigures* figures = nullptr);
 
 /// The case through a plug-in's interpolator (nurbs-stress --plugin), every period held to the
 /// invariants of the built-ins (allocations: operator new only; create() refusing is a failure).
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
-                                       std::size_t (*allocations)());
+                                       std::size_t (*allocations)(), StressFigures* figures = nullptr);
 
 /// One line describing a case (for failure reports).
 std::string describe(const StressCase& c);

@@ -18,11 +18,11 @@ target_link_libraries(baseline_tests PRIVATE nurbs::verification GTest::gtest_ma
 target_compile_definitions(baseline_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(baseline_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS baseline)
 
-add_executable(cli_tests test_cli.cpp)
+add_executable(cli_tests test_cli.cpp test_sweep.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   NURBS_VERIFY_BIN="$<TARGET_FILE:nurbs-verify>" NURBS_STRESS_BIN="$<TARGET_FILE:nurbs-stress>"
   NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
-  NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>")
-add_dependencies(cli_tests nurbs-verify nurbs-stress c_taylor2 misbehaving no_entry)
+  NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>" NURBS_MERGE_BIN="$<TARGET_FILE:nurbs-merge>")
+add_dependencies(cli_tests nurbs-verify nurbs-stress nurbs-merge c_taylor2 misbehaving no_entry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

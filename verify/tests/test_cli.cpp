@@ -13,41 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_helpers.hpp"
+
 namespace {
-
-struct Result {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run_tool(const std::string& tool, const std::string& args);
-
-Result run(const std::string& args) { return run_tool(NURBS_VERIFY_BIN, args); }
-
-Result run_tool(const std::string& tool, const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  // ctest runs tests as parallel processes: name the capture files after this one.
-  const std::string tag = std::to_string(getpid());
-  const std::string out = dir + "cli_out_" + tag + ".txt", err = dir + "cli_err_" + tag + ".txt";
-  const std::string cmd = tool + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out), read_file(err)};
-}
-
-std::string curve(const std::string& name) { return std::string(NURBS_DATA_DIR) + "/curves/" + name + ".json"; }
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 void expect_bad_input(const std::string& args, const std::string& part) {
   const Result r = run(args);

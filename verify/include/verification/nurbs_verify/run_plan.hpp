@@ -13,6 +13,7 @@
 #include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/measurement.hpp"
 #include "nurbs_verify/plugin.hpp"
+#include "nurbs_verify/sweep.hpp"
 
 namespace nurbs_verify {
 
@@ -59,13 +60,30 @@ struct RunPlan {
   std::size_t curve_count() const;
   /// Runs the plan makes: segments x (variants x scalars + batched + plug-ins) x feeds x periods.
   std::size_t run_count() const;
+  /// Kinds of run a segment has: variants x scalars, then each plug-in, then batched.
+  std::size_t unit_kinds() const;
+  /// Units the plan's runs fall into (files x kinds x feeds x periods; see RunSelection).
+  std::size_t unit_count() const;
   const nurbs_io::LoadedCurve& curve(const RunPlace& place) const { return files[place.file].segments[place.segment]; }
 };
 
-/// A measured run and its place in the plan.
+/// A measured run, its place in the plan and its index in the whole plan's run order (the same
+/// whichever shard runs it).
 struct PlannedRun {
   RunPlace place;
   VerifiedRun run;
+  std::size_t index = 0;
+};
+
+/// Which of the plan's runs a call executes: a shard of its run units (one file's runs of one
+/// variant, feed, period and scalar, so that a toolpath's segments and its totals stay in one
+/// shard; unit u goes to shard u mod N), or only the run of one index (--run, a replay).
+struct RunSelection {
+  Shard shard;
+  std::optional<std::size_t> only_run;
+  bool takes(std::size_t unit, std::size_t run) const {
+    return only_run ? run == *only_run : unit % shard.count == shard.index;
+  }
 };
 
 /// Checks the request (each variant's needs, batched's scalar) and reads every file.
@@ -79,6 +97,7 @@ using PlanProgress = std::function<void(const std::string&, std::size_t, std::si
 /// Runs and measures every run of the plan: for each segment, variants x feeds x periods x
 /// scalars, then the batched lanes. threads = 0 uses every hardware thread. Throws
 /// PlanError for settings a curve cannot run with (e.g. a start feed it cannot keep).
-std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress = {});
+std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress = {},
+                                const RunSelection& selection = {});
 
 }  // namespace nurbs_verify

@@ -1,0 +1,231 @@
+#include "merge.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace nurbs_merge {
+namespace {
+
+using nlohmann::json;
+using nurbs_verify::SweepError;
+
+struct ShardFile {
+  std::string path;
+  json doc;
+  std::size_t index = 0, count = 0;
+};
+
+/// At most `most` numbers of a list, then "and N more".
+std::string listed(const std::vector<std::size_t>& numbers, std::size_t most = 10) {
+  std::ostringstream os;
+  for (std::size_t i = 0; i < numbers.size() && i < most; ++i) os << (i ? ", " : "") << numbers[i];
+  if (numbers.size() > most) os << " and " << numbers.size() - most << " more";
+  return os.str();
+}
+
+ShardFile read_shard(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SweepError(path + ": cannot read it");
+  ShardFile f{path, {}};
+  try {
+    f.doc = json::parse(in);
+  } catch (const json::exception& e) {
+    throw SweepError(path + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
+  }
+  const json* s = f.doc.is_object() && f.doc.contains("shard") ? &f.doc["shard"] : nullptr;
+  if (!s || !s->is_object())
+    throw SweepError(path + ": no \"shard\" record (not a result of nurbs-stress or nurbs-verify --json)");
+  for (const char* key : {"tool", "command", "commit"})
+    if (!s->contains(key) || !(*s)[key].is_string()) throw SweepError(path + ": shard record without \"" + key + "\"");
+  for (const char* key : {"index", "count"})
+    if (!s->contains(key) || !(*s)[key].is_number_unsigned())
+      throw SweepError(path + ": shard record without a whole \"" + key + "\"");
+  f.index = (*s)["index"];
+  f.count = (*s)["count"];
+  if (f.count == 0 || f.index >= f.count)
+    throw SweepError(path + ": shard " + std::to_string(f.index) + "/" + std::to_string(f.count) + " is no shard");
+  return f;
+}
+
+/// The shards in index order, checked to be the N shards of one sweep.
+std::vector<ShardFile> one_sweep(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw SweepError("no shard result given");
+  std::vector<ShardFile> files;
+  for (const auto& p : paths) files.push_back(read_shard(p));
+  const ShardFile& first = files.front();
+  for (const auto& f : files)
+    for (const char* key : {"tool", "commit", "command", "count"})
+      if (f.doc["shard"][key] != first.doc["shard"][key])
+        throw SweepError(f.path + ": a shard of another sweep: " + key + " " + f.doc["shard"][key].dump() + ", " +
+                         first.path + " has " + first.doc["shard"][key].dump());
+  std::vector<const ShardFile*> by_index(first.count, nullptr);
+  for (const auto& f : files) {
+    if (by_index[f.index])
+      throw SweepError("shard " + std::to_string(f.index) + "/" + std::to_string(f.count) +
+                       " given twice: " + by_index[f.index]->path + " and " + f.path);
+    by_index[f.index] = &f;
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t k = 0; k < by_index.size(); ++k)
+    if (!by_index[k]) missing.push_back(k);
+  if (!missing.empty())
+    throw SweepError(std::string(missing.size() == 1 ? "shard " : "shards ") + listed(missing) + " of " +
+                     std::to_string(first.count) + " missing (no result file among the " +
+                     std::to_string(files.size()) + " given: a shard that failed to finish writes none)");
+  std::sort(files.begin(), files.end(), [](const ShardFile& a, const ShardFile& b) { return a.index < b.index; });
+  return files;
+}
+
+/// The merged shard record: the sweep's, with times summed (and the longest shard's wall time).
+json merged_record(const std::vector<ShardFile>& files) {
+  json r = files.front().doc["shard"];
+  double wall = 0, cpu = 0, longest = 0;
+  for (const auto& f : files) {
+    const double w = f.doc["shard"].value("wall_s", 0.0);
+    wall += w;
+    longest = std::max(longest, w);
+    cpu += f.doc["shard"].value("cpu_s", 0.0);
+  }
+  r["index"] = 0;
+  r["count"] = 1;
+  r["merged_shards"] = files.size();
+  r["wall_s"] = wall;
+  r["longest_shard_wall_s"] = longest;
+  r["cpu_s"] = cpu;
+  return r;
+}
+
+/// The larger of two worst figures, ties to the lower case then variant (stress.hpp's Worst).
+void fold_worst(json& into, const json& w) {
+  if (w.is_null()) return;
+  if (into.is_null()) {
+    into = w;
+    return;
+  }
+  const double a = into["value"], b = w["value"];
+  const std::uint64_t ca = into["case"], cb = w["case"];
+  const std::string va = into["variant"], vb = w["variant"];
+  if (b > a || (b == a && (cb < ca || (cb == ca && vb < va)))) into = w;
+}
+
+Merged merge_stress(const std::vector<ShardFile>& files) {
+  const json& first = files.front().doc;
+  const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
+  json failures = json::array(), worst_chord, worst_stall;
+  std::uint64_t runs = 0, periods = 0;
+  for (const auto& f : files) {
+    const auto [block_first, block_count] = nurbs_verify::shard_block({f.index, f.count}, sweep_first, sweep_count);
+    if (f.doc["cases"]["first"] != block_first || f.doc["cases"]["count"] != block_count)
+      throw SweepError(f.path + ": covers cases from " + f.doc["cases"]["first"].dump() + " (" +
+                       f.doc["cases"]["count"].dump() + " cases); shard " + std::to_string(f.index) +
+                       " of the sweep is " + std::to_string(block_count) + " cases from " +
+                       std::to_string(block_first));
+    for (const auto& x : f.doc["failures"]) failures.push_back(x);
+    runs += f.doc["figures"]["runs"].get<std::uint64_t>();
+    periods += f.doc["figures"]["periods"].get<std::uint64_t>();
+    fold_worst(worst_chord, f.doc["figures"]["chord_per_feed_period"]);
+    fold_worst(worst_stall, f.doc["figures"]["periods_per_stall_bound"]);
+  }
+  Merged m;
+  m.doc = first;
+  m.doc["shard"] = merged_record(files);
+  m.doc["cases"] = first["sweep"];
+  m.doc["failed_cases"] = failures.size();  // shards are disjoint blocks, in case order
+  m.doc["failures"] = failures;
+  m.doc["figures"] = {{"runs", runs},
+                      {"periods", periods},
+                      {"chord_per_feed_period", worst_chord},
+                      {"periods_per_stall_bound", worst_stall}};
+  m.failures = failures.size();
+  std::ostringstream os;
+  os << "nurbs-merge: " << files.size() << " shards of '" << first["shard"]["command"].get<std::string>()
+     << "': " << sweep_count << " cases, " << m.failures << " failed, " << runs << " runs, " << periods << " periods";
+  if (!worst_chord.is_null())
+    os << "; worst chord " << worst_chord["value"].get<double>() << " V T (case " << worst_chord["case"] << ", "
+       << worst_chord["variant"].get<std::string>() << ")";
+  os << "; CPU " << m.doc["shard"]["cpu_s"].get<double>() << " s";
+  m.summary = os.str();
+  return m;
+}
+
+/// A verify result's runs: its "runs", or the one run a single-run result is.
+std::vector<json> runs_of(const json& doc) {
+  if (doc.contains("runs")) return doc["runs"].get<std::vector<json>>();
+  json run = doc;
+  for (const char* key : {"paths", "context", "failures", "shard", "runs_total"}) run.erase(key);
+  return {run};
+}
+
+Merged merge_verify(const std::vector<ShardFile>& files) {
+  const ShardFile& head = files.front();
+  const json& first = head.doc;
+  const std::size_t total = first.value("runs_total", std::size_t{0});
+  std::map<std::size_t, std::pair<json, std::string>> runs;  // by run_index, with its file
+  std::vector<json> paths, failures;
+  for (const auto& f : files) {
+    if (f.doc.value("runs_total", std::size_t{0}) != total)
+      throw SweepError(f.path + ": a plan of " + f.doc.value("runs_total", json()).dump() + " runs, " + head.path +
+                       "'s has " + std::to_string(total));
+    for (auto& run : runs_of(f.doc)) {
+      if (!run.contains("run_index") || !run["run_index"].is_number_unsigned())
+        throw SweepError(f.path + ": a run without a run_index");
+      const std::size_t i = run["run_index"];
+      if (i >= total)
+        throw SweepError(f.path + ": run_index " + std::to_string(i) + " of a plan of " + std::to_string(total));
+      if (runs.count(i))
+        throw SweepError("run " + std::to_string(i) + " is in two shards: " + runs[i].second + " and " + f.path);
+      runs[i] = {std::move(run), f.path};
+    }
+    if (f.doc.contains("paths"))
+      for (const auto& p : f.doc["paths"]) paths.push_back(p);
+    if (f.doc.contains("failures"))
+      for (const auto& x : f.doc["failures"]) failures.push_back(x);
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < total; ++i)
+    if (!runs.count(i)) missing.push_back(i);
+  if (!missing.empty())
+    throw SweepError("runs " + listed(missing) + " of " + std::to_string(total) + " are in no shard");
+  auto by_run = [](const char* key) {
+    return [key](const json& a, const json& b) { return a[key].get<std::size_t>() < b[key].get<std::size_t>(); };
+  };
+  std::stable_sort(paths.begin(), paths.end(), by_run("first_run_index"));
+  std::stable_sort(failures.begin(), failures.end(), by_run("run_index"));
+  Merged m;
+  if (total == 1) {
+    m.doc = runs.begin()->second.first;
+  } else {
+    m.doc["runs"] = json::array();
+    for (auto& [i, run] : runs) m.doc["runs"].push_back(std::move(run.first));
+  }
+  if (!paths.empty()) m.doc["paths"] = paths;
+  m.doc["context"] = first["context"];
+  m.doc["failures"] = failures;
+  m.doc["shard"] = merged_record(files);
+  m.doc["runs_total"] = total;
+  m.failures = failures.size();
+  std::ostringstream os;
+  os << "nurbs-merge: " << files.size() << " shards of '" << first["shard"]["command"].get<std::string>()
+     << "': " << total << " runs, " << m.failures << " gate failures; CPU " << m.doc["shard"]["cpu_s"].get<double>()
+     << " s";
+  m.summary = os.str();
+  return m;
+}
+
+}  // namespace
+
+Merged merge_shards(const std::vector<std::string>& paths) {
+  const std::vector<ShardFile> files = one_sweep(paths);
+  const std::string tool = files.front().doc["shard"]["tool"];
+  try {
+    if (tool == "nurbs-stress") return merge_stress(files);
+    if (tool == "nurbs-verify") return merge_verify(files);
+  } catch (const json::exception& e) {  // a field of the wrong type or missing
+    throw SweepError("a shard result of " + tool + " lacks what its tool writes: " + e.what());
+  }
+  throw SweepError(files.front().path + ": tool '" + tool + "' (nurbs-stress or nurbs-verify)");
+}
+
+}  // namespace nurbs_merge
