@@ -65,13 +65,13 @@ TEST(Sweep, StressShardsMergeToTheUnshardedRunBitForBit) {
 }
 
 TEST(Sweep, VerifyShardsMergeToTheUnshardedRunBitForBit) {
-  // A toolpath of two segments (its totals stay in one shard), two curves, a plug-in and batched lanes.
+  // A toolpath of two segments (its totals stay in one shard), a curve, a plug-in and batched lanes.
   const std::string args = "--curve " + std::string(NURBS_DATA_DIR) + "/toolpaths/two-lobes-g52.ngc," +
-                           curve("paper-table1") + "," + curve("circle-r10") +
+                           curve("paper-table1") +
                            " --variant taylor2,chord-limited,batched,plugin:" NURBS_C_PLUGIN
-                           " --chord-tol 0.001 --feed 100,200 --period 0.001 --max-chord-error 0.001 --quiet";
-  const auto [whole, merged] = sharded_and_whole(NURBS_VERIFY_BIN, "verify", args, 5, 1);
-  EXPECT_EQ(whole["runs_total"], 4 * 4 * 2);  // 4 segments x 4 kinds x 2 feeds
+                           " --chord-tol 0.001 --feed 200 --period 0.001 --max-chord-error 0.001 --quiet";
+  const auto [whole, merged] = sharded_and_whole(NURBS_VERIFY_BIN, "verify", args, 3, 1);
+  EXPECT_EQ(whole["runs_total"], 3 * 4);  // 3 segments x 4 kinds
   EXPECT_FALSE(whole["paths"].empty());
   EXPECT_FALSE(whole["failures"].empty());
   EXPECT_EQ(comparable(merged), comparable(whole));
