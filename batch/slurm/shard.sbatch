@@ -8,9 +8,11 @@ dir=${NURBS_SWEEP_DIR:?"shard.sbatch runs under nurbs-sweep (NURBS_SWEEP_DIR)"}
 source "$dir/sweep.conf"
 eval "cmd=($(cat "$dir/sweep.cmd"))"
 k=${SLURM_ARRAY_TASK_ID:?"shard.sbatch runs as an array task"}
+echo "nurbs-sweep: shard $k/$shards started at $(date +%s.%N) on $(hostname -s), job ${SLURM_JOB_ID:-?}"
 "$bin/${cmd[0]}" "${cmd[@]:1}" --shard "$k/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet \
   --json "$dir/shards/shard-$k.json"
 rc=$?
+echo "nurbs-sweep: shard $k/$shards ended at $(date +%s.%N) with exit code $rc"
 # 0 every case passed, 1 some failed: both wrote the result the merge reads. Anything else
 # (bad input, a crash, a kill) wrote none, and the merge names the shard as missing.
 [ "$rc" -le 1 ] && exit 0
