@@ -228,23 +228,46 @@ static double safeguarded(nurbs_plugin_instance* self, double du, double arc, ui
   return self->curve.knots[self->span + 1] - self->u; /* C', C'', C''' all 0 (p > 3): to the span's end */
 }
 
-/* u_next halved towards u until its chord from start is at most longest or u's resolution is hit. */
+static double chord2_from(const nurbs_plugin_instance* self, const double* start) {
+  const double c[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
+  return dot3(c, c);
+}
+
+/* u_next halved towards u until its chord from start is at most longest (2 V T); where that fell
+ * below V T (the motion crowded at the step's far end), bisected between the last two steps until
+ * the chord is between V T and longest. Stops at the resolution of u. */
 static double bounded_step(nurbs_plugin_instance* self, const double* start, double u_next, double longest,
                            uint32_t* flags) {
   *flags |= kFlagSafeguard;
-  for (int i = 0; i < kMaxStepHalvings; ++i) {
-    const double half = self->u + (u_next - self->u) * 0.5;
-    if (!(half > self->u && half < u_next)) { /* one ulp of u already covers more: nothing shorter */
+  double too_long = u_next, within = u_next;
+  int found = 0;
+  for (int i = 0; i < kMaxStepHalvings && !found; ++i) {
+    const double half = self->u + (too_long - self->u) * 0.5;
+    if (!(half > self->u && half < too_long)) { /* one ulp of u already covers more: nothing shorter */
       *flags |= NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION;
-      break;
+      return too_long;
     }
-    u_next = half;
     self->finished = 0;
-    move_to(self, u_next);
-    const double chord[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
-    if (!(dot3(chord, chord) > longest * longest)) break;
+    move_to(self, half);
+    if (chord2_from(self, start) > longest * longest)
+      too_long = half;
+    else
+      within = half, found = 1;
   }
-  return u_next;
+  if (!found) return too_long;
+  const double nominal = longest / kMaxPeriodChordFactor;
+  for (int i = 0; i < kMaxStepHalvings && chord2_from(self, start) < nominal * nominal; ++i) {
+    const double mid = within + (too_long - within) * 0.5;
+    if (!(mid > within && mid < too_long)) break;
+    move_to(self, mid);
+    if (chord2_from(self, start) > longest * longest) {
+      too_long = mid;
+      move_to(self, within);
+    } else {
+      within = mid;
+    }
+  }
+  return within;
 }
 
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {

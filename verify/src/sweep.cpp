@@ -45,10 +45,8 @@ Shard parse_shard(const std::string& text) {
 }
 
 std::pair<std::uint64_t, std::uint64_t> shard_block(const Shard& s, std::uint64_t first, std::uint64_t count) {
-  // first + floor(K count / N), in 128 bits: count up to 2^64 times K up to 10^6.
-  auto start = [&](std::size_t k) {
-    return first + static_cast<std::uint64_t>(static_cast<unsigned __int128>(count) * k / s.count);
-  };
+  // first + floor(k count / N) without overflow: (count mod N) k < N^2 <= 10^12.
+  auto start = [&](std::uint64_t k) { return first + (count / s.count) * k + (count % s.count) * k / s.count; };
   return {start(s.index), start(s.index + 1) - start(s.index)};
 }
 

@@ -230,24 +230,51 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     }
   }
 
-  /// u_next moved back towards u_ by halving the step until its chord from `start` is at most
-  /// `longest`, the step reaches the resolution of u, or kMaxStepHalvings are spent.
-  NURBS_COLD Scalar bounded_step(const Vec3<Scalar> start, Scalar u_next, const Scalar longest,
+  /// u_next moved back towards u_ until its chord from `start` is at most `longest` (2 V_k T):
+  /// halved until within; then, where the halving fell below V_k T (the step's motion crowded at
+  /// its far end, as before a heavy weight), bisected between the last two steps until the chord
+  /// is between V_k T and `longest`, so that periods do not halve one after another while the tool
+  /// creeps towards a point (StressRegression.ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd).
+  /// Stops at the resolution of u or after kMaxStepHalvings evaluations of each phase.
+  NURBS_COLD Scalar bounded_step(const Vec3<Scalar> start, const Scalar u_next, const Scalar longest,
                                  std::uint32_t& flags) noexcept {
     flags |= kFlagStepBounded;
-    for (int i = 0; i < kMaxStepHalvings; ++i) {
-      const Scalar half = u_ + (u_next - u_) * Scalar(0.5);
-      if (!(half > u_ && half < u_next)) {  // one ulp of u already covers more: nothing shorter exists
+    auto chord2 = [&] {
+      const Vec3<Scalar> c = at_.d[0] - start;
+      return dot(c, c);
+    };
+    Scalar too_long = u_next, within = u_next;
+    bool found = false;
+    for (int i = 0; i < kMaxStepHalvings && !found; ++i) {
+      const Scalar half = u_ + (too_long - u_) * Scalar(0.5);
+      if (!(half > u_ && half < too_long)) {  // one ulp of u already covers more: nothing shorter exists
         flags |= kFlagParameterResolution;
-        break;
+        return too_long;
       }
-      u_next = half;
       finished_ = false;
-      move_to(u_next);
-      const Vec3<Scalar> chord = at_.d[0] - start;
-      if (!(dot(chord, chord) > longest * longest)) break;
+      move_to(half);
+      if (chord2() > longest * longest)
+        too_long = half;
+      else
+        within = half, found = true;
     }
-    return u_next;
+    if (!found) return too_long;
+    const Scalar nominal = longest / Scalar(kMaxPeriodChordFactor);  // V_k T
+    for (int i = 0; i < kMaxStepHalvings && chord2() < nominal * nominal; ++i) {
+      const Scalar mid = within + (too_long - within) * Scalar(0.5);
+      if (!(mid > within && mid < too_long)) break;
+      const SpanPoint<Scalar> at_within = at_;
+      const std::size_t span_within = span_;
+      move_to(mid);
+      if (chord2() > longest * longest) {
+        too_long = mid;
+        at_ = at_within;
+        span_ = span_within;
+      } else {
+        within = mid;
+      }
+    }
+    return within;
   }
 
   /// The next representable parameter above u (one unit in the last place).
