@@ -45,6 +45,21 @@ endif()
 # The kernels the instruction-count gate runs under callgrind. On x86-64 they are built
 # for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
 # AVX-512 code.
+# nurbs-cyclic: the interpolators inside a periodic real-time thread (SCHED_FIFO, clock_nanosleep),
+# beside cyclictest's latency and under stress-ng load.
+add_executable(nurbs-cyclic
+  src/cyclic/nurbs_cyclic_main.cpp
+  src/cyclic/cyclic_loop.cpp
+  src/cyclic/realtime.cpp
+  src/cyclic/background_load.cpp
+  src/cyclic/cyclictest_baseline.cpp
+  src/malloc_counter.cpp)
+target_include_directories(nurbs-cyclic PRIVATE src src/cyclic)
+target_link_libraries(nurbs-cyclic
+  PRIVATE nurbs::core nurbs::batched nurbs::io CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(nurbs-cyclic PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}")
+
 add_executable(nurbs-period-kernels src/period_kernels.cpp)
 target_link_libraries(nurbs-period-kernels PRIVATE nurbs::core nurbs::io)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -58,6 +73,11 @@ if(NURBS_BUILD_TESTS)
     NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
     $<$<BOOL:${SISL_FOUND}>:NURBS_HAVE_SISL>)
   add_dependencies(bench_tests nurbs-bench c_taylor2 misbehaving)
+  add_executable(cyclic_tests tests/test_cyclic.cpp)
+  target_link_libraries(cyclic_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(cyclic_tests PRIVATE NURBS_CYCLIC_BIN="$<TARGET_FILE:nurbs-cyclic>")
+  add_dependencies(cyclic_tests nurbs-cyclic)
   include(GoogleTest)
   gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
+  gtest_discover_tests(cyclic_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cyclic)
 endif()

@@ -1,6 +1,7 @@
 # `cmake --build --preset <preset> --target bundle`: one archive a user copies to the machine
 # that drives the axes, with nothing to install there:
-#   nurbs-suite-<version>-<arch>-linux/bin/   nurbs-verify, nurbs-bench, nurbs-stress, nurbs-merge, nurbs-convert
+#   nurbs-suite-<version>-<arch>-linux/bin/   nurbs-verify, nurbs-bench, nurbs-cyclic, nurbs-stress, nurbs-merge,
+#                                             nurbs-convert
 #                                      lib/   every shared library they need but glibc's
 #                                             (Highway, Google Benchmark, libstdc++, libgcc_s; on
 #                                             x86-64 also OpenCASCADE and TBB for the peers),
@@ -11,7 +12,7 @@
 # only (no libhwy.a, no libbenchmark.a).
 set(NURBS_BUNDLE_NAME "nurbs-suite-${PROJECT_VERSION}-${CMAKE_SYSTEM_PROCESSOR}-linux")
 set(_nurbs_bundle_tools)
-foreach(_tool nurbs-verify nurbs-bench nurbs-stress nurbs-merge nurbs-convert)
+foreach(_tool nurbs-verify nurbs-bench nurbs-cyclic nurbs-stress nurbs-merge nurbs-convert)
   if(TARGET ${_tool})
     set_target_properties(${_tool} PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
     list(APPEND _nurbs_bundle_tools ${_tool})

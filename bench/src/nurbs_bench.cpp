@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <hwy/targets.h>
+#include "bundled_data.hpp"
 #include "cache_state.hpp"
 #include "latency.hpp"
 #include "malloc_counter.hpp"
@@ -51,21 +52,7 @@ constexpr int kWarmBatch = 16;          // periods per timed sample when warm
 constexpr int kColdIterations = 20000;  // samples (one period each) when cold
 constexpr int kPollutedIterations = 1000;
 
-/// The bundled curves: the source tree's data/ when it is there (a build tree), else the
-/// data/ beside the binary's bin/ (the bundle a user copies to a board: bin/ and data/).
-std::string default_data_dir() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(fs::path(NURBS_DATA_DIR) / "curves", ec)) return NURBS_DATA_DIR;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path beside = exe.parent_path().parent_path() / "data";
-    if (fs::is_directory(beside / "curves", ec)) return beside.string();
-  }
-  return NURBS_DATA_DIR;
-}
-
-std::string g_data_dir = default_data_dir();
+std::string g_data_dir = bench::bundled_data_dir();
 std::vector<std::string> g_curve_files;                        // --curve=FILE[,FILE...]: instead of the bundled curves
 std::vector<std::unique_ptr<nurbs_verify::Plugin>> g_plugins;  // --plugin=PATH.so[:NAME], timed beside the built-ins
 

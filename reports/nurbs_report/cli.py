@@ -1,7 +1,7 @@
 """The nurbs-report command: parse -> read -> figures -> sections -> write.
 
   nurbs-report [--verify FILE|DIR ...] [--trace FILE ...] [--bench FILE|DIR ...]
-               [--baseline FILE|DIR ...] [--fail-on-regression PCT] --out DIR
+               [--baseline FILE|DIR ...] [--cyclic FILE|DIR ...] [--fail-on-regression PCT] --out DIR
 
 Reads only the tools' JSON, traces and geometry CSVs (never their logs). Writes
 DIR/index.html (figures embedded, and also beside it as PNG), DIR/summary.md and prints the
@@ -13,8 +13,9 @@ import os
 import sys
 
 from . import tables
+from .cyclic import CYCLIC_HEAD, CYCLIC_NOTE, cyclic_docs, cyclic_figure, cyclic_rows
 from .compare import COMPARE_HEAD, compare
-from .figures import Figures, curve_figures, extra_traces_figure, motion_figure
+from .figures import Figures, curve_figures, extra_traces_figure, motion_figure, plt
 from .inputs import BadInput, bench_docs, expand, resolve, verify_runs
 from .outputs import OutputDir
 from .render import Document
@@ -37,6 +38,8 @@ def parse_args(argv):
     ap.add_argument("--bench", nargs="+", default=[], metavar="FILE|DIR", help="nurbs-bench JSON (contender)")
     ap.add_argument("--baseline", nargs="+", default=[], metavar="FILE|DIR",
                     help="nurbs-bench JSON to compare against")
+    ap.add_argument("--cyclic", nargs="+", default=[], metavar="FILE|DIR",
+                    help="nurbs-cyclic JSON: the interpolator in a periodic real-time thread")
     ap.add_argument("--fail-on-regression", type=float, metavar="PCT",
                     help="exit 1 if a benchmark is slower than the baseline by more than PCT percent")
     ap.add_argument("--out", required=True, metavar="DIR")
@@ -52,11 +55,12 @@ class Inputs:
         self.runs, self.contexts, self.paths = verify_runs(verify_files)
         self.benches = bench_docs(expand(args.bench, "*.json") + [f for f in verify_files if f.endswith(".json")])
         self.baselines = bench_docs(expand(args.baseline, "*.json"))
+        self.cyclic = cyclic_docs(expand(args.cyclic, "*.json"))
         for t in args.trace:
             if not os.path.isfile(t):
                 raise BadInput(f"{t}: no such trace")
-        if not self.runs and not self.benches:
-            raise BadInput("nothing to report: give --verify and/or --bench files")
+        if not self.runs and not self.benches and not self.cyclic:
+            raise BadInput("nothing to report: give --verify, --bench and/or --cyclic files")
         pct = args.fail_on_regression
         if pct is not None and not (math.isfinite(pct) and pct >= 0):
             raise BadInput(f"--fail-on-regression: value {pct} must be a number >= 0")
@@ -73,6 +77,8 @@ def make_figures(inputs, out):
         motion_figure(figs, curve, runs)
     if inputs.extra_traces:
         extra_traces_figure(figs, inputs.extra_traces)
+    if inputs.cyclic:
+        cyclic_figure(figs, inputs.cyclic, plt)
     return figs
 
 
@@ -104,6 +110,8 @@ def timing_sections(doc, inputs):
     if len(inputs.benches) >= 2:
         head, rows, note = tables.targets_table(inputs.benches)
         doc.section("Targets", head, rows, note)
+    if inputs.cyclic:
+        doc.section("Real-time loop (nurbs-cyclic)", CYCLIC_HEAD, cyclic_rows(inputs.cyclic), CYCLIC_NOTE)
 
 
 def comparison_sections(doc, inputs, fail_pct):

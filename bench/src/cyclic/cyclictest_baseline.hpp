@@ -1,0 +1,31 @@
+#pragma once
+// The operating system's own wake-up latency in the same session: Debian's cyclictest (rt-tests)
+// with the same period, priority, CPU and duration, read from its --json. Our maximum total
+// minus its maximum latency is the interpolator's share of the worst case.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "realtime.hpp"
+
+namespace nurbs_cyclic {
+
+struct CyclictestResult {
+  std::string command;
+  std::uint64_t cycles = 0;
+  double min_us = 0, avg_us = 0, max_us = 0;
+  std::vector<std::uint64_t> histogram_us;  ///< counts per 1 us bin up to kCyclictestHistogramUs
+};
+
+/// cyclictest's histogram range, us (-h): longer latencies are its overflows; its max is exact.
+inline constexpr int kCyclictestHistogramUs = 10000;
+
+/// Runs cyclictest for `seconds` at `period_ns` with the thread's request (no real-time request:
+/// priority 0, SCHED_OTHER, no mlockall). Nothing when cyclictest is missing or fails; `error`
+/// says why.
+std::optional<CyclictestResult> run_cyclictest(std::uint64_t period_ns, double seconds, const RealtimeRequest& request,
+                                               std::string& error);
+
+}  // namespace nurbs_cyclic
