@@ -140,6 +140,23 @@ class ReportTest(unittest.TestCase):
         self.assertIn("| c-taylor2 | /opt/p/libc_taylor2.so | " + "ab" * 32 + " |", md)
         self.assertTrue(any(line.startswith("| paper-table1 | c-taylor2 |") for line in md.splitlines()))
 
+    def test_a_real_time_loop_has_its_table_and_histograms(self):
+        real = os.path.join(INPUTS, "cyclic-chord-limited.json")
+        normal = os.path.join(INPUTS, "cyclic-batched-not-realtime.json")
+        r = run("--cyclic", real, normal, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        self.assertIn("## Real-time loop (nurbs-cyclic)", md)
+        d = json.loads(read(real))
+        row = next(line for line in md.splitlines() if line.startswith("| chord-limited | paper-table1 |"))
+        self.assertIn(f"| {d['latency_ns']['max'] / 1e3:.3f} |", row)  # µs, from the JSON's ns
+        self.assertIn("| SCHED_FIFO 80, CPU 1 |", row)
+        batched = next(line for line in md.splitlines() if line.startswith("| batched x8 |"))
+        self.assertIn("(not real-time)", batched)
+        figures = sorted(f for f in os.listdir(self.out) if f.startswith("cyclic-"))
+        self.assertEqual(len(figures), 2, figures)
+        self.assertIn("not real-time", md)
+
     def test_page_renders_in_headless_chromium(self):
         """The HTML as a person sees it: screenshot in Debian's Chromium; figures drawn, no console output."""
         chromium = shutil.which("chromium")
