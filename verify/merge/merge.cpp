@@ -114,7 +114,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   const json& first = files.front().doc;
   const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
   json failures = json::array(), worst_chord, worst_stall;
-  std::uint64_t runs = 0, periods = 0;
+  std::uint64_t runs = 0, periods = 0, failed = 0;
   for (const auto& f : files) {
     const auto [block_first, block_count] = nurbs_verify::shard_block({f.index, f.count}, sweep_first, sweep_count);
     if (f.doc["cases"]["first"] != block_first || f.doc["cases"]["count"] != block_count)
@@ -122,7 +122,9 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
                        f.doc["cases"]["count"].dump() + " cases); shard " + std::to_string(f.index) +
                        " of the sweep is " + std::to_string(block_count) + " cases from " +
                        std::to_string(block_first));
-    for (const auto& x : f.doc["failures"]) failures.push_back(x);
+    failed += f.doc["failed_cases"].get<std::uint64_t>();
+    for (const auto& x : f.doc["failures"])
+      if (failures.size() < nurbs_verify::kMaxListedFailures) failures.push_back(x);  // the lowest cases
     runs += f.doc["figures"]["runs"].get<std::uint64_t>();
     periods += f.doc["figures"]["periods"].get<std::uint64_t>();
     fold_worst(worst_chord, f.doc["figures"]["chord_per_feed_period"]);
@@ -132,13 +134,13 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   m.doc = first;
   m.doc["shard"] = merged_record(files);
   m.doc["cases"] = first["sweep"];
-  m.doc["failed_cases"] = failures.size();  // shards are disjoint blocks, in case order
-  m.doc["failures"] = failures;
+  m.doc["failed_cases"] = failed;
+  m.doc["failures"] = failures;  // shards are disjoint blocks in case order: the lowest listed
   m.doc["figures"] = {{"runs", runs},
                       {"periods", periods},
                       {"chord_per_feed_period", worst_chord},
                       {"periods_per_stall_bound", worst_stall}};
-  m.failures = failures.size();
+  m.failures = failed;
   std::ostringstream os;
   os << "nurbs-merge: " << files.size() << " shards of '" << first["shard"]["command"].get<std::string>()
      << "': " << sweep_count << " cases, " << m.failures << " failed, " << runs << " runs, " << periods << " periods";

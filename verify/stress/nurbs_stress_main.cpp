@@ -62,8 +62,21 @@ struct CaseFailure {
 
 /// What a call measured.
 struct StressResult {
-  std::vector<CaseFailure> failed;  ///< by case index
+  std::uint64_t failed_cases = 0;
+  std::vector<CaseFailure> listed;  ///< the kMaxListedFailures lowest failed cases, by case index
   nurbs_stress::StressFigures figures;
+
+  void add(CaseFailure f) {
+    ++failed_cases;
+    auto later = [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; };
+    if (listed.size() == nurbs_verify::kMaxListedFailures) {  // a max-heap by index: drop the highest
+      if (f.index > listed.front().index) return;
+      std::pop_heap(listed.begin(), listed.end(), later);
+      listed.pop_back();
+    }
+    listed.push_back(std::move(f));
+    std::push_heap(listed.begin(), listed.end(), later);
+  }
 };
 
 /// The variants named (default: every variant, lookahead and batched); false for an unknown name.
@@ -242,7 +255,7 @@ StressResult run_cases(const StressOptions& o) {
       ++failed_cases;
       print_failure(o, c, failures);
       std::fflush(stdout);
-      result.failed.push_back({c.index, nurbs_stress::describe(c), std::move(failures)});
+      result.add({c.index, nurbs_stress::describe(c), std::move(failures)});
     }
     std::lock_guard<std::mutex> lock(io);
     result.figures.fold(figures);
@@ -254,8 +267,8 @@ StressResult run_cases(const StressOptions& o) {
     if (pool.empty()) worker();
   }
   for (auto& t : pool) t.join();
-  std::sort(result.failed.begin(), result.failed.end(),
-            [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; });
+  std::sort_heap(result.listed.begin(), result.listed.end(),
+                 [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; });
   return result;
 }
 
@@ -268,7 +281,7 @@ nlohmann::json worst_json(const nurbs_stress::Worst& w) {
 /// its replay command, the counts and worst figures.
 nlohmann::json result_json(const StressOptions& o, const StressResult& r, double wall_s) {
   nlohmann::json failures = nlohmann::json::array();
-  for (const auto& f : r.failed) {
+  for (const auto& f : r.listed) {
     nlohmann::json faults = nlohmann::json::array();
     for (const auto& x : f.failures) faults.push_back({{"variant", x.variant}, {"what", x.what}});
     failures.push_back({{"case", f.index},
@@ -281,7 +294,7 @@ nlohmann::json result_json(const StressOptions& o, const StressResult& r, double
           {"seed", o.seed},
           {"sweep", {{"first", o.sweep_first}, {"count", o.sweep_count}}},
           {"cases", {{"first", o.first}, {"count", o.count}}},
-          {"failed_cases", r.failed.size()},
+          {"failed_cases", r.failed_cases},
           {"failures", failures},
           {"figures",
            {{"runs", r.figures.runs},
@@ -297,7 +310,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = parse_options(argc, argv, options)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
   const StressResult result = run_cases(options);
-  const std::uint64_t failed = result.failed.size();
+  const std::uint64_t failed = result.failed_cases;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!options.json_out.empty()) {
     try {

@@ -28,6 +28,11 @@ struct Shard {
 /// Most shards one sweep may have (far above a default Slurm's MaxArraySize of 1001).
 inline constexpr std::size_t kMaxShards = 1'000'000;
 
+/// Most failures a result lists (the lowest cases; its count stays exact), so that a sweep where
+/// most cases fail keeps bounded memory. A merge keeps the same lowest ones: shards are blocks
+/// in case order, so the first of their lists are the first of the whole.
+inline constexpr std::size_t kMaxListedFailures = 10000;
+
 /// "K/N" as a shard; throws SweepError naming the text.
 Shard parse_shard(const std::string& text);
 
