@@ -79,10 +79,8 @@ TEST(StressRegression, Taylor2DoesNotCreepWhereItsSecondOrderTermNearsTheFirst) 
   EXPECT_LT(periods, 40);  // 0.248 mm of control polygon at 11 um a period: 22.5 periods at most
 }
 
-// Pins bounded_step's second phase: seed 7 case 24700 is a straight degree-1 curve of 0.023 mm whose
-// last weight is 490, so each step's motion crowds at its far end. Halving until the chord was within
-// 2 V T left chords of 1e-9 V T, each period half the last: 28 periods against the stall bound of 24.5
-// (cases 18194 and 42577 likewise; all three passed before the bound existed).
+// Pins bounded_step's second phase: on these curves (e.g. case 24700, degree 1, last weight 490) each
+// step's motion crowds at its far end, and a step halved only until within 2 V T would be half the last.
 TEST(StressRegression, ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd) {
   for (std::uint64_t index : {18194u, 24700u, 42577u})
     EXPECT_EQ(failures_of(make_case(7, index), {nurbs::Variant::kTaylor1, nurbs::Variant::kTaylor2,
