@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numeric>
@@ -115,6 +116,16 @@ TEST(Cyclic, CyclictestRunsBesideItWithTheSameSettings) {
   EXPECT_GT(d["cyclictest"]["cycles"].get<int>(), 900);
   EXPECT_EQ(d["interpolator_share_ns"].get<double>(),
             d["total_ns"]["max"].get<double>() - d["cyclictest"]["max_us"].get<double>() * 1000);
+  // cyclictest's p99 recounted from its 1 us histogram: the bin holding cycle round(0.99 cycles),
+  // as nurbs-cyclic counts its own percentiles.
+  const auto hist = d["cyclictest"]["histogram_us"].get<std::vector<std::uint64_t>>();
+  const auto need = static_cast<std::uint64_t>(std::llround(0.99 * d["cyclictest"]["cycles"].get<double>()));
+  std::uint64_t seen = 0;
+  std::size_t bin = 0;
+  while (bin < hist.size() && (seen += hist[bin]) < need) ++bin;
+  const double p99_us = std::min(d["cyclictest"]["max_us"].get<double>(), static_cast<double>(bin + 1));
+  EXPECT_EQ(d["cyclictest"]["p99_us"].get<double>(), p99_us);
+  EXPECT_EQ(d["interpolator_share_p99_ns"].get<double>(), d["total_ns"]["p99"].get<double>() - p99_us * 1000);
 }
 
 TEST(Cyclic, BadInputIsOneLineAndExitTwo) {

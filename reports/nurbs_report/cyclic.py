@@ -8,12 +8,15 @@ from matplotlib.ticker import FuncFormatter
 from .inputs import BadInput, load_json
 
 CYCLIC_HEAD = ["variant", "curve", "T (µs)", "cycles", "scheduling", "load", "latency max (µs)",
-               "compute max (µs)", "compute p99.99 (µs)", "total max (µs)", "overruns", "headroom (µs)",
-               "cyclictest max (µs)", "interpolator share (µs)"]
+               "compute max (µs)", "compute p99.99 (µs)", "total max (µs)", "total p99 (µs)", "overruns",
+               "headroom (µs)", "cyclictest max (µs)", "cyclictest p99 (µs)", "interpolator share (µs)",
+               "share at p99 (µs)"]
 CYCLIC_NOTE = ("One interpolation period per cycle of a thread woken at absolute times every T. Latency: the "
                "wake-up after its time; compute: the period; total: both, against T. The interpolator's share is our "
-               "worst total minus cyclictest's worst latency in the same session. Runs marked 'not real-time' ran "
-               "under the normal scheduler (no SCHED_FIFO or no locked memory): not a real-time measurement.")
+               "worst total minus cyclictest's worst latency in the same session; at p99 the same of the 99th "
+               "percentiles, the figure that holds where rare stalls (a hypervisor's) set both maxima. Runs marked "
+               "'not real-time' ran under the normal scheduler (no SCHED_FIFO or no locked memory): not a real-time "
+               "measurement.")
 
 
 def cyclic_docs(files):
@@ -50,9 +53,11 @@ def cyclic_rows(docs):
         rows.append([label(d), s["curve"], f"{s['period_s'] * 1e6:g}", d.get("cycles", 0), rt,
                      "stress-ng on " + d["load"]["on"] + " CPUs" if d.get("load") else "idle",
                      us(d["latency_ns"]["max"]), us(d["compute_ns"]["max"]), us(d["compute_ns"]["p9999"]),
-                     us(d["total_ns"]["max"]), f"{o['count']} (worst +{us(o['max_ns'])})",
+                     us(d["total_ns"]["max"]), us(d["total_ns"]["p99"]), f"{o['count']} (worst +{us(o['max_ns'])})",
                      us(d.get("headroom_ns", 0)), f"{ct['max_us']:g}" if "max_us" in ct else "—",
-                     us(d["interpolator_share_ns"]) if "interpolator_share_ns" in d else "—"])
+                     f"{ct['p99_us']:g}" if "p99_us" in ct else "—",
+                     us(d["interpolator_share_ns"]) if "interpolator_share_ns" in d else "—",
+                     us(d["interpolator_share_p99_ns"]) if "interpolator_share_p99_ns" in d else "—"])
     return rows
 
 

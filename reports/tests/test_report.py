@@ -151,6 +151,10 @@ class ReportTest(unittest.TestCase):
         row = next(line for line in md.splitlines() if line.startswith("| chord-limited | paper-table1 |"))
         self.assertIn(f"| {d['latency_ns']['max'] / 1e3:.3f} |", row)  # µs, from the JSON's ns
         self.assertIn("| SCHED_FIFO 80, CPU 1 |", row)
+        # cyclictest's figures and the shares, the last three columns
+        ct = d["cyclictest"]
+        self.assertTrue(row.endswith(f"| {ct['p99_us']:g} | {d['interpolator_share_ns'] / 1e3:.3f} | "
+                                     f"{d['interpolator_share_p99_ns'] / 1e3:.3f} |"), row)
         batched = next(line for line in md.splitlines() if line.startswith("| batched x8 |"))
         self.assertIn("(not real-time)", batched)
         figures = sorted(f for f in os.listdir(self.out) if f.startswith("cyclic-"))

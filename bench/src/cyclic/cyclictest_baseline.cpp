@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,7 +52,18 @@ std::optional<CyclictestResult> run_cyclictest(std::uint64_t period_ns, double s
       if (r.histogram_us.size() <= b) r.histogram_us.resize(b + 1, 0);
       r.histogram_us[b] = count.get<std::uint64_t>();
     }
+  r.p99_us = cyclictest_percentile_us(r.histogram_us, r.cycles, r.max_us, 0.99);
   return r;
+}
+
+double cyclictest_percentile_us(const std::vector<std::uint64_t>& histogram_us, std::uint64_t cycles, double max_us,
+                                double q) {
+  if (cycles == 0) return 0;
+  const auto need = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(q * static_cast<double>(cycles) + 0.5));
+  std::uint64_t seen = 0;
+  for (std::size_t b = 0; b < histogram_us.size(); ++b)
+    if ((seen += histogram_us[b]) >= need) return std::min(max_us, static_cast<double>(b + 1));
+  return max_us;
 }
 
 }  // namespace nurbs_cyclic

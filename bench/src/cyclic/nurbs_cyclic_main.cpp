@@ -246,11 +246,17 @@ json result_json(const CyclicOptions& o, const std::string& curve_name, std::uin
               {"load", load ? json{{"command", load->command()}, {"on", o.load_on}} : json(nullptr)},
               {"cyclictest", nullptr}};
   if (baseline) {
-    doc["cyclictest"] = {{"command", baseline->command}, {"cycles", baseline->cycles},
-                         {"min_us", baseline->min_us},   {"avg_us", baseline->avg_us},
-                         {"max_us", baseline->max_us},   {"histogram_us", baseline->histogram_us}};
-    // The interpolator's share of the worst case: our worst total over the system's worst wake-up.
+    doc["cyclictest"] = {{"command", baseline->command},
+                         {"cycles", baseline->cycles},
+                         {"min_us", baseline->min_us},
+                         {"avg_us", baseline->avg_us},
+                         {"max_us", baseline->max_us},
+                         {"p99_us", baseline->p99_us},
+                         {"histogram_us", baseline->histogram_us}};
+    // The interpolator's share of the worst case: our worst total over the system's worst wake-up;
+    // at p99 too, where a rare stall sets either maximum.
     doc["interpolator_share_ns"] = static_cast<double>(st.total.max()) - baseline->max_us * 1000;
+    doc["interpolator_share_p99_ns"] = static_cast<double>(st.total.percentile(0.99)) - baseline->p99_us * 1000;
   } else if (o.cyclictest) {
     doc["cyclictest"] = {{"error", baseline_error}};
   }
@@ -276,8 +282,12 @@ void print_table(const CyclicOptions& o, const std::string& curve_name, const nu
               static_cast<unsigned long long>(st.overruns), static_cast<double>(st.overrun_max_ns) / 1e3,
               o.period * 1e6 - static_cast<double>(st.total.max()) / 1e3);
   if (baseline)
-    std::printf("cyclictest: max latency %.0f us (avg %.2f); the interpolator's share of the worst case %.3f us\n",
-                baseline->max_us, baseline->avg_us, static_cast<double>(st.total.max()) / 1e3 - baseline->max_us);
+    std::printf(
+        "cyclictest: max latency %.0f us (p99 %.0f, avg %.2f); the interpolator's share of the worst case "
+        "%.3f us, at p99 %.3f us\n",
+        baseline->max_us, baseline->p99_us, baseline->avg_us,
+        static_cast<double>(st.total.max()) / 1e3 - baseline->max_us,
+        static_cast<double>(st.total.percentile(0.99)) / 1e3 - baseline->p99_us);
 }
 
 }  // namespace
