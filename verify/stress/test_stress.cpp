@@ -89,6 +89,15 @@ TEST(StressRegression, ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd) {
         << "seed 7 case " << index;
 }
 
+// Pins the stationary span's constant polynomial: where a weight of 7e7 (9.7e8 in the span)
+// sits in a run of equal points, the span's Taylor coefficients at its midpoint cancelled to
+// 1.15e-4 mm beside the point near the span's small-weight end; the last period then jumped that
+// far, 48 V_k T at the feed floor (and 27 V_k T in the second case).
+TEST(StressRegression, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
+  for (std::uint64_t index : {263165u, 623286u})
+    EXPECT_EQ(failures_of(make_case(7, index)), "") << "seed 7 case " << index;
+}
+
 // Pins kMaxPeriodChordFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
 // varies by orders within one step. The last period of taylor2 covered 20 mm (203 V T) before the
 // bound; the batched lanes hand such a period to the scalar code.
@@ -117,7 +126,9 @@ TEST(StressRegression, AHeavyWeightDoesNotLetAPeriodJump) {
       worst = std::max(worst, arc / (p.feed * settings.period));
     }
     EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
-    if (variant == nurbs::Variant::kTaylor2) EXPECT_GT(bounded, 0);  // the others' feed and arc corrections hold
+    if (variant == nurbs::Variant::kTaylor2) {
+      EXPECT_GT(bounded, 0);  // the others' feed and arc corrections hold
+    }
     EXPECT_LE(worst, nurbs::kMaxPeriodChordFactor * 1.05) << nurbs::variant_name(variant);
   }
   // The batched lanes follow the scalar chord-limited period for period.

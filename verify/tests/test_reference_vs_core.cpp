@@ -111,6 +111,39 @@ TEST(ReferenceVsCore, FixtureCurves) {
     check_curve("random_" + std::to_string(seed), fixtures::random_curve<double>(seed));
 }
 
+// nurbs-stress seed 7 case 263165: a run of seven equal points holding a weight of 9.7e8 beside
+// ones of 0.035. Its spans are stationary, C = P exactly, as the reference has it; the span's
+// Taylor coefficients at its midpoint cancelled to 1.15e-4 mm near its small-weight end.
+TEST(ReferenceVsCore, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
+  const std::vector<double> knots{-7.475192324106024, -7.475192324106024, -7.475192324106024, -7.475185011556806,
+                                  -7.475185011556806, -7.326102648328155, -7.326102648328155, -7.325867750421039,
+                                  -7.325858771848297, -7.316330169527478, -7.316330169527478, -7.316330169527478};
+  const nurbs::Vec3<double> p0{-24.007063057585412, 13.070738055056756, 0};
+  const nurbs::Vec3<double> p1{-33.11518226196065, 36.89512903306561, 0};
+  const nurbs::Vec3<double> still{-46.9390939265119, 54.23867416930512, 0};
+  const std::vector<nurbs::Vec3<double>> points{p0, p1, still, still, still, still, still, still, still};
+  const std::vector<double> weights{60.262720076042825, 0.0013132553272900188, 0.03539354085305747,
+                                    1.3396768477636791, 966201247.8222407,     0.034976044021168454,
+                                    275.4840538143043,  98.08078181550123,     0.0202801041744767};
+  const nurbs::NurbsCurve<double> curve(2, knots, points, weights);
+  const auto ref = test_support::reference_of(curve);
+  const nurbs::SpanPolynomials<double> polynomials(curve);
+  // The stationary spans run from the double knot at u = -7.475185011556806 to the end; the
+  // period that failed ended at -7.4751850111034512.
+  std::vector<double> u{-7.4751850111034512, std::nextafter(knots[3], 0.0), knots[5], knots[7], knots[8]};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> dist_u(knots[3], knots[9]);
+  for (int i = 0; i < 100; ++i) u.push_back(dist_u(rng));
+  for (double x : u) {
+    const auto q = polynomials.derivatives(x, nurbs::find_span(curve.knots(), curve.degree(), x));
+    EXPECT_LE(dist(ref.derivatives(Real(x)).c, q[0].x, q[0].y, q[0].z),
+              kPolynomialPositionEps * DBL_EPSILON * size_of(curve))
+        << "u = " << x;
+    EXPECT_EQ(q[0].x, still.x) << "u = " << x;
+    EXPECT_EQ(q[1].x, 0.0) << "u = " << x;
+  }
+}
+
 TEST(ReferenceVsCore, ReferenceCatchesAPlantedCoreBug) {
   // The cross-check is only worth something if a small slip in the data path shows: move
   // one control point by 1 nm and the comparison must exceed its bound.

@@ -66,6 +66,14 @@ class SpanPolynomials {
         }
         coefficients_[slot * stride + k] = a;
       }
+      // A stationary span is the constant C = P: stored as such, exact, where a heavy weight's
+      // Taylor coefficients cancel to 1e-4 mm near its small end
+      // (StressRegression.AStationarySpanBesideAHeavyWeightIsItsPointExactly).
+      if (is_stationary_span(curve, s)) {
+        const auto& P = curve.control_points()[s - p];
+        coefficients_[slot * stride] = {P.x, P.y, P.z, Scalar(1)};
+        for (std::size_t k = 1; k <= p; ++k) coefficients_[slot * stride + k] = Homogeneous{};
+      }
     }
   }
 
