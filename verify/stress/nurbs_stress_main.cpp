@@ -66,16 +66,17 @@ struct StressResult {
   std::vector<CaseFailure> listed;  ///< the kMaxListedFailures lowest failed cases, by case index
   nurbs_stress::StressFigures figures;
 
+  static bool by_index(const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; }
+
   void add(CaseFailure f) {
     ++failed_cases;
-    auto later = [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; };
     if (listed.size() == nurbs_verify::kMaxListedFailures) {  // a max-heap by index: drop the highest
       if (f.index > listed.front().index) return;
-      std::pop_heap(listed.begin(), listed.end(), later);
+      std::pop_heap(listed.begin(), listed.end(), by_index);
       listed.pop_back();
     }
     listed.push_back(std::move(f));
-    std::push_heap(listed.begin(), listed.end(), later);
+    std::push_heap(listed.begin(), listed.end(), by_index);
   }
 };
 
@@ -229,7 +230,7 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c,
 /// Runs every case on o.threads threads.
 StressResult run_cases(const StressOptions& o) {
   std::mutex io;
-  std::atomic<std::uint64_t> next{o.first}, failed_cases{0};
+  std::atomic<std::uint64_t> next{o.first};
   StressResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
@@ -245,14 +246,13 @@ StressResult run_cases(const StressOptions& o) {
         std::lock_guard<std::mutex> lock(io);
         std::fprintf(stderr, "nurbs-stress: case %llu of %llu checked, %llu failed so far, %.0f s\n",
                      static_cast<unsigned long long>(i - o.first + 1), static_cast<unsigned long long>(o.count),
-                     static_cast<unsigned long long>(failed_cases.load()),
+                     static_cast<unsigned long long>(result.failed_cases),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
       if (failures.empty() && o.single < 0) continue;
       std::lock_guard<std::mutex> lock(io);
       if (o.single >= 0) std::printf("%s\n", nurbs_stress::describe(c).c_str());
       if (failures.empty()) continue;
-      ++failed_cases;
       print_failure(o, c, failures);
       std::fflush(stdout);
       result.add({c.index, nurbs_stress::describe(c), std::move(failures)});
@@ -267,8 +267,7 @@ StressResult run_cases(const StressOptions& o) {
     if (pool.empty()) worker();
   }
   for (auto& t : pool) t.join();
-  std::sort_heap(result.listed.begin(), result.listed.end(),
-                 [](const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; });
+  std::sort_heap(result.listed.begin(), result.listed.end(), StressResult::by_index);
   return result;
 }
 

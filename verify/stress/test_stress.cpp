@@ -89,10 +89,8 @@ TEST(StressRegression, ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd) {
         << "seed 7 case " << index;
 }
 
-// Pins the stationary span's constant polynomial: where a weight of 7e7 (9.7e8 in the span)
-// sits in a run of equal points, the span's Taylor coefficients at its midpoint cancelled to
-// 1.15e-4 mm beside the point near the span's small-weight end; the last period then jumped that
-// far, 48 V_k T at the feed floor (and 27 V_k T in the second case).
+// Pins the stationary span's constant polynomial: a run of equal points holding a heavy weight,
+// whose Taylor coefficients cancel to a position off the point, and a period's chord with it.
 TEST(StressRegression, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
   for (std::uint64_t index : {263165u, 623286u})
     EXPECT_EQ(failures_of(make_case(7, index)), "") << "seed 7 case " << index;

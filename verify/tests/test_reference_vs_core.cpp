@@ -112,8 +112,7 @@ TEST(ReferenceVsCore, FixtureCurves) {
 }
 
 // nurbs-stress seed 7 case 263165: a run of seven equal points holding a weight of 9.7e8 beside
-// ones of 0.035. Its spans are stationary, C = P exactly, as the reference has it; the span's
-// Taylor coefficients at its midpoint cancelled to 1.15e-4 mm near its small-weight end.
+// ones of 0.035, whose spans are stationary: C = P exactly, as the reference has it.
 TEST(ReferenceVsCore, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
   const std::vector<double> knots{-7.475192324106024, -7.475192324106024, -7.475192324106024, -7.475185011556806,
                                   -7.475185011556806, -7.326102648328155, -7.326102648328155, -7.325867750421039,
@@ -129,7 +128,7 @@ TEST(ReferenceVsCore, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
   const auto ref = test_support::reference_of(curve);
   const nurbs::SpanPolynomials<double> polynomials(curve);
   // The stationary spans run from the double knot at u = -7.475185011556806 to the end; the
-  // period that failed ended at -7.4751850111034512.
+  // first probe sits near its small-weight end.
   std::vector<double> u{-7.4751850111034512, std::nextafter(knots[3], 0.0), knots[5], knots[7], knots[8]};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> dist_u(knots[3], knots[9]);

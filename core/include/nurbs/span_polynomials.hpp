@@ -66,8 +66,8 @@ class SpanPolynomials {
         }
         coefficients_[slot * stride + k] = a;
       }
-      // A stationary span is the constant C = P: stored as such, exact, where a heavy weight's
-      // Taylor coefficients cancel to 1e-4 mm near its small end
+      // A stationary span is the constant C = P, stored exactly: a heavy weight's Taylor
+      // coefficients would cancel to a position off the point near the span's small-weight end
       // (StressRegression.AStationarySpanBesideAHeavyWeightIsItsPointExactly).
       if (is_stationary_span(curve, s)) {
         const auto& P = curve.control_points()[s - p];
