@@ -29,6 +29,7 @@
 #include "cache_state.hpp"
 #include "latency.hpp"
 #include "malloc_counter.hpp"
+#include "nurbs_io/list_options.hpp"
 
 #include "nurbs/batched.hpp"
 #include "nurbs/nurbs.hpp"
@@ -434,6 +435,12 @@ int main(int argc, char** argv) {
         g_data_dir = a.substr(11);
       } else {
         std::string list = a.substr(8);
+        if (const std::size_t item = nurbs_io::empty_list_item(list, ',')) {
+          std::fprintf(stderr,
+                       "nurbs-bench: --curve: item %zu of '%s' is empty (a typo: the list would run without it)\n",
+                       item, list.c_str());
+          return 2;
+        }
         for (std::size_t at = 0; at <= list.size();) {
           const std::size_t comma = std::min(list.find(',', at), list.size());
           if (comma > at) g_curve_files.push_back(list.substr(at, comma - at));

@@ -1,7 +1,7 @@
 /* A plug-in in plain C: the paper's second-order Taylor update (eq. 10) at the commanded feed,
  * over its own rational de Boor evaluation (Piegl & Tiller A2.2, A2.3 and eq. 4.8), with the
  * safeguards the built-in taylor2 documents for degenerate points (a stationary span, |C'| = 0,
- * eq. 10's series past its range, a step below the resolution of u, a chord over 2 V T). It shares
+ * eq. 10's series past its range, a step below the resolution of u, an arc over 2 V T). It shares
  * no code with the suite: nurbs-verify and nurbs-stress measure it like the built-in taylor2,
  * which it follows period for period.
  *
@@ -21,9 +21,9 @@
 enum { kMaxOrder = 16 };     /* degree <= 15, the suite's kMaxDegree */
 enum { kMaxDerivative = 3 }; /* the third only where the first two vanish */
 enum { kMaxStepHalvings = 128 };
-static const double kTailMerge = 1e-9;           /* leftover merged into the last step, of its du */
-static const double kMaxPeriodChordFactor = 2.0; /* longest chord of a period, in V T */
-static const uint32_t kFlagSafeguard = 1u;       /* a safeguard shaped the period */
+static const double kTailMerge = 1e-9;         /* leftover merged into the last step, of its du */
+static const double kMaxPeriodArcFactor = 2.0; /* longest arc bound of a period, in V T */
+static const uint32_t kFlagSafeguard = 1u;     /* a safeguard shaped the period */
 
 enum variant { kSafeguarded, kBare, kDrifting };
 
@@ -228,45 +228,88 @@ static double safeguarded(nurbs_plugin_instance* self, double du, double arc, ui
   return self->curve.knots[self->span + 1] - self->u; /* C', C'', C''' all 0 (p > 3): to the span's end */
 }
 
-static double chord2_from(const nurbs_plugin_instance* self, const double* start) {
-  const double c[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
-  return dot3(c, c);
+/* The blossom of span s's homogeneous piece at (t[0], ..., t[p-1]): de Boor's triangle on the
+ * weighted points with argument t[r-1] at level r (symmetric and affine in each argument). */
+static void blossom(const nurbs_plugin_curve* c, size_t s, const double* t, double out[4]) {
+  const int p = c->degree;
+  double q[kMaxOrder][4];
+  for (int j = 0; j <= p; ++j) {
+    const size_t i = s - (size_t)p + (size_t)j;
+    const double w = c->weights[i];
+    for (int x = 0; x < 3; ++x) q[j][x] = w * c->points[3 * i + (size_t)x];
+    q[j][3] = w;
+  }
+  for (int r = 1; r <= p; ++r)
+    for (int j = p; j >= r; --j) {
+      const size_t i = s - (size_t)p + (size_t)j;
+      const double alpha = (t[r - 1] - c->knots[i]) / (c->knots[i + (size_t)(p + 1 - r)] - c->knots[i]);
+      for (int x = 0; x < 4; ++x) q[j][x] = (1.0 - alpha) * q[j - 1][x] + alpha * q[j][x];
+    }
+  memcpy(out, q[p], sizeof q[p]);
 }
 
-/* u_next halved towards u until its chord from start is at most longest (2 V T); where that fell
- * below V T (the motion crowded at the step's far end), bisected between the last two steps until
- * the chord is between V T and longest. Stops at the resolution of u. */
-static double bounded_step(nurbs_plugin_instance* self, const double* start, double u_next, double longest,
-                           uint32_t* flags) {
+/* An upper bound on the arc over [a, b]: the control polygons of the Bezier pieces on the spans
+ * it touches (point i of a piece is the blossom at (a^(p-i), b^i); rational de Casteljau cuts
+ * corners, so no polygon is shorter than its curve). */
+static double arc_bound(const nurbs_plugin_instance* self, double a, double b) {
+  const nurbs_plugin_curve* c = &self->curve;
+  const int p = c->degree;
+  const size_t n = c->point_count - 1;
+  double total = 0.0, lo = a;
+  for (size_t s = find_span(c, a); lo < b; ++s) {
+    if (!(c->knots[s + 1] > c->knots[s])) continue;
+    const double hi = (s < n && c->knots[s + 1] < b) ? c->knots[s + 1] : b;
+    double t[kMaxOrder], prev[3] = {0, 0, 0};
+    for (int i = 0; i <= p; ++i) {
+      for (int k = 0; k < p; ++k) t[k] = k < p - i ? lo : hi;
+      double q[4];
+      blossom(c, s, t, q);
+      const double point[3] = {q[0] / q[3], q[1] / q[3], q[2] / q[3]};
+      if (i > 0) {
+        const double e[3] = {point[0] - prev[0], point[1] - prev[1], point[2] - prev[2]};
+        total += sqrt(dot3(e, e));
+      }
+      memcpy(prev, point, sizeof prev);
+    }
+    lo = hi;
+    if (s == n) break;
+  }
+  return total;
+}
+
+/* u_next halved towards u until its arc bound is at most longest (2 V T); where that fell below
+ * V T (the motion crowded at the step's far end), bisected between the last two steps until the
+ * bound is between V T and longest. Stops at the resolution of u; leaves the state at the end. */
+static double bounded_step(nurbs_plugin_instance* self, double u_next, double longest, uint32_t* flags) {
   *flags |= kFlagSafeguard;
+  const int was_last = self->finished;
   double too_long = u_next, within = u_next;
   int found = 0;
   for (int i = 0; i < kMaxStepHalvings && !found; ++i) {
     const double half = self->u + (too_long - self->u) * 0.5;
     if (!(half > self->u && half < too_long)) { /* one ulp of u already covers more: nothing shorter */
       *flags |= NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION;
-      return too_long;
+      break;
     }
-    self->finished = 0;
-    move_to(self, half);
-    if (chord2_from(self, start) > longest * longest)
+    if (arc_bound(self, self->u, half) > longest)
       too_long = half;
     else
       within = half, found = 1;
   }
-  if (!found) return too_long;
-  const double nominal = longest / kMaxPeriodChordFactor;
-  for (int i = 0; i < kMaxStepHalvings && chord2_from(self, start) < nominal * nominal; ++i) {
+  if (!found) within = too_long;
+  const double nominal = longest / kMaxPeriodArcFactor;
+  double arc = found ? arc_bound(self, self->u, within) : nominal;
+  for (int i = 0; i < kMaxStepHalvings && arc < nominal; ++i) {
     const double mid = within + (too_long - within) * 0.5;
     if (!(mid > within && mid < too_long)) break;
-    move_to(self, mid);
-    if (chord2_from(self, start) > longest * longest) {
+    const double arc_mid = arc_bound(self, self->u, mid);
+    if (arc_mid > longest)
       too_long = mid;
-      move_to(self, within);
-    } else {
-      within = mid;
-    }
+    else
+      within = mid, arc = arc_mid;
   }
+  self->finished = was_last && within == u_next;
+  move_to(self, within);
   return within;
 }
 
@@ -303,12 +346,10 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     self->finished = 1;
     out->status = NURBS_PLUGIN_LAST;
   }
-  const double start[3] = {self->d[0][0], self->d[0][1], self->d[0][2]};
   move_to(self, u_next);
-  const double longest = kMaxPeriodChordFactor * s;
-  const double chord[3] = {self->d[0][0] - start[0], self->d[0][1] - start[1], self->d[0][2] - start[2]};
-  if (guarded && dot3(chord, chord) > longest * longest) { /* a step that misjudged its arc: halved */
-    u_next = bounded_step(self, start, u_next, longest, &flags);
+  const double longest = kMaxPeriodArcFactor * s;
+  if (guarded && arc_bound(self, self->u, u_next) > longest) { /* a step that misjudged its arc: shortened */
+    u_next = bounded_step(self, u_next, longest, &flags);
     if (!self->finished) out->status = NURBS_PLUGIN_FULL;
   }
   self->u = u_next;

@@ -113,7 +113,7 @@ void fold_worst(json& into, const json& w) {
 Merged merge_stress(const std::vector<ShardFile>& files) {
   const json& first = files.front().doc;
   const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
-  json failures = json::array(), worst_chord, worst_stall;
+  json failures = json::array(), worst_arc, worst_stall;
   std::uint64_t runs = 0, periods = 0, failed = 0;
   for (const auto& f : files) {
     const auto [block_first, block_count] = nurbs_verify::shard_block({f.index, f.count}, sweep_first, sweep_count);
@@ -127,7 +127,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
       if (failures.size() < nurbs_verify::kMaxListedFailures) failures.push_back(x);  // the lowest cases
     runs += f.doc["figures"]["runs"].get<std::uint64_t>();
     periods += f.doc["figures"]["periods"].get<std::uint64_t>();
-    fold_worst(worst_chord, f.doc["figures"]["chord_per_feed_period"]);
+    fold_worst(worst_arc, f.doc["figures"]["arc_per_feed_period"]);
     fold_worst(worst_stall, f.doc["figures"]["periods_per_stall_bound"]);
   }
   Merged m;
@@ -138,15 +138,15 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   m.doc["failures"] = failures;  // shards are disjoint blocks in case order: the lowest listed
   m.doc["figures"] = {{"runs", runs},
                       {"periods", periods},
-                      {"chord_per_feed_period", worst_chord},
+                      {"arc_per_feed_period", worst_arc},
                       {"periods_per_stall_bound", worst_stall}};
   m.failures = failed;
   std::ostringstream os;
   os << "nurbs-merge: " << files.size() << " shards of '" << first["shard"]["command"].get<std::string>()
      << "': " << sweep_count << " cases, " << m.failures << " failed, " << runs << " runs, " << periods << " periods";
-  if (!worst_chord.is_null())
-    os << "; worst chord " << worst_chord["value"].get<double>() << " V T (case " << worst_chord["case"] << ", "
-       << worst_chord["variant"].get<std::string>() << ")";
+  if (!worst_arc.is_null())
+    os << "; worst arc " << worst_arc["value"].get<double>() << " V T (case " << worst_arc["case"] << ", "
+       << worst_arc["variant"].get<std::string>() << ")";
   os << "; CPU " << m.doc["shard"]["cpu_s"].get<double>() << " s";
   m.summary = os.str();
   return m;

@@ -1,4 +1,5 @@
 #include "recorded_cli.hpp"
+#include "nurbs_io/list_options.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -249,6 +250,7 @@ int recorded_main(int argc, char** argv) {
   RecordedOptions o;
   add_options(app, o);
   try {
+    nurbs_io::refuse_empty_list_items(app, argc, argv);
     app.parse(argc, argv);
     check(o);
     return run(o);

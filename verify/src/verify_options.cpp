@@ -1,4 +1,5 @@
 #include "verify_options.hpp"
+#include "nurbs_io/list_options.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -191,6 +192,7 @@ std::optional<int> parse_verify_options(int argc, char** argv, VerifyOptions& ou
   GivenValues given;
   add_options(app, out, given);
   try {
+    nurbs_io::refuse_empty_list_items(app, argc, argv);
     app.parse(argc, argv);
     apply(given, out);
     out.command = sweep_command("nurbs-verify", argc, argv, {"--shard", "--json", "--threads", "--run"}, {"--quiet"});

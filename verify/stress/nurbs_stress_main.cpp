@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "allocation_counter.hpp"
+#include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
 #include "nurbs_verify/plugin.hpp"
 #include "nurbs_verify/sweep.hpp"
@@ -140,6 +141,7 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   app.add_option("--json", o.json_out,
                  "Write the result (cases, failures with their replay commands, worst figures, times) as JSON");
   try {
+    nurbs_io::refuse_empty_list_items(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -213,17 +215,23 @@ std::string replay_command(const StressOptions& o, std::uint64_t index) {
   return "nurbs-stress --seed " + std::to_string(o.seed) + " --case " + std::to_string(index) + o.replay_options;
 }
 
-/// A failing case on stdout: what broke, the command that replays it, and its saved curve.
-void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c,
+/// A case and its curl companion in one line.
+std::string describe_with_companion(const nurbs_stress::StressCase& c, const nurbs_stress::StressCase& curl) {
+  return nurbs_stress::describe(c) + " | " + nurbs_stress::describe(curl);
+}
+
+/// A failing case on stdout: what broke, the command that replays it, and its saved curves.
+void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, const nurbs_stress::StressCase& curl,
                    const std::vector<nurbs_stress::Failure>& failures) {
-  std::printf("FAIL %s\n", nurbs_stress::describe(c).c_str());
+  std::printf("FAIL %s\n", describe_with_companion(c, curl).c_str());
   for (const auto& f : failures) std::printf("  %s: %s\n", f.variant.c_str(), f.what.c_str());
   std::printf("  replay: %s\n", replay_command(o, c.index).c_str());
-  if (!o.save_dir.empty()) {
-    const std::string path = o.save_dir + "/" + c.curve.name + ".json";
-    std::ofstream(path) << nurbs_io::curve_to_json(c.curve);
-    std::printf("  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(), c.feed_mm_s,
-                c.period_s, c.chord_tol_mm);
+  if (o.save_dir.empty()) return;
+  for (const auto* k : {&c, &curl}) {
+    const std::string path = o.save_dir + "/" + k->curve.name + ".json";
+    std::ofstream(path) << nurbs_io::curve_to_json(k->curve);
+    std::printf("  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(), k->feed_mm_s,
+                k->period_s, k->chord_tol_mm);
   }
 }
 
@@ -237,10 +245,16 @@ StressResult run_cases(const StressOptions& o) {
     nurbs_stress::StressFigures figures;  // this thread's, folded in at the end
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
-      auto failures = nurbs_stress::check_case(c, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
-      for (const auto& plugin : o.plugins)
-        for (auto& f : nurbs_stress::check_plugin_case(c, *plugin, &nurbs_testing::thread_allocations, &figures))
-          failures.push_back(std::move(f));
+      const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);
+      std::vector<nurbs_stress::Failure> failures;
+      for (const auto* k : {&c, &curl}) {
+        const std::string prefix = k == &curl ? "curl companion " : "";
+        auto found = nurbs_stress::check_case(*k, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
+        for (const auto& plugin : o.plugins)
+          for (auto& f : nurbs_stress::check_plugin_case(*k, *plugin, &nurbs_testing::thread_allocations, &figures))
+            found.push_back(std::move(f));
+        for (auto& f : found) failures.push_back({prefix + f.variant, std::move(f.what)});
+      }
       // Progress every tenth of a long run (a 10^7 run is hours).
       if (!o.quiet && o.count >= 1000 && (i - o.first + 1) % (o.count / 10) == 0) {
         std::lock_guard<std::mutex> lock(io);
@@ -251,11 +265,11 @@ StressResult run_cases(const StressOptions& o) {
       }
       if (failures.empty() && o.single < 0) continue;
       std::lock_guard<std::mutex> lock(io);
-      if (o.single >= 0) std::printf("%s\n", nurbs_stress::describe(c).c_str());
+      if (o.single >= 0) std::printf("%s\n", describe_with_companion(c, curl).c_str());
       if (failures.empty()) continue;
-      print_failure(o, c, failures);
+      print_failure(o, c, curl, failures);
       std::fflush(stdout);
-      result.add({c.index, nurbs_stress::describe(c), std::move(failures)});
+      result.add({c.index, describe_with_companion(c, curl), std::move(failures)});
     }
     std::lock_guard<std::mutex> lock(io);
     result.figures.fold(figures);
@@ -298,7 +312,7 @@ nlohmann::json result_json(const StressOptions& o, const StressResult& r, double
           {"figures",
            {{"runs", r.figures.runs},
             {"periods", r.figures.periods},
-            {"chord_per_feed_period", worst_json(r.figures.chord_per_feed_period)},
+            {"arc_per_feed_period", worst_json(r.figures.arc_per_feed_period)},
             {"periods_per_stall_bound", worst_json(r.figures.periods_per_stall_bound)}}}};
 }
 

@@ -171,7 +171,65 @@ void plant_heavy_weight(std::uint64_t seed, std::uint64_t index, nurbs_io::Curve
   planted << os.str();
 }
 
+/// A curl companion's control points: a random walk in the unit cube (a plane in half the
+/// cases) with runs of equal points, each run's first weight light and the next point's heavy.
+void draw_curl_points(Rng& r, int p, int count, bool three_d, nurbs_io::CurveData& d, std::ostringstream& planted) {
+  auto random_point = [&] {
+    return nurbs::Vec3<double>(r.uniform(-1, 1), r.uniform(-1, 1), three_d ? r.uniform(-1, 1) : 0.0);
+  };
+  d.control_points.push_back(random_point());
+  d.weights.push_back(r.log_uniform(kCurlWeightMin, kCurlWeightMax));
+  while (static_cast<int>(d.control_points.size()) < count) {
+    const int room = count - static_cast<int>(d.control_points.size());
+    if (room >= 2 && r.chance(0.3)) {
+      const int run = std::min(r.integer(1, p), room - 1);
+      d.weights.back() = r.log_uniform(kCurlWeightMin, 0.3);
+      for (int i = 0; i < run; ++i) {
+        d.control_points.push_back(d.control_points.back());
+        d.weights.push_back(r.log_uniform(kCurlWeightMin, kCurlWeightMax));
+      }
+      d.control_points.push_back(random_point());
+      d.weights.push_back(r.log_uniform(3, kCurlWeightMax));
+      planted << "run of " << run + 1 << " equal points beside light and heavy weights; ";
+    } else {
+      d.control_points.push_back(random_point());
+      d.weights.push_back(r.log_uniform(kCurlWeightMin, kCurlWeightMax));
+    }
+  }
+}
+
 }  // namespace
+
+StressCase make_curl_case(std::uint64_t seed, std::uint64_t index) {
+  Rng r(seed ^ 0x6375726c636c73ull, index);  // "curlcls": a stream of its own
+  StressCase c;
+  c.seed = seed;
+  c.index = index;
+  auto& d = c.curve;
+  d.units = "mm";
+  const int p = r.chance(0.7) ? r.integer(1, 3) : r.integer(4, 6);  // low degrees first
+  d.degree = p;
+  const bool three_d = r.chance(0.5);
+  d.planar = !three_d;
+  const int count = r.integer(p + 1, kCurlMaxPoints);
+  std::ostringstream planted;
+  planted << "curl companion; ";
+  draw_knots(r, p, count, d, planted);
+  draw_curl_points(r, p, count, three_d, d, planted);
+  c.feed_mm_s = r.log_uniform(50, 500);
+  c.period_s = r.log_uniform(125e-6, 1e-3);
+  c.chord_tol_mm = r.log_uniform(1e-4, 1e-3);
+  // A whole curve a few periods long: its polygon scaled to 0.5..50 V T.
+  const double target = c.feed_mm_s * c.period_s * r.log_uniform(0.5, 50);
+  const double scale = target / polygon_length(d.control_points);
+  for (auto& q : d.control_points) q = q * scale;
+  c.polygon_length_mm = polygon_length(d.control_points);
+  draw_motion_limits(r, c);
+  d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index) + "-curl";
+  d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index) + " (curl companion)";
+  c.degeneracies = planted.str();
+  return c;
+}
 
 StressCase make_case(std::uint64_t seed, std::uint64_t index) {
   Rng r(seed, index);
@@ -217,16 +275,109 @@ struct RunRecord {
   std::vector<double> u;
   std::size_t periods = 0;
   bool ok = true;
-  double chord_per_feed_period = 0;    ///< largest chord / (V_k T) of a held period
+  double arc_per_feed_period = 0;      ///< largest arc bound / (V_k T) of a held period
   double periods_per_stall_bound = 0;  ///< periods / the stall bound (plain runs)
 };
 
+/// A period's arc bracketed from the curve's own control points, sharing no code with the core's
+/// bound (arc_bound.hpp): on each knot span the step touches, the Bezier points of its piece are
+/// blossoms, de Boor's triangle with argument a or b at each level (on the
+/// weighted points); their polygon bounds the piece's arc from above (rational de Casteljau cuts
+/// corners), the chord between its end points from below. Halving the pieces closes the bracket.
+class ArcBracket {
+ public:
+  explicit ArcBracket(const nurbs_io::CurveData& d) : p_(d.degree), knots_(d.knots) {
+    for (std::size_t i = 0; i < d.control_points.size(); ++i) {
+      const double w = d.weights.empty() ? 1.0 : d.weights[i];
+      const auto& q = d.control_points[i];
+      points_.push_back({w * q.x, w * q.y, w * q.z, w});
+    }
+  }
+
+  struct Bracket {
+    double lower = 0, upper = 0;
+  };
+
+  /// The arc over [a, b] (a <= b) between the sums over `pieces` equal parts.
+  Bracket over(double a, double b, int pieces) const {
+    Bracket out;
+    for (int k = 0; k < pieces; ++k) {
+      const double lo = a + (b - a) * k / pieces, hi = k + 1 == pieces ? b : a + (b - a) * (k + 1) / pieces;
+      add_pieces(lo, hi, out);
+    }
+    return out;
+  }
+
+ private:
+  using Homogeneous = std::array<double, 4>;
+
+  /// The blossom of span s's piece at the p arguments t (de Boor's recurrence, level r at t[r - 1]).
+  Homogeneous blossom(std::size_t s, const double* t) const {
+    std::array<Homogeneous, nurbs::kMaxDegree + 1> q;
+    for (int j = 0; j <= p_; ++j) q[j] = points_[s - p_ + j];
+    for (int r = 1; r <= p_; ++r)
+      for (int j = p_; j >= r; --j) {
+        const std::size_t i = s - p_ + j;
+        const double alpha = (t[r - 1] - knots_[i]) / (knots_[i + p_ + 1 - r] - knots_[i]);
+        for (int m = 0; m < 4; ++m) q[j][m] = (1 - alpha) * q[j - 1][m] + alpha * q[j][m];
+      }
+    return q[p_];
+  }
+
+  /// Adds the chord and the control polygon of each span's piece of [a, b] to `out`.
+  void add_pieces(double a, double b, Bracket& out) const {
+    const std::size_t n = points_.size() - 1;
+    auto span = static_cast<std::size_t>(std::upper_bound(knots_.begin(), knots_.end(), a) - knots_.begin()) - 1;
+    span = std::clamp<std::size_t>(span, p_, n);
+    for (double lo = a; lo < b; ++span) {
+      if (!(knots_[span + 1] > knots_[span])) continue;
+      const double hi = span < n && knots_[span + 1] < b ? knots_[span + 1] : b;
+      double t[nurbs::kMaxDegree];
+      nurbs::Vec3<double> first, prev;
+      for (int i = 0; i <= p_; ++i) {
+        for (int k = 0; k < p_; ++k) t[k] = k < p_ - i ? lo : hi;
+        const Homogeneous q = blossom(span, t);
+        const nurbs::Vec3<double> point(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
+        if (i == 0) first = point;
+        if (i > 0) out.upper += nurbs::norm(point - prev);
+        if (i == p_) out.lower += nurbs::norm(point - first);
+        prev = point;
+      }
+      lo = hi;
+      if (span == n) break;
+    }
+  }
+
+  int p_;
+  std::vector<double> knots_;
+  std::vector<Homogeneous> points_;
+};
+
+/// The arc of a period against `limit`: the one-piece bracket where its polygon is within, else
+/// the bracket halved until it decides (kStressArcMaxPieces; undecided counts as over).
+struct ArcVerdict {
+  ArcBracket::Bracket arc;
+  bool over = false;
+};
+ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double limit) {
+  ArcVerdict v;
+  for (int pieces = 1;; pieces *= 4) {
+    v.arc = bracket.over(a, b, pieces);
+    if (!(v.arc.upper > limit)) return v;
+    if (v.arc.lower > limit || pieces >= gates::kStressArcMaxPieces) break;
+  }
+  v.over = true;
+  return v;
+}
+
 /// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
-/// increasing, a feed outside (0, commanded] (a planned motion may stand at rest), a chord from
-/// `from` over gates::kMaxStepArcFactor x V_k T but for a one-ulp step (the chord bounds the
-/// arc from below; planned motions report the feed at a period's end, so only plain runs are held to it).
-std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, const nurbs::Vec3<double>& from,
-                         double feed, double T, bool planned) {
+/// increasing, a feed outside (0, commanded] (a planned motion may stand at rest), an arc over
+/// gates::kMaxStepArcFactor x V_k T but for a one-ulp step (planned motions report their
+/// period's mean feed and start at rest, so only plain runs are held to it). `arc` gets the
+/// period's arc bound, mm (0 where it was not measured).
+std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, double T,
+                         bool planned, const ArcBracket& bracket, double& arc) {
+  arc = 0;
   if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
       !std::isfinite(p.feed) || !std::isfinite(p.u_end))
     return "non-finite value in period " + std::to_string(n);
@@ -239,13 +390,16 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned && p.feed == 0)))
     return "feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n);
-  const double chord = nurbs::norm(p.position - from);
   const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0;  // nothing shorter exists
-  if (!planned && !one_ulp && chord > gates::kMaxStepArcFactor * p.feed * T) {
+  if (planned || one_ulp) return "";
+  const double nominal = p.feed * T;
+  const ArcVerdict v = arc_against(bracket, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal);
+  arc = v.arc.upper;
+  if (v.over) {
     std::ostringstream os;
     os.precision(6);
-    os << "period " << n << " covers a chord of " << chord << " mm, " << chord / (p.feed * T) << " x its V T (limit "
-       << gates::kMaxStepArcFactor << ")";
+    os << "period " << n << " covers an arc of " << v.arc.lower << " to " << v.arc.upper << " mm, "
+       << v.arc.lower / nominal << " x its V T (limit " << gates::kMaxStepArcFactor << ")";
     return os.str();
   }
   return "";
@@ -276,7 +430,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) +
                           static_cast<std::size_t>(gates::kStallCapSlack);
   double u_prev = curve.u_begin(), v_min = feed;
-  nurbs::Vec3<double> from = nurbs::point(curve, curve.u_begin());
+  const ArcBracket bracket(c.curve);
   const auto& last_point = c.curve.control_points.back();
   rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
   const std::size_t reserved = rec.u.capacity();
@@ -292,15 +446,15 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     ++n;
     if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
-    if (const std::string fault = period_fault(p, n, u_prev, from, feed, T, planned_periods > 0); !fault.empty()) {
+    double arc = 0;
+    if (const std::string fault = period_fault(p, n, u_prev, feed, T, planned_periods > 0, bracket, arc);
+        !fault.empty()) {
       fail(fault);
       return rec;
     }
-    if (planned_periods == 0 && (p.flags & nurbs::kFlagParameterResolution) == 0)
-      rec.chord_per_feed_period = std::max(rec.chord_per_feed_period, nurbs::norm(p.position - from) / (p.feed * T));
+    rec.arc_per_feed_period = std::max(rec.arc_per_feed_period, arc / (p.feed * T));
     v_min = std::min(v_min, p.feed);
     u_prev = p.u_end;
-    from = p.position;
     if (p.status != nurbs::StepStatus::kFull) break;
   }
   rec.periods = n;
@@ -360,7 +514,7 @@ void fold_run(StressFigures* figures, const StressCase& c, const std::string& va
   if (!figures) return;
   ++figures->runs;
   figures->periods += rec.periods;
-  figures->chord_per_feed_period.fold(rec.chord_per_feed_period, c.index, variant);
+  figures->arc_per_feed_period.fold(rec.arc_per_feed_period, c.index, variant);
   figures->periods_per_stall_bound.fold(rec.periods_per_stall_bound, c.index, variant);
 }
 

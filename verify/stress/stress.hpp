@@ -37,6 +37,16 @@ inline constexpr double kMaxEstimatedPeriods = 20000;
 /// hand-written distributions, no std:: distribution; only std::pow comes from libm).
 StressCase make_case(std::uint64_t seed, std::uint64_t index);
 
+/// The curl companion of case `index`: the class where a period can cut a loop off the curve
+/// while its chord stays short, drawn from a stream of its own (the classic case stays as it
+/// was): degree 1-6 (1-3 in 70 %), p + 1 to kCurlMaxPoints points, weights kCurlWeightMin ..
+/// kCurlWeightMax, runs of equal points with a light weight before and a heavy one after, knots
+/// of multiplicity up to p, a whole curve 0.5 to 50 periods long at 50-500 mm/s, T 125 us-1 ms.
+StressCase make_curl_case(std::uint64_t seed, std::uint64_t index);
+inline constexpr int kCurlMaxPoints = 12;
+inline constexpr double kCurlWeightMin = 0.0316227766016838;  ///< 10^-1.5
+inline constexpr double kCurlWeightMax = 31.6227766016838;    ///< 10^1.5
+
 struct Failure {
   std::string variant;
   std::string what;
@@ -58,15 +68,15 @@ struct Worst {
 /// What the runs of a set of cases measured, besides their failures: counts and worst figures.
 struct StressFigures {
   std::uint64_t runs = 0, periods = 0;
-  /// Largest chord of a period over its V_k T (plain runs, one-ulp steps aside; limit
-  /// gates::kMaxStepArcFactor).
-  Worst chord_per_feed_period;
+  /// Largest arc of a period over its V_k T, by its upper bound (plain runs, one-ulp steps
+  /// aside; limit gates::kMaxStepArcFactor).
+  Worst arc_per_feed_period;
   /// Largest number of periods over the stall bound 3 L / (V_min T) + 2 spans + 8 (plain runs; limit 1).
   Worst periods_per_stall_bound;
   void fold(const StressFigures& f) {
     runs += f.runs;
     periods += f.periods;
-    chord_per_feed_period.fold(f.chord_per_feed_period);
+    arc_per_feed_period.fold(f.arc_per_feed_period);
     periods_per_stall_bound.fold(f.periods_per_stall_bound);
   }
 };

@@ -96,7 +96,90 @@ TEST(StressRegression, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
     EXPECT_EQ(failures_of(make_case(7, index)), "") << "seed 7 case " << index;
 }
 
-// Pins kMaxPeriodChordFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
+/// The curl: a run of equal control points, then weights of 0.15 and 9.0, where the curve
+/// loops inside one 0.2 mm period; the step's chord (0.395 mm) was under 2 V T, its arc 1.308 mm.
+nurbs_io::CurveData curl_in_one_period() {
+  nurbs_io::CurveData d;
+  d.name = "curl-in-one-period";
+  d.units = "mm";
+  d.degree = 2;
+  d.knots = {0.0,
+             0.0,
+             0.0,
+             0.007084607962751011,
+             0.1544639637093853,
+             0.15931642051267925,
+             0.23036174427690626,
+             0.25081174954148255,
+             0.3220858353187509,
+             0.6686523557051949,
+             0.7199775789942204,
+             0.8867437588691455,
+             1.0,
+             1.0,
+             1.0};
+  const double points[12][3] = {{0.26687972336870774, -0.13213171429682047, 0.2007540474859836},
+                                {0.28425264155954305, 0.1441409393298094, -0.1331046184934062},
+                                {-0.15771454875800697, 0.322705027971886, 0.0},
+                                {-0.2609049457904414, 0.3518578229623342, -0.09006750881906511},
+                                {0.20625645572052587, -0.23513416778452653, -0.21220451451945396},
+                                {-0.2137510328613508, -0.29107130059150893, -0.06263535660119426},
+                                {-0.3595393496427666, -0.2389128094285941, -0.2735594811520105},
+                                {-0.3595393496427666, -0.2389128094285941, -0.2735594811520105},
+                                {-0.10738029938222698, -0.3077946818063698, -0.2377560767686568},
+                                {-0.2411017349145685, -0.32888620273312946, -0.0},
+                                {0.10393853699737632, 0.24565215101584967, 0.0},
+                                {-0.10109912529457651, -0.35905286061739766, -0.0}};
+  for (const auto& q : points) d.control_points.emplace_back(q[0], q[1], q[2]);
+  d.weights = {
+      0.665436576364629,   3.1962642895252946, 17.724687178726878,  1.0, 0.041512014640841984, 0.349014329148134,
+      0.05098769791374861, 9.014339274618013,  0.14765464687606136, 1.0, 1.2878288349599472,   1.0};
+  return d;
+}
+
+// Pins kMaxPeriodArcFactor and the arc bound: at 200 mm/s and T = 1 ms every variant's last
+// period jumped from u = 0.399 to 1 and cut the loop off (6.54 V T of arc); now no period's
+// 50-digit arc is over 2 V_k T (lookahead: 2 x its planned arc), and the batched lanes follow
+// chord-limited period for period.
+TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
+  const nurbs_io::CurveData d = curl_in_one_period();
+  const nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
+  std::vector<std::array<double, 3>> points;
+  for (const auto& q : d.control_points) points.push_back({q.x, q.y, q.z});
+  const nurbs_verify::ReferenceCurve reference(d.degree, d.knots, points, d.weights);
+  nurbs::InterpolationSettings<double> settings{200, 0.001, 0.0005};
+  settings.max_accel = 1e5;
+  settings.max_jerk = 1e8;
+  for (auto variant : all()) {
+    auto run = nurbs::make_interpolator(variant, curve, settings);
+    int periods = 0, bounded = 0;
+    double worst = 0;  // the longest period's reference arc, in units of its V_k T
+    while (!run->finished() && periods < 100000) {
+      const auto p = run->step();
+      ++periods;
+      bounded += (p.flags & nurbs::kFlagStepBounded) != 0;
+      using nurbs_verify::Real;
+      const double arc =
+          static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
+      worst = std::max(worst, arc / (p.feed * settings.period));
+    }
+    EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
+    EXPECT_LE(worst, nurbs::kMaxPeriodArcFactor) << nurbs::variant_name(variant);
+    if (variant == nurbs::Variant::kTaylor2) {
+      EXPECT_GT(bounded, 0);  // the bound acted: eq. 10 alone still jumps
+    }
+  }
+  nurbs::BatchedChordLimited batch({{&curve, settings}});
+  auto scalar = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, settings);
+  for (int k = 0; k < 100000 && !scalar->finished(); ++k) {
+    batch.step();
+    const auto s = scalar->step();
+    ASSERT_EQ(batch.period(0).u_end, s.u_end) << "period " << k;
+  }
+  EXPECT_TRUE(batch.finished());
+}
+
+// Pins kMaxPeriodArcFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
 // varies by orders within one step. The last period of taylor2 covered 20 mm (203 V T) before the
 // bound; the batched lanes hand such a period to the scalar code.
 TEST(StressRegression, AHeavyWeightDoesNotLetAPeriodJump) {
@@ -127,7 +210,7 @@ TEST(StressRegression, AHeavyWeightDoesNotLetAPeriodJump) {
     if (variant == nurbs::Variant::kTaylor2) {
       EXPECT_GT(bounded, 0);  // the others' feed and arc corrections hold
     }
-    EXPECT_LE(worst, nurbs::kMaxPeriodChordFactor * 1.05) << nurbs::variant_name(variant);
+    EXPECT_LE(worst, nurbs::kMaxPeriodArcFactor * 1.05) << nurbs::variant_name(variant);
   }
   // The batched lanes follow the scalar chord-limited period for period.
   nurbs::BatchedChordLimited batch({{&curve, settings}});

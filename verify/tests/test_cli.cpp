@@ -47,6 +47,24 @@ TEST(Cli, BadChoices) {
   expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0.001 --bogus", "bogus");
 }
 
+// Pins refuse_empty_list_items (list_options.hpp): "--feed 1,2,,3" ran three feeds without a word.
+TEST(Cli, AnEmptyListItemIsATypo) {
+  expect_bad_input(kPaper + "--variant taylor2 --feed 1,2,,3 --period 0.001", "--feed: item 3 of '1,2,,3' is empty");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30, --period 0.001", "item 2 of '30,' is empty");
+  expect_bad_input(kPaper + "--variant ,taylor2 --feed 30 --period 0.001", "--variant: item 1 of ',taylor2'");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period=0.001,,0.002", "--period: item 2");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 30 --period 0.001 --scalar double,", "--scalar: item 2");
+  expect_bad_input(
+      "--curve " + curve("paper-table1") + ",," + curve("line-3d") + " --variant taylor2 --feed 30 --period 0.001",
+      "--curve: item 2");
+  const Result stress = run_tool(NURBS_STRESS_BIN, "--count 1 --variant taylor2,,taylor1");
+  EXPECT_EQ(stress.exit_code, 2) << stress.err;
+  EXPECT_NE(stress.err.find("--variant: item 2 of 'taylor2,,taylor1' is empty"), std::string::npos) << stress.err;
+  const Result recorded = run("--recorded x.csv --curve a.json --columns x,,y");
+  EXPECT_EQ(recorded.exit_code, 2) << recorded.err;
+  EXPECT_NE(recorded.err.find("--columns: item 2 of 'x,,y' is empty"), std::string::npos) << recorded.err;
+}
+
 TEST(Cli, LookaheadNeedsItsBoundsAndRefusesFeedsTheCurveCannotKeep) {
   const std::string la = kPaper + "--variant lookahead --feed 100 --period 0.001 --chord-tol 0.001 ";
   expect_bad_input(la + "--jerk 50000", "--variant lookahead needs --accel MM_S2 and --jerk MM_S3");

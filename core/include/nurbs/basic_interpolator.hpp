@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "nurbs/arc_bound.hpp"
 #include "nurbs/arc_correction.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/inline.hpp"
@@ -23,9 +24,9 @@ namespace nurbs {
 /// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
 inline constexpr double kTailMerge = 1e-9;
 
-/// Longest chord a period may cover, in units of its V_k T (a step's chord is a lower bound on
-/// its arc; ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
-inline constexpr double kMaxPeriodChordFactor = 2;
+/// Longest arc a period may cover by its upper bound (arc_bound.hpp), in units of its V_k T
+/// (ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
+inline constexpr double kMaxPeriodArcFactor = 2;
 
 /// Most halvings of one step while bounding its chord (each halves du: far below a ulp of u).
 inline constexpr int kMaxStepHalvings = 128;
@@ -43,7 +44,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // ulps for an extra, near-zero-length period.
     const Scalar scale = max(abs(curve.u_end()), curve.u_end() - curve.u_begin());
     end_snap_ = Scalar(8) * std::numeric_limits<Scalar>::epsilon() * scale;
-    longest_per_feed_ = Scalar(kMaxPeriodChordFactor) * settings.period;  // in the batched kernel's order
+    longest_per_feed_ = Scalar(kMaxPeriodArcFactor) * settings.period;  // in the batched kernel's order
     mark_stationary_spans();
     reset();
   }
@@ -90,15 +91,15 @@ class BasicInterpolator final : public Interpolator<Scalar> {
       finished_ = true;
       out.status = StepStatus::kLast;
     }
-    const Vec3<Scalar> start = at_.d[0];
+    const std::size_t start_span = span_;
     move_to(u_next);
-    // Where |C'| varies by orders within one step (a heavy weight, a curve doubling back) the
-    // local update misjudges its arc: a chord over kMaxPeriodChordFactor V_k T is halved until
-    // within (StressRegression.AHeavyWeightDoesNotLetAPeriodJump). A NaN is the verifier's to report.
+    // Where |C'| varies by orders within one step (a heavy weight, a curl, a curve doubling
+    // back) the local update misjudges its arc: a step whose arc bound exceeds
+    // kMaxPeriodArcFactor V_k T is shortened until within (ArcBound.NoPeriodCutsTheCurlOffTheCurve,
+    // StressRegression.AHeavyWeightDoesNotLetAPeriodJump). A NaN is the verifier's to report.
     const Scalar longest = feed * longest_per_feed_;
-    const Vec3<Scalar> chord = at_.d[0] - start;
-    if (dot(chord, chord) > longest * longest) {
-      u_next = bounded_step(start, u_next, longest, flags);
+    if (arc_bound<EdgeNorm::kL1>(start_span, u_next) > longest) {
+      u_next = bounded_step(start_span, u_next, longest, flags);
       if (!finished_) out.status = StepStatus::kFull;
     }
     u_ = u_next;
@@ -230,50 +231,52 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     }
   }
 
-  /// u_next moved back towards u_ until its chord from `start` is at most `longest` (2 V_k T):
-  /// halved until within; then, where the halving fell below V_k T (the step's motion crowded at
-  /// its far end, as before a heavy weight), bisected between the last two steps until the chord
-  /// is between V_k T and `longest`, so that periods do not halve one after another while the tool
-  /// creeps towards a point (StressRegression.ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd).
-  /// Stops at the resolution of u or after kMaxStepHalvings evaluations of each phase.
-  NURBS_COLD Scalar bounded_step(const Vec3<Scalar> start, const Scalar u_next, const Scalar longest,
+  /// The arc bound of the step from u_ (in span `start_span`) to u, mm (arc_bound.hpp).
+  template <EdgeNorm Norm>
+  NURBS_ALWAYS_INLINE Scalar arc_bound(std::size_t start_span, const Scalar& u) const noexcept {
+    return arc_upper_bound<Norm>(polynomials_, curve_->knots(), curve_->n(), start_span, u_, u);
+  }
+
+  /// u_next, or where the L1 screen was pessimistic and the Euclidean bound is over `longest`
+  /// (2 V_k T), u_next moved back towards u_: halved until the bound is within; then, where the
+  /// halving fell below V_k T (the step's motion crowded at its far end, as before a heavy
+  /// weight), bisected between the last two steps until the bound is between V_k T and
+  /// `longest`, so that periods do not halve one after another while the tool creeps towards a
+  /// point (StressRegression.ABoundedStepCoversItsFeedWhereTheMotionCrowdsAtItsEnd). Stops at
+  /// the resolution of u or after kMaxStepHalvings bounds in each phase; leaves the state at the
+  /// step's end.
+  NURBS_COLD Scalar bounded_step(const std::size_t start_span, const Scalar u_next, const Scalar longest,
                                  std::uint32_t& flags) noexcept {
+    if (!(arc_bound<EdgeNorm::kEuclidean>(start_span, u_next) > longest)) return u_next;
     flags |= kFlagStepBounded;
-    auto chord2 = [&] {
-      const Vec3<Scalar> c = at_.d[0] - start;
-      return dot(c, c);
-    };
+    const bool was_last = finished_;
     Scalar too_long = u_next, within = u_next;
     bool found = false;
     for (int i = 0; i < kMaxStepHalvings && !found; ++i) {
       const Scalar half = u_ + (too_long - u_) * Scalar(0.5);
       if (!(half > u_ && half < too_long)) {  // one ulp of u already covers more: nothing shorter exists
         flags |= kFlagParameterResolution;
-        return too_long;
+        break;
       }
-      finished_ = false;
-      move_to(half);
-      if (chord2() > longest * longest)
+      if (arc_bound<EdgeNorm::kEuclidean>(start_span, half) > longest)
         too_long = half;
       else
         within = half, found = true;
     }
-    if (!found) return too_long;
-    const Scalar nominal = longest / Scalar(kMaxPeriodChordFactor);  // V_k T
-    for (int i = 0; i < kMaxStepHalvings && chord2() < nominal * nominal; ++i) {
+    if (!found) within = too_long;
+    const Scalar nominal = longest / Scalar(kMaxPeriodArcFactor);  // V_k T
+    Scalar arc = found ? arc_bound<EdgeNorm::kEuclidean>(start_span, within) : nominal;
+    for (int i = 0; i < kMaxStepHalvings && arc < nominal; ++i) {
       const Scalar mid = within + (too_long - within) * Scalar(0.5);
       if (!(mid > within && mid < too_long)) break;
-      const SpanPoint<Scalar> at_within = at_;
-      const std::size_t span_within = span_;
-      move_to(mid);
-      if (chord2() > longest * longest) {
+      const Scalar arc_mid = arc_bound<EdgeNorm::kEuclidean>(start_span, mid);
+      if (arc_mid > longest)
         too_long = mid;
-        at_ = at_within;
-        span_ = span_within;
-      } else {
-        within = mid;
-      }
+      else
+        within = mid, arc = arc_mid;
     }
+    finished_ = was_last && within == u_next;
+    move_to(within);
     return within;
   }
 
@@ -324,7 +327,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   InterpolationSettings<Scalar> settings_;
   Rule rule_;
   Scalar end_snap_{0};
-  Scalar longest_per_feed_{0};  ///< kMaxPeriodChordFactor T, s: the longest chord per mm/s of feed
+  Scalar longest_per_feed_{0};  ///< kMaxPeriodArcFactor T, s: the longest arc per mm/s of feed
   Scalar u_{0};
   std::size_t span_{0};
   SpanPoint<Scalar> at_;  ///< C, C', C'' at u_ and their local geometry

@@ -126,6 +126,7 @@ class SpanPolynomials {
 
   /// True unless every weight is 1 (then w = 1 and the quotient rule is skipped).
   bool rational() const noexcept { return rational_; }
+  int degree() const noexcept { return degree_; }
 
  private:
   template <bool Rational, bool Geometry>
