@@ -49,7 +49,8 @@ struct StressOptions {
   std::string save_dir;
   bool quiet = false;
   std::vector<std::unique_ptr<nurbs_verify::Plugin>> plugins;  ///< --plugin PATH.so[:NAME], each case through each
-  std::string replay_options;  ///< --variant and --plugin as given, for the replay commands
+  std::string replay_options;        ///< --variant, --plugin and --class as given, for the replay commands
+  bool classic = true, curl = true;  ///< --class: which of a case's curves run
   nurbs_verify::Shard shard;
   std::string json_out, command;
 };
@@ -128,10 +129,15 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   app.add_option("--case", o.single, "Run only this case, and describe it")->check(unsigned_number);
   app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
   std::vector<std::string> plugin_names;
+  std::string case_class = "both";
   app.add_option("--plugin", plugin_names,
                  "Also run each case through this plug-in, PATH.so[:NAME] (nurbs_interp/plugin.h); with --plugin "
                  "and no --variant, only the plug-ins run")
       ->delimiter(',');
+  app.add_option("--class", case_class,
+                 "Which curves of each case run: both (default), classic (the degenerate curve alone) or curl (its "
+                 "curl companion alone: a loop inside one period, docs/stress.md)")
+      ->check(CLI::IsMember({"both", "classic", "curl"}));
   app.add_option("--threads", o.threads, "Threads (cases are independent)");
   app.add_option("--save-failures", o.save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
   app.add_flag("--quiet", o.quiet, "Only failures and the summary (no progress lines on stderr)");
@@ -161,6 +167,9 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   o.command = nurbs_verify::sweep_command("nurbs-stress", argc, argv, {"--shard", "--json", "--threads"}, {"--quiet"});
   if (!variant_names.empty()) o.replay_options += " --variant " + CLI::detail::join(variant_names, ",");
   for (const auto& spec : plugin_names) o.replay_options += " --plugin " + spec;
+  if (case_class != "both") o.replay_options += " --class " + case_class;
+  o.classic = case_class != "curl";
+  o.curl = case_class != "classic";
   if (!plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
   if (!variants_of(variant_names, o)) return 2;
   for (const auto& spec : plugin_names) {
@@ -248,6 +257,7 @@ StressResult run_cases(const StressOptions& o) {
       const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);
       std::vector<nurbs_stress::Failure> failures;
       for (const auto* k : {&c, &curl}) {
+        if (!(k == &curl ? o.curl : o.classic)) continue;
         const std::string prefix = k == &curl ? "curl companion " : "";
         auto found = nurbs_stress::check_case(*k, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
         for (const auto& plugin : o.plugins)

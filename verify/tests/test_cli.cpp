@@ -371,7 +371,7 @@ TEST(Cli, WeightsBeyondWhatADoubleResolvesAreRefused) {
       "--curve " + paper_variant("weight-1e17", "weights", {1, 1, 1, 1e17, 1, 1, 1}) +
           " --variant taylor2 --feed 100 --period 0.001",
       "field 'weights', index 3, value 1e+17: weights span more than kMaxWeightRatio = 1e+14 (lightest 1)");
-  // 1e14 itself is a curve like any other (every period within 2 V T, kMaxPeriodChordFactor).
+  // 1e14 itself is a curve like any other (every period within 2 V T, kMaxPeriodArcFactor).
   const Result heavy = run("--curve " + paper_variant("weight-1e14", "weights", {1, 1, 1, 1e14, 1, 1, 1}) +
                            " --variant taylor2 --feed 100 --period 0.001 --quiet");
   EXPECT_EQ(heavy.exit_code, 0) << heavy.err;

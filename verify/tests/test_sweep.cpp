@@ -56,7 +56,7 @@ TEST(Sweep, StressShardsMergeToTheUnshardedRunBitForBit) {
       "--seed 3 --count 60 --quiet --variant taylor2,chord-limited,batched --plugin " NURBS_C_PLUGIN ":c-taylor2-bare";
   const auto [whole, merged] = sharded_and_whole(NURBS_STRESS_BIN, "stress", args, 4, 1);
   EXPECT_GT(whole["failed_cases"].get<int>(), 0);
-  EXPECT_EQ(whole["figures"]["runs"], 60 * 4);
+  EXPECT_EQ(whole["figures"]["runs"], 60 * 4 * 2);  // each case and its curl companion
   EXPECT_EQ(comparable(merged), comparable(whole));
   EXPECT_EQ(merged["shard"]["merged_shards"], 4);
   const std::string replay = whole["failures"][0]["replay"];

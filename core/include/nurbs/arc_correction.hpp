@@ -10,7 +10,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "nurbs/arc_bound.hpp"
 #include "nurbs/knot_span.hpp"
+#include "nurbs/period.hpp"
 #include "nurbs/span_polynomials.hpp"
 
 namespace nurbs {
@@ -52,6 +54,61 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
   return total;
 }
 
+/// A corrected step whose arc bound exceeds this x its planned arc had its quadrature miss part
+/// of the arc (a curl, a spike of |C'| between the five nodes): an ordinary step's polygon is
+/// within (h kappa)^2 / 12 of its arc (dimensionless).
+inline constexpr double kArcQuadratureTrust = 1.5;
+/// Pieces the resolved arc length splits a step into at most (each a Gauss-Legendre rule and
+/// its control polygon).
+inline constexpr int kArcMaxPieces = 64;
+/// A piece is resolved once its arc's bracket [chord, polygon] is this narrow (dimensionless).
+inline constexpr double kArcPieceResolution = 1e-4;
+/// A resolved correction holds its arc when within this of it (dimensionless); else it says so.
+inline constexpr double kArcHeldResidual = 1e-2;
+
+/// Arc length of C over [a, b] where five nodes may not see it: each span's piece halved (at
+/// most kArcMaxPieces in all, depth first) until its bracket [chord, control polygon] is within
+/// kArcPieceResolution, each piece by 5-point Gauss-Legendre clamped to its bracket. `resolved`
+/// is cleared where the budget ran out.
+template <class Scalar>
+Scalar arc_length_resolved(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last_span,
+                           std::size_t span, const Scalar& a, const Scalar& b, bool& resolved) noexcept {
+  using std::max;
+  using std::min;
+  struct Piece {
+    Scalar lo, hi;
+  };
+  Scalar total(0);
+  int budget = kArcMaxPieces;
+  Scalar lo_span = a;
+  while (lo_span < b) {
+    while (span < last_span && !(lo_span < U[span + 1])) ++span;
+    const Scalar hi_span = (span < last_span && U[span + 1] < b) ? U[span + 1] : b;
+    Piece stack[kArcMaxPieces + 1];
+    int top = 0;
+    stack[top++] = {lo_span, hi_span};
+    while (top > 0) {
+      const Piece q = stack[--top];
+      const Scalar upper = piece_polygon_length<EdgeNorm::kEuclidean>(poly, span, q.lo, q.hi);
+      const Scalar lower = norm(poly.derivatives(q.hi, span)[0] - poly.derivatives(q.lo, span)[0]);
+      const bool narrow = upper - lower <= Scalar(kArcPieceResolution) * upper;
+      const Scalar mid = (q.lo + q.hi) * Scalar(0.5);
+      if (!narrow && budget > 0 && top + 2 <= kArcMaxPieces && mid > q.lo && mid < q.hi) {
+        --budget;
+        stack[top++] = {mid, q.hi};
+        stack[top++] = {q.lo, mid};
+        continue;
+      }
+      if (!narrow) resolved = false;
+      const Scalar quadrature = arc_length_gauss_legendre(poly, U, span, span, q.lo, q.hi);
+      total += min(max(quadrature, lower), upper);
+    }
+    lo_span = hi_span;
+    if (span == last_span) break;
+  }
+  return total;
+}
+
 /// The step du from u_k (in span `span`) corrected so that the arc length is `arc` (mm).
 /// Returns the prediction unchanged where the correction cannot improve it (|C'| = 0).
 ///
@@ -65,10 +122,10 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
 /// is below kArcTrustedResidual and the step taken from it was Newton's; on ordinary periods
 /// that holds after kArcNewtonSteps, at no extra cost
 /// (StressRegression.ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd).
-template <class Scalar>
-Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
-                           std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
-                           const Scalar& arc) noexcept {
+template <class Scalar, class ArcLength>
+Scalar newton_on_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
+                     std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du, const Scalar& arc,
+                     ArcLength&& arc_length) noexcept {
   using std::sqrt;
   const Scalar rest = U[last_span + 1] - u_k;  // the step to u_end
   Scalar lo(0), hi = rest;
@@ -82,7 +139,7 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
   for (int iter = 0; iter < steps; ++iter) {
     const Scalar u = u_k + du;
     const std::size_t s = find_span(U, degree, u, span);
-    Scalar length = arc_length_gauss_legendre(poly, U, last_span, span, u_k, u);
+    Scalar length = arc_length(u);
     // An arc is never shorter than its chord: where the iteration is safeguarded and five
     // Gauss-Legendre nodes find the step short (they can miss a sharp peak of |C'|), the
     // chord takes its place if it is longer
@@ -112,6 +169,41 @@ Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vecto
     if (iter + 1 == steps && !(newton && abs(length - arc) <= Scalar(kArcTrustedResidual) * arc)) steps = kArcMaxSteps;
   }
   return du;
+}
+
+/// The correction again on the resolved arc length (the cold half of correct_step_to_arc).
+template <class Scalar>
+NURBS_COLD Scalar resolved_correction(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
+                                      std::size_t last_span, const Scalar& u_k, std::size_t span, const Scalar& du,
+                                      const Scalar& arc, std::uint32_t& flags) noexcept {
+  bool resolved = true;
+  const Scalar out = newton_on_arc(poly, U, degree, last_span, u_k, span, du, arc, [&](const Scalar& u) {
+    return arc_length_resolved(poly, U, last_span, span, u_k, u, resolved);
+  });
+  // Held where the resolved arc is within kArcHeldResidual of the plan, or shorter at the curve's end.
+  const Scalar length = arc_length_resolved(poly, U, last_span, span, u_k, u_k + out, resolved);
+  const bool at_end = !(u_k + out < U[last_span + 1]);
+  const bool held =
+      length <= arc * Scalar(1 + kArcHeldResidual) && (at_end || length >= arc * Scalar(1 - kArcHeldResidual));
+  if (!resolved || !held) flags |= kFlagArcUnresolved;
+  return out;
+}
+
+/// correct_step_to_arc's Newton with 5-point Gauss-Legendre per span; where the corrected step's
+/// arc bound exceeds kArcQuadratureTrust x arc, again on the resolved arc length. A step still
+/// over that bound then raises kFlagArcUnresolved in `flags`
+/// (ArcBound.TheCorrectorsHoldTheirArcThroughACurl).
+template <class Scalar>
+Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
+                           std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du, const Scalar& arc,
+                           std::uint32_t& flags) noexcept {
+  const Scalar predicted = du;
+  du = newton_on_arc(poly, U, degree, last_span, u_k, span, du, arc,
+                     [&](const Scalar& u) { return arc_length_gauss_legendre(poly, U, last_span, span, u_k, u); });
+  const Scalar trusted = Scalar(kArcQuadratureTrust) * arc;
+  if (!(arc_upper_bound<EdgeNorm::kL1>(poly, U, last_span, span, u_k, u_k + du) > trusted)) return du;
+  if (!(arc_upper_bound<EdgeNorm::kEuclidean>(poly, U, last_span, span, u_k, u_k + du) > trusted)) return du;
+  return resolved_correction(poly, U, degree, last_span, u_k, span, predicted, arc, flags);
 }
 
 }  // namespace nurbs

@@ -28,8 +28,11 @@ inline constexpr double kTailMerge = 1e-9;
 /// (ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
 inline constexpr double kMaxPeriodArcFactor = 2;
 
-/// Most halvings of one step while bounding its chord (each halves du: far below a ulp of u).
+/// Most halvings of one step while bounding its arc (each halves du: far below a ulp of u).
 inline constexpr int kMaxStepHalvings = 128;
+
+/// Parts a bounded step's polygon is split into per refinement (two rounds at most: 4, then 16).
+inline constexpr int kBoundRefinement = 4;
 
 template <class Scalar, class Rule>
 class BasicInterpolator final : public Interpolator<Scalar> {
@@ -71,7 +74,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     Scalar du = safeguarded_increment(rule_.increment(g, feed, settings_.period), feed, flags);
     // A period shaped by a safeguard keeps its safeguarded step: Newton on the arc length
     // (near |C'| = 0) or a re-planned feed would undo what the safeguard bounded.
-    if (correctable(flags)) rule_.refine(Planner{*this}, g, feed, du);
+    if (correctable(flags)) rule_.refine(Planner{*this, flags}, g, feed, du);
 
     Scalar u_next = u_ + du;
     const Scalar u_end = curve_->u_end();
@@ -147,7 +150,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   /// What a Rule's refine() may ask of the period being planned.
   class Planner {
    public:
-    explicit Planner(const BasicInterpolator& interp) noexcept : interp_(interp) {}
+    Planner(const BasicInterpolator& interp, std::uint32_t& flags) noexcept : interp_(interp), flags_(flags) {}
     /// u_k, the parameter at the period's start.
     const Scalar& u() const noexcept { return interp_.u_; }
     const Scalar& u_end() const noexcept { return interp_.curve_->u_end(); }
@@ -163,13 +166,15 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     }
     /// Whether a period with these flags may be refined (no safeguard but the series limit).
     static constexpr bool correctable(std::uint32_t flags) noexcept { return BasicInterpolator::correctable(flags); }
-    /// du corrected by Newton on the step's arc length so that it covers feed T (arc_correction.hpp).
+    /// du corrected by Newton on the step's arc length so that it covers feed T (arc_correction.hpp);
+    /// the period's flags get kFlagArcUnresolved where it cannot.
     Scalar arc_corrected(const Scalar& du, const Scalar& feed) const noexcept {
-      return interp_.arc_corrected(du, feed);
+      return interp_.arc_corrected(du, feed, flags_);
     }
 
    private:
     const BasicInterpolator& interp_;
+    std::uint32_t& flags_;
   };
 
   Scalar u() const noexcept override { return u_; }
@@ -237,6 +242,27 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     return arc_upper_bound<Norm>(polynomials_, curve_->knots(), curve_->n(), start_span, u_, u);
   }
 
+  /// The Euclidean bound, over kBoundRefinement^k equal parts of the step (k <= 2) while it is
+  /// over `longest`: a light weight's far control point stretches one polygon far beyond its
+  /// curve, and the parts' polygons close in on the arc (ArcBound.ABoundedStepStillCoversItsFeed).
+  Scalar refined_arc_bound(std::size_t start_span, const Scalar& u, const Scalar& longest) const noexcept {
+    Scalar bound = arc_bound<EdgeNorm::kEuclidean>(start_span, u);
+    const auto& U = curve_->knots();
+    for (int parts = kBoundRefinement; bound > longest && parts <= kBoundRefinement * kBoundRefinement;
+         parts *= kBoundRefinement) {
+      bound = Scalar(0);
+      Scalar lo = u_;
+      std::size_t span = start_span;
+      for (int k = 1; k <= parts; ++k) {
+        const Scalar hi = k == parts ? u : u_ + (u - u_) * Scalar(k) / Scalar(parts);
+        bound += arc_upper_bound<EdgeNorm::kEuclidean>(polynomials_, U, curve_->n(), span, lo, hi);
+        lo = hi;
+        span = find_span(U, curve_->degree(), lo, span);
+      }
+    }
+    return bound;
+  }
+
   /// u_next, or where the L1 screen was pessimistic and the Euclidean bound is over `longest`
   /// (2 V_k T), u_next moved back towards u_: halved until the bound is within; then, where the
   /// halving fell below V_k T (the step's motion crowded at its far end, as before a heavy
@@ -247,7 +273,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   /// step's end.
   NURBS_COLD Scalar bounded_step(const std::size_t start_span, const Scalar u_next, const Scalar longest,
                                  std::uint32_t& flags) noexcept {
-    if (!(arc_bound<EdgeNorm::kEuclidean>(start_span, u_next) > longest)) return u_next;
+    if (!(refined_arc_bound(start_span, u_next, longest) > longest)) return u_next;
     flags |= kFlagStepBounded;
     const bool was_last = finished_;
     Scalar too_long = u_next, within = u_next;
@@ -258,18 +284,18 @@ class BasicInterpolator final : public Interpolator<Scalar> {
         flags |= kFlagParameterResolution;
         break;
       }
-      if (arc_bound<EdgeNorm::kEuclidean>(start_span, half) > longest)
+      if (refined_arc_bound(start_span, half, longest) > longest)
         too_long = half;
       else
         within = half, found = true;
     }
     if (!found) within = too_long;
     const Scalar nominal = longest / Scalar(kMaxPeriodArcFactor);  // V_k T
-    Scalar arc = found ? arc_bound<EdgeNorm::kEuclidean>(start_span, within) : nominal;
+    Scalar arc = found ? refined_arc_bound(start_span, within, nominal) : nominal;
     for (int i = 0; i < kMaxStepHalvings && arc < nominal; ++i) {
       const Scalar mid = within + (too_long - within) * Scalar(0.5);
       if (!(mid > within && mid < too_long)) break;
-      const Scalar arc_mid = arc_bound<EdgeNorm::kEuclidean>(start_span, mid);
+      const Scalar arc_mid = refined_arc_bound(start_span, mid, nominal);
       if (arc_mid > longest)
         too_long = mid;
       else
@@ -291,9 +317,9 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   }
 
   /// Newton on the step's arc length (arc_correction.hpp), for the rules that refine by it.
-  Scalar arc_corrected(const Scalar& du, const Scalar& feed) const noexcept {
+  Scalar arc_corrected(const Scalar& du, const Scalar& feed, std::uint32_t& flags) const noexcept {
     return correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du,
-                               feed * settings_.period);
+                               feed * settings_.period, flags);
   }
 
   /// A span over which the curve stands still (its p+1 control points coincide, e.g.

@@ -96,7 +96,8 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
         const Scalar rest = u_end - u_;
         du = predicted_u(s_next) - u_;
         if (!(du > Scalar(0)) || !(du < rest)) du = rest * Scalar(0.5);
-        du = correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du, arc);
+        du = correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du, arc,
+                                 out.flags);
       }
       u_next = u_ + du;
       // A period of no arc (at rest, or below the resolution of s) still moves u by one ulp.

@@ -39,10 +39,14 @@ enum StepFlag : std::uint32_t {
   /// point it never passes), so the step is the root of the arc model eq. 10 inverts,
   /// |C'| du + <C',C''> / (2 |C'|) du^2 = V T.
   kFlagSeriesLimit = 1u << 4,
-  /// The step's chord came out longer than kMaxPeriodChordFactor x V_k T (a rational curve
-  /// whose speed |C'| varies by orders within one step, so the local update misjudged it):
-  /// the step was halved until its chord is within that bound.
+  /// The step's arc bound (arc_bound.hpp) came out over kMaxPeriodArcFactor x V_k T (a curve
+  /// that curls, or whose speed |C'| varies by orders, within one step, so the local update
+  /// misjudged its arc): the step was shortened until its bound is within.
   kFlagStepBounded = 1u << 5,
+  /// predictor-corrector, chord-exact, lookahead: the step's five-node quadrature missed part of
+  /// its arc and the correction on the resolved arc length (arc_correction.hpp) still did not
+  /// hold the planned arc within kArcHeldResidual: the period's arc is not its V_k T.
+  kFlagArcUnresolved = 1u << 6,
 };
 
 template <class Scalar>

@@ -11,8 +11,10 @@
 
 namespace nurbs_io {
 
-/// The 1-based index of the first empty item of `list` split at `delimiter`, or 0.
+/// The 1-based index of the first empty item of `list` split at `delimiter`, or 0 (also for an
+/// empty list: the option's own check names that).
 inline std::size_t empty_list_item(std::string_view list, char delimiter) {
+  if (list.empty()) return 0;
   std::size_t item = 1;
   for (std::size_t at = 0;; ++item) {
     const std::size_t end = std::min(list.find(delimiter, at), list.size());
