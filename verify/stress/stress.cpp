@@ -283,7 +283,7 @@ struct RunRecord {
 /// bound (arc_bound.hpp): on each knot span the step touches, the Bezier points of its piece are
 /// blossoms, de Boor's triangle with argument a or b at each level (on the
 /// weighted points); their polygon bounds the piece's arc from above (rational de Casteljau cuts
-/// corners), the chord between its end points from below. Halving the pieces closes the bracket.
+/// corners), the chord between its end points from below. Halving pieces closes the bracket.
 class ArcBracket {
  public:
   explicit ArcBracket(const nurbs_io::CurveData& d) : p_(d.degree), knots_(d.knots) {
@@ -292,20 +292,39 @@ class ArcBracket {
       const auto& q = d.control_points[i];
       points_.push_back({w * q.x, w * q.y, w * q.z, w});
     }
+    pieces_.reserve(static_cast<std::size_t>(gates::kStressArcMaxPieces) + points_.size() + 2);
   }
 
   struct Bracket {
     double lower = 0, upper = 0;
   };
 
-  /// The arc over [a, b] (a <= b) between the sums over `pieces` equal parts.
-  Bracket over(double a, double b, int pieces) const {
-    Bracket out;
-    for (int k = 0; k < pieces; ++k) {
-      const double lo = a + (b - a) * k / pieces, hi = k + 1 == pieces ? b : a + (b - a) * (k + 1) / pieces;
-      add_pieces(lo, hi, out);
+  /// The arc over [a, b] (a <= b) bracketed, the piece of widest bracket halved first until the
+  /// sum's upper end is within `limit`, its lower end over it, or gates::kStressArcMaxPieces pieces (a sliver of
+  /// u holding the motion, beside a stationary span, is found in a few dozen halvings).
+  Bracket against(double a, double b, double limit) const {
+    std::vector<Piece>& pieces = pieces_;  // reserved: no allocation inside a run's periods
+    pieces.clear();
+    add_span_pieces(a, b, pieces);
+    const int max_pieces = std::max(gates::kStressArcMaxPieces, static_cast<int>(pieces.size()));
+    Bracket sum;
+    for (const Piece& q : pieces) sum.lower += q.arc.lower, sum.upper += q.arc.upper;
+    auto narrower = [](const Piece& x, const Piece& y) { return x.gap() < y.gap(); };
+    std::make_heap(pieces.begin(), pieces.end(), narrower);
+    while (sum.upper > limit && !(sum.lower > limit) && static_cast<int>(pieces.size()) < max_pieces) {
+      std::pop_heap(pieces.begin(), pieces.end(), narrower);
+      const Piece widest = pieces.back();
+      pieces.pop_back();
+      const double mid = 0.5 * (widest.lo + widest.hi);
+      if (!(mid > widest.lo && mid < widest.hi)) break;  // a piece of two adjacent doubles: no narrower bracket
+      sum.lower -= widest.arc.lower, sum.upper -= widest.arc.upper;
+      for (const Piece& half : {piece(widest.span, widest.lo, mid), piece(widest.span, mid, widest.hi)}) {
+        sum.lower += half.arc.lower, sum.upper += half.arc.upper;
+        pieces.push_back(half);
+        std::push_heap(pieces.begin(), pieces.end(), narrower);
+      }
     }
-    return out;
+    return sum;
   }
 
  private:
@@ -324,25 +343,39 @@ class ArcBracket {
     return q[p_];
   }
 
-  /// Adds the chord and the control polygon of each span's piece of [a, b] to `out`.
-  void add_pieces(double a, double b, Bracket& out) const {
+  /// The part of [lo, hi] on knot span `span` with its bracket [chord, control polygon].
+  struct Piece {
+    std::size_t span = 0;
+    double lo = 0, hi = 0;
+    Bracket arc;
+    double gap() const { return arc.upper - arc.lower; }
+  };
+
+  Piece piece(std::size_t span, double lo, double hi) const {
+    Piece out{span, lo, hi, {}};
+    double t[nurbs::kMaxDegree];
+    nurbs::Vec3<double> first, prev;
+    for (int i = 0; i <= p_; ++i) {
+      for (int k = 0; k < p_; ++k) t[k] = k < p_ - i ? lo : hi;
+      const Homogeneous q = blossom(span, t);
+      const nurbs::Vec3<double> point(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
+      if (i == 0) first = point;
+      if (i > 0) out.arc.upper += nurbs::norm(point - prev);
+      if (i == p_) out.arc.lower = nurbs::norm(point - first);
+      prev = point;
+    }
+    return out;
+  }
+
+  /// The pieces of [a, b] on each non-empty knot span it touches.
+  void add_span_pieces(double a, double b, std::vector<Piece>& out) const {
     const std::size_t n = points_.size() - 1;
     auto span = static_cast<std::size_t>(std::upper_bound(knots_.begin(), knots_.end(), a) - knots_.begin()) - 1;
     span = std::clamp<std::size_t>(span, p_, n);
     for (double lo = a; lo < b; ++span) {
       if (!(knots_[span + 1] > knots_[span])) continue;
       const double hi = span < n && knots_[span + 1] < b ? knots_[span + 1] : b;
-      double t[nurbs::kMaxDegree];
-      nurbs::Vec3<double> first, prev;
-      for (int i = 0; i <= p_; ++i) {
-        for (int k = 0; k < p_; ++k) t[k] = k < p_ - i ? lo : hi;
-        const Homogeneous q = blossom(span, t);
-        const nurbs::Vec3<double> point(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
-        if (i == 0) first = point;
-        if (i > 0) out.upper += nurbs::norm(point - prev);
-        if (i == p_) out.lower += nurbs::norm(point - first);
-        prev = point;
-      }
+      out.push_back(piece(span, lo, hi));
       lo = hi;
       if (span == n) break;
     }
@@ -351,22 +384,18 @@ class ArcBracket {
   int p_;
   std::vector<double> knots_;
   std::vector<Homogeneous> points_;
+  mutable std::vector<Piece> pieces_;
 };
 
-/// The arc of a period against `limit`: the one-piece bracket where its polygon is within, else
-/// the bracket halved until it decides (kStressArcMaxPieces; undecided counts as over).
+/// The arc of a period against `limit` (ArcBracket::against; an undecided bracket counts as over).
 struct ArcVerdict {
   ArcBracket::Bracket arc;
   bool over = false;
 };
 ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double limit) {
   ArcVerdict v;
-  for (int pieces = 1;; pieces *= 4) {
-    v.arc = bracket.over(a, b, pieces);
-    if (!(v.arc.upper > limit)) return v;
-    if (v.arc.lower > limit || pieces >= gates::kStressArcMaxPieces) break;
-  }
-  v.over = true;
+  v.arc = bracket.against(a, b, limit);
+  v.over = v.arc.upper > limit;
   return v;
 }
 

@@ -179,6 +179,39 @@ TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
   EXPECT_TRUE(batch.finished());
 }
 
+// Pins the stress bracket's widest-first halving (ArcBracket::against): this curl companion's
+// first period crosses a stationary span into a span 4.5e-6 wide holding all the motion, and
+// 1024 equal parts left its bracket at [0.108, 0.199] mm against a limit of 0.168 (a failure
+// the core did not commit).
+TEST(StressRegression, TheArcBracketFindsTheSliverOfUThatHoldsTheMotion) {
+  for (std::uint64_t index : {24588u, 171023u, 175242u, 185168u})
+    EXPECT_EQ(failures_of(nurbs_stress::make_curl_case(1, index)), "") << "seed 1 curl companion " << index;
+}
+
+TEST(Stress, CurlCompanionsDrawTheirClass) {
+  std::set<int> degrees;
+  int with_runs = 0;
+  for (std::uint64_t i = 0; i < 2000; ++i) {
+    const auto c = nurbs_stress::make_curl_case(5, i);
+    degrees.insert(c.curve.degree);
+    ASSERT_LE(c.curve.control_points.size(), static_cast<std::size_t>(nurbs_stress::kCurlMaxPoints));
+    for (double w : c.curve.weights) {
+      ASSERT_GE(w, nurbs_stress::kCurlWeightMin * (1 - 1e-12));
+      ASSERT_LE(w, nurbs_stress::kCurlWeightMax * (1 + 1e-12));
+    }
+    const double periods = c.polygon_length_mm / (c.feed_mm_s * c.period_s);
+    ASSERT_GE(periods, 0.5 * (1 - 1e-9));
+    ASSERT_LE(periods, 50 * (1 + 1e-9));
+    bool run = false;
+    for (std::size_t k = 1; k < c.curve.control_points.size(); ++k)
+      run = run || nurbs::norm(c.curve.control_points[k] - c.curve.control_points[k - 1]) == 0;
+    with_runs += run;
+    ASSERT_EQ(nurbs_io::curve_to_json(c.curve), nurbs_io::curve_to_json(nurbs_stress::make_curl_case(5, i).curve));
+  }
+  EXPECT_EQ(degrees, (std::set<int>{1, 2, 3, 4, 5, 6}));
+  EXPECT_GT(with_runs, 2000 / 2);  // a run in 30 % of draws per point: most curves have one
+}
+
 // Pins kMaxPeriodArcFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
 // varies by orders within one step. The last period of taylor2 covered 20 mm (203 V T) before the
 // bound; the batched lanes hand such a period to the scalar code.

@@ -24,13 +24,6 @@ namespace nurbs {
 /// Largest leftover, as a fraction of the last step, merged into it at the end of the curve.
 inline constexpr double kTailMerge = 1e-9;
 
-/// Longest arc a period may cover by its upper bound (arc_bound.hpp), in units of its V_k T
-/// (ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
-inline constexpr double kMaxPeriodArcFactor = 2;
-
-/// Most halvings of one step while bounding its arc (each halves du: far below a ulp of u).
-inline constexpr int kMaxStepHalvings = 128;
-
 /// Parts a bounded step's polygon is split into per refinement (two rounds at most: 4, then 16).
 inline constexpr int kBoundRefinement = 4;
 

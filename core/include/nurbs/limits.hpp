@@ -11,6 +11,13 @@ inline constexpr int kMaxDegree = 9;
 /// Highest derivative order the core evaluates (C, C', C'', C''').
 inline constexpr int kMaxDerivative = 3;
 
+/// Longest arc a period may cover by its upper bound (arc_bound.hpp), in units of its V_k T
+/// (dimensionless; ordinary periods cover 1 V_k T, and nurbs-verify fails any period over 3).
+inline constexpr double kMaxPeriodArcFactor = 2;
+
+/// Most halvings of one step while bounding its arc (each halves du: far below a ulp of u).
+inline constexpr int kMaxStepHalvings = 128;
+
 /// Largest ratio of a curve's heaviest weight to its lightest (dimensionless): near 1 / epsilon
 /// (4.5e15) the light points vanish in the rounding of sum N_i w_i
 /// (Cli.WeightsBeyondWhatADoubleResolvesAreRefused).

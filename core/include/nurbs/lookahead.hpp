@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "nurbs/arc_bound.hpp"
 #include "nurbs/arc_correction.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/feed_profile.hpp"
@@ -83,13 +84,17 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     const Scalar u_end = curve_->u_end();
     Scalar u_next = u_end;
     Scalar s_next = profile_.length;
-    if (t_next < profile_.duration) {
+    // Past the plan's end a tool held back by the arc bound goes on at V T, not in one jump.
+    const Scalar catch_up = Scalar(kMaxPeriodArcFactor) * settings_.feed * settings_.period;
+    const bool behind = !(t_next < profile_.duration) && arc_bound<EdgeNorm::kL1>(u_end) > catch_up &&
+                        arc_bound<EdgeNorm::kEuclidean>(u_end) > catch_up;
+    if (t_next < profile_.duration || behind) {
       // The plan's s never decreases and never exceeds V_max per period; where its pieces
       // join, s rounds at ~1e-16 of its value, so both are enforced here (nurbs-stress's
       // strictly increasing u, run on lookahead in ci/test).
       using std::max;
       using std::min;
-      s_next = max(profile_s(t_next), s_);
+      s_next = behind ? profile_.length : max(profile_s(t_next), s_);
       const Scalar arc = min(s_next - s_, settings_.feed * settings_.period);
       Scalar du(0);
       if (arc > Scalar(0)) {
@@ -104,6 +109,19 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
       using std::abs;
       if (!(u_next > u_)) u_next = u_ + std::numeric_limits<Scalar>::epsilon() * (abs(u_) + Scalar(1));
       if (!(u_next < u_end)) u_next = u_end;
+      // A step whose arc bound is over kMaxPeriodArcFactor x its planned arc is halved until within
+      // (flagged); the plan's s then follows the tool (ArcBound.NoPeriodCutsTheCurlOffTheCurve).
+      const Scalar longest = Scalar(kMaxPeriodArcFactor) * arc;
+      if (arc > Scalar(0) && arc_bound<EdgeNorm::kL1>(u_next) > longest) {
+        const Scalar bounded = bounded_step(u_next, longest);
+        if (bounded != u_next) {
+          out.flags |= kFlagStepBounded;
+          u_next = bounded;
+          bool resolved = true;
+          s_next = s_ + arc_length_resolved(polynomials_, curve_->knots(), curve_->n(), span_, u_, u_next, resolved);
+        }
+      }
+      if (behind && u_next == u_end) s_next = profile_.length;
     }
     if (u_next == u_end) {
       finished_ = true;
@@ -150,6 +168,23 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     check(s.normal_accel, s.normal_accel >= Scalar(0), "normal acceleration", "a finite number >= 0 mm/s^2");
     check(s.start_feed, s.start_feed >= Scalar(0) && s.start_feed <= s.feed, "start feed", "in [0, feed] mm/s");
     check(s.end_feed, s.end_feed >= Scalar(0) && s.end_feed <= s.feed, "end feed", "in [0, feed] mm/s");
+  }
+
+  /// The arc bound of the step from u_ to u, mm (arc_bound.hpp).
+  template <EdgeNorm Norm>
+  Scalar arc_bound(const Scalar& u) const noexcept {
+    return arc_upper_bound<Norm>(polynomials_, curve_->knots(), curve_->n(), span_, u_, u);
+  }
+
+  /// u_next, or where its Euclidean bound is over `longest`, halved towards u_ until within
+  /// (kMaxStepHalvings at most; the resolution of u stops it too).
+  NURBS_COLD Scalar bounded_step(Scalar u_next, const Scalar& longest) const noexcept {
+    for (int i = 0; i < kMaxStepHalvings && arc_bound<EdgeNorm::kEuclidean>(u_next) > longest; ++i) {
+      const Scalar half = u_ + (u_next - u_) * Scalar(0.5);
+      if (!(half > u_ && half < u_next)) break;
+      u_next = half;
+    }
+    return u_next;
   }
 
   /// s(t) of the plan; t only grows between resets, so the phase cursor only moves forward.

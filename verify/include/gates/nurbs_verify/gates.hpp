@@ -41,8 +41,9 @@ inline constexpr double kEndPositionTolMm = 1e-9;
 
 // --- nurbs-stress: the invariants every period of a random case keeps -------------------
 
-/// Pieces a period's arc is split into at most, halving, before its bracket [sum of chords,
-/// sum of control polygons] decides it against kMaxStepArcFactor (an undecided bracket fails).
+/// Pieces a period's arc is split into at most, halving the widest first, before its bracket
+/// [sum of chords, sum of control polygons] decides it against kMaxStepArcFactor (an undecided
+/// bracket fails).
 inline constexpr int kStressArcMaxPieces = 1024;
 /// A planned feed may exceed the commanded one by this (dimensionless): rounding of V_c.
 inline constexpr double kStressFeedRelTol = 1e-12;
