@@ -84,10 +84,10 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     const Scalar u_end = curve_->u_end();
     Scalar u_next = u_end;
     Scalar s_next = profile_.length;
-    // Past the plan's end a tool held back by the arc bound goes on at V T, not in one jump.
-    const Scalar catch_up = Scalar(kMaxPeriodArcFactor) * settings_.feed * settings_.period;
-    const bool behind = !(t_next < profile_.duration) && arc_bound<EdgeNorm::kL1>(u_end) > catch_up &&
-                        arc_bound<EdgeNorm::kEuclidean>(u_end) > catch_up;
+    // Past the plan's end a tool held back by the arc bound (s_ follows it) goes on at V T, not in
+    // one jump; otherwise the plan's last period leaves at most V T.
+    const bool behind = !(t_next < profile_.duration) &&
+                        profile_.length - s_ > Scalar(kMaxPeriodArcFactor) * settings_.feed * settings_.period;
     if (t_next < profile_.duration || behind) {
       // The plan's s never decreases and never exceeds V_max per period; where its pieces
       // join, s rounds at ~1e-16 of its value, so both are enforced here (nurbs-stress's
