@@ -212,6 +212,28 @@ TEST(Stress, CurlCompanionsDrawTheirClass) {
   EXPECT_GT(with_runs, 2000 / 2);  // a run in 30 % of draws per point: most curves have one
 }
 
+// Pins the arc corrector's bisection where C' = 0 at a step's end: on these curl companions
+// (degree 1 and 2, runs of equal points) lookahead's Newton stopped without a slope, its steps
+// missed their planned arc (kFlagArcUnresolved), the arc bound held the tool back and the run
+// overran its plan (42 periods for 41 allowed in case 59066); 13 of the first 4e5 companions.
+TEST(StressRegression, ALookaheadStepEndingOnAStationarySpanHoldsItsArc) {
+  for (std::uint64_t index : {59066u, 65865u, 111484u, 112584u, 121356u, 131151u})
+    EXPECT_EQ(failures_of(nurbs_stress::make_curl_case(1, index), {nurbs::Variant::kLookahead}), "")
+        << "seed 1 curl companion " << index;
+  const auto c = nurbs_stress::make_curl_case(1, 59066);
+  const Replayed r(c);
+  auto settings = r.settings;
+  settings.max_accel = c.max_accel;
+  settings.max_jerk = c.max_jerk;
+  settings.normal_accel = c.normal_accel;
+  settings.start_feed = c.start_feed;
+  settings.end_feed = c.end_feed;
+  auto run = nurbs::make_interpolator(nurbs::Variant::kLookahead, r.curve, settings);
+  std::uint32_t flags = 0;
+  for (int k = 0; k < 1000 && !run->finished(); ++k) flags |= run->step().flags;
+  EXPECT_EQ(flags & (nurbs::kFlagArcUnresolved | nurbs::kFlagStepBounded), 0u);
+}
+
 // Pins kMaxPeriodArcFactor: the paper's curve (Table 1) with its middle weight 1e4, where |C'|
 // varies by orders within one step. The last period of taylor2 covered 20 mm (203 V T) before the
 // bound; the batched lanes hand such a period to the scalar code.

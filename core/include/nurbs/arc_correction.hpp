@@ -150,14 +150,15 @@ Scalar newton_on_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scal
       if (chord > length) length = chord;
     }
     const Scalar speed = poly.speed(u, s);
-    if (!(speed > Scalar(0))) break;
     if (length < arc) {
       if (du == rest) break;  // the curve ends within this arc
       lo = du;
     } else {
       hi = du;
     }
-    const Scalar next = du - (length - arc) / speed;
+    // Where the step ends on a stationary span (C' = 0) Newton has no slope: bisect the bracket
+    // (StressRegression.ALookaheadStepEndingOnAStationarySpanHoldsItsArc).
+    const Scalar next = speed > Scalar(0) ? du - (length - arc) / speed : Scalar(-1);
     const bool newton = next > Scalar(0) && next >= lo && next <= hi;  // a converged step sits on the bracket
     if (newton) {
       du = next;

@@ -176,10 +176,17 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     return arc_upper_bound<Norm>(polynomials_, curve_->knots(), curve_->n(), span_, u_, u);
   }
 
-  /// u_next, or where its Euclidean bound is over `longest`, halved towards u_ until within
-  /// (kMaxStepHalvings at most; the resolution of u stops it too).
+  /// u_next, or where its Euclidean bound and its resolved arc (arc_length_resolved: the bound
+  /// over-states a light weight's piece by far, and a plan held back falls behind its time law)
+  /// are over `longest`, halved towards u_ until within (kMaxStepHalvings at most; the
+  /// resolution of u stops it too).
   NURBS_COLD Scalar bounded_step(Scalar u_next, const Scalar& longest) const noexcept {
-    for (int i = 0; i < kMaxStepHalvings && arc_bound<EdgeNorm::kEuclidean>(u_next) > longest; ++i) {
+    auto over = [&](const Scalar& u) {
+      if (!(arc_bound<EdgeNorm::kEuclidean>(u) > longest)) return false;
+      bool resolved = true;
+      return arc_length_resolved(polynomials_, curve_->knots(), curve_->n(), span_, u_, u, resolved) > longest;
+    };
+    for (int i = 0; i < kMaxStepHalvings && over(u_next); ++i) {
       const Scalar half = u_ + (u_next - u_) * Scalar(0.5);
       if (!(half > u_ && half < u_next)) break;
       u_next = half;
