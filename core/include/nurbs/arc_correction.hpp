@@ -55,8 +55,8 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
 }
 
 /// A corrected step whose arc bound exceeds this x its planned arc had its quadrature miss part
-/// of the arc (a curl, a spike of |C'| between the five nodes): an ordinary step's polygon is
-/// within (h kappa)^2 / 12 of its arc (dimensionless).
+/// of the arc (a curl, a spike of |C'| between the five nodes); an ordinary step's polygon
+/// exceeds its arc by about phi^2 / 12, phi the angle the step turns (dimensionless).
 inline constexpr double kArcQuadratureTrust = 1.5;
 /// Pieces the resolved arc length splits a step into at most (each a Gauss-Legendre rule and
 /// its control polygon).
@@ -190,10 +190,10 @@ NURBS_COLD Scalar resolved_correction(const SpanPolynomials<Scalar>& poly, const
   return out;
 }
 
-/// correct_step_to_arc's Newton with 5-point Gauss-Legendre per span; where the corrected step's
-/// arc bound exceeds kArcQuadratureTrust x arc, again on the resolved arc length. A step still
-/// over that bound then raises kFlagArcUnresolved in `flags`
-/// (ArcBound.TheCorrectorsHoldTheirArcThroughACurl).
+/// Newton with 5-point Gauss-Legendre per span; where the corrected step's arc bound exceeds
+/// kArcQuadratureTrust x arc, again on the resolved arc length, and a step that still misses its
+/// arc by over kArcHeldResidual raises kFlagArcUnresolved in `flags`
+/// (ArcBound.NoPeriodCutsTheCurlOffTheCurve).
 template <class Scalar>
 Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
                            std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du, const Scalar& arc,

@@ -237,7 +237,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   /// The Euclidean bound, over kBoundRefinement^k equal parts of the step (k <= 2) while it is
   /// over `longest`: a light weight's far control point stretches one polygon far beyond its
-  /// curve, and the parts' polygons close in on the arc (ArcBound.ABoundedStepStillCoversItsFeed).
+  /// curve, and the parts' polygons close in on the arc.
   Scalar refined_arc_bound(std::size_t start_span, const Scalar& u, const Scalar& longest) const noexcept {
     Scalar bound = arc_bound<EdgeNorm::kEuclidean>(start_span, u);
     const auto& U = curve_->knots();
