@@ -500,6 +500,32 @@ TEST(Cli, BadRecordedStreamsAreOneLineNamingTheFileRowAndValue) {
   EXPECT_EQ(read_file(two), "x,y\n10,0\n10.1,0\n");  // the input is not overwritten
 }
 
+// The C plug-in bounds its arc by its own blossoms: on issue 32's curl (a loop inside one 0.2 mm
+// period) it passes the 3 V_k T gate, and eq. 10 alone cuts the loop off.
+TEST(Cli, TheCPluginKeepsItsArcsOnACurlInsideOnePeriod) {
+  const std::string curl = write_temp(
+      "curl-in-one-period.json",
+      "{\"name\":\"curl-in-one-period\",\"degree\":2,\"units\":\"mm\",\"knots\":[0.0,0.0,0.0,0.007084607962751011,0"
+      ".1544639637093853,0.15931642051267925,0.23036174427690626,0.25081174954148255,0.3220858353187509"
+      ",0.6686523557051949,0.7199775789942204,0.8867437588691455,1.0,1.0,1.0],\"control_points\":[[0.2668"
+      "7972336870774,-0.13213171429682047,0.2007540474859836],[0.28425264155954305,0.1441409393298094,-"
+      "0.1331046184934062],[-0.15771454875800697,0.322705027971886,0.0],[-0.2609049457904414,0.35185782"
+      "29623342,-0.09006750881906511],[0.20625645572052587,-0.23513416778452653,-0.21220451451945396],["
+      "-0.2137510328613508,-0.29107130059150893,-0.06263535660119426],[-0.3595393496427666,-0.238912809"
+      "4285941,-0.2735594811520105],[-0.3595393496427666,-0.2389128094285941,-0.2735594811520105],[-0.1"
+      "0738029938222698,-0.3077946818063698,-0.2377560767686568],[-0.2411017349145685,-0.32888620273312"
+      "946,-0.0],[0.10393853699737632,0.24565215101584967,0.0],[-0.10109912529457651,-0.359052860617397"
+      "66,-0.0]],\"weights\":[0.665436576364629,3.1962642895252946,17.724687178726878,1.0,0.0415120146408"
+      "41984,0.349014329148134,0.05098769791374861,9.014339274618013,0.14765464687606136,1.0,1.28782883"
+      "49599472,1.0]}");
+  const std::string args = "--curve " + curl + " --feed 200 --period 0.001 --chord-tol 0.0005 --quiet --variant ";
+  const Result safeguarded = run(args + "plugin:" NURBS_C_PLUGIN);
+  EXPECT_EQ(safeguarded.exit_code, 0) << safeguarded.err;
+  const Result bare = run(args + "plugin:" NURBS_C_PLUGIN ":c-taylor2-bare");
+  EXPECT_EQ(bare.exit_code, 1) << bare.err;
+  EXPECT_NE(bare.err.find("x its V T of 0.2 mm (limit 3 x)"), std::string::npos) << bare.err;
+}
+
 TEST(Cli, ACPluginAgreesWithTheBuiltInTaylor2AndIsNamedByItsDigest) {
   // The paper curve, and the butterfly at 100 mm/s where the safeguards shape periods.
   for (const std::string& args : {kPaper + "--feed 30,100", "--curve " + curve("butterfly") + " --feed 100"}) {
