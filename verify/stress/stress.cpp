@@ -302,7 +302,7 @@ class ArcBracket {
   /// The arc over [a, b] (a <= b) bracketed, the piece of widest bracket halved first until the
   /// sum's upper end is within `limit`, its lower end over it, or gates::kStressArcMaxPieces pieces (a sliver of
   /// u holding the motion, beside a stationary span, is found in a few dozen halvings).
-  Bracket against(double a, double b, double limit) const {
+  Bracket against(double a, double b, double limit, double tighten_above) const {
     std::vector<Piece>& pieces = pieces_;  // reserved: no allocation inside a run's periods
     pieces.clear();
     add_span_pieces(a, b, pieces);
@@ -311,7 +311,15 @@ class ArcBracket {
     for (const Piece& q : pieces) sum.lower += q.arc.lower, sum.upper += q.arc.upper;
     auto narrower = [](const Piece& x, const Piece& y) { return x.gap() < y.gap(); };
     std::make_heap(pieces.begin(), pieces.end(), narrower);
-    while (sum.upper > limit && !(sum.lower > limit) && static_cast<int>(pieces.size()) < max_pieces) {
+    // A bracket over `tighten_above` (the core's promise, kMaxPeriodArcFactor V_k T) is narrowed
+    // on to kStressArcResolution once decided, so that the figure reported is the arc, not a
+    // polygon that over-states it.
+    const bool refined = sum.upper > tighten_above;
+    auto open = [&] {
+      if (sum.upper > limit) return !(sum.lower > limit);
+      return refined && sum.upper - sum.lower > gates::kStressArcResolution * sum.upper;
+    };
+    while (open() && static_cast<int>(pieces.size()) < max_pieces) {
       std::pop_heap(pieces.begin(), pieces.end(), narrower);
       const Piece widest = pieces.back();
       pieces.pop_back();
@@ -392,9 +400,9 @@ struct ArcVerdict {
   ArcBracket::Bracket arc;
   bool over = false;
 };
-ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double limit) {
+ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double limit, double tighten_above) {
   ArcVerdict v;
-  v.arc = bracket.against(a, b, limit);
+  v.arc = bracket.against(a, b, limit, tighten_above);
   v.over = v.arc.upper > limit;
   return v;
 }
@@ -422,7 +430,8 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0;  // nothing shorter exists
   if (planned || one_ulp) return "";
   const double nominal = p.feed * T;
-  const ArcVerdict v = arc_against(bracket, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal);
+  const ArcVerdict v =
+      arc_against(bracket, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal, nurbs::kMaxPeriodArcFactor * nominal);
   arc = v.arc.upper;
   if (v.over) {
     std::ostringstream os;

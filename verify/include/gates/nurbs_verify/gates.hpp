@@ -45,6 +45,9 @@ inline constexpr double kEndPositionTolMm = 1e-9;
 /// [sum of chords, sum of control polygons] decides it against kMaxStepArcFactor (an undecided
 /// bracket fails).
 inline constexpr int kStressArcMaxPieces = 1024;
+/// A bracket that had to be halved is narrowed on to this relative width (dimensionless), so
+/// that the sweep's worst arc figure is the arc's, not the limit's.
+inline constexpr double kStressArcResolution = 1e-3;
 /// A planned feed may exceed the commanded one by this (dimensionless): rounding of V_c.
 inline constexpr double kStressFeedRelTol = 1e-12;
 /// Hard cap on periods, so a stall fails instead of hanging: kStallCapFactor L / (V T) +
