@@ -96,6 +96,39 @@ TEST(StressRegression, AStationarySpanBesideAHeavyWeightIsItsPointExactly) {
     EXPECT_EQ(failures_of(make_case(7, index)), "") << "seed 7 case " << index;
 }
 
+/// The longest period's 50-digit arc over its V_k T in a whole run of `variant`; `bounded` counts
+/// the periods the arc bound shortened.
+double worst_arc_per_feed_period(nurbs::Variant variant, const nurbs::NurbsCurve<double>& curve,
+                                 const nurbs_verify::ReferenceCurve& reference,
+                                 const nurbs::InterpolationSettings<double>& settings, int& bounded) {
+  auto run = nurbs::make_interpolator(variant, curve, settings);
+  int periods = 0;
+  double worst = 0;
+  while (!run->finished() && periods < 100000) {
+    const auto p = run->step();
+    ++periods;
+    bounded += (p.flags & nurbs::kFlagStepBounded) != 0;
+    using nurbs_verify::Real;
+    const double arc = static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
+    worst = std::max(worst, arc / (p.feed * settings.period));
+  }
+  EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
+  return worst;
+}
+
+/// The batched lanes follow the scalar chord-limited period for period, to the same end.
+void expect_lanes_follow_chord_limited(const nurbs::NurbsCurve<double>& curve,
+                                       const nurbs::InterpolationSettings<double>& settings) {
+  nurbs::BatchedChordLimited batch({{&curve, settings}});
+  auto scalar = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, settings);
+  for (int k = 0; k < 100000 && !scalar->finished(); ++k) {
+    batch.step();
+    const auto s = scalar->step();
+    ASSERT_EQ(batch.period(0).u_end, s.u_end) << "period " << k;
+  }
+  EXPECT_TRUE(batch.finished());
+}
+
 /// The curl: a run of equal control points, then weights of 0.15 and 9.0, where the curve
 /// loops inside one 0.2 mm period; the step's chord (0.395 mm) was under 2 V T, its arc 1.308 mm.
 nurbs_io::CurveData curl_in_one_period() {
@@ -151,32 +184,14 @@ TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
   settings.max_accel = 1e5;
   settings.max_jerk = 1e8;
   for (auto variant : all()) {
-    auto run = nurbs::make_interpolator(variant, curve, settings);
-    int periods = 0, bounded = 0;
-    double worst = 0;  // the longest period's reference arc, in units of its V_k T
-    while (!run->finished() && periods < 100000) {
-      const auto p = run->step();
-      ++periods;
-      bounded += (p.flags & nurbs::kFlagStepBounded) != 0;
-      using nurbs_verify::Real;
-      const double arc =
-          static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
-      worst = std::max(worst, arc / (p.feed * settings.period));
-    }
-    EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
+    int bounded = 0;
+    const double worst = worst_arc_per_feed_period(variant, curve, reference, settings, bounded);
     EXPECT_LE(worst, nurbs::kMaxPeriodArcFactor) << nurbs::variant_name(variant);
     if (variant == nurbs::Variant::kTaylor2) {
       EXPECT_GT(bounded, 0);  // the bound acted: eq. 10 alone still jumps
     }
   }
-  nurbs::BatchedChordLimited batch({{&curve, settings}});
-  auto scalar = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, settings);
-  for (int k = 0; k < 100000 && !scalar->finished(); ++k) {
-    batch.step();
-    const auto s = scalar->step();
-    ASSERT_EQ(batch.period(0).u_end, s.u_end) << "period " << k;
-  }
-  EXPECT_TRUE(batch.finished());
+  expect_lanes_follow_chord_limited(curve, settings);
 }
 
 // Pins the stress bracket's widest-first halving (ArcBracket::against): this curl companion's
@@ -249,33 +264,15 @@ TEST(StressRegression, AHeavyWeightDoesNotLetAPeriodJump) {
   const nurbs::InterpolationSettings<double> settings{100, 0.001, 0.001};
   for (auto variant : {nurbs::Variant::kTaylor2, nurbs::Variant::kChordLimited, nurbs::Variant::kPredictorCorrector,
                        nurbs::Variant::kChordExact}) {
-    auto run = nurbs::make_interpolator(variant, curve, settings);
-    int periods = 0, bounded = 0;
-    double worst = 0;  // the longest period's reference arc, in units of its V_k T
-    while (!run->finished() && periods < 100000) {
-      const auto p = run->step();
-      ++periods;
-      bounded += (p.flags & nurbs::kFlagStepBounded) != 0;
-      using nurbs_verify::Real;
-      const double arc =
-          static_cast<double>(nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end)).length);
-      worst = std::max(worst, arc / (p.feed * settings.period));
-    }
-    EXPECT_TRUE(run->finished()) << nurbs::variant_name(variant);
+    int bounded = 0;
+    const double worst = worst_arc_per_feed_period(variant, curve, reference, settings, bounded);
     if (variant == nurbs::Variant::kTaylor2) {
       EXPECT_GT(bounded, 0);  // the others' feed and arc corrections hold
     }
     EXPECT_LE(worst, nurbs::kMaxPeriodArcFactor * 1.05) << nurbs::variant_name(variant);
   }
   // The batched lanes follow the scalar chord-limited period for period.
-  nurbs::BatchedChordLimited batch({{&curve, settings}});
-  auto scalar = nurbs::make_interpolator(nurbs::Variant::kChordLimited, curve, settings);
-  for (int k = 0; k < 100000 && !scalar->finished(); ++k) {
-    batch.step();
-    const auto s = scalar->step();
-    ASSERT_EQ(batch.period(0).u_end, s.u_end) << "period " << k;
-  }
-  EXPECT_TRUE(batch.finished());
+  expect_lanes_follow_chord_limited(curve, settings);
 }
 
 // Pins the reference quadrature's stop at its 50-digit noise floor (the same case as above).
