@@ -170,10 +170,8 @@ nurbs_io::CurveData curl_in_one_period() {
   return d;
 }
 
-// Pins kMaxPeriodArcFactor and the arc bound: at 200 mm/s and T = 1 ms every variant's last
-// period jumped from u = 0.399 to 1 and cut the loop off (6.54 V T of arc); now no period's
-// 50-digit arc is over 2 V_k T (lookahead: 2 x its planned arc), and the batched lanes follow
-// chord-limited period for period.
+// Pins kMaxPeriodArcFactor and the arc bound: no period's 50-digit arc on the curl is over
+// 2 V_k T (lookahead: its planned arc), and the batched lanes follow chord-limited.
 TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
   const nurbs_io::CurveData d = curl_in_one_period();
   const nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
@@ -194,10 +192,8 @@ TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
   expect_lanes_follow_chord_limited(curve, settings);
 }
 
-// Pins the stress bracket's widest-first halving (ArcBracket::against): this curl companion's
-// first period crosses a stationary span into a span 4.5e-6 wide holding all the motion, and
-// 1024 equal parts left its bracket at [0.108, 0.199] mm against a limit of 0.168 (a failure
-// the core did not commit).
+// Pins the stress bracket's widest-first halving (ArcBracket::against): a period whose motion
+// lies in a sliver of u (a span 4.5e-6 wide beside a stationary one) is still decided.
 TEST(StressRegression, TheArcBracketFindsTheSliverOfUThatHoldsTheMotion) {
   for (std::uint64_t index : {24588u, 171023u, 175242u, 185168u})
     EXPECT_EQ(failures_of(nurbs_stress::make_curl_case(1, index)), "") << "seed 1 curl companion " << index;
@@ -227,10 +223,8 @@ TEST(Stress, CurlCompanionsDrawTheirClass) {
   EXPECT_GT(with_runs, 2000 / 2);  // a run in 30 % of draws per point: most curves have one
 }
 
-// Pins the arc corrector's bisection where C' = 0 at a step's end: on these curl companions
-// (degree 1 and 2, runs of equal points) lookahead's Newton stopped without a slope, its steps
-// missed their planned arc (kFlagArcUnresolved), the arc bound held the tool back and the run
-// overran its plan (42 periods for 41 allowed in case 59066); 13 of the first 4e5 companions.
+// Pins the arc corrector's bisection where C' = 0 at a step's end (a run of equal points): the
+// corrected steps hold their arc and lookahead follows its plan.
 TEST(StressRegression, ALookaheadStepEndingOnAStationarySpanHoldsItsArc) {
   for (std::uint64_t index : {59066u, 65865u, 111484u, 112584u, 121356u, 131151u})
     EXPECT_EQ(failures_of(nurbs_stress::make_curl_case(1, index), {nurbs::Variant::kLookahead}), "")
