@@ -94,6 +94,7 @@ if(NURBS_FUZZ)
   return()  # the fuzz build is the readers alone
 endif()
 if(NURBS_BUILD_TOOLS OR NURBS_BUILD_TESTS)
+  add_subdirectory(plugin/host)
   add_subdirectory(verify)
   add_subdirectory(reports)
   if(NOT NURBS_SANITIZE)  # timings under sanitizers mean nothing

@@ -6,7 +6,7 @@ add_executable(nurbs-bench
   src/malloc_counter.cpp
   src/peer_registry.cpp)
 target_link_libraries(nurbs-bench
-  PRIVATE nurbs::core nurbs::batched nurbs::io nurbs::verification hwy::hwy benchmark::benchmark Threads::Threads)
+  PRIVATE nurbs::core nurbs::batched nurbs::io nurbs::plugin_host hwy::hwy benchmark::benchmark Threads::Threads)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
 target_compile_definitions(nurbs-bench PRIVATE
   NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

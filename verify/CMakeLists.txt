@@ -1,13 +1,4 @@
-# The independent reference: 50-digit Boost.Multiprecision evaluation by de Boor, Boost.Math
-# quadrature, CGAL distances. It links no project library, so it shares no code with core.
-add_library(nurbs_reference STATIC
-  src/reference_curve.cpp
-  src/arc_length.cpp
-  src/chord_error.cpp
-  src/foot_point.cpp)
-add_library(nurbs::reference ALIAS nurbs_reference)
-target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/reference)
-target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
+add_subdirectory(reference)
 
 # Every pass/fail tolerance (nurbs_verify/gates.hpp): nurbs-verify, nurbs-stress, the baseline tests.
 add_library(nurbs_gates INTERFACE)
@@ -25,27 +16,28 @@ add_library(nurbs_verification STATIC
   src/output_files.cpp
   src/plan_output.cpp
   src/recorded.cpp
-  src/plugin.cpp
+  src/run_source.cpp
+  src/stream_output.cpp
   src/sweep.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
 target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
 target_link_libraries(nurbs_verification
-  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates nurbs::plugin_abi Threads::Threads
-         nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto ${CMAKE_DL_LIBS})
+  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates nurbs::plugin_host Threads::Threads
+         nlohmann_json::nlohmann_json)
 target_compile_definitions(nurbs_verification PRIVATE
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}" NURBS_VERSION="${PROJECT_VERSION}"
   NURBS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   NURBS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   NURBS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type}}")
 
-add_executable(nurbs-verify src/nurbs_verify_main.cpp src/verify_options.cpp src/recorded_cli.cpp)
+add_executable(nurbs-verify src/nurbs_verify_main.cpp src/verify_options.cpp)
 target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)
 
 # The seeded stress suite (nurbs-stress): random degenerate curves through every variant.
 add_library(nurbs_stress STATIC stress/stress.cpp)
 target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
-target_link_libraries(nurbs_stress PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::verification PRIVATE nurbs::gates)
+target_link_libraries(nurbs_stress
+  PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::plugin_host nurbs::verification PRIVATE nurbs::gates)
 add_executable(nurbs-stress stress/nurbs_stress_main.cpp)
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counter CLI11::CLI11 Threads::Threads)
 

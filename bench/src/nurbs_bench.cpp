@@ -36,7 +36,7 @@
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/toolpath.hpp"
-#include "nurbs_verify/plugin.hpp"
+#include "nurbs_plugin/host.hpp"
 #include "peers.hpp"
 
 namespace {
@@ -54,8 +54,8 @@ constexpr int kColdIterations = 20000;  // samples (one period each) when cold
 constexpr int kPollutedIterations = 1000;
 
 std::string g_data_dir = bench::bundled_data_dir();
-std::vector<std::string> g_curve_files;                        // --curve=FILE[,FILE...]: instead of the bundled curves
-std::vector<std::unique_ptr<nurbs_verify::Plugin>> g_plugins;  // --plugin=PATH.so[:NAME], timed beside the built-ins
+std::vector<std::string> g_curve_files;  // --curve=FILE[,FILE...]: instead of the bundled curves
+std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> g_plugins;  // --plugin PATH.so[:NAME], beside the built-ins
 
 struct LoadedCurves {
   std::vector<nurbs_io::LoadedCurve> curves;
@@ -135,9 +135,9 @@ bool step_or_restart(Interp& interp) {
 /// A plug-in's period (nurbs_interp/plugin.h) on the built-ins' settings, in the same harness;
 /// the allocation counter sees its malloc too. Cold flushes what the suite hands it (the curve's
 /// arrays); the plug-in's own state is beyond the suite's reach and stays where it is.
-void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, const nurbs_verify::Plugin* plugin,
+void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, const nurbs_plugin::Plugin* plugin,
                       CacheState cache) {
-  nurbs_verify::PluginInstance interp(*plugin, loaded->data, {kFeed, kPeriod, kChordTolerance, 0, 0});
+  nurbs_plugin::PluginInstance interp(*plugin, loaded->data, {kFeed, kPeriod, kChordTolerance, 0, 0});
   nurbs_plugin_period p{};
   time_periods(
       st, cache,
@@ -417,39 +417,58 @@ void register_all() {
 
 }  // namespace
 
+/// Takes this tool's own option `name` at argv[i] (before Google Benchmark sees the rest),
+/// as "--name=VALUE" or "--name VALUE", removing it from argv. Returns whether it was there;
+/// a "--name" with no value after it is `value` "" (refused by the caller).
+bool take_own_option(int& argc, char** argv, int i, const std::string& name, std::string& value) {
+  const std::string a = argv[i];
+  int used = 0;
+  if (a.rfind(name + "=", 0) == 0) {
+    value = a.substr(name.size() + 1), used = 1;
+  } else if (a == name) {
+    value = i + 1 < argc ? argv[i + 1] : "", used = i + 1 < argc ? 2 : 1;
+  } else {
+    return false;
+  }
+  for (int j = i; j + used < argc; ++j) argv[j] = argv[j + used];
+  argc -= used;
+  return true;
+}
+
+/// --curve's list: FILE[,FILE...], no item empty. Returns false (said on stderr) if one is.
+bool add_curve_files(const std::string& list) {
+  if (const std::size_t item = nurbs_io::empty_list_item(list, ',')) {
+    std::fprintf(stderr, "nurbs-bench: --curve: item %zu of '%s' is empty (a typo: the list would run without it)\n",
+                 item, list.c_str());
+    return false;
+  }
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    if (comma > at) g_curve_files.push_back(list.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return true;
+}
+
 int main(int argc, char** argv) {
-  // --data-dir=DIR (before Google Benchmark's own flags): where curves/ lives;
-  // --curve=FILE[,FILE...]: benchmark these curve / G-code / DXF files instead.
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--data-dir=", 0) == 0 || a.rfind("--curve=", 0) == 0 || a.rfind("--plugin=", 0) == 0) {
-      if (a[2] == 'p') {
-        const auto spec = nurbs_verify::parse_plugin_variant("plugin:" + a.substr(9));
-        try {
-          g_plugins.push_back(std::make_unique<nurbs_verify::Plugin>(spec->first, spec->second));
-        } catch (const nurbs_verify::PluginError& e) {
-          std::fprintf(stderr, "nurbs-bench: --plugin: %s\n", e.what());
-          return 2;
-        }
-      } else if (a[2] == 'd') {
-        g_data_dir = a.substr(11);
-      } else {
-        std::string list = a.substr(8);
-        if (const std::size_t item = nurbs_io::empty_list_item(list, ',')) {
-          std::fprintf(stderr,
-                       "nurbs-bench: --curve: item %zu of '%s' is empty (a typo: the list would run without it)\n",
-                       item, list.c_str());
-          return 2;
-        }
-        for (std::size_t at = 0; at <= list.size();) {
-          const std::size_t comma = std::min(list.find(',', at), list.size());
-          if (comma > at) g_curve_files.push_back(list.substr(at, comma - at));
-          at = comma + 1;
-        }
+  // This tool's own options, before Google Benchmark's flags: --data-dir DIR (where curves/
+  // lives), --curve FILE[,FILE...] (these curve / G-code / DXF files instead), --plugin
+  // PATH.so[:NAME] (repeatable), each also as --option=VALUE.
+  for (int i = 1; i < argc;) {
+    std::string value;
+    if (take_own_option(argc, argv, i, "--plugin", value)) {
+      try {
+        g_plugins.push_back(nurbs_plugin::load_plugin(value));
+      } catch (const nurbs_plugin::PluginError& e) {
+        std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
+        return 2;
       }
-      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
-      --argc;
-      --i;
+    } else if (take_own_option(argc, argv, i, "--data-dir", value)) {
+      g_data_dir = value;
+    } else if (take_own_option(argc, argv, i, "--curve", value)) {
+      if (!add_curve_files(value)) return 2;
+    } else {
+      ++i;
     }
   }
   benchmark::Initialize(&argc, argv);

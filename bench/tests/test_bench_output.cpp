@@ -51,7 +51,7 @@ TEST(BenchOutput, ColdAndPollutedStatesRun) {
 
 TEST(BenchOutput, APluginIsTimedInEveryCacheStateAndItsAllocationsCounted) {
   const auto doc = run_bench("period/(c-taylor2|allocates)/double/paper-table1/",
-                             " --plugin=" NURBS_C_PLUGIN " --plugin=" NURBS_BAD_PLUGIN ":allocates");
+                             " --plugin " NURBS_C_PLUGIN " --plugin=" NURBS_BAD_PLUGIN ":allocates");  // both spellings
   ASSERT_EQ(doc["benchmarks"].size(), 6u);
   for (const auto& b : doc["benchmarks"]) {
     const std::string name = b["name"];

@@ -18,14 +18,11 @@ import pathlib
 import sys
 
 
-def runs_of(doc):
-    return doc["runs"] if "runs" in doc else [doc]
-
-
 def totals(runs):
     """One row's figures over the segment runs of one interpolator."""
     steps = sum(r["steps"] for r in runs)
     recorded = runs[0]["variant"] == "recorded"
+    # A sample's distance from the curve for a stream; a variant commands C(u), off it by rounding.
     contour_max = max(r["contour_error_max_mm"] if recorded else r["eval_error_max_mm"] for r in runs)
     contour_rms = (math.sqrt(sum(r["contour_error_rms_mm"] ** 2 * (r["steps"] + 1) for r in runs) /
                              sum(r["steps"] + 1 for r in runs)) if recorded else None)
@@ -48,11 +45,11 @@ def rows(out):
     for recorded_file in sorted(out.glob("*-linuxcnc.json")):
         name = recorded_file.name[: -len("-linuxcnc.json")]
         recorded = json.loads(recorded_file.read_text())
-        runs = runs_of(recorded)
+        runs = recorded["runs"]
         yield name, runs[0]["feed_mm_s"], "LinuxCNC 2.9", totals(runs), recorded["recorded"]
         suite_file = out / f"{name}-suite.json"
         if suite_file.exists():
-            suite = runs_of(json.loads(suite_file.read_text()))
+            suite = json.loads(suite_file.read_text())["runs"]
             for variant in ("chord-limited", "chord-exact"):
                 mine = [r for r in suite if r["variant"] == variant]
                 if mine:

@@ -152,6 +152,12 @@ LoadedCurve load_curve(const std::string& path) {
   return parse_curve(read_file_limited(path, kMaxCurveFileBytes), path);
 }
 
+double control_polygon_length(const std::vector<nurbs::Vec3<double>>& points) {
+  double length = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) length += nurbs::norm(points[i] - points[i - 1]);
+  return length;
+}
+
 std::string curve_to_json(const CurveData& d) {
   std::ostringstream os;
   os.precision(17);

@@ -28,15 +28,6 @@ std::optional<ToolpathFormat> format_of_path(const std::string& path) {
   return std::nullopt;
 }
 
-const char* toolpath_format_name(ToolpathFormat f) {
-  switch (f) {
-    case ToolpathFormat::kJson: return "json";
-    case ToolpathFormat::kGcode: return "gcode";
-    case ToolpathFormat::kDxf: return "dxf";
-  }
-  return "?";
-}
-
 std::string path_stem(const std::string& path) {
   std::string s = path;
   const auto slash = s.find_last_of("/\\");

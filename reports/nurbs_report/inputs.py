@@ -86,7 +86,9 @@ def verify_runs(files):
             continue  # a bench file inside a directory of verify results
         if not isinstance(doc, dict):
             raise BadInput(f"{path}: not nurbs-verify --json output (the top level is no object)")
-        entries = doc["runs"] if "runs" in doc else [doc]
+        if "runs" not in doc:  # one shape, {"runs": [...]}, whatever the number of runs
+            raise BadInput(f"{path}: no 'runs' list (not nurbs-verify --json output?)")
+        entries = doc["runs"]
         if not isinstance(entries, list) or not all(isinstance(r, dict) for r in entries):
             raise BadInput(f"{path}: 'runs' is not a list of objects")
         for index, r in enumerate(entries):

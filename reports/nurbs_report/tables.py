@@ -41,7 +41,8 @@ PLUGIN_HEAD = ["plug-in", "file", "SHA-256"]
 
 def contour_max_um(run):
     """A recorded stream's largest distance from the curve; a variant's commanded points' (rounding)."""
-    v = run.get("contour_error_max_mm", run.get("eval_error_max_mm"))
+    # By source: a stream has samples and no commanded C(u); a variant has C(u) and no samples.
+    v = run.get("contour_error_max_mm" if run.get("variant") == "recorded" else "eval_error_max_mm")
     return None if v is None else v * 1e3
 
 

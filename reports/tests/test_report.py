@@ -101,7 +101,7 @@ class ReportTest(unittest.TestCase):
         r = run("--verify", src, os.path.join(INPUTS, "verify-paper.json"), "--out", self.out)
         self.assertEqual(r.returncode, 0, r.stderr)
         md = read(os.path.join(self.out, "summary.md"))
-        rec = json.loads(read(src))
+        rec = json.loads(read(src))["runs"][0]
         row = next(line for line in md.splitlines() if line.startswith("| paper-table1 | recorded |"))
         self.assertIn(f"{rec['chord_error_max_mm'] * 1e3:.4f}", row)  # over 1 um: bold
         self.assertIn(f"| {rec['contour_error_max_mm'] * 1e3:.4g} |", row)  # the max contour column

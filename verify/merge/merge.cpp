@@ -152,12 +152,12 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   return m;
 }
 
-/// A verify result's runs: its "runs", or the one run a single-run result is.
-std::vector<json> runs_of(const json& doc) {
-  if (doc.contains("runs")) return doc["runs"].get<std::vector<json>>();
-  json run = doc;
-  for (const char* key : {"paths", "context", "failures", "shard", "runs_total"}) run.erase(key);
-  return {run};
+/// A verify result's runs (one shape: {"runs": [...]}, docs/nurbs-verify.md).
+std::vector<json> runs_of(const ShardFile& f) {
+  if (f.doc.contains("recorded"))
+    throw SweepError(f.path + ": a recorded stream's result (nurbs-verify --recorded) is measured whole, no shard");
+  if (!f.doc.contains("runs") || !f.doc["runs"].is_array()) throw SweepError(f.path + ": no \"runs\" list");
+  return f.doc["runs"].get<std::vector<json>>();
 }
 
 Merged merge_verify(const std::vector<ShardFile>& files) {
@@ -170,7 +170,7 @@ Merged merge_verify(const std::vector<ShardFile>& files) {
     if (f.doc.value("runs_total", std::size_t{0}) != total)
       throw SweepError(f.path + ": a plan of " + f.doc.value("runs_total", json()).dump() + " runs, " + head.path +
                        "'s has " + std::to_string(total));
-    for (auto& run : runs_of(f.doc)) {
+    for (auto& run : runs_of(f)) {
       if (!run.contains("run_index") || !run["run_index"].is_number_unsigned())
         throw SweepError(f.path + ": a run without a run_index");
       const std::size_t i = run["run_index"];
@@ -196,12 +196,8 @@ Merged merge_verify(const std::vector<ShardFile>& files) {
   std::stable_sort(paths.begin(), paths.end(), by_run("first_run_index"));
   std::stable_sort(failures.begin(), failures.end(), by_run("run_index"));
   Merged m;
-  if (total == 1) {
-    m.doc = runs.begin()->second.first;
-  } else {
-    m.doc["runs"] = json::array();
-    for (auto& [i, run] : runs) m.doc["runs"].push_back(std::move(run.first));
-  }
+  m.doc["runs"] = json::array();
+  for (auto& [i, run] : runs) m.doc["runs"].push_back(std::move(run.first));
   if (!paths.empty()) m.doc["paths"] = paths;
   m.doc["context"] = first["context"];
   m.doc["failures"] = failures;

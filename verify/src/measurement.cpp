@@ -14,30 +14,25 @@
 #include "nurbs/feed_scan.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
-#include "nurbs_verify/plugin.hpp"
 #include "nurbs_verify/run_gates.hpp"
 #include "parallel_for.hpp"
 
 namespace nurbs_verify {
 
-const char* scalar_name(CoreScalar s) { return s == CoreScalar::kFloat ? "float" : "double"; }
-
-const char* run_variant_name(const RunConfig& c) {
-  if (c.recorded) return "recorded";
-  if (c.plugin) return c.plugin->name().c_str();
-  return c.batched ? "batched" : nurbs::variant_name(c.variant);
+bool measures_time_bounds(const RunConfig& c) {
+  if (std::holds_alternative<RecordedSource>(c.source)) return c.max_accel_mm_s2 > 0;
+  return plans_under_motion_limits(c.source);
 }
 
-std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
-                                                 const std::vector<RunConfig>& configs) {
+std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
+                                                      const std::vector<RunConfig>& configs) {
   std::vector<nurbs::BatchedChordLimited::Channel> channels;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     if (!configs[i].chord_tol_mm) throw std::invalid_argument("batched needs a chord tolerance");
-    if (configs[i].scalar != CoreScalar::kDouble) throw std::invalid_argument("batched runs in double only");
     channels.push_back({&curves[i]->curve, {configs[i].feed_mm_s, configs[i].period_s, *configs[i].chord_tol_mm}});
   }
   nurbs::BatchedChordLimited batch(channels);
-  std::vector<std::vector<CorePeriod>> out(curves.size());
+  std::vector<std::vector<CommandedPeriod>> out(curves.size());
   std::size_t lane_periods = 0;  // over every lane: what the records cost
   std::size_t max_periods = 0;
   for (const auto& c : configs) max_periods += c.max_periods;
@@ -50,7 +45,7 @@ std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_i
     for (std::size_t i = 0; i < curves.size(); ++i) {
       const nurbs::Period<double> p = batch.period(i);
       if (p.status == nurbs::StepStatus::kFinished) continue;
-      out[i].push_back({p.u_start, p.u_end, p.position, p.feed, p.status, p.flags});
+      out[i].push_back(p);
     }
   }
   return out;
@@ -58,9 +53,9 @@ std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_i
 
 namespace {
 
-/// Runs the core to the end of the curve, handing each period to sink(const CorePeriod&).
+/// Runs the core to the end of the curve, handing each period to sink(const CommandedPeriod&).
 template <class Scalar, class Sink>
-void run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg, Sink&& sink) {
+void run_in(const nurbs_io::LoadedCurve& loaded, const CoreSource& core, const RunSettings& cfg, Sink&& sink) {
   const nurbs::NurbsCurve<Scalar> curve = loaded.curve.template cast<Scalar>();
   nurbs::InterpolationSettings<Scalar> s;
   s.feed = static_cast<Scalar>(cfg.feed_mm_s);
@@ -71,7 +66,7 @@ void run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg, Sink&& si
   s.normal_accel = static_cast<Scalar>(cfg.normal_accel_mm_s2);
   s.start_feed = static_cast<Scalar>(cfg.start_feed_mm_s);
   s.end_feed = static_cast<Scalar>(cfg.end_feed_mm_s);
-  auto interp = nurbs::make_interpolator(cfg.variant, curve, s);
+  auto interp = nurbs::make_interpolator(core.variant, curve, s);
   for (std::size_t k = 0; !interp->finished(); ++k) {
     if (k >= cfg.max_periods) {
       char where[160];
@@ -82,7 +77,7 @@ void run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg, Sink&& si
                                std::to_string(cfg.max_periods) + where);
     }
     const nurbs::Period<Scalar> p = interp->step();
-    sink(CorePeriod{
+    sink(CommandedPeriod{
         static_cast<double>(p.u_start),
         static_cast<double>(p.u_end),
         {static_cast<double>(p.position.x), static_cast<double>(p.position.y), static_cast<double>(p.position.z)},
@@ -94,12 +89,14 @@ void run_in(const nurbs_io::LoadedCurve& loaded, const RunConfig& cfg, Sink&& si
 
 template <class Sink>
 void run_core_into(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, Sink&& sink) {
-  if (nurbs::variant_needs_chord_tolerance(cfg.variant) && !cfg.chord_tol_mm)
-    throw std::invalid_argument(std::string(nurbs::variant_name(cfg.variant)) + " needs a chord tolerance");
-  if (cfg.scalar == CoreScalar::kFloat)
-    run_in<float>(curve, cfg, sink);
+  const auto* core = std::get_if<CoreSource>(&cfg.source);
+  if (!core) throw std::invalid_argument(source_name(cfg.source) + " is no core variant");
+  if (needs_chord_tolerance(cfg.source) && !cfg.chord_tol_mm)
+    throw std::invalid_argument(source_name(cfg.source) + " needs a chord tolerance");
+  if (core->scalar == CoreScalar::kFloat)
+    run_in<float>(curve, *core, cfg, sink);
   else
-    run_in<double>(curve, cfg, sink);
+    run_in<double>(curve, *core, cfg, sink);
 }
 
 Real distance(const RealVec3& a, const nurbs::Vec3<double>& b) {
@@ -109,9 +106,9 @@ Real distance(const RealVec3& a, const nurbs::Vec3<double>& b) {
 
 }  // namespace
 
-std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
-  std::vector<CorePeriod> out;
-  run_core_into(curve, cfg, [&](const CorePeriod& p) { out.push_back(p); });
+std::vector<CommandedPeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
+  std::vector<CommandedPeriod> out;
+  run_core_into(curve, cfg, [&](const CommandedPeriod& p) { out.push_back(p); });
   return out;
 }
 
@@ -134,12 +131,12 @@ CurvatureMeasures curvature_measures(const ReferenceCurve& ref, const Real& a, c
   return m;
 }
 
-StepMeasure measure_step(const ReferenceCurve& ref, const CorePeriod& p, double period_s) {
+StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, double period_s) {
   const Real a(p.u_start), b(p.u_end);
   StepMeasure m;
   const Real arc = arc_length(ref, a, b).length;
   m.arc_mm = arc.convert_to<double>();
-  const CurvatureMeasures c = curvature_measures(ref, a, arc, p.feed_mm_s, period_s);
+  const CurvatureMeasures c = curvature_measures(ref, a, arc, p.feed, period_s);
   m.chord_estimate_mm = c.chord_estimate_mm;
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
@@ -154,13 +151,13 @@ double worst_max(double a, double b) { return std::isnan(b) || b > a ? b : a; }
 double worst_min(double a, double b) { return std::isnan(b) || b < a ? b : a; }
 
 /// Whether a period's commanded values are all finite (else the reference does not measure it).
-bool finite_period(const CorePeriod& p) {
+bool finite_period(const CommandedPeriod& p) {
   return std::isfinite(p.u_start) && std::isfinite(p.u_end) && std::isfinite(p.position.x) &&
-         std::isfinite(p.position.y) && std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s);
+         std::isfinite(p.position.y) && std::isfinite(p.position.z) && std::isfinite(p.feed);
 }
 
 /// Every step measured against the reference, spread over `threads` threads.
-std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CorePeriod>& periods,
+std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CommandedPeriod>& periods,
                                        double period_s, unsigned threads, const Progress& progress) {
   std::vector<StepMeasure> measures(periods.size());
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -172,12 +169,6 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vec
       },
       progress);
   return measures;
-}
-
-bool has_time_bounds(const RunConfig& c) {
-  if (c.recorded) return c.max_accel_mm_s2 > 0;
-  if (c.plugin) return false;
-  return c.variant == nurbs::Variant::kLookahead && !c.batched;
 }
 
 /// lookahead: the jerk-free and jerk-limited lower bounds on the time, on the core's
@@ -211,9 +202,9 @@ class RunFold {
       if (mult[k] >= static_cast<int>(ref.degree())) heavy_knots_.push_back(bp[k].convert_to<double>());
   }
 
-  void add(const CorePeriod& p, const StepMeasure& s) {
+  void add(const CommandedPeriod& p, const StepMeasure& s) {
     const std::size_t k = n_++;
-    const double T = cfg_.period_s, planned = p.feed_mm_s * T;
+    const double T = cfg_.period_s, planned = p.feed * T;
     const bool full = p.status == nurbs::StepStatus::kFull;
     note_period_faults(k, p, s, T, run_.period_faults);
     m_.chord_error_max_mm = worst_max(m_.chord_error_max_mm, s.chord_mm);
@@ -227,7 +218,7 @@ class RunFold {
       m_.feed_fluctuation_max = worst_max(m_.feed_fluctuation_max, f);
       fluct_sq_ += f * f;
       ++full_;
-      m_.feed_min_mm_s = worst_min(m_.feed_min_mm_s, p.feed_mm_s);
+      m_.feed_min_mm_s = worst_min(m_.feed_min_mm_s, p.feed);
       m_.actual_feed_min_mm_s = worst_min(m_.actual_feed_min_mm_s, s.arc_mm / T);
       m_.end_feed_mm_s = s.arc_mm / T;
     } else {
@@ -267,14 +258,14 @@ class RunFold {
   }
 
  private:
-  void knot_crossing(const CorePeriod& p, const StepMeasure& s) {
+  void knot_crossing(const CommandedPeriod& p, const StepMeasure& s) {
     const auto it = std::upper_bound(heavy_knots_.begin(), heavy_knots_.end(), p.u_start);
     if (it == heavy_knots_.end() || *it > p.u_end) return;
     ++m_.knot_crossing_steps;
     m_.knot_crossing_chord_error_max_mm = worst_max(m_.knot_crossing_chord_error_max_mm, s.chord_mm);
     if (p.status == nurbs::StepStatus::kFull)
       m_.knot_crossing_feed_fluctuation_max =
-          worst_max(m_.knot_crossing_feed_fluctuation_max, std::abs(s.arc_mm / (p.feed_mm_s * cfg_.period_s) - 1.0));
+          worst_max(m_.knot_crossing_feed_fluctuation_max, std::abs(s.arc_mm / (p.feed * cfg_.period_s) - 1.0));
   }
 
   VerifiedRun& run_;
@@ -284,7 +275,7 @@ class RunFold {
   std::size_t n_ = 0, full_ = 0;
   double chord_sq_ = 0, fluct_sq_ = 0, traversed_ = 0, prev_arc_ = 0, prev_a_ = 0;
   bool in_motion_ = true;  ///< no partial period yet: accelerations are still measured
-  CorePeriod last_;
+  CommandedPeriod last_;
 };
 
 /// A run of `curve` with its name, settings and the curve's whole length, nothing measured yet.
@@ -302,20 +293,20 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
 }  // namespace
 
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                           std::vector<CorePeriod> periods, unsigned threads, const Progress& progress) {
+                           std::vector<CommandedPeriod> periods, unsigned threads, const Progress& progress) {
   auto measures = measure_steps(ref, periods, cfg.period_s, threads, progress);
   return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures));
 }
 
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                                std::vector<CorePeriod> periods, std::vector<StepMeasure> measures) {
+                                std::vector<CommandedPeriod> periods, std::vector<StepMeasure> measures) {
   VerifiedRun run = new_run(curve, ref, cfg);
   run.periods = std::move(periods);
   run.measures = std::move(measures);
   RunFold fold(ref, run);
   for (std::size_t k = 0; k < run.periods.size(); ++k) fold.add(run.periods[k], run.measures[k]);
   fold.finish(ref);
-  if (has_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
+  if (measures_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
   return run;
 }
 
@@ -324,7 +315,7 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
   if (cfg.keep_records) return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
   VerifiedRun run = new_run(curve, ref, cfg);
   RunFold fold(ref, run);
-  std::vector<CorePeriod> chunk;
+  std::vector<CommandedPeriod> chunk;
   chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
   std::size_t measured = 0;
   const auto measure_chunk = [&] {
@@ -335,13 +326,13 @@ VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve&
     measured += chunk.size();
     chunk.clear();
   };
-  run_core_into(curve, cfg, [&](const CorePeriod& p) {
+  run_core_into(curve, cfg, [&](const CommandedPeriod& p) {
     chunk.push_back(p);
     if (chunk.size() >= cfg.record_chunk) measure_chunk();
   });
   measure_chunk();
   fold.finish(ref);
-  if (has_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
+  if (measures_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
   return run;
 }
 

@@ -1,6 +1,7 @@
-// nurbs-verify: runs core interpolators on curve files and measures every period against
-// the independent 50-digit reference; with --recorded, a controller's stream instead. Exit codes: 0 pass, 1 a gate
-// (--max-*) failed or a run did not finish, 2 bad input.
+// nurbs-verify: runs interpolators (core variants, batched lanes, plug-ins) on curve files and
+// measures every period against the independent 50-digit reference; with --recorded, a
+// controller's stream instead. Exit codes: 0 pass, 1 a gate (--max-*) failed or a run did not
+// finish, 2 bad input.
 
 #include <unistd.h>
 
@@ -12,8 +13,8 @@
 #include "nurbs/batched.hpp"
 #include "nurbs_verify/plan_output.hpp"
 #include "nurbs_verify/run_output.hpp"
+#include "nurbs_verify/stream_output.hpp"
 #include "nurbs_verify/sweep.hpp"
-#include "recorded_cli.hpp"
 #include "verify_options.hpp"
 
 namespace {
@@ -30,37 +31,64 @@ nurbs_verify::PlanProgress terminal_progress() {
   };
 }
 
+/// Every failure of the call, one line each with the run it is of ("" for the stream's own).
+struct Failure {
+  const nurbs_verify::PlannedRun* run = nullptr;
+  std::string what;
+};
+
+std::vector<Failure> all_failures(const nurbs_verify::VerifyOptions& o, const nurbs_verify::PlanResults& results) {
+  std::vector<Failure> out;
+  for (const auto& r : results.runs)
+    for (auto& failure : nurbs_verify::run_failures(r.run, o.gates)) out.push_back({&r, std::move(failure)});
+  if (results.recorded)
+    for (auto& failure : nurbs_verify::stream_failures(*results.recorded, o.max_contour_error_mm))
+      out.push_back({nullptr, std::move(failure)});
+  return out;
+}
+
 /// Every gate failure, with the command that replays its run alone (what nurbs-merge lists).
-nlohmann::json failures_json(const nurbs_verify::VerifyOptions& o, const std::vector<nurbs_verify::PlannedRun>& runs) {
+nlohmann::json failures_json(const nurbs_verify::VerifyOptions& o, const std::vector<Failure>& failures) {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& r : runs)
-    for (const auto& failure : nurbs_verify::run_failures(r.run, o.gates))
-      out.push_back({{"run_index", r.index},
-                     {"run", nurbs_verify::describe_run(r.run)},
-                     {"what", failure},
-                     {"replay", o.command + " --run " + std::to_string(r.index)}});
+  for (const auto& f : failures) {
+    if (!f.run) {
+      out.push_back({{"what", f.what}});
+      continue;
+    }
+    out.push_back({{"run_index", f.run->index},
+                   {"run", nurbs_verify::describe_run(f.run->run)},
+                   {"what", f.what},
+                   {"replay", o.command + " --run " + std::to_string(f.run->index)}});
+  }
   return out;
 }
 
 /// Every output the options ask for.
 void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::RunPlan& plan,
-                   const std::vector<nurbs_verify::PlannedRun>& runs, const nurbs_verify::OutputNames& names,
-                   double wall_s) {
+                   const nurbs_verify::PlanResults& results, const nurbs_verify::OutputNames& names,
+                   const std::vector<Failure>& failures, double wall_s) {
   std::vector<nurbs_verify::VerifiedRun> measured;
-  for (const auto& r : runs) measured.push_back(r.run);
+  for (const auto& r : results.runs) measured.push_back(r.run);
   if (!o.quiet) {
     nurbs_verify::print_table(std::cout, measured);
     nurbs_verify::print_motion(std::cout, measured);
+    if (results.recorded) nurbs_verify::print_stream_summary(std::cout, *results.recorded, plan);
   }
   if (!o.markdown_out.empty()) {
     std::ostringstream md;
     nurbs_verify::print_markdown(md, measured);
     nurbs_verify::write_text(o.markdown_out, md.str(), "--markdown");
   }
-  if (!o.trace_out.empty()) nurbs_verify::write_traces(runs, names);
+  if (!o.trace_out.empty()) {
+    if (results.recorded)
+      nurbs_verify::write_stream_trace(o.trace_out, plan.recorded->stream, *results.recorded);
+    else
+      nurbs_verify::write_traces(results.runs, names);
+  }
   if (!o.json_out.empty()) {
-    auto doc = nurbs_verify::results_json(plan, runs, names);
-    doc["failures"] = failures_json(o, runs);
+    auto doc = nurbs_verify::results_json(plan, results.runs, names);
+    if (results.recorded) nurbs_verify::add_stream_json(doc, plan, *results.recorded, o.trace_out);
+    doc["failures"] = failures_json(o, failures);
     doc["shard"] = nurbs_verify::shard_record("nurbs-verify", o.command, o.selection.shard, o.threads, wall_s,
                                               nurbs_verify::process_cpu_seconds());
     doc["runs_total"] = plan.run_count();
@@ -69,21 +97,17 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
   }
 }
 
-/// Exit 1 if any run fails a gate, each failure one line on stderr.
-int gate(const std::vector<nurbs_verify::PlannedRun>& runs, const nurbs_verify::GateLimits& limits) {
-  int status = 0;
-  for (const auto& r : runs)
-    for (const auto& failure : nurbs_verify::run_failures(r.run, limits)) {
-      std::cerr << "nurbs-verify: FAIL " << nurbs_verify::describe_run(r.run) << ": " << failure << "\n";
-      status = kExitGateFailed;
-    }
-  return status;
+/// Exit 1 if anything failed, each failure one line on stderr.
+int gate(const nurbs_verify::RunPlan& plan, const std::vector<Failure>& failures) {
+  for (const auto& f : failures)
+    std::cerr << "nurbs-verify: FAIL " << (f.run ? nurbs_verify::describe_run(f.run->run) : plan.recorded->stream.path)
+              << ": " << f.what << "\n";
+  return failures.empty() ? 0 : kExitGateFailed;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (nurbs_verify::is_recorded_call(argc, argv)) return nurbs_verify::recorded_main(argc, argv);
   nurbs_verify::VerifyOptions options;
   if (const auto exit_code = nurbs_verify::parse_verify_options(argc, argv, options)) return *exit_code;
   try {
@@ -99,14 +123,18 @@ int main(int argc, char** argv) {
     if (options.selection.only_run && *options.selection.only_run >= plan.run_count())
       throw nurbs_verify::PlanError("--run " + std::to_string(*options.selection.only_run) +
                                     ": the plan has runs 0 to " + std::to_string(plan.run_count() - 1));
-    const auto runs = nurbs_verify::execute(plan, options.threads, terminal_progress(), options.selection);
-    write_outputs(options, plan, runs, names,
+    const auto results = nurbs_verify::execute(plan, options.threads, terminal_progress(), options.selection);
+    const auto failures = all_failures(options, results);
+    write_outputs(options, plan, results, names, failures,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    return gate(runs, options.gates);
+    return gate(plan, failures);
   } catch (const nurbs_verify::OutputError& e) {
     std::cerr << "nurbs-verify: " << e.what() << "\n";
     return kExitBadInput;
-  } catch (const std::invalid_argument& e) {  // PlanError, and settings the core refuses
+  } catch (const nurbs_io::CurveFileError& e) {
+    std::cerr << "nurbs-verify: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {  // PlanError, RecordedError, and settings the core refuses
     std::cerr << "nurbs-verify: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

@@ -38,7 +38,10 @@ std::string file_name_part(const std::string& name) {
 }
 
 OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::string geometry_base)
-    : plan_(&plan), trace_base_(std::move(trace_base)), geometry_base_(std::move(geometry_base)) {
+    : plan_(&plan),
+      run_count_(plan.run_count()),
+      trace_base_(std::move(trace_base)),
+      geometry_base_(std::move(geometry_base)) {
   UniqueKeys trace_keys, curve_keys;
   for (const auto& file : plan.files) {
     const bool several = file.segments.size() > 1;
@@ -54,10 +57,11 @@ OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::strin
 
 std::string OutputNames::trace(const RunPlace& place, const RunConfig& c) const {
   if (trace_base_.empty()) return "";
-  if (plan_->run_count() == 1) return trace_base_;
+  // A stream has one per-sample trace, whatever its segments; one run has its base.
+  if (plan_->recorded || run_count_ == 1) return trace_base_;
   std::ostringstream suffix;
-  suffix << "-" << file_keys_[place.file] << "-" << run_variant_name(c) << "-f" << c.feed_mm_s << "-T" << c.period_s
-         << "-" << scalar_name(c.scalar);
+  suffix << "-" << file_keys_[place.file] << "-" << file_name_part(source_name(c.source)) << "-f" << c.feed_mm_s << "-T"
+         << c.period_s << "-" << scalar_name(source_scalar(c.source));
   return with_suffix(trace_base_, suffix.str());
 }
 
@@ -70,34 +74,12 @@ std::string OutputNames::geometry(const RunPlace& place) const {
 std::vector<std::pair<std::string, std::string>> OutputNames::all_files() const {
   std::vector<std::pair<std::string, std::string>> out;
   std::set<std::string> seen;
-  const char* option = "--trace";
-  auto add = [&](const std::string& name) {
+  const auto add = [&](const char* option, const std::string& name) {
     if (!name.empty() && seen.insert(name).second) out.emplace_back(option, name);
   };
+  for (const RunSpec& run : plan_->runs()) add("--trace", trace(run.place, run.config));
   for (std::size_t f = 0; f < plan_->files.size(); ++f)
-    for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s)
-      for (double feed : plan_->feeds_mm_s)
-        for (double period : plan_->periods_s) {
-          RunConfig c = plan_->settings;
-          c.feed_mm_s = feed;
-          c.period_s = period;
-          for (auto variant : plan_->variants)
-            for (auto scalar : plan_->scalars) {
-              c.variant = variant;
-              c.scalar = scalar;
-              add(trace({f, s}, c));
-            }
-          if (plan_->batched) {
-            c.variant = nurbs::Variant::kChordLimited;
-            c.batched = true;
-            c.scalar = CoreScalar::kDouble;
-            add(trace({f, s}, c));
-            c.batched = false;
-          }
-        }
-  option = "--geometry";
-  for (std::size_t f = 0; f < plan_->files.size(); ++f)
-    for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s) add(geometry({f, s}));
+    for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s) add("--geometry", geometry({f, s}));
   return out;
 }
 

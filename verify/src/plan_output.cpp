@@ -37,8 +37,8 @@ struct PathTotals {
 
   PathTotals(const PlannedFile& file, const RunConfig& c, const RunMetrics& m) {
     doc = {{"toolpath_file", file.path},
-           {"variant", run_variant_name(c)},
-           {"scalar", scalar_name(c.scalar)},
+           {"variant", source_name(c.source)},
+           {"scalar", scalar_name(source_scalar(c.source))},
            {"feed_mm_s", c.feed_mm_s},
            {"period_s", c.period_s},
            {"chord_tol_mm", optional_json(c.chord_tol_mm)},
@@ -73,7 +73,8 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
     const PlannedFile& file = plan.files[r.place.file];
     if (file.segments.size() < 2) continue;
     const RunConfig& c = r.run.config;
-    const Key key{r.place.file, run_variant_name(c), c.feed_mm_s, c.period_s, static_cast<int>(c.scalar)};
+    const Key key{r.place.file, source_name(c.source), c.feed_mm_s, c.period_s,
+                  static_cast<int>(source_scalar(c.source))};
     auto [it, fresh] = index.try_emplace(key, totals.size());
     if (fresh) {
       totals.emplace_back(file, c, r.run.metrics);
@@ -91,12 +92,8 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
 
 json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names) {
   json doc;
-  if (runs.size() == 1) {
-    doc = run_json(plan, runs.front(), names);
-  } else {
-    doc["runs"] = json::array();
-    for (const auto& r : runs) doc["runs"].push_back(run_json(plan, r, names));
-  }
+  doc["runs"] = json::array();
+  for (const auto& r : runs) doc["runs"].push_back(run_json(plan, r, names));
   if (json paths = path_totals(plan, runs, names); !paths.empty()) doc["paths"] = std::move(paths);
   doc["context"] = run_context();
   return doc;
@@ -110,6 +107,8 @@ void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, con
   for (auto& file : names.all_files()) outputs.push_back(std::move(file));
   std::vector<std::string> inputs;
   for (const auto& file : plan.files) inputs.push_back(file.path);
+  if (plan.recorded) inputs.push_back(plan.recorded->stream.path);
+  for (const auto& plugin : plan.plugins) inputs.push_back(plugin->path());
   nurbs_io::refuse_collisions(outputs, inputs);
 }
 

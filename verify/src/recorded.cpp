@@ -58,10 +58,10 @@ class FootTrack {
 
 /// One step between two samples whose feet are known: the period as the run records it and
 /// its measures (arc signed by the feet's order, chord error against the samples' segment).
-std::pair<CorePeriod, StepMeasure> measure_sample_step(const ReferenceCurve& curve, const nurbs_io::StreamSample& from,
-                                                       const nurbs_io::StreamSample& to, const Real& u_from,
-                                                       const Real& u_to, double contour_to, double feed_mm_s,
-                                                       double period_s) {
+std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const ReferenceCurve& curve,
+                                                            const nurbs_io::StreamSample& from,
+                                                            const nurbs_io::StreamSample& to, const Real& u_from,
+                                                            const Real& u_to, double feed_mm_s, double period_s) {
   const bool back = u_to < u_from;
   const Real &lo = back ? u_to : u_from, &hi = back ? u_from : u_to;
   const Real arc = arc_length(curve, lo, hi).length;
@@ -69,11 +69,10 @@ std::pair<CorePeriod, StepMeasure> measure_sample_step(const ReferenceCurve& cur
   m.arc_mm = (back ? -arc : arc).convert_to<double>();
   m.chord_mm = chord_error_to_segment(curve, lo, hi, real(back ? to : from), real(back ? from : to))
                    .distance.convert_to<double>();
-  m.eval_error_mm = contour_to;
   const CurvatureMeasures c = curvature_measures(curve, lo, arc, feed_mm_s, period_s);
   m.chord_estimate_mm = c.chord_estimate_mm;
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
-  CorePeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
+  CommandedPeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
   return {p, m};
 }
 
@@ -190,31 +189,6 @@ void note_end_before_start(const ReferenceCurve& ref, const std::vector<nurbs_io
 
 }  // namespace
 
-RecordedMeasures measure_recorded(const ReferenceCurve& curve, const std::vector<nurbs_io::StreamSample>& samples,
-                                  unsigned threads) {
-  const FootPointFinder finder(curve);
-  const std::size_t n = samples.size();
-  std::vector<Real> feet;
-  RecordedMeasures m;
-  FootTrack track(curve.u_begin());
-  for (const auto& ties : tied_feet(finder, samples, 0, n, threads)) {
-    const FootPoint& f = track.next(ties);
-    feet.push_back(f.u);
-    m.u_foot.push_back(f.u.convert_to<double>());
-    m.contour_mm.push_back(f.distance.convert_to<double>());
-  }
-  const std::size_t steps = n ? n - 1 : 0;
-  m.arc_mm.resize(steps);
-  m.chord_mm.resize(steps);
-  parallel_for(steps, threads, 4, [&](std::size_t k) {
-    const auto [p, s] =
-        measure_sample_step(curve, samples[k], samples[k + 1], feet[k], feet[k + 1], m.contour_mm[k + 1], 1.0, 1.0);
-    m.arc_mm[k] = s.arc_mm;
-    m.chord_mm[k] = s.chord_mm;
-  });
-  return m;
-}
-
 RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
                             const RecordedSettings& settings, unsigned threads) {
   if (!(stream.period_s > 0)) throw RecordedError(stream.path + ": no period (give --period or a t column)");
@@ -259,24 +233,25 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
       r.contour_mm.push_back(c->contour[k]);
     }
     RunConfig cfg;
-    cfg.recorded = true;
+    cfg.source = RecordedSource{stream.path};
     cfg.feed_mm_s = *feed;
     cfg.period_s = stream.period_s;
     cfg.chord_tol_mm = settings.chord_tol_mm;
     cfg.max_accel_mm_s2 = settings.max_accel_mm_s2;
     cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
-    std::vector<CorePeriod> periods(hi - lo);
+    std::vector<CommandedPeriod> periods(hi - lo);
     std::vector<StepMeasure> measures(hi - lo);
     parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
-      std::tie(periods[k], measures[k]) =
-          measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k], c->feet[lo + k + 1],
-                              c->contour[lo + k + 1], *feed, stream.period_s);
+      std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k],
+                                                              c->feet[lo + k + 1], *feed, stream.period_s);
     });
     r.run = fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
     r.run.curve_path = program.path;
     double sq = 0;
     for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
     r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
+    r.run.metrics.contour_error_max_mm = r.contour_max_mm;
+    r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
     r.start_gap_mm = arc_length(ref, ref.u_begin(), c->feet[lo]).length.convert_to<double>();
     r.end_gap_mm = arc_length(ref, c->feet[hi], ref.u_end()).length.convert_to<double>();
     const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * *feed * stream.period_s);
@@ -313,7 +288,8 @@ std::vector<std::string> recorded_failures(const RecordedRun& run) {
   std::vector<std::string> out = run.faults;
   for (const auto& seg : run.segments) {
     out.insert(out.end(), seg.faults.begin(), seg.faults.end());
-    for (const auto& f : seg.run.period_faults) out.push_back("segment " + std::to_string(seg.segment + 1) + ": " + f);
+    for (const auto& f : seg.run.period_faults)
+      out.push_back("segment " + std::to_string(seg.segment + 1) + ": " + f.what);
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "nurbs_verify/run_gates.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -17,8 +18,6 @@ void check(std::vector<std::string>& out, bool ok, const std::string& what, doub
   std::snprintf(line, sizeof line, "%s %.6g %s (limit %.6g)", what.c_str(), got, unit, limit);
   out.push_back(line);
 }
-
-bool is_lookahead(const RunConfig& c) { return c.variant == nurbs::Variant::kLookahead && !c.batched; }
 
 }  // namespace
 
@@ -52,31 +51,30 @@ std::vector<std::string> motion_failures(const VerifiedRun& r) {
   return out;
 }
 
-void note_period_faults(std::size_t k, const CorePeriod& p, const StepMeasure& s, double period_s,
-                        std::vector<std::string>& faults) {
-  const auto noted = [&](const char* start) {
-    for (const auto& f : faults)
-      if (f.find(start) != std::string::npos) return true;
-    return false;
+void note_period_faults(std::size_t k, const CommandedPeriod& p, const StepMeasure& s, double period_s,
+                        std::vector<PeriodFault>& faults) {
+  const auto noted = [&](PeriodRule rule) {
+    return std::any_of(faults.begin(), faults.end(), [rule](const PeriodFault& f) { return f.rule == rule; });
   };
   char line[256];
   if (!(std::isfinite(p.u_end) && std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
-        std::isfinite(p.position.z) && std::isfinite(p.feed_mm_s)) &&
-      !noted(": non-finite value")) {
+        std::isfinite(p.position.z) && std::isfinite(p.feed)) &&
+      !noted(PeriodRule::kFinite)) {
     std::snprintf(line, sizeof line, "period %zu: non-finite value (u %g, position %g %g %g mm, feed %g mm/s)", k,
-                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s);
-    faults.push_back(line);
+                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed);
+    faults.push_back({PeriodRule::kFinite, line});
   }
-  const double planned = p.feed_mm_s * period_s;
-  if (s.arc_mm > gates::kMaxStepArcFactor * planned && !noted(" x its V T of ")) {
+  const double planned = p.feed * period_s;
+  if (s.arc_mm > gates::kMaxStepArcFactor * planned && !noted(PeriodRule::kArcWithinFeed)) {
     std::snprintf(line, sizeof line, "period %zu covers %.6g mm, %.3g x its V T of %.6g mm (limit %g x)", k, s.arc_mm,
                   s.arc_mm / planned, planned, gates::kMaxStepArcFactor);
-    faults.push_back(line);
+    faults.push_back({PeriodRule::kArcWithinFeed, line});
   }
 }
 
 std::vector<std::string> integrity_failures(const VerifiedRun& r) {
-  std::vector<std::string> out = r.period_faults;
+  std::vector<std::string> out;
+  for (const auto& f : r.period_faults) out.push_back(f.what);
   char line[256];
   const RunMetrics& m = r.metrics;
   for (const auto& [name, value] : {std::pair{"chord_error_max_mm", m.chord_error_max_mm},
@@ -101,9 +99,9 @@ std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& li
                   *limits.max_chord_error_mm);
     out.push_back(line);
   }
-  if (is_lookahead(r.config))
+  if (plans_under_motion_limits(r.config.source))
     for (auto& failure : motion_failures(r)) out.push_back(std::move(failure));
-  if (r.config.plugin && m.eval_error_max_mm > gates::kPluginPositionTolMm) {
+  if (source_plugin(r.config.source) && m.eval_error_max_mm > gates::kPluginPositionTolMm) {
     std::snprintf(line, sizeof line, "commanded position off C(u) by %g mm (limit %g mm)", m.eval_error_max_mm,
                   gates::kPluginPositionTolMm);
     out.push_back(line);
@@ -117,8 +115,8 @@ std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& li
 }
 
 std::string describe_run(const VerifiedRun& r) {
-  return r.curve_name + " " + run_variant_name(r.config) + " " + scalar_name(r.config.scalar) + " at " +
-         std::to_string(r.config.feed_mm_s) + " mm/s";
+  return r.curve_name + " " + source_name(r.config.source) + " " + scalar_name(source_scalar(r.config.source)) +
+         " at " + std::to_string(r.config.feed_mm_s) + " mm/s";
 }
 
 }  // namespace nurbs_verify

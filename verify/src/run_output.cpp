@@ -10,9 +10,9 @@
 #include <iomanip>
 
 #include "nurbs_io/cpu_info.hpp"
+#include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
-#include "nurbs_verify/plugin.hpp"
 #include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
@@ -56,9 +56,12 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   nlohmann::json j;
   j["curve"] = run.curve_name;
   j["curve_file"] = run.curve_path;
-  j["variant"] = run_variant_name(c);
-  if (c.plugin) j["plugin"] = {{"file", c.plugin->path()}, {"name", c.plugin->name()}, {"sha256", c.plugin->sha256()}};
-  j["scalar"] = scalar_name(c.scalar);
+  j["variant"] = source_name(c.source);
+  if (const nurbs_plugin::Plugin* p = source_plugin(c.source))
+    j["plugin"] = {{"file", p->path()}, {"name", p->name()}, {"sha256", p->sha256()}};
+  const bool recorded = std::holds_alternative<RecordedSource>(c.source);
+  if (recorded) j["stream_file"] = std::get<RecordedSource>(c.source).stream_path;
+  j["scalar"] = scalar_name(source_scalar(c.source));
   j["feed_mm_s"] = c.feed_mm_s;
   j["period_s"] = c.period_s;
   j["chord_tol_mm"] = c.chord_tol_mm ? nlohmann::json(*c.chord_tol_mm) : nlohmann::json(nullptr);
@@ -74,7 +77,12 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["actual_feed_min_mm_s"] = m.actual_feed_min_mm_s;
   j["end_error_mm"] = m.end_error_mm;
   j["end_parameter_error"] = m.end_parameter_error;
-  j["eval_error_max_mm"] = m.eval_error_max_mm;
+  if (recorded) {  // a sample's distance from the curve: there is no commanded C(u) to evaluate
+    j["contour_error_max_mm"] = m.contour_error_max_mm;
+    j["contour_error_rms_mm"] = m.contour_error_rms_mm;
+  } else {
+    j["eval_error_max_mm"] = m.eval_error_max_mm;
+  }
   j["chord_estimate_max_mm"] = m.chord_estimate_max_mm;
   j["last_step_fraction"] = m.last_step_fraction;
   j["safeguarded_steps"] = m.safeguarded_steps;
@@ -85,8 +93,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["actual_feed_max_mm_s"] = m.actual_feed_max_mm_s;
   j["start_feed_mm_s"] = m.start_feed_mm_s;
   j["end_feed_mm_s"] = m.end_feed_mm_s;
-  // lookahead's time against its bounds; a recorded stream's when --accel and --jerk were given.
-  if ((c.variant == nurbs::Variant::kLookahead && !c.batched && !c.recorded) || (c.recorded && m.time_bound_s > 0)) {
+  // lookahead's time against its bounds; a recorded stream's when --accel was given.
+  if (measures_time_bounds(c)) {
     j["motion_limits"] = {{"accel_mm_s2", c.max_accel_mm_s2},
                           {"jerk_mm_s3", c.max_jerk_mm_s3},
                           {"normal_accel_mm_s2", c.normal_accel_mm_s2},
@@ -111,10 +119,10 @@ void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment,
   if (header) out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n";
   char line[512];
   for (std::size_t k = 0; k < run.periods.size(); ++k) {
-    const CorePeriod& p = run.periods[k];
+    const CommandedPeriod& p = run.periods[k];
     const StepMeasure& s = run.measures[k];
     std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n", k, p.u_start, p.u_end,
-                  p.position.x, p.position.y, p.position.z, p.feed_mm_s, s.arc_mm, s.chord_mm, segment);
+                  p.position.x, p.position.y, p.position.z, p.feed, s.arc_mm, s.chord_mm, segment);
     out << line;
   }
 }
@@ -155,10 +163,10 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const std::string tol = r.config.chord_tol_mm ? std::to_string(*r.config.chord_tol_mm * 1e3).substr(0, 6) : "-";
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
     std::snprintf(line, sizeof line, "%-*s %-14s %-6s %8g %8g %8s %10.4f %10.4f %7s %10.3e %10.3e %9.3f %9.3f\n", w,
-                  r.curve_name.substr(0, width).c_str(), run_variant_name(r.config), scalar_name(r.config.scalar),
-                  r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3,
-                  m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms,
-                  m.feed_min_mm_s, m.duration_s);
+                  r.curve_name.substr(0, width).c_str(), source_name(r.config.source).c_str(),
+                  scalar_name(source_scalar(r.config.source)), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
+                  m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
+                  m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s);
     out << line;
   }
 }
@@ -166,7 +174,7 @@ void print_table(std::ostream& out, const std::vector<VerifiedRun>& runs) {
 void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
   char line[512];
   for (const auto& r : runs) {
-    if (r.config.variant != nurbs::Variant::kLookahead || r.config.batched) continue;
+    if (!plans_under_motion_limits(r.config.source)) continue;
     const RunMetrics& m = r.metrics;
     const RunConfig& c = r.config;
     std::snprintf(line, sizeof line,
@@ -194,9 +202,10 @@ void print_markdown(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const std::string over = m.steps_over_tol ? std::to_string(*m.steps_over_tol) : "-";
     std::snprintf(line, sizeof line,
                   "| %s | %s | %s | %g | %g | %s | %.4f | %.4f | %s | %.3e | %.3e | %.3f | %.3f | %zu |\n",
-                  r.curve_name.c_str(), run_variant_name(r.config), scalar_name(r.config.scalar), r.config.feed_mm_s,
-                  r.config.period_s * 1e3, tol.c_str(), m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3,
-                  over.c_str(), m.feed_fluctuation_max, m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s, m.steps);
+                  r.curve_name.c_str(), source_name(r.config.source).c_str(),
+                  scalar_name(source_scalar(r.config.source)), r.config.feed_mm_s, r.config.period_s * 1e3, tol.c_str(),
+                  m.chord_error_max_mm * 1e3, m.chord_error_rms_mm * 1e3, over.c_str(), m.feed_fluctuation_max,
+                  m.feed_fluctuation_rms, m.feed_min_mm_s, m.duration_s, m.steps);
     out << line;
   }
   const auto ctx = run_context();

@@ -7,13 +7,20 @@
 namespace nurbs_verify {
 namespace {
 
+/// "plugin:PATH.so[:NAME]" as --variant spells a plug-in: the spec after the prefix, else nothing.
+std::optional<std::string> plugin_variant_spec(const std::string& name) {
+  constexpr const char* kPrefix = "plugin:";
+  if (name.rfind(kPrefix, 0) != 0) return std::nullopt;
+  return name.substr(std::char_traits<char>::length(kPrefix));
+}
+
 /// The scalar variants a request names ("all" expands to kAllVariants); sets batched.
 std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batched) {
   const bool has_tolerance = request.settings.chord_tol_mm.has_value();
   const bool has_limits = request.settings.max_accel_mm_s2 > 0 && request.settings.max_jerk_mm_s3 > 0;
   std::vector<nurbs::Variant> variants;
   for (const auto& name : request.variant_names) {
-    if (parse_plugin_variant(name)) continue;  // loaded by make_plan
+    if (plugin_variant_spec(name)) continue;  // loaded by make_plan
     if (name == "all") {
       variants.insert(variants.end(), nurbs::kAllVariants.begin(), nurbs::kAllVariants.end());
       continue;
@@ -34,77 +41,65 @@ std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batche
   return variants;
 }
 
+/// The plug-ins of --variant plugin:... and --plugin, in the order given, loaded.
+std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins_of(const PlanRequest& request) {
+  std::vector<std::string> specs;
+  for (const auto& name : request.variant_names)
+    if (const auto spec = plugin_variant_spec(name)) specs.push_back(*spec);
+  specs.insert(specs.end(), request.plugin_specs.begin(), request.plugin_specs.end());
+  std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> out;
+  for (const auto& spec : specs) {
+    try {
+      out.push_back(nurbs_plugin::load_plugin(spec));
+    } catch (const nurbs_plugin::PluginError& e) {
+      throw PlanError(e.what());
+    }
+  }
+  return out;
+}
+
 std::string run_label(std::size_t index, std::size_t total, const std::string& curve, const RunConfig& c) {
   std::ostringstream os;
-  os << "[" << index << "/" << total << "] " << curve << " " << run_variant_name(c) << " " << c.feed_mm_s << " mm/s";
+  os << "[" << index << "/" << total << "] " << curve << " " << source_name(c.source) << " " << c.feed_mm_s << " mm/s";
   return os.str();
 }
 
-/// The selected lanes (segment x feed x period) as lanes of one batched interpolator; each lane
-/// is then measured like any other run. Lanes are independent: a lane's periods are those of its
-/// scalar twin whichever lanes run beside it.
-void execute_batched(const RunPlan& plan, unsigned threads, const RunSelection& selection, std::size_t unit_base,
-                     std::size_t index_base, std::vector<PlannedRun>& out) {
-  std::vector<const nurbs_io::LoadedCurve*> lane_curves;
-  std::vector<RunConfig> lane_configs;
-  std::vector<RunPlace> lane_places;
-  std::vector<std::size_t> lane_indices;
-  std::size_t index = index_base;
-  const std::size_t units_per_file = plan.feeds_mm_s.size() * plan.periods_s.size();
-  for (std::size_t f = 0; f < plan.files.size(); ++f)
-    for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s)
-      for (std::size_t i = 0; i < plan.feeds_mm_s.size(); ++i)
-        for (std::size_t j = 0; j < plan.periods_s.size(); ++j, ++index) {
-          const std::size_t unit = unit_base + f * plan.unit_kinds() * units_per_file + i * plan.periods_s.size() + j;
-          if (!selection.takes(unit, index)) continue;
-          RunConfig cfg;
-          cfg.variant = nurbs::Variant::kChordLimited;
-          cfg.batched = true;
-          cfg.feed_mm_s = plan.feeds_mm_s[i];
-          cfg.period_s = plan.periods_s[j];
-          cfg.chord_tol_mm = plan.settings.chord_tol_mm;
-          cfg.max_periods = plan.settings.max_periods;
-          lane_places.push_back({f, s});
-          lane_curves.push_back(&plan.curve(lane_places.back()));
-          lane_configs.push_back(cfg);
-          lane_indices.push_back(index);
-        }
-  if (lane_curves.empty()) return;
-  auto lane_periods = run_batched(lane_curves, lane_configs);
-  for (std::size_t i = 0; i < lane_curves.size(); ++i) {
-    const auto reference = make_reference(lane_curves[i]->data);
-    out.push_back({lane_places[i],
-                   verify_periods(*lane_curves[i], reference, lane_configs[i], std::move(lane_periods[i]), threads),
-                   lane_indices[i]});
-  }
-}
-
-/// A plug-in's run, checked period by period as it ran (plugin.hpp), then measured; its fault,
-/// if any, fails the run with the periods up to it measured.
-VerifiedRun run_plugin_verified(const RunPlan& plan, const std::shared_ptr<const Plugin>& plugin, const RunPlace& place,
-                                double feed, double period, unsigned threads) {
-  const nurbs_io::LoadedCurve& curve = plan.curve(place);
-  RunConfig cfg = plan.settings;
-  cfg.plugin = plugin;
-  cfg.feed_mm_s = feed;
-  cfg.period_s = period;
-  PluginRun run;
+/// A plug-in's run, checked period by period as it ran (nurbs_plugin/host.hpp), then measured;
+/// its fault, if any, fails the run with the periods up to it measured.
+VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const ReferenceCurve& reference,
+                                unsigned threads) {
+  const nurbs_io::LoadedCurve& curve = plan.curve(spec.place);
+  const RunConfig& cfg = spec.config;
+  const nurbs_plugin::Plugin& plugin = *source_plugin(cfg.source);
+  const nurbs_plugin::PluginRunSettings settings{
+      {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3},
+      cfg.max_periods};
+  nurbs_plugin::PluginRun run;
   try {
-    run = run_plugin(*plugin, curve, cfg, plan.isolate);
-  } catch (const PluginError& e) {
+    run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);
+  } catch (const nurbs_plugin::PluginError& e) {
     throw PlanError(curve.path + ": " + e.what());
   }
-  VerifiedRun verified = verify_periods(curve, make_reference(curve.data), cfg, std::move(run.periods), threads);
-  if (run.fault) verified.period_faults.push_back(plugin->name() + ": " + *run.fault);
+  VerifiedRun verified = verify_periods(curve, reference, cfg, std::move(run.periods), threads);
+  if (run.fault) verified.period_faults.push_back({PeriodRule::kSourceContract, plugin.name() + ": " + *run.fault});
   return verified;
 }
 
-/// Length of the control polygon, mm: what a run's estimate of its periods starts from.
-double polygon_length(const nurbs_io::CurveData& d) {
-  double l = 0;
-  for (std::size_t i = 1; i < d.control_points.size(); ++i)
-    l += nurbs::norm(d.control_points[i] - d.control_points[i - 1]);
-  return l;
+/// The selected batched lanes as lanes of one batched interpolator; each lane is then measured
+/// like any other run. Lanes are independent: a lane's periods are those of its scalar twin
+/// whichever lanes run beside it.
+void execute_batched(const RunPlan& plan, const std::vector<const RunSpec*>& lanes, unsigned threads,
+                     std::vector<PlannedRun>& out) {
+  if (lanes.empty()) return;
+  std::vector<const nurbs_io::LoadedCurve*> curves;
+  std::vector<RunConfig> configs;
+  for (const RunSpec* lane : lanes) curves.push_back(&plan.curve(lane->place)), configs.push_back(lane->config);
+  auto periods = run_batched(curves, configs);
+  for (std::size_t i = 0; i < lanes.size(); ++i) {
+    const auto reference = make_reference(curves[i]->data);
+    out.push_back({lanes[i]->place, verify_periods(*curves[i], reference, configs[i], std::move(periods[i]), threads),
+                   lanes[i]->index});
+  }
 }
 
 /// Refuses, before the first period, a run whose estimate L / (V T) (L the control polygon's
@@ -112,7 +107,7 @@ double polygon_length(const nurbs_io::CurveData& d) {
 void refuse_endless_runs(const RunPlan& plan) {
   for (const auto& file : plan.files)
     for (const auto& segment : file.segments) {
-      const double length = polygon_length(segment.data);
+      const double length = nurbs_io::control_polygon_length(segment.data.control_points);
       if (!std::isfinite(length))
         throw PlanError(file.path + ": " + segment.data.name +
                         ": the control polygon's length overflows a double (coordinates too large for a run)");
@@ -132,6 +127,19 @@ void refuse_endless_runs(const RunPlan& plan) {
     }
 }
 
+/// The recorded plan: the one program and its stream, each read, the settings checked.
+void plan_recorded(const PlanRequest& request, RunPlan& plan) {
+  const RecordedRequest& r = *request.recorded;
+  plan.recorded.emplace();
+  try {
+    plan.recorded->stream = nurbs_io::read_position_stream(r.stream_file, {r.columns, r.period_s});
+  } catch (const nurbs_io::StreamError& e) {
+    throw PlanError(e.what());
+  }
+  const RunSettings& s = request.settings;
+  plan.recorded->settings = {r.feed_mm_s, s.chord_tol_mm, s.max_accel_mm_s2, s.max_jerk_mm_s3, r.coverage_gap_mm};
+}
+
 }  // namespace
 
 std::size_t RunPlan::curve_count() const {
@@ -140,27 +148,61 @@ std::size_t RunPlan::curve_count() const {
   return n;
 }
 
-std::size_t RunPlan::run_count() const {
-  return curve_count() * (variants.size() * scalars.size() + (batched ? 1 : 0) + plugins.size()) * feeds_mm_s.size() *
-         periods_s.size();
+std::vector<RunSpec> RunPlan::runs() const {
+  std::vector<RunSpec> out;
+  if (recorded) {  // one run per segment of the one program, at its feed and the stream's period
+    const RecordedSettings& rs = recorded->settings;
+    for (std::size_t s = 0; s < files[0].segments.size(); ++s) {
+      RunConfig c;
+      static_cast<RunSettings&>(c) = settings;
+      c.source = RecordedSource{recorded->stream.path};
+      c.feed_mm_s = rs.feed_mm_s.value_or(files[0].segments[s].feed_mm_s.value_or(0.0));
+      c.period_s = recorded->stream.period_s;
+      out.push_back({{0, s}, c, s, 0});
+    }
+    return out;
+  }
+  const std::size_t F = feeds_mm_s.size(), P = periods_s.size(), S = scalars.size();
+  const std::size_t kinds = variants.size() * S + plugins.size() + (batched ? 1 : 0);
+  // Unit of file f, kind k (variant x scalar, then each plug-in, then batched), feed i, period j.
+  const auto unit = [&](std::size_t f, std::size_t kind, std::size_t i, std::size_t j) {
+    return ((f * kinds + kind) * F + i) * P + j;
+  };
+  const auto add = [&](const RunPlace& place, RunSource source, std::size_t kind, std::size_t i, std::size_t j) {
+    RunConfig c;
+    static_cast<RunSettings&>(c) = settings;
+    c.source = std::move(source);
+    c.feed_mm_s = feeds_mm_s[i];
+    c.period_s = periods_s[j];
+    out.push_back({place, std::move(c), out.size(), unit(place.file, kind, i, j)});
+  };
+  for (std::size_t f = 0; f < files.size(); ++f)
+    for (std::size_t s = 0; s < files[f].segments.size(); ++s) {
+      for (std::size_t v = 0; v < variants.size(); ++v)
+        for (std::size_t i = 0; i < F; ++i)
+          for (std::size_t j = 0; j < P; ++j)
+            for (std::size_t k = 0; k < S; ++k) add({f, s}, CoreSource{variants[v], scalars[k]}, v * S + k, i, j);
+      for (std::size_t p = 0; p < plugins.size(); ++p)
+        for (std::size_t i = 0; i < F; ++i)
+          for (std::size_t j = 0; j < P; ++j) add({f, s}, PluginSource{plugins[p]}, variants.size() * S + p, i, j);
+    }
+  if (batched)
+    for (std::size_t f = 0; f < files.size(); ++f)
+      for (std::size_t s = 0; s < files[f].segments.size(); ++s)
+        for (std::size_t i = 0; i < F; ++i)
+          for (std::size_t j = 0; j < P; ++j) add({f, s}, BatchedSource{}, kinds - 1, i, j);
+  return out;
 }
 
 RunPlan make_plan(const PlanRequest& request) {
   RunPlan plan;
   plan.variants = variants_of(request, plan.batched);
+  plan.plugins = plugins_of(request);
   plan.feeds_mm_s = request.feeds_mm_s;
   plan.periods_s = request.periods_s;
   plan.scalars = request.scalars;
   plan.settings = request.settings;
   plan.isolate = request.isolate;
-  for (const auto& name : request.variant_names)
-    if (const auto spec = parse_plugin_variant(name)) {
-      try {
-        plan.plugins.push_back(std::make_shared<const Plugin>(spec->first, spec->second));
-      } catch (const PluginError& e) {
-        throw PlanError(std::string("--variant ") + name + ": " + e.what());
-      }
-    }
   if (plan.batched)
     for (auto scalar : plan.scalars)
       if (scalar != CoreScalar::kDouble) throw PlanError("--variant batched runs in double only (--scalar double)");
@@ -172,64 +214,67 @@ RunPlan make_plan(const PlanRequest& request) {
       throw PlanError(e.what());
     }
   }
+  if (request.recorded) plan_recorded(request, plan);
   refuse_endless_runs(plan);
   return plan;
 }
 
-std::size_t RunPlan::unit_kinds() const {
-  return variants.size() * scalars.size() + plugins.size() + (batched ? 1 : 0);
+namespace {
+
+/// The recorded plan's one measurement: every segment matched with its samples and measured;
+/// the matched segments are the plan's runs, in program order.
+PlanResults execute_recorded(const RunPlan& plan, unsigned threads) {
+  const PlannedFile& program = plan.files[0];
+  nurbs_io::Toolpath toolpath;
+  toolpath.path = program.path;
+  toolpath.segments = program.segments;
+  PlanResults results;
+  results.recorded = verify_recorded(toolpath, plan.recorded->stream, plan.recorded->settings, threads);
+  for (const auto& segment : results.recorded->segments)
+    results.runs.push_back({{0, segment.segment}, segment.run, segment.segment});
+  return results;
 }
 
-std::size_t RunPlan::unit_count() const { return files.size() * unit_kinds() * feeds_mm_s.size() * periods_s.size(); }
+}  // namespace
 
-std::vector<PlannedRun> execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress,
-                                const RunSelection& selection) {
-  std::vector<PlannedRun> out;
-  const std::size_t total = plan.run_count();
-  const std::size_t F = plan.feeds_mm_s.size(), P = plan.periods_s.size(), S = plan.scalars.size();
-  // Unit of file f, kind k (variant x scalar, then each plug-in, then batched), feed i, period j.
-  auto unit = [&](std::size_t f, std::size_t kind, std::size_t i, std::size_t j) {
-    return ((f * plan.unit_kinds() + kind) * F + i) * P + j;
-  };
-  std::size_t index = 0;
-  for (std::size_t f = 0; f < plan.files.size(); ++f)
-    for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s) {
-      const RunPlace place{f, s};
-      const nurbs_io::LoadedCurve& curve = plan.curve(place);
-      std::optional<ReferenceCurve> reference;  // built for the segment's first selected run
-      for (std::size_t v = 0; v < plan.variants.size(); ++v)
-        for (std::size_t i = 0; i < F; ++i)
-          for (std::size_t j = 0; j < P; ++j)
-            for (std::size_t k = 0; k < S; ++k, ++index) {
-              if (!selection.takes(unit(f, v * S + k, i, j), index)) continue;
-              if (!reference) reference.emplace(make_reference(curve.data));
-              RunConfig cfg = plan.settings;
-              cfg.variant = plan.variants[v];
-              cfg.feed_mm_s = plan.feeds_mm_s[i];
-              cfg.period_s = plan.periods_s[j];
-              cfg.scalar = plan.scalars[k];
-              Progress step_progress;
-              if (progress) {
-                const std::string label = run_label(index + 1, total, curve.data.name, cfg);
-                step_progress = [&progress, label](std::size_t done, std::size_t n) { progress(label, done, n); };
-              }
-              try {
-                out.push_back({place, verify_run(curve, *reference, cfg, threads, step_progress), index});
-              } catch (const std::invalid_argument& e) {  // e.g. a start feed the curve cannot keep
-                throw PlanError(curve.path + ": --variant " + nurbs::variant_name(cfg.variant) + ": " + e.what());
-              }
-            }
-      for (std::size_t p = 0; p < plan.plugins.size(); ++p)
-        for (std::size_t i = 0; i < F; ++i)
-          for (std::size_t j = 0; j < P; ++j, ++index)
-            if (selection.takes(unit(f, plan.variants.size() * S + p, i, j), index))
-              out.push_back(
-                  {place,
-                   run_plugin_verified(plan, plan.plugins[p], place, plan.feeds_mm_s[i], plan.periods_s[j], threads),
-                   index});
+PlanResults execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress,
+                    const RunSelection& selection) {
+  if (plan.recorded) return execute_recorded(plan, threads);
+  PlanResults results;
+  std::vector<PlannedRun>& out = results.runs;
+  const std::vector<RunSpec> runs = plan.runs();
+  std::vector<const RunSpec*> lanes;
+  std::optional<RunPlace> reference_place;  // the reference of the last segment measured
+  std::optional<ReferenceCurve> reference;
+  for (const RunSpec& spec : runs) {
+    if (!selection.takes(spec)) continue;
+    if (std::holds_alternative<BatchedSource>(spec.config.source)) {
+      lanes.push_back(&spec);
+      continue;
     }
-  if (plan.batched) execute_batched(plan, threads, selection, unit(0, plan.unit_kinds() - 1, 0, 0), index, out);
-  return out;
+    const nurbs_io::LoadedCurve& curve = plan.curve(spec.place);
+    if (!reference_place || reference_place->file != spec.place.file ||
+        reference_place->segment != spec.place.segment) {
+      reference.emplace(make_reference(curve.data));
+      reference_place = spec.place;
+    }
+    if (std::holds_alternative<PluginSource>(spec.config.source)) {
+      out.push_back({spec.place, run_plugin_verified(plan, spec, *reference, threads), spec.index});
+      continue;
+    }
+    Progress step_progress;
+    if (progress) {
+      const std::string label = run_label(spec.index + 1, runs.size(), curve.data.name, spec.config);
+      step_progress = [&progress, label](std::size_t done, std::size_t n) { progress(label, done, n); };
+    }
+    try {
+      out.push_back({spec.place, verify_run(curve, *reference, spec.config, threads, step_progress), spec.index});
+    } catch (const std::invalid_argument& e) {  // e.g. a start feed the curve cannot keep
+      throw PlanError(curve.path + ": --variant " + source_name(spec.config.source) + ": " + e.what());
+    }
+  }
+  execute_batched(plan, lanes, threads, out);
+  return results;
 }
 
 }  // namespace nurbs_verify

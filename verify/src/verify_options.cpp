@@ -67,8 +67,10 @@ const CLI::Validator kNumberText(
 /// The options whose presence matters (not only their value).
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
-  std::vector<std::string> scalars{"double"};
-  std::string format, shard;
+  std::optional<double> coverage_tol, max_contour;
+  std::vector<std::string> scalars;
+  std::vector<std::string> columns;
+  std::string format, shard, recorded;
 };
 
 void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
@@ -76,21 +78,42 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--curve", r.curve_files,
                  "Curve or toolpath file(s): curve JSON (data/README.md), G-code with NURBS blocks (.nc .ngc .tap "
                  ".gcode .cnc: Fanuc G06.2, LinuxCNC G6.2, G5.2), DXF splines (.dxf). A file of several curves is a "
-                 "path: its segments run in order, and the JSON gives totals")
+                 "path: its segments run in order, and the JSON gives totals. With --recorded, the one program the "
+                 "stream was to follow")
       ->required()
       ->delimiter(',');
   app.add_option("--format", g.format, "Read every --curve file as json, gcode or dxf, whatever its extension");
   app.add_option("--variant", r.variant_names,
                  "Interpolator(s): " + nurbs::variant_names() +
                      " (lookahead is jerk-limited and needs --accel and --jerk), batched (SIMD lanes, one per curve x "
-                     "feed x period), all (every scalar variant but lookahead), or plugin:PATH.so[:NAME] (an "
-                     "interpolator compiled against nurbs_interp/plugin.h)")
-      ->required()
+                     "feed x period), all (every scalar variant but lookahead), or plugin:PATH.so[:NAME] (as --plugin)")
       ->delimiter(',');
-  app.add_option("--feed", r.feeds_mm_s, "Commanded feed(s) V_c, mm/s")->required()->delimiter(',')->check(kNumberText);
-  app.add_option("--period", r.periods_s, "Interpolation period(s) T, s (e.g. 0.001 = 1 ms)")
-      ->required()
+  app.add_option("--plugin", r.plugin_specs,
+                 "An interpolator compiled against nurbs_interp/plugin.h, PATH.so[:NAME] (NAME: one of the "
+                 "library's interpolators, else its default); repeat it for several");
+  app.add_option("--feed", r.feeds_mm_s,
+                 "Commanded feed(s) V_c, mm/s (required but with --recorded, where it defaults to each segment's F)")
       ->delimiter(',')
+      ->check(kNumberText);
+  app.add_option("--period", r.periods_s,
+                 "Interpolation period(s) T, s, e.g. 0.001 = 1 ms (required but with --recorded, where it defaults "
+                 "to the stream's t column)")
+      ->delimiter(',')
+      ->check(kNumberText);
+  app.add_option("--recorded", g.recorded,
+                 "Measure this position stream of a controller against the --curve program instead of running an "
+                 "interpolator: CSV with a header (x,y,z; optional t in s and line = program line), or a table "
+                 "without one read through --columns (halsampler's). Every NURBS segment is matched with its samples");
+  app.add_option("--columns", g.columns,
+                 "--recorded: names of the stream's columns when it has no header, e.g. tag,x,y,z,v,line,type (x, y, "
+                 "z, t, line are read; other names are skipped)")
+      ->delimiter(',');
+  app.add_option("--coverage-tol", g.coverage_tol,
+                 "--recorded: arc of each segment's start and end the stream may leave uncovered, mm (default 2 "
+                 "periods at the feed; a controller that blends moves leaves the curve early)")
+      ->check(kNumberText);
+  app.add_option("--max-contour-error", g.max_contour,
+                 "--recorded: exit 1 if any sample's contour error exceeds this, mm")
       ->check(kNumberText);
   app.add_option("--chord-tol", g.chord_tol,
                  "Chord tolerance e_max, mm: limits chord-limited's feed (required by it) and counts steps over it "
@@ -98,10 +121,12 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       ->check(kNumberText);
   app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
       ->delimiter(',');
-  app.add_option("--json", o.json_out, "Write the metrics as JSON to this file (one object, or {\"runs\": [...]})");
+  app.add_option("--json", o.json_out,
+                 "Write the metrics as JSON to this file ({\"runs\": [...]}, docs/nurbs-verify.md)");
   app.add_option("--trace", o.trace_out,
                  "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment); with several "
-                 "runs, one file each, named after the run");
+                 "runs, one file each, named after the run. --recorded: one per-sample CSV "
+                 "(k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment)");
   app.add_option("--markdown", o.markdown_out, "Write the table as Markdown to this file");
   app.add_option("--geometry", o.geometry_out,
                  "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "
@@ -140,13 +165,56 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       "period and scalar) goes to shard u mod N");
   app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay");
   app.add_flag("--isolate", o.request.isolate,
-               "Run each plug-in (--variant plugin:...) in a child process: a crash is reported with its signal and "
-               "period, and the next run goes on");
+               "Run each plug-in (--plugin) in a child process: a crash is reported with its signal and period, and "
+               "the next run goes on");
+}
+
+/// --recorded: the options of a run source that computes (variants, plug-ins, scalars, lookahead's
+/// boundary feeds, shards) have no meaning beside a stream; one program, one feed, one period.
+void apply_recorded(const GivenValues& g, VerifyOptions& o) {
+  PlanRequest& r = o.request;
+  const auto refuse = [](bool given, const std::string& what) {
+    if (given) throw PlanError("--recorded: " + what);
+  };
+  refuse(!r.variant_names.empty() || !r.plugin_specs.empty(),
+         "--variant and --plugin name interpolators to run; a stream is measured as it was recorded");
+  refuse(!g.scalars.empty(), "--scalar: a stream is the controller's, in no scalar of the suite's");
+  refuse(g.start_feed || g.end_feed || g.normal_accel || r.isolate,
+         "--start-feed, --end-feed, --normal-accel and --isolate are a planner's or a plug-in's");
+  refuse(!g.shard.empty() || o.selection.only_run.has_value(), "--shard and --run: one stream is measured whole");
+  refuse(r.curve_files.size() != 1, "one --curve program (got " + std::to_string(r.curve_files.size()) + ")");
+  refuse(r.feeds_mm_s.size() > 1, "one --feed (the stream ran at one)");
+  refuse(r.periods_s.size() > 1, "one --period (the stream's servo period)");
+  refuse(g.jerk && !g.accel, "--jerk needs --accel (the jerk-limited time bound is under both)");
+  RecordedRequest rec;
+  rec.stream_file = g.recorded;
+  rec.columns = g.columns;
+  if (!r.periods_s.empty()) rec.period_s = r.periods_s[0];
+  if (!r.feeds_mm_s.empty()) rec.feed_mm_s = r.feeds_mm_s[0];
+  rec.coverage_gap_mm = g.coverage_tol;
+  r.recorded = rec;
+  r.feeds_mm_s.clear();
+  r.periods_s.clear();
+  o.max_contour_error_mm = g.max_contour;
+}
+
+/// Without --recorded: an interpolator, its feeds and periods; none of the stream's options.
+void apply_interpolated(const GivenValues& g, VerifyOptions& o) {
+  PlanRequest& r = o.request;
+  if (r.variant_names.empty() && r.plugin_specs.empty())
+    throw PlanError("--variant or --plugin is required (or --recorded STREAM to measure a controller's stream)");
+  if (r.feeds_mm_s.empty()) throw PlanError("--feed is required");
+  if (r.periods_s.empty()) throw PlanError("--period is required");
+  if (!g.columns.empty() || g.coverage_tol || g.max_contour)
+    throw PlanError("--columns, --coverage-tol and --max-contour-error describe a stream: they need --recorded");
+  r.scalars = scalars_of(g.scalars.empty() ? std::vector<std::string>{"double"} : g.scalars);
 }
 
 /// Checks the values and fills the request's settings and the gates.
 void apply(const GivenValues& g, VerifyOptions& o) {
   PlanRequest& r = o.request;
+  require_positive(g.coverage_tol, "--coverage-tol", "mm");
+  require_positive(g.max_contour, "--max-contour-error", "mm");
   require_positive(r.feeds_mm_s, "--feed", "mm/s");
   require_positive(r.periods_s, "--period", "s");
   require_positive(g.chord_tol, "--chord-tol", "mm");
@@ -165,12 +233,11 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   }
   require_boundary_feed(g.start_feed, "--start-feed", r.feeds_mm_s);
   require_boundary_feed(g.end_feed, "--end-feed", r.feeds_mm_s);
-  r.scalars = scalars_of(g.scalars);
   if (!g.format.empty()) {
     r.format = nurbs_io::parse_toolpath_format(g.format);
     if (!r.format) throw PlanError("--format: unknown format '" + g.format + "' (json, gcode, dxf)");
   }
-  RunConfig& s = r.settings;
+  RunSettings& s = r.settings;
   s.chord_tol_mm = g.chord_tol;
   s.max_accel_mm_s2 = g.accel.value_or(0);
   s.max_jerk_mm_s3 = g.jerk.value_or(0);
@@ -178,6 +245,10 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   s.start_feed_mm_s = g.start_feed.value_or(0);
   s.end_feed_mm_s = g.end_feed.value_or(0);
   o.gates = {g.max_chord, g.max_fluct};
+  if (g.recorded.empty())
+    apply_interpolated(g, o);
+  else
+    apply_recorded(g, o);
 }
 
 }  // namespace
@@ -185,7 +256,8 @@ void apply(const GivenValues& g, VerifyOptions& o) {
 std::optional<int> parse_verify_options(int argc, char** argv, VerifyOptions& out) {
   CLI::App app{
       "nurbs-verify: run NURBS interpolators period by period and measure every step against an independent\n"
-      "50-digit reference (true arc length, exact chord error, evaluation error).\n"
+      "50-digit reference (true arc length, exact chord error, evaluation error); or, with --recorded, a\n"
+      "controller's position stream against the program it was to follow (per sample the contour error).\n"
       "Lists take commas or repeats (--feed 30,60,100); every combination of curve x variant x feed x period x\n"
       "scalar is one run. Exit codes: 0 pass, 1 a --max-* gate failed or a run did not finish, 2 bad input."};
   app.get_formatter()->column_width(34);

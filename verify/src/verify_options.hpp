@@ -12,6 +12,7 @@ namespace nurbs_verify {
 struct VerifyOptions {
   PlanRequest request;
   GateLimits gates;
+  std::optional<double> max_contour_error_mm;  ///< --max-contour-error (--recorded)
   std::string json_out, trace_out, markdown_out, geometry_out;
   int geometry_samples = 4000;
   unsigned threads = 0;  ///< 0: every hardware thread

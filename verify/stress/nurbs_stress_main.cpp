@@ -28,7 +28,7 @@
 #include "allocation_counter.hpp"
 #include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
-#include "nurbs_verify/plugin.hpp"
+#include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/sweep.hpp"
 #include "stress.hpp"
 
@@ -48,7 +48,8 @@ struct StressOptions {
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::string save_dir;
   bool quiet = false;
-  std::vector<std::unique_ptr<nurbs_verify::Plugin>> plugins;  ///< --plugin PATH.so[:NAME], each case through each
+  std::vector<std::shared_ptr<const nurbs_plugin::Plugin>>
+      plugins;                       ///< --plugin PATH.so[:NAME], each case through each
   std::string replay_options;        ///< --variant, --plugin and --class as given, for the replay commands
   bool classic = true, curl = true;  ///< --class: which of a case's curves run
   nurbs_verify::Shard shard;
@@ -132,8 +133,7 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   std::string case_class = "both";
   app.add_option("--plugin", plugin_names,
                  "Also run each case through this plug-in, PATH.so[:NAME] (nurbs_interp/plugin.h); with --plugin "
-                 "and no --variant, only the plug-ins run")
-      ->delimiter(',');
+                 "and no --variant, only the plug-ins run; repeat it for several");
   app.add_option("--class", case_class,
                  "Which curves of each case run: both (default), classic (the degenerate curve alone) or curl (its "
                  "curl companion alone: a loop inside one period, docs/stress.md)")
@@ -173,11 +173,10 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   if (!plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
   if (!variants_of(variant_names, o)) return 2;
   for (const auto& spec : plugin_names) {
-    const auto parsed = nurbs_verify::parse_plugin_variant("plugin:" + spec);
     try {
-      o.plugins.push_back(std::make_unique<nurbs_verify::Plugin>(parsed->first, parsed->second));
-    } catch (const nurbs_verify::PluginError& e) {
-      std::fprintf(stderr, "nurbs-stress: --plugin: %s\n", e.what());
+      o.plugins.push_back(nurbs_plugin::load_plugin(spec));
+    } catch (const nurbs_plugin::PluginError& e) {
+      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
       return 2;
     }
   }

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "nurbs/batched.hpp"
+#include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/gates.hpp"
-#include "nurbs_verify/plugin.hpp"
 
 namespace nurbs_stress {
 
@@ -31,12 +31,6 @@ class Rng {
  private:
   std::mt19937_64 g_;
 };
-
-double polygon_length(const std::vector<nurbs::Vec3<double>>& p) {
-  double l = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) l += nurbs::norm(p[i] - p[i - 1]);
-  return l;
-}
 
 /// Clamped knots: interior values with multiplicities up to p, span lengths up to 1e6 apart.
 void draw_knots(Rng& r, int p, int count, nurbs_io::CurveData& d, std::ostringstream& planted) {
@@ -130,7 +124,7 @@ void draw_run_settings(Rng& r, StressCase& c, std::ostringstream& planted) {
   c.feed_mm_s = r.log_uniform(1, 1000);
   c.period_s = r.log_uniform(31.25e-6, 4e-3);
   c.chord_tol_mm = r.log_uniform(1e-4, 1e-1);
-  c.polygon_length_mm = polygon_length(d.control_points);
+  c.polygon_length_mm = nurbs_io::control_polygon_length(d.control_points);
   auto estimate = [&] { return c.polygon_length_mm / (c.feed_mm_s * c.period_s); };
   if (estimate() > kMaxEstimatedPeriods)
     c.feed_mm_s = std::min(1000.0, c.polygon_length_mm / (c.period_s * kMaxEstimatedPeriods));
@@ -139,7 +133,7 @@ void draw_run_settings(Rng& r, StressCase& c, std::ostringstream& planted) {
   if (estimate() > kMaxEstimatedPeriods) {
     const double shrink = kMaxEstimatedPeriods / estimate();
     for (auto& q : d.control_points) q = q * shrink;
-    c.polygon_length_mm = polygon_length(d.control_points);
+    c.polygon_length_mm = nurbs_io::control_polygon_length(d.control_points);
     planted << "shrunk x" << shrink << "; ";
   }
 }
@@ -221,9 +215,9 @@ StressCase make_curl_case(std::uint64_t seed, std::uint64_t index) {
   c.chord_tol_mm = r.log_uniform(1e-4, 1e-3);
   // A whole curve a few periods long: its polygon scaled to 0.5..50 V T.
   const double target = c.feed_mm_s * c.period_s * r.log_uniform(0.5, 50);
-  const double scale = target / polygon_length(d.control_points);
+  const double scale = target / nurbs_io::control_polygon_length(d.control_points);
   for (auto& q : d.control_points) q = q * scale;
-  c.polygon_length_mm = polygon_length(d.control_points);
+  c.polygon_length_mm = nurbs_io::control_polygon_length(d.control_points);
   draw_motion_limits(r, c);
   d.name = "stress-" + std::to_string(seed) + "-" + std::to_string(index) + "-curl";
   d.source = "nurbs-stress --seed " + std::to_string(seed) + " --case " + std::to_string(index) + " (curl companion)";
@@ -648,14 +642,14 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
   return out;
 }
 
-std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
+std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
                                        std::size_t (*allocations)(), StressFigures* figures) {
   std::vector<Failure> out;
   const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-  std::optional<nurbs_verify::PluginInstance> instance;
+  std::optional<nurbs_plugin::PluginInstance> instance;
   try {
     instance.emplace(plugin, c.curve, nurbs_plugin_settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0});
-  } catch (const nurbs_verify::PluginError& e) {
+  } catch (const nurbs_plugin::PluginError& e) {
     out.push_back({plugin.name(), e.what()});
     return out;
   }

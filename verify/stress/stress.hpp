@@ -12,8 +12,8 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
 
-namespace nurbs_verify {
-class Plugin;  // nurbs_verify/plugin.hpp
+namespace nurbs_plugin {
+class Plugin;  // nurbs_plugin/host.hpp
 }
 
 namespace nurbs_stress {
@@ -95,7 +95,7 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
 
 /// The case through a plug-in's interpolator (nurbs-stress --plugin), every period held to the
 /// invariants of the built-ins (allocations: operator new only; create() refusing is a failure).
-std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_verify::Plugin& plugin,
+std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
                                        std::size_t (*allocations)(), StressFigures* figures = nullptr);
 
 /// One line describing a case (for failure reports).

@@ -32,11 +32,12 @@ std::vector<std::filesystem::path> baseline_files() {
 /// The run configuration a baseline run was written with.
 nurbs_verify::RunConfig config_of(const nlohmann::json& b) {
   nurbs_verify::RunConfig cfg;
-  cfg.variant = *nurbs::parse_variant(b["variant"].get<std::string>());
+  cfg.source = nurbs_verify::CoreSource{
+      *nurbs::parse_variant(b["variant"].get<std::string>()),
+      b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble};
   cfg.feed_mm_s = b["feed_mm_s"];
   cfg.period_s = b["period_s"];
   if (!b["chord_tol_mm"].is_null()) cfg.chord_tol_mm = b["chord_tol_mm"].get<double>();
-  cfg.scalar = b["scalar"] == "float" ? nurbs_verify::CoreScalar::kFloat : nurbs_verify::CoreScalar::kDouble;
   if (b.contains("motion_limits")) {  // lookahead
     const auto& m = b["motion_limits"];
     cfg.max_accel_mm_s2 = m["accel_mm_s2"];
@@ -53,7 +54,7 @@ class Baseline : public ::testing::TestWithParam<std::filesystem::path> {};
 TEST_P(Baseline, MetricsHold) {
   std::ifstream in(GetParam());
   const auto doc = nlohmann::json::parse(in);
-  const auto runs = doc.contains("runs") ? doc["runs"] : nlohmann::json::array({doc});
+  const auto runs = doc.at("runs");
   ASSERT_FALSE(runs.empty());
   for (const auto& b : runs) {
     const std::string curve = b["curve"];
@@ -71,7 +72,9 @@ TEST_P(Baseline, MetricsHold) {
          {"duration_s", "arc_length_mm", "chord_error_max_mm", "chord_error_rms_mm", "feed_fluctuation_max",
           "feed_fluctuation_rms", "feed_min_mm_s", "actual_feed_min_mm_s", "last_step_fraction"}) {
       const double want = b[key], got = now[key];
-      const double rel = cfg.scalar == nurbs_verify::CoreScalar::kFloat ? kBaselineFloatRelTol : kBaselineRelTol;
+      const double rel = nurbs_verify::source_scalar(cfg.source) == nurbs_verify::CoreScalar::kFloat
+                             ? kBaselineFloatRelTol
+                             : kBaselineRelTol;
       EXPECT_NEAR(got, want, kBaselineAbsTolMm + rel * std::abs(want)) << where << ": " << key;
     }
     // lookahead: its motion and its time against the bound, pinned like the others.
@@ -112,10 +115,10 @@ struct PeriodDigest {
   void add(double v) { add(&v, sizeof v); }
 };
 
-std::string digest_of(const std::vector<nurbs_verify::CorePeriod>& periods) {
+std::string digest_of(const std::vector<nurbs_verify::CommandedPeriod>& periods) {
   PeriodDigest d;
   for (const auto& p : periods) {
-    for (double v : {p.u_start, p.u_end, p.position.x, p.position.y, p.position.z, p.feed_mm_s}) d.add(v);
+    for (double v : {p.u_start, p.u_end, p.position.x, p.position.y, p.position.z, p.feed}) d.add(v);
     const std::uint32_t status = static_cast<std::uint32_t>(p.status);
     d.add(&status, sizeof status);
     d.add(&p.flags, sizeof p.flags);
@@ -137,7 +140,7 @@ TEST(CorePeriods, BitForBitAsRecorded) {
   for (const auto& file : baseline_files()) {
     std::ifstream in(file);
     const auto doc = nlohmann::json::parse(in);
-    const auto runs = doc.contains("runs") ? doc["runs"] : nlohmann::json::array({doc});
+    const auto runs = doc.at("runs");
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& b = runs[i];
       const nurbs_verify::RunConfig cfg = config_of(b);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -85,7 +86,9 @@ TEST(Cli, LookaheadRunHoldsEveryCheckAndReportsItsTimeAgainstTheBound) {
                        json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(json);
-  const auto j = nlohmann::json::parse(in);
+  const auto doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["runs"].size(), 1u);  // one shape, whatever the number of runs
+  const auto& j = doc["runs"][0];
   EXPECT_EQ(j["variant"], "lookahead");
   EXPECT_LE(j["accel_max_mm_s2"].get<double>(), 1.01 * 2000);
   EXPECT_LE(j["jerk_max_mm_s3"].get<double>(), 1.05 * 50000);
@@ -132,11 +135,14 @@ TEST(Cli, JsonTraceAndGates) {
                        " --trace " + trace);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("chord-limited"), std::string::npos);
-  const auto doc = nlohmann::json::parse(read_file(json));
+  const auto whole = nlohmann::json::parse(read_file(json));
+  EXPECT_TRUE(whole.contains("context"));
+  ASSERT_EQ(whole["runs"].size(), 1u);
+  const auto& doc = whole["runs"][0];
   for (const char* key :
        {"curve", "variant", "feed_mm_s", "period_s", "chord_tol_mm", "steps", "duration_s", "arc_length_mm",
         "chord_error_max_mm", "chord_error_rms_mm", "steps_over_tol", "feed_fluctuation_max", "feed_fluctuation_rms",
-        "feed_min_mm_s", "end_error_mm", "eval_error_max_mm", "context"})
+        "feed_min_mm_s", "end_error_mm", "eval_error_max_mm"})
     EXPECT_TRUE(doc.contains(key)) << key;
   const std::string csv = read_file(trace);
   EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n", 0), 0u);
@@ -462,16 +468,19 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
       run(kPaper + "--recorded " + stream + " --feed 100 --chord-tol 0.001 --json " + json + " --trace " + trace);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("recorded"), std::string::npos);
-  const auto doc = nlohmann::json::parse(read_file(json));
+  const auto whole = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(whole["runs"].size(), 1u);
+  const auto& doc = whole["runs"][0];
   EXPECT_EQ(doc["variant"], "recorded");
+  EXPECT_FALSE(doc.contains("eval_error_max_mm")) << "a stream commands no C(u) to evaluate";
   EXPECT_DOUBLE_EQ(doc["period_s"].get<double>(), 1e-3);  // the mean step of t
   EXPECT_LT(doc["contour_error_max_mm"].get<double>(), 1e-12);
   EXPECT_GT(doc["chord_error_max_mm"].get<double>(), 1.3e-3);  // the internal run's 1.34 um
   EXPECT_LT(doc["chord_error_max_mm"].get<double>(), 1.4e-3);
   EXPECT_EQ(doc["steps_over_tol"], 20);  // as the internal run: docs/paper.md
   EXPECT_EQ(doc["coverage"]["matched_by"], "curve");
-  EXPECT_EQ(doc["recorded"]["samples_outside_curves"], 0);
-  EXPECT_TRUE(doc["recorded"]["failures"].empty());
+  EXPECT_EQ(whole["recorded"]["samples_outside_curves"], 0);
+  EXPECT_TRUE(whole["recorded"]["failures"].empty());
   const std::string csv = read_file(trace);
   EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment\n", 0), 0u);
 
@@ -480,6 +489,29 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
   EXPECT_EQ(stops.exit_code, 1);
   EXPECT_NE(stops.err.find("the stream stops"), std::string::npos) << stops.err;
   EXPECT_NE(stops.err.find("sample 321"), std::string::npos) << stops.err;
+}
+
+// --recorded is a source of the one command line: listed in --help, and the options of the
+// other side refused beside it (and its own without it), each one line and exit 2.
+TEST(Cli, TheRecordedSourceIsOneOptionOfTheOneCommandLine) {
+  const Result help = run("--help");
+  ASSERT_EQ(help.exit_code, 0);
+  for (const char* option : {"--recorded", "--columns", "--coverage-tol", "--max-contour-error", "--plugin"})
+    EXPECT_NE(help.out.find(option), std::string::npos) << option;
+  const std::string two = write_temp("two-samples.csv", "x,y\n10,0\n10.1,0\n");
+  const std::string rec = kPaper + "--recorded " + two + " --period 0.001 --feed 100 ";
+  expect_bad_input(rec + "--variant taylor2", "--recorded: --variant and --plugin");
+  expect_bad_input(rec + "--plugin " NURBS_C_PLUGIN, "--recorded: --variant and --plugin");
+  expect_bad_input(rec + "--scalar float", "--recorded: --scalar");
+  expect_bad_input(rec + "--start-feed 10", "--recorded: --start-feed");
+  expect_bad_input(rec + "--shard 0/2", "--recorded: --shard and --run");
+  expect_bad_input(rec + "--run 0", "--recorded: --shard and --run");
+  expect_bad_input(kPaper + "--recorded " + two + " --period 0.001 --feed 100,200", "--recorded: one --feed");
+  expect_bad_input(kPaper + "--recorded " + two + " --period 0.001,0.002 --feed 100", "--recorded: one --period");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --columns x,y", "they need --recorded");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --max-contour-error 1", "need --recorded");
+  expect_bad_input(kPaper + "--feed 100 --period 0.001", "--variant or --plugin is required");
+  expect_bad_input(kPaper + "--variant taylor2 --period 0.001", "--feed is required");
 }
 
 TEST(Cli, BadRecordedStreamsAreOneLineNamingTheFileRowAndValue) {
@@ -524,6 +556,29 @@ TEST(Cli, TheCPluginKeepsItsArcsOnACurlInsideOnePeriod) {
   const Result bare = run(args + "plugin:" NURBS_C_PLUGIN ":c-taylor2-bare");
   EXPECT_EQ(bare.exit_code, 1) << bare.err;
   EXPECT_NE(bare.err.find("x its V T of 0.2 mm (limit 3 x)"), std::string::npos) << bare.err;
+}
+
+// Every output name comes from the plan's one list of runs: a plug-in run's trace is checked
+// against the inputs and the other outputs like every run's, before anything is written.
+TEST(Cli, APluginRunsTraceThatCollidesWithAnOutputIsRefusedBeforeAnythingIsWritten) {
+  const std::string dir = ::testing::TempDir() + "plugin-trace";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string base = dir + "/t.csv", json = dir + "/t-paper-table1-c-taylor2-f100-T0.001-double.csv";
+  const std::string args = kPaper + "--variant taylor2 --plugin " NURBS_C_PLUGIN " --feed 100 --period 0.001 --quiet";
+  const Result collides = run(args + " --trace " + base + " --json " + json);
+  EXPECT_EQ(collides.exit_code, 2) << collides.err;
+  EXPECT_NE(collides.err.find(json), std::string::npos) << collides.err;
+  EXPECT_FALSE(std::filesystem::exists(json)) << "nothing is written";
+  EXPECT_FALSE(std::filesystem::exists(dir + "/t-paper-table1-taylor2-f100-T0.001-double.csv"));
+  // Apart, both traces are written, the plug-in's under its own name, as the JSON records.
+  const Result apart = run(args + " --trace " + base + " --json " + dir + "/runs.json");
+  ASSERT_EQ(apart.exit_code, 0) << apart.err;
+  const auto runs = nlohmann::json::parse(read_file(dir + "/runs.json"))["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1]["trace_file"], json);
+  EXPECT_GT(read_file(json).size(), 1000u);
+  EXPECT_GT(read_file(dir + "/t-paper-table1-taylor2-f100-T0.001-double.csv").size(), 1000u);
 }
 
 TEST(Cli, ACPluginAgreesWithTheBuiltInTaylor2AndIsNamedByItsDigest) {

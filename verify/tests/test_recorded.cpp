@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "nurbs_verify/measurement.hpp"
 #include "test_support.hpp"
@@ -21,7 +22,7 @@ nurbs_io::StreamSample sample(const nurbs_verify::RealVec3& p) {
 
 nurbs_verify::RunConfig chord_limited(double feed_mm_s) {
   nurbs_verify::RunConfig cfg;
-  cfg.variant = nurbs::Variant::kChordLimited;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kChordLimited};
   cfg.feed_mm_s = feed_mm_s;
   cfg.period_s = 1e-3;
   cfg.chord_tol_mm = 1e-3;
@@ -53,7 +54,7 @@ struct OwnRunAsStream {
   nurbs_io::LoadedCurve loaded;
   nurbs_verify::ReferenceCurve ref;
   nurbs_verify::RunConfig cfg;
-  std::vector<nurbs_verify::CorePeriod> periods;
+  std::vector<nurbs_verify::CommandedPeriod> periods;
   std::vector<nurbs_io::StreamSample> samples;
 };
 
@@ -64,16 +65,19 @@ bool has_fault(const nurbs_verify::RecordedRun& r, const std::string& part) {
 
 TEST(Recorded, TheSuitesOwnRunAsAStreamMeasuresAsTheInternalRun) {
   const OwnRunAsStream own(test_support::bundled("butterfly"), 300);
-  const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
+  const auto r = own.verify();
+  ASSERT_EQ(r.segments.size(), 1u);
+  const auto& seg = r.segments[0];
   const auto internal = own.internal();
-  ASSERT_EQ(m.arc_mm.size(), internal.measures.size());
+  ASSERT_EQ(seg.run.measures.size(), internal.measures.size());
   double worst_arc = 0, worst_chord = 0, worst_contour = 0;
-  for (std::size_t k = 0; k < m.arc_mm.size(); ++k) {
-    worst_arc = std::max(worst_arc, std::abs(m.arc_mm[k] - internal.measures[k].arc_mm));
-    worst_chord = std::max(worst_chord, std::abs(m.chord_mm[k] - internal.measures[k].chord_mm));
-    worst_contour = std::max(worst_contour, m.contour_mm[k + 1]);
-    ASSERT_GT(m.arc_mm[k], 0) << "period " << k;
+  for (std::size_t k = 0; k < seg.run.measures.size(); ++k) {
+    worst_arc = std::max(worst_arc, std::abs(seg.run.measures[k].arc_mm - internal.measures[k].arc_mm));
+    worst_chord = std::max(worst_chord, std::abs(seg.run.measures[k].chord_mm - internal.measures[k].chord_mm));
+    worst_contour = std::max(worst_contour, seg.contour_mm[k + 1]);
+    ASSERT_GT(seg.run.measures[k].arc_mm, 0) << "period " << k;
   }
+  EXPECT_EQ(seg.run.metrics.contour_error_max_mm, seg.contour_max_mm);
   EXPECT_LT(worst_arc, 1e-12);
   EXPECT_LT(worst_chord, 1e-12);
   EXPECT_LT(worst_contour, 1e-12);  // the commanded positions are C(u) rounded to double
@@ -132,8 +136,18 @@ TEST(Recorded, ACirclesSamplesDisplacedRadiallyReportTheirDisplacementAsContourE
         std::atan2(start.y.convert_to<double>() - cy, start.x.convert_to<double>() - cx) + 2 * M_PI * i / 400.0 * 0.999;
     samples.push_back(sample(cx + (r + d) * std::cos(a), cy + (r + d) * std::sin(a), 0));
   }
-  const auto m = nurbs_verify::measure_recorded(ref, samples, 2);
-  for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_NEAR(m.contour_mm[i], d, 1e-12) << "sample " << i;
+  nurbs_io::PositionStream stream;
+  stream.path = "circle.csv";
+  stream.samples = samples;
+  stream.period_s = 1e-3;
+  const nurbs_io::Toolpath program{"circle.json", nurbs_io::ToolpathFormat::kJson, {circle}};
+  const auto recorded = nurbs_verify::verify_recorded(program, stream, {100.0, std::nullopt, 0, 0, 1.0}, 2);
+  ASSERT_EQ(recorded.segments.size(), 1u);
+  const auto& seg = recorded.segments[0];
+  ASSERT_EQ(seg.first, 0u);
+  ASSERT_EQ(seg.last, samples.size() - 1);
+  for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_NEAR(seg.contour_mm[i], d, 1e-12) << "sample " << i;
+  EXPECT_NEAR(seg.run.metrics.contour_error_rms_mm, d, 1e-12);
 }
 
 TEST(Recorded, ADroppedSampleShowsAsTheFeedSpikeOfItsStep) {
@@ -164,11 +178,15 @@ TEST(Recorded, AReversedStreamIsRefusedAsRunningTheCurveBackwards) {
   for (const char* name : {"butterfly", "paper-table1"}) {  // open, and closed
     OwnRunAsStream own(test_support::bundled(name), 0);
     std::reverse(own.samples.begin(), own.samples.end());
-    EXPECT_TRUE(has_fault(own.verify(), "backwards")) << name;
-    const auto m = nurbs_verify::measure_recorded(own.ref, own.samples, 2);
-    std::size_t back = 0;
-    for (double a : m.arc_mm) back += a < 0;
-    EXPECT_GT(back, m.arc_mm.size() * 9 / 10) << name;
+    const auto r = own.verify();
+    EXPECT_TRUE(has_fault(r, "backwards")) << name;
+    for (const auto& f : nurbs_verify::recorded_failures(r)) {  // "(N of M steps ... move the foot back)"
+      std::size_t back = 0, steps = 0;
+      const auto at = f.find("backwards (");
+      if (at == std::string::npos) continue;
+      ASSERT_EQ(std::sscanf(f.c_str() + at, "backwards (%zu of %zu", &back, &steps), 2) << f;
+      EXPECT_GT(back, steps * 9 / 10) << name << ": " << f;
+    }
   }
 }
 

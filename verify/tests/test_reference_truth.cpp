@@ -30,7 +30,7 @@ TEST(ReferenceTruth, CircleStepsMatchTheClosedForm) {
   for (auto variant : nurbs::kAllVariants) {
     for (double feed : {30.0, 200.0}) {
       nurbs_verify::RunConfig cfg;
-      cfg.variant = variant;
+      cfg.source = nurbs_verify::CoreSource{variant};
       cfg.feed_mm_s = feed;
       cfg.period_s = 1e-3;
       cfg.chord_tol_mm = 1e-3;
@@ -142,7 +142,7 @@ TEST(Measurement, RunsMeasuredInChunksWithoutRecordsGiveTheSameResultsBitForBit)
   const auto ref = nurbs_verify::make_reference(loaded.data);
   for (auto variant : {nurbs::Variant::kTaylor2, nurbs::Variant::kChordExact, nurbs::Variant::kLookahead}) {
     nurbs_verify::RunConfig cfg;
-    cfg.variant = variant;
+    cfg.source = nurbs_verify::CoreSource{variant};
     cfg.feed_mm_s = 100;
     cfg.period_s = 1e-3;
     cfg.chord_tol_mm = 1e-3;
@@ -165,7 +165,7 @@ TEST(Measurement, StraightLineIsExact) {
   const auto loaded = test_support::bundled("line-3d");
   const auto ref = nurbs_verify::make_reference(loaded.data);
   nurbs_verify::RunConfig cfg;
-  cfg.variant = nurbs::Variant::kTaylor2;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kTaylor2};
   cfg.feed_mm_s = 100;
   cfg.period_s = 1e-3;
   const auto run = nurbs_verify::verify_run(loaded, ref, cfg, 2);
@@ -183,13 +183,12 @@ TEST(Measurement, FloatRunIsMeasuredAgainstTheDoubleData) {
   const auto loaded = test_support::bundled("paper-table1");
   const auto ref = nurbs_verify::make_reference(loaded.data);
   nurbs_verify::RunConfig cfg;
-  cfg.variant = nurbs::Variant::kChordLimited;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kChordLimited, nurbs_verify::CoreScalar::kFloat};
   cfg.feed_mm_s = 100;
   cfg.period_s = 1e-3;
   cfg.chord_tol_mm = 1e-3;
-  cfg.scalar = nurbs_verify::CoreScalar::kFloat;
   const auto f = nurbs_verify::verify_run(loaded, ref, cfg, 2);
-  cfg.scalar = nurbs_verify::CoreScalar::kDouble;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kChordLimited, nurbs_verify::CoreScalar::kDouble};
   const auto d = nurbs_verify::verify_run(loaded, ref, cfg, 2);
   EXPECT_LT(d.metrics.eval_error_max_mm, 1e-13);
   EXPECT_GT(f.metrics.eval_error_max_mm, 1e-8);

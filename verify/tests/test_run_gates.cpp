@@ -10,15 +10,16 @@ namespace {
 /// Three periods of 0.1 mm at 100 mm/s and T = 1 ms, every metric finite; `change` alters
 /// them before their faults are noted, as nurbs-verify notes them while measuring.
 template <class Change>
-nurbs_verify::VerifiedRun three_periods(Change&& change) {
+nurbs_verify::VerifiedRun three_periods(Change&& change, std::vector<nurbs_verify::PeriodFault> earlier = {}) {
   nurbs_verify::VerifiedRun r;
+  r.period_faults = std::move(earlier);
   r.config.period_s = 0.001;
   for (int k = 0; k < 3; ++k) {
-    nurbs_verify::CorePeriod p;
+    nurbs_verify::CommandedPeriod p;
     p.u_start = k / 3.0;
     p.u_end = (k + 1) / 3.0;
     p.position = {0.1 * (k + 1), 0, 0};
-    p.feed_mm_s = 100;
+    p.feed = 100;
     r.periods.push_back(p);
     nurbs_verify::StepMeasure m;
     m.arc_mm = 0.1;
@@ -53,6 +54,24 @@ TEST(RunGates, ANonFinitePeriodOrMetricFails) {
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_EQ(failures[0].rfind("period 2: non-finite value", 0), 0u) << failures[0];
   EXPECT_EQ(failures[1], "metric feed_fluctuation_max is inf");
+}
+
+// A rule is known by its identity: a fault of another rule whose text reads like this one's
+// (a plug-in's message quoting it) does not hide this rule's first breach.
+TEST(RunGates, EachRuleIsNotedByItsIdentityNotByAMessagesText) {
+  const std::vector<nurbs_verify::PeriodFault> lookalike{
+      {nurbs_verify::PeriodRule::kSourceContract, "c-taylor2: period 0: non-finite value; 9 x its V T of 1 mm"}};
+  auto r = three_periods(
+      [](auto& r) {
+        r.measures[1].arc_mm = 0.5;
+        r.periods[2].feed = std::numeric_limits<double>::quiet_NaN();
+      },
+      lookalike);
+  ASSERT_EQ(r.period_faults.size(), 3u);
+  EXPECT_EQ(r.period_faults[1].rule, nurbs_verify::PeriodRule::kArcWithinFeed);
+  EXPECT_EQ(r.period_faults[1].what.rfind("period 1 covers 0.5 mm", 0), 0u) << r.period_faults[1].what;
+  EXPECT_EQ(r.period_faults[2].rule, nurbs_verify::PeriodRule::kFinite);
+  EXPECT_EQ(r.period_faults[2].what.rfind("period 2: non-finite value", 0), 0u) << r.period_faults[2].what;
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ TEST(Sweep, VerifyShardsMergeToTheUnshardedRunBitForBit) {
   const std::string alone = temp("alone.json");
   const Result r = run_tool(NURBS_VERIFY_BIN, replay.substr(replay.find(' ') + 1) + " --json " + alone);
   EXPECT_EQ(r.exit_code, 1) << replay;
-  EXPECT_EQ(read_json(alone)["run_index"], failure["run_index"]);
+  EXPECT_EQ(read_json(alone)["runs"][0]["run_index"], failure["run_index"]);
 }
 
 TEST(Sweep, AMissingDuplicatedOrForeignShardIsRefusedByName) {

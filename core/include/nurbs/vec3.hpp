@@ -3,6 +3,8 @@
 // tiny type so that it compiles for every scalar without Eigen's NumTraits machinery and
 // so that the per-period step touches nothing but stack values.
 
+#include <cmath>  // std::sqrt of norm(), for whichever header includes this one first
+
 namespace nurbs {
 
 template <class Scalar>

@@ -58,4 +58,8 @@ LoadedCurve load_curve(const std::string& path);
 /// The curve as a curve-file JSON text (17 significant digits, exact round trip).
 std::string curve_to_json(const CurveData& data);
 
+/// Length of the control polygon, mm, summed from the first point: never shorter than the
+/// curve, so L / (V T) bounds a run's periods from below (every tool's run estimate).
+double control_polygon_length(const std::vector<nurbs::Vec3<double>>& points);
+
 }  // namespace nurbs_io

@@ -30,7 +30,6 @@ inline constexpr std::size_t kMaxSegments = 100000;
 std::optional<ToolpathFormat> parse_toolpath_format(const std::string& name);
 /// The format a path's extension names: .json; .nc, .ngc, .tap, .gcode, .cnc; .dxf.
 std::optional<ToolpathFormat> format_of_path(const std::string& path);
-const char* toolpath_format_name(ToolpathFormat f);
 
 /// Parses a G-code program (path is used in messages and provenance only).
 Toolpath parse_gcode(const std::string& text, const std::string& path);

@@ -14,29 +14,16 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_verify/reference_curve.hpp"
+#include "nurbs_verify/run_source.hpp"
 
 namespace nurbs_verify {
 
-class Plugin;  // plugin.hpp
-
-/// Scalar type the core runs in.
-enum class CoreScalar { kDouble, kFloat };
-const char* scalar_name(CoreScalar s);
-
-struct RunConfig {
-  nurbs::Variant variant = nurbs::Variant::kTaylor2;
+/// How a run is run: the commanded feed and period, the chord tolerance, the motion limits a
+/// planner plans under, and how long and with what records it may run.
+struct RunSettings {
   double feed_mm_s = 0;                ///< commanded feed V_c
   double period_s = 0;                 ///< interpolation period T
   std::optional<double> chord_tol_mm;  ///< e_max; required by chord-limited
-  CoreScalar scalar = CoreScalar::kDouble;
-  /// The run was a lane of the batched (SIMD) interpolator, which follows chord-limited's
-  /// rule; variant is then kChordLimited and the name printed is "batched".
-  bool batched = false;
-  /// The periods are a recorded stream's steps (recorded.hpp), not a core variant's; the name
-  /// printed is "recorded" and variant is unused.
-  bool recorded = false;
-  /// The periods are a plug-in's (plugin.hpp); its own name is printed and variant is unused.
-  std::shared_ptr<const Plugin> plugin;
   /// The look-ahead variant's motion bounds (0: not given); see nurbs::InterpolationSettings.
   double max_accel_mm_s2 = 0, max_jerk_mm_s3 = 0, normal_accel_mm_s2 = 0;
   double start_feed_mm_s = 0, end_feed_mm_s = 0;
@@ -50,23 +37,24 @@ struct RunConfig {
   std::size_t record_chunk = 1 << 16;
 };
 
-/// "batched" for lanes of the batched interpolator, "recorded" for a stream, else the variant's name.
-const char* run_variant_name(const RunConfig& config);
-
-/// One period as the core commanded it (converted exactly to double).
-struct CorePeriod {
-  double u_start = 0, u_end = 0;
-  nurbs::Vec3<double> position;  ///< mm
-  double feed_mm_s = 0;          ///< V_k the variant planned the period with
-  nurbs::StepStatus status = nurbs::StepStatus::kFull;
-  std::uint32_t flags = 0;
+/// One run: what produced its periods and how it was run.
+struct RunConfig : RunSettings {
+  RunSource source;
 };
+
+/// Whether a run's machining time is measured against the time-optimal bounds: a planner's
+/// (lookahead) always, a recorded stream's when A_max was given.
+bool measures_time_bounds(const RunConfig& config);
+
+/// One period as its source commanded it (converted exactly to double): parameters, the
+/// commanded position C(u_end) in mm, the feed V_k it was planned with, status and flags.
+using CommandedPeriod = nurbs::Period<double>;
 
 /// One period as the reference measured it.
 struct StepMeasure {
   double arc_mm = 0;         ///< true arc length from u_start to u_end
   double chord_mm = 0;       ///< exact chord error of the step
-  double eval_error_mm = 0;  ///< |commanded position - reference C(u_end)|
+  double eval_error_mm = 0;  ///< |commanded position - reference C(u_end)|; 0 for a recorded step
   /// The paper's estimate of the same chord error, eq. 14: (V_k T)^2 / (8 rho(u_k)), with
   /// rho (eq. 15) from the reference's derivatives at u_start.
   double chord_estimate_mm = 0;
@@ -85,7 +73,10 @@ struct RunMetrics {
   double actual_feed_min_mm_s = 0;                            ///< lowest arc / T over full steps
   double end_error_mm = 0;                                    ///< |last commanded position - reference C(u_end)|
   double end_parameter_error = 0;                             ///< |last u - u_end|
-  double eval_error_max_mm = 0;
+  double eval_error_max_mm = 0;  ///< largest eval_error_mm: a commanded position's distance from C(u)
+  /// A recorded stream's samples (every one, the first included): their largest and RMS distance
+  /// from the curve, their foot points', mm; 0 for commanded runs.
+  double contour_error_max_mm = 0, contour_error_rms_mm = 0;
   double chord_estimate_max_mm = 0;    ///< largest eq. 14 estimate over the steps
   double last_step_fraction = 0;       ///< arc of the last (partial) period / (V_k T)
   std::size_t safeguarded_steps = 0;   ///< periods with a StepFlag set (degenerate points)
@@ -113,16 +104,28 @@ struct RunMetrics {
   double knot_crossing_feed_fluctuation_max = 0;
 };
 
+/// The rules every period of every run keeps, known by identity (not by their messages' text).
+enum class PeriodRule {
+  kFinite,          ///< parameter, position and feed finite
+  kArcWithinFeed,   ///< arc at most gates::kMaxStepArcFactor x V_k T
+  kSourceContract,  ///< what the plug-in host checks as the periods arrive (plugin.h's rules)
+};
+
+/// A period that broke a rule: the rule and one line naming the period and its values.
+struct PeriodFault {
+  PeriodRule rule;
+  std::string what;
+};
+
 struct VerifiedRun {
   std::string curve_name;
   std::string curve_path;
   RunConfig config;
-  std::vector<CorePeriod> periods;    ///< every period, if config.keep_records
-  std::vector<StepMeasure> measures;  ///< their measures, likewise
+  std::vector<CommandedPeriod> periods;  ///< every period, if config.keep_records
+  std::vector<StepMeasure> measures;     ///< their measures, likewise
   RunMetrics metrics;
-  /// The first period with a non-finite value and the first covering more than
-  /// gates::kMaxStepArcFactor x its V_k T, as one line each (run_gates.hpp fails the run on them).
-  std::vector<std::string> period_faults;
+  /// The first period to break each PeriodRule (run_gates.hpp fails the run on them).
+  std::vector<PeriodFault> period_faults;
 };
 
 /// Arc between the feed-limit samples of the time-optimal bound, mm (1 um), and the most
@@ -132,7 +135,7 @@ inline constexpr double kTimeBoundMaxSamples = 1 << 20;
 
 /// Runs the core interpolator to the end of the curve. Throws std::invalid_argument for
 /// bad settings and std::runtime_error if the run exceeds config.max_periods.
-std::vector<CorePeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& config);
+std::vector<CommandedPeriod> run_core(const nurbs_io::LoadedCurve& curve, const RunConfig& config);
 
 /// Progress callback: (steps measured, steps in all); called from the calling thread.
 using Progress = std::function<void(std::size_t, std::size_t)>;
@@ -142,18 +145,18 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& data);
 
 /// Runs every (curve, config) pair as one lane of a single batched interpolator (double),
 /// each lane to its own end; returns each lane's periods.
-std::vector<std::vector<CorePeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
-                                                 const std::vector<RunConfig>& configs);
+std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
+                                                      const std::vector<RunConfig>& configs);
 
 /// Measures periods that were already run (by run_core or run_batched).
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
-                           std::vector<CorePeriod> periods, unsigned threads = 0, const Progress& progress = {});
+                           std::vector<CommandedPeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
 /// Folds steps measured elsewhere into a run's metrics as verify_periods folds the core's:
 /// a recorded stream's (recorded.hpp), whose periods carry foot parameters. With max_accel in
 /// config, also the time bound on the same curve (and the jerk-limited one with max_jerk).
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
-                                const RunConfig& config, std::vector<CorePeriod> periods,
+                                const RunConfig& config, std::vector<CommandedPeriod> periods,
                                 std::vector<StepMeasure> measures);
 
 /// Runs and measures. threads = 0 uses every hardware thread.
@@ -170,6 +173,6 @@ CurvatureMeasures curvature_measures(const ReferenceCurve& reference, const Real
                                      double feed_mm_s, double period_s);
 
 /// Measures one step against the reference.
-StepMeasure measure_step(const ReferenceCurve& reference, const CorePeriod& period, double period_s);
+StepMeasure measure_step(const ReferenceCurve& reference, const CommandedPeriod& period, double period_s);
 
 }  // namespace nurbs_verify

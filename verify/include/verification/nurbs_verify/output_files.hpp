@@ -1,9 +1,11 @@
 #pragma once
 // The one place that names nurbs-verify's per-run and per-curve output files: the same
 // function names a file when it is written and when the JSON records it.
-//   --trace BASE      one run: BASE. Several: BASE-<key>-<variant>-f<feed>-T<period>-<scalar>.ext,
-//                     where <key> is the curve's name, or the toolpath file's stem for the
-//                     runs of a file of several segments (one trace for all of them).
+//   --trace BASE      one run, or a recorded stream (one per-sample trace): BASE. Several:
+//                     BASE-<key>-<source>-f<feed>-T<period>-<scalar>.ext, where <key> is the
+//                     curve's name, or the toolpath file's stem for the runs of a file of
+//                     several segments (one trace for all of them), and <source> the run's
+//                     source_name (a plug-in's own name).
 //   --geometry BASE   one curve: BASE. Several: BASE-<curve key>.ext.
 // Keys are unique within a plan (a repeated name gets -2, -3, ...) and safe as file-name
 // parts (no '/', no control characters, never "." or "..").
@@ -28,14 +30,15 @@ class OutputNames {
   /// The trace file of a run ("" without --trace).
   std::string trace(const PlannedRun& run) const { return trace(run.place, run.run.config); }
   std::string trace(const RunPlace& place, const RunConfig& config) const;
-  /// Every file the plan's runs and curves will write, with its option (traces once each,
-  /// then geometry).
+  /// Every file the plan's runs (RunPlan::runs()) and curves will write, with its option
+  /// (traces once each, then geometry).
   std::vector<std::pair<std::string, std::string>> all_files() const;
   /// The geometry file of a curve ("" without --geometry).
   std::string geometry(const RunPlace& place) const;
 
  private:
   const RunPlan* plan_;
+  std::size_t run_count_ = 0;
   std::string trace_base_, geometry_base_;
   std::vector<std::string> file_keys_;                ///< per file: its trace key (several segments)
   std::vector<std::vector<std::string>> curve_keys_;  ///< per file, per segment

@@ -19,11 +19,13 @@ namespace nurbs_verify {
 using OutputError = nurbs_io::OutputError;
 
 /// Throws OutputError, before anything is written, if an output of the call (--json,
-/// --markdown, every trace and geometry file) resolves to a curve file or to another output.
+/// --markdown, every trace and geometry file) resolves to an input (a curve file, the stream, a
+/// plug-in) or to another output.
 void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, const std::string& json_out,
                               const std::string& markdown_out);
 
-/// One run: its object; several: {"runs": [...], "paths": [...]}; always with "context".
+/// {"runs": [...], "paths": [...], "context": {...}}, whatever the number of runs ("paths" only
+/// where a toolpath has several segments).
 nlohmann::json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names);
 
 /// Writes every run's trace; the runs of one toolpath under one configuration share a

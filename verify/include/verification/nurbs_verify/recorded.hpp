@@ -15,20 +15,6 @@
 
 namespace nurbs_verify {
 
-struct RecordedMeasures {
-  std::vector<double> u_foot;      ///< per sample: the parameter of its closest point
-  std::vector<double> contour_mm;  ///< per sample: its distance from the curve, mm
-  std::vector<double> arc_mm;      ///< per step k (samples k, k+1): arc between the feet, mm
-  std::vector<double> chord_mm;    ///< per step: the curve piece's largest distance from the segment, mm
-};
-
-/// Every sample's foot point (FootPointFinder, global; of a tie, the one nearest the previous
-/// sample's, the first sample's nearest u_begin), then each step's arc (arc_length between the
-/// feet) and chord error (chord_error_to_segment), over `threads` threads. A step whose foot
-/// moves backwards has the arc of the piece it goes back over, negated.
-RecordedMeasures measure_recorded(const ReferenceCurve& curve, const std::vector<nurbs_io::StreamSample>& samples,
-                                  unsigned threads);
-
 /// A sample belongs to a segment found by the curve itself (no `line` column) while it lies
 /// within this distance of it, mm: above a controller's contour error, below any approach move.
 inline constexpr double kRecordedMatchToleranceMm = 0.1;
@@ -58,8 +44,8 @@ struct RecordedSegment {
   const char* matched_by = "";             ///< "line" (the stream's line column) or "curve"
   std::vector<double> u_foot, contour_mm;  ///< per sample first..last
   /// Its steps as a run: periods from foot to foot, ending at the sample; measures with the
-  /// arc, the chord error against the samples' segment and the sample's contour error as its
-  /// eval error (named "recorded", config.feed_mm_s the commanded feed).
+  /// arc and the chord error against the samples' segment; the samples' contour errors in its
+  /// metrics (source RecordedSource, config.feed_mm_s the commanded feed).
   VerifiedRun run;
   double contour_max_mm = 0, contour_rms_mm = 0;
   double start_gap_mm = 0, end_gap_mm = 0;  ///< arc of the curve before the first foot, after the last

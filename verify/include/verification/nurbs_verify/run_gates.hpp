@@ -24,11 +24,11 @@ struct GateLimits {
 /// C(u_end).
 std::vector<std::string> motion_failures(const VerifiedRun& run);
 
-/// Adds to `faults` what period k breaks of the rules every period keeps: a non-finite
-/// position, parameter or feed, an arc over gates::kMaxStepArcFactor x its V_k T; only the
-/// first period to break each rule is noted. Called for every period as it is measured.
-void note_period_faults(std::size_t k, const CorePeriod& period, const StepMeasure& measure, double period_s,
-                        std::vector<std::string>& faults);
+/// Adds to `faults` what period k breaks of the rules every period keeps (PeriodRule): a
+/// non-finite position, parameter or feed, an arc over gates::kMaxStepArcFactor x its V_k T;
+/// only the first period to break each rule is noted. Called for every period as it is measured.
+void note_period_faults(std::size_t k, const CommandedPeriod& period, const StepMeasure& measure, double period_s,
+                        std::vector<PeriodFault>& faults);
 
 /// What fails every run, whatever the options (one line each, empty: none): its period
 /// faults (note_period_faults), a non-finite metric.

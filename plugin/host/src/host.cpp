@@ -1,4 +1,4 @@
-#include "nurbs_verify/plugin.hpp"
+#include "nurbs_plugin/host.hpp"
 
 #include <dlfcn.h>
 #include <openssl/evp.h>
@@ -15,7 +15,7 @@
 
 #include "nurbs_verify/gates.hpp"
 
-namespace nurbs_verify {
+namespace nurbs_plugin {
 namespace {
 
 /// The file's SHA-256 (OpenSSL's EVP), lower-case hex: what a report names the plug-in by.
@@ -43,32 +43,30 @@ std::string format(const char* fmt, double a = 0, double b = 0, double c = 0, do
 }
 
 /// Most periods a run may take (gates::kPluginPeriodCapFactor x the estimate, within --max-periods).
-std::size_t period_cap(const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
-  double length = 0;
-  for (std::size_t i = 1; i < c.data.control_points.size(); ++i)
-    length += nurbs::norm(c.data.control_points[i] - c.data.control_points[i - 1]);
+std::size_t period_cap(const nurbs_io::LoadedCurve& c, const PluginRunSettings& run) {
+  const double length = nurbs_io::control_polygon_length(c.data.control_points);
   const double cap =
-      gates::kPluginPeriodCapFactor * length / (cfg.feed_mm_s * cfg.period_s) + gates::kPluginPeriodCapMargin;
-  return cap < static_cast<double>(cfg.max_periods) ? static_cast<std::size_t>(cap) : cfg.max_periods;
+      nurbs_verify::gates::kPluginPeriodCapFactor * length / (run.settings.feed_mm_s * run.settings.period_s) +
+      nurbs_verify::gates::kPluginPeriodCapMargin;
+  return cap < static_cast<double>(run.max_periods) ? static_cast<std::size_t>(cap) : run.max_periods;
 }
 
 /// Runs the plug-in, each period checked: step() succeeding, finite values, u continuing from
 /// the previous period and not going back or beyond the domain, the end within the cap.
 /// `period` receives each good period, `fault` the first broken rule. Throws PluginError when
 /// create() refuses.
-void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg,
-           const std::function<void(const CorePeriod&)>& period, const std::function<void(const std::string&)>& fault) {
-  PluginInstance instance(
-      plugin, c.data,
-      {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3});
+void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg,
+           const std::function<void(const nurbs::Period<double>&)>& period,
+           const std::function<void(const std::string&)>& fault) {
+  PluginInstance instance(plugin, c.data, cfg.settings);
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
   double u = u_begin;
   for (std::size_t k = 0;; ++k) {
     if (k >= cap) {
       fault("did not finish within " + std::to_string(cap) + " periods (" +
-            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)", gates::kPluginPeriodCapFactor,
-                   u, u_end));
+            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)",
+                   nurbs_verify::gates::kPluginPeriodCapFactor, u, u_end));
       break;
     }
     nurbs_plugin_period p{};
@@ -135,11 +133,11 @@ void write_text(int fd, Record kind, const std::string& text) {
   write_all(fd, &kind, 1) && write_all(fd, &n, sizeof n) && write_all(fd, text.data(), n);
 }
 
-[[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+[[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   try {
     drive(
         plugin, c, cfg,
-        [&](const CorePeriod& p) {
+        [&](const nurbs::Period<double>& p) {
           const char kind = kPeriod;
           if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
         },
@@ -150,7 +148,7 @@ void write_text(int fd, Record kind, const std::string& text) {
   _exit(0);
 }
 
-PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const RunConfig& cfg) {
+PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
@@ -165,7 +163,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   std::optional<std::string> refused;
   for (char kind; read_all(fds[0], &kind, 1);) {
     if (kind == kPeriod) {
-      CorePeriod p;
+      nurbs::Period<double> p;
       if (!read_all(fds[0], &p, sizeof p)) break;
       run.periods.push_back(p);
       continue;
@@ -243,25 +241,31 @@ Plugin::~Plugin() {
   if (handle_) dlclose(handle_);
 }
 
-std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const std::string& variant) {
-  constexpr const char* kPrefix = "plugin:";
-  if (variant.rfind(kPrefix, 0) != 0) return std::nullopt;
-  const std::string rest = variant.substr(std::strlen(kPrefix));
-  // PATH:NAME, where PATH ends in .so (a name never holds '/').
-  const std::size_t colon = rest.rfind(':');
-  if (colon != std::string::npos && rest.find('/', colon) == std::string::npos && colon >= 3 &&
-      rest.compare(colon - 3, 3, ".so") == 0)
-    return std::pair{rest.substr(0, colon), rest.substr(colon + 1)};
-  return std::pair{rest, std::string()};
+PluginSpec parse_plugin_spec(const std::string& spec) {
+  const std::size_t colon = spec.rfind(':');
+  if (colon != std::string::npos && spec.find('/', colon) == std::string::npos && colon >= 3 &&
+      spec.compare(colon - 3, 3, ".so") == 0)
+    return {spec.substr(0, colon), spec.substr(colon + 1)};
+  return {spec, std::string()};
 }
 
-PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config, bool isolated) {
-  if (isolated) return run_isolated(plugin, curve, config);
+std::shared_ptr<const Plugin> load_plugin(const std::string& spec) {
+  const PluginSpec parsed = parse_plugin_spec(spec);
+  try {
+    return std::make_shared<const Plugin>(parsed.path, parsed.name);
+  } catch (const PluginError& e) {
+    throw PluginError("--plugin " + spec + ": " + e.what());
+  }
+}
+
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
+                     bool isolated) {
+  if (isolated) return run_isolated(plugin, curve, settings);
   PluginRun run;
   drive(
-      plugin, curve, config, [&](const CorePeriod& p) { run.periods.push_back(p); },
+      plugin, curve, settings, [&](const nurbs::Period<double>& p) { run.periods.push_back(p); },
       [&](const std::string& f) { run.fault = f; });
   return run;
 }
 
-}  // namespace nurbs_verify
+}  // namespace nurbs_plugin

@@ -1,7 +1,7 @@
 #pragma once
-// An interpolator its user compiled as a plug-in (plugin/include/nurbs_interp/plugin.h), loaded
-// at run time and run like a core variant; never trusted: every period it returns is checked
-// before the reference measures it.
+// The plug-in host: an interpolator its user compiled against plugin/include/nurbs_interp/plugin.h,
+// loaded at run time and run like a core variant by nurbs-verify, nurbs-stress and nurbs-bench;
+// never trusted: every period it returns is checked before anyone measures it.
 
 #include <cstddef>
 #include <memory>
@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "nurbs/period.hpp"
 #include "nurbs_interp/plugin.h"
 #include "nurbs_io/curve_file.hpp"
-#include "nurbs_verify/measurement.hpp"
 
-namespace nurbs_verify {
+namespace nurbs_plugin {
 
 /// A plug-in that cannot be used at all (exit 2): a file that is no shared library, a missing
 /// symbol, another ABI version, no interpolator of the name asked, create() refusing.
@@ -73,19 +73,35 @@ class PluginInstance {
   nurbs_plugin_instance* self_ = nullptr;
 };
 
-/// "plugin:PATH[:NAME]" split into path and name, or nothing when `variant` is no plug-in.
-std::optional<std::pair<std::string, std::string>> parse_plugin_variant(const std::string& variant);
+/// Which plug-in a tool was given: the file and the interpolator's name in it ("" for its default).
+struct PluginSpec {
+  std::string path, name;
+};
+
+/// "PATH.so[:NAME]", the one spelling of every tool's --plugin: NAME follows the last ':' after
+/// a ".so" (a name never holds '/').
+PluginSpec parse_plugin_spec(const std::string& spec);
+
+/// Loads the plug-in a spec names, each tool's way: throws PluginError naming the spec.
+std::shared_ptr<const Plugin> load_plugin(const std::string& spec);
 
 /// A plug-in's run: its periods up to the end, or up to the first that breaks a rule (the fault,
 /// one line naming the period and the value; the run is then measured up to there and fails).
 struct PluginRun {
-  std::vector<CorePeriod> periods;
+  std::vector<nurbs::Period<double>> periods;
   std::optional<std::string> fault;
 };
 
-/// Runs the plug-in over the curve under config (feed, period, chord tolerance, limits). In
-/// `isolated` mode the plug-in runs in a child process: a crash is a fault naming its signal
-/// and period, and the caller goes on. Throws PluginError when create() refuses.
-PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const RunConfig& config, bool isolated);
+/// What a run hands the plug-in, and the most periods it may take (--max-periods).
+struct PluginRunSettings {
+  nurbs_plugin_settings settings{};
+  std::size_t max_periods = 0;
+};
 
-}  // namespace nurbs_verify
+/// Runs the plug-in over the curve. In `isolated` mode the plug-in runs in a child process: a
+/// crash is a fault naming its signal and period, and the caller goes on. Throws PluginError
+/// when create() refuses.
+PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
+                     bool isolated);
+
+}  // namespace nurbs_plugin

@@ -1,0 +1,10 @@
+# The independent reference: 50-digit Boost.Multiprecision evaluation by de Boor, Boost.Math
+# quadrature, CGAL distances. It links no project library, so it shares no code with core.
+add_library(nurbs_reference STATIC
+  src/reference_curve.cpp
+  src/arc_length.cpp
+  src/chord_error.cpp
+  src/foot_point.cpp)
+add_library(nurbs::reference ALIAS nurbs_reference)
+target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
