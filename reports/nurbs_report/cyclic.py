@@ -5,6 +5,7 @@ import os
 import numpy as np
 from matplotlib.ticker import FuncFormatter
 
+from .figures import literal
 from .inputs import BadInput, load_json
 
 CYCLIC_HEAD = ["variant", "curve", "T (µs)", "cycles", "scheduling", "load", "latency max (µs)",
@@ -87,7 +88,7 @@ def cyclic_figure(figs, docs, plt):
         load = "under load" if d.get("load") else "idle"
         rt = "" if d.get("realtime") else ", not real-time"
         title = f"Real-time loop: {label(d)} on {s['curve']}, T = {s['period_s'] * 1e6:g} µs, {load}{rt}"
-        ax.set_title(title)
+        ax.set_title(literal(title))
         ax.legend(fontsize=7)
         name = f"cyclic-{i + 1}-{os.path.splitext(os.path.basename(path))[0]}.png".replace("/", "_")
         figs.add(fig, name, title)

@@ -12,10 +12,15 @@ import numpy as np  # noqa: E402
 
 from .inputs import BadInput, control_polygon, geometry_of, read_csv, trace_of  # noqa: E402
 
-# Figures readable on screen and in print: 150 dpi, labelled axes with units.
-# Names are text: "$" in a curve's name is no mathtext.
+# Figures readable on screen and in print: 150 dpi, labelled axes with units. Mathtext stays on
+# (the log axes' tick labels are powers); names drawn go through literal().
 plt.rcParams.update({"figure.dpi": 150, "savefig.dpi": 150, "font.size": 9, "axes.grid": True,
-                     "grid.alpha": 0.3, "figure.figsize": (7.0, 3.6), "text.parse_math": False})
+                     "grid.alpha": 0.3, "figure.figsize": (7.0, 3.6)})
+
+
+def literal(name):
+    """A name as drawn text: a "$" in a curve's, a variant's or a file's name is no mathtext."""
+    return str(name).replace("$", r"\$")
 
 
 class Figures:
@@ -23,7 +28,13 @@ class Figures:
         self.out = out  # an OutputDir
         self.items = []  # (title, file name, base64 png)
 
-    def add(self, fig, name, title):
+    def add(self, fig, name, title, source=None):
+        """Saves the figure as `name`; where an earlier figure of another input has that name, the
+        later is named and titled by its input (`source`), so neither is overwritten."""
+        if source is not None and any(n == name for _, n, _ in self.items):
+            stem = os.path.splitext(os.path.basename(source))[0]
+            name = f"{os.path.splitext(name)[0]}-{stem}.png"
+            title = f"{title} [{os.path.basename(source)}]"
         buf = io.BytesIO()
         fig.tight_layout()
         fig.savefig(buf, format="png")
@@ -68,7 +79,7 @@ def motion_figure(figs, curve, runs):
                 if lim.get(key):
                     for sign in (1, -1):
                         ax.axhline(sign * lim[key], color="C3", ls="--", lw=0.8)
-            ax_v.set_title(f"{name}: {r['duration_s']:.3f} s"
+            ax_v.set_title(f"{literal(name)}: {r['duration_s']:.3f} s"
                            + (f" (bounds {r['time_bound_s']:.3f} s jerk-free, {r['time_bound_jerk_s']:.3f} s "
                               "jerk-limited)" if r.get("time_bound_jerk_s") else
                               f" (bound {r['time_bound_s']:.3f} s)" if r.get("time_bound_s") else ""), fontsize=9)
@@ -77,12 +88,12 @@ def motion_figure(figs, curve, runs):
                 ax_v.set_ylabel("feed (mm/s)")
                 ax_a.set_ylabel("accel. (mm/s²)")
                 ax_j.set_ylabel("jerk (mm/s³)")
-        fig.suptitle(f"{curve} at {la['feed_mm_s']:g} mm/s: A_max = {lim.get('accel_mm_s2', 0):g} mm/s², "
+        fig.suptitle(f"{literal(curve)} at {la['feed_mm_s']:g} mm/s: A_max = {lim.get('accel_mm_s2', 0):g} mm/s², "
                      f"J_max = {lim.get('jerk_mm_s3', 0):g} mm/s³ (dashed; each column on its own scale)", fontsize=9)
         tag = "" if la["variant"] == "lookahead" else "-recorded" + (f"-s{la['segment']}" if la.get("segment") else "")
         figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}{tag}.png",
                  f"{curve}: feed, acceleration and jerk against time, "
-                 f"{'chord-limited and ' if peers else ''}{la['variant']} at {la['feed_mm_s']:g} mm/s")
+                 f"{'chord-limited and ' if peers else ''}{la['variant']} at {la['feed_mm_s']:g} mm/s", la["_source"])
 
 
 def high_curvature_zones(geo, count=6):
@@ -105,7 +116,7 @@ def geometry_figures(figs, curve, runs, safe):
     poly = control_polygon(runs[0])
     if poly is not None and len(poly):
         ax.plot(poly[:, 0], poly[:, 1], "--o", color="0.6", lw=0.8, ms=3, label="control polygon")
-    ax.plot(geo["x"], geo["y"], color="C0", lw=1.4, label=curve)
+    ax.plot(geo["x"], geo["y"], color="C0", lw=1.4, label=literal(curve))
     for n, i in enumerate(zones):
         ax.plot(geo["x"][i], geo["y"][i], "o", color="C3", ms=5)
         ax.annotate(chr(ord("A") + n), (geo["x"][i], geo["y"][i]), textcoords="offset points", xytext=(5, 5),
@@ -164,11 +175,12 @@ def limited_figures(figs, curve, runs, safe):
         a2.set_xlabel("arc length along the curve (mm)" if recorded else "time (s)")
         where = f", segment {r['segment']}" if r.get("segment") else ""
         stream = f" ({os.path.basename(r['stream_file'])}{where})" if recorded else ""
-        a1.set_title(f"{r['variant']}{stream} at {r['feed_mm_s']:g} mm/s, e_max = {r['chord_tol_mm'] * 1e3:g} µm")
+        a1.set_title(f"{literal(r['variant'] + stream)} at {r['feed_mm_s']:g} mm/s, "
+                     f"e_max = {r['chord_tol_mm'] * 1e3:g} µm")
         tag = f"-s{r['segment']}" if r.get("segment") else ""
         figs.add(fig, f"fig5-{safe}-{r['variant']}-{r['feed_mm_s']:g}{tag}.png",
                  f"{curve}: chord error{', contour error' if recorded else ''} and feed, {r['variant']}{stream} at "
-                 f"{r['feed_mm_s']:g} mm/s" + ("" if recorded else " (Fig. 5)"))
+                 f"{r['feed_mm_s']:g} mm/s" + ("" if recorded else " (Fig. 5)"), r["_source"])
 
 
 def curve_figures(figs, curve, runs):
@@ -187,7 +199,7 @@ def extra_traces_figure(figs, paths):
         if not rows or "chord_mm" not in rows[0]:
             raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
         ax.plot([int(r["k"]) for r in rows], [float(r["chord_mm"]) * 1e3 for r in rows], lw=0.8,
-                label=os.path.basename(path))
+                label=literal(os.path.basename(path)))
     ax.set_xlabel("period k")
     ax.set_ylabel("chord error (µm)")
     ax.legend(fontsize=7)

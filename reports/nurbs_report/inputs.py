@@ -106,7 +106,28 @@ def verify_runs(files):
             check_numbers(path, "path", index, p, PATH_NUMBERS)
             paths.append(p)
         contexts.append((path, doc.get("context", {})))
-    return runs, contexts, paths
+    return same_runs_once(runs), contexts, paths
+
+
+# What a run's file names and places say of where it was written, not of what was measured.
+WHERE_KEYS = ("_source", "_sources", "trace_file", "geometry_file", "run_index")
+
+
+def same_runs_once(runs):
+    """A run that two inputs hold alike (every setting and figure equal) is one run, shown once,
+    with every input that holds it in "_sources"; runs that differ keep their own rows."""
+    seen, out = {}, []
+    for r in runs:
+        key = json.dumps({k: v for k, v in r.items() if k not in WHERE_KEYS}, sort_keys=True, default=str)
+        if key in seen:
+            first = seen[key]
+            if r["_source"] not in first["_sources"]:
+                first["_sources"].append(r["_source"])
+            continue
+        r["_sources"] = [r["_source"]]
+        seen[key] = r
+        out.append(r)
+    return out
 
 
 def bench_docs(files):

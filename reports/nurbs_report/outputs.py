@@ -8,12 +8,14 @@ class OutputDir:
     def __init__(self, path):
         self.path = path
         self.replaced = []  # names of files that existed before this run wrote them
+        self.written = set()  # names this run wrote: rewriting one of its own replaces nothing
 
     def write(self, name, data):
         """Writes bytes or text to DIR/name."""
         target = os.path.join(self.path, name)
-        if os.path.lexists(target) and name not in self.replaced:
+        if os.path.lexists(target) and name not in self.replaced and name not in self.written:
             self.replaced.append(name)
+        self.written.add(name)
         fd, tmp = tempfile.mkstemp(dir=self.path, prefix=f".{name}.", suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as f:

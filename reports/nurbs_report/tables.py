@@ -21,9 +21,14 @@ def accuracy_rows(runs):
                       fmt(contour_max_um(r), ".4g"),
                       fmt(r.get("steps_over_tol"), "d"), fmt(r["feed_fluctuation_max"], ".3e"),
                       fmt(r["feed_fluctuation_rms"], ".3e"), fmt(r["feed_min_mm_s"], ".3f"),
-                      fmt(r["duration_s"], ".3f")],
+                      fmt(r["duration_s"], ".3f"), inputs_of(r)],
             "flag": over_tol, "flag_cells": (6, 9)})  # max chord, steps over tol
     return rows
+
+
+def inputs_of(run):
+    """The input files that hold a run (several where two hold it alike), by their names."""
+    return ", ".join(os.path.basename(p) for p in run.get("_sources", [run.get("_source", "")]))
 
 
 def plugin_rows(runs):
@@ -48,7 +53,7 @@ def contour_max_um(run):
 
 ACCURACY_HEAD = ["curve", "variant", "scalar", "feed (mm/s)", "T (ms)", "e_max (µm)", "max chord (µm)",
                  "RMS chord (µm)", "max contour (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.",
-                 "min feed (mm/s)", "duration (s)"]
+                 "min feed (mm/s)", "duration (s)", "input"]
 
 
 def path_rows(paths):

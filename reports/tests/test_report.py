@@ -18,6 +18,12 @@ def read(path):
         return f.read()
 
 
+def write_json(path, doc):
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
 def run(*args):
     return subprocess.run(["/usr/bin/python3", REPORT, *args], capture_output=True, text=True)
 
@@ -278,6 +284,27 @@ class ReportTest(unittest.TestCase):
             self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
             self.assertIn(text, r.stderr)
 
+    def test_the_same_run_in_two_inputs_is_one_row_and_runs_that_differ_keep_their_figures(self):
+        doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        twin = write_json(os.path.join(self.out, "twin.json"), doc)  # its files are verify-paper.json's
+        for r in doc["runs"]:  # the saved traces and geometry stay where they are
+            for key in ("trace_file", "geometry_file"):
+                r[key] = os.path.join(INPUTS, os.path.basename(r[key]))
+        doc["runs"][1]["chord_error_max_mm"] *= 1.5  # the same settings, measured otherwise
+        differs = write_json(os.path.join(self.out, "differs.json"), doc)
+        out = os.path.join(self.out, "report")
+        r = run("--verify", os.path.join(INPUTS, "verify-paper.json"), twin, differs, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotIn("replaced", r.stderr)  # a new folder: nothing of it existed
+        rows = [line for line in read(os.path.join(out, "summary.md")).splitlines()  # the Accuracy table's
+                if line.startswith("| paper-table1 |") and line.endswith(".json |")]
+        self.assertEqual(len(rows), 3, rows)  # taylor2 once, chord-limited as measured twice
+        self.assertEqual(sum("verify-paper.json, twin.json, differs.json" in row for row in rows), 1, rows)
+        self.assertEqual(sum("verify-paper.json, twin.json |" in row for row in rows), 1, rows)
+        figures = sorted(n for n in os.listdir(out) if n.startswith("fig5-"))
+        self.assertEqual(figures, ["fig5-paper-table1-chord-limited-200-differs.png",
+                                   "fig5-paper-table1-chord-limited-200.png"])
+        self.assertIn("[differs.json]", read(os.path.join(out, "index.html")))
 
 
 class HostileInputTest(unittest.TestCase):
@@ -335,7 +362,9 @@ class HostileInputTest(unittest.TestCase):
         r = run("--verify", folder, "--out", os.path.join(self.tmp.name, "out"))
         self.assertEqual(r.returncode, 0, r.stderr)
         md = read(os.path.join(self.tmp.name, "out", "summary.md"))
-        self.assertEqual(md.count("verify-paper.json"), 1)  # its context row once, not once per link
+        context_rows = [line for line in md.splitlines() if "verify-paper.json" in line and "paper-table1" not in line]
+        self.assertEqual(len(context_rows), 1, context_rows)  # its context row once, not once per link
+        self.assertNotIn("verify-paper.json, ", md)  # nor its runs read again through a link
         single = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", os.path.join(self.tmp.name, "one"))
         self.assertEqual(single.returncode, 0, single.stderr)
         rows = [line for line in md.splitlines() if line.startswith("| paper-table1 |")]
@@ -350,6 +379,30 @@ class HostileInputTest(unittest.TestCase):
         r = run("--verify", self.write("dollar.json", doc), "--out", os.path.join(self.tmp.name, "out"))
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("$x^2$ part", read(os.path.join(self.tmp.name, "out", "summary.md")))
+
+
+class FiguresTest(unittest.TestCase):
+    """The figures as drawn: mathtext on for the axes, names literal."""
+
+    def test_a_log_axis_draws_its_ticks_as_powers_and_a_dollar_in_a_name_as_itself(self):
+        sys.path.insert(0, os.path.join(HERE, ".."))
+        from nurbs_report.figures import literal, plt
+        fig, ax = plt.subplots()
+        ax.semilogy([0, 1, 2], [1e-3, 1e-1, 10])
+        ax.set_title(literal("$x^2$ part"))
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        labels = [t for t in ax.get_yticklabels() if t.get_text()]
+        self.assertTrue(labels)
+        for t in labels:  # "10^-1" drawn as a power is narrow; its source "$\mathdefault{10^{-1}}$" is not
+            self.assertLess(t.get_window_extent(renderer).width, 45, t.get_text())
+        title = ax.title.get_window_extent(renderer).width
+        ax.set_title("x^2 part")
+        fig.canvas.draw()
+        plain = ax.title.get_window_extent(renderer).width
+        self.assertGreater(title, plain)  # the dollars are drawn, not eaten as math delimiters
+        plt.close(fig)
+
 
 if __name__ == "__main__":
     unittest.main()
