@@ -41,8 +41,8 @@ std::vector<Failure> all_failures(const nurbs_verify::VerifyOptions& o, const nu
   std::vector<Failure> out;
   for (const auto& r : results.runs)
     for (auto& failure : nurbs_verify::run_failures(r.run, o.gates)) out.push_back({&r, std::move(failure)});
-  if (results.recorded)
-    for (auto& failure : nurbs_verify::stream_failures(*results.recorded, o.max_contour_error_mm))
+  if (results.stream)
+    for (auto& failure : nurbs_verify::stream_failures(*results.stream, o.max_contour_error_mm))
       out.push_back({nullptr, std::move(failure)});
   return out;
 }
@@ -72,7 +72,7 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
   if (!o.quiet) {
     nurbs_verify::print_table(std::cout, measured);
     nurbs_verify::print_motion(std::cout, measured);
-    if (results.recorded) nurbs_verify::print_stream_summary(std::cout, *results.recorded, plan);
+    if (results.stream) nurbs_verify::print_stream_summary(std::cout, *results.stream, plan);
   }
   if (!o.markdown_out.empty()) {
     std::ostringstream md;
@@ -80,14 +80,14 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
     nurbs_verify::write_text(o.markdown_out, md.str(), "--markdown");
   }
   if (!o.trace_out.empty()) {
-    if (results.recorded)
-      nurbs_verify::write_stream_trace(o.trace_out, plan.recorded->stream, *results.recorded);
+    if (results.stream)
+      nurbs_verify::write_stream_trace(o.trace_out, plan.stream->stream, *results.stream);
     else
       nurbs_verify::write_traces(results.runs, names);
   }
   if (!o.json_out.empty()) {
     auto doc = nurbs_verify::results_json(plan, results.runs, names);
-    if (results.recorded) nurbs_verify::add_stream_json(doc, plan, *results.recorded, o.trace_out);
+    if (results.stream) nurbs_verify::add_stream_json(doc, plan, *results.stream, o.trace_out);
     doc["failures"] = failures_json(o, failures);
     doc["shard"] = nurbs_verify::shard_record("nurbs-verify", o.command, o.selection.shard, o.threads, wall_s,
                                               nurbs_verify::process_cpu_seconds());
@@ -100,7 +100,7 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
 /// Exit 1 if anything failed, each failure one line on stderr.
 int gate(const nurbs_verify::RunPlan& plan, const std::vector<Failure>& failures) {
   for (const auto& f : failures)
-    std::cerr << "nurbs-verify: FAIL " << (f.run ? nurbs_verify::describe_run(f.run->run) : plan.recorded->stream.path)
+    std::cerr << "nurbs-verify: FAIL " << (f.run ? nurbs_verify::describe_run(f.run->run) : plan.stream->stream.path)
               << ": " << f.what << "\n";
   return failures.empty() ? 0 : kExitGateFailed;
 }
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     const nurbs_verify::OutputNames names(plan, options.trace_out, options.geometry_out);
     nurbs_verify::refuse_colliding_outputs(plan, names, options.json_out, options.markdown_out);
     if (!options.geometry_out.empty()) nurbs_verify::write_geometries(plan, names, options.geometry_samples);
-    if (plan.batched)
+    if (plan.batched_lanes)
       std::fprintf(stderr, "nurbs-verify: batched: %s, %zu lanes of double\n", nurbs::batched_target_name(),
                    nurbs::batched_lane_width());
     const auto t0 = std::chrono::steady_clock::now();

@@ -58,7 +58,7 @@ OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::strin
 std::string OutputNames::trace(const RunPlace& place, const RunConfig& c) const {
   if (trace_base_.empty()) return "";
   // A stream has one per-sample trace, whatever its segments; one run has its base.
-  if (plan_->recorded || run_count_ == 1) return trace_base_;
+  if (plan_->stream || run_count_ == 1) return trace_base_;
   std::ostringstream suffix;
   suffix << "-" << file_keys_[place.file] << "-" << file_name_part(source_name(c.source)) << "-f" << c.feed_mm_s << "-T"
          << c.period_s << "-" << scalar_name(source_scalar(c.source));

@@ -107,7 +107,7 @@ void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, con
   for (auto& file : names.all_files()) outputs.push_back(std::move(file));
   std::vector<std::string> inputs;
   for (const auto& file : plan.files) inputs.push_back(file.path);
-  if (plan.recorded) inputs.push_back(plan.recorded->stream.path);
+  if (plan.stream) inputs.push_back(plan.stream->stream.path);
   for (const auto& plugin : plan.plugins) inputs.push_back(plugin->path());
   nurbs_io::refuse_collisions(outputs, inputs);
 }

@@ -14,8 +14,8 @@ std::optional<std::string> plugin_variant_spec(const std::string& name) {
   return name.substr(std::char_traits<char>::length(kPrefix));
 }
 
-/// The scalar variants a request names ("all" expands to kAllVariants); sets batched.
-std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batched) {
+/// The scalar variants a request names ("all" expands to kAllVariants); sets batched_lanes.
+std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batched_lanes) {
   const bool has_tolerance = request.settings.chord_tol_mm.has_value();
   const bool has_limits = request.settings.max_accel_mm_s2 > 0 && request.settings.max_jerk_mm_s3 > 0;
   std::vector<nurbs::Variant> variants;
@@ -27,7 +27,7 @@ std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batche
     }
     if (name == "batched") {
       if (!has_tolerance) throw PlanError("--variant batched needs --chord-tol MM");
-      batched = true;
+      batched_lanes = true;
       continue;
     }
     const auto v = nurbs::parse_variant(name);
@@ -129,15 +129,15 @@ void refuse_endless_runs(const RunPlan& plan) {
 
 /// The recorded plan: the one program and its stream, each read, the settings checked.
 void plan_recorded(const PlanRequest& request, RunPlan& plan) {
-  const RecordedRequest& r = *request.recorded;
-  plan.recorded.emplace();
+  const RecordedRequest& r = *request.stream;
+  plan.stream.emplace();
   try {
-    plan.recorded->stream = nurbs_io::read_position_stream(r.stream_file, {r.columns, r.period_s});
+    plan.stream->stream = nurbs_io::read_position_stream(r.stream_file, {r.columns, r.period_s});
   } catch (const nurbs_io::StreamError& e) {
     throw PlanError(e.what());
   }
   const RunSettings& s = request.settings;
-  plan.recorded->settings = {r.feed_mm_s, s.chord_tol_mm, s.max_accel_mm_s2, s.max_jerk_mm_s3, r.coverage_gap_mm};
+  plan.stream->settings = {r.feed_mm_s, s.chord_tol_mm, s.max_accel_mm_s2, s.max_jerk_mm_s3, r.coverage_gap_mm};
 }
 
 }  // namespace
@@ -150,20 +150,20 @@ std::size_t RunPlan::curve_count() const {
 
 std::vector<RunSpec> RunPlan::runs() const {
   std::vector<RunSpec> out;
-  if (recorded) {  // one run per segment of the one program, at its feed and the stream's period
-    const RecordedSettings& rs = recorded->settings;
+  if (stream) {  // one run per segment of the one program, at its feed and the stream's period
+    const RecordedSettings& rs = stream->settings;
     for (std::size_t s = 0; s < files[0].segments.size(); ++s) {
       RunConfig c;
       static_cast<RunSettings&>(c) = settings;
-      c.source = RecordedSource{recorded->stream.path};
+      c.source = RecordedSource{stream->stream.path};
       c.feed_mm_s = rs.feed_mm_s.value_or(files[0].segments[s].feed_mm_s.value_or(0.0));
-      c.period_s = recorded->stream.period_s;
+      c.period_s = stream->stream.period_s;
       out.push_back({{0, s}, c, s, 0});
     }
     return out;
   }
   const std::size_t F = feeds_mm_s.size(), P = periods_s.size(), S = scalars.size();
-  const std::size_t kinds = variants.size() * S + plugins.size() + (batched ? 1 : 0);
+  const std::size_t kinds = variants.size() * S + plugins.size() + (batched_lanes ? 1 : 0);
   // Unit of file f, kind k (variant x scalar, then each plug-in, then batched), feed i, period j.
   const auto unit = [&](std::size_t f, std::size_t kind, std::size_t i, std::size_t j) {
     return ((f * kinds + kind) * F + i) * P + j;
@@ -186,7 +186,7 @@ std::vector<RunSpec> RunPlan::runs() const {
         for (std::size_t i = 0; i < F; ++i)
           for (std::size_t j = 0; j < P; ++j) add({f, s}, PluginSource{plugins[p]}, variants.size() * S + p, i, j);
     }
-  if (batched)
+  if (batched_lanes)
     for (std::size_t f = 0; f < files.size(); ++f)
       for (std::size_t s = 0; s < files[f].segments.size(); ++s)
         for (std::size_t i = 0; i < F; ++i)
@@ -196,14 +196,14 @@ std::vector<RunSpec> RunPlan::runs() const {
 
 RunPlan make_plan(const PlanRequest& request) {
   RunPlan plan;
-  plan.variants = variants_of(request, plan.batched);
+  plan.variants = variants_of(request, plan.batched_lanes);
   plan.plugins = plugins_of(request);
   plan.feeds_mm_s = request.feeds_mm_s;
   plan.periods_s = request.periods_s;
   plan.scalars = request.scalars;
   plan.settings = request.settings;
   plan.isolate = request.isolate;
-  if (plan.batched)
+  if (plan.batched_lanes)
     for (auto scalar : plan.scalars)
       if (scalar != CoreScalar::kDouble) throw PlanError("--variant batched runs in double only (--scalar double)");
   for (const auto& path : request.curve_files) {
@@ -214,7 +214,7 @@ RunPlan make_plan(const PlanRequest& request) {
       throw PlanError(e.what());
     }
   }
-  if (request.recorded) plan_recorded(request, plan);
+  if (request.stream) plan_recorded(request, plan);
   refuse_endless_runs(plan);
   return plan;
 }
@@ -229,8 +229,8 @@ PlanResults execute_recorded(const RunPlan& plan, unsigned threads) {
   toolpath.path = program.path;
   toolpath.segments = program.segments;
   PlanResults results;
-  results.recorded = verify_recorded(toolpath, plan.recorded->stream, plan.recorded->settings, threads);
-  for (const auto& segment : results.recorded->segments)
+  results.stream = verify_recorded(toolpath, plan.stream->stream, plan.stream->settings, threads);
+  for (const auto& segment : results.stream->segments)
     results.runs.push_back({{0, segment.segment}, segment.run, segment.segment});
   return results;
 }
@@ -239,7 +239,7 @@ PlanResults execute_recorded(const RunPlan& plan, unsigned threads) {
 
 PlanResults execute(const RunPlan& plan, unsigned threads, const PlanProgress& progress,
                     const RunSelection& selection) {
-  if (plan.recorded) return execute_recorded(plan, threads);
+  if (plan.stream) return execute_recorded(plan, threads);
   PlanResults results;
   std::vector<PlannedRun>& out = results.runs;
   const std::vector<RunSpec> runs = plan.runs();

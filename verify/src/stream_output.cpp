@@ -32,7 +32,7 @@ void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun
   }
   doc["recorded"] = {{"stream_file", r.stream_path},
                      {"samples", r.samples},
-                     {"period_s", plan.recorded->stream.period_s},
+                     {"period_s", plan.stream->stream.period_s},
                      {"segments_in_program", plan.files[0].segments.size()},
                      {"segments_matched", r.segments.size()},
                      {"samples_outside_curves", r.samples_outside},

@@ -70,7 +70,7 @@ struct GivenValues {
   std::optional<double> coverage_tol, max_contour;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
-  std::string format, shard, recorded;
+  std::string format, shard, stream_file;
 };
 
 void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
@@ -100,7 +100,7 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "to the stream's t column)")
       ->delimiter(',')
       ->check(kNumberText);
-  app.add_option("--recorded", g.recorded,
+  app.add_option("--recorded", g.stream_file,
                  "Measure this position stream of a controller against the --curve program instead of running an "
                  "interpolator: CSV with a header (x,y,z; optional t in s and line = program line), or a table "
                  "without one read through --columns (halsampler's). Every NURBS segment is matched with its samples");
@@ -187,12 +187,12 @@ void apply_recorded(const GivenValues& g, VerifyOptions& o) {
   refuse(r.periods_s.size() > 1, "one --period (the stream's servo period)");
   refuse(g.jerk && !g.accel, "--jerk needs --accel (the jerk-limited time bound is under both)");
   RecordedRequest rec;
-  rec.stream_file = g.recorded;
+  rec.stream_file = g.stream_file;
   rec.columns = g.columns;
   if (!r.periods_s.empty()) rec.period_s = r.periods_s[0];
   if (!r.feeds_mm_s.empty()) rec.feed_mm_s = r.feeds_mm_s[0];
   rec.coverage_gap_mm = g.coverage_tol;
-  r.recorded = rec;
+  r.stream = rec;
   r.feeds_mm_s.clear();
   r.periods_s.clear();
   o.max_contour_error_mm = g.max_contour;
@@ -245,7 +245,7 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   s.start_feed_mm_s = g.start_feed.value_or(0);
   s.end_feed_mm_s = g.end_feed.value_or(0);
   o.gates = {g.max_chord, g.max_fluct};
-  if (g.recorded.empty())
+  if (g.stream_file.empty())
     apply_interpolated(g, o);
   else
     apply_recorded(g, o);

@@ -47,8 +47,8 @@ struct PlanRequest {
   std::vector<CoreScalar> scalars;
   /// chord tolerance and lookahead's motion limits; feed and period unset.
   RunSettings settings;
-  bool isolate = false;                     ///< --isolate: plug-ins run in a child process each
-  std::optional<RecordedRequest> recorded;  ///< --recorded: the stream is the one source
+  bool isolate = false;                   ///< --isolate: plug-ins run in a child process each
+  std::optional<RecordedRequest> stream;  ///< --recorded: the stream is the one source
 };
 
 /// One toolpath file as read: its segments in file order.
@@ -80,13 +80,13 @@ struct RecordedPlan {
 struct RunPlan {
   std::vector<PlannedFile> files;
   std::vector<nurbs::Variant> variants;  ///< scalar variants, in the order asked
-  bool batched = false;                  ///< also every segment x feed x period as a batched lane
+  bool batched_lanes = false;            ///< also every segment x feed x period as a batched lane
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins;  ///< --plugin, loaded
   bool isolate = false;
   std::vector<double> feeds_mm_s, periods_s;
   std::vector<CoreScalar> scalars;
   RunSettings settings;
-  std::optional<RecordedPlan> recorded;  ///< the one program's segments against this stream
+  std::optional<RecordedPlan> stream;  ///< the one program's segments against this stream
 
   /// Every run, in the plan's order: for each segment, variants x feeds x periods x scalars,
   /// then each plug-in x feeds x periods; after every file, the batched lanes (segments x feeds
@@ -127,7 +127,7 @@ using PlanProgress = std::function<void(const std::string&, std::size_t, std::si
 /// the stream's own record (segments matched, coverage, per-sample contour errors).
 struct PlanResults {
   std::vector<PlannedRun> runs;
-  std::optional<RecordedRun> recorded;
+  std::optional<RecordedRun> stream;
 };
 
 /// Runs and measures the selected runs of the plan. threads = 0 uses every hardware thread.
