@@ -54,8 +54,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   endif()
 endif()
 
-# Every dependency is REQUIRED: a missing one fails the configure step, naming the package
-# (ci/install-deps installs them all). nurbs::core itself needs none of them.
+# Every dependency here is REQUIRED: a missing one fails the configure step, naming the package
+# (ci/install-deps installs them all). The one optional kind are nurbs-bench's peers (SISL,
+# OpenCASCADE, Eigen; bench/CMakeLists.txt): a missing peer is announced and skipped.
+# nurbs::core itself needs none of them.
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)   # curve files, --json (nurbs::io)
 find_package(hwy REQUIRED)                   # Google Highway: the batched variant's SIMD

@@ -42,9 +42,6 @@ else()
   message(STATUS "nurbs-bench: Eigen3 not found (Debian libeigen3-dev): the Eigen peer is skipped")
 endif()
 
-# The kernels the instruction-count gate runs under callgrind. On x86-64 they are built
-# for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
-# AVX-512 code.
 # nurbs-cyclic: the interpolators inside a periodic real-time thread (SCHED_FIFO, clock_nanosleep),
 # beside cyclictest's latency and under stress-ng load.
 add_executable(nurbs-cyclic
@@ -60,6 +57,9 @@ target_link_libraries(nurbs-cyclic
 target_compile_definitions(nurbs-cyclic PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}")
 
+# The kernels the instruction-count gate runs under callgrind. On x86-64 they are built
+# for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
+# AVX-512 code.
 add_executable(nurbs-period-kernels src/period_kernels.cpp)
 target_link_libraries(nurbs-period-kernels PRIVATE nurbs::core nurbs::io)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

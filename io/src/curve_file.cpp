@@ -149,7 +149,7 @@ LoadedCurve parse_curve(const std::string& text, const std::string& path) {
 }
 
 LoadedCurve load_curve(const std::string& path) {
-  return parse_curve(read_file_limited(path, kMaxCurveFileBytes), path);
+  return parse_curve(read_file_limited(path, kMaxCurveFileBytes, "the curve file"), path);
 }
 
 double control_polygon_length(const std::vector<nurbs::Vec3<double>>& points) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/read_file.hpp"
 
 namespace nurbs_io {
@@ -186,11 +187,9 @@ PositionStream parse_position_stream(const std::string& text, const std::string&
 PositionStream read_position_stream(const std::string& path, const StreamFormat& format) {
   std::string text;
   try {
-    text = read_file_limited(path, kMaxStreamFileBytes);
-  } catch (const std::exception& e) {
-    std::string what = e.what();
-    if (const auto at = what.find("the curve file"); at != std::string::npos) what.replace(at, 14, "the stream");
-    throw StreamError(what);
+    text = read_file_limited(path, kMaxStreamFileBytes, "the stream");
+  } catch (const CurveFileError& e) {  // a stream's faults are StreamErrors, whoever found them
+    throw StreamError(e.what());
   }
   return parse_position_stream(text, path, format);
 }

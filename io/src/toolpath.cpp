@@ -42,7 +42,7 @@ Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> fo
   if (!format)
     throw CurveFileError(path +
                          ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
-  const std::string text = read_file_limited(path, kMaxCurveFileBytes);
+  const std::string text = read_file_limited(path, kMaxCurveFileBytes, "the curve file");
   switch (*format) {
     case ToolpathFormat::kJson: {
       Toolpath t;

@@ -146,7 +146,7 @@ TEST(CurveFile, MissingAndOversizedFiles) {
     nurbs_io::load_curve(::testing::TempDir());
     ADD_FAILURE();
   } catch (const CurveFileError& e) {
-    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + ": not a regular file");
+    EXPECT_EQ(std::string(e.what()), ::testing::TempDir() + ": the curve file is not a regular file");
   }
 }
 

@@ -237,7 +237,12 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, co
   if (o.save_dir.empty()) return;
   for (const auto* k : {&c, &curl}) {
     const std::string path = o.save_dir + "/" + k->curve.name + ".json";
-    std::ofstream(path) << nurbs_io::curve_to_json(k->curve);
+    try {
+      nurbs_io::write_file(path, nurbs_io::curve_to_json(k->curve), "--save-failures");
+    } catch (const nurbs_io::OutputError& e) {  // the case has failed already; its curve is only lost
+      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+      continue;
+    }
     std::printf("  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(), k->feed_mm_s,
                 k->period_s, k->chord_tol_mm);
   }

@@ -6,10 +6,12 @@
 // Highway's runtime dispatch (AVX-512: 8 doubles, AVX2: 4, SSE4/NEON: 2).
 //
 // The common period runs in SIMD: the feed and the update from the lane's local geometry,
-// Estrin's scheme on the lane's cached span coefficients, the quotient rule and the next local
-// geometry, written to match the scalar code operation for operation. A lane whose period needs a safeguard (degenerate
-// speed, feed floor, stationary span), crosses a knot or reaches the end of its curve is handed, for that period, to a
-// scalar BasicInterpolator holding the same state, so the two can never diverge in those cases either.
+// Estrin's scheme on the lane's cached span coefficients, the quotient rule, the arc bound's
+// L1 screen (arc_bound.hpp) and the next local geometry, written to match the scalar code
+// operation for operation. A lane whose period needs a safeguard (degenerate speed, feed
+// floor, stationary span, an arc over the screen's bound), crosses a knot or reaches the end
+// of its curve is handed, for that period, to a scalar BasicInterpolator holding the same
+// state, so the two can never diverge in those cases either.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,8 +1,8 @@
 #pragma once
 // Backward and forward acceleration scans over a feed limit sampled along the arc length,
-// and the time-optimal bound they give: the first pieces of the look-ahead planner (issue
-// "Feeds a machine can follow"). Planning runs before motion and may allocate; nothing here
-// is called per period.
+// and the time-optimal bound they give: the look-ahead planner's scans (lookahead.hpp) and
+// the bound nurbs-verify measures a planned run's time against. Planning runs before motion
+// and may allocate; nothing here is called per period.
 //
 // The feed limit v_lim(s) (chord error from curvature, normal acceleration, V_max) is known
 // at samples s_0 = 0 < s_1 < ... < s_n = L. With the tangential acceleration bounded by A,

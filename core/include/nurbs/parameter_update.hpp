@@ -22,7 +22,7 @@ Scalar taylor1_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, con
 template <class Scalar>
 Scalar taylor2_increment(const LocalGeometry<Scalar>& g, const Scalar& feed, const Scalar& period) {
   const Scalar s = feed * period;  // V T, the arc the period should cover (mm)
-  // "* 0.5" is exactly "/ 2" in binary floating point, at a multiply's latency, not a divide's.
+  // g.second_order is <C', C''> / (2 |C'|^4), made once per geometry (local_geometry.hpp).
   return s * g.inv_speed - s * s * g.second_order;
 }
 

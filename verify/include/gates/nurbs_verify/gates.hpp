@@ -1,8 +1,8 @@
 #pragma once
-// Every pass/fail rule of the suite in one place: the gates of nurbs-verify, the invariants
-// of nurbs-stress and the tolerances of the baseline tests, each a named constant with its
-// unit and the reason for its value. The README's "Numerical guarantees" table lists the
-// same names.
+// Every pass/fail rule of the suite in one place: the gates of nurbs-verify (every run's,
+// a plug-in's, a lookahead run's), the plug-in host's period cap, the invariants of
+// nurbs-stress and the tolerances of the baseline tests, each a named constant with its unit
+// and the reason for its value. The README's "Numerical guarantees" table lists the same names.
 
 #include <cstddef>
 
@@ -15,7 +15,7 @@ namespace nurbs_verify::gates {
 /// a runaway step by orders (an interior weight of 1e4: 80 V T in one period).
 inline constexpr double kMaxStepArcFactor = 3;
 
-// --- nurbs-verify: a plug-in's run (plugin.hpp), never trusted ---------------------------
+// --- nurbs-verify: a plug-in's run (nurbs_plugin/host.hpp), never trusted ----------------
 
 /// Periods a plug-in's run may take: this x the estimate L / (V T) (L the control polygon's
 /// length, >= the curve's) + kPluginPeriodCapMargin; beyond, it "never finishes" (exit 1).
