@@ -187,94 +187,123 @@ void note_end_before_start(const ReferenceCurve& ref, const std::vector<nurbs_io
                      ") before its start (sample " + std::to_string(at_start + 1) + "): it runs it backwards");
 }
 
+/// The fault of a segment no sample ran.
+std::string unmatched(const ReferenceCurve& ref, const std::string& label, bool lines, std::size_t cursor) {
+  const RealVec3 start = ref.point(ref.u_begin());
+  return label +
+         (lines ? ": no sample on its program lines"
+                : ": no sample within " + format("%g mm of its start (%.6g, %.6g, %.6g)", kRecordedMatchToleranceMm,
+                                                 start.x.convert_to<double>(), start.y.convert_to<double>(),
+                                                 start.z.convert_to<double>())) +
+         " after sample " + std::to_string(cursor + 1);
+}
+
+/// The segment's steps, sample to sample over candidates [lo, hi], measured and folded as a run.
+VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref,
+                          const nurbs_io::PositionStream& stream, const RecordedSettings& settings, const Candidates& c,
+                          std::size_t lo, std::size_t hi, double feed, unsigned threads) {
+  RunConfig cfg;
+  cfg.source = RecordedSource{stream.path};
+  cfg.feed_mm_s = feed;
+  cfg.period_s = stream.period_s;
+  cfg.chord_tol_mm = settings.chord_tol_mm;
+  cfg.max_accel_mm_s2 = settings.max_accel_mm_s2;
+  cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
+  const auto& s = stream.samples;
+  std::vector<CommandedPeriod> periods(hi - lo);
+  std::vector<StepMeasure> measures(hi - lo);
+  parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
+    std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[c.first + lo + k], s[c.first + lo + k + 1],
+                                                            c.feet[lo + k], c.feet[lo + k + 1], feed, stream.period_s);
+  });
+  return fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
+}
+
+/// What the segment's samples leave of it: the arc before the first foot and after the last,
+/// against the coverage tolerance, and the first foot moving back along the curve.
+void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidates& c, std::size_t lo, std::size_t hi,
+                   double allowed, const std::string& limit, const std::string& label) {
+  r.start_gap_mm = arc_length(ref, ref.u_begin(), c.feet[lo]).length.convert_to<double>();
+  r.end_gap_mm = arc_length(ref, c.feet[hi], ref.u_end()).length.convert_to<double>();
+  const double length = r.run.metrics.arc_length_mm;
+  if (r.start_gap_mm > allowed)
+    r.faults.push_back(label + ": the stream starts " +
+                       format("%.6g mm (%.1f %% of its length)", r.start_gap_mm, 100 * r.start_gap_mm / length) +
+                       " after its start, at sample " + std::to_string(r.first + 1) + limit);
+  if (r.end_gap_mm > allowed)
+    r.faults.push_back(
+        label + ": the stream stops " +
+        format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm, 100 * (1 - r.end_gap_mm / length)) +
+        ", sample " + std::to_string(r.last + 1) + limit);
+  for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
+    if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
+      r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
+                         format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm, r.u_foot[k],
+                                r.u_foot[k + 1]));
+      break;
+    }
+}
+
+/// One matched segment measured: its samples trimmed to its ends, their feet and contour
+/// errors, its steps as a run, its coverage and direction.
+RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
+                                const nurbs_io::PositionStream& stream, const RecordedSettings& settings,
+                                const Candidates& c, bool lines, std::size_t cursor, double feed, unsigned threads) {
+  const nurbs_io::LoadedCurve& seg = program.segments[i];
+  const std::string label = segment_label(seg, i);
+  RecordedSegment r;
+  r.segment = i;
+  r.matched_by = lines ? "line" : "curve";
+  note_direction(c, label, r.faults);
+  if (!lines) note_end_before_start(ref, stream.samples, cursor, label, r.faults);
+  const auto [lo, hi] = trim(c, ref);
+  r.first = c.first + lo;
+  r.last = c.first + hi;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    r.u_foot.push_back(c.feet[k].convert_to<double>());
+    r.contour_mm.push_back(c.contour[k]);
+  }
+  r.run = measure_steps(seg, ref, stream, settings, c, lo, hi, feed, threads);
+  r.run.curve_path = program.path;
+  double sq = 0;
+  for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
+  r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
+  r.run.metrics.contour_error_max_mm = r.contour_max_mm;
+  r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
+  const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * feed * stream.period_s);
+  const std::string limit = settings.coverage_gap_mm
+                                ? format(" (limit %g mm, --coverage-tol)", allowed)
+                                : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
+  note_coverage(r, ref, c, lo, hi, allowed, limit, label);
+  return r;
+}
+
 }  // namespace
 
 RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
                             const RecordedSettings& settings, unsigned threads) {
   if (!(stream.period_s > 0)) throw RecordedError(stream.path + ": no period (give --period or a t column)");
-  const auto& s = stream.samples;
   RecordedRun out;
   out.stream_path = stream.path;
-  out.samples = s.size();
-  out.segment_of_sample.assign(s.size(), -1);
+  out.samples = stream.samples.size();
+  out.segment_of_sample.assign(stream.samples.size(), -1);
   bool lines = stream.has_line;
   for (const auto& seg : program.segments) lines = lines && seg.first_line > 0;
   std::size_t cursor = 0;
   for (std::size_t i = 0; i < program.segments.size(); ++i) {
     const nurbs_io::LoadedCurve& seg = program.segments[i];
-    const std::string label = segment_label(seg, i);
     const std::optional<double> feed = settings.feed_mm_s ? settings.feed_mm_s : seg.feed_mm_s;
-    if (!feed) throw RecordedError(program.path + ": " + label + ": no feed (no F word before it); give --feed");
+    if (!feed)
+      throw RecordedError(program.path + ": " + segment_label(seg, i) + ": no feed (no F word before it); give --feed");
     const ReferenceCurve ref = make_reference(seg.data);
     const FootPointFinder finder(ref);
     const auto c =
         lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
     if (!c) {
-      out.faults.push_back(
-          label +
-          (lines ? ": no sample on its program lines"
-                 : ": no sample within " + format("%g mm of its start (%.6g, %.6g, %.6g)", kRecordedMatchToleranceMm,
-                                                  ref.point(ref.u_begin()).x.convert_to<double>(),
-                                                  ref.point(ref.u_begin()).y.convert_to<double>(),
-                                                  ref.point(ref.u_begin()).z.convert_to<double>())) +
-          " after sample " + std::to_string(cursor + 1));
+      out.faults.push_back(unmatched(ref, segment_label(seg, i), lines, cursor));
       continue;
     }
-    RecordedSegment r;
-    r.segment = i;
-    r.matched_by = lines ? "line" : "curve";
-    note_direction(*c, label, r.faults);
-    if (!lines) note_end_before_start(ref, s, cursor, label, r.faults);
-    const auto [lo, hi] = trim(*c, ref);
-    r.first = c->first + lo;
-    r.last = c->first + hi;
-    for (std::size_t k = lo; k <= hi; ++k) {
-      r.u_foot.push_back(c->feet[k].convert_to<double>());
-      r.contour_mm.push_back(c->contour[k]);
-    }
-    RunConfig cfg;
-    cfg.source = RecordedSource{stream.path};
-    cfg.feed_mm_s = *feed;
-    cfg.period_s = stream.period_s;
-    cfg.chord_tol_mm = settings.chord_tol_mm;
-    cfg.max_accel_mm_s2 = settings.max_accel_mm_s2;
-    cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
-    std::vector<CommandedPeriod> periods(hi - lo);
-    std::vector<StepMeasure> measures(hi - lo);
-    parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
-      std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[r.first + k], s[r.first + k + 1], c->feet[lo + k],
-                                                              c->feet[lo + k + 1], *feed, stream.period_s);
-    });
-    r.run = fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
-    r.run.curve_path = program.path;
-    double sq = 0;
-    for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
-    r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
-    r.run.metrics.contour_error_max_mm = r.contour_max_mm;
-    r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
-    r.start_gap_mm = arc_length(ref, ref.u_begin(), c->feet[lo]).length.convert_to<double>();
-    r.end_gap_mm = arc_length(ref, c->feet[hi], ref.u_end()).length.convert_to<double>();
-    const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * *feed * stream.period_s);
-    const std::string limit = settings.coverage_gap_mm
-                                  ? format(" (limit %g mm, --coverage-tol)", allowed)
-                                  : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
-    const double length = r.run.metrics.arc_length_mm;
-    if (r.start_gap_mm > allowed)
-      r.faults.push_back(label + ": the stream starts " +
-                         format("%.6g mm (%.1f %% of its length)", r.start_gap_mm, 100 * r.start_gap_mm / length) +
-                         " after its start, at sample " + std::to_string(r.first + 1) + limit);
-    if (r.end_gap_mm > allowed)
-      r.faults.push_back(
-          label + ": the stream stops " +
-          format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm, 100 * (1 - r.end_gap_mm / length)) +
-          ", sample " + std::to_string(r.last + 1) + limit);
-    for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
-      if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
-        r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
-                           format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm, r.u_foot[k],
-                                  r.u_foot[k + 1]));
-        break;
-      }
+    RecordedSegment r = measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads);
     for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);
     cursor = r.last;
     out.segments.push_back(std::move(r));

@@ -73,8 +73,8 @@ struct GivenValues {
   std::string format, shard, stream_file;
 };
 
-void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
-  PlanRequest& r = o.request;
+/// What runs: the curves, the interpolators, their feeds and periods.
+void add_source_options(CLI::App& app, PlanRequest& r, GivenValues& g) {
   app.add_option("--curve", r.curve_files,
                  "Curve or toolpath file(s): curve JSON (data/README.md), G-code with NURBS blocks (.nc .ngc .tap "
                  ".gcode .cnc: Fanuc G06.2, LinuxCNC G6.2, G5.2), DXF splines (.dxf). A file of several curves is a "
@@ -100,6 +100,10 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "to the stream's t column)")
       ->delimiter(',')
       ->check(kNumberText);
+}
+
+/// --recorded and what only a stream has.
+void add_stream_options(CLI::App& app, GivenValues& g) {
   app.add_option("--recorded", g.stream_file,
                  "Measure this position stream of a controller against the --curve program instead of running an "
                  "interpolator: CSV with a header (x,y,z; optional t in s and line = program line), or a table "
@@ -115,24 +119,16 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--max-contour-error", g.max_contour,
                  "--recorded: exit 1 if any sample's contour error exceeds this, mm")
       ->check(kNumberText);
+}
+
+/// The settings a run is planned and judged under: tolerances, motion limits, the gates.
+void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--chord-tol", g.chord_tol,
                  "Chord tolerance e_max, mm: limits chord-limited's feed (required by it) and counts steps over it "
                  "for every variant")
       ->check(kNumberText);
   app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
       ->delimiter(',');
-  app.add_option("--json", o.json_out,
-                 "Write the metrics as JSON to this file ({\"runs\": [...]}, docs/nurbs-verify.md)");
-  app.add_option("--trace", o.trace_out,
-                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment); with several "
-                 "runs, one file each, named after the run. --recorded: one per-sample CSV "
-                 "(k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment)");
-  app.add_option("--markdown", o.markdown_out, "Write the table as Markdown to this file");
-  app.add_option("--geometry", o.geometry_out,
-                 "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "
-                 "from the reference); with several curves, one file each, named after the curve");
-  app.add_option("--geometry-samples", o.geometry_samples, "Parameter samples in --geometry (default 4000)")
-      ->check(CLI::Range(2, 10000000));
   app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm")
       ->check(kNumberText);
   app.add_option("--max-feed-fluctuation", g.max_fluct,
@@ -156,9 +152,29 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "Most periods one run may take (default 20000000); a run whose estimate from the control "
                  "polygon's length, L / (V T), is above it is refused before it starts")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
+}
+
+/// What is written.
+void add_output_options(CLI::App& app, VerifyOptions& o) {
+  app.add_option("--json", o.json_out,
+                 "Write the metrics as JSON to this file ({\"runs\": [...]}, docs/nurbs-verify.md)");
+  app.add_option("--trace", o.trace_out,
+                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment); with several "
+                 "runs, one file each, named after the run. --recorded: one per-sample CSV "
+                 "(k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment)");
+  app.add_option("--markdown", o.markdown_out, "Write the table as Markdown to this file");
+  app.add_option("--geometry", o.geometry_out,
+                 "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "
+                 "from the reference); with several curves, one file each, named after the curve");
+  app.add_option("--geometry-samples", o.geometry_samples, "Parameter samples in --geometry (default 4000)")
+      ->check(CLI::Range(2, 10000000));
+  app.add_flag("--quiet", o.quiet, "No table on stdout");
+}
+
+/// How the call runs: threads, a shard or one run of the plan, plug-ins isolated.
+void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--threads", o.threads, "Threads measuring steps (default: all hardware threads; at most 1024)")
       ->check(CLI::Range(0u, 1024u));
-  app.add_flag("--quiet", o.quiet, "No table on stdout");
   app.add_option(
       "--shard", g.shard,
       "Run shard K of N (K from 0) of the runs, for nurbs-merge: unit u (a file's runs of one variant, feed, "
@@ -167,6 +183,14 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_flag("--isolate", o.request.isolate,
                "Run each plug-in (--plugin) in a child process: a crash is reported with its signal and period, and "
                "the next run goes on");
+}
+
+void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
+  add_source_options(app, o.request, g);
+  add_stream_options(app, g);
+  add_limit_options(app, o, g);
+  add_output_options(app, o);
+  add_execution_options(app, o, g);
 }
 
 /// --recorded: the options of a run source that computes (variants, plug-ins, scalars, lookahead's

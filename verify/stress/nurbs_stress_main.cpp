@@ -105,47 +105,117 @@ bool variants_of(const std::vector<std::string>& names, StressOptions& o) {
   return true;
 }
 
-/// Parses the command line; returns the exit code when the call ends here.
-std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
-  CLI::App app{
-      "nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
-      "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
-      "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
-  std::vector<std::string> variant_names;
-  // CLI11 reads "-1" into an unsigned number as 2^64 - 1 and clamps 2^64: both are refused here.
-  const CLI::Validator unsigned_number(
-      [](std::string& v) -> std::string {
-        errno = 0;
-        char* end = nullptr;
-        std::strtoull(v.c_str(), &end, 10);
-        if (v.empty() || v.find('-') != std::string::npos || end != v.c_str() + v.size())
-          return "'" + v.substr(0, 40) + "' is not a whole number >= 0";
-        if (errno == ERANGE) return "'" + v.substr(0, 40) + "' does not fit in 64 bits";
-        return "";
-      },
-      "UINT");
-  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)")->check(unsigned_number);
-  app.add_option("--count", o.count, "Cases to run")->check(unsigned_number);
-  app.add_option("--first", o.first, "Index of the first case")->check(unsigned_number);
-  app.add_option("--case", o.single, "Run only this case, and describe it")->check(unsigned_number);
-  app.add_option("--variant", variant_names, "Variants (default: every variant and batched)")->delimiter(',');
-  std::vector<std::string> plugin_names;
-  std::string case_class = "both";
-  app.add_option("--plugin", plugin_names,
+/// The options whose text matters beyond its value: names, the class, the shard.
+struct GivenValues {
+  std::vector<std::string> variant_names, plugin_names;
+  std::string case_class = "both", shard;
+};
+
+// CLI11 reads "-1" into an unsigned number as 2^64 - 1 and clamps 2^64: both are refused here.
+const CLI::Validator kUnsignedNumber(
+    [](std::string& v) -> std::string {
+      errno = 0;
+      char* end = nullptr;
+      std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || v.find('-') != std::string::npos || end != v.c_str() + v.size())
+        return "'" + v.substr(0, 40) + "' is not a whole number >= 0";
+      if (errno == ERANGE) return "'" + v.substr(0, 40) + "' does not fit in 64 bits";
+      return "";
+    },
+    "UINT");
+
+void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
+  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)")->check(kUnsignedNumber);
+  app.add_option("--count", o.count, "Cases to run")->check(kUnsignedNumber);
+  app.add_option("--first", o.first, "Index of the first case")->check(kUnsignedNumber);
+  app.add_option("--case", o.single, "Run only this case, and describe it")->check(kUnsignedNumber);
+  app.add_option("--variant", g.variant_names, "Variants (default: every variant and batched)")->delimiter(',');
+  app.add_option("--plugin", g.plugin_names,
                  "Also run each case through this plug-in, PATH.so[:NAME] (nurbs_interp/plugin.h); with --plugin "
                  "and no --variant, only the plug-ins run; repeat it for several");
-  app.add_option("--class", case_class,
+  app.add_option("--class", g.case_class,
                  "Which curves of each case run: both (default), classic (the degenerate curve alone) or curl (its "
                  "curl companion alone: a loop inside one period, docs/stress.md)")
       ->check(CLI::IsMember({"both", "classic", "curl"}));
   app.add_option("--threads", o.threads, "Threads (cases are independent)");
   app.add_option("--save-failures", o.save_dir, "Write each failing case's curve to DIR/stress-SEED-CASE.json");
   app.add_flag("--quiet", o.quiet, "Only failures and the summary (no progress lines on stderr)");
-  std::string shard;
-  app.add_option("--shard", shard,
+  app.add_option("--shard", g.shard,
                  "Run shard K of N (K from 0): the K-th of N contiguous blocks of the cases, for nurbs-merge");
   app.add_option("--json", o.json_out,
                  "Write the result (cases, failures with their replay commands, worst figures, times) as JSON");
+}
+
+/// The variants, the case class and the plug-ins, loaded; the replay's options as given.
+bool apply_sources(const GivenValues& g, StressOptions& o) {
+  std::vector<std::string> variant_names = g.variant_names;
+  if (!variant_names.empty()) o.replay_options += " --variant " + CLI::detail::join(variant_names, ",");
+  for (const auto& spec : g.plugin_names) o.replay_options += " --plugin " + spec;
+  if (g.case_class != "both") o.replay_options += " --class " + g.case_class;
+  o.classic = g.case_class != "curl";
+  o.curl = g.case_class != "classic";
+  if (!g.plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
+  if (!variants_of(variant_names, o)) return false;
+  for (const auto& spec : g.plugin_names) {
+    try {
+      o.plugins.push_back(nurbs_plugin::load_plugin(spec));
+    } catch (const nurbs_plugin::PluginError& e) {
+      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Threads, cases and the shard within their limits; then this shard's block of the cases.
+bool apply_ranges(const GivenValues& g, StressOptions& o) {
+  if (o.threads > kMaxThreads) {
+    std::fprintf(stderr, "nurbs-stress: --threads: %u is more than %u\n", o.threads, kMaxThreads);
+    return false;
+  }
+  if (o.count > kMaxCases) {
+    std::fprintf(stderr, "nurbs-stress: --count: %llu cases is more than %llu (shard a longer run with --first)\n",
+                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(kMaxCases));
+    return false;
+  }
+  if (o.count == 0 || o.first + o.count < o.first) {  // before sharding: a shard may hold no case
+    std::fprintf(stderr, "nurbs-stress: --count: %llu cases from --first %llu is no range of case indices\n",
+                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(o.first));
+    return false;
+  }
+  if (o.single >= 0) {
+    if (!g.shard.empty()) {
+      std::fprintf(stderr, "nurbs-stress: --shard: a single --case is no sweep to shard\n");
+      return false;
+    }
+    o.first = static_cast<std::uint64_t>(o.single);
+    o.count = 1;
+    o.threads = 1;
+  }
+  o.sweep_first = o.first;
+  o.sweep_count = o.count;
+  try {
+    if (!g.shard.empty()) o.shard = nurbs_verify::parse_shard(g.shard);
+    std::vector<std::string> inputs;
+    for (const auto& p : o.plugins) inputs.push_back(p->path());
+    if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, inputs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+    return false;
+  }
+  std::tie(o.first, o.count) = nurbs_verify::shard_block(o.shard, o.sweep_first, o.sweep_count);
+  if (o.threads == 0) o.threads = 1;
+  return true;
+}
+
+/// Parses the command line; returns the exit code when the call ends here.
+std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
+  CLI::App app{
+      "nurbs-stress: random valid curves with planted degeneracies through every interpolator variant;\n"
+      "checks no NaN/inf, u strictly increasing, exact end, no stall, feed <= commanded, no allocation per\n"
+      "period, batched lanes equal to their scalar twin. Exit 0 pass, 1 a failure, 2 bad input."};
+  GivenValues given;
+  add_options(app, o, given);
   try {
     nurbs_io::refuse_empty_list_items(app, argc, argv);
     app.parse(argc, argv);
@@ -165,57 +235,7 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
     }
   }
   o.command = nurbs_verify::sweep_command("nurbs-stress", argc, argv, {"--shard", "--json", "--threads"}, {"--quiet"});
-  if (!variant_names.empty()) o.replay_options += " --variant " + CLI::detail::join(variant_names, ",");
-  for (const auto& spec : plugin_names) o.replay_options += " --plugin " + spec;
-  if (case_class != "both") o.replay_options += " --class " + case_class;
-  o.classic = case_class != "curl";
-  o.curl = case_class != "classic";
-  if (!plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
-  if (!variants_of(variant_names, o)) return 2;
-  for (const auto& spec : plugin_names) {
-    try {
-      o.plugins.push_back(nurbs_plugin::load_plugin(spec));
-    } catch (const nurbs_plugin::PluginError& e) {
-      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
-      return 2;
-    }
-  }
-  if (o.threads > kMaxThreads) {
-    std::fprintf(stderr, "nurbs-stress: --threads: %u is more than %u\n", o.threads, kMaxThreads);
-    return 2;
-  }
-  if (o.count > kMaxCases) {
-    std::fprintf(stderr, "nurbs-stress: --count: %llu cases is more than %llu (shard a longer run with --first)\n",
-                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(kMaxCases));
-    return 2;
-  }
-  if (o.count == 0 || o.first + o.count < o.first) {  // before sharding: a shard may hold no case
-    std::fprintf(stderr, "nurbs-stress: --count: %llu cases from --first %llu is no range of case indices\n",
-                 static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(o.first));
-    return 2;
-  }
-  if (o.single >= 0) {
-    if (!shard.empty()) {
-      std::fprintf(stderr, "nurbs-stress: --shard: a single --case is no sweep to shard\n");
-      return 2;
-    }
-    o.first = static_cast<std::uint64_t>(o.single);
-    o.count = 1;
-    o.threads = 1;
-  }
-  o.sweep_first = o.first;
-  o.sweep_count = o.count;
-  try {
-    if (!shard.empty()) o.shard = nurbs_verify::parse_shard(shard);
-    std::vector<std::string> inputs;
-    for (const auto& p : o.plugins) inputs.push_back(p->path());
-    if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, inputs);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
-    return 2;
-  }
-  std::tie(o.first, o.count) = nurbs_verify::shard_block(o.shard, o.sweep_first, o.sweep_count);
-  if (o.threads == 0) o.threads = 1;
+  if (!apply_sources(given, o) || !apply_ranges(given, o)) return 2;
   return std::nullopt;
 }
 
