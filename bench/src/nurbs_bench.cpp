@@ -471,6 +471,12 @@ int main(int argc, char** argv) {
       ++i;
     }
   }
+  try {
+    nurbs_plugin::refuse_shared_names(g_plugins);
+  } catch (const nurbs_plugin::PluginError& e) {
+    std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
+    return 2;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   try {

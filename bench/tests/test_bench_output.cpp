@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -71,6 +72,18 @@ TEST(BenchOutput, APluginIsTimedInEveryCacheStateAndItsAllocationsCounted) {
 }
 
 #ifdef NURBS_HAVE_SISL
+// A plug-in calling itself like a built-in would time under the built-in's name: refused, exit 2.
+TEST(BenchOutput, APluginNamedLikeABuiltInIsRefused) {
+  const std::string err = ::testing::TempDir() + "bench_refused_" + std::to_string(getpid()) + ".txt";
+  const std::string cmd = std::string(NURBS_BENCH_BIN) + " --plugin " NURBS_BAD_PLUGIN
+                          ":as-taylor2 --benchmark_list_tests >/dev/null 2>" + err;
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << cmd;
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("calls itself 'taylor2', the name of a built-in one"), std::string::npos) << text;
+}
+
 TEST(BenchOutput, TheAllocationCounterSeesSislAllocate) {
   // SISL's s1221 allocates for rational curves: the counter must see it, or a zero for ours
   // would prove nothing.

@@ -9,7 +9,15 @@
  *   off-curve   every position 0.01 mm off the curve (it returns the control polygon's points)
  *   refuses     create() fails with a message
  *   old-abi     declares ABI version 0
- *   allocates   mallocs and frees a block in every period (nurbs-bench counts it) */
+ *   allocates   mallocs and frees a block in every period (nurbs-bench counts it)
+ *   stops-short says LAST at period 100, halfway along the parameter
+ *   finishes    says FINISHED at once: no period at all
+ *   hangs       never returns from step() at period 50
+ *   exits       calls exit(0) in step() at period 50
+ *   as-taylor2  is named "taylor2", like a built-in variant
+ *   bad-name    is named with a '/' and a newline
+ * One X(selector, name, ABI version) line per interpolator; the selector is what PATH.so:NAME
+ * picks, the name what the interpolator calls itself. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,19 +45,29 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   return self;
 }
 
-#define MODE(NAME, FN)                                                                                               \
-  static nurbs_plugin_instance* FN(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, size_t n) { \
-    (void)s;                                                                                                         \
-    return create_named(c, NAME, e, n);                                                                              \
+#define MISBEHAVIOURS(X)                                  \
+  X(backwards, "backwards", NURBS_PLUGIN_ABI_VERSION)     \
+  X(nan, "nan", NURBS_PLUGIN_ABI_VERSION)                 \
+  X(crash, "crash", NURBS_PLUGIN_ABI_VERSION)             \
+  X(never_ends, "never-ends", NURBS_PLUGIN_ABI_VERSION)   \
+  X(off_curve, "off-curve", NURBS_PLUGIN_ABI_VERSION)     \
+  X(refuses, "refuses", NURBS_PLUGIN_ABI_VERSION)         \
+  X(old_abi, "old-abi", 0)                                \
+  X(allocates, "allocates", NURBS_PLUGIN_ABI_VERSION)     \
+  X(stops_short, "stops-short", NURBS_PLUGIN_ABI_VERSION) \
+  X(finishes, "finishes", NURBS_PLUGIN_ABI_VERSION)       \
+  X(hangs, "hangs", NURBS_PLUGIN_ABI_VERSION)             \
+  X(exits, "exits", NURBS_PLUGIN_ABI_VERSION)             \
+  X(as_taylor2, "as-taylor2", NURBS_PLUGIN_ABI_VERSION)   \
+  X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION)
+
+#define CREATE(ID, SELECTOR, ABI)                                                                                 \
+  static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \
+                                            size_t n) {                                                           \
+    (void)s;                                                                                                      \
+    return create_named(c, SELECTOR, e, n);                                                                       \
   }
-MODE("backwards", create_backwards)
-MODE("nan", create_nan)
-MODE("crash", create_crash)
-MODE("never-ends", create_never_ends)
-MODE("off-curve", create_off_curve)
-MODE("refuses", create_refuses)
-MODE("old-abi", create_old_abi)
-MODE("allocates", create_allocates)
+MISBEHAVIOURS(CREATE)
 
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
   const double du = (self->u_end - self->u_begin) / 200.0;
@@ -67,9 +85,18 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     char* volatile block = malloc(64);
     free(block);
   }
+  if (self->k == 50 && strcmp(self->mode, "hangs") == 0)
+    for (volatile int forever = 1; forever;) {
+    }
+  if (self->k == 50 && strcmp(self->mode, "exits") == 0) exit(0);
   out->status = NURBS_PLUGIN_FULL;
-  if (u_next >= self->u_end) {
-    u_next = self->u_end;
+  if (strcmp(self->mode, "finishes") == 0) {
+    out->u_end = self->u;
+    out->status = NURBS_PLUGIN_FINISHED;
+    return 0;
+  }
+  if (u_next >= self->u_end || (self->k == 100 && strcmp(self->mode, "stops-short") == 0)) {
+    if (u_next >= self->u_end) u_next = self->u_end;
     out->status = NURBS_PLUGIN_LAST;
   }
   const size_t i = (size_t)(self->k % (long)self->curve.point_count);
@@ -88,22 +115,23 @@ static void reset(nurbs_plugin_instance* self) {
 
 static void destroy(nurbs_plugin_instance* self) { free(self); }
 
-#define API(VAR, VERSION, NAME, CREATE) \
-  static const nurbs_plugin_api VAR = {VERSION, NAME, CREATE, step, reset, destroy};
-API(kBackwards, NURBS_PLUGIN_ABI_VERSION, "backwards", create_backwards)
-API(kNan, NURBS_PLUGIN_ABI_VERSION, "nan", create_nan)
-API(kCrash, NURBS_PLUGIN_ABI_VERSION, "crash", create_crash)
-API(kNeverEnds, NURBS_PLUGIN_ABI_VERSION, "never-ends", create_never_ends)
-API(kOffCurve, NURBS_PLUGIN_ABI_VERSION, "off-curve", create_off_curve)
-API(kRefuses, NURBS_PLUGIN_ABI_VERSION, "refuses", create_refuses)
-API(kOldAbi, 0, "old-abi", create_old_abi)
-API(kAllocates, NURBS_PLUGIN_ABI_VERSION, "allocates", create_allocates)
+/* The name each interpolator calls itself: its selector, but for the two that misname themselves. */
+static const char* own_name(const char* selector) {
+  if (strcmp(selector, "as-taylor2") == 0) return "taylor2";
+  if (strcmp(selector, "bad-name") == 0) return "bad/name\nsecond line";
+  return selector;
+}
+
+#define SELECTOR(ID, SELECTOR, ABI) SELECTOR,
+static const char* const kSelectors[] = {MISBEHAVIOURS(SELECTOR)};
+#define TABLE(ID, SELECTOR, ABI) {ABI, NULL, create_##ID, step, reset, destroy},
+static nurbs_plugin_api kApis[] = {MISBEHAVIOURS(TABLE)};
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {
-  const nurbs_plugin_api* all[] = {&kBackwards, &kNan,     &kCrash,  &kNeverEnds,
-                                   &kOffCurve,  &kRefuses, &kOldAbi, &kAllocates};
-  if (!name) return &kOffCurve;
-  for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i)
-    if (strcmp(name, all[i]->name) == 0) return all[i];
+  const size_t count = sizeof kApis / sizeof kApis[0];
+  for (size_t i = 0; i < count; ++i) kApis[i].name = own_name(kSelectors[i]);
+  if (!name) name = "off-curve";
+  for (size_t i = 0; i < count; ++i)
+    if (strcmp(name, kSelectors[i]) == 0) return &kApis[i];
   return NULL;
 }

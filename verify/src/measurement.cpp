@@ -252,6 +252,8 @@ class RunFold {
     m_.execution_rate = m_.arc_length_mm > 0 ? traversed_ / m_.arc_length_mm : 0;
     m_.end_residual_mm = m_.arc_length_mm - traversed_;
     if (n_) {
+      m_.last_u = last_.u_end;
+      m_.ends_with_last = last_.status == nurbs::StepStatus::kLast;
       m_.end_error_mm = distance(ref.point(ref.u_end()), last_.position).convert_to<double>();
       m_.end_parameter_error = std::abs((Real(last_.u_end) - ref.u_end()).convert_to<double>());
     }

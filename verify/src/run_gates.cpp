@@ -72,9 +72,32 @@ void note_period_faults(std::size_t k, const CommandedPeriod& p, const StepMeasu
   }
 }
 
+/// A source that commands parameters ends its run on the curve's end, in a LAST period: a run
+/// that ends short (or never moves) has not run the curve, whatever its periods measure.
+void note_end(const VerifiedRun& r, std::vector<std::string>& out) {
+  if (std::holds_alternative<RecordedSource>(r.config.source)) return;  // a stream has its coverage rule
+  const RunMetrics& m = r.metrics;
+  if (m.steps == 0) {
+    out.emplace_back("no period: the run never moved");
+    return;
+  }
+  const double tol = source_scalar(r.config.source) == CoreScalar::kFloat
+                         ? gates::kFloatEndParameterRelTol * std::max(1.0, std::abs(m.last_u) + m.end_parameter_error)
+                         : 0.0;
+  if (m.ends_with_last && m.end_parameter_error <= tol) return;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "the run stops short of the curve's end (its last period %s at u = %.17g, %.3g from u_end): %.6g mm "
+                "of %.6g mm untravelled",
+                m.ends_with_last ? "says LAST" : "is not LAST", m.last_u, m.end_parameter_error, m.end_residual_mm,
+                m.arc_length_mm);
+  out.emplace_back(line);
+}
+
 std::vector<std::string> integrity_failures(const VerifiedRun& r) {
   std::vector<std::string> out;
   for (const auto& f : r.period_faults) out.push_back(f.what);
+  note_end(r, out);
   char line[256];
   const RunMetrics& m = r.metrics;
   for (const auto& [name, value] : {std::pair{"chord_error_max_mm", m.chord_error_max_mm},

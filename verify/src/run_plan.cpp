@@ -48,12 +48,11 @@ std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins_of(const PlanRe
     if (const auto spec = plugin_variant_spec(name)) specs.push_back(*spec);
   specs.insert(specs.end(), request.plugin_specs.begin(), request.plugin_specs.end());
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> out;
-  for (const auto& spec : specs) {
-    try {
-      out.push_back(nurbs_plugin::load_plugin(spec));
-    } catch (const nurbs_plugin::PluginError& e) {
-      throw PlanError(e.what());
-    }
+  try {
+    for (const auto& spec : specs) out.push_back(nurbs_plugin::load_plugin(spec));
+    nurbs_plugin::refuse_shared_names(out);
+  } catch (const nurbs_plugin::PluginError& e) {
+    throw PlanError(e.what());
   }
   return out;
 }

@@ -156,13 +156,12 @@ bool apply_sources(const GivenValues& g, StressOptions& o) {
   o.curl = g.case_class != "classic";
   if (!g.plugin_names.empty() && variant_names.empty()) variant_names = {"none"};
   if (!variants_of(variant_names, o)) return false;
-  for (const auto& spec : g.plugin_names) {
-    try {
-      o.plugins.push_back(nurbs_plugin::load_plugin(spec));
-    } catch (const nurbs_plugin::PluginError& e) {
-      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
-      return false;
-    }
+  try {
+    for (const auto& spec : g.plugin_names) o.plugins.push_back(nurbs_plugin::load_plugin(spec));
+    nurbs_plugin::refuse_shared_names(o.plugins);
+  } catch (const nurbs_plugin::PluginError& e) {
+    std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+    return false;
   }
   return true;
 }

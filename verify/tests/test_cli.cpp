@@ -2,6 +2,7 @@
 // gates exit 1; the JSON has the documented keys and the trace its header.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -619,11 +620,31 @@ TEST(Cli, APluginThatMisbehavesFailsNamingThePeriod) {
        std::vector<std::pair<std::string, std::string>>{{"backwards", "period 50: u goes from"},
                                                         {"nan", "period 50: non-finite value"},
                                                         {"never-ends", "did not finish within"},
-                                                        {"off-curve", "commanded position off C(u) by"}}) {
+                                                        {"off-curve", "commanded position off C(u) by"},
+                                                        {"stops-short", "the run stops short of the curve's end"},
+                                                        {"finishes", "no period: the run never moved"}}) {
     const Result r = run(paper + name);
     EXPECT_EQ(r.exit_code, 1) << name << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << name << ": " << r.err;
   }
+}
+
+// A plug-in's name is untrusted input: it names runs, traces and benchmarks, so a name that
+// cannot be a file-name part, or that another source already goes by, is refused in every tool.
+TEST(Cli, APluginNamedLikeAnotherSourceOrUnfitForAFileNameIsRefused) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet ";
+  expect_bad_input(paper + "--variant taylor2 --plugin " NURBS_BAD_PLUGIN ":as-taylor2",
+                   "calls itself 'taylor2', the name of a built-in one");
+  expect_bad_input(paper + "--plugin " NURBS_C_PLUGIN " --plugin " NURBS_C_PLUGIN,
+                   "both interpolators call themselves 'c-taylor2'");
+  expect_bad_input(paper + "--plugin " NURBS_BAD_PLUGIN ":bad-name", "its name holds '/' at character 4");
+  const std::string fifo = ::testing::TempDir() + "plugin-fifo.so";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expect_bad_input(paper + "--plugin " + fifo, "the plug-in is not a regular file");
+  const Result stress = run_tool(NURBS_STRESS_BIN, "--count 3 --plugin " NURBS_BAD_PLUGIN ":as-taylor2");
+  EXPECT_EQ(stress.exit_code, 2) << stress.err;
+  EXPECT_NE(stress.err.find("the name of a built-in one"), std::string::npos) << stress.err;
 }
 
 TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {

@@ -25,7 +25,11 @@ nurbs_verify::VerifiedRun three_periods(Change&& change, std::vector<nurbs_verif
     m.arc_mm = 0.1;
     r.measures.push_back(m);
   }
+  r.periods.back().status = nurbs::StepStatus::kLast;
   r.metrics.arc_length_mm = 0.3;
+  r.metrics.steps = 3;
+  r.metrics.last_u = 1.0;
+  r.metrics.ends_with_last = true;
   change(r);
   for (std::size_t k = 0; k < 3; ++k)
     nurbs_verify::note_period_faults(k, r.periods[k], r.measures[k], r.config.period_s, r.period_faults);
@@ -54,6 +58,32 @@ TEST(RunGates, ANonFinitePeriodOrMetricFails) {
   ASSERT_EQ(failures.size(), 2u);
   EXPECT_EQ(failures[0].rfind("period 2: non-finite value", 0), 0u) << failures[0];
   EXPECT_EQ(failures[1], "metric feed_fluctuation_max is inf");
+}
+
+// A run that commands parameters ends on its curve's end, LAST, or it has not run the curve.
+TEST(RunGates, ARunThatStopsShortOfItsCurvesEndOrNeverMovesFails) {
+  const auto short_run = three_periods([](auto& r) {
+    r.metrics.ends_with_last = false;
+    r.metrics.last_u = 2 / 3.0;
+    r.metrics.end_parameter_error = 1 / 3.0;
+    r.metrics.end_residual_mm = 0.1;
+  });
+  const auto failures = nurbs_verify::integrity_failures(short_run);
+  ASSERT_EQ(failures.size(), 1u);
+  EXPECT_EQ(failures[0].rfind("the run stops short of the curve's end (its last period is not LAST", 0), 0u)
+      << failures[0];
+  EXPECT_NE(failures[0].find("0.1 mm of 0.3 mm untravelled"), std::string::npos) << failures[0];
+  // LAST but off u_end in double; within float's rounding of u_end in float.
+  auto off = three_periods([](auto& r) { r.metrics.end_parameter_error = 1e-9; });
+  EXPECT_EQ(nurbs_verify::integrity_failures(off).size(), 1u);
+  off.config.source = nurbs_verify::CoreSource{nurbs::Variant::kTaylor2, nurbs_verify::CoreScalar::kFloat};
+  EXPECT_TRUE(nurbs_verify::integrity_failures(off).empty());
+  auto never = three_periods([](auto& r) { r.metrics.steps = 0; });
+  ASSERT_EQ(nurbs_verify::integrity_failures(never).size(), 1u);
+  EXPECT_EQ(nurbs_verify::integrity_failures(never)[0], "no period: the run never moved");
+  auto stream = three_periods([](auto& r) { r.metrics.ends_with_last = false; });
+  stream.config.source = nurbs_verify::RecordedSource{"s.csv"};  // a stream's coverage is its own rule
+  EXPECT_TRUE(nurbs_verify::integrity_failures(stream).empty());
 }
 
 // A rule is known by its identity: a fault of another rule whose text reads like this one's

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <openssl/evp.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <functional>
 #include <iterator>
 
+#include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
 
 namespace nurbs_plugin {
@@ -20,6 +22,11 @@ namespace {
 
 /// The file's SHA-256 (OpenSSL's EVP), lower-case hex: what a report names the plug-in by.
 std::string sha256_of(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw PluginError(path + ": cannot read the plug-in: " + std::strerror(errno));
+  // A FIFO would block the digest for ever, a device never end it: neither is a library.
+  if (!S_ISREG(st.st_mode)) throw PluginError(path + ": the plug-in is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw PluginError(path + ": cannot read the plug-in: " + std::strerror(errno));
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
@@ -187,6 +194,24 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   return run;
 }
 
+/// Why a plug-in's own name cannot name its runs and files, or "" when it can.
+std::string name_fault(const char* name) {
+  const std::size_t n = std::strlen(name);
+  if (n == 0) return "its name is empty";
+  if (n > kMaxPluginNameLength)
+    return "its name of " + std::to_string(n) + " characters is longer than " + std::to_string(kMaxPluginNameLength);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c == '/' || c == '\\' || c < 0x20 || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      return "its name holds " + std::string(c == '/' ? "'/'" : c == '\\' ? "'\\'" : code) + " at character " +
+             std::to_string(i + 1) + " (names become file names and table cells)";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
@@ -214,6 +239,7 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
                                            : !api_->step   ? "step"
                                            : !api_->reset  ? "reset"
                                                            : "destroy");
+  if (why.empty()) why = name_fault(api_->name);
   if (!why.empty()) {
     dlclose(handle_);
     throw PluginError(path + ": " + why);
@@ -255,6 +281,27 @@ std::shared_ptr<const Plugin> load_plugin(const std::string& spec) {
     return std::make_shared<const Plugin>(parsed.path, parsed.name);
   } catch (const PluginError& e) {
     throw PluginError("--plugin " + spec + ": " + e.what());
+  }
+}
+
+std::vector<std::string> built_in_source_names() {
+  std::vector<std::string> out{"batched", "recorded", nurbs::variant_name(nurbs::Variant::kLookahead)};
+  for (nurbs::Variant v : nurbs::kAllVariants) out.emplace_back(nurbs::variant_name(v));
+  return out;
+}
+
+void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugins) {
+  const std::vector<std::string> built_in = built_in_source_names();
+  for (std::size_t i = 0; i < plugins.size(); ++i) {
+    const Plugin& p = *plugins[i];
+    for (const auto& name : built_in)
+      if (p.name() == name)
+        throw PluginError(p.path() + ": its interpolator calls itself '" + name +
+                          "', the name of a built-in one: its results could not be told apart");
+    for (std::size_t j = 0; j < i; ++j)
+      if (plugins[j]->name() == p.name())
+        throw PluginError(p.path() + " and " + plugins[j]->path() + ": both interpolators call themselves '" +
+                          p.name() + "': their results could not be told apart");
   }
 }
 

@@ -25,7 +25,9 @@ class PluginError : public std::invalid_argument {
 
 class Plugin {
  public:
-  /// Loads `path` and the interpolator `name` of it (its default when empty). Throws PluginError.
+  /// Loads `path` and the interpolator `name` of it (its default when empty). Throws PluginError,
+  /// also for a name of its own that is empty, longer than kMaxPluginNameLength, or holds a '/',
+  /// a '\\' or a non-printable character.
   Plugin(const std::string& path, const std::string& name);
   ~Plugin();
   Plugin(const Plugin&) = delete;
@@ -84,6 +86,17 @@ PluginSpec parse_plugin_spec(const std::string& spec);
 
 /// Loads the plug-in a spec names, each tool's way: throws PluginError naming the spec.
 std::shared_ptr<const Plugin> load_plugin(const std::string& spec);
+
+/// Longest name a plug-in may call itself: names become file-name parts and table cells.
+inline constexpr std::size_t kMaxPluginNameLength = 64;
+
+/// The names the tools' own sources go by: every core variant's, "batched", "recorded".
+std::vector<std::string> built_in_source_names();
+
+/// Throws PluginError, naming both, if a plug-in calls itself like a built-in source
+/// (built_in_source_names) or like another plug-in given with it: its runs, traces and
+/// benchmarks would be told apart by nothing.
+void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugins);
 
 /// A plug-in's run: its periods up to the end, or up to the first that breaks a rule (the fault,
 /// one line naming the period and the value; the run is then measured up to there and fails).

@@ -15,6 +15,10 @@ namespace nurbs_verify::gates {
 /// a runaway step by orders (an interior weight of 1e4: 80 V T in one period).
 inline constexpr double kMaxStepArcFactor = 3;
 
+/// A float run ends on u_end as float rounds it: |last u - u_end| <= this x max(|u_begin|,
+/// |u_end|, 1) (dimensionless, float's epsilon); a double run ends on u_end exactly.
+inline constexpr double kFloatEndParameterRelTol = 1.1920928955078125e-07;
+
 // --- nurbs-verify: a plug-in's run (nurbs_plugin/host.hpp), never trusted ----------------
 
 /// Periods a plug-in's run may take: this x the estimate L / (V T) (L the control polygon's
