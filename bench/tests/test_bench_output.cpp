@@ -75,8 +75,8 @@ TEST(BenchOutput, APluginIsTimedInEveryCacheStateAndItsAllocationsCounted) {
 // A plug-in calling itself like a built-in would time under the built-in's name: refused, exit 2.
 TEST(BenchOutput, APluginNamedLikeABuiltInIsRefused) {
   const std::string err = ::testing::TempDir() + "bench_refused_" + std::to_string(getpid()) + ".txt";
-  const std::string cmd = std::string(NURBS_BENCH_BIN) + " --plugin " NURBS_BAD_PLUGIN
-                          ":as-taylor2 --benchmark_list_tests >/dev/null 2>" + err;
+  const std::string cmd = std::string(NURBS_BENCH_BIN) +
+                          " --plugin " NURBS_BAD_PLUGIN ":as-taylor2 --benchmark_list_tests >/dev/null 2>" + err;
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << cmd;
   std::ifstream in(err);

@@ -23,8 +23,7 @@ namespace {
 /// The file's SHA-256 (OpenSSL's EVP), lower-case hex: what a report names the plug-in by.
 std::string sha256_of(const std::string& path) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw PluginError(path + ": cannot read the plug-in: " + std::strerror(errno));
+  if (::stat(path.c_str(), &st) != 0) throw PluginError(path + ": cannot read the plug-in: " + std::strerror(errno));
   // A FIFO would block the digest for ever, a device never end it: neither is a library.
   if (!S_ISREG(st.st_mode)) throw PluginError(path + ": the plug-in is not a regular file");
   std::ifstream in(path, std::ios::binary);
@@ -205,8 +204,11 @@ std::string name_fault(const char* name) {
     if (c == '/' || c == '\\' || c < 0x20 || c == 0x7f) {
       char code[8];
       std::snprintf(code, sizeof code, "0x%02x", c);
-      return "its name holds " + std::string(c == '/' ? "'/'" : c == '\\' ? "'\\'" : code) + " at character " +
-             std::to_string(i + 1) + " (names become file names and table cells)";
+      return "its name holds " +
+             std::string(c == '/'    ? "'/'"
+                         : c == '\\' ? "'\\'"
+                                     : code) +
+             " at character " + std::to_string(i + 1) + " (names become file names and table cells)";
     }
   }
   return "";

@@ -74,7 +74,7 @@ struct RunMetrics {
   double end_error_mm = 0;                                    ///< |last commanded position - reference C(u_end)|
   double end_parameter_error = 0;                             ///< |last u - u_end|
   double last_u = 0;                                          ///< the last period's u_end
-  bool ends_with_last = false;  ///< the last period says LAST (lands on u_end), as every finished run's does
+  bool ends_with_last = false;   ///< the last period says LAST (lands on u_end), as every finished run's does
   double eval_error_max_mm = 0;  ///< largest eval_error_mm: a commanded position's distance from C(u)
   /// A recorded stream's samples (every one, the first included): their largest and RMS distance
   /// from the curve, their foot points', mm; 0 for commanded runs.
