@@ -72,7 +72,9 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
   const nurbs_plugin::Plugin& plugin = *source_plugin(cfg.source);
   const nurbs_plugin::PluginRunSettings settings{
       {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3},
-      cfg.max_periods};
+      cfg.max_periods,
+      cfg.plugin_call_time_limit_s,
+      "nurbs-verify"};
   nurbs_plugin::PluginRun run;
   try {
     run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);

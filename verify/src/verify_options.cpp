@@ -67,7 +67,7 @@ const CLI::Validator kNumberText(
 /// The options whose presence matters (not only their value).
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
-  std::optional<double> coverage_tol, max_contour;
+  std::optional<double> coverage_tol, max_contour, plugin_time_limit;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
   std::string format, shard, stream_file;
@@ -180,6 +180,11 @@ void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       "Run shard K of N (K from 0) of the runs, for nurbs-merge: unit u (a file's runs of one variant, feed, "
       "period and scalar) goes to shard u mod N");
   app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay");
+  app.add_option("--plugin-time-limit", g.plugin_time_limit,
+                 "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the "
+                 "tool ends naming the call and period, or, under --isolate, its child is stopped and the next run "
+                 "goes on")
+      ->check(kNumberText);
   app.add_flag("--isolate", o.request.isolate,
                "Run each plug-in (--plugin) in a child process: a crash is reported with its signal and period, and "
                "the next run goes on");
@@ -238,6 +243,8 @@ void apply_interpolated(const GivenValues& g, VerifyOptions& o) {
 void apply(const GivenValues& g, VerifyOptions& o) {
   PlanRequest& r = o.request;
   require_positive(g.coverage_tol, "--coverage-tol", "mm");
+  require_positive(g.plugin_time_limit, "--plugin-time-limit", "s");
+  if (g.plugin_time_limit) o.request.settings.plugin_call_time_limit_s = *g.plugin_time_limit;
   require_positive(g.max_contour, "--max-contour-error", "mm");
   require_positive(r.feeds_mm_s, "--feed", "mm/s");
   require_positive(r.periods_s, "--period", "s");

@@ -28,6 +28,7 @@
 #include "allocation_counter.hpp"
 #include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
+#include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/sweep.hpp"
 #include "stress.hpp"
@@ -48,8 +49,9 @@ struct StressOptions {
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::string save_dir;
   bool quiet = false;
-  std::vector<std::shared_ptr<const nurbs_plugin::Plugin>>
-      plugins;                       ///< --plugin PATH.so[:NAME], each case through each
+  /// --plugin PATH.so[:NAME], each case through each
+  std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins;
+  double plugin_time_limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;  ///< --plugin-time-limit
   std::string replay_options;        ///< --variant, --plugin and --class as given, for the replay commands
   bool classic = true, curl = true;  ///< --class: which of a case's curves run
   nurbs_verify::Shard shard;
@@ -144,6 +146,10 @@ void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
                  "Run shard K of N (K from 0): the K-th of N contiguous blocks of the cases, for nurbs-merge");
   app.add_option("--json", o.json_out,
                  "Write the result (cases, failures with their replay commands, worst figures, times) as JSON");
+  app.add_option("--plugin-time-limit", o.plugin_time_limit_s,
+                 "Seconds one call of a plug-in may take (default 10): beyond, the sweep ends naming the case, call "
+                 "and period")
+      ->check(CLI::PositiveNumber);
 }
 
 /// The variants, the case class and the plug-ins, loaded; the replay's options as given.
@@ -274,7 +280,13 @@ StressResult run_cases(const StressOptions& o) {
   StressResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
-    nurbs_stress::StressFigures figures;  // this thread's, folded in at the end
+    nurbs_stress::StressFigures figures;           // this thread's, folded in at the end
+    std::optional<nurbs_plugin::CallWatch> watch;  // this thread's plug-in calls, each within the limit
+    if (!o.plugins.empty())
+      watch.emplace(o.plugin_time_limit_s,
+                    " (nurbs-stress runs plug-ins in its own process; nurbs-verify --isolate runs one in a child "
+                    "that is stopped instead; --plugin-time-limit S sets the limit)",
+                    &nurbs_plugin::report_and_exit, const_cast<char*>("nurbs-stress"));
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
       const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);
@@ -284,7 +296,8 @@ StressResult run_cases(const StressOptions& o) {
         const std::string prefix = k == &curl ? "curl companion " : "";
         auto found = nurbs_stress::check_case(*k, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
         for (const auto& plugin : o.plugins)
-          for (auto& f : nurbs_stress::check_plugin_case(*k, *plugin, &nurbs_testing::thread_allocations, &figures))
+          for (auto& f :
+               nurbs_stress::check_plugin_case(*k, *plugin, &*watch, &nurbs_testing::thread_allocations, &figures))
             found.push_back(std::move(f));
         for (auto& f : found) failures.push_back({prefix + f.variant, std::move(f.what)});
       }

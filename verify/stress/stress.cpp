@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "nurbs/batched.hpp"
+#include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/gates.hpp"
 
@@ -643,13 +644,23 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
 }
 
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
-                                       std::size_t (*allocations)(), StressFigures* figures) {
+                                       nurbs_plugin::CallWatch* watch, std::size_t (*allocations)(),
+                                       StressFigures* figures) {
   std::vector<Failure> out;
   const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  const char* who = plugin.name().c_str();
+  const auto watched = [&](const char* call, std::size_t period, auto&& f) {
+    if (watch) watch->begin(who, call, period);
+    f();
+    if (watch) watch->end();
+  };
   std::optional<nurbs_plugin::PluginInstance> instance;
   try {
-    instance.emplace(plugin, c.curve, nurbs_plugin_settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0});
+    watched("create()", 0, [&] {
+      instance.emplace(plugin, c.curve, nurbs_plugin_settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0});
+    });
   } catch (const nurbs_plugin::PluginError& e) {
+    if (watch) watch->end();
     out.push_back({plugin.name(), e.what()});
     return out;
   }
@@ -658,7 +669,8 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
       c, curve, plugin.name(),
       [&] {
         nurbs_plugin_period q{};
-        const int rc = instance->step(q);
+        int rc = 0;
+        watched("step()", n, [&] { rc = instance->step(q); });
         ++n;
         if (rc != 0)
           out.push_back({plugin.name(), "step() returned " + std::to_string(rc) + " in period " + std::to_string(n)});
@@ -674,6 +686,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
         return p;
       },
       allocations, out);
+  watched("destroy()", n, [&] { instance.reset(); });
   fold_run(figures, c, plugin.name(), rec);
   return out;
 }

@@ -13,8 +13,9 @@
 #include "nurbs_io/curve_file.hpp"
 
 namespace nurbs_plugin {
-class Plugin;  // nurbs_plugin/host.hpp
-}
+class Plugin;     // nurbs_plugin/host.hpp
+class CallWatch;  // nurbs_plugin/call_watch.hpp
+}  // namespace nurbs_plugin
 
 namespace nurbs_stress {
 
@@ -94,9 +95,11 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
                                 std::size_t (*allocations)(), StressFigures* figures = nullptr);
 
 /// The case through a plug-in's interpolator (nurbs-stress --plugin), every period held to the
-/// invariants of the built-ins (allocations: operator new only; create() refusing is a failure).
+/// invariants of the built-ins (allocations: operator new only; create() refusing is a failure),
+/// every call of it under `watch` (null: unwatched).
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
-                                       std::size_t (*allocations)(), StressFigures* figures = nullptr);
+                                       nurbs_plugin::CallWatch* watch, std::size_t (*allocations)(),
+                                       StressFigures* figures = nullptr);
 
 /// One line describing a case (for failure reports).
 std::string describe(const StressCase& c);

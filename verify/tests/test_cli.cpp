@@ -663,6 +663,36 @@ TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {
   EXPECT_EQ(runs[1]["steps"], 516);
 }
 
+// A plug-in call that never returns, or that calls exit(), ends no tool silently: in process the
+// tool exits 1 naming the call and period; under --isolate the child is that run's fault and the
+// next run goes on.
+TEST(Cli, APluginCallThatNeverReturnsOrExitsIsStoppedNamingThePeriod) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet --plugin-time-limit 1 ";
+  for (const auto& [mode, what] :
+       std::vector<std::pair<std::string, std::string>>{{"hangs", "step() did not return within 1 s in period 50"},
+                                                        {"exits", "step() called exit() in period 50"}}) {
+    const Result in_process = run(paper + "--plugin " NURBS_BAD_PLUGIN ":" + mode);
+    EXPECT_EQ(in_process.exit_code, 1) << mode << ": " << in_process.err;
+    EXPECT_NE(in_process.err.find("nurbs-verify: FAIL " + mode + ": " + what), std::string::npos) << in_process.err;
+    EXPECT_NE(in_process.err.find("--isolate runs each in a child"), std::string::npos) << in_process.err;
+    const std::string json = ::testing::TempDir() + mode + "-isolated.json";
+    const Result isolated =
+        run(paper + "--isolate --plugin " NURBS_BAD_PLUGIN ":" + mode + " --plugin " NURBS_C_PLUGIN " --json " + json);
+    EXPECT_EQ(isolated.exit_code, 1) << mode << ": " << isolated.err;
+    EXPECT_NE(isolated.err.find(mode + ": " + what + " (--isolate"), std::string::npos) << isolated.err;
+    const auto runs = nlohmann::json::parse(read_file(json))["runs"];
+    ASSERT_EQ(runs.size(), 2u) << mode;
+    EXPECT_EQ(runs[0]["steps"], 50) << mode;  // measured up to the call
+    EXPECT_EQ(runs[1]["variant"], "c-taylor2");
+    EXPECT_EQ(runs[1]["steps"], 516) << mode;  // the next run went on
+    const Result stress = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin-time-limit 1 --plugin " +
+                                                         std::string(NURBS_BAD_PLUGIN) + ":" + mode);
+    EXPECT_EQ(stress.exit_code, 1) << mode << ": " << stress.err;
+    EXPECT_NE(stress.err.find("nurbs-stress: FAIL " + mode + ": step() "), std::string::npos) << stress.err;
+    EXPECT_EQ(std::count(stress.err.begin(), stress.err.end(), '\n'), 1) << "one line: " << stress.err;
+  }
+}
+
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {
   // With the built-in's safeguards the C plug-in passes the random cases; eq. 10 alone breaks
   // on them (docs/plugins.md has the 10^4-case figures), each failure naming the plug-in and period.

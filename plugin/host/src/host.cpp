@@ -1,4 +1,8 @@
 #include "nurbs_plugin/host.hpp"
+#include "nurbs_plugin/call_watch.hpp"
+
+#include <poll.h>
+#include <signal.h>
 
 #include <dlfcn.h>
 #include <openssl/evp.h>
@@ -57,14 +61,13 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const PluginRunSettings& 
   return cap < static_cast<double>(run.max_periods) ? static_cast<std::size_t>(cap) : run.max_periods;
 }
 
-/// Runs the plug-in, each period checked: step() succeeding, finite values, u continuing from
-/// the previous period and not going back or beyond the domain, the end within the cap.
-/// `period` receives each good period, `fault` the first broken rule. Throws PluginError when
-/// create() refuses.
-void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg,
-           const std::function<void(const nurbs::Period<double>&)>& period,
-           const std::function<void(const std::string&)>& fault) {
-  PluginInstance instance(plugin, c.data, cfg.settings);
+/// The periods of a created instance, each checked: step() succeeding, finite values, u
+/// continuing from the previous period and not going back or beyond the domain, the end within
+/// the cap. `period` receives each good period, `fault` the first broken rule.
+void drive_steps(PluginInstance& instance, const char* who, const nurbs_io::LoadedCurve& c,
+                 const PluginRunSettings& cfg, CallWatch& watch,
+                 const std::function<void(const nurbs::Period<double>&)>& period,
+                 const std::function<void(const std::string&)>& fault) {
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
   double u = u_begin;
@@ -76,7 +79,10 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRun
       break;
     }
     nurbs_plugin_period p{};
-    if (const int rc = instance.step(p); rc != 0) {
+    watch.begin(who, "step()", k);
+    const int rc = instance.step(p);
+    watch.end();
+    if (rc != 0) {
       fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc));
       break;
     }
@@ -111,8 +117,31 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRun
   }
 }
 
+/// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched.
+/// Throws PluginError when create() refuses.
+void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg, CallWatch& watch,
+           const std::function<void(const nurbs::Period<double>&)>& period,
+           const std::function<void(const std::string&)>& fault) {
+  const char* who = plugin.name().c_str();
+  std::optional<PluginInstance> instance;
+  watch.begin(who, "create()", 0);
+  try {
+    instance.emplace(plugin, c.data, cfg.settings);
+  } catch (...) {
+    watch.end();
+    throw;
+  }
+  watch.end();
+  drive_steps(*instance, who, c, cfg, watch, period, fault);
+  watch.begin(who, "destroy()", 0);
+  instance.reset();
+  watch.end();
+}
+
 // --- isolation: the plug-in in a child process, its periods through a pipe.
-enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E' };
+// P a period, F a fault, E create() refusing, D the run done (a child that ends without D or F
+// ended inside the plug-in).
+enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E', kDone = 'D' };
 
 bool write_all(int fd, const void* data, std::size_t n) {
   const char* p = static_cast<const char*>(data);
@@ -134,24 +163,43 @@ bool read_all(int fd, void* data, std::size_t n) {
   return true;
 }
 
-void write_text(int fd, Record kind, const std::string& text) {
-  const auto n = static_cast<std::uint32_t>(text.size());
-  write_all(fd, &kind, 1) && write_all(fd, &n, sizeof n) && write_all(fd, text.data(), n);
+bool write_text(int fd, Record kind, const char* text, std::size_t size) {
+  const auto n = static_cast<std::uint32_t>(size);
+  return write_all(fd, &kind, 1) && write_all(fd, &n, sizeof n) && write_all(fd, text, n);
+}
+
+/// The child's watch report: the line as its fault, to the parent (the pipe's fd is the context).
+[[noreturn]] void report_to_parent(void* fd, const char* /*who: the parent names the run*/, const char* line) {
+  write_text(*static_cast<int*>(fd), kFault, line, std::strlen(line));
+  _exit(1);
 }
 
 [[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   try {
+    CallWatch watch(cfg.call_time_limit_s, " (--isolate: its process ended)", &report_to_parent, &fd);
     drive(
-        plugin, c, cfg,
+        plugin, c, cfg, watch,
         [&](const nurbs::Period<double>& p) {
           const char kind = kPeriod;
           if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
         },
-        [&](const std::string& f) { write_text(fd, kFault, f); });
+        [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); });
   } catch (const PluginError& e) {
-    write_text(fd, kRefused, e.what());
+    write_text(fd, kRefused, e.what(), std::strlen(e.what()));
   }
+  const char done = kDone;
+  write_all(fd, &done, 1);
   _exit(0);
+}
+
+/// Waits for the child's next record at most `timeout_s`: false when none came in time.
+bool readable_within(int fd, double timeout_s) {
+  pollfd p{fd, POLLIN, 0};
+  for (;;) {
+    const int r = ::poll(&p, 1, static_cast<int>(timeout_s * 1000));
+    if (r >= 0) return r > 0;
+    if (errno != EINTR) return true;  // let the read report it
+  }
 }
 
 PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
@@ -167,7 +215,21 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   close(fds[1]);
   PluginRun run;
   std::optional<std::string> refused;
-  for (char kind; read_all(fds[0], &kind, 1);) {
+  bool done = false, stopped = false;
+  // The child's own watch reports a call over the limit; this is the backstop for a child that
+  // cannot (stopped, its watcher starved).
+  const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
+  for (char kind;;) {
+    if (!readable_within(fds[0], backstop_s)) {
+      ::kill(pid, SIGKILL);
+      stopped = true;
+      break;
+    }
+    if (!read_all(fds[0], &kind, 1)) break;
+    if (kind == kDone) {
+      done = true;
+      continue;
+    }
     if (kind == kPeriod) {
       nurbs::Period<double> p;
       if (!read_all(fds[0], &p, sizeof p)) break;
@@ -184,12 +246,16 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   int status = 0;
   waitpid(pid, &status, 0);
   if (refused) throw PluginError(*refused);
-  if (WIFSIGNALED(status))
-    run.fault = "crashed with signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
-                ") in period " + std::to_string(run.periods.size()) + " (--isolate)";
+  const std::string period = " in period " + std::to_string(run.periods.size()) + " (--isolate)";
+  if (stopped)
+    run.fault = "no call returned within " + format("%g s", backstop_s) + period + ": its process was stopped";
+  else if (WIFSIGNALED(status))
+    run.fault =
+        "crashed with signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")" + period;
   else if (!run.fault && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
-    run.fault = "its process exited with status " + std::to_string(WEXITSTATUS(status)) + " in period " +
-                std::to_string(run.periods.size()) + " (--isolate)";
+    run.fault = "its process exited with status " + std::to_string(WEXITSTATUS(status)) + period;
+  else if (!run.fault && !done)
+    run.fault = "its process ended before the run did" + period;
   return run;
 }
 
@@ -311,8 +377,12 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
                      bool isolated) {
   if (isolated) return run_isolated(plugin, curve, settings);
   PluginRun run;
+  CallWatch watch(settings.call_time_limit_s,
+                  " (the plug-in runs in this process: --isolate runs each in a child that is stopped instead, and "
+                  "goes on; --plugin-time-limit S sets the limit)",
+                  &report_and_exit, const_cast<char*>(settings.tool));
   drive(
-      plugin, curve, settings, [&](const nurbs::Period<double>& p) { run.periods.push_back(p); },
+      plugin, curve, settings, watch, [&](const nurbs::Period<double>& p) { run.periods.push_back(p); },
       [&](const std::string& f) { run.fault = f; });
   return run;
 }

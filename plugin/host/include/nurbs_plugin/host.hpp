@@ -13,6 +13,7 @@
 #include "nurbs/period.hpp"
 #include "nurbs_interp/plugin.h"
 #include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/gates.hpp"
 
 namespace nurbs_plugin {
 
@@ -105,15 +106,20 @@ struct PluginRun {
   std::optional<std::string> fault;
 };
 
-/// What a run hands the plug-in, and the most periods it may take (--max-periods).
+/// What a run hands the plug-in, the most periods it may take (--max-periods), and how long one
+/// call of it may take (--plugin-time-limit) in the tool `tool`.
 struct PluginRunSettings {
   nurbs_plugin_settings settings{};
   std::size_t max_periods = 0;
+  double call_time_limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;
+  const char* tool = "";
 };
 
-/// Runs the plug-in over the curve. In `isolated` mode the plug-in runs in a child process: a
-/// crash is a fault naming its signal and period, and the caller goes on. Throws PluginError
-/// when create() refuses.
+/// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp: beyond
+/// it, or on exit() inside the plug-in, the tool ends with one line). In `isolated` mode the
+/// plug-in runs in a child process: a crash, a call over the limit, exit() or an end before
+/// the run's is a fault naming the period, and the caller goes on. Throws PluginError when
+/// create() refuses.
 PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
                      bool isolated);
 

@@ -25,6 +25,12 @@ inline constexpr double kFloatEndParameterRelTol = 1.1920928955078125e-07;
 /// length, >= the curve's) + kPluginPeriodCapMargin; beyond, it "never finishes" (exit 1).
 inline constexpr double kPluginPeriodCapFactor = 4;
 inline constexpr std::size_t kPluginPeriodCapMargin = 1000;
+/// Seconds one call of a plug-in (create, step, destroy) may take (--plugin-time-limit): a
+/// period takes ~1e-7 s, a create() a curve's setup; one still running after this never returns.
+inline constexpr double kPluginCallTimeLimitS = 10;
+/// Under --isolate the parent stops a child from which no record came for the time limit plus
+/// this, s: the child's own watch reports first; this is the backstop for one that cannot.
+inline constexpr double kPluginIsolateBackstopS = 5;
 /// A plug-in's commanded position within this of the reference's C(u_end), mm: far above a
 /// double evaluation's rounding (1e-13 on the bundled curves), far below any machine's resolution.
 inline constexpr double kPluginPositionTolMm = 1e-6;

@@ -13,6 +13,7 @@
 
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/gates.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "nurbs_verify/run_source.hpp"
 
@@ -29,6 +30,8 @@ struct RunSettings {
   double start_feed_mm_s = 0, end_feed_mm_s = 0;
   /// Most periods the run may take before it is stopped (--max-periods).
   std::size_t max_periods = 20'000'000;
+  /// Seconds one call of a plug-in may take (--plugin-time-limit).
+  double plugin_call_time_limit_s = gates::kPluginCallTimeLimitS;
   /// Keep every period's record in VerifiedRun (a trace needs them, ~110 bytes a period).
   /// Without, periods are measured record_chunk at a time and folded into the metrics: the
   /// run's memory is bounded whatever its length.
