@@ -8,6 +8,10 @@ foreach(_module ${_report_modules})
   get_filename_component(_name ${_module} NAME)
   configure_file(${_module} ${PROJECT_BINARY_DIR}/bin/nurbs_report/${_name} COPYONLY)
 endforeach()
+# cmake --install: the launcher and its package side by side in bin/, as in the build tree
+# (component "report"; not in the target bundle, whose board need not have matplotlib).
+install(PROGRAMS nurbs-report DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT report)
+install(FILES ${_report_modules} DESTINATION ${CMAKE_INSTALL_BINDIR}/nurbs_report COMPONENT report)
 if(NURBS_BUILD_TESTS)
   add_test(NAME report_tests
     COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)

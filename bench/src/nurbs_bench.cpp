@@ -13,13 +13,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -135,20 +138,44 @@ bool step_or_restart(Interp& interp) {
 /// A plug-in's period (nurbs_interp/plugin.h) on the built-ins' settings, in the same harness;
 /// the allocation counter sees its malloc too. Cold flushes what the suite hands it (the curve's
 /// arrays); the plug-in's own state is beyond the suite's reach and stays where it is.
+/// A period that failed (step() not 0, or a non-finite value) is no timing: such a benchmark is
+/// an error, and the tool exits 1 after the run (g_plugin_failures counts them).
+std::atomic<int> g_plugin_failures{0};
+
 void bm_plugin_period(benchmark::State& st, const nurbs_io::LoadedCurve* loaded, const nurbs_plugin::Plugin* plugin,
                       CacheState cache) {
-  nurbs_plugin::PluginInstance interp(*plugin, loaded->data, {kFeed, kPeriod, kChordTolerance, 0, 0});
+  std::optional<nurbs_plugin::PluginInstance> interp;
+  try {
+    interp.emplace(*plugin, loaded->data, nurbs_plugin_settings{kFeed, kPeriod, kChordTolerance, 0, 0});
+  } catch (const nurbs_plugin::PluginError& e) {
+    ++g_plugin_failures;
+    st.SkipWithError(e.what());
+    return;
+  }
   nurbs_plugin_period p{};
+  std::size_t failed = 0;
+  int first_rc = 0;
   time_periods(
       st, cache,
       [&] {
-        interp.step(p);
+        const int rc = interp->step(p);
         benchmark::DoNotOptimize(p);
+        if (rc != 0 || !(std::isfinite(p.u_end) && std::isfinite(p.position[0]) && std::isfinite(p.position[1]) &&
+                         std::isfinite(p.position[2]))) {
+          if (failed++ == 0) first_rc = rc;
+        }
         if (p.status == NURBS_PLUGIN_FULL) return false;
-        interp.reset();
+        interp->reset();
         return true;
       },
-      [&] { interp.for_each_buffer(bench::flush_range); });
+      [&] { interp->for_each_buffer(bench::flush_range); });
+  if (failed) {
+    ++g_plugin_failures;
+    const std::string why =
+        plugin->name() + ": " + std::to_string(failed) + " periods failed (the first: step() " +
+        (first_rc ? "returned " + std::to_string(first_rc) : std::string("gave a non-finite value")) + "): no timing";
+    st.SkipWithError(why.c_str());
+  }
 }
 
 template <class Scalar, class Rule>
@@ -450,7 +477,23 @@ bool add_curve_files(const std::string& list) {
   return true;
 }
 
+/// This tool's own options, printed before Google Benchmark's (--help).
+void print_own_help() {
+  std::printf(
+      "nurbs-bench: ns per interpolation period of every variant, the batched lanes, plug-ins and the peer\n"
+      "libraries (SISL, OpenCASCADE, Eigen), in one harness; Google Benchmark's flags follow.\n"
+      "  --curve FILE[,FILE...]   benchmark these curve JSON / G-code / DXF files instead of data/curves\n"
+      "  --data-dir DIR           where curves/ lives (default: the bundled data)\n"
+      "  --plugin PATH.so[:NAME]  also time this plug-in (nurbs_interp/plugin.h); repeat it for several\n"
+      "Each also as --option=VALUE. Exit codes: 0, 1 a plug-in's periods failed (an error, no timing), 2 bad\n"
+      "input. A '***WARNING*** Library was built as DEBUG' line comes from Debian's libbenchmark, which is\n"
+      "built so: it is the library's build, not the suite's (this one: %s).\n\n",
+      NURBS_BUILD_TYPE);
+}
+
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) print_own_help();
   // This tool's own options, before Google Benchmark's flags: --data-dir DIR (where curves/
   // lives), --curve FILE[,FILE...] (these curve / G-code / DXF files instead), --plugin
   // PATH.so[:NAME] (repeatable), each also as --option=VALUE.
@@ -517,5 +560,10 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("nurbs_plugins", plugins.empty() ? "none" : plugins);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (g_plugin_failures > 0) {
+    std::fprintf(stderr, "nurbs-bench: %d plug-in benchmark(s) are errors, not timings (see error_message)\n",
+                 g_plugin_failures.load());
+    return 1;
+  }
   return 0;
 }

@@ -84,6 +84,24 @@ TEST(BenchOutput, APluginNamedLikeABuiltInIsRefused) {
   EXPECT_NE(text.find("calls itself 'taylor2', the name of a built-in one"), std::string::npos) << text;
 }
 
+// A plug-in whose periods fail (NaN at period 50) is an error, not a timing: exit 1, said in the JSON.
+TEST(BenchOutput, APluginWhosePeriodsFailIsAnErrorNotATiming) {
+  const std::string out = ::testing::TempDir() + "bench_nan_" + std::to_string(getpid()) + ".json";
+  const std::string cmd = std::string(NURBS_BENCH_BIN) +
+                          " --plugin " NURBS_BAD_PLUGIN
+                          ":nan --benchmark_filter='period/nan/double/paper-table1/warm' --benchmark_min_time=0.01 "
+                          "--benchmark_out_format=json --benchmark_out=" +
+                          out + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << cmd;
+  std::ifstream in(out);
+  const auto doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["benchmarks"].size(), 1u);
+  EXPECT_TRUE(doc["benchmarks"][0].value("error_occurred", false)) << doc.dump(1);
+  EXPECT_NE(doc["benchmarks"][0].value("error_message", std::string()).find("gave a non-finite value"),
+            std::string::npos);
+}
+
 TEST(BenchOutput, TheAllocationCounterSeesSislAllocate) {
   // SISL's s1221 allocates for rational curves: the counter must see it, or a zero for ours
   // would prove nothing.
