@@ -345,11 +345,7 @@ PluginSpec parse_plugin_spec(const std::string& spec) {
 
 std::shared_ptr<const Plugin> load_plugin(const std::string& spec) {
   const PluginSpec parsed = parse_plugin_spec(spec);
-  try {
-    return std::make_shared<const Plugin>(parsed.path, parsed.name);
-  } catch (const PluginError& e) {
-    throw PluginError("--plugin " + spec + ": " + e.what());
-  }
+  return std::make_shared<const Plugin>(parsed.path, parsed.name);  // its messages name the path
 }
 
 std::vector<std::string> built_in_source_names() {

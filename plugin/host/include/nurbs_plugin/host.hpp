@@ -85,7 +85,7 @@ struct PluginSpec {
 /// a ".so" (a name never holds '/').
 PluginSpec parse_plugin_spec(const std::string& spec);
 
-/// Loads the plug-in a spec names, each tool's way: throws PluginError naming the spec.
+/// Loads the plug-in a spec names, each tool's way: throws PluginError naming its path.
 std::shared_ptr<const Plugin> load_plugin(const std::string& spec);
 
 /// Longest name a plug-in may call itself: names become file-name parts and table cells.
