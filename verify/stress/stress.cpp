@@ -404,8 +404,8 @@ ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double lim
 
 /// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
 /// increasing, a feed outside (0, commanded] (a planned motion may stand at rest), an arc over
-/// gates::kMaxStepArcFactor x V_k T but for a one-ulp step (planned motions report their
-/// period's mean feed and start at rest, so only plain runs are held to it). `arc` gets the
+/// gates::kMaxStepArcFactor x V_k T but for a one-ulp step (a planned motion's feed is its
+/// period's mean, plugin.h's one meaning, and it starts at rest, so only plain runs are held to it). `arc` gets the
 /// period's arc bound, mm (0 where it was not measured).
 std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, double T,
                          bool planned, const ArcBracket& bracket, double& arc) {

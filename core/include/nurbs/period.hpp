@@ -54,7 +54,7 @@ struct Period {
   Scalar u_start{0};      ///< parameter at the start of the period
   Scalar u_end{0};        ///< parameter at the end of the period, u_{k+1}
   Vec3<Scalar> position;  ///< commanded position C(u_{k+1}), mm
-  Scalar feed{0};         ///< feed V_k this period was planned with, mm/s
+  Scalar feed{0};         ///< feed V_k this period was planned with, mm/s (a planner's: its mean over the period)
   StepStatus status{StepStatus::kFull};
   std::uint32_t flags{kFlagNone};  ///< StepFlag bits
 };

@@ -57,7 +57,10 @@ typedef enum nurbs_plugin_status {
 typedef struct nurbs_plugin_period {
   double u_start, u_end; /* the parameter before and after the period */
   double position[3];    /* the commanded position C(u_end), mm */
-  double feed_mm_s;      /* the feed V_k the period was planned with */
+  double feed_mm_s;      /* the feed V_k the period was planned with, mm/s: a constant-feed update's
+                          * V_k; a time law's mean over the period, (s(t_k+1) - s(t_k)) / T, as the
+                          * built-in lookahead reports it. Held to (0, V_c] within the rounding of
+                          * that mean (nurbs_verify::gates::kStressFeedRelTol). */
   int32_t status;        /* a nurbs_plugin_status */
   uint32_t flags;        /* safeguard bits, 0 if none: NURBS_PLUGIN_FLAG_* or the plug-in's own */
 } nurbs_plugin_period;

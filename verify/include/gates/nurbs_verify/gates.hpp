@@ -58,8 +58,10 @@ inline constexpr int kStressArcMaxPieces = 1024;
 /// A bracket that had to be halved is narrowed on to this relative width (dimensionless), so
 /// that the sweep's worst arc figure is the arc's, not the limit's.
 inline constexpr double kStressArcResolution = 1e-3;
-/// A planned feed may exceed the commanded one by this (dimensionless): rounding of V_c.
-inline constexpr double kStressFeedRelTol = 1e-12;
+/// A period's feed may exceed the commanded one by this (dimensionless): a time law's mean feed
+/// (s(t_k+1) - s(t_k)) / T rounds by ulp(s) / T, 1e-12 of V on a curve of 1e3 mm at V T = 0.1 mm
+/// (a plug-in's unclamped mean went 1e-12 over late in long runs); 1e-9 covers curves to 1e6 mm.
+inline constexpr double kStressFeedRelTol = 1e-9;
 /// Hard cap on periods, so a stall fails instead of hanging: kStallCapFactor L / (V T) +
 /// kStallCapSlack, L the control polygon's length (>= the curve's). A run that holds the
 /// feed floor over more than ~5 % of the curve meets it.
