@@ -31,7 +31,7 @@ nurbs_verify::PlanProgress terminal_progress() {
   };
 }
 
-/// Every failure of the call, one line each with the run it is of ("" for the stream's own).
+/// Every failure of the call, one line each with the run it is of (none for the stream's own).
 struct Failure {
   const nurbs_verify::PlannedRun* run = nullptr;
   std::string what;
