@@ -491,35 +491,36 @@ void print_own_help() {
       NURBS_BUILD_TYPE);
 }
 
-int main(int argc, char** argv) {
+/// Takes this tool's own options out of argv, before Google Benchmark's flags: --data-dir DIR
+/// (where curves/ lives), --curve FILE[,FILE...] (these curve / G-code / DXF files instead),
+/// --plugin PATH.so[:NAME] (repeatable), each also as --option=VALUE. False (said on stderr)
+/// for a bad value.
+bool take_own_options(int& argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) print_own_help();
-  // This tool's own options, before Google Benchmark's flags: --data-dir DIR (where curves/
-  // lives), --curve FILE[,FILE...] (these curve / G-code / DXF files instead), --plugin
-  // PATH.so[:NAME] (repeatable), each also as --option=VALUE.
-  for (int i = 1; i < argc;) {
-    std::string value;
-    if (take_own_option(argc, argv, i, "--plugin", value)) {
-      try {
-        g_plugins.push_back(nurbs_plugin::load_plugin(value));
-      } catch (const nurbs_plugin::PluginError& e) {
-        std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
-        return 2;
-      }
-    } else if (take_own_option(argc, argv, i, "--data-dir", value)) {
-      g_data_dir = value;
-    } else if (take_own_option(argc, argv, i, "--curve", value)) {
-      if (!add_curve_files(value)) return 2;
-    } else {
-      ++i;
-    }
-  }
   try {
+    for (int i = 1; i < argc;) {
+      std::string value;
+      if (take_own_option(argc, argv, i, "--plugin", value)) {
+        g_plugins.push_back(nurbs_plugin::load_plugin(value));
+      } else if (take_own_option(argc, argv, i, "--data-dir", value)) {
+        g_data_dir = value;
+      } else if (take_own_option(argc, argv, i, "--curve", value)) {
+        if (!add_curve_files(value)) return false;
+      } else {
+        ++i;
+      }
+    }
     nurbs_plugin::refuse_shared_names(g_plugins);
   } catch (const nurbs_plugin::PluginError& e) {
     std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
-    return 2;
+    return false;
   }
+  return true;
+}
+
+int main(int argc, char** argv) {
+  if (!take_own_options(argc, argv)) return 2;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   try {

@@ -286,7 +286,7 @@ StressResult run_cases(const StressOptions& o) {
       watch.emplace(o.plugin_time_limit_s,
                     " (nurbs-stress runs plug-ins in its own process; nurbs-verify --isolate runs one in a child "
                     "that is stopped instead; --plugin-time-limit S sets the limit)",
-                    &nurbs_plugin::report_and_exit, const_cast<char*>("nurbs-stress"));
+                    &nurbs_plugin::report_and_exit, "nurbs-stress");
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
       const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);

@@ -11,10 +11,9 @@
 namespace nurbs_plugin {
 namespace {
 
-/// The watch whose plug-in is running, for the exit() handler (one plug-in runs at a time per
-/// process: the tools run plug-ins one after another, each case's on its thread's watch).
+/// This thread's watch, for the exit() handler: a plug-in's calls are made on the thread that
+/// made their watch (the tools' main thread, an --isolate child's, each nurbs-stress worker's).
 thread_local CallWatch* t_watch = nullptr;
-std::atomic<CallWatch*> g_any_watch{nullptr};
 
 long long now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -23,7 +22,7 @@ long long now_ns() {
 
 }  // namespace
 
-CallWatch::CallWatch(double limit_s, std::string advice, Report report, void* context)
+CallWatch::CallWatch(double limit_s, std::string advice, Report report, const void* context)
     : advice_(std::move(advice)), limit_s_(limit_s), report_(report), context_(context) {
   static std::once_flag registered;
   std::call_once(registered, [] { std::atexit(&CallWatch::on_exit); });
@@ -39,8 +38,6 @@ CallWatch::~CallWatch() {
   stop_signal_.notify_one();
   watcher_.join();
   if (t_watch == this) t_watch = nullptr;
-  CallWatch* self = this;
-  g_any_watch.compare_exchange_strong(self, nullptr);
 }
 
 void CallWatch::begin(const char* who, const char* call, std::size_t period) noexcept {
@@ -48,7 +45,6 @@ void CallWatch::begin(const char* who, const char* call, std::size_t period) noe
   call_.store(call, std::memory_order_relaxed);
   period_.store(period, std::memory_order_relaxed);
   started_ns_.store(now_ns(), std::memory_order_release);
-  g_any_watch.store(this, std::memory_order_relaxed);
 }
 
 void CallWatch::end() noexcept { started_ns_.store(0, std::memory_order_release); }
@@ -78,11 +74,10 @@ void CallWatch::fail(const char* what) noexcept {
 
 void CallWatch::on_exit() noexcept {
   // exit() from inside a plug-in call: the tool did not mean to end here, with its results lost.
-  CallWatch* w = t_watch ? t_watch : g_any_watch.load();
-  if (w && w->started_ns_.load() != 0) w->fail("called exit()");
+  if (t_watch && t_watch->started_ns_.load() != 0) t_watch->fail("called exit()");
 }
 
-void report_and_exit(void* tool, const char* who, const char* line) {
+void report_and_exit(const void* tool, const char* who, const char* line) {
   std::fprintf(stderr, "%s: FAIL %s: %s\n", static_cast<const char*>(tool), who, line);
   std::fflush(stderr);
   _exit(1);

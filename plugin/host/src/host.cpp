@@ -169,8 +169,8 @@ bool write_text(int fd, Record kind, const char* text, std::size_t size) {
 }
 
 /// The child's watch report: the line as its fault, to the parent (the pipe's fd is the context).
-[[noreturn]] void report_to_parent(void* fd, const char* /*who: the parent names the run*/, const char* line) {
-  write_text(*static_cast<int*>(fd), kFault, line, std::strlen(line));
+[[noreturn]] void report_to_parent(const void* fd, const char* /*who: the parent names the run*/, const char* line) {
+  write_text(*static_cast<const int*>(fd), kFault, line, std::strlen(line));
   _exit(1);
 }
 
@@ -376,7 +376,7 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
   CallWatch watch(settings.call_time_limit_s,
                   " (the plug-in runs in this process: --isolate runs each in a child that is stopped instead, and "
                   "goes on; --plugin-time-limit S sets the limit)",
-                  &report_and_exit, const_cast<char*>(settings.tool));
+                  &report_and_exit, settings.tool);
   drive(
       plugin, curve, settings, watch, [&](const nurbs::Period<double>& p) { run.periods.push_back(p); },
       [&](const std::string& f) { run.fault = f; });

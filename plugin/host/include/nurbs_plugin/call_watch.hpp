@@ -18,11 +18,11 @@ class CallWatch {
   /// What ends the process: in the tool, one line on stderr; in an --isolate child, a fault
   /// record to the parent. `who` is the interpolator, `line` what its call did and where.
   /// Called from the watcher thread or from exit(); must not return.
-  using Report = void (*)(void* context, const char* who, const char* line);
+  using Report = void (*)(const void* context, const char* who, const char* line);
 
   /// Watches plug-in calls made on this thread, each within `limit_s` seconds; `advice` ends
   /// the line (what the user can do).
-  CallWatch(double limit_s, std::string advice, Report report, void* context);
+  CallWatch(double limit_s, std::string advice, Report report, const void* context);
   ~CallWatch();
   CallWatch(const CallWatch&) = delete;
   CallWatch& operator=(const CallWatch&) = delete;
@@ -41,7 +41,7 @@ class CallWatch {
   std::string advice_;
   double limit_s_;
   Report report_;
-  void* context_;
+  const void* context_;
   std::atomic<const char*> who_{""}, call_{""};
   std::atomic<std::size_t> period_{0};
   std::atomic<long long> started_ns_{0};  ///< steady clock at begin(); 0 between calls
@@ -53,6 +53,6 @@ class CallWatch {
 
 /// Reports "TOOL: FAIL WHO: LINE" on stderr (the context is the tool's name, a const char*) and
 /// exits 1: the Report of a watch inside a tool.
-[[noreturn]] void report_and_exit(void* tool, const char* who, const char* line);
+[[noreturn]] void report_and_exit(const void* tool, const char* who, const char* line);
 
 }  // namespace nurbs_plugin

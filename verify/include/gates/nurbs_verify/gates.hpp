@@ -59,8 +59,8 @@ inline constexpr int kStressArcMaxPieces = 1024;
 /// that the sweep's worst arc figure is the arc's, not the limit's.
 inline constexpr double kStressArcResolution = 1e-3;
 /// A period's feed may exceed the commanded one by this (dimensionless): a time law's mean feed
-/// (s(t_k+1) - s(t_k)) / T rounds by ulp(s) / T, 1e-12 of V on a curve of 1e3 mm at V T = 0.1 mm
-/// (a plug-in's unclamped mean went 1e-12 over late in long runs); 1e-9 covers curves to 1e6 mm.
+/// (s(t_k+1) - s(t_k)) / T rounds by ulp(s) / T, 1e-12 of V on a curve of 1e3 mm at V T = 0.1 mm;
+/// 1e-9 covers curves to 1e6 mm.
 inline constexpr double kStressFeedRelTol = 1e-9;
 /// Hard cap on periods, so a stall fails instead of hanging: kStallCapFactor L / (V T) +
 /// kStallCapSlack, L the control polygon's length (>= the curve's). A run that holds the
