@@ -273,6 +273,31 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, co
   }
 }
 
+/// A plug-in's case on a thread of its own, each call within --plugin-time-limit: a call over it
+/// is the case's failure and the sweep goes on (the call's thread is left with its own copies).
+void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase& c,
+                          const std::shared_ptr<const nurbs_plugin::Plugin>& plugin,
+                          std::vector<nurbs_stress::Failure>& found, nurbs_stress::StressFigures& figures) {
+  struct Job {
+    nurbs_stress::StressCase c;
+    std::shared_ptr<const nurbs_plugin::Plugin> plugin;
+    std::vector<nurbs_stress::Failure> found;
+    nurbs_stress::StressFigures figures;
+  };
+  auto job = std::make_shared<Job>(Job{c, plugin, {}, {}});
+  const auto hang = nurbs_plugin::run_watched(
+      o.plugin_time_limit_s, &nurbs_plugin::report_and_exit, "nurbs-stress", [job](nurbs_plugin::CallWatch& watch) {
+        job->found = nurbs_stress::check_plugin_case(job->c, *job->plugin, &watch, &nurbs_testing::thread_allocations,
+                                                     &job->figures);
+      });
+  if (hang) {
+    found.push_back({plugin->name(), *hang});
+    return;
+  }
+  for (auto& f : job->found) found.push_back(std::move(f));
+  figures.fold(job->figures);
+}
+
 /// Runs every case on o.threads threads.
 StressResult run_cases(const StressOptions& o) {
   std::mutex io;
@@ -280,13 +305,7 @@ StressResult run_cases(const StressOptions& o) {
   StressResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
-    nurbs_stress::StressFigures figures;           // this thread's, folded in at the end
-    std::optional<nurbs_plugin::CallWatch> watch;  // this thread's plug-in calls, each within the limit
-    if (!o.plugins.empty())
-      watch.emplace(o.plugin_time_limit_s,
-                    " (nurbs-stress runs plug-ins in its own process; nurbs-verify --isolate runs one in a child "
-                    "that is stopped instead; --plugin-time-limit S sets the limit)",
-                    &nurbs_plugin::report_and_exit, "nurbs-stress");
+    nurbs_stress::StressFigures figures;  // this thread's, folded in at the end
     for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
       const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);
@@ -295,10 +314,7 @@ StressResult run_cases(const StressOptions& o) {
         if (!(k == &curl ? o.curl : o.classic)) continue;
         const std::string prefix = k == &curl ? "curl companion " : "";
         auto found = nurbs_stress::check_case(*k, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
-        for (const auto& plugin : o.plugins)
-          for (auto& f :
-               nurbs_stress::check_plugin_case(*k, *plugin, &*watch, &nurbs_testing::thread_allocations, &figures))
-            found.push_back(std::move(f));
+        for (const auto& plugin : o.plugins) check_plugin_watched(o, *k, plugin, found, figures);
         for (auto& f : found) failures.push_back({prefix + f.variant, std::move(f.what)});
       }
       // Progress every tenth of a long run (a 10^7 run is hours).

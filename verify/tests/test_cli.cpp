@@ -663,34 +663,58 @@ TEST(Cli, ACrashingPluginUnderIsolateIsReportedAndTheNextRunGoesOn) {
   EXPECT_EQ(runs[1]["steps"], 516);
 }
 
-// A plug-in call that never returns, or that calls exit(), ends no tool silently: in process the
-// tool exits 1 naming the call and period; under --isolate the child is that run's fault and the
-// next run goes on.
+// A plug-in call that never returns is its run's fault naming the period, and the next run goes
+// on, in process and under --isolate; one that calls exit() ends no tool silently: in process
+// the tool exits 1 naming the call and period, under --isolate the child is that run's fault.
 TEST(Cli, APluginCallThatNeverReturnsOrExitsIsStoppedNamingThePeriod) {
   const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet --plugin-time-limit 1 ";
-  for (const auto& [mode, what] :
-       std::vector<std::pair<std::string, std::string>>{{"hangs", "step() did not return within 1 s in period 50"},
-                                                        {"exits", "step() called exit() in period 50"}}) {
-    const Result in_process = run(paper + "--plugin " NURBS_BAD_PLUGIN ":" + mode);
-    EXPECT_EQ(in_process.exit_code, 1) << mode << ": " << in_process.err;
-    EXPECT_NE(in_process.err.find("nurbs-verify: FAIL " + mode + ": " + what), std::string::npos) << in_process.err;
-    EXPECT_NE(in_process.err.find("--isolate runs each in a child"), std::string::npos) << in_process.err;
-    const std::string json = ::testing::TempDir() + mode + "-isolated.json";
-    const Result isolated =
-        run(paper + "--isolate --plugin " NURBS_BAD_PLUGIN ":" + mode + " --plugin " NURBS_C_PLUGIN " --json " + json);
-    EXPECT_EQ(isolated.exit_code, 1) << mode << ": " << isolated.err;
-    EXPECT_NE(isolated.err.find(mode + ": " + what + " (--isolate"), std::string::npos) << isolated.err;
+  const std::string hangs = "step() did not return within 1 s in period 50";
+  for (const std::string isolate : {"", "--isolate "}) {
+    const std::string json = ::testing::TempDir() + "hangs" + (isolate.empty() ? "" : "-isolated") + ".json";
+    const Result r =
+        run(paper + isolate + "--plugin " NURBS_BAD_PLUGIN ":hangs --plugin " NURBS_C_PLUGIN " --json " + json);
+    EXPECT_EQ(r.exit_code, 1) << isolate << r.err;
+    EXPECT_NE(r.err.find("hangs: " + hangs), std::string::npos) << r.err;
     const auto runs = nlohmann::json::parse(read_file(json))["runs"];
-    ASSERT_EQ(runs.size(), 2u) << mode;
-    EXPECT_EQ(runs[0]["steps"], 50) << mode;  // measured up to the call
+    ASSERT_EQ(runs.size(), 2u) << isolate;
+    EXPECT_EQ(runs[0]["steps"], 50) << isolate;  // measured up to the call
     EXPECT_EQ(runs[1]["variant"], "c-taylor2");
-    EXPECT_EQ(runs[1]["steps"], 516) << mode;  // the next run went on
-    const Result stress = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin-time-limit 1 --plugin " +
-                                                         std::string(NURBS_BAD_PLUGIN) + ":" + mode);
-    EXPECT_EQ(stress.exit_code, 1) << mode << ": " << stress.err;
-    EXPECT_NE(stress.err.find("nurbs-stress: FAIL " + mode + ": step() "), std::string::npos) << stress.err;
-    EXPECT_EQ(std::count(stress.err.begin(), stress.err.end(), '\n'), 1) << "one line: " << stress.err;
+    EXPECT_EQ(runs[1]["steps"], 516) << isolate;  // the next run went on
   }
+  const Result in_process = run(paper + "--plugin " NURBS_BAD_PLUGIN ":exits");
+  EXPECT_EQ(in_process.exit_code, 1) << in_process.err;
+  EXPECT_NE(in_process.err.find("nurbs-verify: FAIL exits: step() called exit() in period 50"), std::string::npos)
+      << in_process.err;
+  EXPECT_NE(in_process.err.find("--isolate runs each in a child"), std::string::npos) << in_process.err;
+  const std::string json = ::testing::TempDir() + "exits-isolated.json";
+  const Result isolated =
+      run(paper + "--isolate --plugin " NURBS_BAD_PLUGIN ":exits --plugin " NURBS_C_PLUGIN " --json " + json);
+  EXPECT_EQ(isolated.exit_code, 1) << isolated.err;
+  EXPECT_NE(isolated.err.find("exits: step() called exit() in period 50 (--isolate"), std::string::npos)
+      << isolated.err;
+  const auto runs = nlohmann::json::parse(read_file(json))["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["steps"], 50);
+  EXPECT_EQ(runs[1]["steps"], 516);
+}
+
+// nurbs-stress: a case whose call never returns fails naming it and the sweep goes on to the
+// next; exit() inside the plug-in ends the sweep with one line.
+TEST(Cli, StressGoesOnPastAPluginCallThatNeverReturns) {
+  const Result hangs = run_tool(NURBS_STRESS_BIN, "--count 3 --threads 2 --quiet --plugin-time-limit 1 --plugin " +
+                                                      std::string(NURBS_BAD_PLUGIN) + ":hangs --json " +
+                                                      ::testing::TempDir() + "stress-hangs.json");
+  EXPECT_EQ(hangs.exit_code, 1) << hangs.err;
+  EXPECT_NE(hangs.out.find("hangs: step() did not return within 1 s in period 50"), std::string::npos) << hangs.out;
+  const auto doc = nlohmann::json::parse(read_file(::testing::TempDir() + "stress-hangs.json"));
+  EXPECT_EQ(doc["cases"]["count"], 3);
+  EXPECT_EQ(doc["failed_cases"], 3) << "each case failed, none was lost";
+  const Result exits = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin-time-limit 1 --plugin " +
+                                                      std::string(NURBS_BAD_PLUGIN) + ":exits");
+  EXPECT_EQ(exits.exit_code, 1) << exits.err;
+  EXPECT_NE(exits.err.find("nurbs-stress: FAIL exits: step() called exit() in period 50"), std::string::npos)
+      << exits.err;
+  EXPECT_EQ(std::count(exits.err.begin(), exits.err.end(), '\n'), 1) << "one line: " << exits.err;
 }
 
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {

@@ -1,44 +1,45 @@
 #include "nurbs_plugin/call_watch.hpp"
 
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <memory>
 #include <mutex>
+#include <thread>
+
+#include "nurbs_verify/gates.hpp"
 
 namespace nurbs_plugin {
 namespace {
 
-/// This thread's watch, for the exit() handler: a plug-in's calls are made on the thread that
-/// made their watch (the tools' main thread, an --isolate child's, each nurbs-stress worker's).
+/// This thread's watch, for the exit() handler: a watched run's calls are made on its thread.
 thread_local CallWatch* t_watch = nullptr;
+
+/// Threads left running a call that never returned (run_watched).
+std::atomic<std::size_t> g_abandoned{0};
 
 long long now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
+/// A thread left in a call for ever: it runs only when a core is idle (SCHED_IDLE; nice 19
+/// where that is refused), so the runs after it keep their speed.
+void lower_to_idle(long tid) {
+  sched_param none{};
+  if (syscall(SYS_sched_setscheduler, tid, SCHED_IDLE, &none) != 0)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 19);
+}
+
 }  // namespace
-
-CallWatch::CallWatch(double limit_s, std::string advice, Report report, const void* context)
-    : advice_(std::move(advice)), limit_s_(limit_s), report_(report), context_(context) {
-  static std::once_flag registered;
-  std::call_once(registered, [] { std::atexit(&CallWatch::on_exit); });
-  t_watch = this;
-  watcher_ = std::thread([this] { watch(); });
-}
-
-CallWatch::~CallWatch() {
-  {
-    std::lock_guard<std::mutex> lock(stop_mutex_);
-    stop_ = true;
-  }
-  stop_signal_.notify_one();
-  watcher_.join();
-  if (t_watch == this) t_watch = nullptr;
-}
 
 void CallWatch::begin(const char* who, const char* call, std::size_t period) noexcept {
   who_.store(who, std::memory_order_relaxed);
@@ -49,36 +50,85 @@ void CallWatch::begin(const char* who, const char* call, std::size_t period) noe
 
 void CallWatch::end() noexcept { started_ns_.store(0, std::memory_order_release); }
 
-void CallWatch::watch() {
-  const auto limit_ns = static_cast<long long>(std::min(limit_s_, 1e9) * 1e9);  // 1e9 s: 31 years
-  std::unique_lock<std::mutex> lock(stop_mutex_);
-  while (!stop_signal_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_; })) {
-    const long long started = started_ns_.load(std::memory_order_acquire);
-    if (started != 0 && now_ns() - started > limit_ns) {
-      char what[96];
-      std::snprintf(what, sizeof what, "did not return within %g s", limit_s_);
-      fail(what);
-    }
-  }
+long long CallWatch::running_ns() const noexcept {
+  const long long started = started_ns_.load(std::memory_order_acquire);
+  return started == 0 ? -1 : now_ns() - started;
 }
 
-void CallWatch::fail(const char* what) noexcept {
-  static std::atomic<bool> failing{false};
-  if (failing.exchange(true))  // another thread's watch reports and ends the process
-    for (;;) pause();
-  char line[1024];
-  std::snprintf(line, sizeof line, "%s %s in period %zu%s", call_.load(), what, period_.load(), advice_.c_str());
-  report_(context_, who_.load(), line);
-  _exit(1);  // a Report returns only if it is broken
+std::string CallWatch::call() const {
+  return std::string(call_.load()) + " in period " + std::to_string(period_.load());
 }
 
 void CallWatch::on_exit() noexcept {
   // exit() from inside a plug-in call: the tool did not mean to end here, with its results lost.
-  if (t_watch && t_watch->started_ns_.load() != 0) t_watch->fail("called exit()");
+  CallWatch* w = t_watch;
+  if (!w || w->started_ns_.load() == 0) return;
+  const std::string line =
+      std::string(w->call_.load()) + " called exit() in period " + std::to_string(w->period_.load());
+  w->report_(w->context_, w->who_.load(), line.c_str());
+  _exit(1);  // a Report returns only if it is broken
 }
 
+/// A run's state, shared by its thread and the caller: the thread keeps it alive if left behind.
+struct WatchedRun {
+  WatchedRun(CallWatch::Report report, const void* context, std::function<void(CallWatch&)> f)
+      : watch(report, context), job(std::move(f)) {}
+  CallWatch watch;
+  std::function<void(CallWatch&)> job;
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable ended;
+  bool done = false;
+  std::atomic<long> tid{0};
+};
+
+std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit, const void* context,
+                                       std::function<void(CallWatch&)> job) {
+  static std::once_flag registered;
+  std::call_once(registered, [] { std::atexit(&CallWatch::on_exit); });
+  if (g_abandoned.load() >= nurbs_verify::gates::kPluginMaxAbandonedCalls)
+    return "not run: " + std::to_string(g_abandoned.load()) +
+           " plug-in calls that never returned are still running in this process";
+  auto run = std::make_shared<WatchedRun>(on_exit, context, std::move(job));
+  std::thread thread([run] {
+    run->tid = static_cast<long>(syscall(SYS_gettid));
+    t_watch = &run->watch;
+    try {
+      run->job(run->watch);
+    } catch (...) {
+      run->error = std::current_exception();
+    }
+    t_watch = nullptr;
+    std::lock_guard<std::mutex> lock(run->mutex);
+    run->done = true;
+    run->ended.notify_all();
+  });
+  const auto limit_ns = static_cast<long long>(std::min(limit_s, 1e9) * 1e9);  // 1e9 s: 31 years
+  std::unique_lock<std::mutex> lock(run->mutex);
+  while (!run->ended.wait_for(lock, std::chrono::milliseconds(20), [&] { return run->done; }))
+    if (run->watch.running_ns() > limit_ns) {
+      lock.unlock();
+      thread.detach();
+      ++g_abandoned;
+      lower_to_idle(run->tid.load());
+      char within[64];
+      std::snprintf(within, sizeof within, " did not return within %g s", limit_s);
+      const std::string call = run->watch.call();
+      const std::size_t space = call.find(' ');
+      return call.substr(0, space) + within + call.substr(space);
+    }
+  lock.unlock();
+  thread.join();
+  if (run->error) std::rethrow_exception(run->error);
+  return std::nullopt;
+}
+
+std::size_t abandoned_calls() noexcept { return g_abandoned.load(); }
+
 void report_and_exit(const void* tool, const char* who, const char* line) {
-  std::fprintf(stderr, "%s: FAIL %s: %s\n", static_cast<const char*>(tool), who, line);
+  std::fprintf(stderr,
+               "%s: FAIL %s: %s (the plug-in runs in this process: --isolate runs each in a child, and goes on)\n",
+               static_cast<const char*>(tool), who, line);
   std::fflush(stderr);
   _exit(1);
 }

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <mutex>
 
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
@@ -119,10 +120,9 @@ void drive_steps(PluginInstance& instance, const char* who, const nurbs_io::Load
 
 /// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched.
 /// Throws PluginError when create() refuses.
-void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg, CallWatch& watch,
-           const std::function<void(const nurbs::Period<double>&)>& period,
+void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who, const PluginRunSettings& cfg,
+           CallWatch& watch, const std::function<void(const nurbs::Period<double>&)>& period,
            const std::function<void(const std::string&)>& fault) {
-  const char* who = plugin.name().c_str();
   std::optional<PluginInstance> instance;
   watch.begin(who, "create()", 0);
   try {
@@ -170,20 +170,29 @@ bool write_text(int fd, Record kind, const char* text, std::size_t size) {
 
 /// The child's watch report: the line as its fault, to the parent (the pipe's fd is the context).
 [[noreturn]] void report_to_parent(const void* fd, const char* /*who: the parent names the run*/, const char* line) {
-  write_text(*static_cast<const int*>(fd), kFault, line, std::strlen(line));
+  const std::string text = line + std::string(" (--isolate: its process ended)");
+  write_text(*static_cast<const int*>(fd), kFault, text.data(), text.size());
   _exit(1);
 }
 
 [[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   try {
-    CallWatch watch(cfg.call_time_limit_s, " (--isolate: its process ended)", &report_to_parent, &fd);
-    drive(
-        plugin, c, cfg, watch,
-        [&](const nurbs::Period<double>& p) {
-          const char kind = kPeriod;
-          if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
-        },
-        [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); });
+    static int s_fd = fd;  // the exit() report's context, alive as long as the process
+    const std::optional<std::string> hang =
+        run_watched(cfg.call_time_limit_s, &report_to_parent, &s_fd, [&](CallWatch& watch) {
+          drive(
+              plugin, c, plugin.name().c_str(), cfg, watch,
+              [&](const nurbs::Period<double>& p) {
+                const char kind = kPeriod;
+                if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
+              },
+              [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); });
+        });
+    if (hang) {
+      const std::string line = *hang + " (--isolate: its process was ended)";
+      write_text(fd, kFault, line.data(), line.size());
+      _exit(1);  // the call's thread cannot be joined
+    }
   } catch (const PluginError& e) {
     write_text(fd, kRefused, e.what(), std::strlen(e.what()));
   }
@@ -317,7 +326,7 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
 
 PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& c,
                                const nurbs_plugin_settings& settings)
-    : plugin_(plugin), settings_(settings) {
+    : api_(&plugin.api()), settings_(settings) {
   for (const auto& p : c.control_points) points_.insert(points_.end(), {p.x, p.y, p.z});
   curve_ = {c.degree, c.knots.size(), c.knots.data(), c.control_points.size(), points_.data(), c.weights.data()};
   char error[512] = "";
@@ -329,10 +338,10 @@ PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& 
   }
 }
 
-PluginInstance::~PluginInstance() { plugin_.api().destroy(self_); }
+PluginInstance::~PluginInstance() { api_->destroy(self_); }
 
 Plugin::~Plugin() {
-  if (handle_) dlclose(handle_);
+  if (handle_ && abandoned_calls() == 0) dlclose(handle_);  // else a thread still runs its code
 }
 
 PluginSpec parse_plugin_spec(const std::string& spec) {
@@ -372,14 +381,35 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
 PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
                      bool isolated) {
   if (isolated) return run_isolated(plugin, curve, settings);
-  PluginRun run;
-  CallWatch watch(settings.call_time_limit_s,
-                  " (the plug-in runs in this process: --isolate runs each in a child that is stopped instead, and "
-                  "goes on; --plugin-time-limit S sets the limit)",
-                  &report_and_exit, settings.tool);
-  drive(
-      plugin, curve, settings, watch, [&](const nurbs::Period<double>& p) { run.periods.push_back(p); },
-      [&](const std::string& f) { run.fault = f; });
+  // What the run's thread touches, owned by it: a call left running outlives this frame.
+  struct Shared {
+    explicit Shared(const nurbs_io::LoadedCurve& c) : curve(c) {}
+    nurbs_io::LoadedCurve curve;
+    std::string who;
+    std::mutex mutex;  ///< the periods, between the run's thread and a caller that left it
+    bool left = false;
+    PluginRun run;
+  };
+  auto shared = std::make_shared<Shared>(curve);
+  shared->who = plugin.name();
+  const std::optional<std::string> hang =
+      run_watched(settings.call_time_limit_s, &report_and_exit, settings.tool,
+                  [shared, loaded = &plugin, settings](CallWatch& watch) {
+                    drive(
+                        *loaded, shared->curve, shared->who.c_str(), settings, watch,
+                        [&](const nurbs::Period<double>& p) {
+                          std::lock_guard<std::mutex> lock(shared->mutex);
+                          if (!shared->left) shared->run.periods.push_back(p);
+                        },
+                        [&](const std::string& f) {
+                          std::lock_guard<std::mutex> lock(shared->mutex);
+                          if (!shared->left) shared->run.fault = f;
+                        });
+                  });
+  std::lock_guard<std::mutex> lock(shared->mutex);
+  shared->left = true;
+  PluginRun run = std::move(shared->run);
+  if (hang) run.fault = *hang;
   return run;
 }
 

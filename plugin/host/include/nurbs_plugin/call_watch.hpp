@@ -1,29 +1,27 @@
 #pragma once
-// A plug-in's calls watched as they run: a call that has not returned within its time limit,
-// or that calls exit() from inside the plug-in, ends the process with one line naming the call
-// and the period (exit 1), instead of a tool that waits for ever or exits 0 with no result.
-// begin() and end() touch atomics only: the watch costs a period no allocation and no lock.
+// A plug-in's calls watched as they run: a run of calls on a thread of its own, the waiting
+// thread its watch. A call that has not returned within its time limit is that run's fault
+// (its thread is left behind at idle priority, owning its state) and the caller goes on; a
+// call of exit() from inside the plug-in ends the process with one line (exit 1), never with
+// the tool's results silently lost. begin() and end() touch atomics only: the watch costs a
+// period no allocation and no lock.
 
 #include <atomic>
-#include <condition_variable>
 #include <cstddef>
-#include <mutex>
+#include <functional>
+#include <optional>
 #include <string>
-#include <thread>
 
 namespace nurbs_plugin {
 
 class CallWatch {
  public:
-  /// What ends the process: in the tool, one line on stderr; in an --isolate child, a fault
-  /// record to the parent. `who` is the interpolator, `line` what its call did and where.
-  /// Called from the watcher thread or from exit(); must not return.
+  /// What ends the process when a plug-in calls exit(): in the tool, one line on stderr; in an
+  /// --isolate child, a fault record to the parent. `who` is the interpolator, `line` what its
+  /// call did and where. Must not return.
   using Report = void (*)(const void* context, const char* who, const char* line);
 
-  /// Watches plug-in calls made on this thread, each within `limit_s` seconds; `advice` ends
-  /// the line (what the user can do).
-  CallWatch(double limit_s, std::string advice, Report report, const void* context);
-  ~CallWatch();
+  CallWatch(Report on_exit, const void* context) : report_(on_exit), context_(context) {}
   CallWatch(const CallWatch&) = delete;
   CallWatch& operator=(const CallWatch&) = delete;
 
@@ -33,26 +31,36 @@ class CallWatch {
   /// It returned.
   void end() noexcept;
 
+  /// Nanoseconds the call in progress has run, or -1 between calls.
+  long long running_ns() const noexcept;
+  /// "step() in period 50": the call in progress, or the last one.
+  std::string call() const;
+
  private:
-  void watch();
-  [[noreturn]] void fail(const char* what) noexcept;
+  friend std::optional<std::string> run_watched(double, Report, const void*, std::function<void(CallWatch&)>);
   static void on_exit() noexcept;
 
-  std::string advice_;
-  double limit_s_;
   Report report_;
   const void* context_;
   std::atomic<const char*> who_{""}, call_{""};
   std::atomic<std::size_t> period_{0};
   std::atomic<long long> started_ns_{0};  ///< steady clock at begin(); 0 between calls
-  std::mutex stop_mutex_;                 ///< the watcher's wait and the destructor's stop only; never a call's
-  std::condition_variable stop_signal_;
-  bool stop_ = false;
-  std::thread watcher_;
 };
 
+/// Runs `job` on a thread of its own, each plug-in call it makes watched (begin/end on the
+/// watch it is handed); an exception of the job is rethrown here. Returns nothing when the job
+/// ended, or the line "step() did not return within 10 s in period 50" of the call that did
+/// not: its thread then goes on alone at idle priority, so the job must own what it touches
+/// (captured by value or by shared pointer). Past gates::kPluginMaxAbandonedCalls such threads
+/// the job is not started and the line says so. `on_exit`, `context`: as CallWatch's.
+std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit, const void* context,
+                                       std::function<void(CallWatch&)> job);
+
+/// Calls left running by run_watched in this process.
+std::size_t abandoned_calls() noexcept;
+
 /// Reports "TOOL: FAIL WHO: LINE" on stderr (the context is the tool's name, a const char*) and
-/// exits 1: the Report of a watch inside a tool.
+/// exits 1: the exit() Report of a watch inside a tool.
 [[noreturn]] void report_and_exit(const void* tool, const char* who, const char* line);
 
 }  // namespace nurbs_plugin

@@ -55,9 +55,9 @@ class PluginInstance {
   PluginInstance(const PluginInstance&) = delete;
   PluginInstance& operator=(const PluginInstance&) = delete;
   /// The plug-in's step(): its return code (0 is success), the period filled.
-  int step(nurbs_plugin_period& out) { return plugin_.api().step(self_, &out); }
+  int step(nurbs_plugin_period& out) { return api_->step(self_, &out); }
   /// The plug-in's reset(): back to the curve's start.
-  void reset() { plugin_.api().reset(self_); }
+  void reset() { api_->reset(self_); }
   /// Calls f(pointer, bytes) for the memory the suite hands the plug-in (this object, the knots,
   /// control points and weights), for cold-cache benchmarks; the plug-in's own state is its own.
   template <class F>
@@ -69,8 +69,8 @@ class PluginInstance {
   }
 
  private:
-  const Plugin& plugin_;
-  std::vector<double> points_;  ///< x, y, z of each control point, as the ABI lays them out
+  const nurbs_plugin_api* api_;  ///< the library's table, not the Plugin: a call left running outlives it
+  std::vector<double> points_;   ///< x, y, z of each control point, as the ABI lays them out
   nurbs_plugin_curve curve_{};
   nurbs_plugin_settings settings_{};
   nurbs_plugin_instance* self_ = nullptr;
@@ -115,11 +115,11 @@ struct PluginRunSettings {
   const char* tool = "";
 };
 
-/// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp: beyond
-/// it, or on exit() inside the plug-in, the tool ends with one line). In `isolated` mode the
-/// plug-in runs in a child process: a crash, a call over the limit, exit() or an end before
-/// the run's is a fault naming the period, and the caller goes on. Throws PluginError when
-/// create() refuses.
+/// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp): a call
+/// over it is the run's fault naming the period, and the caller goes on; exit() inside the
+/// plug-in ends the tool with one line. In `isolated` mode the plug-in runs in a child process:
+/// a crash, exit() or an end before the run's is a fault naming the period too. Throws
+/// PluginError when create() refuses.
 PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
                      bool isolated);
 

@@ -31,6 +31,9 @@ inline constexpr double kPluginCallTimeLimitS = 10;
 /// Under --isolate the parent stops a child from which no record came for the time limit plus
 /// this, s: the child's own watch reports first; this is the backstop for one that cannot.
 inline constexpr double kPluginIsolateBackstopS = 5;
+/// Plug-in calls that never returned a process leaves running (each on its own thread, at idle
+/// priority) before it runs no more plug-in calls: a bound on the threads a hanging code costs.
+inline constexpr std::size_t kPluginMaxAbandonedCalls = 32;
 /// A plug-in's commanded position within this of the reference's C(u_end), mm: far above a
 /// double evaluation's rounding (1e-13 on the bundled curves), far below any machine's resolution.
 inline constexpr double kPluginPositionTolMm = 1e-6;
