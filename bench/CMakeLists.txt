@@ -3,10 +3,10 @@ find_package(benchmark REQUIRED)
 
 add_executable(nurbs-bench
   src/nurbs_bench.cpp
-  src/malloc_counter.cpp
   src/peer_registry.cpp)
 target_link_libraries(nurbs-bench
-  PRIVATE nurbs::core nurbs::batched nurbs::io nurbs::plugin_host hwy::hwy benchmark::benchmark Threads::Threads)
+  PRIVATE nurbs::allocation_counter nurbs::core nurbs::batched nurbs::io nurbs::plugin_host hwy::hwy
+          benchmark::benchmark Threads::Threads)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type)
 target_compile_definitions(nurbs-bench PRIVATE
   NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
@@ -49,11 +49,11 @@ add_executable(nurbs-cyclic
   src/cyclic/cyclic_loop.cpp
   src/cyclic/realtime.cpp
   src/cyclic/background_load.cpp
-  src/cyclic/cyclictest_baseline.cpp
-  src/malloc_counter.cpp)
+  src/cyclic/cyclictest_baseline.cpp)
 target_include_directories(nurbs-cyclic PRIVATE src src/cyclic)
 target_link_libraries(nurbs-cyclic
-  PRIVATE nurbs::core nurbs::batched nurbs::io CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE nurbs::allocation_counter nurbs::core nurbs::batched nurbs::io CLI11::CLI11 nlohmann_json::nlohmann_json
+          Threads::Threads)
 target_compile_definitions(nurbs-cyclic PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   NURBS_GIT_COMMIT="${NURBS_GIT_COMMIT}")
 

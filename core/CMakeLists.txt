@@ -27,9 +27,9 @@ target_link_libraries(nurbs_batched PUBLIC nurbs::core PRIVATE hwy::hwy)
 target_compile_definitions(nurbs_batched PUBLIC
   "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 
-# The per-thread operator-new counter that core_tests, stress_tests and nurbs-stress link in
-# to prove that a period does not allocate. An object library, so its replacements of the
-# global allocation functions always reach the executable.
+# The per-thread heap-allocation counter (malloc's family; operator new under sanitizers) that
+# core_tests, stress_tests, nurbs-stress, nurbs-verify, nurbs-bench and nurbs-cyclic link in: one
+# count for all. An object library, so its replacements of the allocator reach the executable.
 add_library(nurbs_allocation_counter OBJECT testing/allocation_counter.cpp)
 add_library(nurbs::allocation_counter ALIAS nurbs_allocation_counter)
 target_include_directories(nurbs_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)

@@ -31,7 +31,7 @@ target_compile_definitions(nurbs_verification PRIVATE
   NURBS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type}}")
 
 add_executable(nurbs-verify src/nurbs_verify_main.cpp src/verify_options.cpp)
-target_link_libraries(nurbs-verify PRIVATE nurbs::verification CLI11::CLI11)
+target_link_libraries(nurbs-verify PRIVATE nurbs::verification nurbs::allocation_counter CLI11::CLI11)
 
 # The seeded stress suite (nurbs-stress): random degenerate curves through every variant.
 add_library(nurbs_stress STATIC stress/stress.cpp)

@@ -28,10 +28,10 @@
 #include <vector>
 
 #include <hwy/targets.h>
+#include "allocation_counter.hpp"
 #include "bundled_data.hpp"
 #include "cache_state.hpp"
 #include "latency.hpp"
-#include "malloc_counter.hpp"
 #include "nurbs_io/list_options.hpp"
 
 #include "nurbs/batched.hpp"
@@ -109,7 +109,7 @@ void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& f
   const int batch = cache == CacheState::kWarm ? kWarmBatch : 1;
   const double overhead = bench::clock_overhead_ns();
   std::size_t periods = 0;
-  const std::size_t allocs_before = bench::heap_allocations();
+  const std::size_t allocs_before = nurbs_testing::thread_allocations();
   for (auto _ : st) {
     if (cache == CacheState::kCold) flush();
     if (polluter) polluter->sweep();
@@ -122,7 +122,7 @@ void time_periods(benchmark::State& st, CacheState cache, Step&& step, Flush&& f
     if (!restarted) rec.add(ns / batch);
     periods += static_cast<std::size_t>(batch);
   }
-  export_counters(st, rec, periods, bench::heap_allocations() - allocs_before);
+  export_counters(st, rec, periods, nurbs_testing::thread_allocations() - allocs_before);
 }
 
 /// One period of `interp`; at the end of the curve it restarts and says so (time_periods).

@@ -1,5 +1,6 @@
 #include "allocation_counter.hpp"
 
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
@@ -7,7 +8,11 @@ namespace {
 thread_local std::size_t t_allocations = 0;
 }
 
-std::size_t nurbs_testing::thread_allocations() { return t_allocations; }
+std::size_t nurbs_testing::thread_allocations() noexcept { return t_allocations; }
+
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer interposes malloc itself: count the C++ allocations above it.
+bool nurbs_testing::counts_c_allocations() noexcept { return false; }
 
 void* operator new(std::size_t n) {
   ++t_allocations;
@@ -24,3 +29,42 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#else
+// glibc's allocator under its own names: the definitions below take the public ones for the
+// whole process (the executable comes first in symbol lookup), and operator new calls malloc.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+}
+
+bool nurbs_testing::counts_c_allocations() noexcept { return true; }
+
+extern "C" {
+void* malloc(std::size_t n) {
+  ++t_allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  ++t_allocations;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  ++t_allocations;
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+  ++t_allocations;
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) { return memalign(alignment, n); }
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = memalign(alignment, n);
+  if (!p && n != 0) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
+#endif

@@ -98,7 +98,9 @@ def accuracy_sections(doc, inputs):
         doc.section("Motion (lookahead)", tables.MOTION_HEAD, mot, MOTION_NOTE)
     plugins = tables.plugin_rows(inputs.runs)
     if plugins:
-        doc.section("Plug-ins", tables.PLUGIN_HEAD, plugins, "What was measured: each plug-in by its file's SHA-256.")
+        doc.section("Plug-ins", tables.PLUGIN_HEAD, plugins,
+                    "What was measured: each plug-in by its file's SHA-256; its heap allocations in step() are a "
+                    "real-time property, judged apart from the accuracy.")
 
 
 def timing_sections(doc, inputs):

@@ -32,16 +32,30 @@ def inputs_of(run):
 
 
 def plugin_rows(runs):
-    """Each plug-in measured, once: its name, file and SHA-256 (nurbs-verify --variant plugin:...)."""
+    """Each plug-in measured, once: its name, file, SHA-256 and heap allocations in step() over
+    its runs (a real-time property, apart from the accuracy; nurbs-verify --plugin)."""
     seen = {}
     for r in runs:
         p = r.get("plugin")
-        if isinstance(p, dict) and p.get("sha256"):
-            seen[(p.get("name"), p["sha256"])] = [str(p.get("name")), str(p.get("file")), p["sha256"]]
-    return [seen[k] for k in sorted(seen)]
+        if not (isinstance(p, dict) and p.get("sha256")):
+            continue
+        row = seen.setdefault((p.get("name"), p["sha256"]), {"cells": [str(p.get("name")), str(p.get("file")),
+                                                                       p["sha256"]], "allocs": 0, "steps": 0,
+                                                             "counted": True})
+        if p.get("step_allocations") is None:
+            row["counted"] = False
+        else:
+            row["allocs"] += p["step_allocations"]
+            row["steps"] += r.get("steps") or 0
+    rows = []
+    for k in sorted(seen):
+        row = seen[k]
+        counted = "not counted" if not row["counted"] else f"{row['allocs']} in {row['steps']} periods"
+        rows.append(row["cells"] + [counted])
+    return rows
 
 
-PLUGIN_HEAD = ["plug-in", "file", "SHA-256"]
+PLUGIN_HEAD = ["plug-in", "file", "SHA-256", "allocations in step()"]
 
 
 def contour_max_um(run):

@@ -131,7 +131,11 @@ class ReportTest(unittest.TestCase):
     def test_a_plugin_run_is_named_by_its_digest(self):
         doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
         doc["runs"][1]["variant"] = "c-taylor2"
-        doc["runs"][1]["plugin"] = {"file": "/opt/p/libc_taylor2.so", "name": "c-taylor2", "sha256": "ab" * 32}
+        doc["runs"][1]["plugin"] = {"file": "/opt/p/libc_taylor2.so", "name": "c-taylor2", "sha256": "ab" * 32,
+                                    "step_allocations": 7}
+        doc["runs"].append(json.loads(json.dumps(doc["runs"][0])))
+        doc["runs"][-1]["variant"] = "older"
+        doc["runs"][-1]["plugin"] = {"file": "/opt/p/libold.so", "name": "older", "sha256": "cd" * 32}
         for r in doc["runs"]:  # the saved traces and geometry stay where they are
             for key in ("trace_file", "geometry_file", "curve_file"):
                 if key in r:
@@ -143,7 +147,9 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         md = read(os.path.join(self.out, "report", "summary.md"))
         self.assertIn("## Plug-ins", md)
-        self.assertIn("| c-taylor2 | /opt/p/libc_taylor2.so | " + "ab" * 32 + " |", md)
+        steps = doc["runs"][1]["steps"]
+        self.assertIn(f"| c-taylor2 | /opt/p/libc_taylor2.so | {'ab' * 32} | 7 in {steps} periods |", md)
+        self.assertIn(f"| older | /opt/p/libold.so | {'cd' * 32} | not counted |", md)  # a result before the count
         self.assertTrue(any(line.startswith("| paper-table1 | c-taylor2 |") for line in md.splitlines()))
 
     def test_a_real_time_loop_has_its_table_and_histograms(self):

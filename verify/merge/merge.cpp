@@ -110,10 +110,24 @@ void fold_worst(json& into, const json& w) {
   if (b > a || (b == a && (cb < ca || (cb == ca && vb < va)))) into = w;
 }
 
+/// A plug-in's step() allocations of two shards as one (stress.hpp's StepAllocations).
+void fold_allocations(json& into, const json& shard) {
+  for (const auto& [name, a] : shard.items()) {
+    json& m = into[name];
+    if (m.is_null()) {
+      m = a;
+      continue;
+    }
+    for (const char* count : {"runs", "runs_allocating", "allocations", "periods"})
+      m[count] = m[count].get<std::uint64_t>() + a[count].get<std::uint64_t>();
+    fold_worst(m["per_period_max"], a["per_period_max"]);
+  }
+}
+
 Merged merge_stress(const std::vector<ShardFile>& files) {
   const json& first = files.front().doc;
   const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
-  json failures = json::array(), worst_arc, worst_stall;
+  json failures = json::array(), worst_arc, worst_stall, allocations = json::object();
   std::uint64_t runs = 0, periods = 0, failed = 0;
   for (const auto& f : files) {
     const auto [block_first, block_count] = nurbs_verify::shard_block({f.index, f.count}, sweep_first, sweep_count);
@@ -129,6 +143,8 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
     periods += f.doc["figures"]["periods"].get<std::uint64_t>();
     fold_worst(worst_arc, f.doc["figures"]["arc_per_feed_period"]);
     fold_worst(worst_stall, f.doc["figures"]["periods_per_stall_bound"]);
+    if (f.doc["figures"].contains("plugin_allocations"))
+      fold_allocations(allocations, f.doc["figures"]["plugin_allocations"]);
   }
   Merged m;
   m.doc = first;
@@ -139,7 +155,8 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   m.doc["figures"] = {{"runs", runs},
                       {"periods", periods},
                       {"arc_per_feed_period", worst_arc},
-                      {"periods_per_stall_bound", worst_stall}};
+                      {"periods_per_stall_bound", worst_stall},
+                      {"plugin_allocations", allocations}};
   m.failures = failed;
   std::ostringstream os;
   os << "nurbs-merge: " << files.size() << " shards of '" << first["shard"]["command"].get<std::string>()

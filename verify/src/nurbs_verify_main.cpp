@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "allocation_counter.hpp"
 #include "nurbs/batched.hpp"
 #include "nurbs_verify/plan_output.hpp"
 #include "nurbs_verify/run_output.hpp"
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = nurbs_verify::parse_verify_options(argc, argv, options)) return *exit_code;
   try {
     options.request.settings.keep_records = !options.trace_out.empty();  // else memory bounded, whatever the run
+    options.request.count_allocations = &nurbs_testing::thread_allocations;
     const nurbs_verify::RunPlan plan = nurbs_verify::make_plan(options.request);
     const nurbs_verify::OutputNames names(plan, options.trace_out, options.geometry_out);
     nurbs_verify::refuse_colliding_outputs(plan, names, options.json_out, options.markdown_out);

@@ -50,6 +50,13 @@ nlohmann::json run_context() {
                                 " samples per smooth piece, TOMS 748, knots as candidates, CGAL squared_distance"}}}};
 }
 
+/// A plug-in as a run names it: its file and SHA-256, and what its run showed besides periods.
+nlohmann::json plugin_json(const nurbs_plugin::Plugin& p, const PluginFacts& facts) {
+  nlohmann::json j = {{"file", p.path()}, {"name", p.name()}, {"sha256", p.sha256()}};
+  j["step_allocations"] = facts.step_allocations ? nlohmann::json(*facts.step_allocations) : nlohmann::json(nullptr);
+  return j;
+}
+
 nlohmann::json run_to_json(const VerifiedRun& run) {
   const RunMetrics& m = run.metrics;
   const RunConfig& c = run.config;
@@ -58,7 +65,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["curve_file"] = run.curve_path;
   j["variant"] = source_name(c.source);
   if (const nurbs_plugin::Plugin* p = source_plugin(c.source))
-    j["plugin"] = {{"file", p->path()}, {"name", p->name()}, {"sha256", p->sha256()}};
+    j["plugin"] = plugin_json(*p, run.plugin_facts.value_or(PluginFacts{}));
   const bool recorded = std::holds_alternative<RecordedSource>(c.source);
   if (recorded) j["stream_file"] = std::get<RecordedSource>(c.source).stream_path;
   j["scalar"] = scalar_name(source_scalar(c.source));

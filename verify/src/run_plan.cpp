@@ -74,7 +74,8 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
       {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3},
       cfg.max_periods,
       cfg.plugin_call_time_limit_s,
-      "nurbs-verify"};
+      "nurbs-verify",
+      plan.count_allocations};
   nurbs_plugin::PluginRun run;
   try {
     run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);
@@ -83,6 +84,7 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
   }
   VerifiedRun verified = verify_periods(curve, reference, cfg, std::move(run.periods), threads);
   if (run.fault) verified.period_faults.push_back({PeriodRule::kSourceContract, plugin.name() + ": " + *run.fault});
+  verified.plugin_facts = PluginFacts{run.step_allocations};
   return verified;
 }
 
@@ -204,6 +206,7 @@ RunPlan make_plan(const PlanRequest& request) {
   plan.scalars = request.scalars;
   plan.settings = request.settings;
   plan.isolate = request.isolate;
+  plan.count_allocations = request.count_allocations;
   if (plan.batched_lanes)
     for (auto scalar : plan.scalars)
       if (scalar != CoreScalar::kDouble) throw PlanError("--variant batched runs in double only (--scalar double)");

@@ -181,9 +181,8 @@ void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       "period and scalar) goes to shard u mod N");
   app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay");
   app.add_option("--plugin-time-limit", g.plugin_time_limit,
-                 "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the "
-                 "tool ends naming the call and period, or, under --isolate, its child is stopped and the next run "
-                 "goes on")
+                 "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the run "
+                 "fails naming the call and period, and the next run goes on")
       ->check(kNumberText);
   app.add_flag("--isolate", o.request.isolate,
                "Run each plug-in (--plugin) in a child process: a crash is reported with its signal and period, and "

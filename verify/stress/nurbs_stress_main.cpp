@@ -52,6 +52,7 @@ struct StressOptions {
   /// --plugin PATH.so[:NAME], each case through each
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins;
   double plugin_time_limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;  ///< --plugin-time-limit
+  bool fail_on_allocations = false;  ///< --fail-on-allocations: a plug-in's allocations in step() fail its case
   std::string replay_options;        ///< --variant, --plugin and --class as given, for the replay commands
   bool classic = true, curl = true;  ///< --class: which of a case's curves run
   nurbs_verify::Shard shard;
@@ -147,9 +148,12 @@ void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
   app.add_option("--json", o.json_out,
                  "Write the result (cases, failures with their replay commands, worst figures, times) as JSON");
   app.add_option("--plugin-time-limit", o.plugin_time_limit_s,
-                 "Seconds one call of a plug-in may take (default 10): beyond, the sweep ends naming the case, call "
-                 "and period")
+                 "Seconds one call of a plug-in may take (default 10): beyond, the case fails naming the call and "
+                 "period, and the sweep goes on")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--fail-on-allocations", o.fail_on_allocations,
+               "A plug-in's heap allocations in step() fail its case (default: counted and reported apart, the "
+               "verdict is the geometry's)");
 }
 
 /// The variants, the case class and the plug-ins, loaded; the replay's options as given.
@@ -285,11 +289,14 @@ void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase
     nurbs_stress::StressFigures figures;
   };
   auto job = std::make_shared<Job>(Job{c, plugin, {}, {}});
-  const auto hang = nurbs_plugin::run_watched(
-      o.plugin_time_limit_s, &nurbs_plugin::report_and_exit, "nurbs-stress", [job](nurbs_plugin::CallWatch& watch) {
-        job->found = nurbs_stress::check_plugin_case(job->c, *job->plugin, &watch, &nurbs_testing::thread_allocations,
-                                                     &job->figures);
-      });
+  const auto verdict =
+      o.fail_on_allocations ? nurbs_stress::AllocationVerdict::kFailure : nurbs_stress::AllocationVerdict::kCounted;
+  const auto hang = nurbs_plugin::run_watched(o.plugin_time_limit_s, &nurbs_plugin::report_and_exit, "nurbs-stress",
+                                              [job, verdict](nurbs_plugin::CallWatch& watch) {
+                                                job->found = nurbs_stress::check_plugin_case(
+                                                    job->c, *job->plugin, &watch, &nurbs_testing::thread_allocations,
+                                                    &job->figures, verdict);
+                                              });
   if (hang) {
     found.push_back({plugin->name(), *hang});
     return;
@@ -352,6 +359,8 @@ nlohmann::json worst_json(const nurbs_stress::Worst& w) {
   return {{"value", w.value}, {"case", w.case_index}, {"variant", w.variant}};
 }
 
+nlohmann::json allocations_json(const nurbs_stress::StressFigures& f);
+
 /// The result file nurbs-merge reads: the sweep's record, the cases covered, every failure with
 /// its replay command, the counts and worst figures.
 nlohmann::json result_json(const StressOptions& o, const StressResult& r, double wall_s) {
@@ -375,7 +384,35 @@ nlohmann::json result_json(const StressOptions& o, const StressResult& r, double
            {{"runs", r.figures.runs},
             {"periods", r.figures.periods},
             {"arc_per_feed_period", worst_json(r.figures.arc_per_feed_period)},
-            {"periods_per_stall_bound", worst_json(r.figures.periods_per_stall_bound)}}}};
+            {"periods_per_stall_bound", worst_json(r.figures.periods_per_stall_bound)},
+            {"plugin_allocations", allocations_json(r.figures)}}}};
+}
+
+/// Each plug-in's allocations in step(), and what counted them.
+nlohmann::json allocations_json(const nurbs_stress::StressFigures& f) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, a] : f.plugin_allocations)
+    out[name] = {{"runs", a.runs},
+                 {"runs_allocating", a.runs_allocating},
+                 {"allocations", a.allocations},
+                 {"periods", a.periods},
+                 {"per_period_max", worst_json(a.per_period)},
+                 {"counted", nurbs_testing::counts_c_allocations() ? "malloc" : "operator new"}};
+  return out;
+}
+
+/// One line per plug-in that allocated in step(): its own figure, beside the geometric verdict.
+void print_allocations(const StressOptions& o, const nurbs_stress::StressFigures& f) {
+  for (const auto& [name, a] : f.plugin_allocations) {
+    if (a.runs_allocating == 0) continue;
+    std::printf(
+        "nurbs-stress: %s allocated in step() in %llu of %llu runs: %llu allocations in %llu periods, at most "
+        "%.3g per period (case %llu)%s\n",
+        name.c_str(), static_cast<unsigned long long>(a.runs_allocating), static_cast<unsigned long long>(a.runs),
+        static_cast<unsigned long long>(a.allocations), static_cast<unsigned long long>(a.periods), a.per_period.value,
+        static_cast<unsigned long long>(a.per_period.case_index),
+        o.fail_on_allocations ? "" : "; a real-time fault, not a geometric one (--fail-on-allocations fails it)");
+  }
 }
 
 }  // namespace
@@ -398,6 +435,7 @@ int main(int argc, char** argv) {
   const std::string shard = options.shard.count > 1 ? " (shard " + std::to_string(options.shard.index) + "/" +
                                                           std::to_string(options.shard.count) + ")"
                                                     : "";
+  print_allocations(options, result.figures);
   std::printf("nurbs-stress: seed %llu, cases %llu..%llu%s: %llu failed, %.1f s (%u threads)\n",
               static_cast<unsigned long long>(options.seed), static_cast<unsigned long long>(options.first),
               static_cast<unsigned long long>(options.first + options.count) - 1, shard.c_str(),

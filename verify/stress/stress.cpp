@@ -272,6 +272,7 @@ struct RunRecord {
   bool ok = true;
   double arc_per_feed_period = 0;      ///< largest arc bound / (V_k T) of a held period
   double periods_per_stall_bound = 0;  ///< periods / the stall bound (plain runs)
+  std::size_t allocations = 0;         ///< heap allocations of the calling thread in the periods
 };
 
 /// A period's arc bracketed from the curve's own control points, sharing no code with the core's
@@ -491,8 +492,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     if (p.status != nurbs::StepStatus::kFull) break;
   }
   rec.periods = n;
-  if (allocations && allocations() != allocs_before)
-    fail(std::to_string(allocations() - allocs_before) + " heap allocations in " + std::to_string(n) + " periods");
+  if (allocations) rec.allocations = allocations() - allocs_before;
   if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
   const double end_error = nurbs::norm(p.position - last_point);
   if (!(end_error <= gates::kEndPositionTolMm))
@@ -507,6 +507,13 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   if (planned_periods == 0 && static_cast<double>(n) > bound)
     fail("stall: " + std::to_string(n) + " periods, above 3 L / (V_min T) + 2 spans + 8 = " + std::to_string(bound));
   return rec;
+}
+
+/// "N heap allocations in K periods" as the run's failure, when it allocated.
+void fail_on_allocations(const std::string& name, const RunRecord& rec, std::vector<Failure>& out) {
+  if (rec.allocations != 0)
+    out.push_back(
+        {name, std::to_string(rec.allocations) + " heap allocations in " + std::to_string(rec.periods) + " periods"});
 }
 
 /// The case's run settings, lookahead's bounds included.
@@ -577,6 +584,7 @@ void check_batched(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
         return batch.period(0);
       },
       allocations, out);
+  fail_on_allocations("batched", rec, out);
   fold_run(figures, c, "batched", rec);
   if (!rec.ok) return;
   if (rec.u.size() != twin.size()) {
@@ -632,6 +640,7 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
     const RunRecord rec = check_run(
         c, curve, nurbs::variant_name(v), [&] { return interp->step(); }, allocations, out,
         plan ? std::max(1.0, plan->duration / c.period_s) : 0.0);
+    fail_on_allocations(nurbs::variant_name(v), rec, out);  // the core's contract: a period never allocates
     fold_run(figures, c, nurbs::variant_name(v), rec);
     if (plan && rec.ok) check_plan_followed(c, *plan, rec, out);
     if (v == nurbs::Variant::kChordLimited && rec.ok) chord_limited_u = rec.u;
@@ -645,7 +654,7 @@ std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Va
 
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
                                        nurbs_plugin::CallWatch* watch, std::size_t (*allocations)(),
-                                       StressFigures* figures) {
+                                       StressFigures* figures, AllocationVerdict verdict) {
   std::vector<Failure> out;
   const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
   const char* who = plugin.name().c_str();
@@ -687,7 +696,16 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
       },
       allocations, out);
   watched("destroy()", n, [&] { instance.reset(); });
+  if (verdict == AllocationVerdict::kFailure) fail_on_allocations(plugin.name(), rec, out);
   fold_run(figures, c, plugin.name(), rec);
+  if (figures) {
+    StepAllocations& a = figures->plugin_allocations[plugin.name()];
+    ++a.runs;
+    a.runs_allocating += rec.allocations != 0;
+    a.allocations += rec.allocations;
+    a.periods += rec.periods;
+    if (rec.periods) a.per_period.fold(static_cast<double>(rec.allocations) / rec.periods, c.index, plugin.name());
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 // invariants every period must keep. A case is replayable from (seed, index) alone.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,20 @@ struct Worst {
   }
 };
 
+/// A plug-in's heap allocations in step(), over its runs: a real-time property, judged apart
+/// from the geometry (nurbs-stress --fail-on-allocations makes them failures).
+struct StepAllocations {
+  std::uint64_t runs = 0, runs_allocating = 0, allocations = 0, periods = 0;
+  Worst per_period;  ///< the run with the most allocations per period
+  void fold(const StepAllocations& a) {
+    runs += a.runs;
+    runs_allocating += a.runs_allocating;
+    allocations += a.allocations;
+    periods += a.periods;
+    per_period.fold(a.per_period);
+  }
+};
+
 /// What the runs of a set of cases measured, besides their failures: counts and worst figures.
 struct StressFigures {
   std::uint64_t runs = 0, periods = 0;
@@ -74,11 +89,14 @@ struct StressFigures {
   Worst arc_per_feed_period;
   /// Largest number of periods over the stall bound 3 L / (V_min T) + 2 spans + 8 (plain runs; limit 1).
   Worst periods_per_stall_bound;
+  /// Each plug-in's, by its name.
+  std::map<std::string, StepAllocations> plugin_allocations;
   void fold(const StressFigures& f) {
     runs += f.runs;
     periods += f.periods;
     arc_per_feed_period.fold(f.arc_per_feed_period);
     periods_per_stall_bound.fold(f.periods_per_stall_bound);
+    for (const auto& [name, a] : f.plugin_allocations) plugin_allocations[name].fold(a);
   }
 };
 
@@ -94,12 +112,17 @@ struct StressFigures {
 std::vector<Failure> check_case(const StressCase& c, const std::vector<nurbs::Variant>& variants, bool batched,
                                 std::size_t (*allocations)(), StressFigures* figures = nullptr);
 
+/// How a plug-in's allocations in step() are judged: counted as its own figure, or failures too.
+enum class AllocationVerdict { kCounted, kFailure };
+
 /// The case through a plug-in's interpolator (nurbs-stress --plugin), every period held to the
-/// invariants of the built-ins (allocations: operator new only; create() refusing is a failure),
-/// every call of it under `watch` (null: unwatched).
+/// geometric invariants of the built-ins (create() refusing is a failure), every call of it
+/// under `watch` (null: unwatched); its allocations go to figures->plugin_allocations, and are
+/// failures only under AllocationVerdict::kFailure.
 std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::Plugin& plugin,
                                        nurbs_plugin::CallWatch* watch, std::size_t (*allocations)(),
-                                       StressFigures* figures = nullptr);
+                                       StressFigures* figures = nullptr,
+                                       AllocationVerdict verdict = AllocationVerdict::kCounted);
 
 /// One line describing a case (for failure reports).
 std::string describe(const StressCase& c);

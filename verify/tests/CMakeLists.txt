@@ -23,6 +23,8 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtes
 target_compile_definitions(cli_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   NURBS_VERIFY_BIN="$<TARGET_FILE:nurbs-verify>" NURBS_STRESS_BIN="$<TARGET_FILE:nurbs-stress>"
   NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
-  NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>" NURBS_MERGE_BIN="$<TARGET_FILE:nurbs-merge>")
-add_dependencies(cli_tests nurbs-verify nurbs-stress nurbs-merge c_taylor2 misbehaving no_entry)
+  NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>" NURBS_MERGE_BIN="$<TARGET_FILE:nurbs-merge>"
+  NURBS_ALLOCATING_PLUGIN="$<TARGET_FILE:allocating_taylor2>"
+  NURBS_COUNTS_C_ALLOCATIONS=$<IF:$<BOOL:${NURBS_SANITIZE}>,0,1>)  # a sanitizer owns malloc
+add_dependencies(cli_tests nurbs-verify nurbs-stress nurbs-merge c_taylor2 misbehaving no_entry allocating_taylor2)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

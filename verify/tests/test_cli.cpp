@@ -717,6 +717,39 @@ TEST(Cli, StressGoesOnPastAPluginCallThatNeverReturns) {
   EXPECT_EQ(std::count(exits.err.begin(), exits.err.end(), '\n'), 1) << "one line: " << exits.err;
 }
 
+// A plug-in whose geometry is sound and that mallocs in every step() passes on the geometry, its
+// allocations reported as their own figure (the same count in nurbs-stress and nurbs-verify);
+// --fail-on-allocations makes them failures.
+TEST(Cli, StressCountsAPluginsMallocsApartFromItsGeometry) {
+  const std::string json = ::testing::TempDir() + "stress-allocating.json";
+  const Result r =
+      run_tool(NURBS_STRESS_BIN, "--count 30 --threads 2 --quiet --plugin " NURBS_ALLOCATING_PLUGIN " --json " + json);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto a = nlohmann::json::parse(read_file(json))["figures"]["plugin_allocations"]["allocating-taylor2"];
+  EXPECT_EQ(a["runs"], 60);  // each case and its curl companion
+  if (NURBS_COUNTS_C_ALLOCATIONS) {
+    EXPECT_EQ(a["counted"], "malloc");
+    EXPECT_EQ(a["runs_allocating"], 60);
+    EXPECT_EQ(a["allocations"], a["periods"]) << "one malloc a period";
+    EXPECT_NE(r.out.find("allocating-taylor2 allocated in step() in 60 of 60 runs"), std::string::npos) << r.out;
+    const Result strict = run_tool(NURBS_STRESS_BIN, "--count 30 --threads 2 --quiet --fail-on-allocations --plugin " +
+                                                         std::string(NURBS_ALLOCATING_PLUGIN));
+    EXPECT_EQ(strict.exit_code, 1) << strict.out;
+    EXPECT_NE(strict.out.find("allocating-taylor2: "), std::string::npos) << strict.out;
+    EXPECT_NE(strict.out.find(" heap allocations in "), std::string::npos) << strict.out;
+  }
+  const std::string verify_json = ::testing::TempDir() + "verify-allocating.json";
+  const Result v =
+      run(kPaper +
+          "--feed 100 --period 0.001 --quiet --plugin " NURBS_ALLOCATING_PLUGIN " --plugin " NURBS_C_PLUGIN " --json " +
+          verify_json);
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  const auto runs = nlohmann::json::parse(read_file(verify_json))["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["plugin"]["step_allocations"], NURBS_COUNTS_C_ALLOCATIONS ? 516 : 0);
+  EXPECT_EQ(runs[1]["plugin"]["step_allocations"], 0);
+}
+
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {
   // With the built-in's safeguards the C plug-in passes the random cases; eq. 10 alone breaks
   // on them (docs/plugins.md has the 10^4-case figures), each failure naming the plug-in and period.

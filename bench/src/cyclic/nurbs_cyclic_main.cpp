@@ -21,11 +21,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "allocation_counter.hpp"
 #include "background_load.hpp"
 #include "bundled_data.hpp"
 #include "cyclic_loop.hpp"
 #include "cyclictest_baseline.hpp"
-#include "malloc_counter.hpp"
 #include "nurbs/nurbs.hpp"
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_io/curve_file.hpp"
@@ -319,9 +319,9 @@ int main(int argc, char** argv) {
     std::size_t allocations = 0;
     std::thread servo([&] {
       got = nurbs_cyclic::enter_realtime(o.rt);
-      const std::size_t before = bench::heap_allocations();
+      const std::size_t before = nurbs_testing::thread_allocations();
       nurbs_cyclic::run_cycles(*work, period_ns, cycles, *stats);
-      allocations = bench::heap_allocations() - before;
+      allocations = nurbs_testing::thread_allocations() - before;
     });
     servo.join();
     if (load) load->stop();

@@ -64,13 +64,15 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const PluginRunSettings& 
 
 /// The periods of a created instance, each checked: step() succeeding, finite values, u
 /// continuing from the previous period and not going back or beyond the domain, the end within
-/// the cap. `period` receives each good period, `fault` the first broken rule.
-void drive_steps(PluginInstance& instance, const char* who, const nurbs_io::LoadedCurve& c,
-                 const PluginRunSettings& cfg, CallWatch& watch,
-                 const std::function<void(const nurbs::Period<double>&)>& period,
-                 const std::function<void(const std::string&)>& fault) {
+/// the cap. `period` receives each good period, `fault` the first broken rule. Returns the heap
+/// allocations of the step() calls (0 when cfg.allocations is null).
+std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_io::LoadedCurve& c,
+                        const PluginRunSettings& cfg, CallWatch& watch,
+                        const std::function<void(const nurbs::Period<double>&)>& period,
+                        const std::function<void(const std::string&)>& fault) {
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
+  std::size_t allocations = 0;
   double u = u_begin;
   for (std::size_t k = 0;; ++k) {
     if (k >= cap) {
@@ -80,9 +82,11 @@ void drive_steps(PluginInstance& instance, const char* who, const nurbs_io::Load
       break;
     }
     nurbs_plugin_period p{};
+    const std::size_t before = cfg.allocations ? cfg.allocations() : 0;
     watch.begin(who, "step()", k);
     const int rc = instance.step(p);
     watch.end();
+    if (cfg.allocations) allocations += cfg.allocations() - before;
     if (rc != 0) {
       fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc));
       break;
@@ -116,13 +120,15 @@ void drive_steps(PluginInstance& instance, const char* who, const nurbs_io::Load
             p.flags});
     if (p.status == NURBS_PLUGIN_LAST) break;
   }
+  return allocations;
 }
 
-/// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched.
+/// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched;
+/// `allocated` gets the allocations of its steps.
 /// Throws PluginError when create() refuses.
 void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who, const PluginRunSettings& cfg,
            CallWatch& watch, const std::function<void(const nurbs::Period<double>&)>& period,
-           const std::function<void(const std::string&)>& fault) {
+           const std::function<void(const std::string&)>& fault, const std::function<void(std::size_t)>& allocated) {
   std::optional<PluginInstance> instance;
   watch.begin(who, "create()", 0);
   try {
@@ -132,7 +138,7 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who
     throw;
   }
   watch.end();
-  drive_steps(*instance, who, c, cfg, watch, period, fault);
+  allocated(drive_steps(*instance, who, c, cfg, watch, period, fault));
   watch.begin(who, "destroy()", 0);
   instance.reset();
   watch.end();
@@ -141,7 +147,8 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who
 // --- isolation: the plug-in in a child process, its periods through a pipe.
 // P a period, F a fault, E create() refusing, D the run done (a child that ends without D or F
 // ended inside the plug-in).
-enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E', kDone = 'D' };
+// A the allocations of its steps.
+enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E', kAllocations = 'A', kDone = 'D' };
 
 bool write_all(int fd, const void* data, std::size_t n) {
   const char* p = static_cast<const char*>(data);
@@ -186,7 +193,11 @@ bool write_text(int fd, Record kind, const char* text, std::size_t size) {
                 const char kind = kPeriod;
                 if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
               },
-              [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); });
+              [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); },
+              [&](std::size_t n) {
+                const char kind = kAllocations;
+                if (cfg.allocations && (!write_all(fd, &kind, 1) || !write_all(fd, &n, sizeof n))) _exit(3);
+              });
         });
     if (hang) {
       const std::string line = *hang + " (--isolate: its process was ended)";
@@ -237,6 +248,12 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
     if (!read_all(fds[0], &kind, 1)) break;
     if (kind == kDone) {
       done = true;
+      continue;
+    }
+    if (kind == kAllocations) {
+      std::size_t n = 0;
+      if (!read_all(fds[0], &n, sizeof n)) break;
+      run.step_allocations = n;
       continue;
     }
     if (kind == kPeriod) {
@@ -404,6 +421,10 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
                         [&](const std::string& f) {
                           std::lock_guard<std::mutex> lock(shared->mutex);
                           if (!shared->left) shared->run.fault = f;
+                        },
+                        [&](std::size_t n) {
+                          std::lock_guard<std::mutex> lock(shared->mutex);
+                          if (!shared->left && settings.allocations) shared->run.step_allocations = n;
                         });
                   });
   std::lock_guard<std::mutex> lock(shared->mutex);

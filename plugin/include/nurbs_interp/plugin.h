@@ -11,8 +11,9 @@
  * none of that name. The suite calls
  * create() once per run, step() once per servo period until a period says
  * NURBS_PLUGIN_FINISHED (or a cap derived from the curve's length is reached), then destroy().
- * The suite never allocates for a call to step(); a plug-in should not either (the suite counts
- * the plug-in's allocations during step and reports them, like the built-ins'). */
+ * The suite never allocates for a call to step(); a plug-in should not either (every tool counts
+ * the plug-in's heap allocations during step, malloc's included, and reports them as their own
+ * figure, apart from the geometric verdict). */
 #ifndef NURBS_INTERP_PLUGIN_H
 #define NURBS_INTERP_PLUGIN_H
 

@@ -104,6 +104,8 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
 struct PluginRun {
   std::vector<nurbs::Period<double>> periods;
   std::optional<std::string> fault;
+  /// Heap allocations of its step() calls (PluginRunSettings::allocations; none when not counted).
+  std::optional<std::size_t> step_allocations;
 };
 
 /// What a run hands the plug-in, the most periods it may take (--max-periods), and how long one
@@ -113,6 +115,8 @@ struct PluginRunSettings {
   std::size_t max_periods = 0;
   double call_time_limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;
   const char* tool = "";
+  /// The calling thread's heap allocations so far (allocation_counter.hpp), or null: not counted.
+  std::size_t (*allocations)() noexcept = nullptr;
 };
 
 /// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp): a call

@@ -122,6 +122,12 @@ struct PeriodFault {
   std::string what;
 };
 
+/// What a plug-in's run showed besides its periods: its heap allocations in step(), a real-time
+/// property reported apart from the geometric verdict (none: not counted).
+struct PluginFacts {
+  std::optional<std::size_t> step_allocations;
+};
+
 struct VerifiedRun {
   std::string curve_name;
   std::string curve_path;
@@ -131,6 +137,7 @@ struct VerifiedRun {
   RunMetrics metrics;
   /// The first period to break each PeriodRule (run_gates.hpp fails the run on them).
   std::vector<PeriodFault> period_faults;
+  std::optional<PluginFacts> plugin_facts;  ///< a plug-in's run only
 };
 
 /// Arc between the feed-limit samples of the time-optimal bound, mm (1 um), and the most

@@ -49,6 +49,9 @@ struct PlanRequest {
   RunSettings settings;
   bool isolate = false;                   ///< --isolate: plug-ins run in a child process each
   std::optional<RecordedRequest> stream;  ///< --recorded: the stream is the one source
+  /// The calling thread's heap allocations (allocation_counter.hpp): a plug-in's steps are
+  /// counted with it; null: not counted.
+  std::size_t (*count_allocations)() noexcept = nullptr;
 };
 
 /// One toolpath file as read: its segments in file order.
@@ -83,6 +86,7 @@ struct RunPlan {
   bool batched_lanes = false;            ///< also every segment x feed x period as a batched lane
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins;  ///< --plugin, loaded
   bool isolate = false;
+  std::size_t (*count_allocations)() noexcept = nullptr;  ///< as PlanRequest's
   std::vector<double> feeds_mm_s, periods_s;
   std::vector<CoreScalar> scalars;
   RunSettings settings;
