@@ -6,6 +6,6 @@ project(nurbs_plugin_c LANGUAGES C)
 if(NOT TARGET nurbs::plugin_abi)  # standalone: the package; inside the suite's tree: its target
   find_package(nurbs_interp CONFIG REQUIRED)
 endif()
-add_library(c_taylor2 MODULE taylor2_plugin.c)
+add_library(c_taylor2 MODULE taylor2_plugin.c scurve.c)
 set_target_properties(c_taylor2 PROPERTIES PREFIX "lib" C_STANDARD 99 C_STANDARD_REQUIRED ON C_VISIBILITY_PRESET hidden)
 target_link_libraries(c_taylor2 PRIVATE nurbs::plugin_abi m)

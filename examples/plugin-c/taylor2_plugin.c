@@ -6,9 +6,11 @@
  * which it follows period for period.
  *
  * Built against the installed package: find_package(nurbs_interp) gives nurbs::plugin_abi.
- * Also exports "c-taylor2-bare" (eq. 10 alone, no safeguard: what the stress cases break) and
- * "taylor2-drifting", whose planned feed creeps upwards by 1 % a period after period 100, for
- * the suite's tests. */
+ * Also exports "c-taylor2-scurve", a planner (ABI 2): the same update stepped by a jerk-limited
+ * feed law over the curve's arc length (scurve.h) from the start feed to the end one, keeping
+ * A_max, J_max and both feeds; "c-taylor2-bare" (eq. 10 alone, no safeguard: what the stress
+ * cases break); and "taylor2-drifting", whose planned feed creeps upwards by 1 % a period after
+ * period 100, for the suite's tests. */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -17,6 +19,7 @@
 #include <string.h>
 
 #include "nurbs_interp/plugin.h"
+#include "scurve.h"
 
 enum { kMaxOrder = 16 };     /* degree <= 15, the suite's kMaxDegree */
 enum { kMaxDerivative = 3 }; /* the third only where the first two vanish */
@@ -25,7 +28,13 @@ static const double kTailMerge = 1e-9;         /* leftover merged into the last 
 static const double kMaxPeriodArcFactor = 2.0; /* longest arc bound of a period, in V T */
 static const uint32_t kFlagSafeguard = 1u;     /* a safeguard shaped the period */
 
-enum variant { kSafeguarded, kBare, kDrifting };
+enum { kArcPiecesPerSpan = 16 };           /* the planner's arc length: Gauss-Legendre on each piece */
+enum { kArcNewtonIterations = 8 };         /* the planner's step onto its law's arc */
+static const double kArcNewtonTol = 1e-13; /* of the period's arc */
+enum { kArcRefineDepth = 10 };             /* halvings of a period's arc, at most */
+static const double kArcRefineTol = 1e-14; /* of the arc: halves agreeing with the whole */
+
+enum variant { kSafeguarded, kBare, kDrifting, kScurve };
 
 struct nurbs_plugin_instance {
   nurbs_plugin_curve curve;
@@ -37,6 +46,7 @@ struct nurbs_plugin_instance {
   size_t span;
   double d[kMaxDerivative + 1][3]; /* C, C', C'' (the third on demand) at u */
   int finished;
+  scurve law; /* the planner's feed law (kScurve) */
 };
 
 /* The knot span of u: knots[s] <= u < knots[s + 1], the last non-empty one at u_end (A2.1). */
@@ -179,6 +189,92 @@ static nurbs_plugin_instance* create(const nurbs_plugin_curve* curve, const nurb
   return self;
 }
 
+/* The arc over [a, b] inside knot span s: 5-point Gauss-Legendre of |C'| (leaves self->d). */
+static double span_arc(nurbs_plugin_instance* self, size_t s, double a, double b) {
+  static const double node[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+  static const double weight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                   0.2369268850561891};
+  double arc = 0;
+  for (int i = 0; i < 5; ++i) {
+    evaluate(self, 0.5 * (a + b) + 0.5 * (b - a) * node[i], s, 1);
+    arc += 0.5 * (b - a) * weight[i] * sqrt(dot3(self->d[1], self->d[1]));
+  }
+  return arc;
+}
+
+/* span_arc refined: halves until the two agree with the whole to kArcRefineTol (adaptive
+ * Gauss-Legendre), at most kArcRefineDepth levels (leaves self->d). */
+static double refined_arc(nurbs_plugin_instance* self, size_t s, double a, double b, double whole, int depth) {
+  const double m = 0.5 * (a + b);
+  const double left = span_arc(self, s, a, m), right = span_arc(self, s, m, b);
+  if (depth >= kArcRefineDepth || fabs(left + right - whole) <= kArcRefineTol * (left + right)) return left + right;
+  return refined_arc(self, s, a, m, left, depth + 1) + refined_arc(self, s, m, b, right, depth + 1);
+}
+
+/* The arc from a to b (a <= b), each knot span's part by refined_arc (leaves self->d). */
+static double arc_between(nurbs_plugin_instance* self, double a, double b) {
+  double arc = 0;
+  const size_t last = self->curve.point_count - 1;
+  b = fmin(b, self->u_end);
+  for (size_t s = find_span(&self->curve, a); a < b && s <= last; ++s) {
+    const double end = fmin(b, self->curve.knots[s + 1]);
+    if (end > a && !self->stationary[s]) arc += refined_arc(self, s, a, end, span_arc(self, s, a, end), 0);
+    a = end;
+  }
+  return arc;
+}
+
+/* The curve's arc length: refined_arc on kArcPiecesPerSpan pieces of each knot span. */
+static double arc_length(nurbs_plugin_instance* self) {
+  const nurbs_plugin_curve* c = &self->curve;
+  double length = 0;
+  for (size_t s = (size_t)c->degree; s < c->point_count; ++s) {
+    const double a = c->knots[s], b = c->knots[s + 1];
+    if (!(b > a) || self->stationary[s]) continue;
+    const double h = (b - a) / kArcPiecesPerSpan;
+    for (int piece = 0; piece < kArcPiecesPerSpan; ++piece) {
+      const double x = a + piece * h, y = a + (piece + 1) * h;
+      length += refined_arc(self, s, x, y, span_arc(self, s, x, y), 0);
+    }
+  }
+  return length;
+}
+
+/* A planner follows its law's s(t), not eq. 10's estimate of it: Newton on the arc from u to
+ * u_next, arc(u, u_next) = ds, from eq. 10's u_next (leaves self->d at u). */
+static double follow_arc(nurbs_plugin_instance* self, double u_next, double ds) {
+  const double u = self->u;
+  for (int i = 0; i < kArcNewtonIterations && u_next > u; ++i) {
+    const double miss = arc_between(self, u, u_next) - ds;
+    move_to(self, u_next);
+    const double speed = sqrt(dot3(self->d[1], self->d[1]));
+    if (fabs(miss) <= kArcNewtonTol * ds || !(speed > 0)) break;
+    const double next = u_next - miss / speed;
+    u_next = next > u ? fmin(next, self->u_end) : u + 0.5 * (u_next - u); /* not behind u: halve */
+  }
+  move_to(self, u);
+  return u_next;
+}
+
+/* The planner: create() plus its feed law, or NULL when the start and end feeds cannot be kept. */
+static nurbs_plugin_instance* create_scurve(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
+                                            size_t n) {
+  nurbs_plugin_instance* self = create(c, s, e, n, kScurve);
+  if (!self) return NULL;
+  const double length = arc_length(self);
+  reset(self);
+  if (s->start_feed_mm_s > s->feed_mm_s || s->end_feed_mm_s > s->feed_mm_s ||
+      scurve_plan(&self->law, length, s->start_feed_mm_s, s->feed_mm_s, s->end_feed_mm_s, s->max_accel_mm_s2,
+                  s->max_jerk_mm_s3) != 0) {
+    snprintf(e, n, "start feed %g and end feed %g mm/s cannot both be kept over the curve's %g mm at feed %g mm/s",
+             s->start_feed_mm_s, s->end_feed_mm_s, length, s->feed_mm_s);
+    free(self->stationary);
+    free(self);
+    return NULL;
+  }
+  return self;
+}
+
 static nurbs_plugin_instance* create_safeguarded(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e,
                                                  size_t n) {
   return create(c, s, e, n, kSafeguarded);
@@ -313,6 +409,24 @@ static double bounded_step(nurbs_plugin_instance* self, double u_next, double lo
   return within;
 }
 
+/* The planner's law is over and the tool is short of u_end by eq. 10's rounding of the arc:
+ * the last period closes it. */
+static int finish_plan(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
+  double from[3];
+  memcpy(from, self->d[0], sizeof from);
+  move_to(self, self->u_end);
+  const double gap[3] = {self->d[0][0] - from[0], self->d[0][1] - from[1], self->d[0][2] - from[2]};
+  self->u = self->u_end;
+  self->finished = 1;
+  ++self->k;
+  out->u_end = self->u_end;
+  memcpy(out->position, self->d[0], sizeof out->position);
+  out->feed_mm_s = sqrt(dot3(gap, gap)) / self->settings.period_s;
+  out->status = NURBS_PLUGIN_LAST;
+  out->flags = kFlagSafeguard;
+  return 0;
+}
+
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
   uint32_t flags = 0;
   out->u_start = self->u;
@@ -324,17 +438,24 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     out->flags = 0;
     return 0;
   }
-  const int guarded = self->variant == kSafeguarded;
+  const int guarded = self->variant == kSafeguarded || self->variant == kScurve;
   if (guarded) skip_stationary_spans(self, &flags);
+  const double T = self->settings.period_s;
   double feed = self->settings.feed_mm_s;
   if (self->variant == kDrifting && self->k > 100) feed *= pow(1.01, (double)(self->k - 100));
+  if (self->variant == kScurve) { /* the law's mean feed over the period: (s(t + T) - s(t)) / T */
+    const double t = (double)self->k * T;
+    feed = (scurve_position(&self->law, t + T) - scurve_position(&self->law, t)) / T;
+    if (!(t < self->law.duration) || !(feed > 0)) return finish_plan(self, out);
+  }
   const double *d1 = self->d[1], *d2 = self->d[2];
   const double speed2 = dot3(d1, d1);
-  const double s = feed * self->settings.period_s; /* V T, mm */
+  const double s = feed * T; /* V T, mm */
   /* Eq. 10: du = V T / |C'| - (V T)^2 <C', C''> / (2 |C'|^4). */
   double du = s / sqrt(speed2) - s * s * dot3(d1, d2) / (2.0 * speed2 * speed2);
   if (guarded) du = safeguarded(self, du, s, &flags);
   double u_next = self->u + du;
+  if (self->variant == kScurve) u_next = follow_arc(self, u_next, s);
   if (guarded && !(u_next > self->u) && du > 0.0) { /* below u's resolution: one ulp */
     u_next = nextafter(self->u, INFINITY);
     flags |= NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION;
@@ -348,7 +469,9 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
   }
   move_to(self, u_next);
   const double longest = kMaxPeriodArcFactor * s;
-  if (guarded && arc_bound(self, self->u, u_next) > longest) { /* a step that misjudged its arc: shortened */
+  /* A step that misjudged its arc is shortened; the planner's arc is its law's (follow_arc). */
+  if (guarded && self->variant != kScurve &&
+      arc_bound(self, self->u, u_next) > longest) { /* a step that misjudged its arc: shortened */
     u_next = bounded_step(self, u_next, longest, &flags);
     if (!self->finished) out->status = NURBS_PLUGIN_FULL;
   }
@@ -367,9 +490,12 @@ static void destroy(nurbs_plugin_instance* self) {
 }
 
 static const nurbs_plugin_api kInterpolators[] = {
-    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_safeguarded, step, reset, destroy},
-    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2-bare", create_bare, step, reset, destroy},
-    {NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step, reset, destroy},
+    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2", create_safeguarded, step, reset, destroy, NURBS_PLUGIN_CONSTANT_FEED, 0},
+    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2-bare", create_bare, step, reset, destroy, NURBS_PLUGIN_CONSTANT_FEED, 0},
+    {NURBS_PLUGIN_ABI_VERSION, "taylor2-drifting", create_drifting, step, reset, destroy, NURBS_PLUGIN_CONSTANT_FEED,
+     0},
+    {NURBS_PLUGIN_ABI_VERSION, "c-taylor2-scurve", create_scurve, step, reset, destroy, NURBS_PLUGIN_PLANNER,
+     NURBS_PLUGIN_KEEPS_ACCEL | NURBS_PLUGIN_KEEPS_JERK | NURBS_PLUGIN_KEEPS_END_FEEDS},
 };
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {

@@ -12,7 +12,8 @@ target_link_libraries(misbehaving PRIVATE nurbs::plugin_abi m)
 add_library(no_entry MODULE no_entry.c)
 set_target_properties(no_entry PROPERTIES PREFIX "lib")
 # The C example's taylor2 with a malloc in every step: its geometry sound, its allocations counted.
-add_library(allocating_taylor2 MODULE allocating_taylor2.c ${CMAKE_CURRENT_SOURCE_DIR}/../plugin-c/taylor2_plugin.c)
+add_library(allocating_taylor2 MODULE allocating_taylor2.c ${CMAKE_CURRENT_SOURCE_DIR}/../plugin-c/taylor2_plugin.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/../plugin-c/scurve.c)
 set_target_properties(allocating_taylor2 PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../plugin-c/taylor2_plugin.c
   PROPERTIES COMPILE_DEFINITIONS "nurbs_plugin_entry=c_taylor2_entry")  # this directory's targets only

@@ -16,6 +16,9 @@
  *   exits       calls exit(0) in step() at period 50
  *   as-taylor2  is named "taylor2", like a built-in variant
  *   bad-name    is named with a '/' and a newline
+ *   says-why    returns 7 from step() at period 50, saying why in the period's message (ABI 2)
+ *   chatty      prints a line on stdout every period and notes every 50th in its message
+ *   abi-1       declares ABI version 1 (no kind, no message): loads and runs as before
  * One X(selector, name, ABI version) line per interpolator; the selector is what PATH.so:NAME
  * picks, the name what the interpolator calls itself. */
 #include <math.h>
@@ -59,7 +62,10 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   X(hangs, "hangs", NURBS_PLUGIN_ABI_VERSION)             \
   X(exits, "exits", NURBS_PLUGIN_ABI_VERSION)             \
   X(as_taylor2, "as-taylor2", NURBS_PLUGIN_ABI_VERSION)   \
-  X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION)
+  X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION)       \
+  X(says_why, "says-why", NURBS_PLUGIN_ABI_VERSION)       \
+  X(chatty, "chatty", NURBS_PLUGIN_ABI_VERSION)           \
+  X(abi_1, "abi-1", 1)
 
 #define CREATE(ID, SELECTOR, ABI)                                                                                 \
   static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \
@@ -89,6 +95,14 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     for (volatile int forever = 1; forever;) {
     }
   if (self->k == 50 && strcmp(self->mode, "exits") == 0) exit(0);
+  if (self->k == 50 && strcmp(self->mode, "says-why") == 0) {
+    snprintf(out->message, sizeof out->message, "the span at u = %g has no tangent", self->u);
+    return 7;
+  }
+  if (strcmp(self->mode, "chatty") == 0) {
+    printf("chatty: period %ld at u = %g\n", self->k, self->u);
+    if (self->k % 50 == 0) snprintf(out->message, sizeof out->message, "period %ld: still here", self->k);
+  }
   out->status = NURBS_PLUGIN_FULL;
   if (strcmp(self->mode, "finishes") == 0) {
     out->u_end = self->u;
@@ -124,7 +138,7 @@ static const char* own_name(const char* selector) {
 
 #define SELECTOR(ID, SELECTOR, ABI) SELECTOR,
 static const char* const kSelectors[] = {MISBEHAVIOURS(SELECTOR)};
-#define TABLE(ID, SELECTOR, ABI) {ABI, NULL, create_##ID, step, reset, destroy},
+#define TABLE(ID, SELECTOR, ABI) {ABI, NULL, create_##ID, step, reset, destroy, NURBS_PLUGIN_CONSTANT_FEED, 0},
 static nurbs_plugin_api kApis[] = {MISBEHAVIOURS(TABLE)};
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {

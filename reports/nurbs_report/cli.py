@@ -100,7 +100,12 @@ def accuracy_sections(doc, inputs):
     if plugins:
         doc.section("Plug-ins", tables.PLUGIN_HEAD, plugins,
                     "What was measured: each plug-in by its file's SHA-256; its heap allocations in step() are a "
-                    "real-time property, judged apart from the accuracy.")
+                    "real-time property, judged apart from the accuracy; what it said and printed is below.")
+    said = tables.plugin_message_rows(inputs.runs)
+    if said:
+        doc.section("Plug-in messages", tables.PLUGIN_MESSAGE_HEAD, said,
+                    "Each period's message a plug-in wrote, and the lines it printed on stdout (kept out of the "
+                    "tools' output), as nurbs-verify kept the first of them.")
 
 
 def timing_sections(doc, inputs):

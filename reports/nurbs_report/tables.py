@@ -41,7 +41,9 @@ def plugin_rows(runs):
             continue
         row = seen.setdefault((p.get("name"), p["sha256"]), {"cells": [str(p.get("name")), str(p.get("file")),
                                                                        p["sha256"]], "allocs": 0, "steps": 0,
-                                                             "counted": True})
+                                                             "counted": True, "messages": 0, "printed": 0})
+        row["messages"] += p.get("message_count") or 0
+        row["printed"] += p.get("printed_lines") or 0
         if p.get("step_allocations") is None:
             row["counted"] = False
         else:
@@ -51,11 +53,30 @@ def plugin_rows(runs):
     for k in sorted(seen):
         row = seen[k]
         counted = "not counted" if not row["counted"] else f"{row['allocs']} in {row['steps']} periods"
-        rows.append(row["cells"] + [counted])
+        rows.append(row["cells"] + [counted, row["messages"], row["printed"]])
     return rows
 
 
-PLUGIN_HEAD = ["plug-in", "file", "SHA-256", "allocations in step()"]
+PLUGIN_HEAD = ["plug-in", "file", "SHA-256", "allocations in step()", "messages", "lines printed on stdout"]
+
+
+def plugin_message_rows(runs):
+    """What each plug-in run said: its periods' messages (the first kept by nurbs-verify) and the
+    first lines it printed on stdout, one row each."""
+    rows = []
+    for r in runs:
+        p = r.get("plugin")
+        if not isinstance(p, dict):
+            continue
+        where = [str(p.get("name")), str(r.get("curve")), fmt(r.get("feed_mm_s"), ".6g")]
+        for m in p.get("messages") or []:
+            rows.append(where + [str(m.get("period")), "message", str(m.get("text"))])
+        for line in p.get("printed") or []:
+            rows.append(where + ["", "stdout", str(line)])
+    return rows
+
+
+PLUGIN_MESSAGE_HEAD = ["plug-in", "curve", "feed (mm/s)", "period", "kind", "text"]
 
 
 def contour_max_um(run):

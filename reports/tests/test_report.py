@@ -132,7 +132,9 @@ class ReportTest(unittest.TestCase):
         doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
         doc["runs"][1]["variant"] = "c-taylor2"
         doc["runs"][1]["plugin"] = {"file": "/opt/p/libc_taylor2.so", "name": "c-taylor2", "sha256": "ab" * 32,
-                                    "step_allocations": 7}
+                                    "step_allocations": 7, "message_count": 3, "printed_lines": 91,
+                                    "messages": [{"period": 50, "text": "no tangent at u = 0.25"}],
+                                    "printed": ["debug: period 0"]}
         doc["runs"].append(json.loads(json.dumps(doc["runs"][0])))
         doc["runs"][-1]["variant"] = "older"
         doc["runs"][-1]["plugin"] = {"file": "/opt/p/libold.so", "name": "older", "sha256": "cd" * 32}
@@ -148,8 +150,11 @@ class ReportTest(unittest.TestCase):
         md = read(os.path.join(self.out, "report", "summary.md"))
         self.assertIn("## Plug-ins", md)
         steps = doc["runs"][1]["steps"]
-        self.assertIn(f"| c-taylor2 | /opt/p/libc_taylor2.so | {'ab' * 32} | 7 in {steps} periods |", md)
-        self.assertIn(f"| older | /opt/p/libold.so | {'cd' * 32} | not counted |", md)  # a result before the count
+        self.assertIn(f"| c-taylor2 | /opt/p/libc_taylor2.so | {'ab' * 32} | 7 in {steps} periods | 3 | 91 |", md)
+        self.assertIn(f"| older | /opt/p/libold.so | {'cd' * 32} | not counted | 0 | 0 |", md)  # before the count
+        self.assertIn("## Plug-in messages", md)
+        self.assertIn("| 50 | message | no tangent at u = 0.25 |", md)
+        self.assertIn("| stdout | debug: period 0 |", md)
         self.assertTrue(any(line.startswith("| paper-table1 | c-taylor2 |") for line in md.splitlines()))
 
     def test_a_real_time_loop_has_its_table_and_histograms(self):

@@ -128,7 +128,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   const json& first = files.front().doc;
   const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
   json failures = json::array(), worst_arc, worst_stall, allocations = json::object();
-  std::uint64_t runs = 0, periods = 0, failed = 0;
+  std::uint64_t runs = 0, periods = 0, failed = 0, printed = 0;
   for (const auto& f : files) {
     const auto [block_first, block_count] = nurbs_verify::shard_block({f.index, f.count}, sweep_first, sweep_count);
     if (f.doc["cases"]["first"] != block_first || f.doc["cases"]["count"] != block_count)
@@ -137,6 +137,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
                        " of the sweep is " + std::to_string(block_count) + " cases from " +
                        std::to_string(block_first));
     failed += f.doc["failed_cases"].get<std::uint64_t>();
+    if (f.doc.contains("plugin_printed_lines")) printed += f.doc["plugin_printed_lines"].get<std::uint64_t>();
     for (const auto& x : f.doc["failures"])
       if (failures.size() < nurbs_verify::kMaxListedFailures) failures.push_back(x);  // the lowest cases
     runs += f.doc["figures"]["runs"].get<std::uint64_t>();
@@ -151,6 +152,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
   m.doc["shard"] = merged_record(files);
   m.doc["cases"] = first["sweep"];
   m.doc["failed_cases"] = failed;
+  m.doc["plugin_printed_lines"] = printed;
   m.doc["failures"] = failures;  // shards are disjoint blocks in case order: the lowest listed
   m.doc["figures"] = {{"runs", runs},
                       {"periods", periods},

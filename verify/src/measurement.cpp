@@ -21,7 +21,7 @@ namespace nurbs_verify {
 
 bool measures_time_bounds(const RunConfig& c) {
   if (std::holds_alternative<RecordedSource>(c.source)) return c.max_accel_mm_s2 > 0;
-  return plans_under_motion_limits(c.source);
+  return plans_under_motion_limits(c.source) && c.max_accel_mm_s2 > 0;  // the bounds are under A (and J)
 }
 
 std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,

@@ -26,10 +26,12 @@ std::vector<std::string> motion_failures(const VerifiedRun& r) {
   const RunMetrics& m = r.metrics;
   const RunConfig& c = r.config;
   std::vector<std::string> out;
+  // Each limit the run was planned under (a planner plug-in may keep some only: the others are 0).
   const double accel_limit = kAccelLimitFactor * c.max_accel_mm_s2;
-  check(out, m.accel_max_mm_s2 <= accel_limit, "tangential acceleration", m.accel_max_mm_s2, accel_limit, "mm/s^2");
+  if (c.max_accel_mm_s2 > 0)
+    check(out, m.accel_max_mm_s2 <= accel_limit, "tangential acceleration", m.accel_max_mm_s2, accel_limit, "mm/s^2");
   const double jerk_limit = kJerkLimitFactor * c.max_jerk_mm_s3;
-  check(out, m.jerk_max_mm_s3 <= jerk_limit, "jerk", m.jerk_max_mm_s3, jerk_limit, "mm/s^3");
+  if (c.max_jerk_mm_s3 > 0) check(out, m.jerk_max_mm_s3 <= jerk_limit, "jerk", m.jerk_max_mm_s3, jerk_limit, "mm/s^3");
   if (c.chord_tol_mm)
     check(out, m.chord_error_max_mm <= *c.chord_tol_mm, "chord error", m.chord_error_max_mm, *c.chord_tol_mm, "mm");
   check(out, m.actual_feed_max_mm_s <= c.feed_mm_s * (1 + kFeedLimitRelTol), "feed", m.actual_feed_max_mm_s,

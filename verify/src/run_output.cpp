@@ -54,6 +54,12 @@ nlohmann::json run_context() {
 nlohmann::json plugin_json(const nurbs_plugin::Plugin& p, const PluginFacts& facts) {
   nlohmann::json j = {{"file", p.path()}, {"name", p.name()}, {"sha256", p.sha256()}};
   j["step_allocations"] = facts.step_allocations ? nlohmann::json(*facts.step_allocations) : nlohmann::json(nullptr);
+  nlohmann::json messages = nlohmann::json::array();
+  for (const auto& [period, text] : facts.messages) messages.push_back({{"period", period}, {"text", text}});
+  j["messages"] = messages;
+  j["message_count"] = facts.message_count;
+  j["printed_lines"] = facts.printed_lines;
+  j["printed"] = facts.printed;
   return j;
 }
 
@@ -185,10 +191,10 @@ void print_motion(std::ostream& out, const std::vector<VerifiedRun>& runs) {
     const RunMetrics& m = r.metrics;
     const RunConfig& c = r.config;
     std::snprintf(line, sizeof line,
-                  "%s lookahead %g mm/s: time %.4f s, bound %.4f s (%+.1f %%), jerk-limited bound %.4f s (%+.1f %%); "
+                  "%s %s %g mm/s: time %.4f s, bound %.4f s (%+.1f %%), jerk-limited bound %.4f s (%+.1f %%); "
                   "accel max %.1f / %.6g, jerk max %.6g / "
                   "%.6g, normal accel max %.1f%s; feeds start %.3f, end %.3f mm/s: %s\n",
-                  r.curve_name.c_str(), c.feed_mm_s, m.duration_s, m.time_bound_s,
+                  r.curve_name.c_str(), source_name(c.source).c_str(), c.feed_mm_s, m.duration_s, m.time_bound_s,
                   m.time_bound_s > 0 ? 100 * (m.duration_s / m.time_bound_s - 1) : 0.0, m.time_bound_jerk_s,
                   m.time_bound_jerk_s > 0 ? 100 * (m.duration_s / m.time_bound_jerk_s - 1) : 0.0, m.accel_max_mm_s2,
                   c.max_accel_mm_s2, m.jerk_max_mm_s3, c.max_jerk_mm_s3, m.normal_accel_max_mm_s2,

@@ -1,5 +1,7 @@
 #include "nurbs_verify/run_plan.hpp"
 
+#include "nurbs_plugin/stdout_capture.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -41,6 +43,25 @@ std::vector<nurbs::Variant> variants_of(const PlanRequest& request, bool& batche
   return variants;
 }
 
+/// A planner plug-in is held to the limits it keeps, and only to those: each it keeps must be
+/// given (as lookahead's are), and one given that it does not keep would be a verdict on a
+/// limit it never saw.
+void refuse_unkept_limits(const nurbs_plugin::Plugin& p, const RunSettings& s) {
+  if (!p.is_planner()) return;
+  const auto refuse = [&](bool bad, const std::string& why) {
+    if (bad) throw PlanError(p.path() + ": the planner " + p.name() + " " + why);
+  };
+  const std::uint32_t keeps = p.keeps();
+  refuse((keeps & NURBS_PLUGIN_KEEPS_ACCEL) && !(s.max_accel_mm_s2 > 0), "keeps an acceleration limit: give --accel");
+  refuse((keeps & NURBS_PLUGIN_KEEPS_JERK) && !(s.max_jerk_mm_s3 > 0), "keeps a jerk limit: give --jerk");
+  refuse(!(keeps & NURBS_PLUGIN_KEEPS_ACCEL) && s.max_accel_mm_s2 > 0, "keeps no acceleration limit (--accel given)");
+  refuse(!(keeps & NURBS_PLUGIN_KEEPS_JERK) && s.max_jerk_mm_s3 > 0, "keeps no jerk limit (--jerk given)");
+  refuse(!(keeps & NURBS_PLUGIN_KEEPS_NORMAL_ACCEL) && s.normal_accel_mm_s2 > 0,
+         "keeps no normal-acceleration limit (--normal-accel given)");
+  refuse(!(keeps & NURBS_PLUGIN_KEEPS_END_FEEDS) && (s.start_feed_mm_s > 0 || s.end_feed_mm_s > 0),
+         "keeps no start or end feed (--start-feed or --end-feed given)");
+}
+
 /// The plug-ins of --variant plugin:... and --plugin, in the order given, loaded.
 std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins_of(const PlanRequest& request) {
   std::vector<std::string> specs;
@@ -54,6 +75,7 @@ std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins_of(const PlanRe
   } catch (const nurbs_plugin::PluginError& e) {
     throw PlanError(e.what());
   }
+  for (const auto& p : out) refuse_unkept_limits(*p, request.settings);
   return out;
 }
 
@@ -71,20 +93,24 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
   const RunConfig& cfg = spec.config;
   const nurbs_plugin::Plugin& plugin = *source_plugin(cfg.source);
   const nurbs_plugin::PluginRunSettings settings{
-      {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3},
+      {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3,
+       cfg.normal_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s},
       cfg.max_periods,
       cfg.plugin_call_time_limit_s,
       "nurbs-verify",
       plan.count_allocations};
   nurbs_plugin::PluginRun run;
+  nurbs_plugin::StdoutCapture capture;  // its prints are counted, and kept out of the tool's output
   try {
     run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);
   } catch (const nurbs_plugin::PluginError& e) {
     throw PlanError(curve.path + ": " + e.what());
   }
+  nurbs_plugin::StdoutCapture::Printed printed = capture.close();
   VerifiedRun verified = verify_periods(curve, reference, cfg, std::move(run.periods), threads);
   if (run.fault) verified.period_faults.push_back({PeriodRule::kSourceContract, plugin.name() + ": " + *run.fault});
-  verified.plugin_facts = PluginFacts{run.step_allocations};
+  verified.plugin_facts = PluginFacts{run.step_allocations, std::move(run.messages), run.message_count, printed.lines,
+                                      std::move(printed.first)};
   return verified;
 }
 

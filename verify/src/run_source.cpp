@@ -31,6 +31,7 @@ CoreScalar source_scalar(const RunSource& source) {
 }
 
 bool plans_under_motion_limits(const RunSource& source) {
+  if (const nurbs_plugin::Plugin* plugin = source_plugin(source)) return plugin->is_planner();
   const auto* core = std::get_if<CoreSource>(&source);
   return core && nurbs::variant_needs_motion_limits(core->variant);
 }

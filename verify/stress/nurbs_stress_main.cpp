@@ -30,6 +30,7 @@
 #include "nurbs_io/output_file.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
+#include "nurbs_plugin/stdout_capture.hpp"
 #include "nurbs_verify/sweep.hpp"
 #include "stress.hpp"
 
@@ -59,6 +60,10 @@ struct StressOptions {
   std::string json_out, command;
 };
 
+/// Where the sweep's own lines go: stdout, or while plug-ins run, the stdout the capture of
+/// theirs left the tool (main).
+std::FILE* g_out = stdout;
+
 /// A failed case as the result file records it.
 struct CaseFailure {
   std::uint64_t index = 0;
@@ -71,6 +76,7 @@ struct StressResult {
   std::uint64_t failed_cases = 0;
   std::vector<CaseFailure> listed;  ///< the kMaxListedFailures lowest failed cases, by case index
   nurbs_stress::StressFigures figures;
+  std::size_t printed_lines = 0;  ///< what the plug-ins printed on stdout (captured, not shown)
 
   static bool by_index(const CaseFailure& a, const CaseFailure& b) { return a.index < b.index; }
 
@@ -260,9 +266,9 @@ std::string describe_with_companion(const nurbs_stress::StressCase& c, const nur
 /// A failing case on stdout: what broke, the command that replays it, and its saved curves.
 void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, const nurbs_stress::StressCase& curl,
                    const std::vector<nurbs_stress::Failure>& failures) {
-  std::printf("FAIL %s\n", describe_with_companion(c, curl).c_str());
-  for (const auto& f : failures) std::printf("  %s: %s\n", f.variant.c_str(), f.what.c_str());
-  std::printf("  replay: %s\n", replay_command(o, c.index).c_str());
+  std::fprintf(g_out, "FAIL %s\n", describe_with_companion(c, curl).c_str());
+  for (const auto& f : failures) std::fprintf(g_out, "  %s: %s\n", f.variant.c_str(), f.what.c_str());
+  std::fprintf(g_out, "  replay: %s\n", replay_command(o, c.index).c_str());
   if (o.save_dir.empty()) return;
   for (const auto* k : {&c, &curl}) {
     const std::string path = o.save_dir + "/" + k->curve.name + ".json";
@@ -272,8 +278,8 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, co
       std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
       continue;
     }
-    std::printf("  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(), k->feed_mm_s,
-                k->period_s, k->chord_tol_mm);
+    std::fprintf(g_out, "  curve: %s (feed %.17g mm/s, period %.17g s, chord tolerance %.17g mm)\n", path.c_str(),
+                 k->feed_mm_s, k->period_s, k->chord_tol_mm);
   }
 }
 
@@ -334,10 +340,10 @@ StressResult run_cases(const StressOptions& o) {
       }
       if (failures.empty() && o.single < 0) continue;
       std::lock_guard<std::mutex> lock(io);
-      if (o.single >= 0) std::printf("%s\n", describe_with_companion(c, curl).c_str());
+      if (o.single >= 0) std::fprintf(g_out, "%s\n", describe_with_companion(c, curl).c_str());
       if (failures.empty()) continue;
       print_failure(o, c, curl, failures);
-      std::fflush(stdout);
+      std::fflush(g_out);
       result.add({c.index, describe_with_companion(c, curl), std::move(failures)});
     }
     std::lock_guard<std::mutex> lock(io);
@@ -380,6 +386,7 @@ nlohmann::json result_json(const StressOptions& o, const StressResult& r, double
           {"cases", {{"first", o.first}, {"count", o.count}}},
           {"failed_cases", r.failed_cases},
           {"failures", failures},
+          {"plugin_printed_lines", r.printed_lines},
           {"figures",
            {{"runs", r.figures.runs},
             {"periods", r.figures.periods},
@@ -405,7 +412,8 @@ nlohmann::json allocations_json(const nurbs_stress::StressFigures& f) {
 void print_allocations(const StressOptions& o, const nurbs_stress::StressFigures& f) {
   for (const auto& [name, a] : f.plugin_allocations) {
     if (a.runs_allocating == 0) continue;
-    std::printf(
+    std::fprintf(
+        g_out,
         "nurbs-stress: %s allocated in step() in %llu of %llu runs: %llu allocations in %llu periods, at most "
         "%.3g per period (case %llu)%s\n",
         name.c_str(), static_cast<unsigned long long>(a.runs_allocating), static_cast<unsigned long long>(a.runs),
@@ -421,7 +429,27 @@ int main(int argc, char** argv) {
   StressOptions options;
   if (const auto exit_code = parse_options(argc, argv, options)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
-  const StressResult result = run_cases(options);
+  std::optional<nurbs_plugin::StdoutCapture> capture;  // a plug-in's prints stay out of the sweep's lines
+  if (!options.plugins.empty()) {
+    try {
+      capture.emplace();
+      g_out = capture->tool_stdout();
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
+      return 2;
+    }
+  }
+  StressResult result = run_cases(options);
+  if (capture) {
+    const auto printed = capture->close();
+    g_out = stdout;
+    result.printed_lines = printed.lines;
+    if (printed.lines > 0)
+      std::printf(
+          "nurbs-stress: the plug-ins printed %zu lines on stdout during the sweep, kept out of this output "
+          "(the first: \"%s\")\n",
+          printed.lines, printed.first.empty() ? "" : printed.first.front().c_str());
+  }
   const std::uint64_t failed = result.failed_cases;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!options.json_out.empty()) {
@@ -436,9 +464,9 @@ int main(int argc, char** argv) {
                                                           std::to_string(options.shard.count) + ")"
                                                     : "";
   print_allocations(options, result.figures);
-  std::printf("nurbs-stress: seed %llu, cases %llu..%llu%s: %llu failed, %.1f s (%u threads)\n",
-              static_cast<unsigned long long>(options.seed), static_cast<unsigned long long>(options.first),
-              static_cast<unsigned long long>(options.first + options.count) - 1, shard.c_str(),
-              static_cast<unsigned long long>(failed), seconds, options.threads);
+  std::fprintf(g_out, "nurbs-stress: seed %llu, cases %llu..%llu%s: %llu failed, %.1f s (%u threads)\n",
+               static_cast<unsigned long long>(options.seed), static_cast<unsigned long long>(options.first),
+               static_cast<unsigned long long>(options.first + options.count) - 1, shard.c_str(),
+               static_cast<unsigned long long>(failed), seconds, options.threads);
   return failed ? 1 : 0;
 }

@@ -509,6 +509,13 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   return rec;
 }
 
+/// A planner plug-in's periods, as check_run holds a planned motion to them: its plan is its own,
+/// so it may take as many as the longest plan lookahead's would be allowed (gates::kPlanCapFactor).
+double planner_allowance(const StressCase& c) {
+  const double plain_cap = gates::kStallCapFactor * c.polygon_length_mm / (c.feed_mm_s * c.period_s);  // check_run's
+  return gates::kPlanCapFactor * plain_cap + gates::kPlanCapSlack;
+}
+
 /// "N heap allocations in K periods" as the run's failure, when it allocated.
 void fail_on_allocations(const std::string& name, const RunRecord& rec, std::vector<Failure>& out) {
   if (rec.allocations != 0)
@@ -663,15 +670,26 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
     f();
     if (watch) watch->end();
   };
+  // A planner gets the case's lookahead bounds (those it keeps: given_settings); a start or end
+  // feed it refuses as infeasible runs from rest, as lookahead's does (make_for_case).
+  nurbs_plugin_settings settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0, 0, 0, 0};
+  if (plugin.is_planner())
+    settings = {c.feed_mm_s, c.period_s,     c.chord_tol_mm, c.max_accel,
+                c.max_jerk,  c.normal_accel, c.start_feed,   c.end_feed};
   std::optional<nurbs_plugin::PluginInstance> instance;
-  try {
-    watched("create()", 0, [&] {
-      instance.emplace(plugin, c.curve, nurbs_plugin_settings{c.feed_mm_s, c.period_s, c.chord_tol_mm, 0, 0});
-    });
-  } catch (const nurbs_plugin::PluginError& e) {
-    if (watch) watch->end();
-    out.push_back({plugin.name(), e.what()});
-    return out;
+  for (bool from_rest : {false, true}) {
+    if (from_rest) settings.start_feed_mm_s = settings.end_feed_mm_s = 0;
+    try {
+      watched("create()", 0, [&] { instance.emplace(plugin, c.curve, settings); });
+      break;
+    } catch (const nurbs_plugin::PluginError& e) {
+      if (watch) watch->end();
+      const bool at_rest = settings.start_feed_mm_s == 0 && settings.end_feed_mm_s == 0;
+      if (!plugin.is_planner() || at_rest || from_rest) {
+        out.push_back({plugin.name(), e.what()});
+        return out;
+      }
+    }
   }
   std::size_t n = 0;
   const RunRecord rec = check_run(
@@ -681,8 +699,11 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
         int rc = 0;
         watched("step()", n, [&] { rc = instance->step(q); });
         ++n;
-        if (rc != 0)
-          out.push_back({plugin.name(), "step() returned " + std::to_string(rc) + " in period " + std::to_string(n)});
+        if (rc != 0) {
+          const std::string said = nurbs_plugin::plugin_text(q.message, sizeof q.message);
+          out.push_back({plugin.name(), "step() returned " + std::to_string(rc) + " in period " + std::to_string(n) +
+                                            (said.empty() ? "" : ": " + said)});
+        }
         nurbs::Period<double> p;
         p.u_start = q.u_start;
         p.u_end = rc == 0 ? q.u_end : std::numeric_limits<double>::quiet_NaN();
@@ -694,7 +715,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
         p.flags = q.flags;  // NURBS_PLUGIN_FLAG_* bits mean what the built-ins' do
         return p;
       },
-      allocations, out);
+      allocations, out, plugin.is_planner() ? planner_allowance(c) : 0.0);
   watched("destroy()", n, [&] { instance.reset(); });
   if (verdict == AllocationVerdict::kFailure) fail_on_allocations(plugin.name(), rec, out);
   fold_run(figures, c, plugin.name(), rec);

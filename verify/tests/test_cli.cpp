@@ -609,7 +609,7 @@ TEST(Cli, APluginThatCannotBeUsedIsRefusedSayingWhy) {
   const std::string paper = kPaper + "--feed 100 --period 0.001 --variant plugin:";
   expect_bad_input(paper + "/nonexistent/x.so", "cannot read the plug-in");
   expect_bad_input(paper + NURBS_NO_ENTRY_PLUGIN, "no symbol nurbs_plugin_entry");
-  expect_bad_input(paper + NURBS_BAD_PLUGIN ":old-abi", "ABI version 0, this suite's is 1");
+  expect_bad_input(paper + NURBS_BAD_PLUGIN ":old-abi", "ABI version 0, this suite loads 1 to 2");
   expect_bad_input(paper + NURBS_BAD_PLUGIN ":nonesuch", "no interpolator named 'nonesuch'");
   expect_bad_input(paper + NURBS_BAD_PLUGIN ":refuses", "create() refused the run: this interpolator refuses");
 }
@@ -748,6 +748,65 @@ TEST(Cli, StressCountsAPluginsMallocsApartFromItsGeometry) {
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0]["plugin"]["step_allocations"], NURBS_COUNTS_C_ALLOCATIONS ? 516 : 0);
   EXPECT_EQ(runs[1]["plugin"]["step_allocations"], 0);
+}
+
+// A planner plug-in (ABI 2, examples/plugin-c's c-taylor2-scurve) is held to the lookahead's rules:
+// the limits it keeps must be given, and are measured; one it does not keep is refused.
+TEST(Cli, APlannerPluginIsHeldToTheLimitsItKeeps) {
+  const std::string planner = " --plugin " NURBS_C_PLUGIN ":c-taylor2-scurve";
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet";
+  const std::string json = ::testing::TempDir() + "planner.json";
+  const Result r = run(paper + planner + " --accel 1000 --jerk 100000 --start-feed 20 --end-feed 10 --json " + json);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto run0 = nlohmann::json::parse(read_file(json))["runs"][0];
+  EXPECT_LE(run0["accel_max_mm_s2"].get<double>(), 1010.0);
+  EXPECT_GE(run0["accel_max_mm_s2"].get<double>(), 900.0) << "it ramps at its limit";
+  EXPECT_LE(run0["jerk_max_mm_s3"].get<double>(), 105000.0);
+  EXPECT_NEAR(run0["start_feed_mm_s"].get<double>(), 20.0, 1.0);
+  EXPECT_NEAR(run0["end_feed_mm_s"].get<double>(), 10.0, 1.0);
+  EXPECT_GT(run0["duration_s"].get<double>(), run0["time_bound_s"].get<double>()) << "no faster than the bound";
+  for (const auto& [options, why] : std::vector<std::pair<std::string, std::string>>{
+           {"", "keeps an acceleration limit: give --accel"},
+           {" --accel 1000", "keeps a jerk limit: give --jerk"},
+           {" --accel 1000 --jerk 100000 --normal-accel 500", "keeps no normal-acceleration limit (--normal-accel"}}) {
+    const Result refused = run(paper + planner + options);
+    EXPECT_EQ(refused.exit_code, 2) << options << ": " << refused.err;
+    EXPECT_NE(refused.err.find("the planner c-taylor2-scurve " + why), std::string::npos) << refused.err;
+  }
+  // nurbs-stress hands it each case's lookahead bounds and start and end feeds.
+  const Result stress =
+      run_tool(NURBS_STRESS_BIN, "--count 8 --threads 2 --quiet --plugin " NURBS_C_PLUGIN ":c-taylor2-scurve");
+  EXPECT_EQ(stress.exit_code, 0) << stress.out << stress.err;
+}
+
+// ABI 2: a plug-in says why in its period's message, which reaches the failure and the JSON; what
+// it prints on stdout is counted and kept out of the tool's table; a version-1 plug-in still runs.
+TEST(Cli, APluginsMessagesReachTheResultAndItsPrintsStayOutOfTheTable) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 ";
+  const Result why = run(paper + "--quiet --plugin " NURBS_BAD_PLUGIN ":says-why");
+  EXPECT_EQ(why.exit_code, 1);
+  EXPECT_NE(why.err.find("period 50: step() returned 7: the span at u = 0.25 has no tangent"), std::string::npos)
+      << why.err;
+  const Result stress = run_tool(
+      NURBS_STRESS_BIN, "--count 1 --threads 1 --quiet --class classic --plugin " NURBS_BAD_PLUGIN ":says-why");
+  EXPECT_NE(stress.out.find(": the span at u = "), std::string::npos) << stress.out;
+  const std::string json = ::testing::TempDir() + "chatty.json";
+  const Result chatty = run(paper + "--plugin " NURBS_BAD_PLUGIN ":chatty --json " + json);
+  EXPECT_NE(chatty.out.find("chatty"), std::string::npos) << "its table row: " << chatty.out;
+  EXPECT_EQ(chatty.out.find("chatty: period"), std::string::npos) << "its prints: " << chatty.out;
+  const auto p = nlohmann::json::parse(read_file(json))["runs"][0]["plugin"];
+  EXPECT_EQ(p["printed_lines"], 200) << "one line a period";
+  EXPECT_EQ(p["printed"][0], "chatty: period 0 at u = 0");
+  EXPECT_EQ(p["message_count"], 4);  // periods 0, 50, 100, 150
+  EXPECT_EQ(p["messages"][1]["period"], 50);
+  EXPECT_EQ(p["messages"][1]["text"], "period 50: still here");
+  const Result stress_chatty =
+      run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin " NURBS_BAD_PLUGIN ":chatty");
+  EXPECT_EQ(("\n" + stress_chatty.out).find("\nchatty: period"), std::string::npos)
+      << "a line of its own: " << stress_chatty.out;
+  EXPECT_NE(stress_chatty.out.find("the plug-ins printed "), std::string::npos) << stress_chatty.out;
+  const Result v1 = run(paper + "--quiet --plugin " NURBS_BAD_PLUGIN ":abi-1 --json " + json);
+  EXPECT_EQ(nlohmann::json::parse(read_file(json))["runs"][0]["steps"], 200) << v1.err;
 }
 
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {

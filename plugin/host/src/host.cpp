@@ -18,6 +18,7 @@
 #include <functional>
 #include <iterator>
 #include <mutex>
+#include <utility>
 
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
@@ -62,23 +63,38 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const PluginRunSettings& 
   return cap < static_cast<double>(run.max_periods) ? static_cast<std::size_t>(cap) : run.max_periods;
 }
 
+/// Where a run's outcome goes as it happens: the tool's own PluginRun, or an --isolate child's
+/// pipe to its parent.
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  virtual void period(const nurbs::Period<double>& p) = 0;
+  virtual void fault(const std::string& what) = 0;
+  virtual void message(std::size_t period, const std::string& text) = 0;
+  virtual void allocated(std::size_t step_allocations) = 0;  ///< once, after the last step
+};
+
+/// A period's message kept (the first gates::kPluginKeptMessages) and counted.
+void note_message(PluginRun& run, std::size_t period, std::string text) {
+  if (run.message_count++ < nurbs_verify::gates::kPluginKeptMessages)
+    run.messages.emplace_back(period, std::move(text));
+}
+
 /// The periods of a created instance, each checked: step() succeeding, finite values, u
 /// continuing from the previous period and not going back or beyond the domain, the end within
-/// the cap. `period` receives each good period, `fault` the first broken rule. Returns the heap
-/// allocations of the step() calls (0 when cfg.allocations is null).
+/// the cap; each good period, the first broken rule and every message go to `sink`. Returns the
+/// heap allocations of the step() calls (0 when cfg.allocations is null).
 std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_io::LoadedCurve& c,
-                        const PluginRunSettings& cfg, CallWatch& watch,
-                        const std::function<void(const nurbs::Period<double>&)>& period,
-                        const std::function<void(const std::string&)>& fault) {
+                        const PluginRunSettings& cfg, CallWatch& watch, RunSink& sink) {
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
   std::size_t allocations = 0;
   double u = u_begin;
   for (std::size_t k = 0;; ++k) {
     if (k >= cap) {
-      fault("did not finish within " + std::to_string(cap) + " periods (" +
-            format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)",
-                   nurbs_verify::gates::kPluginPeriodCapFactor, u, u_end));
+      sink.fault("did not finish within " + std::to_string(cap) + " periods (" +
+                 format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)",
+                        nurbs_verify::gates::kPluginPeriodCapFactor, u, u_end));
       break;
     }
     nurbs_plugin_period p{};
@@ -87,48 +103,49 @@ std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_i
     const int rc = instance.step(p);
     watch.end();
     if (cfg.allocations) allocations += cfg.allocations() - before;
+    const std::string said = plugin_text(p.message, sizeof p.message);
     if (rc != 0) {
-      fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc));
+      sink.fault("period " + std::to_string(k) + ": step() returned " + std::to_string(rc) +
+                 (said.empty() ? "" : ": " + said));
       break;
     }
+    if (!said.empty()) sink.message(k, said);
     const std::string at = "period " + std::to_string(k) + ": ";
     if (!(std::isfinite(p.u_start) && std::isfinite(p.u_end) && std::isfinite(p.position[0]) &&
           std::isfinite(p.position[1]) && std::isfinite(p.position[2]) && std::isfinite(p.feed_mm_s))) {
-      fault(at + format("non-finite value (u %g -> %g, feed %g mm/s)", p.u_start, p.u_end, p.feed_mm_s) +
-            format(", position %g %g %g mm", p.position[0], p.position[1], p.position[2]));
+      sink.fault(at + format("non-finite value (u %g -> %g, feed %g mm/s)", p.u_start, p.u_end, p.feed_mm_s) +
+                 format(", position %g %g %g mm", p.position[0], p.position[1], p.position[2]));
       break;
     }
     if (p.status == NURBS_PLUGIN_FINISHED) break;
     if (p.status != NURBS_PLUGIN_FULL && p.status != NURBS_PLUGIN_LAST) {
-      fault(at + "status " + std::to_string(p.status) + " is none of FULL, LAST, FINISHED");
+      sink.fault(at + "status " + std::to_string(p.status) + " is none of FULL, LAST, FINISHED");
       break;
     }
     if (p.u_start != u || p.u_end < p.u_start) {
-      fault(at + format("u goes from %.17g to %.17g (the previous period ended at %.17g)", p.u_start, p.u_end, u));
+      sink.fault(at + format("u goes from %.17g to %.17g (the previous period ended at %.17g)", p.u_start, p.u_end, u));
       break;
     }
     if (p.u_end > u_end) {
-      fault(at + format("u = %.17g is beyond the curve's end %.17g", p.u_end, u_end));
+      sink.fault(at + format("u = %.17g is beyond the curve's end %.17g", p.u_end, u_end));
       break;
     }
     u = p.u_end;
-    period({p.u_start,
-            p.u_end,
-            {p.position[0], p.position[1], p.position[2]},
-            p.feed_mm_s,
-            p.status == NURBS_PLUGIN_LAST ? nurbs::StepStatus::kLast : nurbs::StepStatus::kFull,
-            p.flags});
+    sink.period({p.u_start,
+                 p.u_end,
+                 {p.position[0], p.position[1], p.position[2]},
+                 p.feed_mm_s,
+                 p.status == NURBS_PLUGIN_LAST ? nurbs::StepStatus::kLast : nurbs::StepStatus::kFull,
+                 p.flags});
     if (p.status == NURBS_PLUGIN_LAST) break;
   }
   return allocations;
 }
 
-/// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched;
-/// `allocated` gets the allocations of its steps.
+/// Runs the plug-in: create(), its periods (drive_steps), destroy(), each call watched.
 /// Throws PluginError when create() refuses.
 void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who, const PluginRunSettings& cfg,
-           CallWatch& watch, const std::function<void(const nurbs::Period<double>&)>& period,
-           const std::function<void(const std::string&)>& fault, const std::function<void(std::size_t)>& allocated) {
+           CallWatch& watch, RunSink& sink) {
   std::optional<PluginInstance> instance;
   watch.begin(who, "create()", 0);
   try {
@@ -138,17 +155,16 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who
     throw;
   }
   watch.end();
-  allocated(drive_steps(*instance, who, c, cfg, watch, period, fault));
+  sink.allocated(drive_steps(*instance, who, c, cfg, watch, sink));
   watch.begin(who, "destroy()", 0);
   instance.reset();
   watch.end();
 }
 
 // --- isolation: the plug-in in a child process, its periods through a pipe.
-// P a period, F a fault, E create() refusing, D the run done (a child that ends without D or F
-// ended inside the plug-in).
-// A the allocations of its steps.
-enum Record : char { kPeriod = 'P', kFault = 'F', kRefused = 'E', kAllocations = 'A', kDone = 'D' };
+// P a period, F a fault, M a period's message, A the steps' allocations, E create() refusing,
+// D the run done (a child that ends without D or F ended inside the plug-in).
+enum Record : char { kPeriod = 'P', kFault = 'F', kMessage = 'M', kAllocations = 'A', kRefused = 'E', kDone = 'D' };
 
 bool write_all(int fd, const void* data, std::size_t n) {
   const char* p = static_cast<const char*>(data);
@@ -182,23 +198,37 @@ bool write_text(int fd, Record kind, const char* text, std::size_t size) {
   _exit(1);
 }
 
+/// The child's sink: each record down the pipe (a write that fails ends the child).
+class PipeSink final : public RunSink {
+ public:
+  PipeSink(int fd, bool counts_allocations) : fd_(fd), counts_(counts_allocations) {}
+  void period(const nurbs::Period<double>& p) override {
+    const char kind = kPeriod;
+    if (!write_all(fd_, &kind, 1) || !write_all(fd_, &p, sizeof p)) _exit(3);
+  }
+  void fault(const std::string& f) override { write_text(fd_, kFault, f.data(), f.size()); }
+  void message(std::size_t period, const std::string& text) override {
+    const char kind = kMessage;
+    if (!write_all(fd_, &kind, 1) || !write_all(fd_, &period, sizeof period)) _exit(3);
+    write_text(fd_, kMessage, text.data(), text.size());
+  }
+  void allocated(std::size_t n) override {
+    const char kind = kAllocations;
+    if (counts_ && (!write_all(fd_, &kind, 1) || !write_all(fd_, &n, sizeof n))) _exit(3);
+  }
+
+ private:
+  int fd_;
+  bool counts_;
+};
+
 [[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   try {
     static int s_fd = fd;  // the exit() report's context, alive as long as the process
+    PipeSink sink(fd, cfg.allocations != nullptr);
     const std::optional<std::string> hang =
-        run_watched(cfg.call_time_limit_s, &report_to_parent, &s_fd, [&](CallWatch& watch) {
-          drive(
-              plugin, c, plugin.name().c_str(), cfg, watch,
-              [&](const nurbs::Period<double>& p) {
-                const char kind = kPeriod;
-                if (!write_all(fd, &kind, 1) || !write_all(fd, &p, sizeof p)) _exit(3);
-              },
-              [&](const std::string& f) { write_text(fd, kFault, f.data(), f.size()); },
-              [&](std::size_t n) {
-                const char kind = kAllocations;
-                if (cfg.allocations && (!write_all(fd, &kind, 1) || !write_all(fd, &n, sizeof n))) _exit(3);
-              });
-        });
+        run_watched(cfg.call_time_limit_s, &report_to_parent, &s_fd,
+                    [&](CallWatch& watch) { drive(plugin, c, plugin.name().c_str(), cfg, watch, sink); });
     if (hang) {
       const std::string line = *hang + " (--isolate: its process was ended)";
       write_text(fd, kFault, line.data(), line.size());
@@ -207,6 +237,7 @@ bool write_text(int fd, Record kind, const char* text, std::size_t size) {
   } catch (const PluginError& e) {
     write_text(fd, kRefused, e.what(), std::strlen(e.what()));
   }
+  std::fflush(stdout);  // what the plug-in printed, to the tool's capture (_exit flushes nothing)
   const char done = kDone;
   write_all(fd, &done, 1);
   _exit(0);
@@ -250,6 +281,18 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
       done = true;
       continue;
     }
+    if (kind == kMessage) {  // its period, then the text as a record of its own
+      std::size_t period = 0;
+      char text_kind = 0;
+      std::uint32_t n = 0;
+      if (!read_all(fds[0], &period, sizeof period) || !read_all(fds[0], &text_kind, 1) ||
+          !read_all(fds[0], &n, sizeof n) || n > (1u << 16))
+        break;
+      std::string text(n, '\0');
+      if (!read_all(fds[0], text.data(), n)) break;
+      note_message(run, period, std::move(text));
+      continue;
+    }
     if (kind == kAllocations) {
       std::size_t n = 0;
       if (!read_all(fds[0], &n, sizeof n)) break;
@@ -283,6 +326,18 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   else if (!run.fault && !done)
     run.fault = "its process ended before the run did" + period;
   return run;
+}
+
+/// Why an ABI-2 table's kind and kept limits mean nothing, or "" when they do.
+std::string kind_fault(const nurbs_plugin_api& api) {
+  constexpr std::uint32_t known = NURBS_PLUGIN_KEEPS_ACCEL | NURBS_PLUGIN_KEEPS_JERK | NURBS_PLUGIN_KEEPS_NORMAL_ACCEL |
+                                  NURBS_PLUGIN_KEEPS_END_FEEDS;
+  if (api.kind != NURBS_PLUGIN_CONSTANT_FEED && api.kind != NURBS_PLUGIN_PLANNER)
+    return "kind " + std::to_string(api.kind) + " is neither NURBS_PLUGIN_CONSTANT_FEED nor NURBS_PLUGIN_PLANNER";
+  if (api.keeps & ~known) return "keeps " + std::to_string(api.keeps) + " holds bits no NURBS_PLUGIN_KEEPS_* names";
+  if (api.kind == NURBS_PLUGIN_CONSTANT_FEED && api.keeps != 0)
+    return "a constant-feed update that keeps limits (keeps " + std::to_string(api.keeps) + "): declare it a planner";
+  return "";
 }
 
 /// Why a plug-in's own name cannot name its runs and files, or "" when it can.
@@ -324,9 +379,10 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
   std::string why;
   if (!api_)
     why = name.empty() ? "it returned no interpolator" : "it has no interpolator named '" + name + "'";
-  else if (api_->abi_version != NURBS_PLUGIN_ABI_VERSION)
-    why = "ABI version " + std::to_string(api_->abi_version) + ", this suite's is " +
-          std::to_string(NURBS_PLUGIN_ABI_VERSION) + " (rebuild it against this nurbs_interp/plugin.h)";
+  else if (api_->abi_version < NURBS_PLUGIN_ABI_OLDEST || api_->abi_version > NURBS_PLUGIN_ABI_VERSION)
+    why = "ABI version " + std::to_string(api_->abi_version) + ", this suite loads " +
+          std::to_string(NURBS_PLUGIN_ABI_OLDEST) + " to " + std::to_string(NURBS_PLUGIN_ABI_VERSION) +
+          " (rebuild it against this nurbs_interp/plugin.h)";
   else if (!api_->name || !api_->create || !api_->step || !api_->reset || !api_->destroy)
     why = "its table lacks " + std::string(!api_->name     ? "name"
                                            : !api_->create ? "create"
@@ -334,24 +390,29 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
                                            : !api_->reset  ? "reset"
                                                            : "destroy");
   if (why.empty()) why = name_fault(api_->name);
+  if (why.empty() && api_->abi_version >= 2) why = kind_fault(*api_);
   if (!why.empty()) {
     dlclose(handle_);
     throw PluginError(path + ": " + why);
   }
   name_ = api_->name;
+  if (api_->abi_version >= 2) {  // a version-1 table ends before these
+    kind_ = static_cast<nurbs_plugin_kind>(api_->kind);
+    keeps_ = api_->keeps;
+  }
 }
 
 PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& c,
                                const nurbs_plugin_settings& settings)
-    : api_(&plugin.api()), settings_(settings) {
+    : api_(&plugin.api()), settings_(given_settings(plugin, settings)) {
   for (const auto& p : c.control_points) points_.insert(points_.end(), {p.x, p.y, p.z});
   curve_ = {c.degree, c.knots.size(), c.knots.data(), c.control_points.size(), points_.data(), c.weights.data()};
   char error[512] = "";
   self_ = plugin.api().create(&curve_, &settings_, error, sizeof error);
   if (!self_) {
-    error[sizeof error - 1] = '\0';
+    const std::string why = plugin_text(error, sizeof error);
     throw PluginError(plugin.path() + ": " + plugin.name() +
-                      ": create() refused the run: " + (error[0] ? error : "(no message)"));
+                      ": create() refused the run: " + (why.empty() ? "(no message)" : why));
   }
 }
 
@@ -359,6 +420,27 @@ PluginInstance::~PluginInstance() { api_->destroy(self_); }
 
 Plugin::~Plugin() {
   if (handle_ && abandoned_calls() == 0) dlclose(handle_);  // else a thread still runs its code
+}
+
+nurbs_plugin_settings given_settings(const Plugin& plugin, const nurbs_plugin_settings& s) {
+  nurbs_plugin_settings out = s;
+  if (plugin.abi_version() < 2) {  // version 1 had the run's A and J, and no later field
+    out.max_normal_accel_mm_s2 = out.start_feed_mm_s = out.end_feed_mm_s = 0;
+    return out;
+  }
+  const std::uint32_t keeps = plugin.keeps();
+  if (!(keeps & NURBS_PLUGIN_KEEPS_ACCEL)) out.max_accel_mm_s2 = 0;
+  if (!(keeps & NURBS_PLUGIN_KEEPS_JERK)) out.max_jerk_mm_s3 = 0;
+  if (!(keeps & NURBS_PLUGIN_KEEPS_NORMAL_ACCEL)) out.max_normal_accel_mm_s2 = 0;
+  if (!(keeps & NURBS_PLUGIN_KEEPS_END_FEEDS)) out.start_feed_mm_s = out.end_feed_mm_s = 0;
+  return out;
+}
+
+std::string plugin_text(const char* text, std::size_t size) {
+  std::string out(text, strnlen(text, size));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
 }
 
 PluginSpec parse_plugin_spec(const std::string& spec) {
@@ -395,41 +477,59 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
   }
 }
 
+/// The tool's sink: a PluginRun shared with the run's thread, which a caller that left it (a call
+/// that never returned) no longer reads.
+class SharedSink final : public RunSink {
+ public:
+  explicit SharedSink(bool counts_allocations) : counts_(counts_allocations) {}
+  void period(const nurbs::Period<double>& p) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!left_) run_.periods.push_back(p);
+  }
+  void fault(const std::string& f) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!left_) run_.fault = f;
+  }
+  void message(std::size_t period, const std::string& text) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!left_) note_message(run_, period, text);
+  }
+  void allocated(std::size_t n) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!left_ && counts_) run_.step_allocations = n;
+  }
+  /// The run so far; the sink takes nothing more.
+  PluginRun leave() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    left_ = true;
+    return std::move(run_);
+  }
+
+ private:
+  bool counts_;
+  std::mutex mutex_;
+  bool left_ = false;
+  PluginRun run_;
+};
+
 PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, const PluginRunSettings& settings,
                      bool isolated) {
   if (isolated) return run_isolated(plugin, curve, settings);
   // What the run's thread touches, owned by it: a call left running outlives this frame.
   struct Shared {
-    explicit Shared(const nurbs_io::LoadedCurve& c) : curve(c) {}
+    Shared(const nurbs_io::LoadedCurve& c, std::string name, bool counts)
+        : curve(c), who(std::move(name)), sink(counts) {}
     nurbs_io::LoadedCurve curve;
     std::string who;
-    std::mutex mutex;  ///< the periods, between the run's thread and a caller that left it
-    bool left = false;
-    PluginRun run;
+    SharedSink sink;
   };
-  auto shared = std::make_shared<Shared>(curve);
-  shared->who = plugin.name();
+  auto shared = std::make_shared<Shared>(curve, plugin.name(), settings.allocations != nullptr);
   const std::optional<std::string> hang =
       run_watched(settings.call_time_limit_s, &report_and_exit, settings.tool,
                   [shared, loaded = &plugin, settings](CallWatch& watch) {
-                    drive(
-                        *loaded, shared->curve, shared->who.c_str(), settings, watch,
-                        [&](const nurbs::Period<double>& p) {
-                          std::lock_guard<std::mutex> lock(shared->mutex);
-                          if (!shared->left) shared->run.periods.push_back(p);
-                        },
-                        [&](const std::string& f) {
-                          std::lock_guard<std::mutex> lock(shared->mutex);
-                          if (!shared->left) shared->run.fault = f;
-                        },
-                        [&](std::size_t n) {
-                          std::lock_guard<std::mutex> lock(shared->mutex);
-                          if (!shared->left && settings.allocations) shared->run.step_allocations = n;
-                        });
+                    drive(*loaded, shared->curve, shared->who.c_str(), settings, watch, shared->sink);
                   });
-  std::lock_guard<std::mutex> lock(shared->mutex);
-  shared->left = true;
-  PluginRun run = std::move(shared->run);
+  PluginRun run = shared->sink.leave();
   if (hang) run.fault = *hang;
   return run;
 }

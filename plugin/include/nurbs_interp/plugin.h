@@ -1,5 +1,6 @@
 /* The plug-in ABI of nurbs-interp: an interpolator compiled by its user, loaded at run time by
- * nurbs-verify (--variant plugin:PATH.so[:NAME]) and measured like the suite's own variants.
+ * nurbs-verify, nurbs-stress and nurbs-bench (--plugin PATH.so[:NAME]) and measured like the
+ * suite's own variants.
  * C99, no C++ types; every length in mm, every time in s, every speed in mm/s.
  *
  * A plug-in is a shared library exporting one symbol:
@@ -24,9 +25,12 @@
 extern "C" {
 #endif
 
-/* Raised whenever a struct below changes layout or meaning; a plug-in built for another
- * version is refused by name. */
-#define NURBS_PLUGIN_ABI_VERSION 1
+/* Raised whenever a struct below grows or changes meaning. Version 2 appended fields to each
+ * struct (marked "ABI 2"); the suite loads plug-ins of every version from
+ * NURBS_PLUGIN_ABI_OLDEST on, reads of a version-1 table only its version-1 fields, and refuses
+ * any other version by name. */
+#define NURBS_PLUGIN_ABI_VERSION 2
+#define NURBS_PLUGIN_ABI_OLDEST 1
 
 /* The curve, read-only for the plug-in's whole life (the suite keeps it alive until destroy). */
 typedef struct nurbs_plugin_curve {
@@ -38,13 +42,18 @@ typedef struct nurbs_plugin_curve {
   const double* weights; /* point_count, each > 0 */
 } nurbs_plugin_curve;
 
-/* The run's settings; a limit of 0 is "not given". */
+/* The run's settings; a limit of 0 is "not given". A limit is given only to a planner that
+ * keeps it (nurbs_plugin_api.keeps); the others see 0. */
 typedef struct nurbs_plugin_settings {
   double feed_mm_s;       /* commanded feed V_c, > 0 */
   double period_s;        /* interpolation period T, > 0 */
   double chord_tol_mm;    /* chord tolerance e_max, or 0 */
   double max_accel_mm_s2; /* tangential acceleration limit, or 0 */
   double max_jerk_mm_s3;  /* tangential jerk limit, or 0 */
+  /* ABI 2: */
+  double max_normal_accel_mm_s2; /* normal acceleration limit, V^2 / rho <= it, or 0 */
+  double start_feed_mm_s;        /* the feed at the curve's start, 0 from rest */
+  double end_feed_mm_s;          /* the feed at its end, 0 to rest */
 } nurbs_plugin_settings;
 
 /* What a period is, as the suite's own variants say it. */
@@ -53,6 +62,9 @@ typedef enum nurbs_plugin_status {
   NURBS_PLUGIN_LAST = 1,    /* the period that lands on the curve's end (often partial) */
   NURBS_PLUGIN_FINISHED = 2 /* called after the end: no motion */
 } nurbs_plugin_status;
+
+/* Bytes of a period's message, its NUL included. */
+#define NURBS_PLUGIN_MESSAGE_SIZE 160
 
 /* One period, filled by step(). */
 typedef struct nurbs_plugin_period {
@@ -64,6 +76,10 @@ typedef struct nurbs_plugin_period {
                           * that mean (nurbs_verify::gates::kStressFeedRelTol). */
   int32_t status;        /* a nurbs_plugin_status */
   uint32_t flags;        /* safeguard bits, 0 if none: NURBS_PLUGIN_FLAG_* or the plug-in's own */
+  /* ABI 2: one line the plug-in may write, NUL-terminated (the suite empties it before each call):
+   * why step() returned nonzero, or a note on the period. The suite reports it with the period
+   * (a run's first gates::kPluginKeptMessages, and how many there were). */
+  char message[NURBS_PLUGIN_MESSAGE_SIZE];
 } nurbs_plugin_period;
 
 /* flags: the step is one unit in the last place of u, the shortest there is, so the suite does
@@ -72,6 +88,18 @@ typedef struct nurbs_plugin_period {
 #define NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION (1u << 3)
 
 typedef struct nurbs_plugin_instance nurbs_plugin_instance; /* the plug-in's own state */
+
+/* ABI 2: what an interpolator is. A constant-feed update moves each period by about V_c T
+ * (eq. 10); a planner follows a time law of its own and is held to the built-in lookahead's
+ * rules: every limit it keeps, the start and end feeds, a feed that may be 0 at the ends. */
+typedef enum nurbs_plugin_kind { NURBS_PLUGIN_CONSTANT_FEED = 0, NURBS_PLUGIN_PLANNER = 1 } nurbs_plugin_kind;
+
+/* ABI 2: the limits a planner keeps (nurbs_plugin_api.keeps): the suite hands it these, and
+ * only these, and measures its run against them. */
+#define NURBS_PLUGIN_KEEPS_ACCEL (1u << 0)        /* max_accel_mm_s2 */
+#define NURBS_PLUGIN_KEEPS_JERK (1u << 1)         /* max_jerk_mm_s3 */
+#define NURBS_PLUGIN_KEEPS_NORMAL_ACCEL (1u << 2) /* max_normal_accel_mm_s2 */
+#define NURBS_PLUGIN_KEEPS_END_FEEDS (1u << 3)    /* start_feed_mm_s and end_feed_mm_s */
 
 typedef struct nurbs_plugin_api {
   int abi_version;  /* NURBS_PLUGIN_ABI_VERSION */
@@ -85,6 +113,9 @@ typedef struct nurbs_plugin_api {
   /* Back to the start of the curve, with the same settings. */
   void (*reset)(nurbs_plugin_instance* self);
   void (*destroy)(nurbs_plugin_instance* self);
+  /* ABI 2: */
+  int32_t kind;   /* a nurbs_plugin_kind */
+  uint32_t keeps; /* a planner's NURBS_PLUGIN_KEEPS_* bits; 0 for a constant-feed update */
 } nurbs_plugin_api;
 
 /* Marks the entry's definition exported, also under -fvisibility=hidden. */

@@ -38,16 +38,24 @@ class Plugin {
   const std::string& path() const { return path_; }
   const std::string& name() const { return name_; }      ///< the interpolator's own name
   const std::string& sha256() const { return sha256_; }  ///< of the file, hex
+  int abi_version() const { return api_->abi_version; }
+  /// What it declares itself (ABI 2; a version-1 plug-in is a constant-feed update).
+  nurbs_plugin_kind kind() const { return kind_; }
+  bool is_planner() const { return kind_ == NURBS_PLUGIN_PLANNER; }
+  /// The NURBS_PLUGIN_KEEPS_* limits a planner keeps (0 for a constant-feed update).
+  std::uint32_t keeps() const { return keeps_; }
 
  private:
   std::string path_, name_, sha256_;
+  nurbs_plugin_kind kind_ = NURBS_PLUGIN_CONSTANT_FEED;
+  std::uint32_t keeps_ = 0;
   void* handle_ = nullptr;
   const nurbs_plugin_api* api_ = nullptr;
 };
 
 /// One interpolator of a plug-in over one curve: create() on construction (PluginError with its
 /// message when it refuses), destroy() on destruction; the curve is viewed, not copied, and must
-/// outlive it.
+/// outlive it. The settings it is handed are given_settings(plugin, settings).
 class PluginInstance {
  public:
   PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& curve, const nurbs_plugin_settings& settings);
@@ -75,6 +83,14 @@ class PluginInstance {
   nurbs_plugin_settings settings_{};
   nurbs_plugin_instance* self_ = nullptr;
 };
+
+/// The settings as the plug-in gets them: a limit it does not keep (Plugin::keeps) is 0; a
+/// version-1 plug-in gets the run's A and J, as that version did, and no later field.
+nurbs_plugin_settings given_settings(const Plugin& plugin, const nurbs_plugin_settings& settings);
+
+/// A line a plug-in wrote (nurbs_plugin_period.message, create()'s error): its bytes up to the
+/// first NUL within `size`, each control character as '?'.
+std::string plugin_text(const char* text, std::size_t size);
 
 /// Which plug-in a tool was given: the file and the interpolator's name in it ("" for its default).
 struct PluginSpec {
@@ -104,6 +120,9 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
 struct PluginRun {
   std::vector<nurbs::Period<double>> periods;
   std::optional<std::string> fault;
+  /// Its periods' messages, the first gates::kPluginKeptMessages (period, text), and how many.
+  std::vector<std::pair<std::size_t, std::string>> messages;
+  std::size_t message_count = 0;
   /// Heap allocations of its step() calls (PluginRunSettings::allocations; none when not counted).
   std::optional<std::size_t> step_allocations;
 };

@@ -34,6 +34,9 @@ inline constexpr double kPluginIsolateBackstopS = 5;
 /// Plug-in calls that never returned a process leaves running (each on its own thread, at idle
 /// priority) before it runs no more plug-in calls: a bound on the threads a hanging code costs.
 inline constexpr std::size_t kPluginMaxAbandonedCalls = 32;
+/// Messages of a plug-in's run kept for the report (nurbs_plugin_period.message), and lines
+/// it printed on stdout kept (all are counted): a plug-in that writes every period writes 1e6.
+inline constexpr std::size_t kPluginKeptMessages = 20;
 /// A plug-in's commanded position within this of the reference's C(u_end), mm: far above a
 /// double evaluation's rounding (1e-13 on the bundled curves), far below any machine's resolution.
 inline constexpr double kPluginPositionTolMm = 1e-6;

@@ -123,9 +123,13 @@ struct PeriodFault {
 };
 
 /// What a plug-in's run showed besides its periods: its heap allocations in step(), a real-time
-/// property reported apart from the geometric verdict (none: not counted).
+/// property reported apart from the geometric verdict (none: not counted), and what it said.
 struct PluginFacts {
   std::optional<std::size_t> step_allocations;
+  std::vector<std::pair<std::size_t, std::string>> messages;  ///< (period, text), the first kept
+  std::size_t message_count = 0;
+  std::size_t printed_lines = 0;     ///< lines it printed on stdout during the run (kept out of the output)
+  std::vector<std::string> printed;  ///< the first of them
 };
 
 struct VerifiedRun {

@@ -48,8 +48,9 @@ std::string source_name(const RunSource& source);
 /// The scalar the source computes in: a core source's own, double for every other.
 CoreScalar source_scalar(const RunSource& source);
 
-/// Whether the source plans its motion under acceleration and jerk limits (lookahead), so that
-/// its run is held to them (run_gates.hpp's motion_failures).
+/// Whether the source plans its motion under acceleration and jerk limits (lookahead, a plug-in
+/// that declares itself a planner), so that its run is held to them (run_gates.hpp's
+/// motion_failures).
 bool plans_under_motion_limits(const RunSource& source);
 
 /// Whether the source cannot run without a chord tolerance (chord-limited's rule: its variants
