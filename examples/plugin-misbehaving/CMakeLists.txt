@@ -18,3 +18,11 @@ set_target_properties(allocating_taylor2 PROPERTIES PREFIX "lib" C_STANDARD 99 C
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../plugin-c/taylor2_plugin.c
   PROPERTIES COMPILE_DEFINITIONS "nurbs_plugin_entry=c_taylor2_entry")  # this directory's targets only
 target_link_libraries(allocating_taylor2 PRIVATE nurbs::plugin_abi m)
+# Libraries that end the process while they are loaded: exit(0) or abort() in a constructor.
+add_library(exits_on_load MODULE ends_on_load.c)
+target_compile_definitions(exits_on_load PRIVATE ENDS_WITH_EXIT)
+add_library(aborts_on_load MODULE ends_on_load.c)
+foreach(t exits_on_load aborts_on_load)
+  set_target_properties(${t} PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
+  target_link_libraries(${t} PRIVATE nurbs::plugin_abi)
+endforeach()

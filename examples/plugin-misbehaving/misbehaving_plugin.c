@@ -19,6 +19,7 @@
  *   says-why    returns 7 from step() at period 50, saying why in the period's message (ABI 2)
  *   chatty      prints a line on stdout every period and notes every 50th in its message
  *   abi-1       declares ABI version 1 (no kind, no message): loads and runs as before
+ *   hogs        asks create() for 10 GiB (untouched) and refuses the run if it gets none
  * One X(selector, name, ABI version) line per interpolator; the selector is what PATH.so:NAME
  * picks, the name what the interpolator calls itself. */
 #include <math.h>
@@ -39,6 +40,14 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   if (strcmp(mode, "refuses") == 0) {
     snprintf(error, n, "this interpolator refuses every curve (degree %d, %zu points)", c->degree, c->point_count);
     return NULL;
+  }
+  if (strcmp(mode, "hogs") == 0) {
+    void* volatile hoard = malloc((size_t)10 << 30);
+    if (!hoard) {
+      snprintf(error, n, "could not allocate 10 GiB");
+      return NULL;
+    }
+    free(hoard);
   }
   nurbs_plugin_instance* self = calloc(1, sizeof *self);
   self->curve = *c;
@@ -65,7 +74,8 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION)       \
   X(says_why, "says-why", NURBS_PLUGIN_ABI_VERSION)       \
   X(chatty, "chatty", NURBS_PLUGIN_ABI_VERSION)           \
-  X(abi_1, "abi-1", 1)
+  X(abi_1, "abi-1", 1)                                    \
+  X(hogs, "hogs", NURBS_PLUGIN_ABI_VERSION)
 
 #define CREATE(ID, SELECTOR, ABI)                                                                                 \
   static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \

@@ -312,30 +312,62 @@ VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const Refere
   return run;
 }
 
-VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                       unsigned threads, const Progress& progress) {
-  if (cfg.keep_records) return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
-  VerifiedRun run = new_run(curve, ref, cfg);
-  RunFold fold(ref, run);
+/// The state of a PeriodStream: the run, its fold, the chunk not yet measured.
+struct PeriodStream::State {
+  State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg, unsigned t, Progress p)
+      : curve(c), ref(r), threads(t), progress(std::move(p)), run(new_run(c, r, cfg)), fold(r, run) {
+    chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
+  }
+  const nurbs_io::LoadedCurve& curve;
+  const ReferenceCurve& ref;
+  unsigned threads;
+  Progress progress;
+  VerifiedRun run;
+  RunFold fold;
   std::vector<CommandedPeriod> chunk;
-  chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
   std::size_t measured = 0;
-  const auto measure_chunk = [&] {
+
+  void measure_chunk() {
     Progress chunk_progress;
     if (progress) chunk_progress = [&](std::size_t done, std::size_t n) { progress(measured + done, measured + n); };
-    const auto measures = measure_steps(ref, chunk, cfg.period_s, threads, chunk_progress);
+    const auto measures = measure_steps(ref, chunk, run.config.period_s, threads, chunk_progress);
     for (std::size_t k = 0; k < chunk.size(); ++k) fold.add(chunk[k], measures[k]);
     measured += chunk.size();
     chunk.clear();
-  };
-  run_core_into(curve, cfg, [&](const CommandedPeriod& p) {
-    chunk.push_back(p);
-    if (chunk.size() >= cfg.record_chunk) measure_chunk();
-  });
-  measure_chunk();
-  fold.finish(ref);
-  if (measures_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
-  return run;
+  }
+};
+
+PeriodStream::PeriodStream(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                           unsigned threads, Progress progress)
+    : state_(std::make_unique<State>(curve, ref, cfg, threads, std::move(progress))) {}
+
+PeriodStream::~PeriodStream() = default;
+
+void PeriodStream::add(const CommandedPeriod& p) {
+  if (state_->run.config.keep_records) {
+    state_->run.periods.push_back(p);
+    return;
+  }
+  state_->chunk.push_back(p);
+  if (state_->chunk.size() >= state_->run.config.record_chunk) state_->measure_chunk();
+}
+
+VerifiedRun PeriodStream::finish() {
+  State& st = *state_;
+  if (st.run.config.keep_records)
+    return verify_periods(st.curve, st.ref, st.run.config, std::move(st.run.periods), st.threads, st.progress);
+  st.measure_chunk();
+  st.fold.finish(st.ref);
+  if (measures_time_bounds(st.run.config)) time_bounds(st.curve, st.run.config, st.run.metrics);
+  return std::move(st.run);
+}
+
+VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                       unsigned threads, const Progress& progress) {
+  if (cfg.keep_records) return verify_periods(curve, ref, cfg, run_core(curve, cfg), threads, progress);
+  PeriodStream stream(curve, ref, cfg, threads, progress);
+  run_core_into(curve, cfg, [&](const CommandedPeriod& p) { stream.add(p); });
+  return stream.finish();
 }
 
 }  // namespace nurbs_verify

@@ -70,7 +70,9 @@ std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins_of(const PlanRe
   specs.insert(specs.end(), request.plugin_specs.begin(), request.plugin_specs.end());
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> out;
   try {
-    for (const auto& spec : specs) out.push_back(nurbs_plugin::load_plugin(spec));
+    // --isolate: not even its library's constructors run in this process.
+    const auto loading = request.isolate ? nurbs_plugin::Loading::kInChildren : nurbs_plugin::Loading::kHere;
+    for (const auto& spec : specs) out.push_back(nurbs_plugin::load_plugin(spec, loading));
     nurbs_plugin::refuse_shared_names(out);
   } catch (const nurbs_plugin::PluginError& e) {
     throw PlanError(e.what());
@@ -85,20 +87,23 @@ std::string run_label(std::size_t index, std::size_t total, const std::string& c
   return os.str();
 }
 
-/// A plug-in's run, checked period by period as it ran (nurbs_plugin/host.hpp), then measured;
-/// its fault, if any, fails the run with the periods up to it measured.
+/// A plug-in's run, checked period by period as it runs (nurbs_plugin/host.hpp) and measured as
+/// the core's are (PeriodStream: chunks, memory bounded); its fault, if any, fails the run with
+/// the periods up to it measured.
 VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const ReferenceCurve& reference,
                                 unsigned threads) {
   const nurbs_io::LoadedCurve& curve = plan.curve(spec.place);
   const RunConfig& cfg = spec.config;
   const nurbs_plugin::Plugin& plugin = *source_plugin(cfg.source);
+  PeriodStream measured(curve, reference, cfg, threads);
   const nurbs_plugin::PluginRunSettings settings{
       {cfg.feed_mm_s, cfg.period_s, cfg.chord_tol_mm.value_or(0.0), cfg.max_accel_mm_s2, cfg.max_jerk_mm_s3,
        cfg.normal_accel_mm_s2, cfg.start_feed_mm_s, cfg.end_feed_mm_s},
       cfg.max_periods,
       cfg.plugin_call_time_limit_s,
       "nurbs-verify",
-      plan.count_allocations};
+      plan.count_allocations,
+      [&measured](const nurbs::Period<double>& p) { measured.add(p); }};
   nurbs_plugin::PluginRun run;
   nurbs_plugin::StdoutCapture capture;  // its prints are counted, and kept out of the tool's output
   try {
@@ -107,7 +112,7 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
     throw PlanError(curve.path + ": " + e.what());
   }
   nurbs_plugin::StdoutCapture::Printed printed = capture.close();
-  VerifiedRun verified = verify_periods(curve, reference, cfg, std::move(run.periods), threads);
+  VerifiedRun verified = measured.finish();
   if (run.fault) verified.period_faults.push_back({PeriodRule::kSourceContract, plugin.name() + ": " + *run.fault});
   verified.plugin_facts = PluginFacts{run.step_allocations, std::move(run.messages), run.message_count, printed.lines,
                                       std::move(printed.first)};

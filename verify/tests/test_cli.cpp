@@ -809,6 +809,27 @@ TEST(Cli, APluginsMessagesReachTheResultAndItsPrintsStayOutOfTheTable) {
   EXPECT_EQ(nlohmann::json::parse(read_file(json))["runs"][0]["steps"], 200) << v1.err;
 }
 
+// A library that ends the process while it is loaded ends no tool with exit 0: in process the
+// exit() is a one-line failure; under --isolate it is loaded only in a child, and how that child
+// ended is the refusal (exit 2). So is a create() refused the 10 GiB it asks for there.
+TEST(Cli, APluginThatEndsTheProcessWhileLoadingIsRefused) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet ";
+  const Result here = run(paper + "--plugin " NURBS_EXITS_ON_LOAD);
+  EXPECT_EQ(here.exit_code, 1) << here.err;
+  EXPECT_NE(here.err.find("libexits_on_load.so: loading it called exit()"), std::string::npos) << here.err;
+  const Result exits = run(paper + "--isolate --plugin " NURBS_EXITS_ON_LOAD);
+  EXPECT_EQ(exits.exit_code, 2) << exits.err;
+  EXPECT_NE(exits.err.find("loading it called exit() (--isolate"), std::string::npos) << exits.err;
+  const Result aborts = run(paper + "--isolate --plugin " NURBS_ABORTS_ON_LOAD);
+  EXPECT_EQ(aborts.exit_code, 2) << aborts.err;
+  EXPECT_NE(aborts.err.find("loading it crashed with signal 6"), std::string::npos) << aborts.err;
+  if (NURBS_COUNTS_C_ALLOCATIONS) {  // no address-space limit beside a sanitizer's shadow memory
+    const Result hogs = run(paper + "--isolate --plugin " NURBS_BAD_PLUGIN ":hogs");
+    EXPECT_EQ(hogs.exit_code, 2) << hogs.err;
+    EXPECT_NE(hogs.err.find("create() refused the run: could not allocate 10 GiB"), std::string::npos) << hogs.err;
+  }
+}
+
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {
   // With the built-in's safeguards the C plug-in passes the random cases; eq. 10 alone breaks
   // on them (docs/plugins.md has the 10^4-case figures), each failure naming the plug-in and period.

@@ -20,6 +20,9 @@
 namespace nurbs_plugin {
 namespace {
 
+/// An ExitGuard's "period": its call is no period's.
+constexpr std::size_t kNoPeriod = static_cast<std::size_t>(-1);
+
 /// This thread's watch, for the exit() handler: a watched run's calls are made on its thread.
 thread_local CallWatch* t_watch = nullptr;
 
@@ -63,10 +66,28 @@ void CallWatch::on_exit() noexcept {
   // exit() from inside a plug-in call: the tool did not mean to end here, with its results lost.
   CallWatch* w = t_watch;
   if (!w || w->started_ns_.load() == 0) return;
-  const std::string line =
-      std::string(w->call_.load()) + " called exit() in period " + std::to_string(w->period_.load());
+  const std::size_t period = w->period_.load();
+  const std::string line = std::string(w->call_.load()) + " called exit()" +
+                           (period == kNoPeriod ? std::string() : " in period " + std::to_string(period));
   w->report_(w->context_, w->who_.load(), line.c_str());
   _exit(1);  // a Report returns only if it is broken
+}
+
+void CallWatch::register_exit_handler() {
+  static std::once_flag registered;
+  std::call_once(registered, [] { std::atexit(&CallWatch::on_exit); });
+}
+
+ExitGuard::ExitGuard(const char* who, const char* call, CallWatch::Report report, const void* context)
+    : watch_(report, context), previous_(t_watch) {
+  CallWatch::register_exit_handler();
+  t_watch = &watch_;
+  watch_.begin(who, call, kNoPeriod);
+}
+
+ExitGuard::~ExitGuard() {
+  watch_.end();
+  t_watch = previous_;
 }
 
 /// A run's state, shared by its thread and the caller: the thread keeps it alive if left behind.
@@ -84,8 +105,7 @@ struct WatchedRun {
 
 std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit, const void* context,
                                        std::function<void(CallWatch&)> job) {
-  static std::once_flag registered;
-  std::call_once(registered, [] { std::atexit(&CallWatch::on_exit); });
+  CallWatch::register_exit_handler();
   if (g_abandoned.load() >= nurbs_verify::gates::kPluginMaxAbandonedCalls)
     return "not run: " + std::to_string(g_abandoned.load()) +
            " plug-in calls that never returned are still running in this process";

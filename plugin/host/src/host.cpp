@@ -1,11 +1,13 @@
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 
+#include <errno.h>  // program_invocation_short_name: the tool a load's exit() report names
 #include <poll.h>
 #include <signal.h>
 
 #include <dlfcn.h>
 #include <openssl/evp.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -222,8 +224,10 @@ class PipeSink final : public RunSink {
   bool counts_;
 };
 
-[[noreturn]] void child(int fd, const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
+[[noreturn]] void child(int fd, const Plugin& parents, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   try {
+    std::optional<Plugin> own;  // the parent's was loaded in a child of its own (Loading::kInChildren)
+    const Plugin& plugin = parents.loaded_here() ? parents : own.emplace(parents.path(), parents.selector());
     static int s_fd = fd;  // the exit() report's context, alive as long as the process
     PipeSink sink(fd, cfg.allocations != nullptr);
     const std::optional<std::string> hang =
@@ -261,12 +265,18 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);
+#if !defined(__SANITIZE_ADDRESS__)
+    const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
+                        nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
+    setrlimit(RLIMIT_AS, &memory);
+#endif
     child(fds[1], plugin, c, cfg);
   }
   close(fds[1]);
   PluginRun run;
   std::optional<std::string> refused;
   bool done = false, stopped = false;
+  std::size_t received = 0;  // periods
   // The child's own watch reports a call over the limit; this is the backstop for a child that
   // cannot (stopped, its watcher starved).
   const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
@@ -302,7 +312,11 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
     if (kind == kPeriod) {
       nurbs::Period<double> p;
       if (!read_all(fds[0], &p, sizeof p)) break;
-      run.periods.push_back(p);
+      ++received;
+      if (cfg.on_period)
+        cfg.on_period(p);
+      else
+        run.periods.push_back(p);
       continue;
     }
     std::uint32_t n = 0;
@@ -315,7 +329,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   int status = 0;
   waitpid(pid, &status, 0);
   if (refused) throw PluginError(*refused);
-  const std::string period = " in period " + std::to_string(run.periods.size()) + " (--isolate)";
+  const std::string period = " in period " + std::to_string(received) + " (--isolate)";
   if (stopped)
     run.fault = "no call returned within " + format("%g s", backstop_s) + period + ": its process was stopped";
   else if (WIFSIGNALED(status))
@@ -363,11 +377,84 @@ std::string name_fault(const char* name) {
 
 }  // namespace
 
-Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
+Plugin::Plugin(const std::string& path, const std::string& name, Loading loading) : path_(path), selector_(name) {
   sha256_ = sha256_of(path);
+  if (loading == Loading::kHere)
+    load_here(name, &report_and_exit, program_invocation_short_name);
+  else
+    probe_in_child();
+}
+
+// The child that loads an --isolate plug-in for the parent: L its facts (ABI version, kind,
+// kept limits, then its name as a record), E why it cannot be used.
+void Plugin::probe_in_child() {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(fds[0]);
+    try {
+      static int s_fd = fds[1];  // the exit() report's context, alive as long as the process
+      Plugin here;
+      here.path_ = path_;
+      here.load_here(selector_, &report_to_parent, &s_fd);
+      const std::int32_t facts[3] = {here.abi_version(), here.kind(), static_cast<std::int32_t>(here.keeps())};
+      const char kind = 'L';
+      if (write_all(fds[1], &kind, 1) && write_all(fds[1], facts, sizeof facts))
+        write_text(fds[1], kFault, here.name().data(), here.name().size());
+    } catch (const std::exception& e) {
+      write_text(fds[1], kRefused, e.what(), std::strlen(e.what()));
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string why;
+  char kind = 0;
+  std::int32_t facts[3] = {0, 0, 0};
+  std::uint32_t n = 0;
+  const double limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;
+  const auto read_text = [&](std::string& into) {
+    if (!(read_all(fds[0], &n, sizeof n) && n <= (1u << 16))) return;
+    std::string text(n, '\0');
+    if (read_all(fds[0], text.data(), n)) into = text;
+  };
+  if (!readable_within(fds[0], limit_s)) {
+    ::kill(pid, SIGKILL);
+    why = path_ + ": loading it did not end within " + format("%g s", limit_s) + " (--isolate)";
+  } else if (read_all(fds[0], &kind, 1)) {
+    if (kind == kRefused) read_text(why);
+    if (kind == kFault && (read_text(why), !why.empty())) why = path_ + ": " + why;
+    char text_kind = 0;
+    if (kind == 'L' && read_all(fds[0], facts, sizeof facts) && readable_within(fds[0], limit_s) &&
+        read_all(fds[0], &text_kind, 1))
+      read_text(name_);
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (why.empty() && name_.empty()) {
+    why = WIFSIGNALED(status) ? "loading it crashed with signal " + std::to_string(WTERMSIG(status)) + " (" +
+                                    strsignal(WTERMSIG(status)) + ")"
+                              : "loading it ended its process (status " + std::to_string(WEXITSTATUS(status)) +
+                                    ") before it said what it is";
+    why = path_ + ": " + why + " (--isolate)";
+  }
+  if (!why.empty()) throw PluginError(why);
+  abi_version_ = facts[0];
+  kind_ = static_cast<nurbs_plugin_kind>(facts[1]);
+  keeps_ = static_cast<std::uint32_t>(facts[2]);
+}
+
+void Plugin::load_here(const std::string& name, CallWatch::Report on_exit, const void* context) {
+  const std::string& path = path_;
   // A path without '/' would be searched for in the library path: load the file named.
   const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
-  handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  {
+    const ExitGuard guard(path.c_str(), "loading it", on_exit, context);
+    handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  }
   if (!handle_) throw PluginError(path + ": not a loadable plug-in: " + dlerror());
   const auto entry = reinterpret_cast<nurbs_plugin_entry_fn>(dlsym(handle_, NURBS_PLUGIN_ENTRY_SYMBOL));
   if (!entry) {
@@ -375,7 +462,10 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
     throw PluginError(path + ": no symbol " NURBS_PLUGIN_ENTRY_SYMBOL
                              " (a plug-in exports it; see nurbs_interp/plugin.h)");
   }
-  api_ = entry(name.empty() ? nullptr : name.c_str());
+  {
+    const ExitGuard guard(path.c_str(), "its entry", on_exit, context);
+    api_ = entry(name.empty() ? nullptr : name.c_str());
+  }
   std::string why;
   if (!api_)
     why = name.empty() ? "it returned no interpolator" : "it has no interpolator named '" + name + "'";
@@ -393,9 +483,11 @@ Plugin::Plugin(const std::string& path, const std::string& name) : path_(path) {
   if (why.empty() && api_->abi_version >= 2) why = kind_fault(*api_);
   if (!why.empty()) {
     dlclose(handle_);
+    api_ = nullptr;
     throw PluginError(path + ": " + why);
   }
   name_ = api_->name;
+  abi_version_ = api_->abi_version;
   if (api_->abi_version >= 2) {  // a version-1 table ends before these
     kind_ = static_cast<nurbs_plugin_kind>(api_->kind);
     keeps_ = api_->keeps;
@@ -451,9 +543,9 @@ PluginSpec parse_plugin_spec(const std::string& spec) {
   return {spec, std::string()};
 }
 
-std::shared_ptr<const Plugin> load_plugin(const std::string& spec) {
+std::shared_ptr<const Plugin> load_plugin(const std::string& spec, Loading loading) {
   const PluginSpec parsed = parse_plugin_spec(spec);
-  return std::make_shared<const Plugin>(parsed.path, parsed.name);  // its messages name the path
+  return std::make_shared<const Plugin>(parsed.path, parsed.name, loading);  // its messages name the path
 }
 
 std::vector<std::string> built_in_source_names() {
@@ -481,10 +573,15 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
 /// that never returned) no longer reads.
 class SharedSink final : public RunSink {
  public:
-  explicit SharedSink(bool counts_allocations) : counts_(counts_allocations) {}
+  SharedSink(bool counts_allocations, std::function<void(const nurbs::Period<double>&)> on_period)
+      : counts_(counts_allocations), on_period_(std::move(on_period)) {}
   void period(const nurbs::Period<double>& p) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!left_) run_.periods.push_back(p);
+    if (left_) return;
+    if (on_period_)
+      on_period_(p);
+    else
+      run_.periods.push_back(p);
   }
   void fault(const std::string& f) override {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -507,6 +604,7 @@ class SharedSink final : public RunSink {
 
  private:
   bool counts_;
+  std::function<void(const nurbs::Period<double>&)> on_period_;
   std::mutex mutex_;
   bool left_ = false;
   PluginRun run_;
@@ -517,13 +615,13 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
   if (isolated) return run_isolated(plugin, curve, settings);
   // What the run's thread touches, owned by it: a call left running outlives this frame.
   struct Shared {
-    Shared(const nurbs_io::LoadedCurve& c, std::string name, bool counts)
-        : curve(c), who(std::move(name)), sink(counts) {}
+    Shared(const nurbs_io::LoadedCurve& c, std::string name, const PluginRunSettings& s)
+        : curve(c), who(std::move(name)), sink(s.allocations != nullptr, s.on_period) {}
     nurbs_io::LoadedCurve curve;
     std::string who;
     SharedSink sink;
   };
-  auto shared = std::make_shared<Shared>(curve, plugin.name(), settings.allocations != nullptr);
+  auto shared = std::make_shared<Shared>(curve, plugin.name(), settings);
   const std::optional<std::string> hang =
       run_watched(settings.call_time_limit_s, &report_and_exit, settings.tool,
                   [shared, loaded = &plugin, settings](CallWatch& watch) {

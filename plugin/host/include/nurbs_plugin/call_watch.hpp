@@ -38,7 +38,9 @@ class CallWatch {
 
  private:
   friend std::optional<std::string> run_watched(double, Report, const void*, std::function<void(CallWatch&)>);
+  friend class ExitGuard;
   static void on_exit() noexcept;
+  static void register_exit_handler();
 
   Report report_;
   const void* context_;
@@ -55,6 +57,20 @@ class CallWatch {
 /// the job is not started and the line says so. `on_exit`, `context`: as CallWatch's.
 std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit, const void* context,
                                        std::function<void(CallWatch&)> job);
+
+/// While alive, exit() called on this thread (from a library's constructor, during dlopen) ends
+/// the process through `report` as it would inside a watched call, naming `who` and `call`.
+class ExitGuard {
+ public:
+  ExitGuard(const char* who, const char* call, CallWatch::Report report, const void* context);
+  ~ExitGuard();
+  ExitGuard(const ExitGuard&) = delete;
+  ExitGuard& operator=(const ExitGuard&) = delete;
+
+ private:
+  CallWatch watch_;
+  CallWatch* previous_;
+};
 
 /// Calls left running by run_watched in this process.
 std::size_t abandoned_calls() noexcept;

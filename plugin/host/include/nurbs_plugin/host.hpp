@@ -4,6 +4,7 @@
 // never trusted: every period it returns is checked before anyone measures it.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -24,21 +25,30 @@ class PluginError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Where a plug-in's library is loaded: in this process, or (--isolate) only in child processes,
+/// so that its constructors, like its calls, cannot end or crash the tool.
+enum class Loading { kHere, kInChildren };
+
 class Plugin {
  public:
-  /// Loads `path` and the interpolator `name` of it (its default when empty). Throws PluginError,
-  /// also for a name of its own that is empty, longer than kMaxPluginNameLength, or holds a '/',
-  /// a '\\' or a non-printable character.
-  Plugin(const std::string& path, const std::string& name);
+  /// Loads `path` and the interpolator `name` of it (its default when empty): kHere in this
+  /// process (exit() from a constructor of the library ends the tool with one line, exit 1);
+  /// kInChildren in a child that reports what it found and ends (its crash, exit or hang while
+  /// loading is a PluginError). Throws PluginError, also for a name of its own that is empty,
+  /// longer than kMaxPluginNameLength, or holds a '/', a '\\' or a non-printable character.
+  Plugin(const std::string& path, const std::string& name, Loading loading = Loading::kHere);
   ~Plugin();
   Plugin(const Plugin&) = delete;
   Plugin& operator=(const Plugin&) = delete;
 
+  /// The library's table; a Plugin of Loading::kInChildren has none (loaded_here() is false).
   const nurbs_plugin_api& api() const { return *api_; }
+  bool loaded_here() const { return api_ != nullptr; }
   const std::string& path() const { return path_; }
-  const std::string& name() const { return name_; }      ///< the interpolator's own name
-  const std::string& sha256() const { return sha256_; }  ///< of the file, hex
-  int abi_version() const { return api_->abi_version; }
+  const std::string& selector() const { return selector_; }  ///< the NAME it was asked for ("" for its default)
+  const std::string& name() const { return name_; }          ///< the interpolator's own name
+  const std::string& sha256() const { return sha256_; }      ///< of the file, hex
+  int abi_version() const { return abi_version_; }
   /// What it declares itself (ABI 2; a version-1 plug-in is a constant-feed update).
   nurbs_plugin_kind kind() const { return kind_; }
   bool is_planner() const { return kind_ == NURBS_PLUGIN_PLANNER; }
@@ -46,7 +56,13 @@ class Plugin {
   std::uint32_t keeps() const { return keeps_; }
 
  private:
-  std::string path_, name_, sha256_;
+  /// `on_exit` reports exit() from the library's constructors or its entry (call_watch.hpp).
+  void load_here(const std::string& name, void (*on_exit)(const void*, const char*, const char*), const void* context);
+  void probe_in_child();
+  Plugin() = default;  ///< the probing child's, loaded by load_here
+
+  std::string path_, selector_, name_, sha256_;
+  int abi_version_ = 0;
   nurbs_plugin_kind kind_ = NURBS_PLUGIN_CONSTANT_FEED;
   std::uint32_t keeps_ = 0;
   void* handle_ = nullptr;
@@ -102,7 +118,7 @@ struct PluginSpec {
 PluginSpec parse_plugin_spec(const std::string& spec);
 
 /// Loads the plug-in a spec names, each tool's way: throws PluginError naming its path.
-std::shared_ptr<const Plugin> load_plugin(const std::string& spec);
+std::shared_ptr<const Plugin> load_plugin(const std::string& spec, Loading loading = Loading::kHere);
 
 /// Longest name a plug-in may call itself: names become file-name parts and table cells.
 inline constexpr std::size_t kMaxPluginNameLength = 64;
@@ -118,7 +134,7 @@ void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugi
 /// A plug-in's run: its periods up to the end, or up to the first that breaks a rule (the fault,
 /// one line naming the period and the value; the run is then measured up to there and fails).
 struct PluginRun {
-  std::vector<nurbs::Period<double>> periods;
+  std::vector<nurbs::Period<double>> periods;  ///< empty when PluginRunSettings::on_period took them
   std::optional<std::string> fault;
   /// Its periods' messages, the first gates::kPluginKeptMessages (period, text), and how many.
   std::vector<std::pair<std::size_t, std::string>> messages;
@@ -136,6 +152,9 @@ struct PluginRunSettings {
   const char* tool = "";
   /// The calling thread's heap allocations so far (allocation_counter.hpp), or null: not counted.
   std::size_t (*allocations)() noexcept = nullptr;
+  /// Each good period as it comes, instead of PluginRun::periods (a run of 5e6 periods then
+  /// costs no 475 MB); called on the run's thread or, under --isolate, the caller's.
+  std::function<void(const nurbs::Period<double>&)> on_period;
 };
 
 /// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp): a call

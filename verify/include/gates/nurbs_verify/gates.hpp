@@ -31,6 +31,10 @@ inline constexpr double kPluginCallTimeLimitS = 10;
 /// Under --isolate the parent stops a child from which no record came for the time limit plus
 /// this, s: the child's own watch reports first; this is the backstop for one that cannot.
 inline constexpr double kPluginIsolateBackstopS = 5;
+/// Address space of an --isolate child (RLIMIT_AS), bytes: a plug-in that asks for more is
+/// refused the memory instead of given the machine's (not under AddressSanitizer, whose shadow
+/// memory alone is larger).
+inline constexpr unsigned long long kPluginIsolateAddressSpaceBytes = 8ull << 30;
 /// Plug-in calls that never returned a process leaves running (each on its own thread, at idle
 /// priority) before it runs no more plug-in calls: a bound on the threads a hanging code costs.
 inline constexpr std::size_t kPluginMaxAbandonedCalls = 32;

@@ -175,6 +175,25 @@ VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const Refere
                                 const RunConfig& config, std::vector<CommandedPeriod> periods,
                                 std::vector<StepMeasure> measures);
 
+/// A run's periods measured as they come, config.record_chunk at a time and folded into the
+/// metrics (memory bounded whatever the run's length), or all kept and measured at the end
+/// when config.keep_records: how the core's runs and a plug-in's are measured alike.
+class PeriodStream {
+ public:
+  PeriodStream(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
+               unsigned threads = 0, Progress progress = {});
+  ~PeriodStream();
+  PeriodStream(const PeriodStream&) = delete;
+  PeriodStream& operator=(const PeriodStream&) = delete;
+  void add(const CommandedPeriod& period);
+  /// The measured run; once.
+  VerifiedRun finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 /// Runs and measures. threads = 0 uses every hardware thread.
 VerifiedRun verify_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
                        unsigned threads = 0, const Progress& progress = {});
