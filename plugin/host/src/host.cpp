@@ -165,8 +165,17 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who
 
 // --- isolation: the plug-in in a child process, its periods through a pipe.
 // P a period, F a fault, M a period's message, A the steps' allocations, E create() refusing,
-// D the run done (a child that ends without D or F ended inside the plug-in).
-enum Record : char { kPeriod = 'P', kFault = 'F', kMessage = 'M', kAllocations = 'A', kRefused = 'E', kDone = 'D' };
+// D the run done (a child that ends without D or F ended inside the plug-in); L a probing
+// child's facts of the library it loaded (Plugin::probe_in_child).
+enum Record : char {
+  kPeriod = 'P',
+  kFault = 'F',
+  kMessage = 'M',
+  kAllocations = 'A',
+  kRefused = 'E',
+  kDone = 'D',
+  kLoaded = 'L'
+};
 
 bool write_all(int fd, const void* data, std::size_t n) {
   const char* p = static_cast<const char*>(data);
@@ -385,8 +394,8 @@ Plugin::Plugin(const std::string& path, const std::string& name, Loading loading
     probe_in_child();
 }
 
-// The child that loads an --isolate plug-in for the parent: L its facts (ABI version, kind,
-// kept limits, then its name as a record), E why it cannot be used.
+// The child that loads an --isolate plug-in for the parent: kLoaded and its facts (ABI version,
+// kind, kept limits, then its name as a text record), or kRefused and why it cannot be used.
 void Plugin::probe_in_child() {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
@@ -401,7 +410,7 @@ void Plugin::probe_in_child() {
       here.path_ = path_;
       here.load_here(selector_, &report_to_parent, &s_fd);
       const std::int32_t facts[3] = {here.abi_version(), here.kind(), static_cast<std::int32_t>(here.keeps())};
-      const char kind = 'L';
+      const char kind = kLoaded;
       if (write_all(fds[1], &kind, 1) && write_all(fds[1], facts, sizeof facts))
         write_text(fds[1], kFault, here.name().data(), here.name().size());
     } catch (const std::exception& e) {
@@ -427,7 +436,7 @@ void Plugin::probe_in_child() {
     if (kind == kRefused) read_text(why);
     if (kind == kFault && (read_text(why), !why.empty())) why = path_ + ": " + why;
     char text_kind = 0;
-    if (kind == 'L' && read_all(fds[0], facts, sizeof facts) && readable_within(fds[0], limit_s) &&
+    if (kind == kLoaded && read_all(fds[0], facts, sizeof facts) && readable_within(fds[0], limit_s) &&
         read_all(fds[0], &text_kind, 1))
       read_text(name_);
   }
