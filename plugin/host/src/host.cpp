@@ -266,8 +266,10 @@ bool readable_within(int fd, double timeout_s) {
   }
 }
 
-PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
-  int fds[2];
+/// An --isolate child and the pipe it writes to its parent (fds[1] in the child, fds[0] in the
+/// parent): 0 in the child, whose address space is gates::kPluginIsolateAddressSpaceBytes (not
+/// under AddressSanitizer, whose shadow memory alone is larger), the child's pid in the parent.
+pid_t fork_child(int fds[2]) {
   if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
   const pid_t pid = fork();
@@ -279,9 +281,16 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
                         nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
     setrlimit(RLIMIT_AS, &memory);
 #endif
-    child(fds[1], plugin, c, cfg);
+    return 0;
   }
   close(fds[1]);
+  return pid;
+}
+
+PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
+  int fds[2];
+  const pid_t pid = fork_child(fds);
+  if (pid == 0) child(fds[1], plugin, c, cfg);
   PluginRun run;
   std::optional<std::string> refused;
   bool done = false, stopped = false;
@@ -398,12 +407,8 @@ Plugin::Plugin(const std::string& path, const std::string& name, Loading loading
 // kind, kept limits, then its name as a text record), or kRefused and why it cannot be used.
 void Plugin::probe_in_child() {
   int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
+  const pid_t pid = fork_child(fds);
   if (pid == 0) {
-    close(fds[0]);
     try {
       static int s_fd = fds[1];  // the exit() report's context, alive as long as the process
       Plugin here;
@@ -418,7 +423,6 @@ void Plugin::probe_in_child() {
     }
     _exit(0);
   }
-  close(fds[1]);
   std::string why;
   char kind = 0;
   std::int32_t facts[3] = {0, 0, 0};
