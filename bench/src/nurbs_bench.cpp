@@ -532,6 +532,10 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("nurbs_compiler", __VERSION__);
   benchmark::AddCustomContext("nurbs_flags", NURBS_CXX_FLAGS);
   benchmark::AddCustomContext("nurbs_build_type", NURBS_BUILD_TYPE);
+  // Debian builds libbenchmark without NDEBUG; its warning is printed after this context.
+  benchmark::AddCustomContext("nurbs_library_warning",
+                              "a '***WARNING*** Library was built as DEBUG' line below is about libbenchmark's own "
+                              "build, not this " NURBS_BUILD_TYPE " build");
   const nurbs_io::CpuInfo cpu = nurbs_io::cpu_info();
   const std::string emulated = emulation(cpu);
   benchmark::AddCustomContext("nurbs_cpu", cpu.model);
