@@ -509,11 +509,12 @@ void Plugin::load_here(const std::string& name, CallWatch::Report on_exit, const
 
 PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& c,
                                const nurbs_plugin_settings& settings)
-    : api_(&plugin.api()), settings_(given_settings(plugin, settings)) {
+    : api_(plugin.loaded_here() ? &plugin.api() : nullptr), settings_(given_settings(plugin, settings)) {
+  if (!api_) throw std::logic_error(plugin.path() + ": loaded in children only (Loading::kInChildren)");
   for (const auto& p : c.control_points) points_.insert(points_.end(), {p.x, p.y, p.z});
   curve_ = {c.degree, c.knots.size(), c.knots.data(), c.control_points.size(), points_.data(), c.weights.data()};
   char error[512] = "";
-  self_ = plugin.api().create(&curve_, &settings_, error, sizeof error);
+  self_ = api_->create(&curve_, &settings_, error, sizeof error);
   if (!self_) {
     const std::string why = plugin_text(error, sizeof error);
     throw PluginError(plugin.path() + ": " + plugin.name() +
