@@ -60,20 +60,25 @@ std::vector<ShardFile> one_sweep(const std::vector<std::string>& paths) {
       if (f.doc["shard"][key] != first.doc["shard"][key])
         throw SweepError(f.path + ": a shard of another sweep: " + key + " " + f.doc["shard"][key].dump() + ", " +
                          first.path + " has " + first.doc["shard"][key].dump());
-  std::vector<const ShardFile*> by_index(first.count, nullptr);
+  // By the files given, not by the count they claim: a count of 1e9 is no table of 1e9 entries.
+  std::map<std::size_t, const ShardFile*> by_index;
   for (const auto& f : files) {
-    if (by_index[f.index])
+    const auto [at, fresh] = by_index.emplace(f.index, &f);
+    if (!fresh)
       throw SweepError("shard " + std::to_string(f.index) + "/" + std::to_string(f.count) +
-                       " given twice: " + by_index[f.index]->path + " and " + f.path);
-    by_index[f.index] = &f;
+                       " given twice: " + at->second->path + " and " + f.path);
   }
-  std::vector<std::size_t> missing;
-  for (std::size_t k = 0; k < by_index.size(); ++k)
-    if (!by_index[k]) missing.push_back(k);
-  if (!missing.empty())
-    throw SweepError(std::string(missing.size() == 1 ? "shard " : "shards ") + listed(missing) + " of " +
-                     std::to_string(first.count) + " missing (no result file among the " +
-                     std::to_string(files.size()) + " given: a shard that failed to finish writes none)");
+  if (by_index.size() != first.count) {
+    std::vector<std::size_t> missing;  // the first ten
+    for (std::size_t k = 0; k < first.count && missing.size() < 10; ++k)
+      if (!by_index.count(k)) missing.push_back(k);
+    const std::size_t absent = first.count - by_index.size();
+    std::string list = listed(missing);
+    if (absent > missing.size()) list += " and " + std::to_string(absent - missing.size()) + " more";
+    throw SweepError(std::string(absent == 1 ? "shard " : "shards ") + list + " of " + std::to_string(first.count) +
+                     " missing (no result file among the " + std::to_string(files.size()) +
+                     " given: a shard that failed to finish writes none)");
+  }
   std::sort(files.begin(), files.end(), [](const ShardFile& a, const ShardFile& b) { return a.index < b.index; });
   return files;
 }
@@ -124,6 +129,40 @@ void fold_allocations(json& into, const json& shard) {
   }
 }
 
+/// A whole number of a stress shard, named by its field when it is not one.
+std::uint64_t whole(const ShardFile& f, const json& v, const std::string& field) {
+  if (!v.is_number_unsigned()) throw SweepError(f.path + ": \"" + field + "\" " + v.dump() + " is no whole number");
+  return v.get<std::uint64_t>();
+}
+
+/// A stress shard's counts against what it holds: failed cases at most its cases, the failures
+/// listed as many as nurbs-stress lists (the kMaxListedFailures lowest), each inside its block.
+void check_stress_counts(const ShardFile& f, std::uint64_t block_first, std::uint64_t block_count) {
+  const std::uint64_t failed = whole(f, f.doc.value("failed_cases", json()), "failed_cases");
+  if (failed > block_count)
+    throw SweepError(f.path + ": \"failed_cases\" " + std::to_string(failed) + " is more than its " +
+                     std::to_string(block_count) + " cases");
+  const json& listed_failures = f.doc.value("failures", json());
+  if (!listed_failures.is_array()) throw SweepError(f.path + ": \"failures\" is no list");
+  const std::uint64_t expected = std::min<std::uint64_t>(failed, nurbs_verify::kMaxListedFailures);
+  if (listed_failures.size() != expected)
+    throw SweepError(f.path + ": " + std::to_string(listed_failures.size()) + " failures listed for \"failed_cases\" " +
+                     std::to_string(failed) + " (nurbs-stress lists " + std::to_string(expected) + ")");
+  for (std::size_t i = 0; i < listed_failures.size(); ++i) {
+    const json& x = listed_failures[i];
+    const std::uint64_t c =
+        whole(f, x.is_object() ? x.value("case", json()) : json(), "failures[" + std::to_string(i) + "].case");
+    if (c < block_first || c - block_first >= block_count)
+      throw SweepError(f.path + ": failures[" + std::to_string(i) + "] is case " + std::to_string(c) +
+                       ", outside its cases " + std::to_string(block_first) + ".." +
+                       std::to_string(block_first + block_count - 1));
+  }
+  const json& figures = f.doc.value("figures", json());
+  if (!figures.is_object()) throw SweepError(f.path + ": no \"figures\" record");
+  whole(f, figures.value("runs", json()), "figures.runs");
+  whole(f, figures.value("periods", json()), "figures.periods");
+}
+
 Merged merge_stress(const std::vector<ShardFile>& files) {
   const json& first = files.front().doc;
   const std::uint64_t sweep_first = first["sweep"]["first"], sweep_count = first["sweep"]["count"];
@@ -136,6 +175,7 @@ Merged merge_stress(const std::vector<ShardFile>& files) {
                        f.doc["cases"]["count"].dump() + " cases); shard " + std::to_string(f.index) +
                        " of the sweep is " + std::to_string(block_count) + " cases from " +
                        std::to_string(block_first));
+    check_stress_counts(f, block_first, block_count);
     failed += f.doc["failed_cases"].get<std::uint64_t>();
     if (f.doc.contains("plugin_printed_lines")) printed += f.doc["plugin_printed_lines"].get<std::uint64_t>();
     for (const auto& x : f.doc["failures"])

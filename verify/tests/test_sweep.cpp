@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -108,6 +110,44 @@ TEST(Sweep, AMissingDuplicatedOrForeignShardIsRefusedByName) {
   refused(shard[0] + " " + foreign + " " + shard[2], "foreign.json: a shard of another sweep: command");
   refused(shard[0] + " " + curve("paper-table1"), "paper-table1.json: no \"shard\" record");
   EXPECT_EQ(run_tool(NURBS_MERGE_BIN, shard[0] + " " + shard[1] + " " + shard[2]).exit_code, 0);
+}
+
+// A merge checks each stress shard's counts against what it holds, and the shards against the
+// files given (not a table of the count they claim), refusing what does not add up by name.
+TEST(Sweep, AStressShardWhoseCountsDoNotAddUpIsRefusedByName) {
+  std::string files[2];
+  for (int k = 0; k < 2; ++k) {
+    files[k] = temp("counts-" + std::to_string(k) + ".json");
+    run_tool(NURBS_STRESS_BIN, "--seed 3 --count 20 --quiet --variant taylor2 --plugin " NURBS_C_PLUGIN
+                               ":c-taylor2-bare --threads 1 --shard " +
+                                   std::to_string(k) + "/2 --json " + files[k]);
+  }
+  const json good = read_json(files[0]);
+  ASSERT_GT(good["failed_cases"].get<int>(), 0);
+  const auto refused = [&](const std::function<void(json&)>& change, const std::string& what) {
+    json bad = good;
+    change(bad);
+    const std::string path = temp("counts-bad.json");
+    std::ofstream(path) << bad.dump();
+    const Result r = run_tool(NURBS_MERGE_BIN, path + " " + files[1]);
+    EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  refused([](json& d) { d["failed_cases"] = 1ull << 63; }, "\"failed_cases\" 9223372036854775808 is more than its 10");
+  refused([](json& d) { d["failed_cases"] = -5; }, "\"failed_cases\" -5 is no whole number");
+  refused([](json& d) { d["failures"] = json::array(); }, "0 failures listed for \"failed_cases\"");
+  refused([](json& d) { d["failures"][0]["case"] = 15; }, "failures[0] is case 15, outside its cases 0..9");
+  refused([](json& d) { d["figures"]["runs"] = "many"; }, "\"figures.runs\" \"many\" is no whole number");
+  // Both shards claiming a sweep of 1e9 shards: the answer names the first missing, no 8 GB table.
+  json a = good, b = read_json(files[1]);
+  a["shard"]["count"] = b["shard"]["count"] = 1000000000;
+  std::ofstream(temp("counts-a.json")) << a.dump();
+  std::ofstream(temp("counts-b.json")) << b.dump();
+  const Result r = run_tool(NURBS_MERGE_BIN, temp("counts-a.json") + " " + temp("counts-b.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("shards 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 and 999999988 more of 1000000000 missing"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Sweep, AKilledShardLeavesNoResultAndTheMergeNamesItMissing) {
