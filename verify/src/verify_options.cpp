@@ -70,7 +70,8 @@ struct GivenValues {
   std::optional<double> coverage_tol, max_contour, plugin_time_limit;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
-  std::string format, shard, stream_file;
+  std::string format, stream_file;
+  std::optional<std::string> shard;  ///< given, if only as --shard '' (which is no shard: refused)
 };
 
 /// What runs: the curves, the interpolators, their feeds and periods.
@@ -179,7 +180,14 @@ void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       "--shard", g.shard,
       "Run shard K of N (K from 0) of the runs, for nurbs-merge: unit u (a file's runs of one variant, feed, "
       "period and scalar) goes to shard u mod N");
-  app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay");
+  app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {  // else CLI11 reads "-1" as 2^64 - 1
+            return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
+                       ? ""
+                       : "'" + v.substr(0, 40) + "' is not a whole number >= 0";
+          },
+          "INDEX"));
   app.add_option("--plugin-time-limit", g.plugin_time_limit,
                  "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the run "
                  "fails naming the call and period, and the next run goes on")
@@ -209,7 +217,7 @@ void apply_recorded(const GivenValues& g, VerifyOptions& o) {
   refuse(!g.scalars.empty(), "--scalar: a stream is the controller's, in no scalar of the suite's");
   refuse(g.start_feed || g.end_feed || g.normal_accel || r.isolate,
          "--start-feed, --end-feed, --normal-accel and --isolate are a planner's or a plug-in's");
-  refuse(!g.shard.empty() || o.selection.only_run.has_value(), "--shard and --run: one stream is measured whole");
+  refuse(g.shard.has_value() || o.selection.only_run.has_value(), "--shard and --run: one stream is measured whole");
   refuse(r.curve_files.size() != 1, "one --curve program (got " + std::to_string(r.curve_files.size()) + ")");
   refuse(r.feeds_mm_s.size() > 1, "one --feed (the stream ran at one)");
   refuse(r.periods_s.size() > 1, "one --period (the stream's servo period)");
@@ -253,10 +261,10 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   require_positive(g.accel, "--accel", "mm/s^2");
   require_positive(g.jerk, "--jerk", "mm/s^3");
   require_positive(g.normal_accel, "--normal-accel", "mm/s^2");
-  if (!g.shard.empty()) {
+  if (g.shard) {
     if (o.selection.only_run) throw PlanError("--shard and --run: a replay of one run is no shard");
     try {
-      o.selection.shard = parse_shard(g.shard);
+      o.selection.shard = parse_shard(*g.shard);
     } catch (const SweepError& e) {
       throw PlanError(e.what());
     }

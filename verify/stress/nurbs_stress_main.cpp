@@ -117,7 +117,8 @@ bool variants_of(const std::vector<std::string>& names, StressOptions& o) {
 /// The options whose text matters beyond its value: names, the class, the shard.
 struct GivenValues {
   std::vector<std::string> variant_names, plugin_names;
-  std::string case_class = "both", shard;
+  std::string case_class = "both";
+  std::optional<std::string> shard;  ///< given, if only as --shard '' (which is no shard: refused)
 };
 
 // CLI11 reads "-1" into an unsigned number as 2^64 - 1 and clamps 2^64: both are refused here.
@@ -199,7 +200,7 @@ bool apply_ranges(const GivenValues& g, StressOptions& o) {
     return false;
   }
   if (o.single >= 0) {
-    if (!g.shard.empty()) {
+    if (g.shard) {
       std::fprintf(stderr, "nurbs-stress: --shard: a single --case is no sweep to shard\n");
       return false;
     }
@@ -210,7 +211,7 @@ bool apply_ranges(const GivenValues& g, StressOptions& o) {
   o.sweep_first = o.first;
   o.sweep_count = o.count;
   try {
-    if (!g.shard.empty()) o.shard = nurbs_verify::parse_shard(g.shard);
+    if (g.shard) o.shard = nurbs_verify::parse_shard(*g.shard);
     std::vector<std::string> inputs;
     for (const auto& p : o.plugins) inputs.push_back(p->path());
     if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, inputs);

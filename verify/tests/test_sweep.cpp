@@ -173,7 +173,7 @@ TEST(Sweep, AKilledShardLeavesNoResultAndTheMergeNamesItMissing) {
 }
 
 TEST(Sweep, BadShardOptionsAreOneLineAndExitTwo) {
-  for (const std::string& bad : {"2/2", "x", "1/0", "-1/3", "1/"}) {
+  for (const std::string& bad : {"2/2", "x", "1/0", "-1/3", "1/", "''"}) {  // '': given empty, no whole sweep
     const Result s = run_tool(NURBS_STRESS_BIN, "--count 4 --shard " + bad);
     EXPECT_EQ(s.exit_code, 2) << bad;
     EXPECT_NE(s.err.find("--shard"), std::string::npos) << s.err;
@@ -185,6 +185,10 @@ TEST(Sweep, BadShardOptionsAreOneLineAndExitTwo) {
   const Result v = run("--curve " + curve("paper-table1") + " --variant taylor2 --feed 30 --period 0.001 --run 1");
   EXPECT_EQ(v.exit_code, 2);
   EXPECT_NE(v.err.find("--run 1: the plan has runs 0 to 0"), std::string::npos) << v.err;
+  const Result negative =
+      run("--curve " + curve("paper-table1") + " --variant taylor2 --feed 30 --period 0.001 --run -1");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.err.find("--run: '-1' is not a whole number >= 0"), std::string::npos) << negative.err;
 }
 
 }  // namespace
