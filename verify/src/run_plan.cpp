@@ -1,7 +1,5 @@
 #include "nurbs_verify/run_plan.hpp"
 
-#include "nurbs_plugin/stdout_capture.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -104,18 +102,16 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
       "nurbs-verify",
       plan.count_allocations,
       [&measured](const nurbs::Period<double>& p) { measured.add(p); }};
-  nurbs_plugin::PluginRun run;
-  nurbs_plugin::StdoutCapture capture;  // its prints are counted, and kept out of the tool's output
+  nurbs_plugin::PluginRun run;  // what it printed on stdout is in it, kept out of the tool's output
   try {
     run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);
   } catch (const nurbs_plugin::PluginError& e) {
     throw PlanError(curve.path + ": " + e.what());
   }
-  nurbs_plugin::StdoutCapture::Printed printed = capture.close();
   VerifiedRun verified = measured.finish();
   if (run.fault) verified.period_faults.push_back({PeriodRule::kSourceContract, plugin.name() + ": " + *run.fault});
-  verified.plugin_facts = PluginFacts{run.step_allocations, std::move(run.messages), run.message_count, printed.lines,
-                                      std::move(printed.first)};
+  verified.plugin_facts = PluginFacts{run.step_allocations, std::move(run.messages), run.message_count,
+                                      run.printed.lines, std::move(run.printed.first)};
   return verified;
 }
 

@@ -800,6 +800,9 @@ TEST(Cli, APluginsMessagesReachTheResultAndItsPrintsStayOutOfTheTable) {
   EXPECT_EQ(p["message_count"], 4);  // periods 0, 50, 100, 150
   EXPECT_EQ(p["messages"][1]["period"], 50);
   EXPECT_EQ(p["messages"][1]["text"], "period 50: still here");
+  const Result isolated = run(paper + "--isolate --plugin " NURBS_BAD_PLUGIN ":chatty --json " + json);
+  EXPECT_EQ(isolated.out.find("chatty: period"), std::string::npos) << "its child's prints: " << isolated.out;
+  EXPECT_EQ(nlohmann::json::parse(read_file(json))["runs"][0]["plugin"]["printed_lines"], 200) << isolated.err;
   const Result stress_chatty =
       run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin " NURBS_BAD_PLUGIN ":chatty");
   EXPECT_EQ(("\n" + stress_chatty.out).find("\nchatty: period"), std::string::npos)

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -287,10 +288,41 @@ pid_t fork_child(int fds[2]) {
   return pid;
 }
 
+/// Waits for the child's next record at most `timeout_s`, counting what it prints meanwhile
+/// (its stdout, `prints`; -1 once it ended): false when no record came in time.
+bool record_within(int fd, int& prints, Printed& printed, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    pollfd p[2] = {{fd, POLLIN, 0}, {prints, POLLIN, 0}};
+    const auto left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const int r = ::poll(p, prints >= 0 ? 2 : 1, static_cast<int>(std::max(0.0, left) * 1000));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0 || p[0].revents) return true;  // a record, or an end the read reports
+    if (r == 0) return false;
+    char buf[4096];
+    const ssize_t n = ::read(prints, buf, sizeof buf);
+    if (n > 0) {
+      printed.add(buf, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      ::close(prints);
+      prints = -1;
+    }
+  }
+}
+
 PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
+  int out[2];  // the child's stdout, counted here: no capture thread may be alive across the fork
+  if (pipe(out) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   int fds[2];
   const pid_t pid = fork_child(fds);
-  if (pid == 0) child(fds[1], plugin, c, cfg);
+  if (pid == 0) {
+    std::fflush(stdout);
+    dup2(out[1], 1);
+    close(out[0]), close(out[1]);
+    child(fds[1], plugin, c, cfg);
+  }
+  close(out[1]);
+  int prints = out[0];
   PluginRun run;
   std::optional<std::string> refused;
   bool done = false, stopped = false;
@@ -299,7 +331,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   // cannot (stopped, its watcher starved).
   const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
   for (char kind;;) {
-    if (!readable_within(fds[0], backstop_s)) {
+    if (!record_within(fds[0], prints, run.printed, backstop_s)) {
       ::kill(pid, SIGKILL);
       stopped = true;
       break;
@@ -346,6 +378,11 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
+  // The rest of what it printed: it has ended, so the pipe ends too, unless a process it started
+  // holds it (then what came within a moment is all that is counted).
+  for (int quiet = 0; prints >= 0 && quiet < 2;) quiet += !record_within(-1, prints, run.printed, 0.05);
+  if (prints >= 0) close(prints);
+  run.printed.finish();
   if (refused) throw PluginError(*refused);
   const std::string period = " in period " + std::to_string(received) + " (--isolate)";
   if (stopped)
@@ -636,12 +673,14 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
     SharedSink sink;
   };
   auto shared = std::make_shared<Shared>(curve, plugin.name(), settings);
+  StdoutCapture capture;  // what it prints is counted, and kept out of the tool's output
   const std::optional<std::string> hang =
       run_watched(settings.call_time_limit_s, &report_and_exit, settings.tool,
                   [shared, loaded = &plugin, settings](CallWatch& watch) {
                     drive(*loaded, shared->curve, shared->who.c_str(), settings, watch, shared->sink);
                   });
   PluginRun run = shared->sink.leave();
+  run.printed = capture.close();
   if (hang) run.fault = *hang;
   return run;
 }

@@ -39,10 +39,30 @@ StdoutCapture::~StdoutCapture() {
   if (tool_) std::fclose(tool_);
 }
 
+void Printed::add(const char* bytes, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bytes[i] == '\n') {
+      if (first.size() < nurbs_verify::gates::kPluginKeptMessages) first.push_back(line_);
+      ++lines;
+      line_.clear();
+      partial_ = false;
+      continue;
+    }
+    partial_ = true;
+    if (line_.size() < kKeptLineBytes) line_ += static_cast<unsigned char>(bytes[i]) < 0x20 ? '?' : bytes[i];
+  }
+}
+
+void Printed::finish() {
+  if (!partial_) return;
+  if (first.size() < nurbs_verify::gates::kPluginKeptMessages) first.push_back(line_);
+  ++lines;
+  line_.clear();
+  partial_ = false;
+}
+
 void StdoutCapture::read_all() {
   char buf[4096];
-  std::string line;
-  bool partial = false;
   for (;;) {
     // A process the plug-in started may hold the pipe open for ever: once closing, quiet means done.
     pollfd p{read_end_, POLLIN, 0};
@@ -52,22 +72,9 @@ void StdoutCapture::read_all() {
     const ssize_t n = ::read(read_end_, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
-    for (ssize_t i = 0; i < n; ++i) {
-      if (buf[i] == '\n') {
-        if (printed_.first.size() < nurbs_verify::gates::kPluginKeptMessages) printed_.first.push_back(line);
-        ++printed_.lines;
-        line.clear();
-        partial = false;
-        continue;
-      }
-      partial = true;
-      if (line.size() < kKeptLineBytes) line += static_cast<unsigned char>(buf[i]) < 0x20 ? '?' : buf[i];
-    }
+    printed_.add(buf, static_cast<std::size_t>(n));
   }
-  if (partial) {
-    if (printed_.first.size() < nurbs_verify::gates::kPluginKeptMessages) printed_.first.push_back(line);
-    ++printed_.lines;
-  }
+  printed_.finish();
 }
 
 StdoutCapture::Printed StdoutCapture::close() {

@@ -14,6 +14,7 @@
 #include "nurbs/period.hpp"
 #include "nurbs_interp/plugin.h"
 #include "nurbs_io/curve_file.hpp"
+#include "nurbs_plugin/stdout_capture.hpp"
 #include "nurbs_verify/gates.hpp"
 
 namespace nurbs_plugin {
@@ -141,6 +142,8 @@ struct PluginRun {
   std::size_t message_count = 0;
   /// Heap allocations of its step() calls (PluginRunSettings::allocations; none when not counted).
   std::optional<std::size_t> step_allocations;
+  /// What it printed on stdout while it ran, kept out of the tool's output (stdout_capture.hpp).
+  Printed printed;
 };
 
 /// What a run hands the plug-in, the most periods it may take (--max-periods), and how long one

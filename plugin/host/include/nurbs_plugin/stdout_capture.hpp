@@ -2,7 +2,9 @@
 // What a plug-in prints on standard output, kept out of the tool's tables and JSON: while a
 // capture is open, file descriptor 1 is a pipe that a thread of the capture reads, counting the
 // lines and keeping the first few (bounded memory, whatever the plug-in prints); the tool's own
-// output goes to tool_stdout(), the descriptor 1 it had.
+// output goes to tool_stdout(), the descriptor 1 it had. No fork() while a capture is open:
+// a child of a process with its reader thread can deadlock (under ASan it does), so --isolate
+// runs count their child's prints through a pipe of their own (host.cpp).
 
 #include <atomic>
 #include <cstddef>
@@ -13,13 +15,22 @@
 
 namespace nurbs_plugin {
 
+/// Lines printed, counted as they come: all of them, the first gates::kPluginKeptMessages kept
+/// (each cut at 200 bytes, control characters as '?').
+struct Printed {
+  std::size_t lines = 0;           ///< every line (a last one without '\n' counts too)
+  std::vector<std::string> first;  ///< the first kept
+  void add(const char* bytes, std::size_t n);
+  void finish();  ///< counts a last line without its '\n'
+
+ private:
+  std::string line_;
+  bool partial_ = false;
+};
+
 class StdoutCapture {
  public:
-  /// What was printed while the capture was open.
-  struct Printed {
-    std::size_t lines = 0;           ///< every line (a last one without '\n' counts too)
-    std::vector<std::string> first;  ///< the first gates::kPluginKeptMessages, each cut at 200 bytes
-  };
+  using Printed = nurbs_plugin::Printed;
 
   /// Opens the capture (stdout flushed first). Throws std::runtime_error if no pipe can be made.
   StdoutCapture();
