@@ -10,8 +10,18 @@ thread_local std::size_t t_allocations = 0;
 
 std::size_t nurbs_testing::thread_allocations() noexcept { return t_allocations; }
 
+// AddressSanitizer interposes malloc itself (gcc says so by __SANITIZE_ADDRESS__, clang by
+// __has_feature): then count the C++ allocations above it.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NURBS_UNDER_ASAN 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__)
-// AddressSanitizer interposes malloc itself: count the C++ allocations above it.
+#define NURBS_UNDER_ASAN 1
+#endif
+
+#if defined(NURBS_UNDER_ASAN)
 bool nurbs_testing::counts_c_allocations() noexcept { return false; }
 
 void* operator new(std::size_t n) {

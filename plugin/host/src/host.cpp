@@ -26,6 +26,16 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
 
+// gcc says AddressSanitizer by __SANITIZE_ADDRESS__, clang by __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NURBS_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define NURBS_UNDER_ASAN 1
+#endif
+
 namespace nurbs_plugin {
 namespace {
 
@@ -277,7 +287,7 @@ pid_t fork_child(int fds[2]) {
   if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(NURBS_UNDER_ASAN)
     const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
                         nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
     setrlimit(RLIMIT_AS, &memory);
