@@ -26,15 +26,8 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
 
-// gcc says AddressSanitizer by __SANITIZE_ADDRESS__, clang by __has_feature.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NURBS_UNDER_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define NURBS_UNDER_ASAN 1
-#endif
+// AddressSanitizer's runtime, when this process runs under it (gcc and clang alike define it).
+extern "C" void __asan_init() __attribute__((weak));
 
 namespace nurbs_plugin {
 namespace {
@@ -208,9 +201,22 @@ bool read_all(int fd, void* data, std::size_t n) {
   return true;
 }
 
-bool write_text(int fd, Record kind, const char* text, std::size_t size) {
+/// A text as its length (32 bits) and bytes.
+bool write_sized(int fd, const char* text, std::size_t size) {
   const auto n = static_cast<std::uint32_t>(size);
-  return write_all(fd, &kind, 1) && write_all(fd, &n, sizeof n) && write_all(fd, text, n);
+  return write_all(fd, &n, sizeof n) && write_all(fd, text, n);
+}
+
+bool write_text(int fd, Record kind, const char* text, std::size_t size) {
+  return write_all(fd, &kind, 1) && write_sized(fd, text, size);
+}
+
+/// A text write_sized wrote, at most 64 KiB: false for a longer one or a broken pipe.
+bool read_sized(int fd, std::string& out) {
+  std::uint32_t n = 0;
+  if (!read_all(fd, &n, sizeof n) || n > (1u << 16)) return false;
+  out.assign(n, '\0');
+  return read_all(fd, out.data(), n);
 }
 
 /// The child's watch report: the line as its fault, to the parent (the pipe's fd is the context).
@@ -231,8 +237,9 @@ class PipeSink final : public RunSink {
   void fault(const std::string& f) override { write_text(fd_, kFault, f.data(), f.size()); }
   void message(std::size_t period, const std::string& text) override {
     const char kind = kMessage;
-    if (!write_all(fd_, &kind, 1) || !write_all(fd_, &period, sizeof period)) _exit(3);
-    write_text(fd_, kMessage, text.data(), text.size());
+    if (!write_all(fd_, &kind, 1) || !write_all(fd_, &period, sizeof period) ||
+        !write_sized(fd_, text.data(), text.size()))
+      _exit(3);
   }
   void allocated(std::size_t n) override {
     const char kind = kAllocations;
@@ -287,11 +294,11 @@ pid_t fork_child(int fds[2]) {
   if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);
-#if !defined(NURBS_UNDER_ASAN)
-    const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
-                        nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
-    setrlimit(RLIMIT_AS, &memory);
-#endif
+    if (!__asan_init) {  // ASan's shadow memory alone is larger than any such limit
+      const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
+                          nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
+      setrlimit(RLIMIT_AS, &memory);
+    }
     return 0;
   }
   close(fds[1]);
@@ -320,6 +327,65 @@ bool record_within(int fd, int& prints, Printed& printed, double timeout_s) {
   }
 }
 
+/// What the parent read of its --isolate child besides the run: whether it said it was done, was
+/// stopped by the backstop, refused in create(), and how many periods came.
+struct ChildRecords {
+  bool done = false, stopped = false;
+  std::size_t periods = 0;
+  std::optional<std::string> refused;
+};
+
+/// The child's records into `run` (its periods to cfg.on_period) until it ends, breaks the
+/// protocol, or sends nothing within the backstop (then it is killed).
+ChildRecords read_records(int fd, int& prints, pid_t pid, double backstop_s, const PluginRunSettings& cfg,
+                          PluginRun& run) {
+  ChildRecords got;
+  for (char kind;;) {
+    if (!record_within(fd, prints, run.printed, backstop_s)) {
+      ::kill(pid, SIGKILL);
+      got.stopped = true;
+      return got;
+    }
+    if (!read_all(fd, &kind, 1)) return got;
+    if (kind == kDone) {
+      got.done = true;
+    } else if (kind == kMessage) {
+      std::size_t period = 0;
+      std::string text;
+      if (!read_all(fd, &period, sizeof period) || !read_sized(fd, text)) return got;
+      note_message(run, period, std::move(text));
+    } else if (kind == kAllocations) {
+      std::size_t n = 0;
+      if (!read_all(fd, &n, sizeof n)) return got;
+      run.step_allocations = n;
+    } else if (kind == kPeriod) {
+      nurbs::Period<double> p;
+      if (!read_all(fd, &p, sizeof p)) return got;
+      ++got.periods;
+      cfg.on_period(p);
+    } else {
+      std::string text;
+      if (!read_sized(fd, text)) return got;
+      (kind == kRefused ? got.refused : run.fault) = text;
+    }
+  }
+}
+
+/// How the child's end is the run's fault, if it is: stopped, a signal, a nonzero status, or an
+/// end without its kDone record.
+std::optional<std::string> end_fault(const ChildRecords& got, int status, double backstop_s) {
+  const std::string period = " in period " + std::to_string(got.periods) + " (--isolate)";
+  if (got.stopped)
+    return "no call returned within " + format("%g s", backstop_s) + period + ": its process was stopped";
+  if (WIFSIGNALED(status))
+    return "crashed with signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")" +
+           period;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return "its process exited with status " + std::to_string(WEXITSTATUS(status)) + period;
+  if (!got.done) return "its process ended before the run did" + period;
+  return std::nullopt;
+}
+
 PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   int out[2];  // the child's stdout, counted here: no capture thread may be alive across the fork
   if (pipe(out) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
@@ -334,57 +400,10 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   close(out[1]);
   int prints = out[0];
   PluginRun run;
-  std::optional<std::string> refused;
-  bool done = false, stopped = false;
-  std::size_t received = 0;  // periods
   // The child's own watch reports a call over the limit; this is the backstop for a child that
   // cannot (stopped, its watcher starved).
   const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
-  for (char kind;;) {
-    if (!record_within(fds[0], prints, run.printed, backstop_s)) {
-      ::kill(pid, SIGKILL);
-      stopped = true;
-      break;
-    }
-    if (!read_all(fds[0], &kind, 1)) break;
-    if (kind == kDone) {
-      done = true;
-      continue;
-    }
-    if (kind == kMessage) {  // its period, then the text as a record of its own
-      std::size_t period = 0;
-      char text_kind = 0;
-      std::uint32_t n = 0;
-      if (!read_all(fds[0], &period, sizeof period) || !read_all(fds[0], &text_kind, 1) ||
-          !read_all(fds[0], &n, sizeof n) || n > (1u << 16))
-        break;
-      std::string text(n, '\0');
-      if (!read_all(fds[0], text.data(), n)) break;
-      note_message(run, period, std::move(text));
-      continue;
-    }
-    if (kind == kAllocations) {
-      std::size_t n = 0;
-      if (!read_all(fds[0], &n, sizeof n)) break;
-      run.step_allocations = n;
-      continue;
-    }
-    if (kind == kPeriod) {
-      nurbs::Period<double> p;
-      if (!read_all(fds[0], &p, sizeof p)) break;
-      ++received;
-      if (cfg.on_period)
-        cfg.on_period(p);
-      else
-        run.periods.push_back(p);
-      continue;
-    }
-    std::uint32_t n = 0;
-    if (!read_all(fds[0], &n, sizeof n) || n > (1u << 16)) break;
-    std::string text(n, '\0');
-    if (!read_all(fds[0], text.data(), n)) break;
-    (kind == kRefused ? refused : run.fault) = text;
-  }
+  const ChildRecords got = read_records(fds[0], prints, pid, backstop_s, cfg, run);
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -393,17 +412,9 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   for (int quiet = 0; prints >= 0 && quiet < 2;) quiet += !record_within(-1, prints, run.printed, 0.05);
   if (prints >= 0) close(prints);
   run.printed.finish();
-  if (refused) throw PluginError(*refused);
-  const std::string period = " in period " + std::to_string(received) + " (--isolate)";
-  if (stopped)
-    run.fault = "no call returned within " + format("%g s", backstop_s) + period + ": its process was stopped";
-  else if (WIFSIGNALED(status))
-    run.fault =
-        "crashed with signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")" + period;
-  else if (!run.fault && (!WIFEXITED(status) || WEXITSTATUS(status) != 0))
-    run.fault = "its process exited with status " + std::to_string(WEXITSTATUS(status)) + period;
-  else if (!run.fault && !done)
-    run.fault = "its process ended before the run did" + period;
+  if (got.refused) throw PluginError(*got.refused);
+  const std::optional<std::string> ended = end_fault(got, status, backstop_s);
+  if (ended && (!run.fault || got.stopped || WIFSIGNALED(status))) run.fault = ended;
   return run;
 }
 
@@ -464,7 +475,7 @@ void Plugin::probe_in_child() {
       const std::int32_t facts[3] = {here.abi_version(), here.kind(), static_cast<std::int32_t>(here.keeps())};
       const char kind = kLoaded;
       if (write_all(fds[1], &kind, 1) && write_all(fds[1], facts, sizeof facts))
-        write_text(fds[1], kFault, here.name().data(), here.name().size());
+        write_sized(fds[1], here.name().data(), here.name().size());
     } catch (const std::exception& e) {
       write_text(fds[1], kRefused, e.what(), std::strlen(e.what()));
     }
@@ -473,23 +484,15 @@ void Plugin::probe_in_child() {
   std::string why;
   char kind = 0;
   std::int32_t facts[3] = {0, 0, 0};
-  std::uint32_t n = 0;
   const double limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;
-  const auto read_text = [&](std::string& into) {
-    if (!(read_all(fds[0], &n, sizeof n) && n <= (1u << 16))) return;
-    std::string text(n, '\0');
-    if (read_all(fds[0], text.data(), n)) into = text;
-  };
   if (!readable_within(fds[0], limit_s)) {
     ::kill(pid, SIGKILL);
     why = path_ + ": loading it did not end within " + format("%g s", limit_s) + " (--isolate)";
   } else if (read_all(fds[0], &kind, 1)) {
-    if (kind == kRefused) read_text(why);
-    if (kind == kFault && (read_text(why), !why.empty())) why = path_ + ": " + why;
-    char text_kind = 0;
-    if (kind == kLoaded && read_all(fds[0], facts, sizeof facts) && readable_within(fds[0], limit_s) &&
-        read_all(fds[0], &text_kind, 1))
-      read_text(name_);
+    if (kind == kRefused) read_sized(fds[0], why);
+    if (kind == kFault && read_sized(fds[0], why)) why = path_ + ": " + why;  // its exit() while loading
+    if (kind == kLoaded && read_all(fds[0], facts, sizeof facts) && readable_within(fds[0], limit_s))
+      read_sized(fds[0], name_);
   }
   close(fds[0]);
   int status = 0;
@@ -638,11 +641,7 @@ class SharedSink final : public RunSink {
       : counts_(counts_allocations), on_period_(std::move(on_period)) {}
   void period(const nurbs::Period<double>& p) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (left_) return;
-    if (on_period_)
-      on_period_(p);
-    else
-      run_.periods.push_back(p);
+    if (!left_) on_period_(p);
   }
   void fault(const std::string& f) override {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -132,10 +132,10 @@ std::vector<std::string> built_in_source_names();
 /// benchmarks would be told apart by nothing.
 void refuse_shared_names(const std::vector<std::shared_ptr<const Plugin>>& plugins);
 
-/// A plug-in's run: its periods up to the end, or up to the first that breaks a rule (the fault,
-/// one line naming the period and the value; the run is then measured up to there and fails).
+/// A plug-in's run besides its periods (PluginRunSettings::on_period took those, up to the end or
+/// to the first that breaks a rule): the fault, one line naming the period and the value (the run
+/// is then measured up to there and fails).
 struct PluginRun {
-  std::vector<nurbs::Period<double>> periods;  ///< empty when PluginRunSettings::on_period took them
   std::optional<std::string> fault;
   /// Its periods' messages, the first gates::kPluginKeptMessages (period, text), and how many.
   std::vector<std::pair<std::size_t, std::string>> messages;
@@ -155,8 +155,8 @@ struct PluginRunSettings {
   const char* tool = "";
   /// The calling thread's heap allocations so far (allocation_counter.hpp), or null: not counted.
   std::size_t (*allocations)() noexcept = nullptr;
-  /// Each good period as it comes, instead of PluginRun::periods (a run of 5e6 periods then
-  /// costs no 475 MB); called on the run's thread or, under --isolate, the caller's.
+  /// Each good period as it comes (so a run's memory does not grow with its periods); called on
+  /// the run's thread or, under --isolate, the caller's. Required.
   std::function<void(const nurbs::Period<double>&)> on_period;
 };
 

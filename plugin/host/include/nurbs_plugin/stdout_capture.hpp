@@ -2,9 +2,9 @@
 // What a plug-in prints on standard output, kept out of the tool's tables and JSON: while a
 // capture is open, file descriptor 1 is a pipe that a thread of the capture reads, counting the
 // lines and keeping the first few (bounded memory, whatever the plug-in prints); the tool's own
-// output goes to tool_stdout(), the descriptor 1 it had. No fork() while a capture is open:
-// a child of a process with its reader thread can deadlock (under ASan it does), so --isolate
-// runs count their child's prints through a pipe of their own (host.cpp).
+// output goes to tool_stdout(), the descriptor 1 it had. No fork() while a capture is open: the
+// child may need a lock the reader thread held, so --isolate runs count their child's prints
+// through a pipe of their own (host.cpp's record_within).
 
 #include <atomic>
 #include <cstddef>
