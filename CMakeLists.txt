@@ -113,4 +113,7 @@ if(NURBS_BUILD_TESTS)
   add_subdirectory(core/tests)
   add_subdirectory(io/tests)
   add_subdirectory(verify/tests)
+  # The Slurm sweep script's refusals, against stand-ins for a cluster that is down.
+  add_test(NAME sweep_script_hostile COMMAND bash ${PROJECT_SOURCE_DIR}/batch/slurm/tests/hostile-sweeps)
+  set_tests_properties(sweep_script_hostile PROPERTIES LABELS cli)
 endif()

@@ -4,8 +4,10 @@
 # present, DIR/merged.json, its line in DIR/merge.out and its exit code in DIR/merge.rc.
 set -uo pipefail
 dir=${NURBS_SWEEP_DIR:?"merge.sbatch runs under nurbs-sweep (NURBS_SWEEP_DIR)"}
-# shellcheck source=/dev/null
-source "$dir/sweep.conf"
+# shellcheck source=sweep-settings.sh
+source "${NURBS_SWEEP_HOME:?"merge.sbatch runs under nurbs-sweep (NURBS_SWEEP_HOME)"}/sweep-settings.sh"
+read_sweep_settings "$dir"
+require_own_sweep "$dir"
 files=()
 for ((k = 0; k < shards; k++)); do
   [ -f "$dir/shards/shard-$k.json" ] && files+=("$dir/shards/shard-$k.json")

@@ -4,9 +4,11 @@
 # result in DIR/shards/shard-K.json (written whole at the end, or not at all).
 set -uo pipefail
 dir=${NURBS_SWEEP_DIR:?"shard.sbatch runs under nurbs-sweep (NURBS_SWEEP_DIR)"}
-# shellcheck source=/dev/null
-source "$dir/sweep.conf"
-eval "cmd=($(cat "$dir/sweep.cmd"))"
+# shellcheck source=sweep-settings.sh
+source "${NURBS_SWEEP_HOME:?"shard.sbatch runs under nurbs-sweep (NURBS_SWEEP_HOME)"}/sweep-settings.sh"
+read_sweep_settings "$dir"
+read_sweep_command "$dir"
+require_own_sweep "$dir"
 k=${SLURM_ARRAY_TASK_ID:?"shard.sbatch runs as an array task"}
 echo "nurbs-sweep: shard $k/$shards started at $(date +%s.%N) on $(hostname -s), job ${SLURM_JOB_ID:-?}"
 "$bin/${cmd[0]}" "${cmd[@]:1}" --shard "$k/$shards" --threads "${SLURM_CPUS_PER_TASK:-1}" --quiet \
