@@ -49,7 +49,8 @@ add_executable(nurbs-cyclic
   src/cyclic/cyclic_loop.cpp
   src/cyclic/realtime.cpp
   src/cyclic/background_load.cpp
-  src/cyclic/cyclictest_baseline.cpp)
+  src/cyclic/cyclictest_baseline.cpp
+  src/cyclic/child_process.cpp)
 target_include_directories(nurbs-cyclic PRIVATE src src/cyclic)
 target_link_libraries(nurbs-cyclic
   PRIVATE nurbs::allocation_counter nurbs::core nurbs::batched nurbs::io CLI11::CLI11 nlohmann_json::nlohmann_json
@@ -75,7 +76,8 @@ if(NURBS_BUILD_TESTS)
   add_dependencies(bench_tests nurbs-bench c_taylor2 misbehaving)
   add_executable(cyclic_tests tests/test_cyclic.cpp)
   target_link_libraries(cyclic_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-  target_compile_definitions(cyclic_tests PRIVATE NURBS_CYCLIC_BIN="$<TARGET_FILE:nurbs-cyclic>")
+  target_compile_definitions(cyclic_tests PRIVATE NURBS_CYCLIC_BIN="$<TARGET_FILE:nurbs-cyclic>"
+                                                 NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(cyclic_tests nurbs-cyclic)
   include(GoogleTest)
   gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)

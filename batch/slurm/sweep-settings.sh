@@ -5,6 +5,11 @@
 
 sweep_die() { echo "nurbs-sweep: $*" >&2; exit 2; }
 
+# must_match WHAT VALUE REGEX MEANING: one line and exit 2 unless VALUE matches REGEX.
+must_match() {
+  [[ "$2" =~ $3 ]] || sweep_die "$1 '${2:0:60}' is not $4"
+}
+
 # read_sweep_settings DIR: sets shards bin cpus mem time_limit partition, each checked.
 read_sweep_settings() {
   local dir=$1 conf=$1/sweep.conf line key value row=0
@@ -17,12 +22,13 @@ read_sweep_settings() {
     key=${line%%=*} value=${line#*=}
     [ "$key" != "$line" ] || sweep_die "$conf: line $row '${line:0:60}' is not key=value"
     case "$key" in
-      shards) [[ "$value" =~ ^[1-9][0-9]{0,6}$ ]] || sweep_die "$conf: shards '${value:0:60}' is not a whole number from 1 to 9999999" ;;
-      cpus) [[ "$value" =~ ^[1-9][0-9]{0,4}$ ]] || sweep_die "$conf: cpus '${value:0:60}' is not a whole number from 1 to 99999" ;;
-      mem) [[ "$value" =~ ^[1-9][0-9]{0,8}[KMGT]?$ ]] || sweep_die "$conf: mem '${value:0:60}' is not Slurm's memory size (1G, 500M)" ;;
-      time_limit) [[ "$value" =~ ^[0-9:-]{0,16}$ ]] || sweep_die "$conf: time_limit '${value:0:60}' is not Slurm's time (1:00:00, 2-0)" ;;
-      partition) [[ "$value" =~ ^[A-Za-z0-9_.,-]{0,64}$ ]] || sweep_die "$conf: partition '${value:0:60}' is not a partition name" ;;
-      bin) [[ "$value" == /* && -d "$value" ]] || sweep_die "$conf: bin '${value:0:60}' is not an absolute path to a folder" ;;
+      shards) must_match "$conf: shards" "$value" '^[1-9][0-9]{0,6}$' "a whole number from 1 to 9999999" ;;
+      cpus) must_match "$conf: cpus" "$value" '^[1-9][0-9]{0,4}$' "a whole number from 1 to 99999" ;;
+      mem) must_match "$conf: mem" "$value" '^[1-9][0-9]{0,8}[KMGT]?$' "Slurm's memory size (1G, 500M)" ;;
+      time_limit) must_match "$conf: time_limit" "$value" '^[0-9:-]{0,16}$' "Slurm's time (1:00:00, 2-0)" ;;
+      partition) must_match "$conf: partition" "$value" '^[A-Za-z0-9_.,-]{0,64}$' "a partition name" ;;
+      bin) [[ "$value" == /* && -d "$value" ]] ||
+        sweep_die "$conf: bin '${value:0:60}' is not an absolute path to a folder" ;;
       *) sweep_die "$conf: line $row: unknown setting '${key:0:60}' (shards, bin, cpus, mem, time_limit, partition)" ;;
     esac
     [[ "$seen" != *" $key "* ]] || sweep_die "$conf: $key given twice"

@@ -3,15 +3,24 @@
 // scheduling, stress-ng started and stopped, bad input. No timing is asserted.
 #include <gtest/gtest.h>
 
+#include <dirent.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -26,9 +35,11 @@ std::string temp(const std::string& name) {
   return ::testing::TempDir() + "cyclic_" + std::to_string(getpid()) + "_" + name;
 }
 
-Result run(const std::string& args) {
+/// Runs the tool with `args`, after the environment assignments `env` ("NAME=value ...").
+Result run(const std::string& args, const std::string& env = "") {
   const std::string err = temp("stderr.txt");
-  const int status = std::system((std::string(NURBS_CYCLIC_BIN) + " " + args + " >/dev/null 2>" + err).c_str());
+  const int status =
+      std::system((env + " " + std::string(NURBS_CYCLIC_BIN) + " " + args + " >/dev/null 2>" + err).c_str());
   std::ifstream in(err);
   std::stringstream s;
   s << in.rdbuf();
@@ -44,6 +55,39 @@ nlohmann::json run_json(const std::string& args, int* exit_code = nullptr) {
 }
 
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null").c_str()) == 0; }
+
+struct ProcessInfo {
+  std::string name;
+  char state;
+  pid_t parent, session;
+};
+
+/// Every process in /proc: its name, state, parent and session.
+std::map<pid_t, ProcessInfo> processes() {
+  std::map<pid_t, ProcessInfo> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    ProcessInfo p{stat.substr(open + 1, close - open - 1), '?', 0, 0};
+    pid_t group = 0;
+    rest >> p.state >> p.parent >> group >> p.session;
+    out[std::stoi(name)] = p;
+  }
+  return out;
+}
+
+/// Live (not zombie) processes of session `session`.
+std::size_t live_in_session(pid_t session) {
+  std::size_t n = 0;
+  for (const auto& [pid, p] : processes()) n += p.session == session && p.state != 'Z';
+  return n;
+}
 
 std::uint64_t sum(const nlohmann::json& bins) {
   std::uint64_t n = 0;
@@ -138,6 +182,10 @@ TEST(Cyclic, BadInputIsOneLineAndExitTwo) {
            {"--channels 4", "--channels: 4 needs --variant batched"},
            {"--variant nope", "--variant: unknown variant 'nope'"},
            {"--cycles 0", "--cycles: 0 cycles"},
+           {"--cycles -1", "--cycles: '-1' is not a whole number >= 0"},
+           {"--cpu -5", "--cpu: -5: this machine has CPUs 0 to"},
+           {"--variant batched --channels 0", "--channels: 0 channels run nothing"},
+           {"--feed 1e300", "paper-table1: the curve ends in 1 period(s) at --feed 1e+300"},
            {"--load-on elsewhere", "--load-on: 'elsewhere'"},
            {"--curve /nonexistent.json", "/nonexistent.json"}}) {
     const Result r = run(args);
@@ -145,6 +193,71 @@ TEST(Cyclic, BadInputIsOneLineAndExitTwo) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
     EXPECT_NE(r.err.find(part), std::string::npos) << args << ": " << r.err;
   }
+}
+
+// Each terminating signal during the cyclictest baseline under --load: the tool ends by that
+// signal, and neither cyclictest nor stress-ng (nor their workers) nor the temporary folder is
+// left behind (child_process.hpp).
+TEST(Cyclic, ASignalLeavesNoChildBehind) {
+  if (!have("stress-ng") || !have("cyclictest")) GTEST_SKIP() << "no stress-ng or cyclictest (ci/install-deps)";
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    const std::string tmp = temp("signal_" + std::to_string(sig));
+    std::filesystem::remove_all(tmp);
+    std::filesystem::create_directory(tmp);
+    const pid_t tool = fork();
+    ASSERT_GE(tool, 0);
+    if (tool == 0) {
+      const rlimit no_core{0, 0};
+      setrlimit(RLIMIT_CORE, &no_core);
+      setenv("TMPDIR", tmp.c_str(), 1);
+      std::freopen("/dev/null", "w", stdout);
+      std::freopen("/dev/null", "w", stderr);
+      execl(NURBS_CYCLIC_BIN, NURBS_CYCLIC_BIN, "--no-realtime", "--load", "--cyclictest", "--duration", "20",
+            "--quiet", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::map<std::string, pid_t> sessions;  // the tool's children by name: stress-ng, cyclictest
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    while (sessions.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+      for (const auto& [pid, p] : processes())
+        if (p.parent == tool && (p.name == "stress-ng" || p.name == "cyclictest")) sessions[p.name] = p.session;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_EQ(sessions.size(), 2u) << "signal " << sig << ": stress-ng and cyclictest did not both start";
+    kill(tool, sig);
+    int status = 0;
+    waitpid(tool, &status, 0);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ": status " << status;
+    for (const auto& [name, session] : sessions) {
+      std::size_t left = live_in_session(session);
+      for (int i = 0; i < 100 && left > 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        left = live_in_session(session);
+      }
+      EXPECT_EQ(left, 0u) << "signal " << sig << ": " << name << "'s session has " << left << " processes left";
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "signal " << sig << ": cyclictest's folder is left in " << tmp;
+    std::filesystem::remove_all(tmp);
+  }
+}
+
+// Knots scaled by 1e300 make the interpolator's positions NaN: refused, not timed as cycles.
+TEST(Cyclic, ARunawayInterpolatorIsRefusedNotTimed) {
+  std::ifstream in(std::string(NURBS_DATA_DIR) + "/curves/paper-table1.json");
+  auto curve = nlohmann::json::parse(in);
+  for (auto& k : curve["knots"]) k = k.get<double>() * 1e300;
+  const std::string path = temp("knots-1e300.json");
+  std::ofstream(path) << curve.dump();
+  const Result r = run("--curve " + path + " --cycles 500 --no-realtime");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("paper-table1: period 1 of chord-limited has a position that is not finite"), std::string::npos)
+      << r.err;
+}
+
+TEST(Cyclic, AMissingCyclictestIsRefusedBeforeTheRun) {
+  const Result r = run("--cyclictest --cycles 10 --no-realtime", "PATH=/nonexistent");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--cyclictest: no cyclictest on PATH"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "verify_options.hpp"
 #include "nurbs_io/list_options.hpp"
+#include "nurbs_io/whole_number_option.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -181,13 +182,7 @@ void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       "Run shard K of N (K from 0) of the runs, for nurbs-merge: unit u (a file's runs of one variant, feed, "
       "period and scalar) goes to shard u mod N");
   app.add_option("--run", o.selection.only_run, "Run only the run of this index (run_index in the JSON): a replay")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {  // else CLI11 reads "-1" as 2^64 - 1
-            return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
-                       ? ""
-                       : "'" + v.substr(0, 40) + "' is not a whole number >= 0";
-          },
-          "INDEX"));
+      ->check(nurbs_io::kWholeNumber);
   app.add_option("--plugin-time-limit", g.plugin_time_limit,
                  "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the run "
                  "fails naming the call and period, and the next run goes on")

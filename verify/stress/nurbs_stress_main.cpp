@@ -28,6 +28,7 @@
 #include "allocation_counter.hpp"
 #include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
+#include "nurbs_io/whole_number_option.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_plugin/stdout_capture.hpp"
@@ -121,24 +122,13 @@ struct GivenValues {
   std::optional<std::string> shard;  ///< given, if only as --shard '' (which is no shard: refused)
 };
 
-// CLI11 reads "-1" into an unsigned number as 2^64 - 1 and clamps 2^64: both are refused here.
-const CLI::Validator kUnsignedNumber(
-    [](std::string& v) -> std::string {
-      errno = 0;
-      char* end = nullptr;
-      std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || v.find('-') != std::string::npos || end != v.c_str() + v.size())
-        return "'" + v.substr(0, 40) + "' is not a whole number >= 0";
-      if (errno == ERANGE) return "'" + v.substr(0, 40) + "' does not fit in 64 bits";
-      return "";
-    },
-    "UINT");
+using nurbs_io::kWholeNumber;
 
 void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
-  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)")->check(kUnsignedNumber);
-  app.add_option("--count", o.count, "Cases to run")->check(kUnsignedNumber);
-  app.add_option("--first", o.first, "Index of the first case")->check(kUnsignedNumber);
-  app.add_option("--case", o.single, "Run only this case, and describe it")->check(kUnsignedNumber);
+  app.add_option("--seed", o.seed, "Stream of cases (any 64-bit number)")->check(kWholeNumber);
+  app.add_option("--count", o.count, "Cases to run")->check(kWholeNumber);
+  app.add_option("--first", o.first, "Index of the first case")->check(kWholeNumber);
+  app.add_option("--case", o.single, "Run only this case, and describe it")->check(kWholeNumber);
   app.add_option("--variant", g.variant_names, "Variants (default: every variant and batched)")->delimiter(',');
   app.add_option("--plugin", g.plugin_names,
                  "Also run each case through this plug-in, PATH.so[:NAME] (nurbs_interp/plugin.h); with --plugin "

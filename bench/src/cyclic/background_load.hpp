@@ -1,14 +1,15 @@
 #pragma once
 // Interference during a measurement, as people load a machine around cyclictest: Debian's
-// stress-ng with CPU, cache and memory stressors on chosen CPUs, started in its own session and
-// stopped with its whole process group, so that no stressor outlives the run. Its own --timeout
-// ends it even if this process dies without stopping it.
+// stress-ng with CPU, cache and memory stressors on chosen CPUs, a ChildProcess: stopped with
+// its whole process group, so that no stressor outlives the run. Its own --timeout ends it even
+// if this process is killed without a chance to stop it (SIGKILL).
 
-#include <sys/types.h>
-
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "child_process.hpp"
 
 namespace nurbs_cyclic {
 
@@ -22,21 +23,14 @@ class BackgroundLoad {
   /// One CPU, one cache and one memory stressor per CPU in `cpus`, pinned to them, for at most
   /// `seconds` (the run's duration and a margin). Throws LoadError.
   BackgroundLoad(const std::vector<int>& cpus, double seconds);
-  ~BackgroundLoad() { stop(); }
-  BackgroundLoad(const BackgroundLoad&) = delete;
-  BackgroundLoad& operator=(const BackgroundLoad&) = delete;
 
-  /// SIGTERM to the group, SIGKILL after kStopGraceSeconds; waits for stress-ng. Idempotent.
-  void stop() noexcept;
+  /// Ends the stressors (ChildProcess::stop). Idempotent.
+  void stop() noexcept { stress_ng_.reset(); }
   const std::string& command() const { return command_; }
-  pid_t pid() const { return pid_; }
 
  private:
-  pid_t pid_ = -1;
+  std::optional<ChildProcess> stress_ng_;
   std::string command_;
 };
-
-/// Seconds a stressor group gets to end on SIGTERM before SIGKILL.
-inline constexpr double kStopGraceSeconds = 2;
 
 }  // namespace nurbs_cyclic

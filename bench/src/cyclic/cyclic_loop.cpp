@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 
 namespace nurbs_cyclic {
 namespace {
@@ -32,10 +33,10 @@ std::uint64_t clock_overhead() noexcept {
 
 }  // namespace
 
-void run_cycles(PeriodicWork& work, std::uint64_t period_ns, std::uint64_t cycles, CycleStats& stats) noexcept {
+void run_cycles(PeriodicWork& work, std::uint64_t period_ns, LoopLength length, CycleStats& stats) noexcept {
   stats.clock_overhead_ns = clock_overhead();
   std::uint64_t next = now_ns() + period_ns;
-  for (std::uint64_t c = 0; c < cycles; ++c) {
+  for (std::uint64_t c = 0; c < length.cycles && stats.boundaries < length.boundaries; ++c) {
     const timespec wake = to_timespec(next);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR) {
     }
@@ -58,8 +59,34 @@ void run_cycles(PeriodicWork& work, std::uint64_t period_ns, std::uint64_t cycle
     // A servo thread that ran late does not run the periods it missed: it waits for the next
     // boundary still ahead.
     next += period_ns;
-    for (const std::uint64_t t = now_ns(); next <= t; next += period_ns) ++stats.missed_periods;
+    ++stats.boundaries;
+    for (const std::uint64_t t = now_ns(); next <= t; next += period_ns) {
+      ++stats.missed_periods;
+      ++stats.boundaries;
+    }
   }
+}
+
+PassCheck check_one_pass(PeriodicWork& work, double feed_mm_s, double period_s, std::uint64_t max_periods) noexcept {
+  PassCheck pass;
+  const double max_move = kRunawayFeedRatio * feed_mm_s * period_s;
+  nurbs::Vec3<double> at;
+  while (pass.periods < max_periods && !pass.ended) {
+    pass.ended = work.period();
+    ++pass.periods;
+    const nurbs::Vec3<double> next = work.last().position;
+    // The first period's start is not reported: its own position must be finite.
+    const double move = pass.periods == 1 ? next.x * 0 + next.y * 0 + next.z * 0
+                                          : std::hypot(next.x - at.x, next.y - at.y, next.z - at.z);
+    if (!(move <= max_move)) {  // NaN too
+      pass.runaway_period = pass.periods;
+      pass.runaway_move_mm = move;
+      break;
+    }
+    at = next;
+  }
+  work.restart();
+  return pass;
 }
 
 }  // namespace nurbs_cyclic

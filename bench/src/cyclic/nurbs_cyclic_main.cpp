@@ -2,7 +2,8 @@
 // as a controller's servo thread runs it: per cycle the wake-up latency, the period's compute
 // time and their sum; histograms in 1 us bins, max, p99, p99.99, overruns and the headroom
 // T - max total; optionally under stress-ng load (--load) and beside cyclictest's own latency
-// (--cyclictest). Exit codes: 0 measured with no overrun, 1 overruns, 2 bad input.
+// (--cyclictest). Exit codes: 0 measured with no overrun, 1 overruns or a measurement that failed
+// (cyclictest's, a run cut short), 2 bad input or a run refused before it starts.
 
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include "allocation_counter.hpp"
 #include "background_load.hpp"
 #include "bundled_data.hpp"
+#include "child_process.hpp"
 #include "cyclic_loop.hpp"
 #include "cyclictest_baseline.hpp"
 #include "nurbs/nurbs.hpp"
@@ -31,6 +33,7 @@
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/output_file.hpp"
 #include "nurbs_io/toolpath.hpp"
+#include "nurbs_io/whole_number_option.hpp"
 #include "periodic_work.hpp"
 #include "realtime.hpp"
 
@@ -40,17 +43,20 @@ using nlohmann::json;
 using nurbs_cyclic::CycleHistogram;
 using nurbs_cyclic::CycleStats;
 
-constexpr int kExitOverruns = 1;
+constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 /// Longest run, s: a day of cycles (1.4e9 at 62.5 us) is a soak test, beyond is a typo.
 constexpr double kMaxDurationS = 86400;
 /// Shortest and longest period, s.
 constexpr double kMinPeriodS = 1e-6, kMaxPeriodS = 1;
 constexpr std::size_t kMaxChannels = 1024;
+/// Periods of the untimed pass before the loop (check_one_pass), at most: about a second.
+constexpr std::uint64_t kMaxPassPeriods = 10'000'000;
 
 struct CyclicOptions {
   std::string curve_file, variant = "chord-limited", load_on = "others", json_out;
-  std::size_t channels = 0;                                          ///< 0: 8 for batched, 1 otherwise
+  std::optional<std::uint64_t> channels;                             ///< default 8 for batched, 1 otherwise
+  std::optional<int> cpu;                                            ///< default the last one
   double feed = 100, chord_tol = 0.001, accel = 2000, jerk = 50000;  // mm/s, mm, mm/s^2, mm/s^3
   double period = 0.001, duration = 10;                              // s
   std::optional<std::uint64_t> cycles;
@@ -70,16 +76,18 @@ std::optional<int> parse(int argc, char** argv, CyclicOptions& o) {
   app.add_option("--curve", o.curve_file, "Curve or toolpath file (default: the bundled paper-table1)");
   app.add_option("--variant", o.variant,
                  "Interpolator: " + nurbs::variant_names() + ", batched (default chord-limited)");
-  app.add_option("--channels", o.channels, "Channels of the batched variant, one lane each (default 8)");
+  app.add_option("--channels", o.channels, "Channels of the batched variant, one lane each (default 8)")
+      ->check(nurbs_io::kWholeNumber);
   app.add_option("--feed", o.feed, "Commanded feed, mm/s (default 100)");
   app.add_option("--chord-tol", o.chord_tol, "Chord tolerance, mm (default 0.001)");
   app.add_option("--accel", o.accel, "lookahead's A_max, mm/s^2 (default 2000)");
   app.add_option("--jerk", o.jerk, "lookahead's J_max, mm/s^3 (default 50000)");
   app.add_option("--period", o.period, "Servo period T, s (default 0.001; e.g. 0.00025, 0.000125, 0.0000625)");
-  app.add_option("--duration", o.duration, "Length of the run, s (default 10)");
-  app.add_option("--cycles", o.cycles, "Length of the run in cycles, instead of --duration");
+  app.add_option("--duration", o.duration, "Length of the run, s of wall time however long a cycle takes (default 10)");
+  app.add_option("--cycles", o.cycles, "Length of the run in measured cycles, instead of --duration")
+      ->check(nurbs_io::kWholeNumber);
   app.add_option("--priority", o.rt.priority, "SCHED_FIFO priority, 1 to 99 (default 80)");
-  app.add_option("--cpu", o.rt.cpu, "CPU the thread is pinned to (default: the last one)");
+  app.add_option("--cpu", o.cpu, "CPU the thread is pinned to (default: the last one)");
   app.add_flag("--no-realtime", "Ask for no real-time scheduling or memory locking (the normal scheduler)")
       ->each([&](const std::string&) { o.rt.realtime = false; });
   app.add_flag("--load", o.load, "stress-ng CPU, cache and memory stressors during the run (and the baseline)");
@@ -107,8 +115,8 @@ std::string number(double v) {
   return buf;
 }
 
-/// The run's cycles, refused before it starts when it could not end (or ends at once).
-std::uint64_t check(CyclicOptions& o, int cpus) {
+/// The run's length, refused before it starts when it could not end (or ends at once).
+nurbs_cyclic::LoopLength check(CyclicOptions& o, int cpus) {
   auto positive = [](double v, const char* name, const char* unit) {
     require(std::isfinite(v) && v > 0, std::string(name) + ": " + number(v) + " " + unit + " is not a number > 0");
   };
@@ -120,16 +128,18 @@ std::uint64_t check(CyclicOptions& o, int cpus) {
           "--period: " + number(o.period) + " s is outside 1e-6 to 1 s");
   require(o.rt.priority >= 1 && o.rt.priority <= 99,
           "--priority: " + std::to_string(o.rt.priority) + " is not 1 to 99");
-  if (o.rt.cpu < 0) o.rt.cpu = cpus - 1;
-  require(o.rt.cpu < cpus,
+  o.rt.cpu = o.cpu.value_or(cpus - 1);
+  require(o.rt.cpu >= 0 && o.rt.cpu < cpus,
           "--cpu: " + std::to_string(o.rt.cpu) + ": this machine has CPUs 0 to " + std::to_string(cpus - 1));
   require(o.load_on == "others" || o.load_on == "same", "--load-on: '" + o.load_on + "' is not others or same");
   const bool batched = o.variant == "batched";
   require(batched || nurbs::parse_variant(o.variant).has_value(),
           "--variant: unknown variant '" + o.variant + "' (" + nurbs::variant_names() + ", batched)");
-  if (o.channels == 0) o.channels = batched ? 8 : 1;
-  require(o.channels <= kMaxChannels, "--channels: " + std::to_string(o.channels) + " is more than 1024");
-  require(batched || o.channels == 1, "--channels: " + std::to_string(o.channels) + " needs --variant batched");
+  const std::uint64_t channels = o.channels.value_or(batched ? 8 : 1);
+  require(channels >= 1, "--channels: 0 channels run nothing");
+  require(channels <= kMaxChannels, "--channels: " + std::to_string(channels) + " is more than 1024");
+  require(batched || channels == 1, "--channels: " + std::to_string(channels) + " needs --variant batched");
+  o.channels = channels;
   if (o.cycles) {
     require(*o.cycles >= 1, "--cycles: 0 cycles measure nothing");
     o.duration = static_cast<double>(*o.cycles) * o.period;
@@ -138,13 +148,45 @@ std::uint64_t check(CyclicOptions& o, int cpus) {
   require(o.duration <= kMaxDurationS, "--duration: a run of " + number(o.duration) + " s (" +
                                            number(std::round(o.duration / o.period)) + " cycles of " +
                                            number(o.period) + " s) is over the limit of a day, 86400 s");
-  return o.cycles ? *o.cycles : static_cast<std::uint64_t>(std::llround(o.duration / o.period));
+  const auto boundaries = static_cast<std::uint64_t>(std::llround(o.duration / o.period));
+  if (o.cycles) return {*o.cycles, static_cast<std::uint64_t>(std::llround(kMaxDurationS / o.period))};
+  return {UINT64_MAX, std::max<std::uint64_t>(1, boundaries)};
+}
+
+/// Refuses a curve the loop cannot time (check_one_pass) and, for --cycles, a run that would
+/// take over a day at the pass's cost a period.
+void check_pass(nurbs_cyclic::PeriodicWork& work, const CyclicOptions& o, const std::string& curve_name,
+                const nurbs_cyclic::LoopLength& length) {
+  const std::uint64_t periods = std::min(kMaxPassPeriods, std::min(length.cycles, length.boundaries));
+  const auto t0 = std::chrono::steady_clock::now();
+  const nurbs_cyclic::PassCheck pass = nurbs_cyclic::check_one_pass(work, o.feed, o.period, periods);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  require(pass.runaway_period == 0,
+          curve_name + ": period " + std::to_string(pass.runaway_period) + " of " + o.variant +
+              (std::isfinite(pass.runaway_move_mm)
+                   ? " moves " + number(pass.runaway_move_mm) + " mm, over " + number(nurbs_cyclic::kRunawayFeedRatio) +
+                         " x V T = " + number(nurbs_cyclic::kRunawayFeedRatio * o.feed * o.period) + " mm"
+                   : " has a position that is not finite") +
+              ": the interpolator runs away on this curve, and there is nothing to time");
+  require(!pass.ended || pass.periods >= nurbs_cyclic::kMinPeriodsPerPass,
+          curve_name + ": the curve ends in " + std::to_string(pass.periods) + " period(s) at --feed " +
+              number(o.feed) + " mm/s and --period " + number(o.period) +
+              " s: the loop would time the curve's restarts, not its periods (at least " +
+              std::to_string(nurbs_cyclic::kMinPeriodsPerPass) + "; lower --feed or --period)");
+  if (o.cycles) {
+    const double estimate_s =
+        static_cast<double>(*o.cycles) * std::max(o.period, seconds / static_cast<double>(pass.periods));
+    require(estimate_s <= kMaxDurationS, "--cycles: " + std::to_string(*o.cycles) + " cycles at " +
+                                             number(seconds / static_cast<double>(pass.periods) * 1e9) +
+                                             " ns a period would take about " + number(estimate_s) +
+                                             " s, over the limit of a day, 86400 s");
+  }
 }
 
 /// The interpolator the loop runs; the curve must outlive it.
 std::unique_ptr<nurbs_cyclic::PeriodicWork> make_work(const CyclicOptions& o, const nurbs::NurbsCurve<double>& curve) {
   nurbs::InterpolationSettings<double> s{o.feed, o.period, o.chord_tol};
-  if (o.variant == "batched") return std::make_unique<nurbs_cyclic::BatchedWork>(curve, s, o.channels);
+  if (o.variant == "batched") return std::make_unique<nurbs_cyclic::BatchedWork>(curve, s, *o.channels);
   const nurbs::Variant v = *nurbs::parse_variant(o.variant);
   if (nurbs::variant_needs_motion_limits(v)) {
     s.max_accel = o.accel;
@@ -210,7 +252,7 @@ json result_json(const CyclicOptions& o, const std::string& curve_name, std::uin
               {"settings",
                {{"curve", curve_name},
                 {"variant", o.variant},
-                {"channels", o.channels},
+                {"channels", *o.channels},
                 {"feed_mm_s", o.feed},
                 {"chord_tol_mm", o.chord_tol},
                 {"period_s", o.period},
@@ -226,6 +268,7 @@ json result_json(const CyclicOptions& o, const std::string& curve_name, std::uin
                 {"memory_locked", got.memory_locked},
                 {"refusals", got.refusals}}},
               {"cycles", cycles},
+              {"boundaries", st.boundaries},
               {"latency_ns", summary(st.latency)},
               {"compute_ns", summary(st.compute)},
               {"total_ns", summary(st.total)},
@@ -266,7 +309,7 @@ json result_json(const CyclicOptions& o, const std::string& curve_name, std::uin
 void print_table(const CyclicOptions& o, const std::string& curve_name, const nurbs_cyclic::RealtimeObtained& got,
                  const CycleStats& st, const std::optional<nurbs_cyclic::CyclictestResult>& baseline) {
   std::printf("nurbs-cyclic: %s%s on %s, T = %g us, %llu cycles, %s%s on CPU %d, memory %s%s\n", o.variant.c_str(),
-              o.variant == "batched" ? (" x" + std::to_string(o.channels)).c_str() : "", curve_name.c_str(),
+              o.variant == "batched" ? (" x" + std::to_string(*o.channels)).c_str() : "", curve_name.c_str(),
               o.period * 1e6, static_cast<unsigned long long>(st.total.count()), got.policy.c_str(),
               got.priority ? (" " + std::to_string(got.priority)).c_str() : "", got.cpu,
               got.memory_locked ? "locked" : "not locked",
@@ -295,14 +338,18 @@ void print_table(const CyclicOptions& o, const std::string& curve_name, const nu
 int main(int argc, char** argv) {
   CyclicOptions o;
   if (const auto exit_code = parse(argc, argv, o)) return *exit_code;
+  nurbs_cyclic::stop_children_on_signals();
   try {
     const int cpus = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
-    const std::uint64_t cycles = check(o, cpus);
+    const nurbs_cyclic::LoopLength length = check(o, cpus);
+    require(!o.cyclictest || nurbs_cyclic::on_path("cyclictest"),
+            "--cyclictest: no cyclictest on PATH (Debian's rt-tests; ci/install-deps installs it)");
     if (o.curve_file.empty()) o.curve_file = bench::bundled_data_dir() + "/curves/paper-table1.json";
     if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, {o.curve_file});
     auto toolpath = nurbs_io::load_toolpath(o.curve_file);
     const nurbs_io::LoadedCurve& curve = toolpath.segments.front();  // a path's first segment
     auto work = make_work(o, curve.curve);
+    check_pass(*work, o, curve.data.name, length);
     const auto period_ns = static_cast<std::uint64_t>(std::llround(o.period * 1e9));
 
     std::optional<nurbs_cyclic::BackgroundLoad> load;
@@ -311,7 +358,6 @@ int main(int argc, char** argv) {
     std::string baseline_error;
     if (o.cyclictest) {
       baseline = nurbs_cyclic::run_cyclictest(period_ns, o.duration, o.rt, baseline_error);
-      if (!baseline) std::fprintf(stderr, "nurbs-cyclic: --cyclictest: %s\n", baseline_error.c_str());
     }
 
     auto stats = std::make_unique<CycleStats>();  // its histograms allocated here, before the loop
@@ -320,7 +366,7 @@ int main(int argc, char** argv) {
     std::thread servo([&] {
       got = nurbs_cyclic::enter_realtime(o.rt);
       const std::size_t before = nurbs_testing::thread_allocations();
-      nurbs_cyclic::run_cycles(*work, period_ns, cycles, *stats);
+      nurbs_cyclic::run_cycles(*work, period_ns, length, *stats);
       allocations = nurbs_testing::thread_allocations() - before;
     });
     servo.join();
@@ -338,7 +384,17 @@ int main(int argc, char** argv) {
           o.json_out,
           result_json(o, name, period_ns, got, *stats, load, baseline, baseline_error, allocations).dump(1) + "\n",
           "--json");
-    return stats->overruns ? kExitOverruns : 0;
+    bool failed = stats->overruns > 0;
+    if (o.cyclictest && !baseline) {
+      std::fprintf(stderr, "nurbs-cyclic: --cyclictest: %s\n", baseline_error.c_str());
+      failed = true;
+    }
+    if (o.cycles && stats->total.count() < *o.cycles) {
+      std::fprintf(stderr, "nurbs-cyclic: --cycles: measured %llu of %llu cycles in a day of wall time\n",
+                   static_cast<unsigned long long>(stats->total.count()), static_cast<unsigned long long>(*o.cycles));
+      failed = true;
+    }
+    return failed ? kExitFailed : 0;
   } catch (const std::exception& e) {  // BadInput, curve files, outputs, stress-ng: one line each
     std::fprintf(stderr, "nurbs-cyclic: %s\n", e.what());
     return kExitBadInput;

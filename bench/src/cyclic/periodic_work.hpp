@@ -19,6 +19,7 @@ class ScalarWork final : public PeriodicWork {
     return last_.status != nurbs::StepStatus::kFull;
   }
   void restart() noexcept override { interp_->reset(); }
+  nurbs::Period<double> last() const noexcept override { return last_; }
 
  private:
   std::unique_ptr<nurbs::Interpolator<double>> interp_;
@@ -36,6 +37,7 @@ class BatchedWork final : public PeriodicWork {
     return batch_.finished();
   }
   void restart() noexcept override { batch_.reset(); }
+  nurbs::Period<double> last() const noexcept override { return batch_.period(0); }
 
  private:
   nurbs::BatchedChordLimited batch_;
