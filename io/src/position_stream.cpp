@@ -149,11 +149,13 @@ PositionStream parse_position_stream(const std::string& text, const std::string&
   }
   std::vector<std::size_t> rows;  // each sample's line in the file
   std::size_t row = 0, start = 0;
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;  // a UTF-8 byte order mark, as spreadsheets write
   while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
+    // Lines end at LF, CR LF or a lone CR (old Mac exports): PositionStream.EveryLineEndingReads.
+    std::size_t end = text.find_first_of("\r\n", start);
     if (end == std::string::npos) end = text.size();
     const std::string_view line = trim(std::string_view(text).substr(start, end - start));
-    start = end + 1;
+    start = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     ++row;
     if (line.empty() || line.front() == '#') continue;
     if (line.find('\0') != std::string_view::npos) fail(path, row, "a NUL byte: not a text stream");

@@ -30,6 +30,19 @@ TEST(PositionStream, CsvWithAHeaderGivesSamplesAndThePeriodFromT) {
   EXPECT_EQ(*s.samples[2].line, 8);
 }
 
+// LF, CR LF and a lone CR each end a line, and a UTF-8 byte order mark before the header is no
+// part of its first column's name (once "0 samples" and "no period").
+TEST(PositionStream, EveryLineEndingReads) {
+  for (const std::string eol : {"\n", "\r\n", "\r"}) {
+    const std::string text = "\xEF\xBB\xBFt,x,y" + eol + "0,1,2" + eol + "0.001,1.5,2" + eol + "0.002,2,2.5" + eol;
+    const auto s = parse_position_stream(text, "s.csv", {});
+    ASSERT_EQ(s.samples.size(), 3u) << "line ending " << eol.size();
+    EXPECT_DOUBLE_EQ(s.period_s, 0.001);
+    EXPECT_EQ(s.samples[2].y, 2.5);
+  }
+  EXPECT_EQ(error_of("t,x,y\r0,1,2\r0.001,x,2\r0.002,2,2\r"), "s.csv:3: column x: 'x' is not a finite number");
+}
+
 TEST(PositionStream, HalsamplersTableIsReadThroughAColumnMap) {
   // halsampler -t: a sample number, then the pins in the order the sampler was configured.
   StreamFormat f{{"tag", "x", "y", "z", "v", "line", "type"}, 0.001};

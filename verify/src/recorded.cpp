@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <tuple>
 
 #include "nurbs_verify/arc_length.hpp"
@@ -93,6 +94,7 @@ struct Candidates {
   std::size_t first = 0, end = 0;  ///< samples [first, end)
   std::vector<Real> feet;
   std::vector<double> contour;
+  std::optional<double> end_contour;  ///< by the curve: the contour error of sample `end`, which left it
 };
 
 /// By line: the samples on the segment's program lines, with the one before when it lies within
@@ -137,6 +139,7 @@ std::optional<Candidates> by_curve(const ReferenceCurve& ref, const FootPointFin
       const double contour = f.distance.convert_to<double>();
       if (!(contour <= kRecordedMatchToleranceMm)) {
         on = false;
+        c.end_contour = contour;
         break;
       }
       c.feet.push_back(f.u);
@@ -230,11 +233,17 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
     r.faults.push_back(label + ": the stream starts " +
                        format("%.6g mm (%.1f %% of its length)", r.start_gap_mm, 100 * r.start_gap_mm / length) +
                        " after its start, at sample " + std::to_string(r.first + 1) + limit);
-  if (r.end_gap_mm > allowed)
+  if (r.end_gap_mm > allowed) {
+    // Where the stream went: a glitch of one sample far off the curve reads as one, not as a stop.
+    const std::optional<double> next_off = hi + 1 < c.contour.size() ? std::optional(c.contour[hi + 1]) : c.end_contour;
     r.faults.push_back(
         label + ": the stream stops " +
         format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm, 100 * (1 - r.end_gap_mm / length)) +
-        ", sample " + std::to_string(r.last + 1) + limit);
+        ", sample " + std::to_string(r.last + 1) + limit +
+        (next_off ? "; the next sample, " + std::to_string(r.last + 2) + ", lies " +
+                        format("%.6g mm from the curve", *next_off)
+                  : std::string()));
+  }
   for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
     if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
       r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "nurbs_verify/gates.hpp"
+#include "nurbs_verify/run_output.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -100,18 +101,7 @@ std::vector<std::string> integrity_failures(const VerifiedRun& r) {
   std::vector<std::string> out;
   for (const auto& f : r.period_faults) out.push_back(f.what);
   note_end(r, out);
-  char line[256];
-  const RunMetrics& m = r.metrics;
-  for (const auto& [name, value] : {std::pair{"chord_error_max_mm", m.chord_error_max_mm},
-                                    {"feed_fluctuation_max", m.feed_fluctuation_max},
-                                    {"eval_error_max_mm", m.eval_error_max_mm},
-                                    {"end_error_mm", m.end_error_mm},
-                                    {"arc_length_mm", m.arc_length_mm},
-                                    {"actual_feed_max_mm_s", m.actual_feed_max_mm_s}})
-    if (!std::isfinite(value)) {
-      std::snprintf(line, sizeof line, "metric %s is %g", name, value);
-      out.push_back(line);
-    }
+  for (auto& figure : non_finite_figures(run_to_json(r))) out.push_back(std::move(figure));  // every figure written
   return out;
 }
 

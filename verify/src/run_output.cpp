@@ -128,6 +128,28 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   return j;
 }
 
+namespace {
+
+void collect_non_finite(const nlohmann::json& j, const std::string& path, std::vector<std::string>& out) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", j.get<double>());
+    out.push_back("metric " + path + " is " + value);
+  } else if (j.is_object()) {
+    for (const auto& [key, item] : j.items()) collect_non_finite(item, path.empty() ? key : path + "." + key, out);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) collect_non_finite(j[i], path + "[" + std::to_string(i) + "]", out);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> non_finite_figures(const nlohmann::json& doc) {
+  std::vector<std::string> out;
+  collect_non_finite(doc, "", out);
+  return out;
+}
+
 void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment, bool header) {
   if (header) out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n";
   char line[512];

@@ -30,15 +30,21 @@ void require_positive(const std::optional<double>& value, const char* option, co
   if (value) require_positive(std::vector<double>{*value}, option, unit);
 }
 
+/// A value as typed, not std::to_string's six decimals (-1e-09, not -0.000000).
+std::string shortest(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 /// lookahead's start or end feed: finite, >= 0 and not above any commanded feed.
 void require_boundary_feed(const std::optional<double>& value, const char* option, const std::vector<double>& feeds) {
   if (!value) return;
   if (!std::isfinite(*value) || *value < 0)
-    throw PlanError(std::string(option) + ": must be a finite number >= 0 mm/s (got " + std::to_string(*value) + ")");
+    throw PlanError(std::string(option) + ": must be a finite number >= 0 mm/s (got " + shortest(*value) + ")");
   for (double feed : feeds)
     if (*value > feed)
-      throw PlanError(std::string(option) + ": " + std::to_string(*value) + " mm/s is above --feed " +
-                      std::to_string(feed));
+      throw PlanError(std::string(option) + ": " + shortest(*value) + " mm/s is above --feed " + shortest(feed));
 }
 
 std::vector<CoreScalar> scalars_of(const std::vector<std::string>& names) {
@@ -152,7 +158,8 @@ void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   app.add_option("--end-feed", g.end_feed, "lookahead: feed at the end, mm/s (default 0)")->check(kNumberText);
   app.add_option("--max-periods", o.request.settings.max_periods,
                  "Most periods one run may take (default 20000000); a run whose estimate from the control "
-                 "polygon's length, L / (V T), is above it is refused before it starts")
+                 "polygon's length, L / (V T), is above it is refused before it starts; with --recorded, the most "
+                 "samples a stream may have")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
 }
 

@@ -72,7 +72,7 @@ TEST(Cli, LookaheadNeedsItsBoundsAndRefusesFeedsTheCurveCannotKeep) {
   expect_bad_input(la + "--jerk 50000", "--variant lookahead needs --accel MM_S2 and --jerk MM_S3");
   expect_bad_input(la + "--accel 0 --jerk 50000", "--accel: value 0");
   expect_bad_input(la + "--accel 2000 --jerk nan", "--jerk: value nan");
-  expect_bad_input(la + "--accel 2000 --jerk 50000 --start-feed 150", "--start-feed: 150.000000 mm/s is above --feed");
+  expect_bad_input(la + "--accel 2000 --jerk 50000 --start-feed 150", "--start-feed: 150 mm/s is above --feed 100");
   expect_bad_input(la + "--accel 2000 --jerk 50000 --end-feed -1", "--end-feed: must be a finite number >= 0");
   // 100 mm/s cannot come down to the paper curve's 27 mm/s minimum 17 mm ahead at 10 mm/s^3.
   expect_bad_input(la + "--accel 2000 --jerk 10 --start-feed 100",
@@ -490,6 +490,23 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
   EXPECT_EQ(stops.exit_code, 1);
   EXPECT_NE(stops.err.find("the stream stops"), std::string::npos) << stops.err;
   EXPECT_NE(stops.err.find("sample 321"), std::string::npos) << stops.err;
+}
+
+// A stream's samples are a run's periods: --max-periods caps them before any is measured; a
+// figure that is not finite (the eq. 14 estimate at T = 1e300 s) fails the run by name, never
+// a null with exit 0.
+TEST(Cli, ARecordedStreamOverTheCapOrWithANonFiniteFigureFails) {
+  const std::string stream = own_run_stream("own-paper-cap", 40);
+  expect_bad_input(kPaper + "--recorded " + stream + " --feed 100 --max-periods 40",
+                   "own-paper-cap.csv: 41 samples, over the limit of 40 periods a run (--max-periods raises it)");
+  const std::string json = ::testing::TempDir() + "recorded-1e300.json";
+  std::istringstream rows(read_file(stream));
+  std::string untimed;  // the same samples without t, so that --period gives the period
+  for (std::string row; std::getline(rows, row);) untimed += row.substr(row.find(',') + 1) + "\n";
+  const Result huge = run(kPaper + "--recorded " + write_temp("untimed.csv", untimed) +
+                          " --feed 100 --period 1e300 --quiet --json " + json);
+  EXPECT_EQ(huge.exit_code, 1) << huge.err;
+  EXPECT_NE(huge.err.find("metric chord_estimate_max_mm is inf"), std::string::npos) << huge.err;
 }
 
 // --recorded is a source of the one command line: listed in --help, and the options of the

@@ -174,6 +174,16 @@ TEST(Recorded, AStreamThatStopsAt60PercentFailsWithItsCoverage) {
   EXPECT_TRUE(has_fault(r, "% of its length"));
 }
 
+// One sample 1.4e6 mm off the curve ends the segment's match there: the fault says where the
+// stream went, not only that it "stops".
+TEST(Recorded, AGlitchOfOneSampleIsNamedWithItsDistance) {
+  OwnRunAsStream own(test_support::bundled("butterfly"), 300);
+  own.samples[150].x += 1.4e6;
+  const auto r = own.verify();
+  EXPECT_TRUE(has_fault(r, "the next sample, 151, lies 1.39996e+06 mm from the curve"))
+      << nurbs_verify::recorded_failures(r).front();
+}
+
 TEST(Recorded, AReversedStreamIsRefusedAsRunningTheCurveBackwards) {
   for (const char* name : {"butterfly", "paper-table1"}) {  // open, and closed
     OwnRunAsStream own(test_support::bundled(name), 0);

@@ -31,7 +31,7 @@ void note_period_faults(std::size_t k, const CommandedPeriod& period, const Step
                         std::vector<PeriodFault>& faults);
 
 /// What fails every run, whatever the options (one line each, empty: none): its period
-/// faults (note_period_faults), a non-finite metric.
+/// faults (note_period_faults), a short end, a figure of its JSON that is not finite.
 std::vector<std::string> integrity_failures(const VerifiedRun& run);
 
 /// Every failure of a run, one line each: its integrity, the user's gates, then

@@ -19,6 +19,10 @@ nlohmann::json run_context();
 /// The metrics of one run under the documented keys (units in the names).
 nlohmann::json run_to_json(const VerifiedRun& run);
 
+/// "metric NAME is nan" for every number of `doc` that is not finite (written as null, it would
+/// pass unseen), NAME its path of keys ("plugin.x"; "list[3]"). A run with one fails.
+std::vector<std::string> non_finite_figures(const nlohmann::json& doc);
+
 /// CSV with header k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment, one row per
 /// period, 17 significant digits. segment: the curve's place (from 1) in its toolpath file,
 /// whose segments' rows follow each other in one trace (header only before the first).
