@@ -55,7 +55,7 @@ class Inputs:
         self.runs, self.contexts, self.paths = verify_runs(verify_files)
         self.benches = bench_docs(expand(args.bench, "*.json") + [f for f in verify_files if f.endswith(".json")])
         self.baselines = bench_docs(expand(args.baseline, "*.json"))
-        self.cyclic = cyclic_docs(expand(args.cyclic, "*.json"))
+        self.cyclic = cyclic_docs(expand(args.cyclic, "*.json"), [p for p in args.cyclic if os.path.isfile(p)])
         for t in args.trace:
             if not os.path.isfile(t):
                 raise BadInput(f"{t}: no such trace")
@@ -67,6 +67,35 @@ class Inputs:
         named = {os.path.realpath(p) for p in (resolve(r["trace_file"], r["_source"]) for r in self.runs
                                                if r.get("trace_file")) if p}
         self.extra_traces = [t for t in args.trace if os.path.realpath(t) not in named]
+
+
+# What a field of the wrong kind raises in a row builder or a figure (a list where an object goes,
+# a string where a number goes, a missing key): one line and exit 2, never a traceback.
+READ_ERRORS = (KeyError, TypeError, ValueError, IndexError, AttributeError, ZeroDivisionError, OSError,
+               RecursionError, MemoryError)
+RUN_TABLES = (tables.accuracy_rows, tables.kinematics_rows, tables.motion_rows, tables.plugin_rows,
+              tables.plugin_message_rows)
+
+
+def check_rows(inputs):
+    """Every table's rows of each input alone, so that a field of the wrong kind is named with
+    its file and run (the checks of inputs.py cover the fields every table reads)."""
+    def named(where, build, *args):
+        try:
+            build(*args)
+        except READ_ERRORS as e:
+            raise BadInput(f"{where}: {type(e).__name__} {str(e)[:120]} (in the {build.__name__} table)")
+    for r in inputs.runs:
+        for build in RUN_TABLES:
+            named(f"{r['_source']}: run {r['_index']}", build, [r])
+    for path, doc in inputs.benches + inputs.baselines:
+        named(path, tables.timing_rows, doc)
+        named(path, tables.context_rows, [], [(path, doc)])
+    for path, context in inputs.contexts:
+        if not isinstance(context, dict):
+            raise BadInput(f"{path}: 'context' is not an object")
+    for path, doc in inputs.cyclic:
+        named(path, cyclic_rows, [(path, doc)])
 
 
 def make_figures(inputs, out):
@@ -137,29 +166,35 @@ def comparison_sections(doc, inputs, fail_pct):
     return status
 
 
-def main(argv=None):
-    args = parse_args(argv)
-    try:
-        inputs = Inputs(args)
-        if os.path.exists(args.out) and not os.path.isdir(args.out):
-            raise BadInput(f"--out: '{args.out}' is a file, not a folder")
-        os.makedirs(args.out, exist_ok=True)
-        out = OutputDir(args.out)
-        figs = make_figures(inputs, out)
-    except BadInput as e:
-        print(f"nurbs-report: {e}", file=sys.stderr)
-        return 2
-    except (KeyError, TypeError, ValueError, IndexError, OSError, RecursionError) as e:
-        # Inputs the checks above let through (an odd field deep in a trace or a bench file).
-        print(f"nurbs-report: cannot read the inputs: {type(e).__name__}: {str(e)[:200]}", file=sys.stderr)
-        return 2
+def build(args):
+    """The report, read and laid out: (its folder, the document, the exit status)."""
+    inputs = Inputs(args)
+    check_rows(inputs)
+    if os.path.exists(args.out) and not os.path.isdir(args.out):
+        raise BadInput(f"--out: '{args.out}' is a file, not a folder")
+    os.makedirs(args.out, exist_ok=True)
+    out = OutputDir(args.out)
+    figs = make_figures(inputs, out)
     doc = Document(args.title)
     doc.section("Runs", tables.CONTEXT_HEAD, tables.context_rows(inputs.contexts, inputs.benches + inputs.baselines))
     if inputs.runs:
         accuracy_sections(doc, inputs)
     doc.figures(figs.items)
     timing_sections(doc, inputs)
-    status = comparison_sections(doc, inputs, args.fail_on_regression)
+    return out, doc, comparison_sections(doc, inputs, args.fail_on_regression)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    try:
+        out, doc, status = build(args)
+    except BadInput as e:
+        print(f"nurbs-report: {e}", file=sys.stderr)
+        return 2
+    except READ_ERRORS as e:
+        # Inputs the checks let through (an odd field deep in a trace or a comparison).
+        print(f"nurbs-report: cannot read the inputs: {type(e).__name__}: {str(e)[:200]}", file=sys.stderr)
+        return 2
     try:
         print(doc.write(out))
     except OSError as e:

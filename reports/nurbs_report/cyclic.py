@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.ticker import FuncFormatter
 
 from .figures import literal
-from .inputs import BadInput, load_json
+from .inputs import BadInput, finite_number, load_json, refuse_non_finite
 
 CYCLIC_HEAD = ["variant", "curve", "T (µs)", "cycles", "scheduling", "load", "latency max (µs)",
                "compute max (µs)", "compute p99.99 (µs)", "total max (µs)", "total p99 (µs)", "overruns",
@@ -20,15 +20,64 @@ CYCLIC_NOTE = ("One interpolation period per cycle of a thread woken at absolute
                "measurement.")
 
 
-def cyclic_docs(files):
+# Bins nurbs-cyclic writes at most: 100 ms of 1 µs bins (histogram.hpp), cyclictest's -h 10000.
+MAX_BINS = 100_000
+MAX_CYCLICTEST_BINS = 10_001
+# The figures the table reads: (object, key); an object of None is the top level.
+NUMBERS = ([("settings", "period_s"), ("overruns", "count"), ("overruns", "max_ns"), (None, "cycles")]
+           + [(h, k) for h in ("latency_ns", "compute_ns", "total_ns") for k in ("max", "p99", "p9999")])
+OPTIONAL_NUMBERS = ("headroom_ns", "interpolator_share_ns", "interpolator_share_p99_ns")
+
+
+def check_cyclic(path, doc):
+    """Every figure the table and the figure read: present, finite, of its kind; bounded lists."""
+    def bad(where, v, what="a finite number"):
+        raise BadInput(f"{path}: '{where}' is {'null' if v is None else repr(v)[:40]}, not {what}")
+    for key in ("settings", "latency_ns", "compute_ns", "total_ns", "overruns", "histogram_us"):
+        if not isinstance(doc.get(key), dict):
+            raise BadInput(f"{path}: a nurbs-cyclic result without '{key}'")
+    for obj, key in NUMBERS:
+        v = (doc if obj is None else doc[obj]).get(key)
+        if not finite_number(v):
+            bad(key if obj is None else f"{obj}.{key}", v)
+    for key in OPTIONAL_NUMBERS:
+        if key in doc and not finite_number(doc[key]):
+            bad(key, doc[key])
+    for key in ("variant", "curve"):
+        if not isinstance(doc["settings"].get(key), str):
+            bad(f"settings.{key}", doc["settings"].get(key), "a string")
+    for key in ("scheduling", "cyclictest", "load"):
+        if doc.get(key) is not None and not isinstance(doc[key], dict):
+            bad(key, doc[key], "an object or null")
+    if doc.get("load") is not None and not isinstance(doc["load"].get("on"), str):
+        bad("load.on", doc["load"].get("on"), "a string")
+    lists = [(f"histogram_us.{k}", doc["histogram_us"].get(k, []), MAX_BINS) for k in ("latency", "compute", "total")]
+    ct = doc.get("cyclictest") or {}
+    for key in ("max_us", "p99_us"):
+        if key in ct and not finite_number(ct[key]):
+            bad(f"cyclictest.{key}", ct[key])
+    lists.append(("cyclictest.histogram_us", ct.get("histogram_us") or [], MAX_CYCLICTEST_BINS))
+    for where, counts, most in lists:
+        if not isinstance(counts, list) or len(counts) > most:
+            bad(where, f"{len(counts)} bins" if isinstance(counts, list) else counts,
+                f"a list of at most {most} bins")
+        if not all(finite_number(c) and c >= 0 for c in counts):
+            bad(where, next(c for c in counts if not (finite_number(c) and c >= 0)), "a list of counts")
+
+
+def cyclic_docs(files, named=()):
+    """The nurbs-cyclic results among `files`; a file in `named` (given by name, not found in a
+    folder) must be one."""
     docs = []
     for path in files:
         doc = load_json(path)
-        if doc.get("context", {}).get("tool") != "nurbs-cyclic":
+        if not isinstance(doc, dict) or not isinstance(doc.get("context"), dict) or \
+                doc["context"].get("tool") != "nurbs-cyclic":
+            if path in named:
+                raise BadInput(f"{path}: not a nurbs-cyclic result (no context.tool 'nurbs-cyclic')")
             continue
-        for key in ("settings", "latency_ns", "compute_ns", "total_ns", "overruns", "histogram_us"):
-            if not isinstance(doc.get(key), dict):
-                raise BadInput(f"{path}: a nurbs-cyclic result without '{key}'")
+        refuse_non_finite(path, doc, "nurbs-cyclic")
+        check_cyclic(path, doc)
         docs.append((path, doc))
     return docs
 

@@ -10,7 +10,7 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .inputs import BadInput, control_polygon, geometry_of, read_csv, trace_of  # noqa: E402
+from .inputs import BadInput, control_polygon, geometry_of, read_columns, trace_of  # noqa: E402
 
 # Figures readable on screen and in print: 150 dpi, labelled axes with units. Mathtext stays on
 # (the log axes' tick labels are powers); names drawn go through literal().
@@ -195,11 +195,10 @@ def extra_traces_figure(figs, paths):
     """Traces no verify JSON names: chord error per period, labelled by file."""
     fig, ax = plt.subplots()
     for path in paths:
-        rows = read_csv(path)
-        if not rows or "chord_mm" not in rows[0]:
-            raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
-        ax.plot([int(r["k"]) for r in rows], [float(r["chord_mm"]) * 1e3 for r in rows], lw=0.8,
-                label=literal(os.path.basename(path)))
+        c = read_columns(path, ("k", "chord_mm"))
+        if "chord_mm" not in c or "k" not in c:
+            raise BadInput(f"{path}: not a nurbs-verify trace (no k and chord_mm columns)")
+        ax.plot(c["k"], c["chord_mm"] * 1e3, lw=0.8, label=literal(os.path.basename(path)))
     ax.set_xlabel("period k")
     ax.set_ylabel("chord error (µm)")
     ax.legend(fontsize=7)

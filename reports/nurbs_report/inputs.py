@@ -1,5 +1,6 @@
 """What the tools wrote, read: nurbs-verify's JSON with its traces and geometry CSVs,
 nurbs-bench's JSON. Every defect is a BadInput naming the file."""
+import array
 import csv
 import fnmatch
 import json
@@ -7,6 +8,11 @@ import math
 import os
 
 import numpy as np
+
+# The largest JSON file the report reads, bytes: a verify JSON of 10^4 runs is about 20 MB.
+MAX_JSON_BYTES = 256 << 20
+# The largest trace or geometry CSV, bytes: about 10^7 periods; read a column at a time.
+MAX_CSV_BYTES = 2 << 30
 
 
 class BadInput(Exception):
@@ -30,10 +36,23 @@ def expand(paths, pattern):
     return out
 
 
+def regular_file(path, limit, what):
+    """Refuses what is not a regular file (a FIFO would block for ever) or is over `limit` bytes."""
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise BadInput(f"{path}: {e.strerror}")
+    if not os.path.isfile(path):
+        raise BadInput(f"{path}: not a regular file")
+    if st.st_size > limit:
+        raise BadInput(f"{path}: {st.st_size} bytes, over the {limit >> 20} MB a {what} may have")
+
+
 def load_json(path):
+    regular_file(path, MAX_JSON_BYTES, "JSON result")
     try:
         with open(path, encoding="utf-8") as f:
-            return json.load(f)
+            return json.load(f)  # NaN is read: Google Benchmark writes it for counters it did not count
     except (OSError, ValueError) as e:
         raise BadInput(f"{path}: not readable JSON ({str(e)[:200]})")
     except RecursionError:
@@ -46,6 +65,28 @@ RUN_NUMBERS = ("feed_mm_s", "period_s", "chord_error_max_mm", "chord_error_rms_m
 PATH_NUMBERS = ("feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm")
 
 
+def non_finite(doc, where=""):
+    """The key path of the first number of `doc` that is not finite (NaN, Infinity), or None."""
+    stack = [(doc, where)]
+    while stack:
+        v, at = stack.pop()
+        if isinstance(v, float) and not math.isfinite(v):
+            return at or "the top level"
+        if isinstance(v, dict):
+            stack.extend((item, f"{at}.{key}" if at else str(key)) for key, item in v.items())
+        elif isinstance(v, list):
+            stack.extend((item, f"{at}[{i}]") for i, item in enumerate(v))
+    return None
+
+
+def refuse_non_finite(path, doc, tool):
+    """A figure written as NaN or Infinity is no figure: the tools write none (nurbs-verify fails
+    such a run), so a file with one was not written by them."""
+    at = non_finite(doc)
+    if at:
+        raise BadInput(f"{path}: '{at}' is not a finite number ({tool} writes none)")
+
+
 def check_numbers(path, what, index, entry, keys):
     for key in keys:
         v = entry.get(key)
@@ -56,15 +97,40 @@ def check_numbers(path, what, index, entry, keys):
     for key in ("curve", "variant"):
         if key in entry and not isinstance(entry[key], str):
             raise BadInput(f"{path}: {what} {index}: '{key}' is {repr(entry[key])[:40]}, not a string")
+    tol = entry.get("chord_tol_mm")
+    if tol is not None and (isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol)):
+        raise BadInput(f"{path}: {what} {index}: 'chord_tol_mm' is {repr(tol)[:40]}, not a finite number or null")
+    over = entry.get("steps_over_tol")
+    if over is not None and (isinstance(over, bool) or not isinstance(over, int) or over < 0):
+        raise BadInput(f"{path}: {what} {index}: 'steps_over_tol' is {repr(over)[:40]}, not a whole number or null")
 
 
-def read_csv(path):
+def read_columns(path, wanted, keep=None):
+    """The columns `wanted` of a CSV with a header, as float arrays (8 bytes a value, whatever the
+    file's size); rows for which keep(row, header index) is false are skipped. A column missing
+    from the header is absent from the result."""
+    regular_file(path, MAX_CSV_BYTES, "trace")
     try:
         with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+            reader = csv.reader(f)
+            header = next(reader, [])
+            at = {name: i for i, name in enumerate(header)}
+            present = [c for c in wanted if c in at]
+            out = {c: array.array("d") for c in present}
+            for line, row in enumerate(reader, start=2):
+                if keep and not keep(row, at):
+                    continue
+                for c in present:
+                    try:
+                        out[c].append(float(row[at[c]]))
+                    except (IndexError, ValueError):
+                        shown = repr(row[at[c]])[:40] if at[c] < len(row) else "missing"
+                        raise BadInput(f"{path}:{line}: column '{c}' is {shown}, not a number")
     except OSError as e:
         raise BadInput(f"{path}: {e}")
-    return rows
+    except csv.Error as e:
+        raise BadInput(f"{path}: not a CSV file ({e})")
+    return {c: np.frombuffer(v, dtype=float) if len(v) else np.array([]) for c, v in out.items()}
 
 
 def resolve(path, relative_to):
@@ -82,10 +148,11 @@ def verify_runs(files):
     runs, contexts, paths = [], [], []
     for path in files:
         doc = load_json(path)
-        if "benchmarks" in doc:
+        if isinstance(doc, dict) and "benchmarks" in doc:
             continue  # a bench file inside a directory of verify results
         if not isinstance(doc, dict):
             raise BadInput(f"{path}: not nurbs-verify --json output (the top level is no object)")
+        refuse_non_finite(path, doc, "nurbs-verify")
         if "runs" not in doc:  # one shape, {"runs": [...]}, whatever the number of runs
             raise BadInput(f"{path}: no 'runs' list (not nurbs-verify --json output?)")
         entries = doc["runs"]
@@ -97,7 +164,7 @@ def verify_runs(files):
                     raise BadInput(f"{path}: run without '{key}' (not nurbs-verify --json output?)")
             check_numbers(path, "run", index, r, RUN_NUMBERS)
             r = dict(r)
-            r["_source"] = path
+            r["_source"], r["_index"] = path, index
             runs.append(r)
         for index, p in enumerate(doc.get("paths", [])):
             for key in ("toolpath_file", "variant", "feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm"):
@@ -110,7 +177,7 @@ def verify_runs(files):
 
 
 # What a run's file names and places say of where it was written, not of what was measured.
-WHERE_KEYS = ("_source", "_sources", "trace_file", "geometry_file", "run_index")
+WHERE_KEYS = ("_source", "_sources", "_index", "trace_file", "geometry_file", "run_index")
 
 
 def same_runs_once(runs):
@@ -130,12 +197,35 @@ def same_runs_once(runs):
     return out
 
 
+def finite_number(v):
+    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+BENCH_NUMBERS = ("p50_ns", "p99_ns", "max_ns", "ns_per_period")
+
+
 def bench_docs(files):
     docs = []
     for path in files:
         doc = load_json(path)
-        if "benchmarks" not in doc:
+        if not isinstance(doc, dict) or "benchmarks" not in doc:
             continue
+        entries = doc["benchmarks"]
+        if not isinstance(entries, list) or not all(isinstance(b, dict) for b in entries):
+            raise BadInput(f"{path}: 'benchmarks' is not a list of objects")
+        if not isinstance(doc.get("context", {}), dict):
+            raise BadInput(f"{path}: 'context' is not an object")
+        for i, b in enumerate(entries):
+            name = b.get("name")
+            if not isinstance(name, str):
+                raise BadInput(f"{path}: benchmark {i}: 'name' is {repr(name)[:40]}, not a string")
+            base = name.replace("/manual_time", "").split("/iterations:")[0]
+            if base.startswith("period/") and base.endswith("/warm") and len(base.split("/")) != 5:
+                raise BadInput(f"{path}: benchmark {i}: '{name[:80]}' is not period/VARIANT/SCALAR/CURVE/warm")
+            for key in BENCH_NUMBERS:
+                if key in b and not finite_number(b[key]):
+                    raise BadInput(f"{path}: benchmark {i} ({name[:60]}): '{key}' is {repr(b[key])[:40]}, "
+                                   "not a finite number")
         docs.append((path, doc))
     return docs
 
@@ -147,26 +237,30 @@ def trace_of(run):
     path = resolve(f, run["_source"])
     if not path:
         return None
-    rows = read_csv(path)
-    if not rows or "chord_mm" not in rows[0]:
+    regular_file(path, MAX_CSV_BYTES, "trace")
+    with open(path, newline="") as f:
+        header = next(csv.reader(f), [])
+    if "chord_mm" not in header:
         raise BadInput(f"{path}: not a nurbs-verify trace (no chord_mm column)")
-    recorded = "contour_mm" in rows[0]
+    recorded = "contour_mm" in header
+    keep = None
     if recorded:  # a recorded stream's trace: this segment's steps (samples outside it have no measures)
         segment = str(run.get("segment", 1))
-        rows = [r for r in rows if r.get("segment") == segment and r["chord_mm"] != ""]
-        if not rows:
-            return None
-    try:
-        k = np.array([int(r["k"]) for r in rows])
-    except (KeyError, TypeError, ValueError) as e:
-        raise BadInput(f"{path}: column 'k' is not a whole number in every row ({e})")
-    out = {"t": (k + 1) * run["period_s"], "chord_um": np.array([float(r["chord_mm"]) for r in rows]) * 1e3,
-           "feed": np.array([float(r["feed_mm_s"]) for r in rows])}
-    if "arc_mm" in rows[0]:
-        out["arc"] = np.array([float(r["arc_mm"]) for r in rows])
+
+        def keep(row, at):
+            return len(row) == len(at) and row[at["segment"]] == segment and row[at["chord_mm"]] != ""
+    c = read_columns(path, ("k", "chord_mm", "feed_mm_s", "arc_mm", "contour_mm"), keep)
+    for needed in ("k", "feed_mm_s"):
+        if needed not in c:
+            raise BadInput(f"{path}: not a nurbs-verify trace (no {needed} column)")
+    if not c["k"].size:
+        return None
+    out = {"t": (c["k"] + 1) * run["period_s"], "chord_um": c["chord_mm"] * 1e3, "feed": c["feed_mm_s"]}
+    if "arc_mm" in c:
+        out["arc"] = c["arc_mm"]
     if recorded:
         out["t"] = out["t"] - out["t"][0]
-        out["contour_um"] = np.array([float(r["contour_mm"]) for r in rows]) * 1e3
+        out["contour_um"] = c["contour_mm"] * 1e3
     return out
 
 
@@ -175,8 +269,12 @@ def geometry_of(run):
     path = resolve(f, run["_source"]) if f else None
     if not path:
         return None
-    rows = read_csv(path)
-    return {c: np.array([float(r[c]) for r in rows]) for c in ("u", "x", "y", "z", "curvature_per_mm")}
+    wanted = ("u", "x", "y", "z", "curvature_per_mm")
+    c = read_columns(path, wanted)
+    missing = [w for w in wanted if w not in c]
+    if missing:
+        raise BadInput(f"{path}: not a nurbs-verify geometry (no {missing[0]} column)")
+    return c
 
 
 def control_polygon(run):

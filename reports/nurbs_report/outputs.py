@@ -3,6 +3,11 @@ when complete, so a failed run never leaves half a file; the files it replaced a
 import os
 import tempfile
 
+# mkstemp makes 0600 files: the report's files get the mode the umask gives a new file.
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+FILE_MODE = 0o666 & ~_UMASK
+
 
 class OutputDir:
     def __init__(self, path):
@@ -20,6 +25,7 @@ class OutputDir:
         try:
             with os.fdopen(fd, "wb") as f:
                 f.write(data.encode() if isinstance(data, str) else data)
+                os.fchmod(f.fileno(), FILE_MODE)
             os.replace(tmp, target)
         except BaseException:
             os.unlink(tmp)

@@ -353,6 +353,66 @@ class HostileInputTest(unittest.TestCase):
         self.expect_bad(["--verify", os.path.join(INPUTS, "verify-paper.json"), "--out",
                          self.write("a-file", "x")], "--out: ")
 
+    def test_hostile_cyclic_plugin_recorded_and_bench_results_are_one_line(self):
+        out = os.path.join(self.tmp.name, "out")
+        cyclic = json.loads(read(os.path.join(INPUTS, "cyclic-chord-limited.json")))
+        verify = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        lookahead = json.loads(read(os.path.join(INPUTS, "verify-lookahead.json")))
+        bench = json.loads(read(os.path.join(INPUTS, "bench-base.json")))
+
+        def changed(doc, change):
+            d = json.loads(json.dumps(doc))
+            change(d)
+            return d
+        cases = [
+            ("--cyclic", [cyclic], "cyclic-list.json: "),  # a top-level list is no result: nothing to report
+            ("--cyclic", changed(cyclic, lambda d: d.update(latency_ns={})), "'latency_ns.max' is null"),
+            ("--cyclic", changed(cyclic, lambda d: d["total_ns"].update(max=None)), "'total_ns.max' is null"),
+            ("--cyclic", changed(cyclic, lambda d: d["total_ns"].update(max="9")), "'total_ns.max' is '9'"),
+            ("--cyclic", changed(cyclic, lambda d: d["total_ns"].update(max=float("nan"))),
+             "'total_ns.max' is not a finite number (nurbs-cyclic writes none)"),
+            ("--cyclic", changed(cyclic, lambda d: d["histogram_us"].update(total=[0] * 100_001)),
+             "'histogram_us.total' is '100001 bins', not a list of at most 100000 bins"),
+            ("--cyclic", changed(cyclic, lambda d: d.update(load=[1])), "'load' is [1], not an object or null"),
+            ("--verify", changed(lookahead, lambda d: [r.update(motion_limits=[1, 2]) for r in d["runs"]]),
+             "verify-hostile.json: run 1: TypeError"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(steps_over_tol=1.5)),
+             "run 0: 'steps_over_tol' is 1.5, not a whole number or null"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(chord_tol_mm="0.001")),
+             "run 0: 'chord_tol_mm' is '0.001', not a finite number or null"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(plugin={"sha256": "x", "messages": 3})),
+             "run 0: TypeError"),
+            ("--bench", changed(bench, lambda d: d["benchmarks"][0].update(name="period/a/b/warm")),
+             "benchmark 0: 'period/a/b/warm' is not period/VARIANT/SCALAR/CURVE/warm"),
+            ("--bench", changed(bench, lambda d: d["benchmarks"][0].update(p99_ns="fast")),
+             "'p99_ns' is 'fast', not a finite number"),
+            ("--bench", changed(bench, lambda d: d.update(benchmarks={})), "'benchmarks' is not a list of objects"),
+        ]
+        for option, doc, part in cases:
+            name = "cyclic-list.json" if isinstance(doc, list) else f"{option[2:]}-hostile.json"
+            with self.subTest(part=part):
+                self.expect_bad([option, self.write(name, doc), "--out", out], part)
+
+    def test_a_fifo_or_an_oversized_trace_is_refused_not_read(self):
+        out = os.path.join(self.tmp.name, "out")
+        fifo = os.path.join(self.tmp.name, "fifo.json")
+        os.mkfifo(fifo)
+        self.expect_bad(["--verify", fifo, "--out", out], "fifo.json: no such file or directory")
+        sys.path.insert(0, os.path.dirname(os.path.realpath(REPORT)))
+        from nurbs_report import inputs
+        big = self.write("big.csv", "k,chord_mm\n0,1\n")
+        os.truncate(big, inputs.MAX_CSV_BYTES + 1)  # sparse: no disk spent
+        with self.assertRaisesRegex(inputs.BadInput, "big.csv: 2147483649 bytes, over the 2048 MB a trace"):
+            inputs.read_columns(big, ("k",))
+
+    def test_the_report_files_get_the_mode_the_umask_gives(self):
+        out = os.path.join(self.tmp.name, "out")
+        r = subprocess.run(["/bin/sh", "-c", 'umask 022 && exec /usr/bin/python3 "$0" "$@"', REPORT, "--verify",
+                            os.path.join(INPUTS, "verify-paper.json"), "--out", out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for name in ("index.html", "summary.md"):
+            self.assertEqual(os.stat(os.path.join(out, name)).st_mode & 0o777, 0o644, name)
+
     def test_the_files_a_report_replaces_are_named_and_none_is_left_half_written(self):
         out = os.path.join(self.tmp.name, "out")
         first = run("--verify", os.path.join(INPUTS, "verify-paper.json"), "--out", out)
