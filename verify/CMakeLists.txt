@@ -44,7 +44,7 @@ target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counte
 # nurbs-merge: shard results of one sweep checked and merged into the unsharded run's result.
 add_library(nurbs_merge STATIC merge/merge.cpp)
 target_include_directories(nurbs_merge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/merge)
-target_link_libraries(nurbs_merge PUBLIC nurbs::verification nlohmann_json::nlohmann_json)
+target_link_libraries(nurbs_merge PUBLIC nurbs::verification nurbs::io nlohmann_json::nlohmann_json)
 add_executable(nurbs-merge merge/nurbs_merge_main.cpp)
 target_link_libraries(nurbs-merge PRIVATE nurbs_merge nurbs::io CLI11::CLI11)
 if(NURBS_BUILD_TESTS)

@@ -1,5 +1,6 @@
 #include "nurbs_io/curve_file.hpp"
 
+#include "nurbs_io/bounded_json.hpp"
 #include "nurbs_io/read_file.hpp"
 
 #include <algorithm>
@@ -65,25 +66,7 @@ std::string index_of(const char* field, std::size_t i) {
 }  // namespace
 
 LoadedCurve parse_curve(const std::string& text, const std::string& path) {
-  json root;
-  try {
-    // Nesting is bounded while parsing: a curve file is three levels deep, and a value
-    // nested 10^5 deep would exhaust the stack of whatever walks it.
-    std::size_t too_deep_at = 0;
-    const json::parser_callback_t bounded = [&](int depth, json::parse_event_t event, json&) {
-      if (depth > kMaxJsonDepth && too_deep_at == 0 &&
-          (event == json::parse_event_t::object_start || event == json::parse_event_t::array_start))
-        too_deep_at = 1;
-      return too_deep_at == 0;
-    };
-    root = json::parse(text, bounded);
-    if (too_deep_at) fail(path, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-  } catch (const json::parse_error& e) {
-    // nlohmann's message is one line and names the byte offset.
-    fail(path, "not valid JSON (" + cut(e.what()) + ")");
-  } catch (const json::exception& e) {  // e.g. out_of_range: a number literal overflows a double
-    fail(path, "unreadable number in JSON (" + cut(e.what()) + ")");
-  }
+  const json root = parse_bounded_json(text, path);
   if (!root.is_object()) fail(path, "top level: value " + shorten(root) + " is not an object");
 
   CurveData d;

@@ -1,9 +1,12 @@
 #include "merge.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <sstream>
+
+#include "nurbs_io/bounded_json.hpp"
+#include "nurbs_io/curve_file.hpp"
+#include "nurbs_io/read_file.hpp"
 
 namespace nurbs_merge {
 namespace {
@@ -25,14 +28,17 @@ std::string listed(const std::vector<std::size_t>& numbers, std::size_t most = 1
   return os.str();
 }
 
-ShardFile read_shard(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SweepError(path + ": cannot read it");
+ShardFile read_shard(const std::string& path, std::size_t& bytes_read) {
   ShardFile f{path, {}};
-  try {
-    f.doc = json::parse(in);
-  } catch (const json::exception& e) {
-    throw SweepError(path + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
+  try {  // a regular file under the size limit (a FIFO or a folder is named, never read), nested as results are
+    const std::string text = nurbs_io::read_file_limited(path, kMaxShardBytes, "the shard result");
+    bytes_read += text.size();
+    if (bytes_read > kMaxSweepBytes)
+      throw SweepError(path + ": the shards given so far hold " + std::to_string(bytes_read) +
+                       " bytes, over the limit of " + std::to_string(kMaxSweepBytes) + " a merge reads");
+    f.doc = nurbs_io::parse_bounded_json(text, path);
+  } catch (const nurbs_io::CurveFileError& e) {
+    throw SweepError(e.what());
   }
   const json* s = f.doc.is_object() && f.doc.contains("shard") ? &f.doc["shard"] : nullptr;
   if (!s || !s->is_object())
@@ -53,7 +59,8 @@ ShardFile read_shard(const std::string& path) {
 std::vector<ShardFile> one_sweep(const std::vector<std::string>& paths) {
   if (paths.empty()) throw SweepError("no shard result given");
   std::vector<ShardFile> files;
-  for (const auto& p : paths) files.push_back(read_shard(p));
+  std::size_t bytes = 0;
+  for (const auto& p : paths) files.push_back(read_shard(p, bytes));
   const ShardFile& first = files.front();
   for (const auto& f : files)
     for (const char* key : {"tool", "commit", "command", "count"})
@@ -219,6 +226,17 @@ std::vector<json> runs_of(const ShardFile& f) {
   return f.doc["runs"].get<std::vector<json>>();
 }
 
+/// A verify shard's failure: of a run that shard holds (its run_index, a whole number).
+void check_verify_failure(const ShardFile& f, const json& x,
+                          const std::map<std::size_t, std::pair<json, std::string>>& runs) {
+  const json& i = x.is_object() ? x.value("run_index", json()) : json();
+  if (!i.is_number_unsigned())
+    throw SweepError(f.path + ": a failure without a whole run_index: " + x.dump().substr(0, 80));
+  const auto at = runs.find(i.get<std::size_t>());
+  if (at == runs.end() || at->second.second != f.path)
+    throw SweepError(f.path + ": a failure of run " + i.dump() + ", which is not among its runs");
+}
+
 Merged merge_verify(const std::vector<ShardFile>& files) {
   const ShardFile& head = files.front();
   const json& first = head.doc;
@@ -242,13 +260,20 @@ Merged merge_verify(const std::vector<ShardFile>& files) {
     if (f.doc.contains("paths"))
       for (const auto& p : f.doc["paths"]) paths.push_back(p);
     if (f.doc.contains("failures"))
-      for (const auto& x : f.doc["failures"]) failures.push_back(x);
+      for (const auto& x : f.doc["failures"]) {
+        check_verify_failure(f, x, runs);
+        failures.push_back(x);
+      }
   }
-  std::vector<std::size_t> missing;
-  for (std::size_t i = 0; i < total; ++i)
-    if (!runs.count(i)) missing.push_back(i);
-  if (!missing.empty())
-    throw SweepError("runs " + listed(missing) + " of " + std::to_string(total) + " are in no shard");
+  if (runs.size() != total) {          // by the runs given, not the total claimed: 1e12 is no loop of 1e12
+    std::vector<std::size_t> missing;  // the first ten
+    for (std::size_t i = 0; missing.size() < 10 && i < total; ++i)
+      if (!runs.count(i)) missing.push_back(i);
+    std::string list = listed(missing);
+    if (total - runs.size() > missing.size())
+      list += " and " + std::to_string(total - runs.size() - missing.size()) + " more";
+    throw SweepError("runs " + list + " of " + std::to_string(total) + " are in no shard");
+  }
   auto by_run = [](const char* key) {
     return [key](const json& a, const json& b) { return a[key].get<std::size_t>() < b[key].get<std::size_t>(); };
   };

@@ -14,6 +14,11 @@
 
 namespace nurbs_merge {
 
+/// The largest shard result read, bytes (a stress shard is a few KB, a verify shard ~2 KB a run).
+inline constexpr std::size_t kMaxShardBytes = std::size_t{64} << 20;
+/// The most all the shards of one merge may hold together, bytes: parsed, JSON takes ~15x.
+inline constexpr std::size_t kMaxSweepBytes = std::size_t{256} << 20;
+
 struct Merged {
   nlohmann::json doc;    ///< the merged result, in the unsharded run's format
   std::size_t failures;  ///< failed cases (stress) or gate failures (verify)

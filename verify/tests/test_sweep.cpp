@@ -2,8 +2,8 @@
 // merged by nurbs-merge into exactly what the unsharded run writes; a set of shards that is not
 // one whole sweep is refused, naming the file or shard.
 #include <gtest/gtest.h>
-
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <filesystem>
@@ -146,6 +146,59 @@ TEST(Sweep, AStressShardWhoseCountsDoNotAddUpIsRefusedByName) {
   const Result r = run_tool(NURBS_MERGE_BIN, temp("counts-a.json") + " " + temp("counts-b.json"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("shards 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 and 999999988 more of 1000000000 missing"),
+            std::string::npos)
+      << r.err;
+}
+
+// Shards a merge must not read (a FIFO, a folder, one over kMaxShardBytes, one nested 50,000
+// deep) and verify shards whose counts do not add up: each named, exit 2, in bounded work.
+TEST(Sweep, AShardThatCannotBeReadOrDoesNotAddUpIsRefusedByName) {
+  const std::string fifo = temp("fifo-shard.json"), folder = temp("folder-shard.json");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_directories(folder);
+  const std::string big = temp("big-shard.json"), deep = temp("deep-shard.json");
+  std::ofstream(big) << "{}";
+  std::filesystem::resize_file(big, (64u << 20) + 1);  // nurbs_merge::kMaxShardBytes + 1, sparse
+  std::ofstream(deep) << R"({"shard": )" << std::string(50000, '[') << std::string(50000, ']') << "}";
+  for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+           {fifo, "fifo-shard.json: the shard result is not a regular file"},
+           {folder, "folder-shard.json: the shard result is not a regular file"},
+           {big, "big-shard.json: the shard result of 67108865 bytes exceeds the limit of 67108864"},
+           {deep, "deep-shard.json: JSON nested deeper than 64 levels"}}) {
+    const Result r = run_tool(NURBS_MERGE_BIN, path);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  }
+  std::string files[2];
+  for (int k = 0; k < 2; ++k) {
+    files[k] = temp("verify-counts-" + std::to_string(k) + ".json");
+    run_tool(NURBS_VERIFY_BIN, "--curve " + curve("paper-table1") + "," + curve("circle-r10") +
+                                   " --variant taylor2 --feed 200 --period 0.001 --max-chord-error 0.001 --quiet "
+                                   "--threads 1 --shard " +
+                                   std::to_string(k) + "/2 --json " + files[k]);
+  }
+  const json good = read_json(files[0]);
+  ASSERT_FALSE(good["failures"].empty());
+  const auto refused = [&](const std::function<void(json&)>& change, const std::string& what) {
+    json bad = good;
+    change(bad);
+    const std::string path = temp("verify-counts-bad.json");
+    std::ofstream(path) << bad.dump();
+    const Result r = run_tool(NURBS_MERGE_BIN, path + " " + files[1]);
+    EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  refused([](json& d) { d["failures"][0]["run_index"] = 1; }, "a failure of run 1, which is not among its runs");
+  refused([](json& d) { d["failures"][0].erase("run_index"); }, "a failure without a whole run_index");
+  // A plan of 1e12 runs claimed alike by both: the first missing are named at once, no 1e12 loop.
+  json a = good, b = read_json(files[1]);
+  a["runs_total"] = b["runs_total"] = 1000000000000;
+  std::ofstream(temp("verify-a.json")) << a.dump();
+  std::ofstream(temp("verify-b.json")) << b.dump();
+  const Result r = run_tool(NURBS_MERGE_BIN, temp("verify-a.json") + " " + temp("verify-b.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("runs 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 and 999999999988 more of 1000000000000 are in no shard"),
             std::string::npos)
       << r.err;
 }

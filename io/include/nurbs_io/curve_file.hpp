@@ -46,8 +46,6 @@ class CurveFileError : public std::runtime_error {
 /// rather than exhausting memory.
 inline constexpr std::size_t kMaxCurveFileBytes = 64u << 20;
 inline constexpr std::size_t kMaxControlPoints = 1u << 20;
-/// Deepest JSON nesting accepted (a curve file has three levels).
-inline constexpr int kMaxJsonDepth = 64;
 
 /// Parses and validates the JSON text of a curve (path is used in messages only).
 LoadedCurve parse_curve(const std::string& json_text, const std::string& path);
