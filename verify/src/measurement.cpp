@@ -24,15 +24,14 @@ bool measures_time_bounds(const RunConfig& c) {
   return plans_under_motion_limits(c.source) && c.max_accel_mm_s2 > 0;  // the bounds are under A (and J)
 }
 
-std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
-                                                      const std::vector<RunConfig>& configs) {
+void run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves, const std::vector<RunConfig>& configs,
+                 const std::function<void(std::size_t lane, const CommandedPeriod&)>& sink) {
   std::vector<nurbs::BatchedChordLimited::Channel> channels;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     if (!configs[i].chord_tol_mm) throw std::invalid_argument("batched needs a chord tolerance");
     channels.push_back({&curves[i]->curve, {configs[i].feed_mm_s, configs[i].period_s, *configs[i].chord_tol_mm}});
   }
   nurbs::BatchedChordLimited batch(channels);
-  std::vector<std::vector<CommandedPeriod>> out(curves.size());
   std::size_t lane_periods = 0;  // over every lane: what the records cost
   std::size_t max_periods = 0;
   for (const auto& c : configs) max_periods += c.max_periods;
@@ -45,10 +44,9 @@ std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nu
     for (std::size_t i = 0; i < curves.size(); ++i) {
       const nurbs::Period<double> p = batch.period(i);
       if (p.status == nurbs::StepStatus::kFinished) continue;
-      out[i].push_back(p);
+      sink(i, p);
     }
   }
-  return out;
 }
 
 namespace {

@@ -124,12 +124,14 @@ void execute_batched(const RunPlan& plan, const std::vector<const RunSpec*>& lan
   std::vector<const nurbs_io::LoadedCurve*> curves;
   std::vector<RunConfig> configs;
   for (const RunSpec* lane : lanes) curves.push_back(&plan.curve(lane->place)), configs.push_back(lane->config);
-  auto periods = run_batched(curves, configs);
-  for (std::size_t i = 0; i < lanes.size(); ++i) {
-    const auto reference = make_reference(curves[i]->data);
-    out.push_back({lanes[i]->place, verify_periods(*curves[i], reference, configs[i], std::move(periods[i]), threads),
-                   lanes[i]->index});
-  }
+  std::vector<ReferenceCurve> references;
+  std::vector<std::unique_ptr<PeriodStream>> measured;  // each lane folded as it runs, as a scalar run is
+  for (std::size_t i = 0; i < lanes.size(); ++i) references.push_back(make_reference(curves[i]->data));
+  for (std::size_t i = 0; i < lanes.size(); ++i)
+    measured.push_back(std::make_unique<PeriodStream>(*curves[i], references[i], configs[i], threads));
+  run_batched(curves, configs, [&](std::size_t lane, const CommandedPeriod& p) { measured[lane]->add(p); });
+  for (std::size_t i = 0; i < lanes.size(); ++i)
+    out.push_back({lanes[i]->place, measured[i]->finish(), lanes[i]->index});
 }
 
 /// Refuses, before the first period, a run whose estimate L / (V T) (L the control polygon's

@@ -87,6 +87,38 @@ TEST(ReferenceTruth, ArcLengthOfAParabola) {
   EXPECT_LT(L.error_estimate, Real("1e-38"));
 }
 
+// A degree-1 curve is a polyline: its length is the sum of its chords, exactly, weights or not
+// (a rational degree-1 span runs its segment monotonically), and a polyline of 10^4 points is
+// measured in two evaluations a span (it took the 64-piece quadrature of every span).
+TEST(ReferenceTruth, APolylinesLengthIsItsChordsExactly) {
+  const std::size_t n = 10000;
+  std::vector<std::array<double, 3>> pts;
+  std::vector<double> knots{0, 0}, weights;
+  for (std::size_t i = 0; i < n; ++i) {
+    pts.push_back({std::cos(0.001 * static_cast<double>(i)) * static_cast<double>(i % 7), 0.3 * static_cast<double>(i),
+                   i % 3 == 0 ? 1.0 : 0.0});
+    weights.push_back(i % 2 ? 2.0 : 1.0);
+    if (i + 2 < n + 1 && i > 0) knots.push_back(static_cast<double>(i));
+  }
+  knots.push_back(static_cast<double>(n - 1));
+  knots.push_back(static_cast<double>(n - 1));
+  const nurbs_verify::ReferenceCurve ref(1, knots, pts, weights);
+  Real chords = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const Real dx = Real(pts[i][0]) - Real(pts[i - 1][0]), dy = Real(pts[i][1]) - Real(pts[i - 1][1]),
+               dz = Real(pts[i][2]) - Real(pts[i - 1][2]);
+    chords += sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  const auto whole = nurbs_verify::curve_length(ref);
+  EXPECT_LT(abs(whole.length - chords), chords * Real("1e-45"));
+  EXPECT_EQ(whole.error_estimate, 0);
+  // Within one span of weights 1 and 2 the arc is still the chord between the two points.
+  const auto part = nurbs_verify::arc_length(ref, Real("0.25"), Real("0.75"));
+  const auto p = ref.point(Real("0.25")), q = ref.point(Real("0.75"));
+  const Real d = sqrt((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) + (q.z - p.z) * (q.z - p.z));
+  EXPECT_LT(abs(part.length - d), Real("1e-45"));
+}
+
 /// Median over sample points of the ratio of per-step parameter errors at T and T/2.
 double order_ratio(bool second_order) {
   const auto loaded = test_support::bundled("paper-table1");

@@ -62,6 +62,15 @@ ArcLength refine(const F& f, const Real& a, const Real& b, const ArcLength& whol
 
 constexpr int kMaxBisections = 40;
 
+/// A degree-1 span is a straight segment run monotonically from end to end, weights or not
+/// (P&T eq. 4.2 with p = 1 and w > 0): its arc is the chord, exactly, in two evaluations
+/// (ReferenceTruth.APolylinesLengthIsItsChordsExactly).
+ArcLength straight_piece(const ReferenceCurve& curve, const Real& a, const Real& b) {
+  const RealVec3 p = curve.point(a), q = curve.point(b);
+  const Real dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+  return {sqrt(dx * dx + dy * dy + dz * dz), Real(0), 1};
+}
+
 }  // namespace
 
 ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) {
@@ -76,7 +85,8 @@ ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) 
     // one-sided derivatives are never mixed.
     const auto f = [&](const Real& u) { return speed(curve, u); };
     int budget = kMaxPieces;
-    const ArcLength piece = refine(f, lo, hi, kronrod_piece(f, lo, hi), kMaxBisections, budget);
+    const ArcLength piece = curve.degree() == 1 ? straight_piece(curve, lo, hi)
+                                                : refine(f, lo, hi, kronrod_piece(f, lo, hi), kMaxBisections, budget);
     total.length += piece.length;
     total.error_estimate += piece.error_estimate;
     total.pieces += piece.pieces;
@@ -90,7 +100,8 @@ ArcLength curve_length(const ReferenceCurve& curve) {
   if (const auto& known = curve.whole_length()) return {known->length, known->error_estimate, known->pieces};
   ArcLength total{Real(0), Real(0)};
   const auto& bp = curve.breakpoints();
-  for (std::size_t i = 0; i + 1 < bp.size(); ++i)
+  if (curve.degree() == 1) total = arc_length(curve, curve.u_begin(), curve.u_end());  // chords: nothing to cut
+  for (std::size_t i = 0; curve.degree() > 1 && i + 1 < bp.size(); ++i)
     for (int k = 0; k < kLengthPiecesPerSpan; ++k) {
       const Real a = bp[i] + (bp[i + 1] - bp[i]) * k / kLengthPiecesPerSpan;
       const Real b =

@@ -160,11 +160,12 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 ReferenceCurve make_reference(const nurbs_io::CurveData& data);
 
 /// Runs every (curve, config) pair as one lane of a single batched interpolator (double),
-/// each lane to its own end; returns each lane's periods.
-std::vector<std::vector<CommandedPeriod>> run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves,
-                                                      const std::vector<RunConfig>& configs);
+/// each lane to its own end, handing each lane's periods to sink(lane, period) as they come
+/// (a PeriodStream each: memory bounded however slow a lane).
+void run_batched(const std::vector<const nurbs_io::LoadedCurve*>& curves, const std::vector<RunConfig>& configs,
+                 const std::function<void(std::size_t lane, const CommandedPeriod&)>& sink);
 
-/// Measures periods that were already run (by run_core or run_batched).
+/// Measures periods that were already run (by run_core).
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
                            std::vector<CommandedPeriod> periods, unsigned threads = 0, const Progress& progress = {});
 
