@@ -65,17 +65,23 @@ RUN_NUMBERS = ("feed_mm_s", "period_s", "chord_error_max_mm", "chord_error_rms_m
 PATH_NUMBERS = ("feed_mm_s", "period_s", "segments", "steps", "chord_error_max_mm")
 
 
-def non_finite(doc, where=""):
-    """The key path of the first number of `doc` that is not finite (NaN, Infinity), or None."""
-    stack = [(doc, where)]
+def non_finite(doc):
+    """The key path of the first number of `doc` that is not finite (NaN, Infinity), or None.
+    Only containers are stacked: a list of 5e6 counts costs no tuple or path string a count."""
+    def path(at, container, key):
+        if isinstance(container, list):
+            return f"{at}[{key}]"
+        return f"{at}.{key}" if at else str(key)
+    if not isinstance(doc, (dict, list)):
+        return "the top level" if isinstance(doc, float) and not math.isfinite(doc) else None
+    stack = [(doc, "")]
     while stack:
         v, at = stack.pop()
-        if isinstance(v, float) and not math.isfinite(v):
-            return at or "the top level"
-        if isinstance(v, dict):
-            stack.extend((item, f"{at}.{key}" if at else str(key)) for key, item in v.items())
-        elif isinstance(v, list):
-            stack.extend((item, f"{at}[{i}]") for i, item in enumerate(v))
+        for key, item in (v.items() if isinstance(v, dict) else enumerate(v)):
+            if isinstance(item, float) and not math.isfinite(item):
+                return path(at, v, key)
+            if isinstance(item, (dict, list)):
+                stack.append((item, path(at, v, key)))
     return None
 
 

@@ -130,8 +130,10 @@ std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& li
 }
 
 std::string describe_run(const VerifiedRun& r) {
+  char feed[32];  // as typed (100, 1e+300), not to_string's six decimals of every digit
+  std::snprintf(feed, sizeof feed, "%g", r.config.feed_mm_s);
   return r.curve_name + " " + source_name(r.config.source) + " " + scalar_name(source_scalar(r.config.source)) +
-         " at " + std::to_string(r.config.feed_mm_s) + " mm/s";
+         " at " + feed + " mm/s";
 }
 
 }  // namespace nurbs_verify
