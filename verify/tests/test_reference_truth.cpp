@@ -119,6 +119,17 @@ TEST(ReferenceTruth, APolylinesLengthIsItsChordsExactly) {
   EXPECT_LT(abs(part.length - d), Real("1e-45"));
 }
 
+// Control points that all coincide (weights 1, 2, 1, 1): |C'| is rounding noise, and the
+// length is zero at once, in the 64 pieces a span without a single refinement (it took over
+// five minutes refining noise to every piece's budget).
+TEST(ReferenceTruth, ACurveOfCoincidentPointsHasNoLengthAtOnce) {
+  const nurbs_verify::ReferenceCurve point(3, {0, 0, 0, 0, 1, 1, 1, 1},
+                                           std::vector<std::array<double, 3>>(4, {5, 5, 0}), {1, 2, 1, 1});
+  const auto whole = nurbs_verify::curve_length(point);
+  EXPECT_LT(whole.length, Real("1e-40"));
+  EXPECT_EQ(whole.pieces, nurbs_verify::kLengthPiecesPerSpan);
+}
+
 /// Median over sample points of the ratio of per-step parameter errors at T and T/2.
 double order_ratio(bool second_order) {
   const auto loaded = test_support::bundled("paper-table1");

@@ -49,7 +49,9 @@ constexpr int kMaxPieces = 1 << 13;
 template <class F>
 ArcLength refine(const F& f, const Real& a, const Real& b, const ArcLength& whole, int depth, int& budget) {
   const Real scale = abs(whole.length);
-  if (depth == 0 || budget <= 0 || whole.error_estimate <= kArcLengthTolerance * scale) return whole;
+  if (depth == 0 || budget <= 0 || whole.error_estimate <= kArcLengthTolerance * scale ||
+      whole.error_estimate <= kArcLengthAbsoluteToleranceMm)
+    return whole;
   const Real mid = (a + b) / 2;
   const ArcLength left = kronrod_piece(f, a, mid), right = kronrod_piece(f, mid, b);
   --budget;

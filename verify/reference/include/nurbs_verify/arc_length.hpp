@@ -13,6 +13,10 @@ namespace nurbs_verify {
 /// |C'| is above it (weights 1e-3 next to 1e3), bisection stops at that noise floor, at most
 /// 1e-30 (arc_length.cpp); the error estimate says what was reached.
 inline const Real kArcLengthTolerance("1e-40");
+/// Absolute tolerance beside it, mm: a piece of a curve whose points coincide has a speed of
+/// pure rounding noise, whose relative error never shrinks; below this it is an answer (zero
+/// length), not a refinement to the budget (ReferenceTruth.ACurveOfCoincidentPointsHasNoLengthAtOnce).
+inline const Real kArcLengthAbsoluteToleranceMm("1e-40");
 
 struct ArcLength {
   Real length;          ///< mm
