@@ -114,6 +114,18 @@ TEST(Sweep, AMissingDuplicatedOrForeignShardIsRefusedByName) {
 
 // A merge checks each stress shard's counts against what it holds, and the shards against the
 // files given (not a table of the count they claim), refusing what does not add up by name.
+/// nurbs-merge of `good` changed by `change`, beside the shard at `other`: exit 2 saying `what`.
+void expect_merge_refused(const json& good, const std::function<void(json&)>& change, const std::string& other,
+                          const std::string& what) {
+  json bad = good;
+  change(bad);
+  const std::string path = temp("changed-shard.json");
+  std::ofstream(path) << bad.dump();
+  const Result r = run_tool(NURBS_MERGE_BIN, path + " " + other);
+  EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+}
+
 TEST(Sweep, AStressShardWhoseCountsDoNotAddUpIsRefusedByName) {
   std::string files[2];
   for (int k = 0; k < 2; ++k) {
@@ -125,13 +137,7 @@ TEST(Sweep, AStressShardWhoseCountsDoNotAddUpIsRefusedByName) {
   const json good = read_json(files[0]);
   ASSERT_GT(good["failed_cases"].get<int>(), 0);
   const auto refused = [&](const std::function<void(json&)>& change, const std::string& what) {
-    json bad = good;
-    change(bad);
-    const std::string path = temp("counts-bad.json");
-    std::ofstream(path) << bad.dump();
-    const Result r = run_tool(NURBS_MERGE_BIN, path + " " + files[1]);
-    EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    expect_merge_refused(good, change, files[1], what);
   };
   refused([](json& d) { d["failed_cases"] = 1ull << 63; }, "\"failed_cases\" 9223372036854775808 is more than its 10");
   refused([](json& d) { d["failed_cases"] = -5; }, "\"failed_cases\" -5 is no whole number");
@@ -181,13 +187,7 @@ TEST(Sweep, AShardThatCannotBeReadOrDoesNotAddUpIsRefusedByName) {
   const json good = read_json(files[0]);
   ASSERT_FALSE(good["failures"].empty());
   const auto refused = [&](const std::function<void(json&)>& change, const std::string& what) {
-    json bad = good;
-    change(bad);
-    const std::string path = temp("verify-counts-bad.json");
-    std::ofstream(path) << bad.dump();
-    const Result r = run_tool(NURBS_MERGE_BIN, path + " " + files[1]);
-    EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+    expect_merge_refused(good, change, files[1], what);
   };
   refused([](json& d) { d["failures"][0]["run_index"] = 1; }, "a failure of run 1, which is not among its runs");
   refused([](json& d) { d["failures"][0].erase("run_index"); }, "a failure without a whole run_index");
