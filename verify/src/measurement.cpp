@@ -300,14 +300,40 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
 
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                                 std::vector<CommandedPeriod> periods, std::vector<StepMeasure> measures) {
-  VerifiedRun run = new_run(curve, ref, cfg);
-  run.periods = std::move(periods);
-  run.measures = std::move(measures);
-  RunFold fold(ref, run);
-  for (std::size_t k = 0; k < run.periods.size(); ++k) fold.add(run.periods[k], run.measures[k]);
-  fold.finish(ref);
-  if (measures_time_bounds(cfg)) time_bounds(curve, cfg, run.metrics);
-  return run;
+  RunConfig keeping = cfg;
+  keeping.keep_records = true;
+  MeasuredFold fold(curve, ref, keeping);
+  for (std::size_t k = 0; k < periods.size(); ++k) fold.add(periods[k], measures[k]);
+  return fold.finish();
+}
+
+struct MeasuredFold::State {
+  State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg)
+      : curve(c), ref(r), run(new_run(c, r, cfg)), fold(r, run) {}
+  const nurbs_io::LoadedCurve& curve;
+  const ReferenceCurve& ref;
+  VerifiedRun run;
+  RunFold fold;
+};
+
+MeasuredFold::MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg)
+    : state_(std::make_unique<State>(curve, ref, cfg)) {}
+
+MeasuredFold::~MeasuredFold() = default;
+
+void MeasuredFold::add(const CommandedPeriod& p, const StepMeasure& m) {
+  state_->fold.add(p, m);
+  if (state_->run.config.keep_records) {
+    state_->run.periods.push_back(p);
+    state_->run.measures.push_back(m);
+  }
+}
+
+VerifiedRun MeasuredFold::finish() {
+  State& st = *state_;
+  st.fold.finish(st.ref);
+  if (measures_time_bounds(st.run.config)) time_bounds(st.curve, st.run.config, st.run.metrics);
+  return std::move(st.run);
 }
 
 /// The state of a PeriodStream: the run, its fold, the chunk not yet measured.

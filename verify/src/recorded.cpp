@@ -201,10 +201,19 @@ std::string unmatched(const ReferenceCurve& ref, const std::string& label, bool 
          " after sample " + std::to_string(cursor + 1);
 }
 
-/// The segment's steps, sample to sample over candidates [lo, hi], measured and folded as a run.
+/// The first step whose foot moves back along the curve beyond rounding: its index from the
+/// segment's first sample and its arc (negative), mm.
+struct Backwards {
+  std::size_t step = 0;
+  double arc_mm = 0;
+};
+
+/// The segment's steps, sample to sample over candidates [lo, hi], measured record_chunk at a
+/// time and folded as a run (kept in it only for a trace: settings.keep_records).
 VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref,
                           const nurbs_io::PositionStream& stream, const RecordedSettings& settings, const Candidates& c,
-                          std::size_t lo, std::size_t hi, double feed, unsigned threads) {
+                          std::size_t lo, std::size_t hi, double feed, unsigned threads,
+                          std::optional<Backwards>& backwards) {
   RunConfig cfg;
   cfg.source = RecordedSource{stream.path};
   cfg.feed_mm_s = feed;
@@ -212,20 +221,33 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
   cfg.chord_tol_mm = settings.chord_tol_mm;
   cfg.max_accel_mm_s2 = settings.max_accel_mm_s2;
   cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
+  cfg.keep_records = settings.keep_records;
   const auto& s = stream.samples;
-  std::vector<CommandedPeriod> periods(hi - lo);
-  std::vector<StepMeasure> measures(hi - lo);
-  parallel_for(hi - lo, threads, 4, [&](std::size_t k) {
-    std::tie(periods[k], measures[k]) = measure_sample_step(ref, s[c.first + lo + k], s[c.first + lo + k + 1],
-                                                            c.feet[lo + k], c.feet[lo + k + 1], feed, stream.period_s);
-  });
-  return fold_measured_steps(seg, ref, cfg, std::move(periods), std::move(measures));
+  MeasuredFold fold(seg, ref, cfg);
+  const std::size_t steps = hi - lo, chunk = std::max<std::size_t>(1, std::min(steps, settings.record_chunk));
+  std::vector<CommandedPeriod> periods(chunk);
+  std::vector<StepMeasure> measures(chunk);
+  for (std::size_t from = 0; from < steps; from += chunk) {
+    const std::size_t n = std::min(chunk, steps - from);
+    parallel_for(n, threads, 4, [&](std::size_t i) {
+      const std::size_t k = lo + from + i;
+      std::tie(periods[i], measures[i]) =
+          measure_sample_step(ref, s[c.first + k], s[c.first + k + 1], c.feet[k], c.feet[k + 1], feed, stream.period_s);
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+      fold.add(periods[i], measures[i]);
+      if (!backwards && measures[i].arc_mm < -kBackwardsToleranceMm)
+        backwards = Backwards{from + i, measures[i].arc_mm};
+    }
+  }
+  return fold.finish();
 }
 
 /// What the segment's samples leave of it: the arc before the first foot and after the last,
 /// against the coverage tolerance, and the first foot moving back along the curve.
 void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidates& c, std::size_t lo, std::size_t hi,
-                   double allowed, const std::string& limit, const std::string& label) {
+                   double allowed, const std::string& limit, const std::string& label,
+                   const std::optional<Backwards>& backwards) {
   r.start_gap_mm = arc_length(ref, ref.u_begin(), c.feet[lo]).length.convert_to<double>();
   r.end_gap_mm = arc_length(ref, c.feet[hi], ref.u_end()).length.convert_to<double>();
   const double length = r.run.metrics.arc_length_mm;
@@ -244,13 +266,12 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
                         format("%.6g mm from the curve", *next_off)
                   : std::string()));
   }
-  for (std::size_t k = 0; k + 1 < r.u_foot.size(); ++k)
-    if (r.run.measures[k].arc_mm < -kBackwardsToleranceMm) {
-      r.faults.push_back(label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
-                         format("%.6g mm along the curve (u %.17g -> %.17g)", -r.run.measures[k].arc_mm, r.u_foot[k],
-                                r.u_foot[k + 1]));
-      break;
-    }
+  if (backwards) {
+    const std::size_t k = backwards->step;
+    r.faults.push_back(
+        label + ": sample " + std::to_string(r.first + k + 2) + ": its foot moves back " +
+        format("%.6g mm along the curve (u %.17g -> %.17g)", -backwards->arc_mm, r.u_foot[k], r.u_foot[k + 1]));
+  }
 }
 
 /// One matched segment measured: its samples trimmed to its ends, their feet and contour
@@ -272,7 +293,8 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
     r.u_foot.push_back(c.feet[k].convert_to<double>());
     r.contour_mm.push_back(c.contour[k]);
   }
-  r.run = measure_steps(seg, ref, stream, settings, c, lo, hi, feed, threads);
+  std::optional<Backwards> backwards;
+  r.run = measure_steps(seg, ref, stream, settings, c, lo, hi, feed, threads, backwards);
   r.run.curve_path = program.path;
   double sq = 0;
   for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
@@ -283,7 +305,7 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   const std::string limit = settings.coverage_gap_mm
                                 ? format(" (limit %g mm, --coverage-tol)", allowed)
                                 : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
-  note_coverage(r, ref, c, lo, hi, allowed, limit, label);
+  note_coverage(r, ref, c, lo, hi, allowed, limit, label, backwards);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/run_output.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -172,6 +173,25 @@ TEST(Recorded, AStreamThatStopsAt60PercentFailsWithItsCoverage) {
   EXPECT_NEAR(r.segments[0].run.metrics.execution_rate, 0.6, 0.02);
   EXPECT_TRUE(has_fault(r, "the stream stops")) << "failures: " << nurbs_verify::recorded_failures(r).size();
   EXPECT_TRUE(has_fault(r, "% of its length"));
+}
+
+// Without a trace the steps are measured a chunk at a time and folded, not kept: the same
+// metrics bit for bit as the kept run's, across chunk boundaries, and no records.
+TEST(Recorded, StepsFoldedAChunkAtATimeGiveTheKeptRunsMetricsBitForBit) {
+  const OwnRunAsStream own(test_support::bundled("butterfly"), 2500);
+  const auto kept = own.verify();
+  nurbs_verify::RecordedSettings folded_settings{own.cfg.feed_mm_s, own.cfg.chord_tol_mm, 0, 0, std::nullopt};
+  folded_settings.keep_records = false;
+  folded_settings.record_chunk = 999;  // 3 chunks and a part
+  const auto folded = nurbs_verify::verify_recorded(own.program(), own.stream(), folded_settings, 2);
+  ASSERT_EQ(kept.segments.size(), 1u);
+  ASSERT_EQ(folded.segments.size(), 1u);
+  const auto& a = kept.segments[0].run;
+  const auto& b = folded.segments[0].run;
+  EXPECT_TRUE(b.measures.empty() && b.periods.empty());
+  EXPECT_EQ(a.measures.size(), 2500u);
+  EXPECT_EQ(nurbs_verify::run_to_json(a).dump(), nurbs_verify::run_to_json(b).dump());
+  EXPECT_EQ(nurbs_verify::recorded_failures(kept), nurbs_verify::recorded_failures(folded));
 }
 
 // One sample 1.4e6 mm off the curve ends the segment's match there: the fault says where the

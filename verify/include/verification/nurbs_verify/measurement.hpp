@@ -176,6 +176,23 @@ VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const Refere
                                 const RunConfig& config, std::vector<CommandedPeriod> periods,
                                 std::vector<StepMeasure> measures);
 
+/// Steps measured elsewhere folded into a run's metrics as they come, kept in the run only
+/// when config.keep_records (a trace writes them): a recorded stream's, a chunk at a time.
+class MeasuredFold {
+ public:
+  MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config);
+  ~MeasuredFold();
+  MeasuredFold(const MeasuredFold&) = delete;
+  MeasuredFold& operator=(const MeasuredFold&) = delete;
+  void add(const CommandedPeriod& period, const StepMeasure& measure);
+  /// The measured run; once.
+  VerifiedRun finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 /// A run's periods measured as they come, config.record_chunk at a time and folded into the
 /// metrics (memory bounded whatever the run's length), or all kept and measured at the end
 /// when config.keep_records: how the core's runs and a plug-in's are measured alike.

@@ -35,6 +35,11 @@ struct RecordedSettings {
   /// controller that blends moves (LinuxCNC's G64) leaves the curve before its end. Default
   /// kCoverageGapPeriods x V T.
   std::optional<double> coverage_gap_mm;
+  /// Keep every step's period and measure in the segment's run (for --trace); else folded.
+  bool keep_records = true;
+  /// Steps of a segment measured at once, then folded into its metrics: memory bounded by the
+  /// chunk, not the stream (as core runs' RunConfig::record_chunk).
+  std::size_t record_chunk = std::size_t{1} << 16;
 };
 
 /// One NURBS segment of the program and the samples that ran it.
@@ -44,8 +49,9 @@ struct RecordedSegment {
   const char* matched_by = "";             ///< "line" (the stream's line column) or "curve"
   std::vector<double> u_foot, contour_mm;  ///< per sample first..last
   /// Its steps as a run: periods from foot to foot, ending at the sample; measures with the
-  /// arc and the chord error against the samples' segment; the samples' contour errors in its
-  /// metrics (source RecordedSource, config.feed_mm_s the commanded feed).
+  /// arc and the chord error against the samples' segment (kept only with keep_records); the
+  /// samples' contour errors in its metrics (source RecordedSource, config.feed_mm_s the
+  /// commanded feed).
   VerifiedRun run;
   double contour_max_mm = 0, contour_rms_mm = 0;
   double start_gap_mm = 0, end_gap_mm = 0;  ///< arc of the curve before the first foot, after the last
