@@ -1,0 +1,37 @@
+#pragma once
+// The certified chord error of one step: an enclosure [lo, hi] of max over u in [a, b] of the
+// distance from C(u) to the chord segment, found by branch and bound.
+// What it proves: the true maximum lies in [lo, hi]. Each parameter box U is bounded above by
+// an enclosure of the distance over C(U) (its natural interval extension, tightened by the mean
+// value form d(m) + d'(U) (U - m) where the projection is inside the chord); below by the
+// distance enclosed at box midpoints, which are points of the curve. A box whose upper bound is
+// under the best lower bound holds no maximum and is dropped; nothing is assumed about how many
+// maxima a piece has (CertifiedChord.FindsTheHighestOfManyMaxima). Work is bounded: 3
+// evaluations a knot span of the step (its ends and its box), then kCertifiedChordMaxBoxes,
+// after which the enclosure is what was reached (its width says whether it decides).
+
+#include <cstddef>
+
+#include "nurbs_verify/certified_curve.hpp"
+
+namespace nurbs_verify {
+
+/// The width a chord error enclosure is narrowed to, mm (issue #36: at most 1e-12 mm).
+inline constexpr double kCertifiedChordWidthMm = 5e-13;
+/// Boxes one step's branch and bound may evaluate beyond its spans' own: a bound on its work.
+inline constexpr std::size_t kCertifiedChordMaxBoxes = 4096;
+
+struct CertifiedChordError {
+  double lo = 0, hi = 0;  ///< the chord error lies in [lo, hi], mm
+  double at_u = 0;        ///< a parameter whose distance is at least lo
+  std::size_t boxes = 0;  ///< parameter boxes evaluated: the work done
+};
+
+/// Against the chord [C(a), C(b)] (its ends enclosed by evaluation), a <= b in the domain.
+CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b);
+
+/// Against the segment [A, B] whose ends need not lie on the curve (a recorded stream's samples).
+CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
+                                                     const IntervalVec3& A, const IntervalVec3& B);
+
+}  // namespace nurbs_verify

@@ -1,0 +1,50 @@
+#pragma once
+// The certified tier's evaluator: enclosures of C and C' over an interval of the parameter.
+// What it proves: for every u in U (U inside one knot span), C(u) and C'(u) lie in the
+// returned boxes. It holds the file's raw numbers (doubles, exact) and derives the homogeneous
+// control net and the derivative net (P&T eq. 3.8, A3.3) in interval arithmetic; de Boor's
+// triangle (P&T eq. 3.11) run on intervals encloses the value for every u of U, because each
+// operation of it encloses its results (interval.hpp). It shares no code with core/ nor with
+// the 50-digit ReferenceCurve, which stays the cross-check (certified_chord.hpp).
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs_verify/interval.hpp"
+
+namespace nurbs_verify {
+
+/// C and C' enclosed over a parameter interval, mm and mm/u.
+struct CertifiedPoint {
+  IntervalVec3 c, d1;
+};
+
+class CertifiedCurve {
+ public:
+  /// From a curve file's numbers (valid: the loader checked them; weights > 0).
+  CertifiedCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
+                 const std::vector<double>& weights);
+
+  /// Encloses C and C' over [lo, hi], which lies in the span [knot(s), knot(s + 1)]. The
+  /// caller holds an IntervalRounding.
+  CertifiedPoint evaluate(std::size_t span, double lo, double hi) const;
+  /// The span s with knot(s) <= u < knot(s + 1) (the last non-empty one at u_end).
+  std::size_t span_of(double u) const;
+  /// Breakpoints strictly inside (a, b), in order.
+  std::vector<double> breakpoints_inside(double a, double b) const;
+  double knot(std::size_t i) const { return knots_[i]; }
+  double u_begin() const { return knots_[degree_]; }
+  double u_end() const { return knots_[knots_.size() - 1 - degree_]; }
+
+ private:
+  using Homogeneous = std::array<Interval, 4>;  // (w x, w y, w z, w)
+  Homogeneous de_boor(const std::vector<Homogeneous>& net, std::size_t degree, std::size_t knot_offset,
+                      std::size_t span, const Interval& u) const;
+
+  std::size_t degree_;
+  std::vector<double> knots_;
+  std::vector<Homogeneous> net_, derivative_net_;
+};
+
+}  // namespace nurbs_verify

@@ -1,0 +1,48 @@
+#pragma once
+// Intervals of doubles with outward rounding: the arithmetic of the certified tier. Every
+// operation's result contains the exact result of the same operation on any points of its
+// operands (Boost.Interval, rounded_arith_opp: lower ends by the negation trick under upward
+// rounding), so a figure computed in it encloses the true figure. Rounding is set upward once
+// per call by an IntervalRounding object, not per operation (Interval is Boost's unprotected
+// type: valid only while an IntervalRounding is alive on the thread). The translation units
+// that compute in it are built with -frounding-math, so that the compiler neither folds nor
+// moves floating-point operations across the rounding-mode changes
+// (verify/reference/CMakeLists.txt).
+
+// Boost picks a rounding control for x86-64 (C99 fenv) and a few old targets; elsewhere (aarch64)
+// it would round to nearest without a word: the C99 one there too (fesetround, glibc).
+#if !defined(__x86_64__) && !defined(BOOST_NUMERIC_INTERVAL_NO_HARDWARE)
+#define BOOST_NUMERIC_INTERVAL_NO_HARDWARE
+#endif
+#include <boost/numeric/interval.hpp>
+
+namespace nurbs_verify {
+
+using ProtectedInterval = boost::numeric::interval<
+    double, boost::numeric::interval_lib::policies<
+                boost::numeric::interval_lib::save_state<boost::numeric::interval_lib::rounded_arith_opp<double>>,
+                boost::numeric::interval_lib::checking_base<double>>>;
+/// The rounding mode upward for its lifetime, restored after: every public entry of the
+/// certified tier holds one.
+using IntervalRounding = ProtectedInterval::traits_type::rounding;
+using Interval = boost::numeric::interval_lib::unprotect<ProtectedInterval>::type;
+
+/// Three intervals: a point or vector of the curve enclosed coordinate by coordinate, mm.
+struct IntervalVec3 {
+  Interval x, y, z;
+};
+
+inline IntervalVec3 operator-(const IntervalVec3& a, const IntervalVec3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Interval dot(const IntervalVec3& a, const IntervalVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline IntervalVec3 cross(const IntervalVec3& a, const IntervalVec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+/// |a|, enclosed (sqrt of an enclosure of a.a, clipped at 0: a square is never negative).
+inline Interval norm(const IntervalVec3& a) {
+  return sqrt(boost::numeric::max(
+      boost::numeric::square(a.x) + boost::numeric::square(a.y) + boost::numeric::square(a.z), Interval(0.0)));
+}
+
+}  // namespace nurbs_verify

@@ -1,0 +1,117 @@
+// The certified tier's chord error against the 50-digit reference it is cross-checked with:
+// every enclosure contains the 50-digit value (every third step of the bundled curves), at most
+// 1e-12 mm wide where doubles resolve it; a step with more maxima than the 50-digit bracketing
+// samples; degenerate steps and curves answer in bounded work.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/measurement.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using nurbs_verify::CertifiedCurve;
+using nurbs_verify::Real;
+
+CertifiedCurve certified_of(const nurbs_io::CurveData& d) {
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : d.control_points) points.push_back({p.x, p.y, p.z});
+  return CertifiedCurve(d.degree, d.knots, points, d.weights);
+}
+
+nurbs_verify::RunConfig chord_limited(double feed_mm_s) {
+  nurbs_verify::RunConfig cfg;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kChordLimited};
+  cfg.feed_mm_s = feed_mm_s;
+  cfg.period_s = 1e-3;
+  cfg.chord_tol_mm = 1e-3;
+  return cfg;
+}
+
+/// [lo, hi] holds the 50-digit value (as a Real: no rounding in the comparison).
+bool contains(const nurbs_verify::CertifiedChordError& c, const Real& exact) {
+  return Real(c.lo) <= exact && exact <= Real(c.hi);
+}
+
+/// Steps checked: every third (the 50-digit side costs ~0.1 ms a step, 20 times that sanitized).
+constexpr std::size_t kEveryNthStep = 3;
+
+TEST(CertifiedChord, TheBundledCurvesStepsAreEnclosedNarrowly) {
+  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
+    const auto loaded = test_support::bundled(name);
+    const auto ref = nurbs_verify::make_reference(loaded.data);
+    const auto cert = certified_of(loaded.data);
+    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+    std::size_t boxes = 0;
+    double widest = 0;
+    std::size_t wide = 0, checked = 0;
+    for (std::size_t k = 0; k < periods.size(); k += kEveryNthStep) {
+      const auto& p = periods[k];
+      ++checked;
+      const auto c = nurbs_verify::certified_chord_error(cert, p.u_start, p.u_end);
+      wide += c.hi - c.lo > 1e-12;
+      const Real exact = nurbs_verify::chord_error(ref, Real(p.u_start), Real(p.u_end)).distance;
+      ASSERT_TRUE(contains(c, exact)) << name << " step u " << p.u_start << ".." << p.u_end << ": [" << c.lo << ", "
+                                      << c.hi << "] misses " << exact;
+      widest = std::max(widest, c.hi - c.lo);
+      boxes += c.boxes;
+    }
+    // The butterfly's weights (5 and 3) leave some steps at the double floor (up to ~1.4e-11 mm
+    // in kCertifiedChordMaxBoxes): the wider fallback's, still to come; elsewhere doubles decide.
+    if (std::string(name) != "butterfly") {
+      EXPECT_EQ(wide, 0u) << name;
+    }
+    std::printf("%s: %zu of %zu steps, widest enclosure %.3g mm, %zu over 1e-12 mm, %.1f boxes a step\n", name, checked,
+                periods.size(), widest, wide, static_cast<double>(boxes) / static_cast<double>(checked));
+  }
+}
+
+// A Bezier of degree 9 (the files' highest) whose control points alternate about the chord:
+// eight humps of the distance in one smooth piece, one higher than the rest. The certified tier encloses the highest;
+// the test says whether the 50-digit bracketing (kChordBracketSamples a piece, at most four maxima expected) finds it.
+TEST(CertifiedChord, FindsTheHighestOfManyMaxima) {
+  std::vector<std::array<double, 3>> pts;
+  for (int i = 0; i <= 9; ++i)
+    pts.push_back({static_cast<double>(i), i == 0 || i == 9 ? 0 : (i % 2 ? 4e-4 : -4e-4), 0});
+  pts[6][1] = -9e-4;  // one hump higher than the rest
+  std::vector<double> knots(10, 0.0);
+  knots.insert(knots.end(), 10, 1.0);
+  const std::vector<double> weights(pts.size(), 1.0);
+  const CertifiedCurve cert(9, knots, pts, weights);
+  const nurbs_verify::ReferenceCurve ref(9, knots, pts, weights);
+  const auto c = nurbs_verify::certified_chord_error(cert, 0, 1);
+  // Points of the 50-digit curve, each a lower bound of the maximum: 20,001 samples.
+  Real sampled = 0;
+  for (int i = 0; i <= 20000; ++i) sampled = std::max(sampled, abs(ref.point(Real(i) / 20000).y));  // chord: the x axis
+  EXPECT_GE(Real(c.hi), sampled);
+  EXPECT_GE(Real(c.lo), sampled - Real("1e-12"));
+  EXPECT_LE(c.hi - c.lo, 1e-12);
+  const Real bracketed = nurbs_verify::chord_error(ref, Real(0), Real(1)).distance;
+  EXPECT_LE(bracketed, Real(c.hi));  // whatever it finds is a point of the curve
+  std::printf("highest of many maxima: certified [%.15g, %.15g] mm in %zu boxes; 50-digit bracketing %.15g mm: %s\n",
+              c.lo, c.hi, c.boxes, bracketed.convert_to<double>(), Real(c.lo) <= bracketed ? "found it" : "missed it");
+}
+
+// A step of no length, a curve whose points coincide, a curve of 10^4 coincident-point spans:
+// answers, in at most kCertifiedChordMaxBoxes boxes each.
+TEST(CertifiedChord, DegenerateStepsAndCurvesAnswerInBoundedWork) {
+  const auto loaded = test_support::bundled("paper-table1");
+  const auto cert = certified_of(loaded.data);
+  const auto none = nurbs_verify::certified_chord_error(cert, 0.3, 0.3);
+  EXPECT_EQ(none.lo, 0);
+  EXPECT_LE(none.hi, 1e-12);
+  const std::size_t n = 10003;
+  std::vector<double> knots{0, 0, 0, 0};
+  for (std::size_t i = 1; i + 3 < n; ++i) knots.push_back(static_cast<double>(i));
+  knots.insert(knots.end(), 4, static_cast<double>(n - 3));
+  const CertifiedCurve point(3, knots, std::vector<std::array<double, 3>>(n, {5, 5, 0}), std::vector<double>(n, 1.0));
+  const auto whole = nurbs_verify::certified_chord_error(point, 0, static_cast<double>(n - 3));
+  EXPECT_LE(whole.hi, 1e-12);
+  EXPECT_LE(whole.boxes, nurbs_verify::kCertifiedChordMaxBoxes + 3 * (n - 3));  // and 3 a span: its ends, its box
+}
+
+}  // namespace
