@@ -1,6 +1,6 @@
 // The certified tier's chord error against the 50-digit reference it is cross-checked with:
-// every enclosure contains the 50-digit value (every third step of the bundled curves), at most
-// 1e-12 mm wide where doubles resolve it; a step with more maxima than the 50-digit bracketing
+// every enclosure contains the 50-digit value and is at most 1e-12 mm wide (every third step of
+// the bundled curves); a step with more maxima than the 50-digit bracketing
 // samples; degenerate steps and curves answer in bounded work.
 #include <gtest/gtest.h>
 
@@ -60,11 +60,7 @@ TEST(CertifiedChord, TheBundledCurvesStepsAreEnclosedNarrowly) {
       widest = std::max(widest, c.hi - c.lo);
       boxes += c.boxes;
     }
-    // The butterfly's weights (5 and 3) leave some steps at the double floor (up to ~1.4e-11 mm
-    // in kCertifiedChordMaxBoxes): the wider fallback's, still to come; elsewhere doubles decide.
-    if (std::string(name) != "butterfly") {
-      EXPECT_EQ(wide, 0u) << name;
-    }
+    EXPECT_EQ(wide, 0u) << name;  // doubles about a nearby origin decide every step here
     std::printf("%s: %zu of %zu steps, widest enclosure %.3g mm, %zu over 1e-12 mm, %.1f boxes a step\n", name, checked,
                 periods.size(), widest, wide, static_cast<double>(boxes) / static_cast<double>(checked));
   }

@@ -17,26 +17,29 @@ Interval meet(const Interval& a, const Interval& b) {
 /// The distance from the curve to the segment [A, B], enclosed over parameter boxes. With e = B - A,
 /// v = C - A, n = v x e and t = v . e, the distance is sqrt(|n|^2 + x^2) / |e| where x is how far
 /// t lies outside [0, |e|^2] (0 inside: the line distance). n and t are enclosed over a box U by
-/// the mean value form f(m) + f'(U) (U - m), intersected with their natural extension: n' = C' x e
-/// is small where the curve runs along its chord, so the enclosure of n shrinks as |U|^2 there
-/// and boxes around a maximum are decided after a few halvings, not |U| / chord error of them.
+/// their Taylor form about its midpoint, f(m) + f'(m) (U - m) + f''(U) (U - m)^2 / 2 (f'(m) a
+/// point's: narrow), intersected with their natural extension: the enclosure of n shrinks as
+/// |U|^2 with the curve's C'' x e, and boxes around a maximum are decided after a few halvings.
 class SegmentDistance {
  public:
-  SegmentDistance(const CertifiedCurve& curve, const IntervalVec3& A, const IntervalVec3& B)
-      : curve_(curve), A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
+  /// A and B about the origin O, as the curve is evaluated.
+  SegmentDistance(const CertifiedCurve& curve, const std::array<double, 3>& origin, const IntervalVec3& A,
+                  const IntervalVec3& B)
+      : curve_(curve), origin_(origin), A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
 
   /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (one span).
   Interval over(std::size_t span, double lo, double hi) const {
-    const CertifiedPoint box = curve_.evaluate(span, lo, hi);
+    const CertifiedPoint box = curve_.evaluate(span, lo, hi, origin_);
     IntervalVec3 n = cross(box.c - A_, e_);
     Interval t = dot(box.c - A_, e_);
-    if (lo < hi) {
+    if (lo < hi) {  // Taylor forms about the midpoint: f(m) + f'(m) du + f''(U) du^2 / 2
       const double m = lo + (hi - lo) / 2;
-      const IntervalVec3 c_m = curve_.evaluate(span, m, m).c;
-      const Interval du = Interval(lo, hi) - Interval(m);
-      const IntervalVec3 n_m = cross(c_m - A_, e_), dn = cross(box.d1, e_);
-      n = {meet(n.x, n_m.x + dn.x * du), meet(n.y, n_m.y + dn.y * du), meet(n.z, n_m.z + dn.z * du)};
-      t = meet(t, dot(c_m - A_, e_) + dot(box.d1, e_) * du);
+      const CertifiedPoint at_m = curve_.evaluate(span, m, m, origin_);
+      const Interval du = Interval(lo, hi) - Interval(m), half_du2 = boost::numeric::square(du) / Interval(2.0);
+      const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_), d2n = cross(box.d2, e_);
+      n = {meet(n.x, n_m.x + dn_m.x * du + d2n.x * half_du2), meet(n.y, n_m.y + dn_m.y * du + d2n.y * half_du2),
+           meet(n.z, n_m.z + dn_m.z * du + d2n.z * half_du2)};
+      t = meet(t, dot(at_m.c - A_, e_) + dot(at_m.d1, e_) * du + dot(box.d2, e_) * half_du2);
     }
     if (!(length_.lower() > 0)) {  // a chord of no certain length: the distance to A, within |e|
       const Interval to_a = norm(box.c - A_);
@@ -52,6 +55,7 @@ class SegmentDistance {
 
  private:
   const CertifiedCurve& curve_;
+  std::array<double, 3> origin_;
   IntervalVec3 A_, e_;
   Interval length_, length2_;
 };
@@ -63,12 +67,10 @@ struct Box {
   bool operator<(const Box& o) const { return d.upper() < o.d.upper(); }  // max-heap on the upper bound
 };
 
-}  // namespace
-
-CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
-                                                     const IntervalVec3& A, const IntervalVec3& B) {
-  const IntervalRounding upward;
-  const SegmentDistance distance(curve, A, B);
+/// The branch and bound, everything about the origin O (A and B too); rounding already upward.
+CertifiedChordError chord_about(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& origin,
+                                const IntervalVec3& A, const IntervalVec3& B) {
+  const SegmentDistance distance(curve, origin, A, B);
   CertifiedChordError out;
   std::priority_queue<Box> boxes;
   double unsplittable_hi = 0;  // boxes of one double: their enclosure is final
@@ -111,10 +113,26 @@ CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve
   return out;
 }
 
+/// A control point of the step's first span: near every point of the step.
+const std::array<double, 3>& origin_of(const CertifiedCurve& curve, double a) {
+  return curve.control_point(curve.span_of(a) - curve.degree());
+}
+
+}  // namespace
+
+CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
+                                                     const IntervalVec3& A, const IntervalVec3& B) {
+  const IntervalRounding upward;
+  const auto& o = origin_of(curve, a);
+  const IntervalVec3 O{Interval(o[0]), Interval(o[1]), Interval(o[2])};
+  return chord_about(curve, a, b, o, A - O, B - O);
+}
+
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b) {
   const IntervalRounding upward;
-  const auto end = [&](double u) { return curve.evaluate(curve.span_of(u), u, u).c; };
-  return certified_chord_error_to_segment(curve, a, b, end(a), end(b));
+  const auto& o = origin_of(curve, a);
+  const auto end = [&](double u) { return curve.evaluate(curve.span_of(u), u, u, o).c; };
+  return chord_about(curve, a, b, o, end(a), end(b));
 }
 
 }  // namespace nurbs_verify

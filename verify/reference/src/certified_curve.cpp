@@ -6,32 +6,12 @@ namespace nurbs_verify {
 
 CertifiedCurve::CertifiedCurve(int degree, const std::vector<double>& knots,
                                const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights)
-    : degree_(static_cast<std::size_t>(degree)), knots_(knots) {
-  const IntervalRounding upward;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Interval w(weights[i]);
-    net_.push_back({Interval(points[i][0]) * w, Interval(points[i][1]) * w, Interval(points[i][2]) * w, w});
-  }
-  // The derivative net of the homogeneous B-spline (P&T eq. 3.8, A3.3):
-  //   Q_i = p (P_{i+1} - P_i) / (u_{i+p+1} - u_{i+1}); a zero denominator (a repeated knot's
-  //   coincident points) contributes nothing.
-  const Interval p(static_cast<double>(degree_));
-  for (std::size_t i = 0; i + 1 < net_.size(); ++i) {
-    Homogeneous q{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
-    if (knots_[i + degree_ + 1] != knots_[i + 1]) {
-      const Interval span = Interval(knots_[i + degree_ + 1]) - Interval(knots_[i + 1]);
-      for (int c = 0; c < 4; ++c) q[c] = p * (net_[i + 1][c] - net_[i][c]) / span;
-    }
-    derivative_net_.push_back(q);
-  }
-}
+    : degree_(static_cast<std::size_t>(degree)), knots_(knots), points_(points), weights_(weights) {}
 
-// de Boor's triangle (P&T eq. 3.11) of degree q on `net` whose knot j is knots_[j + offset],
-// in the span s of that knot vector; every alpha and combination an interval.
-CertifiedCurve::Homogeneous CertifiedCurve::de_boor(const std::vector<Homogeneous>& net, std::size_t q,
-                                                    std::size_t offset, std::size_t s, const Interval& u) const {
-  std::vector<Homogeneous> d(net.begin() + static_cast<std::ptrdiff_t>(s - q),
-                             net.begin() + static_cast<std::ptrdiff_t>(s + 1));
+// de Boor's triangle (P&T eq. 3.11) of degree q on the window d (its q + 1 points, the first of
+// index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector.
+CertifiedCurve::Homogeneous CertifiedCurve::de_boor(std::vector<Homogeneous> d, std::size_t q, std::size_t offset,
+                                                    std::size_t s, const Interval& u) const {
   const auto K = [&](std::size_t j) { return Interval(knots_[j + offset]); };
   for (std::size_t r = 1; r <= q; ++r)
     for (std::size_t j = q; j >= r; --j) {
@@ -42,14 +22,51 @@ CertifiedCurve::Homogeneous CertifiedCurve::de_boor(const std::vector<Homogeneou
   return d[q];
 }
 
-CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi) const {
+// The derivative net's window from the previous one's (P&T eq. 3.8, A3.3):
+//   Q^(k)_i = (p - k + 1) (Q^(k-1)_{i+1} - Q^(k-1)_i) / (u_{i+p+1} - u_{i+k}), i from `first`;
+// a zero denominator (a repeated knot's coincident points) contributes nothing.
+std::vector<CertifiedCurve::Homogeneous> CertifiedCurve::derivative_window(const std::vector<Homogeneous>& previous,
+                                                                           std::size_t k, std::size_t first) const {
+  const Interval factor(static_cast<double>(degree_ - k + 1));
+  std::vector<Homogeneous> next;
+  for (std::size_t j = 0; j + 1 < previous.size(); ++j) {
+    const std::size_t i = first + j;
+    Homogeneous q{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+    if (knots_[i + degree_ + 1] != knots_[i + k]) {
+      const Interval span = Interval(knots_[i + degree_ + 1]) - Interval(knots_[i + k]);
+      for (int c = 0; c < 4; ++c) q[c] = factor * (previous[j + 1][c] - previous[j][c]) / span;
+    }
+    next.push_back(q);
+  }
+  return next;
+}
+
+CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
+                                        const std::array<double, 3>& origin) const {
   const Interval u(lo, hi);
-  const Homogeneous a = de_boor(net_, degree_, 0, span, u);
-  const Homogeneous da = de_boor(derivative_net_, degree_ - 1, 1, span - 1, u);
+  const std::size_t p = degree_, first = span - p;
+  // The span's homogeneous points about the origin, w (P - O): their rounding is of the distance
+  // to a nearby point, not of the coordinates' size.
+  std::vector<Homogeneous> net;
+  for (std::size_t i = first; i <= span; ++i) {
+    const Interval w(weights_[i]);
+    net.push_back({w * (Interval(points_[i][0]) - Interval(origin[0])),
+                   w * (Interval(points_[i][1]) - Interval(origin[1])),
+                   w * (Interval(points_[i][2]) - Interval(origin[2])), w});
+  }
+  const std::vector<Homogeneous> net1 = derivative_window(net, 1, first);
+  const Homogeneous a = de_boor(net, p, 0, span, u);
+  const Homogeneous da = de_boor(net1, p - 1, 1, span - 1, u);
+  const Homogeneous d2a = p >= 2 ? de_boor(derivative_window(net1, 2, first), p - 2, 2, span - 2, u)
+                                 : Homogeneous{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
   CertifiedPoint out;
   out.c = {a[0] / a[3], a[1] / a[3], a[2] / a[3]};
-  // The quotient rule of C = A / w: C' = (A' - w' C) / w.
+  // The quotient rule of C = A / w: C' = (A' - w' C) / w, C'' = (A'' - 2 w' C' - w'' C) / w.
   out.d1 = {(da[0] - da[3] * out.c.x) / a[3], (da[1] - da[3] * out.c.y) / a[3], (da[2] - da[3] * out.c.z) / a[3]};
+  const Interval two(2.0);
+  out.d2 = {(d2a[0] - two * da[3] * out.d1.x - d2a[3] * out.c.x) / a[3],
+            (d2a[1] - two * da[3] * out.d1.y - d2a[3] * out.c.y) / a[3],
+            (d2a[2] - two * da[3] * out.d1.z - d2a[3] * out.c.z) / a[3]};
   return out;
 }
 

@@ -1,10 +1,11 @@
 #pragma once
 // The certified tier's evaluator: enclosures of C and C' over an interval of the parameter.
-// What it proves: for every u in U (U inside one knot span), C(u) and C'(u) lie in the
-// returned boxes. It holds the file's raw numbers (doubles, exact) and derives the homogeneous
-// control net and the derivative net (P&T eq. 3.8, A3.3) in interval arithmetic; de Boor's
-// triangle (P&T eq. 3.11) run on intervals encloses the value for every u of U, because each
-// operation of it encloses its results (interval.hpp). It shares no code with core/ nor with
+// What it proves: for every u in U (U inside one knot span), C(u) - O, C'(u) and C''(u) lie in
+// the returned boxes. It holds the file's raw numbers (doubles, exact) and derives, for the span
+// evaluated, the homogeneous points about a nearby origin O and the first and second derivative
+// nets (P&T eq. 3.8, A3.3) in interval arithmetic; de Boor's triangle (P&T eq. 3.11) run on
+// intervals encloses the value for every u of U, because each operation of it encloses its
+// results (interval.hpp). It shares no code with core/ nor with
 // the 50-digit ReferenceCurve, which stays the cross-check (certified_chord.hpp).
 
 #include <array>
@@ -15,9 +16,9 @@
 
 namespace nurbs_verify {
 
-/// C and C' enclosed over a parameter interval, mm and mm/u.
+/// C, C' and C'' enclosed over a parameter interval, mm, mm/u and mm/u^2.
 struct CertifiedPoint {
-  IntervalVec3 c, d1;
+  IntervalVec3 c, d1, d2;
 };
 
 class CertifiedCurve {
@@ -26,9 +27,12 @@ class CertifiedCurve {
   CertifiedCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
                  const std::vector<double>& weights);
 
-  /// Encloses C and C' over [lo, hi], which lies in the span [knot(s), knot(s + 1)]. The
-  /// caller holds an IntervalRounding.
-  CertifiedPoint evaluate(std::size_t span, double lo, double hi) const;
+  /// Encloses C - O, C' and C'' over [lo, hi], which lies in the span [knot(s), knot(s + 1)];
+  /// O the origin, a nearby point (control_point(s - degree) will do). The caller holds an
+  /// IntervalRounding.
+  CertifiedPoint evaluate(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
+  const std::array<double, 3>& control_point(std::size_t i) const { return points_[i]; }
+  std::size_t degree() const { return degree_; }
   /// The span s with knot(s) <= u < knot(s + 1) (the last non-empty one at u_end).
   std::size_t span_of(double u) const;
   /// Breakpoints strictly inside (a, b), in order.
@@ -39,12 +43,15 @@ class CertifiedCurve {
 
  private:
   using Homogeneous = std::array<Interval, 4>;  // (w x, w y, w z, w)
-  Homogeneous de_boor(const std::vector<Homogeneous>& net, std::size_t degree, std::size_t knot_offset,
-                      std::size_t span, const Interval& u) const;
+  std::vector<Homogeneous> derivative_window(const std::vector<Homogeneous>& previous, std::size_t k,
+                                             std::size_t first) const;
+  Homogeneous de_boor(std::vector<Homogeneous> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+                      const Interval& u) const;
 
   std::size_t degree_;
   std::vector<double> knots_;
-  std::vector<Homogeneous> net_, derivative_net_;
+  std::vector<std::array<double, 3>> points_;
+  std::vector<double> weights_;
 };
 
 }  // namespace nurbs_verify
