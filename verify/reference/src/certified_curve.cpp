@@ -1,17 +1,22 @@
 #include "nurbs_verify/certified_curve.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace nurbs_verify {
 
 CertifiedCurve::CertifiedCurve(int degree, const std::vector<double>& knots,
                                const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights)
-    : degree_(static_cast<std::size_t>(degree)), knots_(knots), points_(points), weights_(weights) {}
+    : degree_(static_cast<std::size_t>(degree)), knots_(knots), points_(points), weights_(weights) {
+  if (degree < 1 || degree_ > kCertifiedMaxDegree)
+    throw std::invalid_argument("the certified tier evaluates degrees 1 to " + std::to_string(kCertifiedMaxDegree));
+}
 
 // de Boor's triangle (P&T eq. 3.11) of degree q on the window d (its q + 1 points, the first of
 // index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector.
-CertifiedCurve::Homogeneous CertifiedCurve::de_boor(std::vector<Homogeneous> d, std::size_t q, std::size_t offset,
-                                                    std::size_t s, const Interval& u) const {
+CertifiedCurve::Homogeneous CertifiedCurve::de_boor(Window d, std::size_t q, std::size_t offset, std::size_t s,
+                                                    const Interval& u) const {
   const auto K = [&](std::size_t j) { return Interval(knots_[j + offset]); };
   for (std::size_t r = 1; r <= q; ++r)
     for (std::size_t j = q; j >= r; --j) {
@@ -25,18 +30,18 @@ CertifiedCurve::Homogeneous CertifiedCurve::de_boor(std::vector<Homogeneous> d, 
 // The derivative net's window from the previous one's (P&T eq. 3.8, A3.3):
 //   Q^(k)_i = (p - k + 1) (Q^(k-1)_{i+1} - Q^(k-1)_i) / (u_{i+p+1} - u_{i+k}), i from `first`;
 // a zero denominator (a repeated knot's coincident points) contributes nothing.
-std::vector<CertifiedCurve::Homogeneous> CertifiedCurve::derivative_window(const std::vector<Homogeneous>& previous,
-                                                                           std::size_t k, std::size_t first) const {
+CertifiedCurve::Window CertifiedCurve::derivative_window(const Window& previous, std::size_t size, std::size_t k,
+                                                         std::size_t first) const {
   const Interval factor(static_cast<double>(degree_ - k + 1));
-  std::vector<Homogeneous> next;
-  for (std::size_t j = 0; j + 1 < previous.size(); ++j) {
+  Window next;
+  for (std::size_t j = 0; j + 1 < size; ++j) {
     const std::size_t i = first + j;
     Homogeneous q{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
     if (knots_[i + degree_ + 1] != knots_[i + k]) {
       const Interval span = Interval(knots_[i + degree_ + 1]) - Interval(knots_[i + k]);
       for (int c = 0; c < 4; ++c) q[c] = factor * (previous[j + 1][c] - previous[j][c]) / span;
     }
-    next.push_back(q);
+    next[j] = q;
   }
   return next;
 }
@@ -47,17 +52,17 @@ CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
   const std::size_t p = degree_, first = span - p;
   // The span's homogeneous points about the origin, w (P - O): their rounding is of the distance
   // to a nearby point, not of the coordinates' size.
-  std::vector<Homogeneous> net;
+  Window net;  // fixed size: evaluating allocates nothing
   for (std::size_t i = first; i <= span; ++i) {
     const Interval w(weights_[i]);
-    net.push_back({w * (Interval(points_[i][0]) - Interval(origin[0])),
-                   w * (Interval(points_[i][1]) - Interval(origin[1])),
-                   w * (Interval(points_[i][2]) - Interval(origin[2])), w});
+    net[i - first] = {w * (Interval(points_[i][0]) - Interval(origin[0])),
+                      w * (Interval(points_[i][1]) - Interval(origin[1])),
+                      w * (Interval(points_[i][2]) - Interval(origin[2])), w};
   }
-  const std::vector<Homogeneous> net1 = derivative_window(net, 1, first);
+  const Window net1 = derivative_window(net, p + 1, 1, first);
   const Homogeneous a = de_boor(net, p, 0, span, u);
   const Homogeneous da = de_boor(net1, p - 1, 1, span - 1, u);
-  const Homogeneous d2a = p >= 2 ? de_boor(derivative_window(net1, 2, first), p - 2, 2, span - 2, u)
+  const Homogeneous d2a = p >= 2 ? de_boor(derivative_window(net1, p, 2, first), p - 2, 2, span - 2, u)
                                  : Homogeneous{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
   CertifiedPoint out;
   out.c = {a[0] / a[3], a[1] / a[3], a[2] / a[3]};

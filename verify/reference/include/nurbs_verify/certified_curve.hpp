@@ -16,6 +16,9 @@
 
 namespace nurbs_verify {
 
+/// The highest degree evaluated (the curve files' is 9).
+inline constexpr std::size_t kCertifiedMaxDegree = 11;
+
 /// C, C' and C'' enclosed over a parameter interval, mm, mm/u and mm/u^2.
 struct CertifiedPoint {
   IntervalVec3 c, d1, d2;
@@ -23,7 +26,8 @@ struct CertifiedPoint {
 
 class CertifiedCurve {
  public:
-  /// From a curve file's numbers (valid: the loader checked them; weights > 0).
+  /// From a curve file's numbers (valid: the loader checked them; weights > 0). Throws
+  /// std::invalid_argument for a degree over kCertifiedMaxDegree.
   CertifiedCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
                  const std::vector<double>& weights);
 
@@ -42,10 +46,10 @@ class CertifiedCurve {
   double u_end() const { return knots_[knots_.size() - 1 - degree_]; }
 
  private:
-  using Homogeneous = std::array<Interval, 4>;  // (w x, w y, w z, w)
-  std::vector<Homogeneous> derivative_window(const std::vector<Homogeneous>& previous, std::size_t k,
-                                             std::size_t first) const;
-  Homogeneous de_boor(std::vector<Homogeneous> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+  using Homogeneous = std::array<Interval, 4>;                      // (w x, w y, w z, w)
+  using Window = std::array<Homogeneous, kCertifiedMaxDegree + 1>;  // a span's points, the first q + 1 used
+  Window derivative_window(const Window& previous, std::size_t size, std::size_t k, std::size_t first) const;
+  Homogeneous de_boor(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                       const Interval& u) const;
 
   std::size_t degree_;
