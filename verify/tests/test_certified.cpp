@@ -1,12 +1,16 @@
-// The certified tier's chord error against the 50-digit reference it is cross-checked with:
-// every enclosure contains the 50-digit value and is at most 1e-12 mm wide (every third step of
-// the bundled curves); a step with more maxima than the 50-digit bracketing
-// samples; degenerate steps and curves answer in bounded work.
+// The certified tier's chord error and arc length against the 50-digit reference they are
+// cross-checked with: every enclosure contains the 50-digit value and is narrow (every third step
+// of the bundled curves); a step with more maxima than the 50-digit bracketing samples; the
+// circle's 20 pi; degenerate steps and curves answer in bounded work.
 #include <gtest/gtest.h>
+
+#include <boost/math/constants/constants.hpp>
 
 #include <cmath>
 #include <cstdio>
 
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -108,6 +112,69 @@ TEST(CertifiedChord, DegenerateStepsAndCurvesAnswerInBoundedWork) {
   const auto whole = nurbs_verify::certified_chord_error(point, 0, static_cast<double>(n - 3));
   EXPECT_LE(whole.hi, 1e-12);
   EXPECT_LE(whole.boxes, nurbs_verify::kCertifiedChordMaxBoxes + 3 * (n - 3));  // and 3 a span: its ends, its box
+}
+
+/// The arc length goal of issue #36: within 1e-12 relative plus 1e-15 mm.
+bool narrow_length(const nurbs_verify::CertifiedLength& l) { return l.hi - l.lo <= 1e-12 * l.hi + 1e-15; }
+
+TEST(CertifiedArcLength, TheBundledCurvesStepsAreEnclosedNarrowly) {
+  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
+    const auto loaded = test_support::bundled(name);
+    const auto ref = nurbs_verify::make_reference(loaded.data);
+    const auto cert = certified_of(loaded.data);
+    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+    std::size_t pieces = 0, checked = 0;
+    for (std::size_t k = 0; k < periods.size(); k += kEveryNthStep) {
+      const auto& p = periods[k];
+      ++checked;
+      const auto l = nurbs_verify::certified_arc_length(cert, p.u_start, p.u_end);
+      const Real exact = nurbs_verify::arc_length(ref, Real(p.u_start), Real(p.u_end)).length;
+      ASSERT_TRUE(Real(l.lo) <= exact && exact <= Real(l.hi)) << name << " step u " << p.u_start << ".." << p.u_end
+                                                              << ": [" << l.lo << ", " << l.hi << "] misses " << exact;
+      ASSERT_TRUE(narrow_length(l)) << name << " step " << k << ": [" << l.lo << ", " << l.hi << "]";
+      pieces += l.pieces;
+    }
+    std::printf("%s: %zu steps' lengths enclosed, %.2f pieces a step\n", name, checked,
+                static_cast<double>(pieces) / static_cast<double>(checked));
+  }
+}
+
+// The whole circle of radius 10 (rational quadratic arcs) is 20 pi mm long: a figure of no
+// reference's making, enclosed to 1e-12 relative.
+TEST(CertifiedArcLength, TheCircleIsTwentyPi) {
+  const auto loaded = test_support::bundled("circle-r10");
+  const auto cert = certified_of(loaded.data);
+  const auto l = nurbs_verify::certified_arc_length(cert, cert.u_begin(), cert.u_end());
+  const Real twenty_pi = 20 * boost::math::constants::pi<Real>();
+  EXPECT_TRUE(Real(l.lo) <= twenty_pi && twenty_pi <= Real(l.hi)) << "[" << l.lo << ", " << l.hi << "]";
+  EXPECT_TRUE(narrow_length(l)) << "[" << l.lo << ", " << l.hi << "]";
+  std::printf("circle r10: [%.17g, %.17g] mm in %zu pieces\n", l.lo, l.hi, l.pieces);
+}
+
+// The two curves that held the 50-digit quadrature for minutes (issue #36), and a curve of 10^4
+// coincident-point spans: each answered in bounded work, the first and last with length 0.
+TEST(CertifiedArcLength, DegenerateCurvesAnswerAtOnce) {
+  const std::vector<double> cubic{0, 0, 0, 0, 1, 1, 1, 1};
+  const CertifiedCurve point(3, cubic, std::vector<std::array<double, 3>>(4, {2, -3, 1}), {1, 2, 1, 1});
+  const auto l = nurbs_verify::certified_arc_length(point, 0, 1);
+  EXPECT_EQ(l.lo, 0);
+  EXPECT_EQ(l.hi, 0);
+  EXPECT_LE(l.pieces, 1u);
+  // Degree 1, rational, a repeated control point: the middle span has no length.
+  const CertifiedCurve repeated(1, {0, 0, 1, 2, 3, 3}, {{0, 0, 0}, {1, 1, 0}, {1, 1, 0}, {2, 0, 0}}, {1, 3, 0.5, 1});
+  const auto r = nurbs_verify::certified_arc_length(repeated, 0, 3);
+  const double two_sqrt2 = 2 * std::sqrt(2.0);  // the two legs, straight whatever the weights
+  EXPECT_LE(r.lo, two_sqrt2 * (1 + 1e-15));
+  EXPECT_GE(r.hi, two_sqrt2 * (1 - 1e-15));
+  EXPECT_TRUE(narrow_length(r)) << "[" << r.lo << ", " << r.hi << "]";
+  const std::size_t n = 10003;
+  std::vector<double> knots{0, 0, 0, 0};
+  for (std::size_t i = 1; i + 3 < n; ++i) knots.push_back(static_cast<double>(i));
+  knots.insert(knots.end(), 4, static_cast<double>(n - 3));
+  const CertifiedCurve many(3, knots, std::vector<std::array<double, 3>>(n, {5, 5, 0}), std::vector<double>(n, 1.0));
+  const auto w = nurbs_verify::certified_arc_length(many, 0, static_cast<double>(n - 3));
+  EXPECT_EQ(w.hi, 0);
+  EXPECT_EQ(w.pieces, n - 3);  // one a span
 }
 
 }  // namespace

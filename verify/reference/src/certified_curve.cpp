@@ -46,19 +46,24 @@ CertifiedCurve::Window CertifiedCurve::derivative_window(const Window& previous,
   return next;
 }
 
+// The span's homogeneous points about the origin, w (P - O): their rounding is of the distance
+// to a nearby point, not of the coordinates' size.
+CertifiedCurve::Window CertifiedCurve::span_net(std::size_t span, const std::array<double, 3>& origin) const {
+  Window net;  // fixed size: evaluating allocates nothing
+  for (std::size_t i = span - degree_; i <= span; ++i) {
+    const Interval w(weights_[i]);
+    net[i + degree_ - span] = {w * (Interval(points_[i][0]) - Interval(origin[0])),
+                               w * (Interval(points_[i][1]) - Interval(origin[1])),
+                               w * (Interval(points_[i][2]) - Interval(origin[2])), w};
+  }
+  return net;
+}
+
 CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
                                         const std::array<double, 3>& origin) const {
   const Interval u(lo, hi);
   const std::size_t p = degree_, first = span - p;
-  // The span's homogeneous points about the origin, w (P - O): their rounding is of the distance
-  // to a nearby point, not of the coordinates' size.
-  Window net;  // fixed size: evaluating allocates nothing
-  for (std::size_t i = first; i <= span; ++i) {
-    const Interval w(weights_[i]);
-    net[i - first] = {w * (Interval(points_[i][0]) - Interval(origin[0])),
-                      w * (Interval(points_[i][1]) - Interval(origin[1])),
-                      w * (Interval(points_[i][2]) - Interval(origin[2])), w};
-  }
+  const Window net = span_net(span, origin);
   const Window net1 = derivative_window(net, p + 1, 1, first);
   const Homogeneous a = de_boor(net, p, 0, span, u);
   const Homogeneous da = de_boor(net1, p - 1, 1, span - 1, u);
@@ -73,6 +78,25 @@ CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
             (d2a[1] - two * da[3] * out.d1.y - d2a[3] * out.c.y) / a[3],
             (d2a[2] - two * da[3] * out.d1.z - d2a[3] * out.c.z) / a[3]};
   return out;
+}
+
+SeriesVec3 CertifiedCurve::series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
+                                  std::size_t terms) const {
+  const Interval u(lo, hi);
+  const std::size_t p = degree_, first = span - p;
+  std::array<Series, 4> homogeneous{zero_series(), zero_series(), zero_series(), zero_series()};
+  Window net = span_net(span, origin);
+  Interval factorial(1.0);
+  for (std::size_t k = 0; k < terms && k <= p; ++k) {  // a polynomial of degree p: nothing beyond
+    if (k > 0) {
+      net = derivative_window(net, p + 2 - k, k, first);
+      factorial *= Interval(static_cast<double>(k));
+    }
+    const Homogeneous d = de_boor(net, p - k, k, span - k, u);
+    for (int c = 0; c < 4; ++c) homogeneous[c][k] = d[c] / factorial;
+  }
+  return {quotient(homogeneous[0], homogeneous[3], terms), quotient(homogeneous[1], homogeneous[3], terms),
+          quotient(homogeneous[2], homogeneous[3], terms)};
 }
 
 std::size_t CertifiedCurve::span_of(double u) const {

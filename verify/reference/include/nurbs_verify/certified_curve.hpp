@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "nurbs_verify/certified_series.hpp"
 #include "nurbs_verify/interval.hpp"
 
 namespace nurbs_verify {
@@ -35,6 +36,11 @@ class CertifiedCurve {
   /// O the origin, a nearby point (control_point(s - degree) will do). The caller holds an
   /// IntervalRounding.
   CertifiedPoint evaluate(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
+  /// The Taylor series of C - O about every x of X = [lo, hi] (in span s), its first `terms`
+  /// coefficients: C^(k)(x) / k! from the homogeneous derivatives of every order (P&T A3.3, eq.
+  /// 3.11), C = A / w by series division. The caller holds an IntervalRounding.
+  SeriesVec3 series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
+                    std::size_t terms) const;
   const std::array<double, 3>& control_point(std::size_t i) const { return points_[i]; }
   std::size_t degree() const { return degree_; }
   /// The span s with knot(s) <= u < knot(s + 1) (the last non-empty one at u_end).
@@ -49,6 +55,7 @@ class CertifiedCurve {
   using Homogeneous = std::array<Interval, 4>;                      // (w x, w y, w z, w)
   using Window = std::array<Homogeneous, kCertifiedMaxDegree + 1>;  // a span's points, the first q + 1 used
   Window derivative_window(const Window& previous, std::size_t size, std::size_t k, std::size_t first) const;
+  Window span_net(std::size_t span, const std::array<double, 3>& origin) const;
   Homogeneous de_boor(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                       const Interval& u) const;
 

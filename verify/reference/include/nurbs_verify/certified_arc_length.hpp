@@ -1,0 +1,34 @@
+#pragma once
+// The certified arc length of C over [a, b]: an enclosure [lo, hi] of the integral of |C'(u)|.
+// What it proves: the true length lies in [lo, hi]. Each piece [l, h] (inside one knot span,
+// where the speed is analytic) about its midpoint m: the speed's Taylor series to order 7 at m
+// integrated term by term, plus its order-8 coefficient enclosed over the whole piece times the
+// integral of t^8 (the Lagrange remainder: t^8 >= 0, so the integral mean value theorem holds);
+// the series come from the curve's (certified_curve.hpp) by series arithmetic
+// (certified_series.hpp). A piece too wide to decide is halved; one whose speed may vanish
+// (a point, a cusp) is bounded by [0, (h - l) max |C'|], which is an answer. Work is bounded:
+// kCertifiedArcPiecesPerSpan pieces per knot span met, then what was reached.
+
+#include <cstddef>
+
+#include "nurbs_verify/certified_curve.hpp"
+
+namespace nurbs_verify {
+
+/// A piece is accepted when its enclosure is at most this wide relative to its length (issue
+/// #36: a length within 1e-12 relative, a step's few pieces and the rounding well inside it)...
+inline constexpr double kCertifiedArcRelative = 1e-13;
+/// ...or at most this wide, mm (a piece of a point curve, or of no length).
+inline constexpr double kCertifiedArcAbsoluteMm = 1e-16;
+/// Pieces one call may evaluate per knot span it meets: the bound on its work.
+inline constexpr std::size_t kCertifiedArcPiecesPerSpan = 512;
+
+struct CertifiedLength {
+  double lo = 0, hi = 0;   ///< the length lies in [lo, hi], mm
+  std::size_t pieces = 0;  ///< pieces evaluated: the work done
+};
+
+/// The length of C over [a, b], a <= b in the domain.
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b);
+
+}  // namespace nurbs_verify
