@@ -13,11 +13,15 @@
 #include "nurbs/batched.hpp"
 #include "nurbs/feed_scan.hpp"
 #include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_arc_length.hpp"
+#include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/run_gates.hpp"
 #include "parallel_for.hpp"
 
 namespace nurbs_verify {
+
+const char* reference_tier_name(ReferenceTier tier) { return tier == ReferenceTier::kCertified ? "certified" : "mp50"; }
 
 bool measures_time_bounds(const RunConfig& c) {
   if (std::holds_alternative<RecordedSource>(c.source)) return c.max_accel_mm_s2 > 0;
@@ -110,11 +114,21 @@ std::vector<CommandedPeriod> run_core(const nurbs_io::LoadedCurve& curve, const 
   return out;
 }
 
-ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
+namespace {
+std::vector<std::array<double, 3>> raw_points(const nurbs_io::CurveData& d) {
   std::vector<std::array<double, 3>> points;
   points.reserve(d.control_points.size());
   for (const auto& p : d.control_points) points.push_back({p.x, p.y, p.z});
-  return ReferenceCurve(d.degree, d.knots, points, d.weights);
+  return points;
+}
+}  // namespace
+
+ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
+  return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights);
+}
+
+CertifiedCurve make_certified(const nurbs_io::CurveData& d) {
+  return CertifiedCurve(d.degree, d.knots, raw_points(d), d.weights);
 }
 
 CurvatureMeasures curvature_measures(const ReferenceCurve& ref, const Real& a, const Real& arc, double feed_mm_s,
@@ -139,6 +153,34 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, do
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
   m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
+  m.arc_lo_mm = m.arc_hi_mm = m.arc_mm;  // a 50-digit figure: its own enclosure
+  m.chord_lo_mm = m.chord_mm;
+  m.eval_error_lo_mm = m.eval_error_mm;
+  return m;
+}
+
+StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallback, const CommandedPeriod& p,
+                         double period_s) {
+  const CertifiedStep c = certified_step(cert, p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z});
+  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm) || !decides_error(c.eval_error_mm)) {
+    StepMeasure m = measure_step(fallback, p, period_s);
+    m.by_fallback = true;
+    return m;
+  }
+  StepMeasure m;
+  m.arc_lo_mm = c.arc_mm.lo;
+  m.arc_hi_mm = c.arc_mm.hi;
+  m.arc_mm = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
+  m.chord_lo_mm = c.chord_mm.lo;
+  m.chord_mm = c.chord_mm.hi;
+  m.eval_error_lo_mm = c.eval_error_mm.lo;
+  m.eval_error_mm = c.eval_error_mm.hi;
+  // Eq. 14 and 15 from the enclosures' midpoints: the paper's estimate, not a bound.
+  const double speed = (c.speed.lo + c.speed.hi) / 2, bend = (c.bend.lo + c.bend.hi) / 2;
+  if (!(c.speed.lo > 0)) return m;
+  const double s = p.feed * period_s, v = m.arc_mm / period_s, cube = speed * speed * speed;
+  m.chord_estimate_mm = s * s * bend / (8 * cube);
+  m.normal_accel_mm_s2 = v * v * bend / cube;
   return m;
 }
 
@@ -155,15 +197,18 @@ bool finite_period(const CommandedPeriod& p) {
 }
 
 /// Every step measured against the reference, spread over `threads` threads.
-std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const std::vector<CommandedPeriod>& periods,
-                                       double period_s, unsigned threads, const Progress& progress) {
+std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedCurve* cert,
+                                       const std::vector<CommandedPeriod>& periods, double period_s, unsigned threads,
+                                       const Progress& progress) {
   std::vector<StepMeasure> measures(periods.size());
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   parallel_for(
       periods.size(), threads, 8,
       [&](std::size_t i) {
-        measures[i] =
-            finite_period(periods[i]) ? measure_step(ref, periods[i], period_s) : StepMeasure{nan, nan, nan, nan, nan};
+        if (!finite_period(periods[i]))
+          measures[i] = StepMeasure{nan, nan, nan, nan, nan, nan, nan, false, nan, nan};
+        else
+          measures[i] = cert ? measure_step(*cert, ref, periods[i], period_s) : measure_step(ref, periods[i], period_s);
       },
       progress);
   return measures;
@@ -184,6 +229,18 @@ void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMe
   m.time_bound_jerk_s = jerk_limited_time_bound(bound).time_s;
 }
 
+/// |arc / (V_k T) - 1| over the arc's enclosure, its ends moved out by an ulp past each of the
+/// two roundings (the quotient's; the difference is exact, Sterbenz, wherever it is small).
+Enclosure feed_fluctuation(const StepMeasure& s, double planned) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double lo = std::nextafter(std::nextafter(s.arc_lo_mm / planned, -inf) - 1.0, -inf);
+  const double hi = std::nextafter(std::nextafter(s.arc_hi_mm / planned, inf) - 1.0, inf);
+  if (std::isnan(lo) || std::isnan(hi)) return {lo + hi, lo + hi};
+  if (lo > 0) return {lo, hi};
+  if (hi < 0) return {-hi, -lo};
+  return {0.0, std::max(-lo, hi)};
+}
+
 /// The run's metrics, folded period by period in order, so that a run's periods can be
 /// measured a chunk at a time and dropped: chord errors, feed fluctuations and feeds;
 /// kinematics over the full periods (v_k = arc_k / T, a_k, j_k by differences) and how much
@@ -192,7 +249,7 @@ void time_bounds(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg, RunMe
 class RunFold {
  public:
   RunFold(const ReferenceCurve& ref, VerifiedRun& run) : run_(run), cfg_(run.config), m_(run.metrics) {
-    if (cfg_.chord_tol_mm) m_.steps_over_tol = 0;
+    if (cfg_.chord_tol_mm) m_.steps_over_tol = m_.steps_undecided = 0;
     m_.feed_min_mm_s = m_.actual_feed_min_mm_s = std::numeric_limits<double>::infinity();
     const auto& bp = ref.breakpoints();
     const auto& mult = ref.breakpoint_multiplicity();
@@ -206,15 +263,22 @@ class RunFold {
     const bool full = p.status == nurbs::StepStatus::kFull;
     note_period_faults(k, p, s, T, run_.period_faults);
     m_.chord_error_max_mm = worst_max(m_.chord_error_max_mm, s.chord_mm);
+    m_.chord_error_max_lo_mm = worst_max(m_.chord_error_max_lo_mm, s.chord_lo_mm);
     chord_sq_ += s.chord_mm * s.chord_mm;
-    if (cfg_.chord_tol_mm && s.chord_mm > *cfg_.chord_tol_mm) ++*m_.steps_over_tol;
+    if (cfg_.chord_tol_mm && s.chord_lo_mm > *cfg_.chord_tol_mm)
+      ++*m_.steps_over_tol;
+    else if (cfg_.chord_tol_mm && s.chord_mm > *cfg_.chord_tol_mm)
+      ++*m_.steps_undecided;  // the enclosure straddles e_max
     m_.eval_error_max_mm = worst_max(m_.eval_error_max_mm, s.eval_error_mm);
+    m_.eval_error_max_lo_mm = worst_max(m_.eval_error_max_lo_mm, s.eval_error_lo_mm);
     m_.chord_estimate_max_mm = worst_max(m_.chord_estimate_max_mm, s.chord_estimate_mm);
     if (p.flags != 0) ++m_.safeguarded_steps;
+    if (s.by_fallback) ++m_.steps_by_fallback;
     if (full) {
-      const double f = std::abs(s.arc_mm / planned - 1.0);
-      m_.feed_fluctuation_max = worst_max(m_.feed_fluctuation_max, f);
-      fluct_sq_ += f * f;
+      const Enclosure f = feed_fluctuation(s, planned);
+      m_.feed_fluctuation_max = worst_max(m_.feed_fluctuation_max, f.hi);
+      m_.feed_fluctuation_max_lo = worst_max(m_.feed_fluctuation_max_lo, f.lo);
+      fluct_sq_ += f.hi * f.hi;
       ++full_;
       m_.feed_min_mm_s = worst_min(m_.feed_min_mm_s, p.feed);
       m_.actual_feed_min_mm_s = worst_min(m_.actual_feed_min_mm_s, s.arc_mm / T);
@@ -279,22 +343,41 @@ class RunFold {
 };
 
 /// A run of `curve` with its name, settings and the curve's whole length, nothing measured yet.
-VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg) {
+VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const CertifiedCurve* cert,
+                    const RunConfig& cfg) {
   VerifiedRun run;
   run.curve_name = curve.data.name;
   run.curve_path = curve.path;
   run.config = cfg;
-  const ArcLength whole = curve_length(ref);
-  run.metrics.arc_length_mm = whole.length.convert_to<double>();
-  run.metrics.arc_quadrature_error_mm = whole.error_estimate.convert_to<double>();
+  RunMetrics& m = run.metrics;
+  const CertifiedLength whole = cert ? certified_arc_length(*cert, cert->u_begin(), cert->u_end()) : CertifiedLength{};
+  if (cert && decides_length({whole.lo, whole.hi})) {
+    m.arc_length_lo_mm = whole.lo;
+    m.arc_length_hi_mm = whole.hi;
+    m.arc_length_mm = whole.lo + (whole.hi - whole.lo) / 2;
+    m.arc_quadrature_error_mm = (whole.hi - whole.lo) / 2;  // a bound, not an estimate
+    return run;
+  }
+  m.arc_length_by_fallback = cert != nullptr;
+  const ArcLength mp50 = curve_length(ref);
+  m.arc_length_mm = m.arc_length_lo_mm = m.arc_length_hi_mm = mp50.length.convert_to<double>();
+  m.arc_quadrature_error_mm = mp50.error_estimate.convert_to<double>();
   return run;
 }
+
+/// The certified evaluator of a run's curve, if its tier is the certified one.
+std::optional<CertifiedCurve> certified_for(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
+  if (cfg.reference != ReferenceTier::kCertified) return std::nullopt;
+  return make_certified(curve.data);
+}
+const CertifiedCurve* pointer(const std::optional<CertifiedCurve>& c) { return c ? &*c : nullptr; }
 
 }  // namespace
 
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                            std::vector<CommandedPeriod> periods, unsigned threads, const Progress& progress) {
-  auto measures = measure_steps(ref, periods, cfg.period_s, threads, progress);
+  const auto cert = certified_for(curve, cfg);
+  auto measures = measure_steps(ref, pointer(cert), periods, cfg.period_s, threads, progress);
   return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures));
 }
 
@@ -309,9 +392,10 @@ VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const Refere
 
 struct MeasuredFold::State {
   State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg)
-      : curve(c), ref(r), run(new_run(c, r, cfg)), fold(r, run) {}
+      : curve(c), ref(r), cert(certified_for(c, cfg)), run(new_run(c, r, pointer(cert), cfg)), fold(r, run) {}
   const nurbs_io::LoadedCurve& curve;
   const ReferenceCurve& ref;
+  std::optional<CertifiedCurve> cert;
   VerifiedRun run;
   RunFold fold;
 };
@@ -339,11 +423,18 @@ VerifiedRun MeasuredFold::finish() {
 /// The state of a PeriodStream: the run, its fold, the chunk not yet measured.
 struct PeriodStream::State {
   State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg, unsigned t, Progress p)
-      : curve(c), ref(r), threads(t), progress(std::move(p)), run(new_run(c, r, cfg)), fold(r, run) {
+      : curve(c),
+        ref(r),
+        cert(certified_for(c, cfg)),
+        threads(t),
+        progress(std::move(p)),
+        run(new_run(c, r, pointer(cert), cfg)),
+        fold(r, run) {
     chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
   }
   const nurbs_io::LoadedCurve& curve;
   const ReferenceCurve& ref;
+  std::optional<CertifiedCurve> cert;
   unsigned threads;
   Progress progress;
   VerifiedRun run;
@@ -354,7 +445,7 @@ struct PeriodStream::State {
   void measure_chunk() {
     Progress chunk_progress;
     if (progress) chunk_progress = [&](std::size_t done, std::size_t n) { progress(measured + done, measured + n); };
-    const auto measures = measure_steps(ref, chunk, run.config.period_s, threads, chunk_progress);
+    const auto measures = measure_steps(ref, pointer(cert), chunk, run.config.period_s, threads, chunk_progress);
     for (std::size_t k = 0; k < chunk.size(); ++k) fold.add(chunk[k], measures[k]);
     measured += chunk.size();
     chunk.clear();

@@ -48,7 +48,8 @@ struct PathTotals {
            {"arc_length_mm", 0.0},
            {"chord_error_max_mm", 0.0},
            {"feed_fluctuation_max", 0.0},
-           {"steps_over_tol", m.steps_over_tol ? json(0) : json(nullptr)}};
+           {"steps_over_tol", m.steps_over_tol ? json(0) : json(nullptr)},
+           {"steps_undecided", m.steps_undecided ? json(0) : json(nullptr)}};
   }
 
   void add(const RunMetrics& m) {
@@ -59,6 +60,7 @@ struct PathTotals {
     doc["chord_error_max_mm"] = std::max(doc["chord_error_max_mm"].get<double>(), m.chord_error_max_mm);
     doc["feed_fluctuation_max"] = std::max(doc["feed_fluctuation_max"].get<double>(), m.feed_fluctuation_max);
     if (m.steps_over_tol) doc["steps_over_tol"] = doc["steps_over_tol"].get<std::size_t>() + *m.steps_over_tol;
+    if (m.steps_undecided) doc["steps_undecided"] = doc["steps_undecided"].get<std::size_t>() + *m.steps_undecided;
     chord_sq_sum += static_cast<double>(m.steps) * m.chord_error_rms_mm * m.chord_error_rms_mm;
     doc["chord_error_rms_mm"] = std::sqrt(chord_sq_sum / doc["steps"].get<double>());
   }

@@ -73,6 +73,8 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const ReferenceCurve
   const CurvatureMeasures c = curvature_measures(curve, lo, arc, feed_mm_s, period_s);
   m.chord_estimate_mm = c.chord_estimate_mm;
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
+  m.arc_lo_mm = m.arc_hi_mm = m.arc_mm;  // 50-digit figures: their own enclosures
+  m.chord_lo_mm = m.chord_mm;
   CommandedPeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
   return {p, m};
 }
@@ -216,6 +218,7 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
                           std::optional<Backwards>& backwards) {
   RunConfig cfg;
   cfg.source = RecordedSource{stream.path};
+  cfg.reference = ReferenceTier::kMp50;  // its foot points are the 50-digit tier's (#36: not certified yet)
   cfg.feed_mm_s = feed;
   cfg.period_s = stream.period_s;
   cfg.chord_tol_mm = settings.chord_tol_mm;

@@ -12,11 +12,19 @@
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_chord.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/run_gates.hpp"
 
 namespace nurbs_verify {
 namespace {
+
+/// A tolerance as typed (%g: 5e-13, not std::to_string's 0.000000).
+std::string as_typed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -32,22 +40,31 @@ std::string utc_now() {
 nlohmann::json run_context() {
   utsname u{};
   uname(&u);
-  return {{"tool", "nurbs-verify"},
-          {"version", NURBS_VERSION},
-          {"commit", NURBS_GIT_COMMIT},
-          {"compiler", NURBS_COMPILER},
-          {"build_type", NURBS_BUILD_TYPE},
-          {"flags", NURBS_CXX_FLAGS},
-          {"cpu", nurbs_io::cpu_info().model},
-          {"machine", u.machine},
-          {"host", u.nodename},
-          {"date_utc", utc_now()},
-          {"reference",
-           {{"number_type", "cpp_bin_float_50"},
-            {"digits", std::numeric_limits<Real>::digits10},
-            {"arc_length", "adaptive Gauss-Kronrod G15/K31, split at knots, relative tolerance 1e-40"},
-            {"chord_error", "roots of <C-Q, C'> bracketed at " + std::to_string(kChordBracketSamples) +
-                                " samples per smooth piece, TOMS 748, knots as candidates, CGAL squared_distance"}}}};
+  return {
+      {"tool", "nurbs-verify"},
+      {"version", NURBS_VERSION},
+      {"commit", NURBS_GIT_COMMIT},
+      {"compiler", NURBS_COMPILER},
+      {"build_type", NURBS_BUILD_TYPE},
+      {"flags", NURBS_CXX_FLAGS},
+      {"cpu", nurbs_io::cpu_info().model},
+      {"machine", u.machine},
+      {"host", u.nodename},
+      {"date_utc", utc_now()},
+      {"reference",
+       {{"certified",
+         {{"number_type", "double intervals, outward rounding (Boost.Interval)"},
+          {"arc_length",
+           "Taylor series of |C'| to order 7 about each piece's midpoint, order-8 Lagrange remainder "
+           "enclosed over the piece, halved to 1e-13 relative"},
+          {"chord_error", "branch and bound over the step, boxes to " + as_typed(kCertifiedChordWidthMm) +
+                              " mm, at most " + std::to_string(kCertifiedChordMaxBoxes) + " boxes"}}},
+        {"mp50",
+         {{"number_type", "cpp_bin_float_50"},
+          {"digits", std::numeric_limits<Real>::digits10},
+          {"arc_length", "adaptive Gauss-Kronrod G15/K31, split at knots, relative tolerance 1e-40"},
+          {"chord_error", "roots of <C-Q, C'> bracketed at " + std::to_string(kChordBracketSamples) +
+                              " samples per smooth piece, TOMS 748, knots as candidates, CGAL squared_distance"}}}}}};
 }
 
 /// A plug-in as a run names it: its file and SHA-256, and what its run showed besides periods.
@@ -78,13 +95,24 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["feed_mm_s"] = c.feed_mm_s;
   j["period_s"] = c.period_s;
   j["chord_tol_mm"] = c.chord_tol_mm ? nlohmann::json(*c.chord_tol_mm) : nlohmann::json(nullptr);
+  j["reference_tier"] = reference_tier_name(c.reference);
+  j["steps_by_fallback"] = m.steps_by_fallback;  // certified runs: steps the 50-digit tier measured
+  j["arc_length_by_fallback"] = m.arc_length_by_fallback;
   j["steps"] = m.steps;
   j["duration_s"] = m.duration_s;
+  // Each enclosed figure: the key (an error's upper end, a length's midpoint) and the ends beside it.
   j["arc_length_mm"] = m.arc_length_mm;
+  j["arc_length_mm_lo"] = m.arc_length_lo_mm;
+  j["arc_length_mm_hi"] = m.arc_length_hi_mm;
   j["chord_error_max_mm"] = m.chord_error_max_mm;
+  j["chord_error_max_mm_lo"] = m.chord_error_max_lo_mm;
+  j["chord_error_max_mm_hi"] = m.chord_error_max_mm;
   j["chord_error_rms_mm"] = m.chord_error_rms_mm;
   j["steps_over_tol"] = m.steps_over_tol ? nlohmann::json(*m.steps_over_tol) : nlohmann::json(nullptr);
+  j["steps_undecided"] = m.steps_undecided ? nlohmann::json(*m.steps_undecided) : nlohmann::json(nullptr);
   j["feed_fluctuation_max"] = m.feed_fluctuation_max;
+  j["feed_fluctuation_max_lo"] = m.feed_fluctuation_max_lo;
+  j["feed_fluctuation_max_hi"] = m.feed_fluctuation_max;
   j["feed_fluctuation_rms"] = m.feed_fluctuation_rms;
   j["feed_min_mm_s"] = m.feed_min_mm_s;
   j["actual_feed_min_mm_s"] = m.actual_feed_min_mm_s;
@@ -95,6 +123,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
     j["contour_error_rms_mm"] = m.contour_error_rms_mm;
   } else {
     j["eval_error_max_mm"] = m.eval_error_max_mm;
+    j["eval_error_max_mm_lo"] = m.eval_error_max_lo_mm;
+    j["eval_error_max_mm_hi"] = m.eval_error_max_mm;
   }
   j["chord_estimate_max_mm"] = m.chord_estimate_max_mm;
   j["last_step_fraction"] = m.last_step_fraction;

@@ -77,7 +77,7 @@ struct GivenValues {
   std::optional<double> coverage_tol, max_contour, plugin_time_limit;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
-  std::string format, stream_file;
+  std::string format, stream_file, reference = "certified";
   std::optional<std::string> shard;  ///< given, if only as --shard '' (which is no shard: refused)
 };
 
@@ -137,6 +137,11 @@ void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       ->check(kNumberText);
   app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
       ->delimiter(',');
+  app.add_option("--reference", g.reference,
+                 "The reference tier that measures the steps: certified (default; every figure an enclosure in "
+                 "double intervals, its ends in the JSON as KEY_lo and KEY_hi) or mp50 (the 50-digit tier it is "
+                 "cross-checked with, docs/reference.md). --recorded streams are measured by mp50")
+      ->check(CLI::IsMember({"certified", "mp50"}));
   app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm")
       ->check(kNumberText);
   app.add_option("--max-feed-fluctuation", g.max_fluct,
@@ -284,6 +289,7 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   s.normal_accel_mm_s2 = g.normal_accel.value_or(0);
   s.start_feed_mm_s = g.start_feed.value_or(0);
   s.end_feed_mm_s = g.end_feed.value_or(0);
+  s.reference = g.reference == "mp50" ? ReferenceTier::kMp50 : ReferenceTier::kCertified;
   o.gates = {g.max_chord, g.max_fluct};
   if (g.stream_file.empty())
     apply_interpolated(g, o);
@@ -296,8 +302,9 @@ void apply(const GivenValues& g, VerifyOptions& o) {
 std::optional<int> parse_verify_options(int argc, char** argv, VerifyOptions& out) {
   CLI::App app{
       "nurbs-verify: run NURBS interpolators period by period and measure every step against an independent\n"
-      "50-digit reference (true arc length, exact chord error, evaluation error); or, with --recorded, a\n"
-      "controller's position stream against the program it was to follow (per sample the contour error).\n"
+      "certified reference (true arc length, exact chord error, evaluation error, each enclosed); or, with\n"
+      "--recorded, a controller's position stream against the program it was to follow (per sample the\n"
+      "contour error).\n"
       "Lists take commas or repeats (--feed 30,60,100); every combination of curve x variant x feed x period x\n"
       "scalar is one run. Exit codes: 0 pass, 1 a --max-* gate failed or a run did not finish, 2 bad input."};
   app.get_formatter()->column_width(34);

@@ -55,9 +55,10 @@ TEST(RunGates, ANonFinitePeriodOrMetricFails) {
     r.metrics.feed_fluctuation_max = std::numeric_limits<double>::infinity();
   });
   const auto failures = nurbs_verify::integrity_failures(r);
-  ASSERT_EQ(failures.size(), 2u);
+  ASSERT_EQ(failures.size(), 3u);
   EXPECT_EQ(failures[0].rfind("period 2: non-finite value", 0), 0u) << failures[0];
   EXPECT_EQ(failures[1], "metric feed_fluctuation_max is inf");
+  EXPECT_EQ(failures[2], "metric feed_fluctuation_max_hi is inf");  // the enclosure's upper end, the same figure
 }
 
 // A run that commands parameters ends on its curve's end, LAST, or it has not run the curve.

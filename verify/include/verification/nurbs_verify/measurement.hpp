@@ -13,11 +13,18 @@
 
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
+#include "nurbs_verify/certified_curve.hpp"
 #include "nurbs_verify/gates.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "nurbs_verify/run_source.hpp"
 
 namespace nurbs_verify {
+
+/// Which tier of the reference measures a run's steps: the certified one (double intervals,
+/// every figure an enclosure; certified_step.hpp) or the 50-digit one it is cross-checked with.
+enum class ReferenceTier { kCertified, kMp50 };
+/// "certified" or "mp50", as --reference spells it.
+const char* reference_tier_name(ReferenceTier tier);
 
 /// How a run is run: the commanded feed and period, the chord tolerance, the motion limits a
 /// planner plans under, and how long and with what records it may run.
@@ -38,6 +45,8 @@ struct RunSettings {
   bool keep_records = true;
   /// Periods run, measured and folded into the metrics at a time when records are not kept.
   std::size_t record_chunk = 1 << 16;
+  /// The reference tier the steps are measured by (--reference).
+  ReferenceTier reference = ReferenceTier::kCertified;
 };
 
 /// One run: what produced its periods and how it was run.
@@ -53,11 +62,17 @@ bool measures_time_bounds(const RunConfig& config);
 /// commanded position C(u_end) in mm, the feed V_k it was planned with, status and flags.
 using CommandedPeriod = nurbs::Period<double>;
 
-/// One period as the reference measured it.
+/// One period as the reference measured it. Where the tier encloses a figure, the enclosure's
+/// ends are kept beside it (equal under mp50): an error's figure is its upper end, a length's
+/// the enclosure's midpoint.
 struct StepMeasure {
-  double arc_mm = 0;         ///< true arc length from u_start to u_end
-  double chord_mm = 0;       ///< exact chord error of the step
-  double eval_error_mm = 0;  ///< |commanded position - reference C(u_end)|; 0 for a recorded step
+  double arc_mm = 0;                    ///< true arc length from u_start to u_end
+  double chord_mm = 0;                  ///< exact chord error of the step
+  double eval_error_mm = 0;             ///< |commanded position - reference C(u_end)|; 0 for a recorded step
+  double arc_lo_mm = 0, arc_hi_mm = 0;  ///< the arc length lies in [arc_lo_mm, arc_hi_mm]
+  double chord_lo_mm = 0;               ///< the chord error lies in [chord_lo_mm, chord_mm]
+  double eval_error_lo_mm = 0;          ///< the evaluation error lies in [eval_error_lo_mm, eval_error_mm]
+  bool by_fallback = false;             ///< the certified tier did not decide it: measured by mp50
   /// The paper's estimate of the same chord error, eq. 14: (V_k T)^2 / (8 rho(u_k)), with
   /// rho (eq. 15) from the reference's derivatives at u_start.
   double chord_estimate_mm = 0;
@@ -70,7 +85,17 @@ struct RunMetrics {
   double duration_s = 0;     ///< steps * T (a controller spends whole periods)
   double arc_length_mm = 0;  ///< reference length of the whole curve
   double chord_error_max_mm = 0, chord_error_rms_mm = 0;
-  std::optional<std::size_t> steps_over_tol;                  ///< chord error > e_max; none without e_max
+  std::optional<std::size_t> steps_over_tol;  ///< chord error > e_max; none without e_max
+  /// Steps whose chord error enclosure straddles e_max: neither over nor within (never guessed).
+  std::optional<std::size_t> steps_undecided;
+  /// Steps the certified tier could not narrow enough, measured by the 50-digit tier instead;
+  /// and whether the whole length was.
+  std::size_t steps_by_fallback = 0;
+  bool arc_length_by_fallback = false;
+  /// The enclosures' lower ends of the figures above and below: the true maximum lies in
+  /// [X_lo, X] (the whole length in [arc_length_lo_mm, arc_length_hi_mm]).
+  double chord_error_max_lo_mm = 0, eval_error_max_lo_mm = 0, feed_fluctuation_max_lo = 0;
+  double arc_length_lo_mm = 0, arc_length_hi_mm = 0;
   double feed_fluctuation_max = 0, feed_fluctuation_rms = 0;  ///< |arc/(V_k T) - 1|, full steps
   double feed_min_mm_s = 0;                                   ///< lowest planned V_k over full steps
   double actual_feed_min_mm_s = 0;                            ///< lowest arc / T over full steps
@@ -227,5 +252,13 @@ CurvatureMeasures curvature_measures(const ReferenceCurve& reference, const Real
 
 /// Measures one step against the reference.
 StepMeasure measure_step(const ReferenceCurve& reference, const CommandedPeriod& period, double period_s);
+
+/// The certified tier's evaluator for a loaded curve file (its raw numbers, as make_reference).
+CertifiedCurve make_certified(const nurbs_io::CurveData& data);
+
+/// Measures one step by the certified tier: its figures enclosed (certified_step.hpp); a step
+/// whose enclosures are too wide to decide (extreme weights) by the 50-digit fallback, marked.
+StepMeasure measure_step(const CertifiedCurve& reference, const ReferenceCurve& fallback, const CommandedPeriod& period,
+                         double period_s);
 
 }  // namespace nurbs_verify

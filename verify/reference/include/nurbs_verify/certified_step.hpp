@@ -1,0 +1,39 @@
+#pragma once
+// One interpolation step measured by the certified tier: every figure an enclosure [lo, hi]
+// that contains the true value (certified_arc_length.hpp, certified_chord.hpp say how each is
+// proven; the point and its derivatives at u_start are de Boor's triangle in intervals,
+// certified_curve.hpp).
+
+#include <array>
+
+#include "nurbs_verify/certified_curve.hpp"
+
+namespace nurbs_verify {
+
+/// An enclosure of one figure: the true value lies in [lo, hi].
+struct Enclosure {
+  double lo = 0, hi = 0;
+};
+
+struct CertifiedStep {
+  Enclosure arc_mm;         ///< arc length from a to b
+  Enclosure chord_mm;       ///< chord error of the step (against [C(a), C(b)])
+  Enclosure eval_error_mm;  ///< |position - C(b)|
+  Enclosure speed;          ///< |C'(a)|, mm/u
+  Enclosure bend;           ///< |C'(a) x C''(a)|, mm^2/u^3 (curvature = bend / speed^3, the paper's eq. 15)
+};
+
+/// The widths an enclosure must keep to decide (issue #36): an error within 1e-12 mm, a length
+/// within 1e-12 relative plus 1e-15 mm. A step measured wider goes to the fallback tier.
+inline constexpr double kDecidedErrorWidthMm = 1e-12;
+inline constexpr double kDecidedLengthRelative = 1e-12;
+inline constexpr double kDecidedLengthAbsoluteMm = 1e-15;
+
+/// Whether an error's or a length's enclosure is finite and as narrow as those widths.
+bool decides_error(const Enclosure& e);
+bool decides_length(const Enclosure& e);
+
+/// The step from a to b (a <= b in the domain) that commanded `position` at its end, mm.
+CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position);
+
+}  // namespace nurbs_verify
