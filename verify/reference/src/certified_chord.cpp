@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <vector>
+
+#include "nurbs_verify/certified_series.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -14,84 +17,218 @@ Interval meet(const Interval& a, const Interval& b) {
   return lo <= hi ? Interval(lo, hi) : a;  // disjoint only through a rounding slip: keep one
 }
 
+/// Orders of a piece's Taylor model (the next one is its remainder's).
+constexpr std::size_t kModelOrder = 7;
+/// A model is used where its remainder adds at most this to the curve's enclosure, mm.
+constexpr double kModelRemainderMm = 1e-15;
+
+/// One smooth piece of the step (inside one knot span) and how its boxes are enclosed: by a
+/// Taylor model about the piece's midpoint m when the piece is short enough (C(m + t) in
+/// sum_k c_k t^k + R t^(K+1), R = c_(K+1) over the piece: certified_series.hpp), evaluated as a
+/// polynomial with no de Boor per box; else by the curve's own evaluation.
+class Piece {
+ public:
+  Piece(const CertifiedCurve& curve, std::size_t span, double lo, double hi, const std::array<double, 3>& origin)
+      : curve_(curve), span_(span), lo_(lo), hi_(hi), m_(lo + (hi - lo) / 2), origin_(origin) {
+    if (!(lo < hi)) return;
+    const SeriesVec3 at_m = curve.series(span, m_, m_, origin, kModelOrder + 1);
+    const SeriesVec3 over = curve.series(span, lo, hi, origin, kModelOrder + 2);
+    for (std::size_t k = 0; k <= kModelOrder; ++k) c_[k] = {at_m[0][k], at_m[1][k], at_m[2][k]};
+    r_ = {over[0][kModelOrder + 1], over[1][kModelOrder + 1], over[2][kModelOrder + 1]};
+    const Interval t = Interval(lo) - Interval(m_), reach = boost::numeric::pow(t, kModelOrder + 1);
+    const Interval spread = boost::numeric::abs(reach) * norm(r_);
+    modelled_ = spread.upper() <= kModelRemainderMm;  // false for NaN, inf
+  }
+  std::size_t span() const { return span_; }
+  double lo() const { return lo_; }
+  double hi() const { return hi_; }
+
+  /// C - O, C' and C'' over [lo, hi], a part of the piece.
+  CertifiedPoint evaluate(double lo, double hi) const {
+    if (!modelled_) return curve_.evaluate(span_, lo, hi, origin_);
+    constexpr std::size_t K = kModelOrder;
+    const Interval t = Interval(lo, hi) - Interval(m_);
+    std::array<Interval, K + 2> power;
+    power[0] = Interval(1.0);
+    for (std::size_t k = 1; k <= K + 1; ++k) power[k] = boost::numeric::pow(t, static_cast<int>(k));
+    CertifiedPoint out;
+    out.c = scaled(r_, power[K + 1], 1);
+    out.d1 = scaled(r_, power[K], K + 1);
+    out.d2 = scaled(r_, power[K - 1], (K + 1) * K);
+    for (std::size_t k = 0; k <= K; ++k) {
+      add(out.c, scaled(c_[k], power[k], 1));
+      if (k >= 1) add(out.d1, scaled(c_[k], power[k - 1], k));
+      if (k >= 2) add(out.d2, scaled(c_[k], power[k - 2], k * (k - 1)));
+    }
+    return out;
+  }
+
+ private:
+  static IntervalVec3 scaled(const IntervalVec3& v, const Interval& t, std::size_t factor) {
+    const Interval f = Interval(static_cast<double>(factor)) * t;
+    return {v.x * f, v.y * f, v.z * f};
+  }
+  static void add(IntervalVec3& sum, const IntervalVec3& v) {
+    sum.x += v.x;
+    sum.y += v.y;
+    sum.z += v.z;
+  }
+
+  const CertifiedCurve& curve_;
+  std::size_t span_;
+  double lo_, hi_, m_;
+  std::array<double, 3> origin_;
+  std::array<IntervalVec3, kModelOrder + 1> c_;
+  IntervalVec3 r_;
+  bool modelled_ = false;
+};
+
 /// The distance from the curve to the segment [A, B], enclosed over parameter boxes. With e = B - A,
 /// v = C - A, n = v x e and t = v . e, the distance is sqrt(|n|^2 + x^2) / |e| where x is how far
-/// t lies outside [0, |e|^2] (0 inside: the line distance). n and t are enclosed over a box U by
-/// their Taylor form about its midpoint, f(m) + f'(m) (U - m) + f''(U) (U - m)^2 / 2 (f'(m) a
-/// point's: narrow), intersected with their natural extension: the enclosure of n shrinks as
-/// |U|^2 with the curve's C'' x e, and boxes around a maximum are decided after a few halvings.
+/// t lies outside [0, |e|^2] (0 inside: the line distance). Over a box U about its midpoint m,
+/// g = |n|^2 is bounded above by its second-order form g(m) + g'(m) s + g''(U) s^2 / 2, maximised
+/// over s exactly (a concave parabola's vertex, or an end): the bound's slack shrinks as |U|^3,
+/// and a box about a maximum is decided after a few halvings. t, and n for the lower bound, are
+/// enclosed by their natural extension met with their first-order form.
 class SegmentDistance {
  public:
   /// A and B about the origin O, as the curve is evaluated.
-  SegmentDistance(const CertifiedCurve& curve, const std::array<double, 3>& origin, const IntervalVec3& A,
-                  const IntervalVec3& B)
-      : curve_(curve), origin_(origin), A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
+  SegmentDistance(const IntervalVec3& A, const IntervalVec3& B)
+      : A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
 
-  /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (one span).
-  Interval over(std::size_t span, double lo, double hi) const {
-    const CertifiedPoint box = curve_.evaluate(span, lo, hi, origin_);
-    IntervalVec3 n = cross(box.c - A_, e_);
-    Interval t = dot(box.c - A_, e_);
-    if (lo < hi) {  // Taylor forms about the midpoint: f(m) + f'(m) du + f''(U) du^2 / 2
+  /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (a part of one piece); `probe`, if
+  /// given, gets where in it the maximum is likely (the parabola's vertex: a Newton step on g').
+  Interval over(const Piece& piece, double lo, double hi, double* probe = nullptr) const {
+    const CertifiedPoint box = piece.evaluate(lo, hi);
+    const IntervalVec3 v = box.c - A_;
+    Interval t = dot(v, e_);
+    IntervalVec3 n = cross(v, e_);
+    double g_upper = dot(n, n).upper();
+    if (lo < hi) {
       const double m = lo + (hi - lo) / 2;
-      const CertifiedPoint at_m = curve_.evaluate(span, m, m, origin_);
-      const Interval du = Interval(lo, hi) - Interval(m), half_du2 = boost::numeric::square(du) / Interval(2.0);
-      const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_), d2n = cross(box.d2, e_);
-      n = {meet(n.x, n_m.x + dn_m.x * du + d2n.x * half_du2), meet(n.y, n_m.y + dn_m.y * du + d2n.y * half_du2),
-           meet(n.z, n_m.z + dn_m.z * du + d2n.z * half_du2)};
-      t = meet(t, dot(at_m.c - A_, e_) + dot(at_m.d1, e_) * du + dot(box.d2, e_) * half_du2);
+      const CertifiedPoint at_m = piece.evaluate(m, m);
+      const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
+      const IntervalVec3 dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
+      const Interval s = Interval(lo, hi) - Interval(m);
+      t = meet(t, dot(at_m.c - A_, e_) + dot(box.d1, e_) * s);
+      n = {meet(n.x, n_m.x + dn.x * s), meet(n.y, n_m.y + dn.y * s), meet(n.z, n_m.z + dn.z * s)};
+      // g = n.n, g' = 2 n.n', g'' = 2 (n'.n' + n.n'').
+      const Interval g0 = dot(n_m, n_m), g1 = Interval(2.0) * dot(n_m, dn_m);
+      const Interval g2 = Interval(2.0) * (dot(dn, dn) + dot(n, d2n));
+      g_upper = std::min({g_upper, quadratic_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s)});
+      if (probe) {
+        const double vertex = m - median(g1) / median(g2);
+        *probe = median(g2) < 0 && vertex > lo && vertex < hi ? vertex : m;
+      }
     }
     if (!(length_.lower() > 0)) {  // a chord of no certain length: the distance to A, within |e|
       const Interval to_a = norm(box.c - A_);
       return Interval(std::max(0.0, (to_a - length_).lower()), (to_a + length_).upper());
     }
+    if (lo < hi && (t.lower() < 0 || t.upper() > length2_.lower()) && dot(box.d1, e_).lower() > 0) {
+      // t increases over the box (C' . e > 0): it lies between its ends' values, which a box
+      // touching an end of the step gets only from them (its enclosure spills past the end).
+      const auto t_at = [&](double u) { return dot(piece.evaluate(u, u).c - A_, e_); };
+      t = meet(t, Interval(t_at(lo).lower(), t_at(hi).upper()));
+    }
     const double outside = std::max({0.0, -t.lower(), (t - length2_).upper()});
     const Interval x = Interval(outside) / length_;  // how far past an end the projection may fall
-    const Interval line = norm(n) / length_;
+    const Interval line_lo = norm(n) / length_;
+    const Interval line_hi = sqrt(Interval(std::max(g_upper, 0.0))) / length_;
     return Interval(
-        line.lower(),
-        sqrt(boost::numeric::square(Interval(line.upper())) + boost::numeric::square(Interval(x.upper()))).upper());
+        line_lo.lower(),
+        sqrt(boost::numeric::square(Interval(line_hi.upper())) + boost::numeric::square(Interval(x.upper()))).upper());
   }
 
  private:
-  const CertifiedCurve& curve_;
-  std::array<double, 3> origin_;
+  /// An upper bound of g0 + g1 s + g2 s^2 / 2 over s in S (S about 0; g0, g1, g2 enclosures):
+  /// g1 s is at most g1.hi s for s >= 0 and g1.lo s below, g2 s^2 at most g2.hi s^2; each
+  /// side's parabola is maximised in closed form, its value enclosed.
+  static double quadratic_upper(const Interval& g0, const Interval& g1, const Interval& g2, const Interval& S) {
+    const Interval c = Interval(g2.upper()) / Interval(2.0);
+    const auto side = [&](double slope, double reach) {  // max over 0 <= r <= reach of slope r + c r^2
+      const Interval b(slope), R(reach);
+      double best = std::max(0.0, (b * R + c * boost::numeric::square(R)).upper());
+      if (c.upper() < 0 && slope > 0) {  // the vertex r = -b / (2 c), when it lies inside
+        const Interval vertex = -b / (Interval(2.0) * c);
+        if (vertex.lower() <= reach) best = std::max(best, (boost::numeric::square(b) / (Interval(-4.0) * c)).upper());
+      }
+      return best;
+    };
+    return g0.upper() + std::max(side(g1.upper(), S.upper()), side(-g1.lower(), -S.lower()));
+  }
+
+  /// An upper bound of |n|^2 over the box, component by component in a frame whose first axis
+  /// is n(m): H, the Householder reflection that takes n(m) there (orthogonal for any vector
+  /// w, so |H n| = |n| exactly), applied to n's Taylor coefficients, not to its enclosure (no
+  /// dependency). Each component's second-order form, maximised exactly, has a slack of |U|^3
+  /// (the components' second derivatives vary with the third), and the components across n(m),
+  /// nearly 0 about m (0 for a plane curve), enter squared: this decides a box about a maximum
+  /// long before g's own form, whose g'' holds |n'|^2, a square that varies as |U|^2.
+  static double frame_upper(const IntervalVec3& n_m, const IntervalVec3& dn_m, const IntervalVec3& d2n,
+                            const Interval& s) {
+    const double nx = median(n_m.x), ny = median(n_m.y), nz = median(n_m.z);
+    const double length = std::sqrt(nx * nx + ny * ny + nz * nz);
+    if (!(length > 0)) return std::numeric_limits<double>::infinity();
+    const IntervalVec3 w{Interval(nx) + Interval(nx >= 0 ? length : -length), Interval(ny), Interval(nz)};
+    const Interval w2 = dot(w, w);
+    const auto reflect = [&](const IntervalVec3& v) {
+      const Interval k = Interval(2.0) * dot(w, v) / w2;
+      return std::array<Interval, 3>{v.x - k * w.x, v.y - k * w.y, v.z - k * w.z};
+    };
+    const auto f = reflect(n_m), df = reflect(dn_m), d2f = reflect(d2n);
+    Interval sum(0.0);
+    for (int c = 0; c < 3; ++c) {
+      const double up = quadratic_upper(f[c], df[c], d2f[c], s);
+      const double down = quadratic_upper(-f[c], -df[c], -d2f[c], s);  // -(the component's lower bound)
+      sum += boost::numeric::square(Interval(std::max({up, down, 0.0})));
+    }
+    return sum.upper();
+  }
+
   IntervalVec3 A_, e_;
   Interval length_, length2_;
 };
 
+/// A box about the likely maximum is cut 2 / kProbeBoxFraction of its parent's width.
+constexpr double kProbeBoxFraction = 32;
+
 struct Box {
-  std::size_t span;
+  std::size_t piece;
   double lo, hi;
   Interval d;
+  double probe;  ///< where a point of it is measured for the lower bound
   bool operator<(const Box& o) const { return d.upper() < o.d.upper(); }  // max-heap on the upper bound
 };
 
 /// The branch and bound, everything about the origin O (A and B too); rounding already upward.
 CertifiedChordError chord_about(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& origin,
                                 const IntervalVec3& A, const IntervalVec3& B) {
-  const SegmentDistance distance(curve, origin, A, B);
+  const SegmentDistance distance(A, B);
   CertifiedChordError out;
-  std::priority_queue<Box> boxes;
-  double unsplittable_hi = 0;  // boxes of one double: their enclosure is final
-  const auto point_bound = [&](std::size_t span, double u) {
-    const Interval d = distance.over(span, u, u);
-    ++out.boxes;
-    if (d.lower() > out.lo) out.lo = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
-  };
-  const auto push = [&](std::size_t span, double lo, double hi) {
-    ++out.boxes;
-    boxes.push({span, lo, hi, distance.over(span, lo, hi)});
-  };
   // The step's pieces, one knot span each (C' may jump at a knot: a maximum can sit there).
   std::vector<double> cuts{a};
   for (double k : curve.breakpoints_inside(a, b)) cuts.push_back(k);
   cuts.push_back(b);
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-    const std::size_t span = curve.span_of(cuts[i]);
-    point_bound(span, cuts[i]);
-    point_bound(span, cuts[i + 1]);
-    if (cuts[i] < cuts[i + 1]) push(span, cuts[i], cuts[i + 1]);
+  std::vector<Piece> pieces;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+    pieces.emplace_back(curve, curve.span_of(cuts[i]), cuts[i], cuts[i + 1], origin);
+  std::priority_queue<Box> boxes;
+  double unsplittable_hi = 0;  // boxes of one double: their enclosure is final
+  const auto point_bound = [&](std::size_t piece, double u) {
+    const Interval d = distance.over(pieces[piece], u, u);
+    ++out.boxes;
+    if (d.lower() > out.lo) out.lo = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
+  };
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    point_bound(i, pieces[i].lo());
+    point_bound(i, pieces[i].hi());
+    if (pieces[i].lo() < pieces[i].hi()) {
+      ++out.boxes;
+      Box box{i, pieces[i].lo(), pieces[i].hi(), {}, 0};
+      box.d = distance.over(pieces[i], box.lo, box.hi, &box.probe);
+      boxes.push(box);
+    }
   }
   while (!boxes.empty() && out.boxes < kCertifiedChordMaxBoxes) {
     const Box top = boxes.top();
@@ -102,11 +239,18 @@ CertifiedChordError chord_about(const CertifiedCurve& curve, double a, double b,
       unsplittable_hi = std::max(unsplittable_hi, top.d.upper());
       continue;
     }
-    point_bound(top.span, m);
-    for (const auto& [lo, hi] : {std::pair{top.lo, m}, std::pair{m, top.hi}}) {
+    point_bound(top.piece, top.probe);
+    // Cut a narrow box about the likely maximum (its bound's slack shrinks as its width cubed:
+    // 1/4096 of its parent's), the two on either side lie lower by far and are dropped; else halve.
+    const double p = top.probe, reach = (top.hi - top.lo) / kProbeBoxFraction;
+    std::array<double, 4> cut{top.lo, m, top.hi, top.hi};
+    std::size_t cuts = 3;
+    if (p - reach > top.lo && p + reach < top.hi) cut = {top.lo, p - reach, p + reach, top.hi}, cuts = 4;
+    for (std::size_t i = 0; i + 1 < cuts; ++i) {
       ++out.boxes;
-      const Box half{top.span, lo, hi, distance.over(top.span, lo, hi)};
-      if (half.d.upper() > out.lo) boxes.push(half);  // else it holds no maximum
+      Box child{top.piece, cut[i], cut[i + 1], {}, 0};
+      child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe);
+      if (child.d.upper() > out.lo) boxes.push(child);  // else it holds no maximum
     }
   }
   out.hi = std::max({out.lo, unsplittable_hi, boxes.empty() ? 0.0 : boxes.top().d.upper()});
