@@ -50,6 +50,33 @@ TEST(Cli, BadChoices) {
 }
 
 // Pins refuse_empty_list_items (list_options.hpp): "--feed 1,2,,3" ran three feeds without a word.
+// The default tier encloses what the 50-digit cross-check computes: the JSON says which tier
+// measured a run and carries each figure's enclosure beside it.
+TEST(Cli, TheCertifiedTierEnclosesTheFiftyDigitFigures) {
+  const std::string dir = ::testing::TempDir() + "tier_" + std::to_string(getpid());
+  const std::string args = kPaper + "--variant chord-limited --feed 100 --period 0.001 --chord-tol 0.001 --quiet";
+  const Result certified = run(args + " --json " + dir + "_certified.json");
+  const Result mp50 = run(args + " --reference mp50 --json " + dir + "_mp50.json");
+  ASSERT_EQ(certified.exit_code, 0) << certified.err;
+  ASSERT_EQ(mp50.exit_code, 0) << mp50.err;
+  const auto c = nlohmann::json::parse(read_file(dir + "_certified.json"))["runs"][0];
+  const auto m = nlohmann::json::parse(read_file(dir + "_mp50.json"))["runs"][0];
+  EXPECT_EQ(c["reference_tier"], "certified");
+  EXPECT_EQ(m["reference_tier"], "mp50");
+  EXPECT_EQ(c["steps_by_fallback"], 0);
+  EXPECT_EQ(c["steps_over_tol"], m["steps_over_tol"]);
+  for (const char* key : {"chord_error_max_mm", "eval_error_max_mm", "feed_fluctuation_max", "arc_length_mm"}) {
+    const std::string k = key;
+    const double lo = c[k + "_lo"], hi = c[k + "_hi"], exact = m[k];
+    EXPECT_LE(lo, exact) << key;
+    EXPECT_GE(hi, exact) << key;
+    EXPECT_LE(hi - lo, k == "arc_length_mm" ? 1e-12 * hi + 1e-15 : 1e-12) << key;
+    // A 50-digit figure is its own enclosure (a fluctuation's moved out by an ulp per rounding).
+    EXPECT_NEAR(m[k + "_lo"].get<double>(), m[k + "_hi"].get<double>(), 1e-15) << key;
+  }
+  expect_bad_input(args + " --reference mp25", "--reference: mp25 not in {certified,mp50}");
+}
+
 TEST(Cli, AnEmptyListItemIsATypo) {
   expect_bad_input(kPaper + "--variant taylor2 --feed 1,2,,3 --period 0.001", "--feed: item 3 of '1,2,,3' is empty");
   expect_bad_input(kPaper + "--variant taylor2 --feed 30, --period 0.001", "item 2 of '30,' is empty");
