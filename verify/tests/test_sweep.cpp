@@ -204,9 +204,10 @@ TEST(Sweep, AShardThatCannotBeReadOrDoesNotAddUpIsRefusedByName) {
 }
 
 TEST(Sweep, AKilledShardLeavesNoResultAndTheMergeNamesItMissing) {
-  // Shard 0 is the butterfly at 10 mm/s (about 12 s), shard 1 the circle (about 1 s).
+  // Shard 0 is the butterfly at 10 mm/s (about 12 s by the 50-digit tier: long enough to be
+  // killed in its run; 0.5 s certified), shard 1 the circle (about 1 s).
   const std::string args = "--curve " + curve("butterfly") + "," + curve("circle-r10") +
-                           " --variant taylor2 --feed 10 --period 0.001 --quiet --threads 1 --shard ";
+                           " --variant taylor2 --feed 10 --period 0.001 --quiet --threads 1 --reference mp50 --shard ";
   const std::string killed = temp("killed.json"), pid_file = temp("killed.pid");
   std::filesystem::remove(killed);
   const std::string cmd =

@@ -17,72 +17,6 @@ Interval meet(const Interval& a, const Interval& b) {
   return lo <= hi ? Interval(lo, hi) : a;  // disjoint only through a rounding slip: keep one
 }
 
-/// Orders of a piece's Taylor model (the next one is its remainder's).
-constexpr std::size_t kModelOrder = 7;
-/// A model is used where its remainder adds at most this to the curve's enclosure, mm.
-constexpr double kModelRemainderMm = 1e-15;
-
-/// One smooth piece of the step (inside one knot span) and how its boxes are enclosed: by a
-/// Taylor model about the piece's midpoint m when the piece is short enough (C(m + t) in
-/// sum_k c_k t^k + R t^(K+1), R = c_(K+1) over the piece: certified_series.hpp), evaluated as a
-/// polynomial with no de Boor per box; else by the curve's own evaluation.
-class Piece {
- public:
-  Piece(const CertifiedCurve& curve, std::size_t span, double lo, double hi, const std::array<double, 3>& origin)
-      : curve_(curve), span_(span), lo_(lo), hi_(hi), m_(lo + (hi - lo) / 2), origin_(origin) {
-    if (!(lo < hi)) return;
-    const SeriesVec3 at_m = curve.series(span, m_, m_, origin, kModelOrder + 1);
-    const SeriesVec3 over = curve.series(span, lo, hi, origin, kModelOrder + 2);
-    for (std::size_t k = 0; k <= kModelOrder; ++k) c_[k] = {at_m[0][k], at_m[1][k], at_m[2][k]};
-    r_ = {over[0][kModelOrder + 1], over[1][kModelOrder + 1], over[2][kModelOrder + 1]};
-    const Interval t = Interval(lo) - Interval(m_), reach = boost::numeric::pow(t, kModelOrder + 1);
-    const Interval spread = boost::numeric::abs(reach) * norm(r_);
-    modelled_ = spread.upper() <= kModelRemainderMm;  // false for NaN, inf
-  }
-  std::size_t span() const { return span_; }
-  double lo() const { return lo_; }
-  double hi() const { return hi_; }
-
-  /// C - O, C' and C'' over [lo, hi], a part of the piece.
-  CertifiedPoint evaluate(double lo, double hi) const {
-    if (!modelled_) return curve_.evaluate(span_, lo, hi, origin_);
-    constexpr std::size_t K = kModelOrder;
-    const Interval t = Interval(lo, hi) - Interval(m_);
-    std::array<Interval, K + 2> power;
-    power[0] = Interval(1.0);
-    for (std::size_t k = 1; k <= K + 1; ++k) power[k] = boost::numeric::pow(t, static_cast<int>(k));
-    CertifiedPoint out;
-    out.c = scaled(r_, power[K + 1], 1);
-    out.d1 = scaled(r_, power[K], K + 1);
-    out.d2 = scaled(r_, power[K - 1], (K + 1) * K);
-    for (std::size_t k = 0; k <= K; ++k) {
-      add(out.c, scaled(c_[k], power[k], 1));
-      if (k >= 1) add(out.d1, scaled(c_[k], power[k - 1], k));
-      if (k >= 2) add(out.d2, scaled(c_[k], power[k - 2], k * (k - 1)));
-    }
-    return out;
-  }
-
- private:
-  static IntervalVec3 scaled(const IntervalVec3& v, const Interval& t, std::size_t factor) {
-    const Interval f = Interval(static_cast<double>(factor)) * t;
-    return {v.x * f, v.y * f, v.z * f};
-  }
-  static void add(IntervalVec3& sum, const IntervalVec3& v) {
-    sum.x += v.x;
-    sum.y += v.y;
-    sum.z += v.z;
-  }
-
-  const CertifiedCurve& curve_;
-  std::size_t span_;
-  double lo_, hi_, m_;
-  std::array<double, 3> origin_;
-  std::array<IntervalVec3, kModelOrder + 1> c_;
-  IntervalVec3 r_;
-  bool modelled_ = false;
-};
-
 /// The distance from the curve to the segment [A, B], enclosed over parameter boxes. With e = B - A,
 /// v = C - A, n = v x e and t = v . e, the distance is sqrt(|n|^2 + x^2) / |e| where x is how far
 /// t lies outside [0, |e|^2] (0 inside: the line distance). Over a box U about its midpoint m,
@@ -98,15 +32,15 @@ class SegmentDistance {
 
   /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (a part of one piece); `probe`, if
   /// given, gets where in it the maximum is likely (the parabola's vertex: a Newton step on g').
-  Interval over(const Piece& piece, double lo, double hi, double* probe = nullptr) const {
-    const CertifiedPoint box = piece.evaluate(lo, hi);
+  Interval over(const TaylorPiece& piece, double lo, double hi, double* probe = nullptr) const {
+    const CertifiedPoint box = piece.evaluate(lo, hi, lo < hi ? 2 : 0);  // a point needs C alone
     const IntervalVec3 v = box.c - A_;
     Interval t = dot(v, e_);
     IntervalVec3 n = cross(v, e_);
     double g_upper = dot(n, n).upper();
     if (lo < hi) {
       const double m = lo + (hi - lo) / 2;
-      const CertifiedPoint at_m = piece.evaluate(m, m);
+      const CertifiedPoint at_m = piece.evaluate(m, m, 1);
       const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
       const IntervalVec3 dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
       const Interval s = Interval(lo, hi) - Interval(m);
@@ -128,7 +62,7 @@ class SegmentDistance {
     if (lo < hi && (t.lower() < 0 || t.upper() > length2_.lower()) && dot(box.d1, e_).lower() > 0) {
       // t increases over the box (C' . e > 0): it lies between its ends' values, which a box
       // touching an end of the step gets only from them (its enclosure spills past the end).
-      const auto t_at = [&](double u) { return dot(piece.evaluate(u, u).c - A_, e_); };
+      const auto t_at = [&](double u) { return dot(piece.evaluate(u, u, 0).c - A_, e_); };
       t = meet(t, Interval(t_at(lo).lower(), t_at(hi).upper()));
     }
     const double outside = std::max({0.0, -t.lower(), (t - length2_).upper()});
@@ -201,18 +135,11 @@ struct Box {
   bool operator<(const Box& o) const { return d.upper() < o.d.upper(); }  // max-heap on the upper bound
 };
 
-/// The branch and bound, everything about the origin O (A and B too); rounding already upward.
-CertifiedChordError chord_about(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& origin,
-                                const IntervalVec3& A, const IntervalVec3& B) {
+/// The branch and bound over a step's pieces, everything about their origin O (A and B too);
+/// rounding already upward.
+CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A, const IntervalVec3& B) {
   const SegmentDistance distance(A, B);
   CertifiedChordError out;
-  // The step's pieces, one knot span each (C' may jump at a knot: a maximum can sit there).
-  std::vector<double> cuts{a};
-  for (double k : curve.breakpoints_inside(a, b)) cuts.push_back(k);
-  cuts.push_back(b);
-  std::vector<Piece> pieces;
-  for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
-    pieces.emplace_back(curve, curve.span_of(cuts[i]), cuts[i], cuts[i + 1], origin);
   std::priority_queue<Box> boxes;
   double unsplittable_hi = 0;  // boxes of one double: their enclosure is final
   const auto point_bound = [&](std::size_t piece, double u) {
@@ -257,26 +184,25 @@ CertifiedChordError chord_about(const CertifiedCurve& curve, double a, double b,
   return out;
 }
 
-/// A control point of the step's first span: near every point of the step.
-const std::array<double, 3>& origin_of(const CertifiedCurve& curve, double a) {
-  return curve.control_point(curve.span_of(a) - curve.degree());
-}
-
 }  // namespace
+
+CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces) {
+  const IntervalRounding upward;
+  return chord_about(pieces, pieces.front().evaluate_at(pieces.front().lo()).c,
+                     pieces.back().evaluate_at(pieces.back().hi()).c);
+}
 
 CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
                                                      const IntervalVec3& A, const IntervalVec3& B) {
   const IntervalRounding upward;
-  const auto& o = origin_of(curve, a);
+  const auto& o = step_origin(curve, a);
   const IntervalVec3 O{Interval(o[0]), Interval(o[1]), Interval(o[2])};
-  return chord_about(curve, a, b, o, A - O, B - O);
+  return chord_about(taylor_pieces(curve, a, b), A - O, B - O);
 }
 
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b) {
   const IntervalRounding upward;
-  const auto& o = origin_of(curve, a);
-  const auto end = [&](double u) { return curve.evaluate(curve.span_of(u), u, u, o).c; };
-  return chord_about(curve, a, b, o, end(a), end(b));
+  return certified_chord_error(taylor_pieces(curve, a, b));
 }
 
 }  // namespace nurbs_verify

@@ -4,6 +4,7 @@
 
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/certified_model.hpp"
 
 namespace nurbs_verify {
 
@@ -17,18 +18,19 @@ bool decides_length(const Enclosure& e) {
 }
 
 CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position) {
-  CertifiedStep out;
-  const CertifiedLength arc = certified_arc_length(curve, a, b);
-  out.arc_mm = {arc.lo, arc.hi};
-  const CertifiedChordError chord = certified_chord_error(curve, a, b);
-  out.chord_mm = {chord.lo, chord.hi};
   const IntervalRounding upward;
-  const auto& o = curve.control_point(curve.span_of(a) - curve.degree());  // near the step: narrow
-  const CertifiedPoint at_a = curve.evaluate(curve.span_of(a), a, a, o);
+  const std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);  // one set of series for every figure
+  CertifiedStep out;
+  const CertifiedLength arc = certified_arc_length(curve, pieces);
+  out.arc_mm = {arc.lo, arc.hi};
+  const CertifiedChordError chord = certified_chord_error(pieces);
+  out.chord_mm = {chord.lo, chord.hi};
+  const auto& o = pieces.front().origin();
+  const CertifiedPoint at_a = pieces.front().evaluate_at(a);
   const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));
   out.speed = {speed.lower(), speed.upper()};
   out.bend = {bend.lower(), bend.upper()};
-  const IntervalVec3 end = curve.evaluate(curve.span_of(b), b, b, o).c;
+  const IntervalVec3 end = pieces.back().evaluate_at(b).c;
   const IntervalVec3 commanded{Interval(position[0]) - Interval(o[0]), Interval(position[1]) - Interval(o[1]),
                                Interval(position[2]) - Interval(o[2])};
   const Interval miss = norm(commanded - end);

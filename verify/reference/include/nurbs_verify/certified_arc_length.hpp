@@ -11,7 +11,10 @@
 
 #include <cstddef>
 
+#include <vector>
+
 #include "nurbs_verify/certified_curve.hpp"
+#include "nurbs_verify/certified_model.hpp"
 
 namespace nurbs_verify {
 
@@ -30,5 +33,8 @@ struct CertifiedLength {
 
 /// The length of C over [a, b], a <= b in the domain.
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b);
+
+/// The same over a step's pieces (taylor_pieces), whose series it reuses.
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces);
 
 }  // namespace nurbs_verify

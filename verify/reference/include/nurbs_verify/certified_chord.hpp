@@ -2,17 +2,20 @@
 // The certified chord error of one step: an enclosure [lo, hi] of max over u in [a, b] of the
 // distance from C(u) to the chord segment, found by branch and bound.
 // What it proves: the true maximum lies in [lo, hi]. Each parameter box U is bounded above by
-// an enclosure of the distance over C(U) (its natural interval extension, tightened by the mean
-// value form d(m) + d'(U) (U - m) where the projection is inside the chord); below by the
-// distance enclosed at box midpoints, which are points of the curve. A box whose upper bound is
-// under the best lower bound holds no maximum and is dropped; nothing is assumed about how many
-// maxima a piece has (CertifiedChord.FindsTheHighestOfManyMaxima). Work is bounded: 3
-// evaluations a knot span of the step (its ends and its box), then kCertifiedChordMaxBoxes,
-// after which the enclosure is what was reached (its width says whether it decides).
+// an enclosure of the distance over C(U): its natural interval extension (the step's Taylor
+// models, certified_model.hpp), tightened by second-order forms whose maxima are taken exactly;
+// below by the distance enclosed at points of the curve (the forms' vertices, box midpoints). A
+// box whose upper bound is under the best lower bound holds no maximum and is dropped; nothing
+// is assumed about how many maxima a piece has (CertifiedChord.FindsTheHighestOfManyMaxima).
+// Work is bounded: 3 evaluations a knot span of the step (its ends and its box), then
+// kCertifiedChordMaxBoxes, after which the enclosure is what was reached (its width says
+// whether it decides).
 
 #include <cstddef>
+#include <vector>
 
 #include "nurbs_verify/certified_curve.hpp"
+#include "nurbs_verify/certified_model.hpp"
 
 namespace nurbs_verify {
 
@@ -29,6 +32,9 @@ struct CertifiedChordError {
 
 /// Against the chord [C(a), C(b)] (its ends enclosed by evaluation), a <= b in the domain.
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b);
+
+/// The same over a step's pieces (taylor_pieces), against the chord between their ends.
+CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces);
 
 /// Against the segment [A, B] whose ends need not lie on the curve (a recorded stream's samples).
 CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,

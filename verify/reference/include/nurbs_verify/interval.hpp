@@ -16,12 +16,25 @@
 #endif
 #include <boost/numeric/interval.hpp>
 
+#include <cmath>
+
 namespace nurbs_verify {
 
+/// Boost's rounded_arith_opp with the two operations it gives a rounding-mode switch each (two
+/// fesetround calls, 15 % of the chord error's time) computed under upward rounding instead:
+/// sqrt rounded down is the predecessor of sqrt rounded up (the smallest double >= the root:
+/// the one before it lies below), and a midpoint needs no particular rounding.
+struct UpwardRounding : boost::numeric::interval_lib::rounded_arith_opp<double> {
+  double sqrt_down(double x) {
+    const double up = sqrt_up(x);
+    return up > 0 ? std::nextafter(up, 0.0) : up;
+  }
+  double median(double x, double y) { return x + (y - x) / 2; }
+};
+
 using ProtectedInterval = boost::numeric::interval<
-    double, boost::numeric::interval_lib::policies<
-                boost::numeric::interval_lib::save_state<boost::numeric::interval_lib::rounded_arith_opp<double>>,
-                boost::numeric::interval_lib::checking_base<double>>>;
+    double, boost::numeric::interval_lib::policies<boost::numeric::interval_lib::save_state<UpwardRounding>,
+                                                   boost::numeric::interval_lib::checking_base<double>>>;
 /// The rounding mode upward for its lifetime, restored after: every public entry of the
 /// certified tier holds one.
 using IntervalRounding = ProtectedInterval::traits_type::rounding;

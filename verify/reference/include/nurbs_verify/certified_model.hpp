@@ -1,0 +1,60 @@
+#pragma once
+// A step's smooth pieces as Taylor models, shared by its arc length and its chord error.
+// What it proves: for every u of a piece [lo, hi] (inside one knot span, midpoint m), C(u) - O
+// lies in sum_{k <= K} c_k (u - m)^k + R (u - m)^(K+1), c_k the series about m and R its order
+// K + 1 coefficient over the whole piece (the Lagrange remainder, certified_series.hpp); C' and
+// C'' likewise from the same coefficients. A piece whose remainder would add more than
+// kModelRemainderMm is evaluated by the curve itself (de Boor on intervals) instead.
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "nurbs_verify/certified_curve.hpp"
+
+namespace nurbs_verify {
+
+/// Orders of a piece's Taylor model of C (the next one is its remainder's).
+inline constexpr std::size_t kModelOrder = 7;
+/// A model is used where its remainder adds at most this to the curve's enclosure, mm.
+inline constexpr double kModelRemainderMm = 1e-15;
+
+class TaylorPiece {
+ public:
+  /// The piece [lo, hi] of span s, about the origin O. The caller holds an IntervalRounding.
+  TaylorPiece(const CertifiedCurve& curve, std::size_t span, double lo, double hi, const std::array<double, 3>& origin);
+  std::size_t span() const { return span_; }
+  double lo() const { return lo_; }
+  double hi() const { return hi_; }
+  const std::array<double, 3>& origin() const { return origin_; }
+  /// C's series about the midpoint, and about every point of the piece (kSeriesTerms each; a
+  /// piece of no length has none).
+  const SeriesVec3& at_midpoint() const { return at_m_; }
+  const SeriesVec3& over_piece() const { return over_; }
+  double midpoint() const { return m_; }
+  /// C - O, and C' and C'' up to `derivatives` (0 to 2; the others left 0), over [lo, hi], a
+  /// part of the piece.
+  CertifiedPoint evaluate(double lo, double hi, int derivatives = 2) const;
+  /// The same at one parameter by the curve itself: narrower than the model at the piece's
+  /// ends, where its remainder is widest (a step's chord ends and commanded point).
+  CertifiedPoint evaluate_at(double u) const { return curve_->evaluate(span_, u, u, origin_); }
+
+ private:
+  const CertifiedCurve* curve_;
+  std::size_t span_;
+  double lo_, hi_, m_;
+  std::array<double, 3> origin_;
+  SeriesVec3 at_m_, over_;
+  /// The model's coefficients of C, C' and C'' by power of (u - m), remainders last.
+  std::array<IntervalVec3, kModelOrder + 2> c_, d1_, d2_;
+  bool modelled_ = false;
+};
+
+/// The origin a step is evaluated about: a control point of its first span (near all of it).
+const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a);
+
+/// The pieces of [a, b] (a <= b), cut at its knots, about step_origin(curve, a). The caller
+/// holds an IntervalRounding.
+std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b);
+
+}  // namespace nurbs_verify
