@@ -1,0 +1,88 @@
+// The certified tier against the 50-digit one on the stress suite's seeded random curves
+// (issue #36: at least 10^4 steps). About 40 s in a release build, most of it the 50-digit
+// side: labelled heavy, it runs in the release suite, not under the sanitizers or qemu.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "nurbs/variants.hpp"
+#include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_arc_length.hpp"
+#include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/certified_step.hpp"
+#include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/reference_curve.hpp"
+#include "stress.hpp"
+
+namespace {
+
+std::vector<std::array<double, 3>> points_of(const nurbs_stress::StressCase& c) {
+  std::vector<std::array<double, 3>> points;
+  for (const auto& p : c.curve.control_points) points.push_back({p.x, p.y, p.z});
+  return points;
+}
+
+using nurbs_verify::Real;
+
+/// The 50-digit distance from C(u) to the chord [C(a), C(b)]: a point's, no search.
+Real chord_distance_at(const nurbs_verify::ReferenceCurve& ref, const Real& a, const Real& b, const Real& u) {
+  const auto A = ref.point(a), B = ref.point(b), P = ref.point(u);
+  const Real ex = B.x - A.x, ey = B.y - A.y, ez = B.z - A.z, vx = P.x - A.x, vy = P.y - A.y, vz = P.z - A.z;
+  const Real e2 = ex * ex + ey * ey + ez * ez;
+  Real t = e2 > 0 ? (vx * ex + vy * ey + vz * ez) / e2 : Real(0);
+  t = std::min(Real(1), std::max(Real(0), t));
+  const Real dx = vx - t * ex, dy = vy - t * ey, dz = vz - t * ez;
+  return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+}  // namespace
+
+// Issue #36: the certified tier's enclosures hold the 50-digit figures on 10^4 steps of seeded
+// random curves the bundled ones do not resemble (repeated points, cusps, weights 1e-3..1e3,
+// knots of multiplicity p, sizes from micrometres to metres, and the curl companions): every
+// 16th period of taylor2 at the case's own feed, 25 a curve. Where the certified lower bound
+// is above the 50-digit chord error, the 50-digit bracketing missed a maximum: the point the
+// certified tier found must then be that far from the chord in 50 digits too.
+TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
+  constexpr std::size_t kSteps = 10000, kPerCurve = 25, kStride = 16;
+  std::size_t steps = 0, wide_chords = 0, wide_arcs = 0, missed = 0;
+  for (std::uint64_t i = 0; steps < kSteps; ++i) {
+    const auto c = i % 2 ? nurbs_stress::make_curl_case(1, i / 2) : nurbs_stress::make_case(1, i / 2);
+    const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+    const nurbs::InterpolationSettings<double> settings{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+    const auto points = points_of(c);
+    const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, settings);
+    for (std::size_t k = 0, taken = 0; !run->finished() && taken < kPerCurve && steps < kSteps; ++k) {
+      const auto p = run->step();
+      if (k % kStride) continue;
+      ++taken, ++steps;
+      const std::string where = c.degeneracies + " case " + std::to_string(c.index) + (i % 2 ? " (curl)" : "") +
+                                " period " + std::to_string(k);
+      const Real a(p.u_start), b(p.u_end);
+      const auto arc = nurbs_verify::certified_arc_length(cert, p.u_start, p.u_end);
+      const auto chord = nurbs_verify::certified_chord_error(cert, p.u_start, p.u_end);
+      const auto exact_arc = nurbs_verify::arc_length(reference, a, b);
+      // The 50-digit length is good to its error estimate, or to its own tolerances (a stationary
+      // run's length is 50-digit rounding noise, 1e-47 mm, where the certified one is exactly 0).
+      const Real slack = std::max(exact_arc.error_estimate, nurbs_verify::kArcLengthAbsoluteToleranceMm +
+                                                                nurbs_verify::kArcLengthTolerance * exact_arc.length);
+      ASSERT_LE(Real(arc.lo), exact_arc.length + slack) << where;
+      ASSERT_GE(Real(arc.hi), exact_arc.length - slack) << where;
+      wide_arcs += !nurbs_verify::decides_length({arc.lo, arc.hi});
+      const Real exact_chord = nurbs_verify::chord_error(reference, a, b).distance;
+      ASSERT_GE(Real(chord.hi), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << where;  // its noise
+      if (Real(chord.lo) > exact_chord) {
+        ++missed;
+        ASSERT_GE(chord_distance_at(reference, a, b, Real(chord.at_u)), Real(chord.lo)) << where;
+      }
+      wide_chords += !nurbs_verify::decides_error({chord.lo, chord.hi});
+    }
+  }
+  std::printf(
+      "%zu steps: %zu chord and %zu arc enclosures too wide to decide (the fallback's), %zu maxima the "
+      "50-digit bracketing missed\n",
+      steps, wide_chords, wide_arcs, missed);
+}
