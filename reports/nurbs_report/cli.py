@@ -116,6 +116,9 @@ def accuracy_sections(doc, inputs):
     over = sum(1 for r in acc if r["flag"])
     note = f"{over} of {len(acc)} runs exceed their chord tolerance (flagged)." if over else \
         "No run exceeds its chord tolerance."
+    if any(tables.CERTIFIED_MARK in r["cells"][6] for r in acc):
+        note += (f" {tables.CERTIFIED_MARK}: the digits the certified reference's enclosure decides (both of its"
+                 " ends agree on them).")
     doc.section("Accuracy", tables.ACCURACY_HEAD, acc, note)
     if inputs.paths:
         doc.section("Toolpaths", tables.PATHS_HEAD, tables.path_rows(inputs.paths), PATHS_NOTE)

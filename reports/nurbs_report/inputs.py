@@ -93,6 +93,10 @@ def refuse_non_finite(path, doc, tool):
         raise BadInput(f"{path}: '{at}' is not a finite number ({tool} writes none)")
 
 
+# The figures nurbs-verify writes with their enclosures beside them (KEY_lo, KEY_hi).
+ENCLOSED = ("chord_error_max_mm", "eval_error_max_mm", "feed_fluctuation_max", "arc_length_mm")
+
+
 def check_numbers(path, what, index, entry, keys):
     for key in keys:
         v = entry.get(key)
@@ -106,9 +110,23 @@ def check_numbers(path, what, index, entry, keys):
     tol = entry.get("chord_tol_mm")
     if tol is not None and (isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol)):
         raise BadInput(f"{path}: {what} {index}: 'chord_tol_mm' is {repr(tol)[:40]}, not a finite number or null")
-    over = entry.get("steps_over_tol")
-    if over is not None and (isinstance(over, bool) or not isinstance(over, int) or over < 0):
-        raise BadInput(f"{path}: {what} {index}: 'steps_over_tol' is {repr(over)[:40]}, not a whole number or null")
+    for key in ("steps_over_tol", "steps_undecided", "steps_by_fallback"):
+        count = entry.get(key)
+        if count is not None and (isinstance(count, bool) or not isinstance(count, int) or count < 0):
+            raise BadInput(f"{path}: {what} {index}: '{key}' is {repr(count)[:40]}, not a whole number or null")
+    for key in ENCLOSED:  # an enclosure's ends, where the run has them: numbers around the figure
+        lo, hi = entry.get(key + "_lo"), entry.get(key + "_hi")
+        if lo is None and hi is None:
+            continue
+        for end, v in ((key + "_lo", lo), (key + "_hi", hi)):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise BadInput(f"{path}: {what} {index}: '{end}' is {repr(v)[:40]}, not a finite number")
+        if not lo <= hi:
+            raise BadInput(f"{path}: {what} {index}: '{key}_lo' {lo!r} is above '{key}_hi' {hi!r}")
+    tier = entry.get("reference_tier")
+    if tier is not None and tier not in ("certified", "mp50"):
+        raise BadInput(f"{path}: {what} {index}: 'reference_tier' is {repr(tier)[:40]}, not certified or mp50")
+
 
 
 def read_columns(path, wanted, keep=None):

@@ -9,6 +9,40 @@ def fmt(v, spec):
     return "-" if v is None else format(v, spec)
 
 
+def decided(run, key, scale, spec):
+    """A figure with the digits its enclosure decides: the most significant digits on which both
+    ends agree (at least those of `spec`'s format, where they agree on them too), then a mark;
+    without an enclosure (mp50, older files) the figure in `spec`. An enclosure that decides not
+    even one digit is shown as [lo, hi]."""
+    v, lo, hi = run.get(key), run.get(key + "_lo"), run.get(key + "_hi")
+    if v is None or lo is None or hi is None or run.get("reference_tier") != "certified":
+        return fmt(None if v is None else v * scale, spec)
+    lo, hi = lo * scale, hi * scale
+    digits = 0
+    for n in range(1, 16):
+        if format(lo, f".{n}g") != format(hi, f".{n}g"):
+            break
+        digits = n
+    if digits == 0:
+        return f"[{lo:.3g}, {hi:.3g}]"
+    return format(hi, f".{digits}g") + CERTIFIED_MARK
+
+
+# Marks a figure whose shown digits are certified (its enclosure decides them).
+CERTIFIED_MARK = "†"
+
+
+def reference_of(run):
+    """Which reference tier measured a run, with the steps it left undecided or to the fallback."""
+    tier = run.get("reference_tier", "mp50")
+    notes = []
+    if run.get("steps_undecided"):
+        notes.append(f"{run['steps_undecided']} undecided")
+    if run.get("steps_by_fallback"):
+        notes.append(f"{run['steps_by_fallback']} by mp50")
+    return tier + (f" ({', '.join(notes)})" if notes else "")
+
+
 def accuracy_rows(runs):
     rows = []
     for r in sorted(runs, key=lambda r: (r["curve"], r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
@@ -17,11 +51,11 @@ def accuracy_rows(runs):
         rows.append({
             "cells": [r["curve"], r["variant"], r.get("scalar", "double"), fmt(r["feed_mm_s"], "g"),
                       fmt(r["period_s"] * 1e3, "g"), fmt(tol * 1e3 if tol else None, "g"),
-                      fmt(r["chord_error_max_mm"] * 1e3, ".4f"), fmt(r["chord_error_rms_mm"] * 1e3, ".4f"),
+                      decided(r, "chord_error_max_mm", 1e3, ".4f"), fmt(r["chord_error_rms_mm"] * 1e3, ".4f"),
                       fmt(contour_max_um(r), ".4g"),
                       fmt(r.get("steps_over_tol"), "d"), fmt(r["feed_fluctuation_max"], ".3e"),
                       fmt(r["feed_fluctuation_rms"], ".3e"), fmt(r["feed_min_mm_s"], ".3f"),
-                      fmt(r["duration_s"], ".3f"), inputs_of(r)],
+                      fmt(r["duration_s"], ".3f"), reference_of(r), inputs_of(r)],
             "flag": over_tol, "flag_cells": (6, 9)})  # max chord, steps over tol
     return rows
 
@@ -88,7 +122,7 @@ def contour_max_um(run):
 
 ACCURACY_HEAD = ["curve", "variant", "scalar", "feed (mm/s)", "T (ms)", "e_max (µm)", "max chord (µm)",
                  "RMS chord (µm)", "max contour (µm)", "steps over tol", "max feed fluct.", "RMS feed fluct.",
-                 "min feed (mm/s)", "duration (s)", "input"]
+                 "min feed (mm/s)", "duration (s)", "reference", "input"]
 
 
 def path_rows(paths):

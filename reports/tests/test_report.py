@@ -59,6 +59,23 @@ class ReportTest(unittest.TestCase):
         self.assertIn('<td class="over">', page)  # the cells over tolerance are marked
         self.assertIn("AMD EPYC", page)  # context of the run
 
+    def test_a_certified_figure_shows_the_digits_its_enclosure_decides_and_is_marked(self):
+        doc = json.loads(read(os.path.join(INPUTS, "verify-paper.json")))
+        run_ = doc["runs"][0]
+        run_.update(reference_tier="certified", chord_error_max_mm=1.7678039770764e-3,
+                    chord_error_max_mm_lo=1.767803976615823e-3, chord_error_max_mm_hi=1.7678039770764e-3,
+                    steps_undecided=2, steps_by_fallback=7)
+        doc["runs"][1].update(reference_tier="mp50")
+        r = run("--verify", write_json(os.path.join(self.out, "certified.json"), doc), "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        md = read(os.path.join(self.out, "summary.md"))
+        # Both ends round to 1.767803977 um at 10 digits and differ at 11: ten digits, marked.
+        self.assertIn("1.767803977\u2020", md)
+        self.assertNotIn("1.7678039771", md)
+        self.assertIn("certified (2 undecided, 7 by mp50)", md)
+        self.assertIn(f"{doc['runs'][1]['chord_error_max_mm'] * 1e3:.4f}", md)  # mp50: as before, unmarked
+        self.assertIn("the digits the certified reference's enclosure decides", md)
+
     def test_lookahead_motion_table_and_figure_beside_chord_limited(self):
         src = os.path.join(INPUTS, "verify-lookahead.json")
         r = run("--verify", src, "--out", self.out)
@@ -380,6 +397,14 @@ class HostileInputTest(unittest.TestCase):
              "run 0: 'steps_over_tol' is 1.5, not a whole number or null"),
             ("--verify", changed(verify, lambda d: d["runs"][0].update(chord_tol_mm="0.001")),
              "run 0: 'chord_tol_mm' is '0.001', not a finite number or null"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(chord_error_max_mm_lo="0", chord_error_max_mm_hi=1)),
+             "run 0: 'chord_error_max_mm_lo' is '0', not a finite number"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(arc_length_mm_lo=2.0, arc_length_mm_hi=1.0)),
+             "run 0: 'arc_length_mm_lo' 2.0 is above 'arc_length_mm_hi' 1.0"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(steps_undecided=-1)),
+             "run 0: 'steps_undecided' is -1, not a whole number or null"),
+            ("--verify", changed(verify, lambda d: d["runs"][0].update(reference_tier="mp25")),
+             "run 0: 'reference_tier' is 'mp25', not certified or mp50"),
             ("--verify", changed(verify, lambda d: d["runs"][0].update(plugin={"sha256": "x", "messages": 3})),
              "run 0: TypeError"),
             ("--bench", changed(bench, lambda d: d["benchmarks"][0].update(name="period/a/b/warm")),
