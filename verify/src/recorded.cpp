@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/foot_point.hpp"
 #include "parallel_for.hpp"
@@ -75,6 +76,37 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const ReferenceCurve
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
   m.arc_lo_mm = m.arc_hi_mm = m.arc_mm;  // 50-digit figures: their own enclosures
   m.chord_lo_mm = m.chord_mm;
+  CommandedPeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
+  return {p, m};
+}
+
+/// The same step by the certified tier between the feet (as doubles): the arc and the chord error
+/// against the samples' segment enclosed; a step it cannot narrow enough by the 50-digit tier.
+std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const CertifiedCurve& cert, const ReferenceCurve& curve,
+                                                            const nurbs_io::StreamSample& from,
+                                                            const nurbs_io::StreamSample& to, const Real& u_from,
+                                                            const Real& u_to, double feed_mm_s, double period_s) {
+  const bool back = u_to < u_from;
+  const double a = (back ? u_to : u_from).convert_to<double>(), b = (back ? u_from : u_to).convert_to<double>();
+  const CertifiedSampleStep c = certified_sample_step(cert, a, b, array(back ? to : from), array(back ? from : to));
+  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm)) {
+    auto fallback = measure_sample_step(curve, from, to, u_from, u_to, feed_mm_s, period_s);
+    fallback.second.by_fallback = true;
+    return fallback;
+  }
+  StepMeasure m;
+  const double arc = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
+  m.arc_mm = back ? -arc : arc;
+  m.arc_lo_mm = back ? -c.arc_mm.hi : c.arc_mm.lo;
+  m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
+  m.chord_lo_mm = c.chord_mm.lo;
+  m.chord_mm = c.chord_mm.hi;
+  const double speed = (c.speed.lo + c.speed.hi) / 2, bend = (c.bend.lo + c.bend.hi) / 2;
+  if (c.speed.lo > 0) {  // eq. 14 and 15 from the enclosures' midpoints, as a commanded step's
+    const double s = feed_mm_s * period_s, v = arc / period_s, cube = speed * speed * speed;
+    m.chord_estimate_mm = s * s * bend / (8 * cube);
+    m.normal_accel_mm_s2 = v * v * bend / cube;
+  }
   CommandedPeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
   return {p, m};
 }
@@ -218,7 +250,7 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
                           std::optional<Backwards>& backwards) {
   RunConfig cfg;
   cfg.source = RecordedSource{stream.path};
-  cfg.reference = ReferenceTier::kMp50;  // its foot points are the 50-digit tier's (#36: not certified yet)
+  cfg.reference = settings.reference;
   cfg.feed_mm_s = feed;
   cfg.period_s = stream.period_s;
   cfg.chord_tol_mm = settings.chord_tol_mm;
@@ -227,6 +259,8 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
   cfg.keep_records = settings.keep_records;
   const auto& s = stream.samples;
   MeasuredFold fold(seg, ref, cfg);
+  const std::optional<CertifiedCurve> cert =
+      cfg.reference == ReferenceTier::kCertified ? std::optional(make_certified(seg.data)) : std::nullopt;
   const std::size_t steps = hi - lo, chunk = std::max<std::size_t>(1, std::min(steps, settings.record_chunk));
   std::vector<CommandedPeriod> periods(chunk);
   std::vector<StepMeasure> measures(chunk);
@@ -234,8 +268,11 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
     const std::size_t n = std::min(chunk, steps - from);
     parallel_for(n, threads, 4, [&](std::size_t i) {
       const std::size_t k = lo + from + i;
+      const auto &from_sample = s[c.first + k], &to_sample = s[c.first + k + 1];
       std::tie(periods[i], measures[i]) =
-          measure_sample_step(ref, s[c.first + k], s[c.first + k + 1], c.feet[k], c.feet[k + 1], feed, stream.period_s);
+          cert
+              ? measure_sample_step(*cert, ref, from_sample, to_sample, c.feet[k], c.feet[k + 1], feed, stream.period_s)
+              : measure_sample_step(ref, from_sample, to_sample, c.feet[k], c.feet[k + 1], feed, stream.period_s);
     });
     for (std::size_t i = 0; i < n; ++i) {
       fold.add(periods[i], measures[i]);

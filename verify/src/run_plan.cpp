@@ -173,8 +173,9 @@ void plan_recorded(const PlanRequest& request, RunPlan& plan) {
   if (const std::size_t n = plan.stream->stream.samples.size(); n > s.max_periods)
     throw PlanError(r.stream_file + ": " + std::to_string(n) + " samples, over the limit of " +
                     std::to_string(s.max_periods) + " periods a run (--max-periods raises it)");
-  plan.stream->settings = {r.feed_mm_s,      s.chord_tol_mm,    s.max_accel_mm_s2,
-                           s.max_jerk_mm_s3, r.coverage_gap_mm, s.keep_records};
+  RecordedSettings& rs = plan.stream->settings;
+  rs = {r.feed_mm_s, s.chord_tol_mm, s.max_accel_mm_s2, s.max_jerk_mm_s3, r.coverage_gap_mm, s.keep_records};
+  rs.reference = s.reference;
 }
 
 }  // namespace

@@ -137,10 +137,12 @@ void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
       ->check(kNumberText);
   app.add_option("--scalar", g.scalars, "Scalar type(s) the core runs in: double, float (default double)")
       ->delimiter(',');
-  app.add_option("--reference", g.reference,
-                 "The reference tier that measures the steps: certified (default; every figure an enclosure in "
-                 "double intervals, its ends in the JSON as KEY_lo and KEY_hi) or mp50 (the 50-digit tier it is "
-                 "cross-checked with, docs/reference.md). --recorded streams are measured by mp50")
+  app.add_option(
+         "--reference", g.reference,
+         "The reference tier that measures the steps: certified (default; every figure an enclosure in "
+         "double intervals, its ends in the JSON as KEY_lo and KEY_hi) or mp50 (the 50-digit tier it is "
+         "cross-checked with, docs/reference.md). --recorded: the steps between the samples' feet by it; the feet "
+         "and contour errors by mp50")
       ->check(CLI::IsMember({"certified", "mp50"}));
   app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm")
       ->check(kNumberText);

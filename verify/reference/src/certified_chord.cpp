@@ -192,6 +192,12 @@ CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces
                      pieces.back().evaluate_at(pieces.back().hi()).c);
 }
 
+CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
+                                                     const IntervalVec3& B) {
+  const IntervalRounding upward;
+  return chord_about(pieces, A, B);
+}
+
 CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
                                                      const IntervalVec3& A, const IntervalVec3& B) {
   const IntervalRounding upward;

@@ -38,4 +38,25 @@ CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, co
   return out;
 }
 
+CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
+                                          const std::array<double, 3>& A, const std::array<double, 3>& B) {
+  const IntervalRounding upward;
+  const std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);
+  CertifiedSampleStep out;
+  const CertifiedLength arc = certified_arc_length(curve, pieces);
+  out.arc_mm = {arc.lo, arc.hi};
+  const auto& o = pieces.front().origin();
+  const auto about_origin = [&](const std::array<double, 3>& p) {
+    return IntervalVec3{Interval(p[0]) - Interval(o[0]), Interval(p[1]) - Interval(o[1]),
+                        Interval(p[2]) - Interval(o[2])};
+  };
+  const CertifiedChordError chord = certified_chord_error_to_segment(pieces, about_origin(A), about_origin(B));
+  out.chord_mm = {chord.lo, chord.hi};
+  const CertifiedPoint at_a = pieces.front().evaluate_at(a);
+  const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));
+  out.speed = {speed.lower(), speed.upper()};
+  out.bend = {bend.lower(), bend.upper()};
+  return out;
+}
+
 }  // namespace nurbs_verify

@@ -40,6 +40,8 @@ struct RecordedSettings {
   /// Steps of a segment measured at once, then folded into its metrics: memory bounded by the
   /// chunk, not the stream (as core runs' RunConfig::record_chunk).
   std::size_t record_chunk = std::size_t{1} << 16;
+  /// The tier that measures the steps between feet (the feet and contour errors are mp50's).
+  ReferenceTier reference = ReferenceTier::kCertified;
 };
 
 /// One NURBS segment of the program and the samples that ran it.

@@ -36,6 +36,10 @@ CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a,
 /// The same over a step's pieces (taylor_pieces), against the chord between their ends.
 CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces);
 
+/// Against the segment [A, B] (about the pieces' origin) over a step's pieces.
+CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
+                                                     const IntervalVec3& B);
+
 /// Against the segment [A, B] whose ends need not lie on the curve (a recorded stream's samples).
 CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
                                                      const IntervalVec3& A, const IntervalVec3& B);

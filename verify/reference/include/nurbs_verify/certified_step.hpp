@@ -33,6 +33,14 @@ inline constexpr double kDecidedLengthAbsoluteMm = 1e-15;
 bool decides_error(const Enclosure& e);
 bool decides_length(const Enclosure& e);
 
+/// A recorded stream's step from sample A (foot a) to sample B (foot b), a <= b: the arc between
+/// the feet and the chord error against the segment [A, B], whose ends need not lie on the curve.
+struct CertifiedSampleStep {
+  Enclosure arc_mm, chord_mm, speed, bend;  ///< as CertifiedStep's (speed and bend at a)
+};
+CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
+                                          const std::array<double, 3>& A, const std::array<double, 3>& B);
+
 /// The step from a to b (a <= b in the domain) that commanded `position` at its end, mm.
 CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position);
 
