@@ -61,6 +61,11 @@ target_compile_definitions(nurbs-cyclic PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE
 # The kernels the instruction-count gate runs under callgrind. On x86-64 they are built
 # for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
 # AVX-512 code.
+# The reference's cost a step, certified tier beside the 50-digit one (docs/timing.md).
+add_executable(nurbs-bench-reference src/reference_tiers.cpp)
+target_link_libraries(nurbs-bench-reference PRIVATE nurbs::verification nurbs::io benchmark::benchmark)
+target_compile_definitions(nurbs-bench-reference PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
 add_executable(nurbs-period-kernels src/period_kernels.cpp)
 target_link_libraries(nurbs-period-kernels PRIVATE nurbs::core nurbs::io)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

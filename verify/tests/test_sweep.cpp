@@ -119,7 +119,9 @@ void expect_merge_refused(const json& good, const std::function<void(json&)>& ch
                           const std::string& what) {
   json bad = good;
   change(bad);
-  const std::string path = temp("changed-shard.json");
+  // Named after the test: two tests that use this run side by side under ctest -j.
+  const std::string path =
+      temp(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-changed-shard.json");
   std::ofstream(path) << bad.dump();
   const Result r = run_tool(NURBS_MERGE_BIN, path + " " + other);
   EXPECT_EQ(r.exit_code, 2) << what << ": " << r.err;
