@@ -137,7 +137,8 @@ struct Box {
 
 /// The branch and bound over a step's pieces, everything about their origin O (A and B too);
 /// rounding already upward.
-CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A, const IntervalVec3& B) {
+CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A, const IntervalVec3& B,
+                                bool ends_on_curve) {
   const SegmentDistance distance(A, B);
   CertifiedChordError out;
   std::priority_queue<Box> boxes;
@@ -147,9 +148,9 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
     ++out.boxes;
     if (d.lower() > out.lo) out.lo = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
   };
-  for (std::size_t i = 0; i < pieces.size(); ++i) {
-    point_bound(i, pieces[i].lo());
-    point_bound(i, pieces[i].hi());
+  for (std::size_t i = 0; i < pieces.size(); ++i) {  // the ends: knots (C' may jump) or a segment's ends
+    if (i > 0 || !ends_on_curve) point_bound(i, pieces[i].lo());
+    if (i + 1 < pieces.size() || !ends_on_curve) point_bound(i, pieces[i].hi());  // on the chord: 0
     if (pieces[i].lo() < pieces[i].hi()) {
       ++out.boxes;
       Box box{i, pieces[i].lo(), pieces[i].hi(), {}, 0};
@@ -186,16 +187,22 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
 
 }  // namespace
 
+CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
+                                          const IntervalVec3& B) {
+  const IntervalRounding upward;
+  return chord_about(pieces, A, B, true);
+}
+
 CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces) {
   const IntervalRounding upward;
   return chord_about(pieces, pieces.front().evaluate_at(pieces.front().lo()).c,
-                     pieces.back().evaluate_at(pieces.back().hi()).c);
+                     pieces.back().evaluate_at(pieces.back().hi()).c, true);
 }
 
 CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
                                                      const IntervalVec3& B) {
   const IntervalRounding upward;
-  return chord_about(pieces, A, B);
+  return chord_about(pieces, A, B, false);
 }
 
 CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
@@ -203,7 +210,7 @@ CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve
   const IntervalRounding upward;
   const auto& o = step_origin(curve, a);
   const IntervalVec3 O{Interval(o[0]), Interval(o[1]), Interval(o[2])};
-  return chord_about(taylor_pieces(curve, a, b), A - O, B - O);
+  return chord_about(taylor_pieces(curve, a, b), A - O, B - O, false);
 }
 
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b) {

@@ -29,10 +29,15 @@ TaylorPiece::TaylorPiece(const CertifiedCurve& curve, std::size_t span, double l
   if (!(lo < hi)) return;
   at_m_ = curve.series(span, m_, m_, origin, kSeriesTerms);
   over_ = curve.series(span, lo, hi, origin, kSeriesTerms);
-  const Interval reach = boost::numeric::pow(Interval(lo) - Interval(m_), kModelOrder + 1);
-  const Interval spread = boost::numeric::abs(reach) * norm(coefficient(over_, kModelOrder + 1));
-  modelled_ = spread.upper() <= kModelRemainderMm;  // false for NaN, inf
-  constexpr std::size_t K = kModelOrder;
+  // The lowest order whose remainder stays under kModelRemainderMm over the piece: a step much
+  // shorter than its span needs 3 or 4, and every box then costs that many terms, not 8.
+  const Interval half = boost::numeric::abs(Interval(lo) - Interval(m_));
+  for (std::size_t k = kMinModelOrder; k <= kModelOrder && !modelled_; ++k) {
+    const Interval spread = boost::numeric::pow(half, static_cast<int>(k + 1)) * norm(coefficient(over_, k + 1));
+    modelled_ = spread.upper() <= kModelRemainderMm;  // false for NaN, inf
+    order_ = k;
+  }
+  const std::size_t K = order_;
   // C = sum c_k t^k + R t^(K+1); C' = sum (k + 1) c_(k+1) t^k + (K + 1) R t^K; C'' likewise.
   for (std::size_t k = 0; k <= K; ++k) c_[k] = coefficient(at_m_, k);
   c_[K + 1] = coefficient(over_, K + 1);
@@ -42,9 +47,9 @@ TaylorPiece::TaylorPiece(const CertifiedCurve& curve, std::size_t span, double l
 
 CertifiedPoint TaylorPiece::evaluate(double lo, double hi, int derivatives) const {
   if (!modelled_) return curve_->evaluate(span_, lo, hi, origin_);
-  constexpr std::size_t K = kModelOrder;
+  const std::size_t K = order_;
   const Interval t = Interval(lo, hi) - Interval(m_);
-  std::array<Interval, K + 2> power;  // t^k as tight as pow's: even ones from t^2 >= 0, odd ones times t
+  std::array<Interval, kModelOrder + 2> power;  // t^k as tight as pow's: even ones from t^2 >= 0, odd ones times t
   power[0] = Interval(1.0);
   power[1] = t;
   power[2] = boost::numeric::square(t);

@@ -20,20 +20,19 @@ bool decides_length(const Enclosure& e) {
 CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position) {
   const IntervalRounding upward;
   const std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);  // one set of series for every figure
+  const CertifiedPoint at_a = pieces.front().evaluate_at(a), at_b = pieces.back().evaluate_at(b);
   CertifiedStep out;
   const CertifiedLength arc = certified_arc_length(curve, pieces);
   out.arc_mm = {arc.lo, arc.hi};
-  const CertifiedChordError chord = certified_chord_error(pieces);
+  const CertifiedChordError chord = certified_chord_error(pieces, at_a.c, at_b.c);
   out.chord_mm = {chord.lo, chord.hi};
-  const auto& o = pieces.front().origin();
-  const CertifiedPoint at_a = pieces.front().evaluate_at(a);
   const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));
   out.speed = {speed.lower(), speed.upper()};
   out.bend = {bend.lower(), bend.upper()};
-  const IntervalVec3 end = pieces.back().evaluate_at(b).c;
+  const auto& o = pieces.front().origin();
   const IntervalVec3 commanded{Interval(position[0]) - Interval(o[0]), Interval(position[1]) - Interval(o[1]),
                                Interval(position[2]) - Interval(o[2])};
-  const Interval miss = norm(commanded - end);
+  const Interval miss = norm(commanded - at_b.c);
   out.eval_error_mm = {miss.lower(), miss.upper()};
   return out;
 }

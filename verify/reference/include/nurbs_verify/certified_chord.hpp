@@ -33,8 +33,11 @@ struct CertifiedChordError {
 /// Against the chord [C(a), C(b)] (its ends enclosed by evaluation), a <= b in the domain.
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b);
 
-/// The same over a step's pieces (taylor_pieces), against the chord between their ends.
+/// The same over a step's pieces (taylor_pieces), against the chord between their ends; or
+/// between A and B, the caller's enclosures of C(a) and C(b) (about the pieces' origin).
 CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces);
+CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
+                                          const IntervalVec3& B);
 
 /// Against the segment [A, B] (about the pieces' origin) over a step's pieces.
 CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,

@@ -14,8 +14,9 @@
 
 namespace nurbs_verify {
 
-/// Orders of a piece's Taylor model of C (the next one is its remainder's).
-inline constexpr std::size_t kModelOrder = 7;
+/// Orders of a piece's Taylor model of C (the next one is its remainder's): the lowest from
+/// kMinModelOrder to kModelOrder whose remainder is small enough.
+inline constexpr std::size_t kMinModelOrder = 3, kModelOrder = 7;
 /// A model is used where its remainder adds at most this to the curve's enclosure, mm.
 inline constexpr double kModelRemainderMm = 1e-15;
 
@@ -47,6 +48,7 @@ class TaylorPiece {
   SeriesVec3 at_m_, over_;
   /// The model's coefficients of C, C' and C'' by power of (u - m), remainders last.
   std::array<IntervalVec3, kModelOrder + 2> c_, d1_, d2_;
+  std::size_t order_ = kModelOrder;  ///< K, the model's order (its remainder's is K + 1)
   bool modelled_ = false;
 };
 
