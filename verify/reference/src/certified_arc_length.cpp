@@ -40,7 +40,12 @@ Interval piece_length(const TaylorPiece& piece) {
   const Series at_m = speed_series(piece.at_midpoint());
   const Series remainder = speed_series(over);
   const Interval alpha = Interval(lo) - Interval(m), beta = Interval(hi) - Interval(m);
-  Interval sum = remainder[kSpeedOrder + 1] * power_integral(alpha, beta, kSpeedOrder + 1);
+  // The remainder f_(n)(xi(t)) t^n, f_(n)(xi) in remainder[n]: integrated where t^n keeps one sign
+  // (both sides of 0 for an odd n), each side's integral mean value theorem applies.
+  const std::size_t n = kSpeedOrder + 1;
+  const Interval zero(0.0), below(std::min(alpha.lower(), 0.0), std::min(alpha.upper(), 0.0)),
+      above(std::max(beta.lower(), 0.0), std::max(beta.upper(), 0.0));  // [alpha, 0] and [0, beta]
+  Interval sum = remainder[n] * power_integral(below, zero, n) + remainder[n] * power_integral(zero, above, n);
   for (std::size_t k = 0; k <= kSpeedOrder; ++k) sum += at_m[k] * power_integral(alpha, beta, k);
   const double l = std::max(sum.lower(), 0.0), u = std::min(sum.upper(), crude.upper());
   return l <= u ? Interval(l, u) : crude;  // a NaN or a slip: the crude one holds
