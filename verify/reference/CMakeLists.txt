@@ -9,11 +9,12 @@ add_library(nurbs_reference STATIC
   src/certified_chord.cpp
   src/certified_arc_length.cpp
   src/certified_step.cpp
-  src/certified_model.cpp)
+  src/certified_model.cpp
+  src/certified_foot.cpp)
 # Interval arithmetic switches the rounding mode per operation: the compiler must not fold or
 # move floating-point operations across those switches (interval.hpp).
 set_source_files_properties(src/certified_curve.cpp src/certified_chord.cpp src/certified_arc_length.cpp
-  src/certified_step.cpp src/certified_model.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
+  src/certified_step.cpp src/certified_model.cpp src/certified_foot.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
 add_library(nurbs::reference ALIAS nurbs_reference)
 target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)

@@ -12,7 +12,9 @@
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/certified_foot.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/measurement.hpp"
 #include "test_support.hpp"
 
@@ -175,6 +177,63 @@ TEST(CertifiedArcLength, DegenerateCurvesAnswerAtOnce) {
   const auto w = nurbs_verify::certified_arc_length(many, 0, static_cast<double>(n - 3));
   EXPECT_EQ(w.hi, 0);
   EXPECT_EQ(w.pieces, n - 3);  // one a span
+}
+
+}  // namespace
+
+namespace {
+
+// Positions off the bundled curves (each period's commanded point moved by up to 50 um across
+// it, a controller's following error): the certified foot's distance enclosure holds the
+// 50-digit foot search's distance, at most 1e-12 mm wide, its parameter at the same place.
+TEST(CertifiedFoot, PositionsOffTheBundledCurvesAreEnclosed) {
+  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
+    const auto loaded = test_support::bundled(name);
+    const auto ref = nurbs_verify::make_reference(loaded.data);
+    const auto cert = certified_of(loaded.data);
+    const nurbs_verify::FootPointFinder mp50(ref);
+    const nurbs_verify::CertifiedFootFinder finder(cert);
+    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+    std::size_t checked = 0, boxes = 0, hinted_boxes = 0;
+    double widest = 0;
+    for (std::size_t k = 0; k < periods.size(); k += 7 * kEveryNthStep, ++checked) {
+      const auto& p = periods[k];
+      const double off = 5e-5 * std::sin(static_cast<double>(k));  // mm, both sides of the curve
+      const std::array<double, 3> q{p.position.x + off, p.position.y - off, p.position.z + off / 2};
+      const auto feet = finder.closest_ties(q, nurbs_verify::kFootTieMm);
+      ASSERT_FALSE(feet.empty()) << name << " period " << k;
+      const auto& f = feet.front();
+      const auto exact = mp50.closest(q);
+      ASSERT_TRUE(Real(f.distance.lo) <= exact.distance && exact.distance <= Real(f.distance.hi))
+          << name << " period " << k << ": [" << f.distance.lo << ", " << f.distance.hi << "] misses "
+          << exact.distance;
+      EXPECT_LE(f.distance.hi - f.distance.lo, 1e-12) << name << " period " << k;
+      EXPECT_NEAR(f.u, exact.u.convert_to<double>(), 1e-6) << name << " period " << k;
+      widest = std::max(widest, f.distance.hi - f.distance.lo);
+      boxes += f.boxes;
+      // Hinted with the period's start (a stream's previous foot): the same foot, less work.
+      const auto hinted = finder.closest_ties(q, nurbs_verify::kFootTieMm, p.u_start).front();
+      EXPECT_NEAR(hinted.u, f.u, 1e-6) << name << " period " << k;
+      EXPECT_NEAR(hinted.distance.hi, f.distance.hi, 1e-12) << name << " period " << k;
+      hinted_boxes += hinted.boxes;
+    }
+    std::printf("%s: %zu positions, widest enclosure %.3g mm, %.1f boxes a position (%.1f with a hint)\n", name,
+                checked, widest, static_cast<double>(boxes) / static_cast<double>(checked),
+                static_cast<double>(hinted_boxes) / static_cast<double>(checked));
+  }
+}
+
+// The closed circle's start and end pass its first point, (10, 0): a position 0.1 um outside it
+// is that far from two places, one foot each.
+TEST(CertifiedFoot, AClosedCurvesStartAndEndAreTwoTies) {
+  const auto loaded = test_support::bundled("circle-r10");
+  const auto cert = certified_of(loaded.data);
+  const nurbs_verify::CertifiedFootFinder finder(cert);
+  const auto feet = finder.closest_ties({10 + 1e-4, 0, 0}, nurbs_verify::kFootTieMm);
+  ASSERT_EQ(feet.size(), 2u);
+  EXPECT_NEAR(std::min(feet[0].u, feet[1].u), cert.u_begin(), 1e-9);
+  EXPECT_NEAR(std::max(feet[0].u, feet[1].u), cert.u_end(), 1e-9);
+  EXPECT_NEAR(feet[0].distance.hi, 1e-4, 1e-12);
 }
 
 }  // namespace

@@ -11,12 +11,6 @@
 namespace nurbs_verify {
 namespace {
 
-/// The intersection of two enclosures of one value (both hold it: so does their overlap).
-Interval meet(const Interval& a, const Interval& b) {
-  const double lo = std::max(a.lower(), b.lower()), hi = std::min(a.upper(), b.upper());
-  return lo <= hi ? Interval(lo, hi) : a;  // disjoint only through a rounding slip: keep one
-}
-
 /// The distance from the curve to the segment [A, B], enclosed over parameter boxes. With e = B - A,
 /// v = C - A, n = v x e and t = v . e, the distance is sqrt(|n|^2 + x^2) / |e| where x is how far
 /// t lies outside [0, |e|^2] (0 inside: the line distance). Over a box U about its midpoint m,
@@ -49,7 +43,7 @@ class SegmentDistance {
       // g = n.n, g' = 2 n.n', g'' = 2 (n'.n' + n.n'').
       const Interval g0 = dot(n_m, n_m), g1 = Interval(2.0) * dot(n_m, dn_m);
       const Interval g2 = Interval(2.0) * (dot(dn, dn) + dot(n, d2n));
-      g_upper = std::min({g_upper, quadratic_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s)});
+      g_upper = std::min({g_upper, second_order_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s)});
       if (probe) {
         const double vertex = m - median(g1) / median(g2);
         *probe = median(g2) < 0 && vertex > lo && vertex < hi ? vertex : m;
@@ -75,23 +69,6 @@ class SegmentDistance {
   }
 
  private:
-  /// An upper bound of g0 + g1 s + g2 s^2 / 2 over s in S (S about 0; g0, g1, g2 enclosures):
-  /// g1 s is at most g1.hi s for s >= 0 and g1.lo s below, g2 s^2 at most g2.hi s^2; each
-  /// side's parabola is maximised in closed form, its value enclosed.
-  static double quadratic_upper(const Interval& g0, const Interval& g1, const Interval& g2, const Interval& S) {
-    const Interval c = Interval(g2.upper()) / Interval(2.0);
-    const auto side = [&](double slope, double reach) {  // max over 0 <= r <= reach of slope r + c r^2
-      const Interval b(slope), R(reach);
-      double best = std::max(0.0, (b * R + c * boost::numeric::square(R)).upper());
-      if (c.upper() < 0 && slope > 0) {  // the vertex r = -b / (2 c), when it lies inside
-        const Interval vertex = -b / (Interval(2.0) * c);
-        if (vertex.lower() <= reach) best = std::max(best, (boost::numeric::square(b) / (Interval(-4.0) * c)).upper());
-      }
-      return best;
-    };
-    return g0.upper() + std::max(side(g1.upper(), S.upper()), side(-g1.lower(), -S.lower()));
-  }
-
   /// An upper bound of |n|^2 over the box, component by component in a frame whose first axis
   /// is n(m): H, the Householder reflection that takes n(m) there (orthogonal for any vector
   /// w, so |H n| = |n| exactly), applied to n's Taylor coefficients, not to its enclosure (no
@@ -113,8 +90,8 @@ class SegmentDistance {
     const auto f = reflect(n_m), df = reflect(dn_m), d2f = reflect(d2n);
     Interval sum(0.0);
     for (int c = 0; c < 3; ++c) {
-      const double up = quadratic_upper(f[c], df[c], d2f[c], s);
-      const double down = quadratic_upper(-f[c], -df[c], -d2f[c], s);  // -(the component's lower bound)
+      const double up = second_order_upper(f[c], df[c], d2f[c], s);
+      const double down = second_order_upper(-f[c], -df[c], -d2f[c], s);  // -(the component's lower bound)
       sum += boost::numeric::square(Interval(std::max({up, down, 0.0})));
     }
     return sum.upper();

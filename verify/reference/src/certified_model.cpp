@@ -1,5 +1,7 @@
 #include "nurbs_verify/certified_model.hpp"
 
+#include <algorithm>
+
 namespace nurbs_verify {
 namespace {
 
@@ -59,6 +61,20 @@ CertifiedPoint TaylorPiece::evaluate(double lo, double hi, int derivatives) cons
   if (derivatives >= 1) out.d1 = polynomial(d1_.data(), power.data(), K + 1);
   if (derivatives >= 2) out.d2 = polynomial(d2_.data(), power.data(), K);
   return out;
+}
+
+double second_order_upper(const Interval& g0, const Interval& g1, const Interval& g2, const Interval& S) {
+  const Interval c = Interval(g2.upper()) / Interval(2.0);
+  const auto side = [&](double slope, double reach) {  // max over 0 <= r <= reach of slope r + c r^2
+    const Interval b(slope), R(reach);
+    double best = std::max(0.0, (b * R + c * boost::numeric::square(R)).upper());
+    if (c.upper() < 0 && slope > 0) {  // the vertex r = -b / (2 c), when it may lie inside
+      const Interval vertex = -b / (Interval(2.0) * c);
+      if (vertex.lower() <= reach) best = std::max(best, (boost::numeric::square(b) / (Interval(-4.0) * c)).upper());
+    }
+    return best;
+  };
+  return g0.upper() + std::max(side(g1.upper(), S.upper()), side(-g1.lower(), -S.lower()));
 }
 
 const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a) {

@@ -52,6 +52,12 @@ class TaylorPiece {
   bool modelled_ = false;
 };
 
+/// An upper bound of g0 + g1 s + g2 s^2 / 2 over s in S (S about 0; g0, g1, g2 enclosures: a
+/// second-order form, g2 the second derivative over the box): g1 s is at most g1.hi s for s >= 0
+/// and g1.lo s below, g2 s^2 at most g2.hi s^2; each side's parabola is maximised in closed form,
+/// its value enclosed. The form's lower bound is -second_order_upper(-g0, -g1, -g2, S).
+double second_order_upper(const Interval& g0, const Interval& g1, const Interval& g2, const Interval& S);
+
 /// The origin a step is evaluated about: a control point of its first span (near all of it).
 const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a);
 

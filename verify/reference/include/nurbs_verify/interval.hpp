@@ -40,6 +40,12 @@ using ProtectedInterval = boost::numeric::interval<
 using IntervalRounding = ProtectedInterval::traits_type::rounding;
 using Interval = boost::numeric::interval_lib::unprotect<ProtectedInterval>::type;
 
+/// The intersection of two enclosures of one value (both hold it: so does their overlap).
+inline Interval meet(const Interval& a, const Interval& b) {
+  const double lo = a.lower() > b.lower() ? a.lower() : b.lower(), hi = a.upper() < b.upper() ? a.upper() : b.upper();
+  return lo <= hi ? Interval(lo, hi) : a;  // disjoint only through a rounding slip: keep one
+}
+
 /// Three intervals: a point or vector of the curve enclosed coordinate by coordinate, mm.
 struct IntervalVec3 {
   Interval x, y, z;

@@ -1,0 +1,54 @@
+#pragma once
+// The closest point of the curve to a position, certified: an enclosure of min_u |C(u) - q| and
+// a parameter where it is reached within that enclosure, by branch and bound over the whole
+// domain. What it proves: the true minimum distance lies in [lo, hi]. Below: a knot span's
+// curve lies in the box of its control points (the convex hull property, weights > 0), and a
+// parameter box's distance by its natural extension and by the second-order form of
+// |C - q|^2 about its midpoint, minimised exactly; above: distances enclosed at points of the
+// curve. A span or box whose lower bound is over the best point's distance (plus the tie
+// distance) holds neither the minimum nor a tie, and is dropped. Work is bounded by
+// kCertifiedFootMaxBoxes a position, after which the enclosure is what was reached.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "nurbs_verify/certified_curve.hpp"
+#include "nurbs_verify/certified_step.hpp"
+
+namespace nurbs_verify {
+
+/// The width a foot's distance is narrowed to, mm (issue #36: a contour error within 1e-12 mm).
+inline constexpr double kCertifiedFootWidthMm = 5e-13;
+/// Boxes one position's search may evaluate: the bound on its work.
+inline constexpr std::size_t kCertifiedFootMaxBoxes = 4096;
+
+struct CertifiedFoot {
+  double u = 0;           ///< a parameter whose distance to q lies in `distance`
+  Enclosure distance;     ///< the distance of this place's closest point, mm
+  std::size_t boxes = 0;  ///< parameter boxes evaluated for the whole search (the first foot's)
+};
+
+class CertifiedFootFinder {
+ public:
+  explicit CertifiedFootFinder(const CertifiedCurve& curve);
+
+  /// The closest point first, then one point per other place where the curve passes q within
+  /// tie_mm of the closest distance (the start and the end of a closed curve), in order of u.
+  /// A hint (the previous sample's foot, in a stream) is where the search looks first: it
+  /// changes the work, never the answer.
+  std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm,
+                                          std::optional<double> hint = std::nullopt) const;
+
+ private:
+  struct Span {
+    std::size_t span;
+    double lo, hi;
+    std::array<double, 3> min, max;  ///< the box of its control points
+  };
+  const CertifiedCurve& curve_;
+  std::vector<Span> spans_;
+};
+
+}  // namespace nurbs_verify
