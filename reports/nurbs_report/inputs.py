@@ -94,7 +94,7 @@ def refuse_non_finite(path, doc, tool):
 
 
 # The figures nurbs-verify writes with their enclosures beside them (KEY_lo, KEY_hi).
-ENCLOSED = ("chord_error_max_mm", "eval_error_max_mm", "feed_fluctuation_max", "arc_length_mm")
+ENCLOSED = ("chord_error_max_mm", "eval_error_max_mm", "feed_fluctuation_max", "arc_length_mm", "contour_error_max_mm")
 
 
 def check_numbers(path, what, index, entry, keys):

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_foot.hpp"
 #include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/foot_point.hpp"
@@ -314,6 +315,22 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
   }
 }
 
+/// The largest of the samples' distances to the curve, enclosed: a sample's distance to its foot
+/// is an upper bound of its distance to the curve, and the sample with the largest has its lower
+/// bound proven by the certified foot search; the maximum lies between the two.
+Enclosure certified_contour_max(const CertifiedCurve& cert, const std::vector<nurbs_io::StreamSample>& samples,
+                                std::size_t first, const std::vector<double>& feet) {
+  const CertifiedFootFinder finder(cert);
+  Enclosure out;
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < feet.size(); ++k)
+    if (const Enclosure e = finder.distance_at(feet[k], array(samples[first + k])); !(e.hi <= out.hi))
+      out.hi = e.hi, at = k;  // NaN too: the maximum is then no figure
+  const auto places = finder.closest_ties(array(samples[first + at]), kFootTieMm, feet[at]);
+  out.lo = places.empty() ? 0.0 : places.front().distance.lo;
+  return out;
+}
+
 /// One matched segment measured: its samples trimmed to its ends, their feet and contour
 /// errors, its steps as a run, its coverage and direction.
 RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
@@ -341,6 +358,12 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
   r.run.metrics.contour_error_max_mm = r.contour_max_mm;
   r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
+  r.run.metrics.contour_error_max_lo_mm = r.run.metrics.contour_error_max_hi_mm = r.contour_max_mm;
+  if (settings.reference == ReferenceTier::kCertified) {
+    const Enclosure e = certified_contour_max(make_certified(seg.data), stream.samples, r.first, r.u_foot);
+    r.run.metrics.contour_error_max_lo_mm = e.lo;
+    r.run.metrics.contour_error_max_hi_mm = e.hi;
+  }
   const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * feed * stream.period_s);
   const std::string limit = settings.coverage_gap_mm
                                 ? format(" (limit %g mm, --coverage-tol)", allowed)

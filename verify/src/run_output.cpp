@@ -120,6 +120,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["end_parameter_error"] = m.end_parameter_error;
   if (recorded) {  // a sample's distance from the curve: there is no commanded C(u) to evaluate
     j["contour_error_max_mm"] = m.contour_error_max_mm;
+    j["contour_error_max_mm_lo"] = m.contour_error_max_lo_mm;
+    j["contour_error_max_mm_hi"] = m.contour_error_max_hi_mm;
     j["contour_error_rms_mm"] = m.contour_error_rms_mm;
   } else {
     j["eval_error_max_mm"] = m.eval_error_max_mm;

@@ -268,3 +268,28 @@ TEST(Recorded, AProgramWithAG0ApproachAndTwoNurbsBlocksMatchesBoth) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stream that follows the butterfly 3 um off it (every sample moved along its period's
+// normal, in the plane): the certified tier encloses the largest contour error, the 50-digit
+// foot search's figure inside, at most 1e-12 mm wide, about 3 um.
+TEST(Recorded, TheLargestContourErrorIsEnclosed) {
+  OwnRunAsStream own(test_support::bundled("butterfly"), 2000);
+  for (std::size_t k = 1; k < own.samples.size(); ++k) {
+    const auto& p = own.periods[k - 1];
+    const auto d = own.ref.derivatives(nurbs_verify::Real(p.u_end)).d1;
+    const double tx = d.x.convert_to<double>(), ty = d.y.convert_to<double>(), n = std::hypot(tx, ty);
+    own.samples[k].x -= 3e-3 * ty / n;
+    own.samples[k].y += 3e-3 * tx / n;
+  }
+  const auto r = own.verify();
+  ASSERT_EQ(r.segments.size(), 1u);
+  const auto& m = r.segments[0].run.metrics;
+  EXPECT_LE(m.contour_error_max_lo_mm, m.contour_error_max_mm);
+  EXPECT_GE(m.contour_error_max_hi_mm, m.contour_error_max_mm);
+  EXPECT_LE(m.contour_error_max_hi_mm - m.contour_error_max_lo_mm, 1e-12);
+  EXPECT_NEAR(m.contour_error_max_mm, 3e-3, 1e-6);  // the curve bends away: a little less than 3 um
+}
+
+}  // namespace

@@ -41,6 +41,16 @@ CertifiedFootFinder::CertifiedFootFinder(const CertifiedCurve& curve) : curve_(c
   }
 }
 
+Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>& q) const {
+  const IntervalRounding upward;
+  const std::size_t s = curve_.span_of(u);
+  const auto& o = curve_.control_point(s - curve_.degree());
+  const IntervalVec3 Q{Interval(q[0]) - Interval(o[0]), Interval(q[1]) - Interval(o[1]),
+                       Interval(q[2]) - Interval(o[2])};
+  const Interval d = norm(curve_.evaluate(s, u, u, o).c - Q);
+  return {d.lower(), d.upper()};
+}
+
 std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm,
                                                              std::optional<double> hint) const {
   const IntervalRounding upward;

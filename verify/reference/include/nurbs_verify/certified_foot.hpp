@@ -41,6 +41,9 @@ class CertifiedFootFinder {
   std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm,
                                           std::optional<double> hint = std::nullopt) const;
 
+  /// |C(u) - q| enclosed: an upper bound of q's distance to the curve, from one point.
+  Enclosure distance_at(double u, const std::array<double, 3>& q) const;
+
  private:
   struct Span {
     std::size_t span;
