@@ -326,7 +326,7 @@ Enclosure certified_contour_max(const CertifiedCurve& cert, const std::vector<nu
   for (std::size_t k = 0; k < feet.size(); ++k)
     if (const Enclosure e = finder.distance_at(feet[k], array(samples[first + k])); !(e.hi <= out.hi))
       out.hi = e.hi, at = k;  // NaN too: the maximum is then no figure
-  const auto places = finder.closest_ties(array(samples[first + at]), kFootTieMm, feet[at]);
+  const auto places = finder.closest_ties(array(samples[first + at]), kFootTieMm);
   out.lo = places.empty() ? 0.0 : places.front().distance.lo;
   return out;
 }

@@ -194,7 +194,7 @@ TEST(CertifiedFoot, PositionsOffTheBundledCurvesAreEnclosed) {
     const nurbs_verify::FootPointFinder mp50(ref);
     const nurbs_verify::CertifiedFootFinder finder(cert);
     const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
-    std::size_t checked = 0, boxes = 0, hinted_boxes = 0;
+    std::size_t checked = 0, boxes = 0;
     double widest = 0;
     for (std::size_t k = 0; k < periods.size(); k += 7 * kEveryNthStep, ++checked) {
       const auto& p = periods[k];
@@ -211,15 +211,9 @@ TEST(CertifiedFoot, PositionsOffTheBundledCurvesAreEnclosed) {
       EXPECT_NEAR(f.u, exact.u.convert_to<double>(), 1e-6) << name << " period " << k;
       widest = std::max(widest, f.distance.hi - f.distance.lo);
       boxes += f.boxes;
-      // Hinted with the period's start (a stream's previous foot): the same foot, less work.
-      const auto hinted = finder.closest_ties(q, nurbs_verify::kFootTieMm, p.u_start).front();
-      EXPECT_NEAR(hinted.u, f.u, 1e-6) << name << " period " << k;
-      EXPECT_NEAR(hinted.distance.hi, f.distance.hi, 1e-12) << name << " period " << k;
-      hinted_boxes += hinted.boxes;
     }
-    std::printf("%s: %zu positions, widest enclosure %.3g mm, %.1f boxes a position (%.1f with a hint)\n", name,
-                checked, widest, static_cast<double>(boxes) / static_cast<double>(checked),
-                static_cast<double>(hinted_boxes) / static_cast<double>(checked));
+    std::printf("%s: %zu positions, widest enclosure %.3g mm, %.1f boxes a position\n", name, checked, widest,
+                static_cast<double>(boxes) / static_cast<double>(checked));
   }
 }
 

@@ -20,9 +20,6 @@ struct Box {
   bool operator<(const Box& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
 
-/// The box about a hint, a fraction of its span's width either side.
-constexpr double kHintBoxFraction = 1e-3;
-
 }  // namespace
 
 CertifiedFootFinder::CertifiedFootFinder(const CertifiedCurve& curve) : curve_(curve) {
@@ -51,14 +48,12 @@ Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>
   return {d.lower(), d.upper()};
 }
 
-std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm,
-                                                             std::optional<double> hint) const {
+std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm) const {
   const IntervalRounding upward;
   std::size_t boxes = 0;
   double best = std::numeric_limits<double>::infinity();  // the smallest distance's upper end so far
   std::priority_queue<Box> open;
-  std::optional<std::pair<std::size_t, double>> hinted;  // the hint's span and its hull's bound
-  for (std::size_t i = 0; i < spans_.size(); ++i) {      // a span's lower bound: q to its hull's box
+  for (std::size_t i = 0; i < spans_.size(); ++i) {  // a span's lower bound: q to its hull's box
     Interval gap2(0.0);
     for (int c = 0; c < 3; ++c) {
       const Interval g = Interval(spans_[i].min[c]) - Interval(q[c]), h = Interval(q[c]) - Interval(spans_[i].max[c]);
@@ -66,10 +61,6 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       gap2 += boost::numeric::square(Interval(certain));
     }
     const double lower = sqrt(gap2).lower();
-    if (hint && *hint > spans_[i].lo && *hint < spans_[i].hi) {
-      hinted = {i, lower};  // cut about the hint below, once evaluate is at hand
-      continue;
-    }
     open.push({i, spans_[i].lo, spans_[i].hi, lower});
   }
   // A box's own bounds: its lower bound (natural extension met with the second-order form of
@@ -95,12 +86,16 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       if (h_lower > 0) lower = std::max(lower, sqrt(Interval(h_lower)).lower());
       const double vertex = m - median(h1) / median(h2);
       if (median(h2) > 0 && vertex > b.lo && vertex < b.hi) b.probe = vertex;
-      // h monotone over the box (h' = 2 (C - q).C' of one sign: a box beside the foot, the
-      // distance growing away from it): its minimum is at an end, and that end is the probe.
-      const Interval dh = meet(Interval(2.0) * dot(v, box.d1), h1 + h2 * du);
-      if (dh.lower() > 0 || dh.upper() < 0) {
-        b.probe = dh.lower() > 0 ? b.lo : b.hi;
-        lower = std::max(lower, norm(curve_.evaluate(sp.span, b.probe, b.probe, o).c - Q).lower());
+      // The same form about each end: a box beside the foot, h convex over it and growing away
+      // from the foot (h'(end) >= 0 inward), has its minimum at that end, which the form finds
+      // exactly where the form about the midpoint, its slope tiny at the end, cannot.
+      for (const double e : {b.lo, b.hi}) {
+        const CertifiedPoint at_e = curve_.evaluate(sp.span, e, e, o);
+        const IntervalVec3 ve = at_e.c - Q;
+        const Interval from_e = Interval(e == b.lo ? 0.0 : (Interval(b.lo) - Interval(e)).lower(),
+                                         e == b.hi ? 0.0 : (Interval(b.hi) - Interval(e)).upper());
+        const double end_lower = -second_order_upper(-dot(ve, ve), -(Interval(2.0) * dot(ve, at_e.d1)), -h2, from_e);
+        if (end_lower > 0) lower = std::max(lower, sqrt(Interval(end_lower)).lower());
       }
     }
     const Interval d = norm(curve_.evaluate(sp.span, b.probe, b.probe, o).c - Q);
@@ -110,17 +105,6 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     b.evaluated = true;
     ++boxes;
   };
-  if (hinted) {  // a narrow box about the hint, evaluated at once: its distance prunes the rest
-    const Span& sp = spans_[hinted->first];
-    const double reach = (sp.hi - sp.lo) * kHintBoxFraction;
-    const double lo = std::max(sp.lo, *hint - reach), hi = std::min(sp.hi, *hint + reach);
-    for (const auto& [a, b] : {std::pair{sp.lo, lo}, std::pair{lo, hi}, std::pair{hi, sp.hi}}) {
-      if (!(a < b)) continue;
-      Box box{hinted->first, a, b, hinted->second};
-      evaluate(box);
-      open.push(box);
-    }
-  }
   std::vector<Box> settled;
   while (!open.empty() && boxes < kCertifiedFootMaxBoxes) {
     Box top = open.top();

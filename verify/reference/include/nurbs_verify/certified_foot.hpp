@@ -3,15 +3,14 @@
 // a parameter where it is reached within that enclosure, by branch and bound over the whole
 // domain. What it proves: the true minimum distance lies in [lo, hi]. Below: a knot span's
 // curve lies in the box of its control points (the convex hull property, weights > 0), and a
-// parameter box's distance by its natural extension and by the second-order form of
-// |C - q|^2 about its midpoint, minimised exactly; above: distances enclosed at points of the
+// parameter box's distance by its natural extension and by the second-order forms of
+// |C - q|^2 about its midpoint and its ends, minimised exactly; above: distances enclosed at points of the
 // curve. A span or box whose lower bound is over the best point's distance (plus the tie
 // distance) holds neither the minimum nor a tie, and is dropped. Work is bounded by
 // kCertifiedFootMaxBoxes a position, after which the enclosure is what was reached.
 
 #include <array>
 #include <cstddef>
-#include <optional>
 #include <vector>
 
 #include "nurbs_verify/certified_curve.hpp"
@@ -36,10 +35,7 @@ class CertifiedFootFinder {
 
   /// The closest point first, then one point per other place where the curve passes q within
   /// tie_mm of the closest distance (the start and the end of a closed curve), in order of u.
-  /// A hint (the previous sample's foot, in a stream) is where the search looks first: it
-  /// changes the work, never the answer.
-  std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm,
-                                          std::optional<double> hint = std::nullopt) const;
+  std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm) const;
 
   /// |C(u) - q| enclosed: an upper bound of q's distance to the curve, from one point.
   Enclosure distance_at(double u, const std::array<double, 3>& q) const;
