@@ -196,17 +196,25 @@ bool finite_period(const CommandedPeriod& p) {
          std::isfinite(p.position.y) && std::isfinite(p.position.z) && std::isfinite(p.feed);
 }
 
+/// A period with a non-finite value: every figure NaN, which fails the run (run_gates.hpp).
+StepMeasure unmeasurable() {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  StepMeasure m;
+  m.arc_mm = m.chord_mm = m.eval_error_mm = m.arc_lo_mm = m.arc_hi_mm = m.chord_lo_mm = m.eval_error_lo_mm = nan;
+  m.chord_estimate_mm = m.normal_accel_mm_s2 = nan;
+  return m;
+}
+
 /// Every step measured against the reference, spread over `threads` threads.
 std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedCurve* cert,
                                        const std::vector<CommandedPeriod>& periods, double period_s, unsigned threads,
                                        const Progress& progress) {
   std::vector<StepMeasure> measures(periods.size());
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   parallel_for(
       periods.size(), threads, 8,
       [&](std::size_t i) {
         if (!finite_period(periods[i]))
-          measures[i] = StepMeasure{nan, nan, nan, nan, nan, nan, nan, false, nan, nan};
+          measures[i] = unmeasurable();
         else
           measures[i] = cert ? measure_step(*cert, ref, periods[i], period_s) : measure_step(ref, periods[i], period_s);
       },
