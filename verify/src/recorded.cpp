@@ -323,9 +323,9 @@ Enclosure certified_contour_max(const CertifiedCurve& cert, const std::vector<nu
   const CertifiedFootFinder finder(cert);
   Enclosure out;
   std::size_t at = 0;
-  for (std::size_t k = 0; k < feet.size(); ++k)
+  for (std::size_t k = 0; k < feet.size() && !std::isnan(out.hi); ++k)
     if (const Enclosure e = finder.distance_at(feet[k], array(samples[first + k])); !(e.hi <= out.hi))
-      out.hi = e.hi, at = k;  // NaN too: the maximum is then no figure
+      out.hi = e.hi, at = k;  // NaN too, and kept: the maximum is then no figure
   const auto places = finder.closest_ties(array(samples[first + at]), kFootTieMm);
   out.lo = places.empty() ? 0.0 : places.front().distance.lo;
   return out;
