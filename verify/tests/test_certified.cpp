@@ -46,12 +46,26 @@ bool contains(const nurbs_verify::CertifiedChordError& c, const Real& exact) {
 /// Steps checked: every third (the 50-digit side costs ~0.1 ms a step, 20 times that sanitized).
 constexpr std::size_t kEveryNthStep = 3;
 
+/// The bundled curves, each in both tiers with its chord-limited run at 100 mm/s.
+constexpr const char* kBundledCurves[] = {"paper-table1", "butterfly", "circle-r10", "line-3d"};
+struct BundledRun {
+  explicit BundledRun(const char* name)
+      : loaded(test_support::bundled(name)),
+        ref(nurbs_verify::make_reference(loaded.data)),
+        cert(certified_of(loaded.data)),
+        periods(nurbs_verify::run_core(loaded, chord_limited(100))) {}
+  nurbs_io::LoadedCurve loaded;
+  nurbs_verify::ReferenceCurve ref;
+  CertifiedCurve cert;
+  std::vector<nurbs_verify::CommandedPeriod> periods;
+};
+
 TEST(CertifiedChord, TheBundledCurvesStepsAreEnclosedNarrowly) {
-  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
-    const auto loaded = test_support::bundled(name);
-    const auto ref = nurbs_verify::make_reference(loaded.data);
-    const auto cert = certified_of(loaded.data);
-    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+  for (const char* name : kBundledCurves) {
+    const BundledRun run(name);
+    const auto& ref = run.ref;
+    const auto& cert = run.cert;
+    const auto& periods = run.periods;
     std::size_t boxes = 0;
     double widest = 0;
     std::size_t wide = 0, checked = 0;
@@ -120,11 +134,11 @@ TEST(CertifiedChord, DegenerateStepsAndCurvesAnswerInBoundedWork) {
 bool narrow_length(const nurbs_verify::CertifiedLength& l) { return l.hi - l.lo <= 1e-12 * l.hi + 1e-15; }
 
 TEST(CertifiedArcLength, TheBundledCurvesStepsAreEnclosedNarrowly) {
-  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
-    const auto loaded = test_support::bundled(name);
-    const auto ref = nurbs_verify::make_reference(loaded.data);
-    const auto cert = certified_of(loaded.data);
-    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+  for (const char* name : kBundledCurves) {
+    const BundledRun run(name);
+    const auto& ref = run.ref;
+    const auto& cert = run.cert;
+    const auto& periods = run.periods;
     std::size_t pieces = 0, checked = 0;
     for (std::size_t k = 0; k < periods.size(); k += kEveryNthStep) {
       const auto& p = periods[k];
@@ -187,13 +201,11 @@ namespace {
 // it, a controller's following error): the certified foot's distance enclosure holds the
 // 50-digit foot search's distance, at most 1e-12 mm wide, its parameter at the same place.
 TEST(CertifiedFoot, PositionsOffTheBundledCurvesAreEnclosed) {
-  for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"}) {
-    const auto loaded = test_support::bundled(name);
-    const auto ref = nurbs_verify::make_reference(loaded.data);
-    const auto cert = certified_of(loaded.data);
-    const nurbs_verify::FootPointFinder mp50(ref);
-    const nurbs_verify::CertifiedFootFinder finder(cert);
-    const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+  for (const char* name : kBundledCurves) {
+    const BundledRun run(name);
+    const auto& periods = run.periods;
+    const nurbs_verify::FootPointFinder mp50(run.ref);
+    const nurbs_verify::CertifiedFootFinder finder(run.cert);
     std::size_t checked = 0, boxes = 0;
     double widest = 0;
     for (std::size_t k = 0; k < periods.size(); k += 7 * kEveryNthStep, ++checked) {
