@@ -52,7 +52,7 @@ def accuracy_rows(runs):
             "cells": [r["curve"], r["variant"], r.get("scalar", "double"), fmt(r["feed_mm_s"], "g"),
                       fmt(r["period_s"] * 1e3, "g"), fmt(tol * 1e3 if tol else None, "g"),
                       decided(r, "chord_error_max_mm", 1e3, ".4f"), fmt(r["chord_error_rms_mm"] * 1e3, ".4f"),
-                      fmt(contour_max_um(r), ".4g"),
+                      contour_max_um(r),
                       fmt(r.get("steps_over_tol"), "d"), fmt(r["feed_fluctuation_max"], ".3e"),
                       fmt(r["feed_fluctuation_rms"], ".3e"), fmt(r["feed_min_mm_s"], ".3f"),
                       fmt(r["duration_s"], ".3f"), reference_of(r), inputs_of(r)],
@@ -114,10 +114,11 @@ PLUGIN_MESSAGE_HEAD = ["plug-in", "curve", "feed (mm/s)", "period", "kind", "tex
 
 
 def contour_max_um(run):
-    """A recorded stream's largest distance from the curve; a variant's commanded points' (rounding)."""
+    """A recorded stream's largest distance from the curve; a variant's commanded points' (rounding),
+    in um, with the digits its enclosure decides where the run is certified."""
     # By source: a stream has samples and no commanded C(u); a variant has C(u) and no samples.
-    v = run.get("contour_error_max_mm" if run.get("variant") == "recorded" else "eval_error_max_mm")
-    return None if v is None else v * 1e3
+    return decided(run, "contour_error_max_mm" if run.get("variant") == "recorded" else "eval_error_max_mm", 1e3,
+                   ".4g")
 
 
 ACCURACY_HEAD = ["curve", "variant", "scalar", "feed (mm/s)", "T (ms)", "e_max (µm)", "max chord (µm)",
