@@ -143,6 +143,18 @@ CurvatureMeasures curvature_measures(const ReferenceCurve& ref, const Real& a, c
   return m;
 }
 
+CurvatureMeasures curvature_measures(const Enclosure& speed_u, const Enclosure& bend_u, double arc_mm, double feed_mm_s,
+                                     double period_s) {
+  // Eq. 15 and 14: rho = |C'|^3 / |C' x C''|.
+  const double speed = speed_u.lo + (speed_u.hi - speed_u.lo) / 2, bend = bend_u.lo + (bend_u.hi - bend_u.lo) / 2;
+  CurvatureMeasures m;
+  if (!(speed_u.lo > 0)) return m;
+  const double s = feed_mm_s * period_s, v = arc_mm / period_s, cube = speed * speed * speed;
+  m.chord_estimate_mm = s * s * bend / (8 * cube);
+  m.normal_accel_mm_s2 = v * v * bend / cube;
+  return m;
+}
+
 StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, double period_s) {
   const Real a(p.u_start), b(p.u_end);
   StepMeasure m;
@@ -175,12 +187,9 @@ StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallb
   m.chord_mm = c.chord_mm.hi;
   m.eval_error_lo_mm = c.eval_error_mm.lo;
   m.eval_error_mm = c.eval_error_mm.hi;
-  // Eq. 14 and 15 from the enclosures' midpoints: the paper's estimate, not a bound.
-  const double speed = (c.speed.lo + c.speed.hi) / 2, bend = (c.bend.lo + c.bend.hi) / 2;
-  if (!(c.speed.lo > 0)) return m;
-  const double s = p.feed * period_s, v = m.arc_mm / period_s, cube = speed * speed * speed;
-  m.chord_estimate_mm = s * s * bend / (8 * cube);
-  m.normal_accel_mm_s2 = v * v * bend / cube;
+  const CurvatureMeasures k = curvature_measures(c.speed, c.bend, m.arc_mm, p.feed, period_s);
+  m.chord_estimate_mm = k.chord_estimate_mm;
+  m.normal_accel_mm_s2 = k.normal_accel_mm_s2;
   return m;
 }
 

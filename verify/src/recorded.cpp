@@ -102,12 +102,9 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const CertifiedCurve
   m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
   m.chord_lo_mm = c.chord_mm.lo;
   m.chord_mm = c.chord_mm.hi;
-  const double speed = (c.speed.lo + c.speed.hi) / 2, bend = (c.bend.lo + c.bend.hi) / 2;
-  if (c.speed.lo > 0) {  // eq. 14 and 15 from the enclosures' midpoints, as a commanded step's
-    const double s = feed_mm_s * period_s, v = arc / period_s, cube = speed * speed * speed;
-    m.chord_estimate_mm = s * s * bend / (8 * cube);
-    m.normal_accel_mm_s2 = v * v * bend / cube;
-  }
+  const CurvatureMeasures k = curvature_measures(c.speed, c.bend, arc, feed_mm_s, period_s);
+  m.chord_estimate_mm = k.chord_estimate_mm;
+  m.normal_accel_mm_s2 = k.normal_accel_mm_s2;
   CommandedPeriod p{u_from.convert_to<double>(), u_to.convert_to<double>(), {to.x, to.y, to.z}, feed_mm_s};
   return {p, m};
 }

@@ -85,11 +85,8 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vec
 
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b) {
   const IntervalRounding upward;
-  std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);
-  for (TaylorPiece& p : pieces)  // each about its own span's point: a long range's rounding stays local
-    if (p.origin() != step_origin(curve, p.lo()))
-      p = TaylorPiece(curve, p.span(), p.lo(), p.hi(), step_origin(curve, p.lo()));
-  return certified_arc_length(curve, pieces);
+  // Each piece about its own span's point: a long range's rounding stays local.
+  return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan));
 }
 
 }  // namespace nurbs_verify

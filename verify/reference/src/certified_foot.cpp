@@ -42,8 +42,7 @@ Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>
   const IntervalRounding upward;
   const std::size_t s = curve_.span_of(u);
   const auto& o = curve_.control_point(s - curve_.degree());
-  const IntervalVec3 Q{Interval(q[0]) - Interval(o[0]), Interval(q[1]) - Interval(o[1]),
-                       Interval(q[2]) - Interval(o[2])};
+  const IntervalVec3 Q = relative_to(q, o);
   const Interval d = norm(curve_.evaluate(s, u, u, o).c - Q);
   return {d.lower(), d.upper()};
 }
@@ -68,8 +67,7 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
   const auto evaluate = [&](Box& b) {
     const Span& sp = spans_[b.span];
     const auto& o = curve_.control_point(sp.span - curve_.degree());
-    const IntervalVec3 Q{Interval(q[0]) - Interval(o[0]), Interval(q[1]) - Interval(o[1]),
-                         Interval(q[2]) - Interval(o[2])};
+    const IntervalVec3 Q = relative_to(q, o);
     const CertifiedPoint box = curve_.evaluate(sp.span, b.lo, b.hi, o);
     const IntervalVec3 v = box.c - Q;
     double lower = norm(v).lower();

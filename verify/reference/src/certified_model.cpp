@@ -81,15 +81,15 @@ const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a) 
   return curve.control_point(curve.span_of(a) - curve.degree());
 }
 
-std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b) {
-  const auto& origin = step_origin(curve, a);
+std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b, PieceOrigin origin) {
   std::vector<double> cuts{a};
   for (double k : curve.breakpoints_inside(a, b)) cuts.push_back(k);
   cuts.push_back(b);
   std::vector<TaylorPiece> pieces;
   pieces.reserve(cuts.size() - 1);
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
-    pieces.emplace_back(curve, curve.span_of(cuts[i]), cuts[i], cuts[i + 1], origin);
+    pieces.emplace_back(curve, curve.span_of(cuts[i]), cuts[i], cuts[i + 1],
+                        step_origin(curve, origin == PieceOrigin::kStep ? a : cuts[i]));
   return pieces;
 }
 

@@ -30,9 +30,7 @@ CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, co
   out.speed = {speed.lower(), speed.upper()};
   out.bend = {bend.lower(), bend.upper()};
   const auto& o = pieces.front().origin();
-  const IntervalVec3 commanded{Interval(position[0]) - Interval(o[0]), Interval(position[1]) - Interval(o[1]),
-                               Interval(position[2]) - Interval(o[2])};
-  const Interval miss = norm(commanded - at_b.c);
+  const Interval miss = norm(relative_to(position, o) - at_b.c);
   out.eval_error_mm = {miss.lower(), miss.upper()};
   return out;
 }
@@ -45,11 +43,7 @@ CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a,
   const CertifiedLength arc = certified_arc_length(curve, pieces);
   out.arc_mm = {arc.lo, arc.hi};
   const auto& o = pieces.front().origin();
-  const auto about_origin = [&](const std::array<double, 3>& p) {
-    return IntervalVec3{Interval(p[0]) - Interval(o[0]), Interval(p[1]) - Interval(o[1]),
-                        Interval(p[2]) - Interval(o[2])};
-  };
-  const CertifiedChordError chord = certified_chord_error_to_segment(pieces, about_origin(A), about_origin(B));
+  const CertifiedChordError chord = certified_chord_error_to_segment(pieces, relative_to(A, o), relative_to(B, o));
   out.chord_mm = {chord.lo, chord.hi};
   const CertifiedPoint at_a = pieces.front().evaluate_at(a);
   const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));

@@ -14,6 +14,7 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_verify/certified_curve.hpp"
+#include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/gates.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "nurbs_verify/run_source.hpp"
@@ -252,6 +253,10 @@ struct CurvatureMeasures {
 };
 CurvatureMeasures curvature_measures(const ReferenceCurve& reference, const Real& a, const Real& arc_mm,
                                      double feed_mm_s, double period_s);
+/// The same from the certified tier's speed |C'| and bend |C' x C''| enclosures at a, through
+/// their midpoints: the paper's estimates, not bounds.
+CurvatureMeasures curvature_measures(const Enclosure& speed, const Enclosure& bend, double arc_mm, double feed_mm_s,
+                                     double period_s);
 
 /// Measures one step against the reference.
 StepMeasure measure_step(const ReferenceCurve& reference, const CommandedPeriod& period, double period_s);

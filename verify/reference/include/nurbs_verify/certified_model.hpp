@@ -61,8 +61,13 @@ double second_order_upper(const Interval& g0, const Interval& g1, const Interval
 /// The origin a step is evaluated about: a control point of its first span (near all of it).
 const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a);
 
-/// The pieces of [a, b] (a <= b), cut at its knots, about step_origin(curve, a). The caller
-/// holds an IntervalRounding.
-std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b);
+/// About which point a range's pieces are evaluated: the step's (one origin for a chord whose
+/// ends every piece shares) or each piece's own span's (a long range's length).
+enum class PieceOrigin { kStep, kOwnSpan };
+
+/// The pieces of [a, b] (a <= b), cut at its knots, about step_origin(curve, a) or their own
+/// span's. The caller holds an IntervalRounding.
+std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b,
+                                       PieceOrigin origin = PieceOrigin::kStep);
 
 }  // namespace nurbs_verify

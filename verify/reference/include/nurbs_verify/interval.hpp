@@ -16,12 +16,13 @@
 #endif
 #include <boost/numeric/interval.hpp>
 
+#include <array>
 #include <cmath>
 
 namespace nurbs_verify {
 
-/// Boost's rounded_arith_opp with the two operations it gives a rounding-mode switch each (two
-/// fesetround calls, 15 % of the chord error's time) computed under upward rounding instead:
+/// Boost's rounded_arith_opp with the two operations it gives two rounding-mode switches each
+/// (fesetround is slow) computed under upward rounding instead:
 /// sqrt rounded down is the predecessor of sqrt rounded up (the smallest double >= the root:
 /// the one before it lies below), and a midpoint needs no particular rounding.
 struct UpwardRounding : boost::numeric::interval_lib::rounded_arith_opp<double> {
@@ -50,6 +51,11 @@ inline Interval meet(const Interval& a, const Interval& b) {
 struct IntervalVec3 {
   Interval x, y, z;
 };
+
+/// p - o enclosed: a position about the nearby origin the curve is evaluated about.
+inline IntervalVec3 relative_to(const std::array<double, 3>& p, const std::array<double, 3>& o) {
+  return {Interval(p[0]) - Interval(o[0]), Interval(p[1]) - Interval(o[1]), Interval(p[2]) - Interval(o[2])};
+}
 
 inline IntervalVec3 operator-(const IntervalVec3& a, const IntervalVec3& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
