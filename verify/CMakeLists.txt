@@ -52,8 +52,9 @@ if(NURBS_BUILD_TESTS)
   target_link_libraries(stress_tests PRIVATE nurbs_stress nurbs::allocation_counter nurbs::reference GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60)
-  # 10^4 random steps in both reference tiers (~40 s release): not under the sanitizers or qemu.
+  # 10^4 random steps in both reference tiers (~50 s release): not under the sanitizers or qemu,
+  # and alone, so that its load does not starve the tests that time a real-time loop.
   add_executable(certified_random_tests stress/test_certified_random.cpp)
   target_link_libraries(certified_random_tests PRIVATE nurbs_stress nurbs::reference GTest::gtest_main)
-  gtest_discover_tests(certified_random_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS heavy)
+  gtest_discover_tests(certified_random_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS heavy RUN_SERIAL TRUE)
 endif()
