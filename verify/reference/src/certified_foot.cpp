@@ -20,6 +20,47 @@ struct Box {
   bool operator<(const Box& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
 
+/// A lower bound of q's distance to the box [min, max], outward rounded.
+double distance_to_box(const std::array<double, 3>& q, const std::array<double, 3>& min,
+                       const std::array<double, 3>& max) {
+  Interval gap2(0.0);
+  for (int c = 0; c < 3; ++c) {
+    const Interval below = Interval(min[c]) - Interval(q[c]), above = Interval(q[c]) - Interval(max[c]);
+    gap2 += boost::numeric::square(Interval(std::max({0.0, below.lower(), above.lower()})));  // q outside, at least
+  }
+  return sqrt(gap2).lower();
+}
+
+/// The places of the settled boxes: runs of them that touch (in u), each at its best probe, those
+/// that may hold a point within the tie of the best; the closest first, its lower end the
+/// smallest of all (no place is closer than it), the others in order of u.
+std::vector<CertifiedFoot> places_of(std::vector<Box> settled, double best, double tie_mm, std::size_t boxes) {
+  std::sort(settled.begin(), settled.end(), [](const Box& a, const Box& b) { return a.lo < b.lo; });
+  std::vector<CertifiedFoot> places;
+  for (std::size_t i = 0; i < settled.size();) {
+    CertifiedFoot f{settled[i].probe, {settled[i].lower, settled[i].probe_hi}, boxes};
+    double reach = settled[i].hi;
+    std::size_t j = i + 1;
+    for (; j < settled.size() && settled[j].lo <= reach; ++j) {
+      reach = std::max(reach, settled[j].hi);
+      f.distance.lo = std::min(f.distance.lo, settled[j].lower);
+      if (settled[j].probe_hi < f.distance.hi) f.u = settled[j].probe, f.distance.hi = settled[j].probe_hi;
+    }
+    if (f.distance.lo <= best + tie_mm) places.push_back(f);  // it may hold a point within the tie
+    i = j;
+  }
+  if (places.empty()) return {};
+  // The closest first (its lower end the smallest of all: no place is closer than it).
+  auto closest = std::min_element(places.begin(), places.end(), [](const CertifiedFoot& a, const CertifiedFoot& b) {
+    return a.distance.hi < b.distance.hi;
+  });
+  double lowest = closest->distance.lo;
+  for (const auto& f : places) lowest = std::min(lowest, f.distance.lo);
+  closest->distance.lo = lowest;
+  std::rotate(places.begin(), closest, closest + 1);
+  return places;
+}
+
 }  // namespace
 
 CertifiedFootFinder::CertifiedFootFinder(const CertifiedCurve& curve) : curve_(curve) {
@@ -52,16 +93,8 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
   std::size_t boxes = 0;
   double best = std::numeric_limits<double>::infinity();  // the smallest distance's upper end so far
   std::priority_queue<Box> open;
-  for (std::size_t i = 0; i < spans_.size(); ++i) {  // a span's lower bound: q to its hull's box
-    Interval gap2(0.0);
-    for (int c = 0; c < 3; ++c) {
-      const Interval g = Interval(spans_[i].min[c]) - Interval(q[c]), h = Interval(q[c]) - Interval(spans_[i].max[c]);
-      const double certain = std::max({0.0, g.lower(), h.lower()});  // how far q lies outside, at least
-      gap2 += boost::numeric::square(Interval(certain));
-    }
-    const double lower = sqrt(gap2).lower();
-    open.push({i, spans_[i].lo, spans_[i].hi, lower});
-  }
+  for (std::size_t i = 0; i < spans_.size(); ++i)  // a span's lower bound: q to its hull's box
+    open.push({i, spans_[i].lo, spans_[i].hi, distance_to_box(q, spans_[i].min, spans_[i].max)});
   // A box's own bounds: its lower bound (natural extension met with the second-order form of
   // h = |C - q|^2 about its midpoint) and a probe, the form's vertex, whose distance is enclosed.
   const auto evaluate = [&](Box& b) {
@@ -136,31 +169,7 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     settled.push_back(open.top());
     open.pop();
   }
-  // Places: runs of settled boxes that touch (in u), each at its best probe.
-  std::sort(settled.begin(), settled.end(), [](const Box& a, const Box& b) { return a.lo < b.lo; });
-  std::vector<CertifiedFoot> places;
-  for (std::size_t i = 0; i < settled.size();) {
-    CertifiedFoot f{settled[i].probe, {settled[i].lower, settled[i].probe_hi}, boxes};
-    double reach = settled[i].hi;
-    std::size_t j = i + 1;
-    for (; j < settled.size() && settled[j].lo <= reach; ++j) {
-      reach = std::max(reach, settled[j].hi);
-      f.distance.lo = std::min(f.distance.lo, settled[j].lower);
-      if (settled[j].probe_hi < f.distance.hi) f.u = settled[j].probe, f.distance.hi = settled[j].probe_hi;
-    }
-    if (f.distance.lo <= best + tie_mm) places.push_back(f);  // it may hold a point within the tie
-    i = j;
-  }
-  if (places.empty()) return {};
-  // The closest first (its lower end the smallest of all: no place is closer than it).
-  auto closest = std::min_element(places.begin(), places.end(), [](const CertifiedFoot& a, const CertifiedFoot& b) {
-    return a.distance.hi < b.distance.hi;
-  });
-  double lowest = closest->distance.lo;
-  for (const auto& f : places) lowest = std::min(lowest, f.distance.lo);
-  closest->distance.lo = lowest;
-  std::rotate(places.begin(), closest, closest + 1);
-  return places;
+  return places_of(std::move(settled), best, tie_mm, boxes);
 }
 
 }  // namespace nurbs_verify
