@@ -7,15 +7,15 @@
 namespace nurbs_verify {
 namespace {
 
-/// Orders of the speed's series at a piece's midpoint; the next one is the remainder's.
+/// The highest order of the speed's series at a piece's midpoint; the next one is the remainder's.
 constexpr std::size_t kSpeedOrder = 7;
 /// The curve's series needed for it: C' to order kSpeedOrder + 1 takes C to one more.
 constexpr std::size_t kCurveTerms = kSpeedOrder + 3;
 static_assert(kCurveTerms <= kSeriesTerms);
 
-/// The series of |C'| from C's (orders 0 to kSpeedOrder + 1).
-Series speed_series(const SeriesVec3& c) {
-  const std::size_t n = kSpeedOrder + 2;
+/// The series of |C'| from C's (orders 0 to order + 1).
+Series speed_series(const SeriesVec3& c, std::size_t order) {
+  const std::size_t n = order + 2;
   const SeriesVec3 d1{derivative(c[0], n), derivative(c[1], n), derivative(c[2], n)};
   return square_root(dot(d1, d1, n), n);
 }
@@ -24,6 +24,25 @@ Series speed_series(const SeriesVec3& c) {
 Interval power_integral(const Interval& alpha, const Interval& beta, std::size_t k) {
   const int e = static_cast<int>(k + 1);
   return (boost::numeric::pow(beta, e) - boost::numeric::pow(alpha, e)) / Interval(static_cast<double>(e));
+}
+
+/// The integral of the speed's series of `order` over [alpha, beta] (about the midpoint), its
+/// remainder f_(n)(xi(t)) t^n, f_(n)(xi) in the series over the piece, integrated where t^n keeps
+/// one sign (both sides of 0 for an odd n): each side's integral mean value theorem applies.
+Interval taylor_length(const TaylorPiece& piece, const Interval& alpha, const Interval& beta, std::size_t order) {
+  const Series at_m = speed_series(piece.at_midpoint(), order);
+  const Series remainder = speed_series(piece.over_piece(), order);
+  const std::size_t n = order + 1;
+  const Interval zero(0.0), below(std::min(alpha.lower(), 0.0), std::min(alpha.upper(), 0.0)),
+      above(std::max(beta.lower(), 0.0), std::max(beta.upper(), 0.0));  // [alpha, 0] and [0, beta]
+  Interval sum = remainder[n] * power_integral(below, zero, n) + remainder[n] * power_integral(zero, above, n);
+  for (std::size_t k = 0; k <= order; ++k) sum += at_m[k] * power_integral(alpha, beta, k);
+  return sum;
+}
+
+/// Whether a piece's enclosure is narrow enough to be accepted.
+bool piece_decided(const Interval& length) {
+  return length.upper() - length.lower() <= kCertifiedArcRelative * length.lower() + kCertifiedArcAbsoluteMm;
 }
 
 /// An enclosure of the piece's length; the Taylor one where the speed's series is bounded,
@@ -37,18 +56,16 @@ Interval piece_length(const TaylorPiece& piece) {
   const Interval crude(0.0, (h * speed_over).upper());
   if (crude.upper() <= kCertifiedArcAbsoluteMm || !(speed_over.lower() > 0)) return crude;
   const double m = piece.midpoint();
-  const Series at_m = speed_series(piece.at_midpoint());
-  const Series remainder = speed_series(over);
   const Interval alpha = Interval(lo) - Interval(m), beta = Interval(hi) - Interval(m);
-  // The remainder f_(n)(xi(t)) t^n, f_(n)(xi) in remainder[n]: integrated where t^n keeps one sign
-  // (both sides of 0 for an odd n), each side's integral mean value theorem applies.
-  const std::size_t n = kSpeedOrder + 1;
-  const Interval zero(0.0), below(std::min(alpha.lower(), 0.0), std::min(alpha.upper(), 0.0)),
-      above(std::max(beta.lower(), 0.0), std::max(beta.upper(), 0.0));  // [alpha, 0] and [0, beta]
-  Interval sum = remainder[n] * power_integral(below, zero, n) + remainder[n] * power_integral(zero, above, n);
-  for (std::size_t k = 0; k <= kSpeedOrder; ++k) sum += at_m[k] * power_integral(alpha, beta, k);
-  const double l = std::max(sum.lower(), 0.0), u = std::min(sum.upper(), crude.upper());
-  return l <= u ? Interval(l, u) : crude;  // a NaN or a slip: the crude one holds
+  const auto clipped = [&](const Interval& sum) {
+    const double l = std::max(sum.lower(), 0.0), u = std::min(sum.upper(), crude.upper());
+    return l <= u ? Interval(l, u) : crude;  // a NaN or a slip: the crude one holds
+  };
+  // The curve's model order first (the curve's own remainder is negligible there: so, nearly
+  // always, is the speed's), the highest before the piece is halved.
+  const Interval first = clipped(taylor_length(piece, alpha, beta, piece.order()));
+  if (piece_decided(first) || piece.order() >= kSpeedOrder) return first;
+  return clipped(taylor_length(piece, alpha, beta, kSpeedOrder));
 }
 
 }  // namespace
@@ -63,9 +80,7 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vec
     const Interval length = piece_length(p);
     ++out.pieces;
     const double m = p.midpoint();
-    const bool decided =
-        length.upper() - length.lower() <= kCertifiedArcRelative * length.lower() + kCertifiedArcAbsoluteMm;
-    if (decided || out.pieces + todo.size() + 2 > budget || !(m > p.lo() && m < p.hi())) {
+    if (piece_decided(length) || out.pieces + todo.size() + 2 > budget || !(m > p.lo() && m < p.hi())) {
       total += length;
       return;
     }

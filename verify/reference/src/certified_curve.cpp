@@ -95,8 +95,10 @@ SeriesVec3 CertifiedCurve::series(std::size_t span, double lo, double hi, const 
     const Homogeneous d = de_boor(net, p - k, k, span - k, u);
     for (int c = 0; c < 4; ++c) homogeneous[c][k] = d[c] / factorial;
   }
-  return {quotient(homogeneous[0], homogeneous[3], terms), quotient(homogeneous[1], homogeneous[3], terms),
-          quotient(homogeneous[2], homogeneous[3], terms)};
+  const std::size_t weight_terms = p + 1;  // w is a polynomial of degree p in the span
+  return {quotient(homogeneous[0], homogeneous[3], terms, weight_terms),
+          quotient(homogeneous[1], homogeneous[3], terms, weight_terms),
+          quotient(homogeneous[2], homogeneous[3], terms, weight_terms)};
 }
 
 std::size_t CertifiedCurve::span_of(double u) const {

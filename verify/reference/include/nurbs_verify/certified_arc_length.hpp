@@ -1,9 +1,10 @@
 #pragma once
 // The certified arc length of C over [a, b]: an enclosure [lo, hi] of the integral of |C'(u)|.
 // What it proves: the true length lies in [lo, hi]. Each piece [l, h] (inside one knot span,
-// where the speed is analytic) about its midpoint m: the speed's Taylor series to order 7 at m
-// integrated term by term, plus its order-8 coefficient enclosed over the whole piece times the
-// integral of t^8 (the Lagrange remainder: t^8 >= 0, so the integral mean value theorem holds);
+// where the speed is analytic) about its midpoint m: the speed's Taylor series to order n at m
+// integrated term by term, plus its order n + 1 coefficient enclosed over the whole piece times
+// the integral of t^(n+1) each side of m (the Lagrange remainder: t^(n+1) keeps its sign there,
+// so the integral mean value theorem holds); n the piece's model order, 7 where that is too wide;
 // the series come from the curve's (certified_curve.hpp) by series arithmetic
 // (certified_series.hpp). A piece too wide to decide is halved; one whose speed may vanish
 // (a point, a cusp) is bounded by [0, (h - l) max |C'|], which is an answer. Work is bounded:

@@ -33,6 +33,8 @@ class TaylorPiece {
   const SeriesVec3& at_midpoint() const { return at_m_; }
   const SeriesVec3& over_piece() const { return over_; }
   double midpoint() const { return m_; }
+  /// K, the model's order: its remainder (order K + 1) adds at most kModelRemainderMm.
+  std::size_t order() const { return order_; }
   /// C - O, and C' and C'' up to `derivatives` (0 to 2; the others left 0), over [lo, hi], a
   /// part of the piece.
   CertifiedPoint evaluate(double lo, double hi, int derivatives = 2) const;

@@ -31,13 +31,14 @@ inline Series product(const Series& a, const Series& b, std::size_t n) {
   return out;
 }
 
-/// q = a / b: q_k = (a_k - sum_{j=1..k} b_j q_{k-j}) / b_0, the first n (b_0 must exclude 0, else
-/// the coefficients are unbounded: an answer that decides nothing, never a wrong one).
-inline Series quotient(const Series& a, const Series& b, std::size_t n) {
+/// q = a / b: q_k = (a_k - sum_{j=1..k} b_j q_{k-j}) / b_0, the first n, b's terms from
+/// b_terms on being 0 (a polynomial's: not multiplied). b_0 must exclude 0, else the
+/// coefficients are unbounded: an answer that decides nothing, never a wrong one.
+inline Series quotient(const Series& a, const Series& b, std::size_t n, std::size_t b_terms = kSeriesTerms) {
   Series q = zero_series();
   for (std::size_t k = 0; k < n; ++k) {
     Interval r = a[k];
-    for (std::size_t j = 1; j <= k; ++j) r -= b[j] * q[k - j];
+    for (std::size_t j = 1; j <= k && j < b_terms; ++j) r -= b[j] * q[k - j];
     q[k] = r / b[0];
   }
   return q;

@@ -21,11 +21,30 @@
 
 namespace nurbs_verify {
 
+/// The C99 rounding control with each result passed through an empty asm in its register
+/// instead of a volatile store and load (Boost's, against the x87's excess precision, which
+/// SSE2 and AArch64 do not have): the compiler still cannot fold or merge what it cannot see,
+/// and an interval operation keeps its operands in registers.
+struct RegisterRoundingControl : boost::numeric::interval_lib::rounding_control<double> {
+  static double force_rounding(const double& r) {
+    double v = r;
+#if defined(__x86_64__) && defined(__SSE2__)
+    __asm__ volatile("" : "+x"(v));
+#elif defined(__aarch64__)
+    __asm__ volatile("" : "+w"(v));
+#else
+    volatile double stored = v;
+    v = stored;
+#endif
+    return v;
+  }
+};
+
 /// Boost's rounded_arith_opp with the two operations it gives two rounding-mode switches each
 /// (fesetround is slow) computed under upward rounding instead:
 /// sqrt rounded down is the predecessor of sqrt rounded up (the smallest double >= the root:
 /// the one before it lies below), and a midpoint needs no particular rounding.
-struct UpwardRounding : boost::numeric::interval_lib::rounded_arith_opp<double> {
+struct UpwardRounding : boost::numeric::interval_lib::rounded_arith_opp<double, RegisterRoundingControl> {
   double sqrt_down(double x) {
     const double up = sqrt_up(x);
     return up > 0 ? std::nextafter(up, 0.0) : up;
