@@ -359,15 +359,27 @@ class RunFold {
   CommandedPeriod last_;
 };
 
+/// The curve's whole length, its knot spans measured apart over `threads` threads: of a
+/// certified run's reference work, the one part not spread over the steps.
+CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads) {
+  std::vector<double> cuts{cert.u_begin()};
+  for (double k : cert.breakpoints_inside(cert.u_begin(), cert.u_end())) cuts.push_back(k);
+  cuts.push_back(cert.u_end());
+  std::vector<CertifiedLength> spans(cuts.size() - 1);
+  parallel_for(spans.size(), threads, 1,
+               [&](std::size_t i) { spans[i] = certified_arc_length(cert, cuts[i], cuts[i + 1]); });
+  return certified_sum(spans);
+}
+
 /// A run of `curve` with its name, settings and the curve's whole length, nothing measured yet.
 VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const CertifiedCurve* cert,
-                    const RunConfig& cfg) {
+                    const RunConfig& cfg, unsigned threads) {
   VerifiedRun run;
   run.curve_name = curve.data.name;
   run.curve_path = curve.path;
   run.config = cfg;
   RunMetrics& m = run.metrics;
-  const CertifiedLength whole = cert ? certified_arc_length(*cert, cert->u_begin(), cert->u_end()) : CertifiedLength{};
+  const CertifiedLength whole = cert ? whole_length(*cert, threads) : CertifiedLength{};
   if (cert && decides_length({whole.lo, whole.hi})) {
     m.arc_length_lo_mm = whole.lo;
     m.arc_length_hi_mm = whole.hi;
@@ -395,21 +407,22 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
                            std::vector<CommandedPeriod> periods, unsigned threads, const Progress& progress) {
   const auto cert = certified_for(curve, cfg);
   auto measures = measure_steps(ref, pointer(cert), periods, cfg.period_s, threads, progress);
-  return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures));
+  return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures), threads);
 }
 
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
-                                std::vector<CommandedPeriod> periods, std::vector<StepMeasure> measures) {
+                                std::vector<CommandedPeriod> periods, std::vector<StepMeasure> measures,
+                                unsigned threads) {
   RunConfig keeping = cfg;
   keeping.keep_records = true;
-  MeasuredFold fold(curve, ref, keeping);
+  MeasuredFold fold(curve, ref, keeping, threads);
   for (std::size_t k = 0; k < periods.size(); ++k) fold.add(periods[k], measures[k]);
   return fold.finish();
 }
 
 struct MeasuredFold::State {
-  State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg)
-      : curve(c), ref(r), cert(certified_for(c, cfg)), run(new_run(c, r, pointer(cert), cfg)), fold(r, run) {}
+  State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg, unsigned threads)
+      : curve(c), ref(r), cert(certified_for(c, cfg)), run(new_run(c, r, pointer(cert), cfg, threads)), fold(r, run) {}
   const nurbs_io::LoadedCurve& curve;
   const ReferenceCurve& ref;
   std::optional<CertifiedCurve> cert;
@@ -417,8 +430,9 @@ struct MeasuredFold::State {
   RunFold fold;
 };
 
-MeasuredFold::MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg)
-    : state_(std::make_unique<State>(curve, ref, cfg)) {}
+MeasuredFold::MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
+                           unsigned threads)
+    : state_(std::make_unique<State>(curve, ref, cfg, threads)) {}
 
 MeasuredFold::~MeasuredFold() = default;
 
@@ -445,7 +459,7 @@ struct PeriodStream::State {
         cert(certified_for(c, cfg)),
         threads(t),
         progress(std::move(p)),
-        run(new_run(c, r, pointer(cert), cfg)),
+        run(new_run(c, r, pointer(cert), cfg, t)),
         fold(r, run) {
     chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
   }

@@ -256,7 +256,7 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
   cfg.max_jerk_mm_s3 = settings.max_jerk_mm_s3;
   cfg.keep_records = settings.keep_records;
   const auto& s = stream.samples;
-  MeasuredFold fold(seg, ref, cfg);
+  MeasuredFold fold(seg, ref, cfg, threads);
   const std::optional<CertifiedCurve> cert =
       cfg.reference == ReferenceTier::kCertified ? std::optional(make_certified(seg.data)) : std::nullopt;
   const std::size_t steps = hi - lo, chunk = std::max<std::size_t>(1, std::min(steps, settings.record_chunk));

@@ -40,32 +40,55 @@ Interval taylor_length(const TaylorPiece& piece, const Interval& alpha, const In
   return sum;
 }
 
+/// The most parts an undecided piece is cut into at once (one wide enclosure says little).
+constexpr std::size_t kMostPartsOfAPiece = 8;
+
 /// Whether a piece's enclosure is narrow enough to be accepted.
 bool piece_decided(const Interval& length) {
   return length.upper() - length.lower() <= kCertifiedArcRelative * length.lower() + kCertifiedArcAbsoluteMm;
 }
 
+/// A piece's length enclosure, and the speed's order it came from (0: the crude bound).
+struct PieceLength {
+  Interval length;
+  std::size_t order = 0;
+};
+
 /// An enclosure of the piece's length; the Taylor one where the speed's series is bounded,
 /// met with the crude [0, (hi - lo) max |C'|].
-Interval piece_length(const TaylorPiece& piece) {
+PieceLength piece_length(const TaylorPiece& piece) {
   const double lo = piece.lo(), hi = piece.hi();
-  if (!(lo < hi)) return Interval(0.0);
+  if (!(lo < hi)) return {Interval(0.0)};
   const Interval h = Interval(hi) - Interval(lo);
   const SeriesVec3& over = piece.over_piece();
   const Interval speed_over = norm({over[0][1], over[1][1], over[2][1]});
   const Interval crude(0.0, (h * speed_over).upper());
-  if (crude.upper() <= kCertifiedArcAbsoluteMm || !(speed_over.lower() > 0)) return crude;
+  if (crude.upper() <= kCertifiedArcAbsoluteMm || !(speed_over.lower() > 0)) return {crude};
   const double m = piece.midpoint();
   const Interval alpha = Interval(lo) - Interval(m), beta = Interval(hi) - Interval(m);
-  const auto clipped = [&](const Interval& sum) {
+  const auto at_order = [&](std::size_t order) -> PieceLength {
+    const Interval sum = taylor_length(piece, alpha, beta, order);
     const double l = std::max(sum.lower(), 0.0), u = std::min(sum.upper(), crude.upper());
-    return l <= u ? Interval(l, u) : crude;  // a NaN or a slip: the crude one holds
+    if (!(l <= u)) return {crude};  // a NaN or a slip: the crude one holds
+    return {Interval(l, u), order};
   };
   // The curve's model order first (the curve's own remainder is negligible there: so, nearly
-  // always, is the speed's), the highest before the piece is halved.
-  const Interval first = clipped(taylor_length(piece, alpha, beta, piece.order()));
-  if (piece_decided(first) || piece.order() >= kSpeedOrder) return first;
-  return clipped(taylor_length(piece, alpha, beta, kSpeedOrder));
+  // always, is the speed's), the highest before the piece is cut.
+  const PieceLength first = at_order(piece.order());
+  if (piece_decided(first.length) || piece.order() >= kSpeedOrder) return first;
+  return at_order(kSpeedOrder);
+}
+
+/// Into how many parts an undecided piece is cut: its Taylor enclosure's width shrinks as
+/// h^(n+2) and the tolerance as h, so parts of h (tolerance / width)^(1/(n+1)) each would just
+/// pass (no margin: while the series' overestimate dominates, the width shrinks faster; halving
+/// instead evaluated 37 % more pieces on the butterfly's whole length); halves for a crude bound.
+std::size_t parts_for(const PieceLength& p) {
+  const Interval& l = p.length;
+  const double width = l.upper() - l.lower(), tolerance = kCertifiedArcRelative * l.lower() + kCertifiedArcAbsoluteMm;
+  if (p.order == 0 || !(width > 0) || !(tolerance > 0)) return 2;
+  const double parts = std::ceil(std::pow(width / tolerance, 1.0 / static_cast<double>(p.order + 1)));
+  return static_cast<std::size_t>(std::clamp(parts, 2.0, static_cast<double>(kMostPartsOfAPiece)));
 }
 
 }  // namespace
@@ -74,18 +97,22 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vec
   const IntervalRounding upward;
   CertifiedLength out;
   const std::size_t budget = kCertifiedArcPiecesPerSpan * std::max<std::size_t>(pieces.size(), 1);
-  std::vector<TaylorPiece> todo;  // halves still to measure
+  std::vector<TaylorPiece> todo;  // parts still to measure
   Interval total(0.0);
   const auto measure = [&](const TaylorPiece& p) {
-    const Interval length = piece_length(p);
+    const PieceLength length = piece_length(p);
     ++out.pieces;
-    const double m = p.midpoint();
-    if (piece_decided(length) || out.pieces + todo.size() + 2 > budget || !(m > p.lo() && m < p.hi())) {
-      total += length;
+    const std::size_t parts = std::min(parts_for(length), budget - std::min(budget, out.pieces + todo.size()));
+    const double lo = p.lo(), hi = p.hi(), first_cut = lo + (hi - lo) / static_cast<double>(std::max(parts, 2ul));
+    if (piece_decided(length.length) || parts < 2 || !(first_cut > lo && first_cut < hi)) {
+      total += length.length;
       return;
     }
-    todo.emplace_back(curve, p.span(), m, p.hi(), p.origin());
-    todo.emplace_back(curve, p.span(), p.lo(), m, p.origin());
+    for (std::size_t i = parts; i-- > 0;) {  // the last part first: the first is measured next
+      const double a = i == 0 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(parts);
+      const double b = i + 1 == parts ? hi : lo + (hi - lo) * static_cast<double>(i + 1) / static_cast<double>(parts);
+      todo.emplace_back(curve, p.span(), a, std::max(a, b), p.origin());
+    }
   };
   for (const TaylorPiece& p : pieces) measure(p);
   while (!todo.empty()) {
@@ -102,6 +129,19 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
   const IntervalRounding upward;
   // Each piece about its own span's point: a long range's rounding stays local.
   return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan));
+}
+
+CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {
+  const IntervalRounding upward;
+  Interval total(0.0);
+  CertifiedLength out;
+  for (const CertifiedLength& l : lengths) {
+    total += Interval(l.lo, l.hi);
+    out.pieces += l.pieces;
+  }
+  out.lo = total.lower();
+  out.hi = total.upper();
+  return out;
 }
 
 }  // namespace nurbs_verify

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <vector>
 
@@ -16,8 +17,8 @@ namespace {
 /// t lies outside [0, |e|^2] (0 inside: the line distance). Over a box U about its midpoint m,
 /// g = |n|^2 is bounded above by its second-order form g(m) + g'(m) s + g''(U) s^2 / 2, maximised
 /// over s exactly (a concave parabola's vertex, or an end): the bound's slack shrinks as |U|^3,
-/// and a box about a maximum is decided after a few halvings. t, and n for the lower bound, are
-/// enclosed by their natural extension met with their first-order form.
+/// and a box about a maximum is decided after a few halvings. t and n are enclosed by their
+/// first-order forms (their natural extension, met with them, never narrowed a bound).
 class SegmentDistance {
  public:
   /// A and B about the origin O, as the curve is evaluated.
@@ -26,46 +27,73 @@ class SegmentDistance {
 
   /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (a part of one piece); `probe`, if
   /// given, gets where in it the maximum is likely (the parabola's vertex: a Newton step on g').
-  Interval over(const TaylorPiece& piece, double lo, double hi, double* probe = nullptr) const {
-    const CertifiedPoint box = piece.evaluate(lo, hi, lo < hi ? 2 : 0);  // a point needs C alone
-    const IntervalVec3 v = box.c - A_;
-    Interval t = dot(v, e_);
-    IntervalVec3 n = cross(v, e_);
-    double g_upper = dot(n, n).upper();
-    if (lo < hi) {
+  /// An upper end at most `enough` is not narrowed further (the box is dropped either way).
+  /// Where a piece's maximum is likely, seen from its midpoint m: the vertex of g's parabola
+  /// there (g = |n|^2, a Newton step on g'), if it is a maximum inside the piece.
+  std::optional<double> vertex(const TaylorPiece& piece) const {
+    const double lo = piece.lo(), hi = piece.hi(), m = lo + (hi - lo) / 2;
+    const CertifiedPoint at_m = piece.evaluate(m, m, 2);
+    const IntervalVec3 n = cross(at_m.c - A_, e_), dn = cross(at_m.d1, e_), d2n = cross(at_m.d2, e_);
+    const double g1 = median(dot(n, dn)), g2 = median(dot(dn, dn) + dot(n, d2n));  // halves of g', g''
+    const double v = m - g1 / g2;
+    if (g2 < 0 && v > lo && v < hi) return v;
+    return std::nullopt;
+  }
+
+  Interval over(const TaylorPiece& piece, double lo, double hi, double* probe = nullptr,
+                double enough = -std::numeric_limits<double>::infinity()) const {
+    const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
+    // A box needs C only for a chord of no certain length: its first-order forms are narrower.
+    const CertifiedPoint box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
+    Interval t(0.0);
+    IntervalVec3 n;
+    double g_upper = 0;
+    if (point) {
+      const IntervalVec3 v = box.c - A_;
+      t = dot(v, e_);
+      n = cross(v, e_);
+      g_upper = dot(n, n).upper();
+    } else {
       const double m = lo + (hi - lo) / 2;
       const CertifiedPoint at_m = piece.evaluate(m, m, 1);
       const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
       const IntervalVec3 dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
       const Interval s = Interval(lo, hi) - Interval(m);
-      t = meet(t, dot(at_m.c - A_, e_) + dot(box.d1, e_) * s);
-      n = {meet(n.x, n_m.x + dn.x * s), meet(n.y, n_m.y + dn.y * s), meet(n.z, n_m.z + dn.z * s)};
+      t = dot(at_m.c - A_, e_) + dot(box.d1, e_) * s;
+      n = {n_m.x + dn.x * s, n_m.y + dn.y * s, n_m.z + dn.z * s};
       // g = n.n, g' = 2 n.n', g'' = 2 (n'.n' + n.n'').
       const Interval g0 = dot(n_m, n_m), g1 = Interval(2.0) * dot(n_m, dn_m);
       const Interval g2 = Interval(2.0) * (dot(dn, dn) + dot(n, d2n));
-      g_upper = std::min({g_upper, second_order_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s)});
+      g_upper = std::min(second_order_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s));
       if (probe) {
         const double vertex = m - median(g1) / median(g2);
         *probe = median(g2) < 0 && vertex > lo && vertex < hi ? vertex : m;
       }
     }
-    if (!(length_.lower() > 0)) {  // a chord of no certain length: the distance to A, within |e|
+    if (degenerate) {  // a chord of no certain length: the distance to A, within |e|
       const Interval to_a = norm(box.c - A_);
       return Interval(std::max(0.0, (to_a - length_).lower()), (to_a + length_).upper());
     }
-    if (lo < hi && (t.lower() < 0 || t.upper() > length2_.lower()) && dot(box.d1, e_).lower() > 0) {
+    const Interval line_hi = sqrt(Interval(std::max(g_upper, 0.0))) / length_;
+    const auto upper = [&] {
+      const double outside = std::max({0.0, -t.lower(), (t - length2_).upper()});
+      const Interval x = Interval(outside) / length_;  // how far past an end the projection may fall
+      return sqrt(boost::numeric::square(Interval(line_hi.upper())) + boost::numeric::square(Interval(x.upper())))
+          .upper();
+    };
+    double hi_bound = upper();
+    if (hi_bound > enough && !point && (t.lower() < 0 || t.upper() > length2_.lower()) &&
+        dot(box.d1, e_).lower() > 0) {
       // t increases over the box (C' . e > 0): it lies between its ends' values, which a box
       // touching an end of the step gets only from them (its enclosure spills past the end).
       const auto t_at = [&](double u) { return dot(piece.evaluate(u, u, 0).c - A_, e_); };
-      t = meet(t, Interval(t_at(lo).lower(), t_at(hi).upper()));
+      if (t.lower() < 0) t = meet(t, Interval(t_at(lo).lower(), t.upper()));
+      if (t.upper() > length2_.lower()) t = meet(t, Interval(t.lower(), t_at(hi).upper()));
+      hi_bound = upper();
     }
-    const double outside = std::max({0.0, -t.lower(), (t - length2_).upper()});
-    const Interval x = Interval(outside) / length_;  // how far past an end the projection may fall
-    const Interval line_lo = norm(n) / length_;
-    const Interval line_hi = sqrt(Interval(std::max(g_upper, 0.0))) / length_;
-    return Interval(
-        line_lo.lower(),
-        sqrt(boost::numeric::square(Interval(line_hi.upper())) + boost::numeric::square(Interval(x.upper()))).upper());
+    // A box's lower end is not needed (a point's gives the maximum's): only a point's is taken.
+    const double line_lo = point ? (norm(n) / length_).lower() : 0.0;
+    return Interval(std::min(line_lo, hi_bound), hi_bound);
   }
 
  private:
@@ -128,12 +156,17 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
   for (std::size_t i = 0; i < pieces.size(); ++i) {  // the ends: knots (C' may jump) or a segment's ends
     if (i > 0 || !ends_on_curve) point_bound(i, pieces[i].lo());
     if (i + 1 < pieces.size() || !ends_on_curve) point_bound(i, pieces[i].hi());  // on the chord: 0
-    if (pieces[i].lo() < pieces[i].hi()) {
-      ++out.boxes;
-      Box box{i, pieces[i].lo(), pieces[i].hi(), {}, 0};
-      box.d = distance.over(pieces[i], box.lo, box.hi, &box.probe);
-      boxes.push(box);
+    const double lo = pieces[i].lo(), hi = pieces[i].hi(), m = lo + (hi - lo) / 2;
+    if (!(lo < hi)) continue;
+    const std::optional<double> vertex = m > lo && m < hi ? distance.vertex(pieces[i]) : std::nullopt;
+    if (vertex) {  // a maximum inside: cut about it at once, the whole piece's bound unneeded
+      boxes.push({i, lo, hi, Interval(0.0, std::numeric_limits<double>::infinity()), *vertex});
+      continue;
     }
+    ++out.boxes;
+    Box box{i, lo, hi, {}, 0};
+    box.d = distance.over(pieces[i], lo, hi, &box.probe);
+    boxes.push(box);
   }
   while (!boxes.empty() && out.boxes < kCertifiedChordMaxBoxes) {
     const Box top = boxes.top();
@@ -154,7 +187,7 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
     for (std::size_t i = 0; i + 1 < cuts; ++i) {
       ++out.boxes;
       Box child{top.piece, cut[i], cut[i + 1], {}, 0};
-      child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe);
+      child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe, out.lo);
       if (child.d.upper() > out.lo) boxes.push(child);  // else it holds no maximum
     }
   }

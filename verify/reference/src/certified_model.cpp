@@ -47,7 +47,7 @@ TaylorPiece::TaylorPiece(const CertifiedCurve& curve, std::size_t span, double l
   for (std::size_t k = 0; k < K; ++k) d2_[k] = scaled(c_[k + 2], (k + 2) * (k + 1));
 }
 
-CertifiedPoint TaylorPiece::evaluate(double lo, double hi, int derivatives) const {
+CertifiedPoint TaylorPiece::evaluate(double lo, double hi, int derivatives, bool with_point) const {
   if (!modelled_) return curve_->evaluate(span_, lo, hi, origin_);
   const std::size_t K = order_;
   const Interval t = Interval(lo, hi) - Interval(m_);
@@ -57,7 +57,8 @@ CertifiedPoint TaylorPiece::evaluate(double lo, double hi, int derivatives) cons
   power[2] = boost::numeric::square(t);
   for (std::size_t k = 3; k <= K + 1; ++k) power[k] = power[k - 2] * power[2];
   const Interval zero(0.0);
-  CertifiedPoint out{polynomial(c_.data(), power.data(), K + 2), {zero, zero, zero}, {zero, zero, zero}};
+  CertifiedPoint out{{zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}};
+  if (with_point) out.c = polynomial(c_.data(), power.data(), K + 2);
   if (derivatives >= 1) out.d1 = polynomial(d1_.data(), power.data(), K + 1);
   if (derivatives >= 2) out.d2 = polynomial(d2_.data(), power.data(), K);
   return out;

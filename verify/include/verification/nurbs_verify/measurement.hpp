@@ -201,15 +201,18 @@ VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCu
 /// Folds steps measured elsewhere into a run's metrics as verify_periods folds the core's:
 /// a recorded stream's (recorded.hpp), whose periods carry foot parameters. With max_accel in
 /// config, also the time bound on the same curve (and the jerk-limited one with max_jerk).
+/// The curve's whole length is measured over `threads` threads (0: every hardware thread).
 VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference,
                                 const RunConfig& config, std::vector<CommandedPeriod> periods,
-                                std::vector<StepMeasure> measures);
+                                std::vector<StepMeasure> measures, unsigned threads = 0);
 
 /// Steps measured elsewhere folded into a run's metrics as they come, kept in the run only
 /// when config.keep_records (a trace writes them): a recorded stream's, a chunk at a time.
 class MeasuredFold {
  public:
-  MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config);
+  /// The curve's whole length measured over `threads` threads (0: every hardware thread).
+  MeasuredFold(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& reference, const RunConfig& config,
+               unsigned threads = 0);
   ~MeasuredFold();
   MeasuredFold(const MeasuredFold&) = delete;
   MeasuredFold& operator=(const MeasuredFold&) = delete;

@@ -6,7 +6,7 @@
 // the integral of t^(n+1) each side of m (the Lagrange remainder: t^(n+1) keeps its sign there,
 // so the integral mean value theorem holds); n the piece's model order, 7 where that is too wide;
 // the series come from the curve's (certified_curve.hpp) by series arithmetic
-// (certified_series.hpp). A piece too wide to decide is halved; one whose speed may vanish
+// (certified_series.hpp). A piece too wide to decide is cut; one whose speed may vanish
 // (a point, a cusp) is bounded by [0, (h - l) max |C'|], which is an answer. Work is bounded:
 // kCertifiedArcPiecesPerSpan pieces per knot span met, then what was reached.
 
@@ -34,6 +34,10 @@ struct CertifiedLength {
 
 /// The length of C over [a, b], a <= b in the domain.
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b);
+
+/// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
+/// spans measured apart, on several threads.
+CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths);
 
 /// The same over a step's pieces (taylor_pieces), whose series it reuses.
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces);

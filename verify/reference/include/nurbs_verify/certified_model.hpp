@@ -35,9 +35,9 @@ class TaylorPiece {
   double midpoint() const { return m_; }
   /// K, the model's order: its remainder (order K + 1) adds at most kModelRemainderMm.
   std::size_t order() const { return order_; }
-  /// C - O, and C' and C'' up to `derivatives` (0 to 2; the others left 0), over [lo, hi], a
-  /// part of the piece.
-  CertifiedPoint evaluate(double lo, double hi, int derivatives = 2) const;
+  /// C - O (unless !with_point), and C' and C'' up to `derivatives` (0 to 2; the others left
+  /// 0), over [lo, hi], a part of the piece.
+  CertifiedPoint evaluate(double lo, double hi, int derivatives = 2, bool with_point = true) const;
   /// The same at one parameter by the curve itself: narrower than the model at the piece's
   /// ends, where its remainder is widest (a step's chord ends and commanded point).
   CertifiedPoint evaluate_at(double u) const { return curve_->evaluate(span_, u, u, origin_); }
