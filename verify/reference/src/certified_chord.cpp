@@ -19,29 +19,39 @@ namespace {
 /// over s exactly (a concave parabola's vertex, or an end): the bound's slack shrinks as |U|^3,
 /// and a box about a maximum is decided after a few halvings. t and n are enclosed by their
 /// first-order forms (their natural extension, met with them, never narrowed a bound).
+/// Newton steps on g' that place a piece's likely maximum (the second makes its point's value
+/// the maximum's to far below kCertifiedChordWidthMm on a step's parabola).
+constexpr int kVertexNewtonSteps = 2;
+
 class SegmentDistance {
  public:
   /// A and B about the origin O, as the curve is evaluated.
   SegmentDistance(const IntervalVec3& A, const IntervalVec3& B)
       : A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
 
-  /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (a part of one piece); `probe`, if
-  /// given, gets where in it the maximum is likely (the parabola's vertex: a Newton step on g').
-  /// An upper end at most `enough` is not narrowed further (the box is dropped either way).
-  /// Where a piece's maximum is likely, seen from its midpoint m: the vertex of g's parabola
-  /// there (g = |n|^2, a Newton step on g'), if it is a maximum inside the piece.
+  /// Where a piece's maximum is likely: the vertex of g's parabola (g = |n|^2) seen from its
+  /// midpoint, then from that vertex (two Newton steps on g'), if it is a maximum inside.
   std::optional<double> vertex(const TaylorPiece& piece) const {
-    const double lo = piece.lo(), hi = piece.hi(), m = lo + (hi - lo) / 2;
-    const CertifiedPoint at_m = piece.evaluate(m, m, 2);
-    const IntervalVec3 n = cross(at_m.c - A_, e_), dn = cross(at_m.d1, e_), d2n = cross(at_m.d2, e_);
-    const double g1 = median(dot(n, dn)), g2 = median(dot(dn, dn) + dot(n, d2n));  // halves of g', g''
-    const double v = m - g1 / g2;
-    if (g2 < 0 && v > lo && v < hi) return v;
-    return std::nullopt;
+    const double lo = piece.lo(), hi = piece.hi();
+    double v = lo + (hi - lo) / 2;
+    for (int step = 0; step < kVertexNewtonSteps; ++step) {
+      const CertifiedPoint at = piece.evaluate(v, v, 2);
+      const IntervalVec3 n = cross(at.c - A_, e_), dn = cross(at.d1, e_), d2n = cross(at.d2, e_);
+      const double g1 = median(dot(n, dn)), g2 = median(dot(dn, dn) + dot(n, d2n));  // halves of g', g''
+      const double next = v - g1 / g2;
+      if (!(g2 < 0 && next > lo && next < hi)) return std::nullopt;
+      v = next;
+    }
+    return v;
   }
 
+  /// Encloses dist(C(u), [A, B]) for every u in [lo, hi] (a part of one piece), its forms
+  /// taken about `centre` (in it; default its midpoint); `probe`, if given, gets where in it
+  /// the maximum is likely (the parabola's vertex: a Newton step on g'). An upper end at most
+  /// `enough` is not narrowed further (the box is dropped either way).
   Interval over(const TaylorPiece& piece, double lo, double hi, double* probe = nullptr,
-                double enough = -std::numeric_limits<double>::infinity()) const {
+                double enough = -std::numeric_limits<double>::infinity(),
+                std::optional<double> centre = std::nullopt) const {
     const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
     // A box needs C only for a chord of no certain length: its first-order forms are narrower.
     const CertifiedPoint box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
@@ -54,7 +64,7 @@ class SegmentDistance {
       n = cross(v, e_);
       g_upper = dot(n, n).upper();
     } else {
-      const double m = lo + (hi - lo) / 2;
+      const double m = centre.value_or(lo + (hi - lo) / 2);
       const CertifiedPoint at_m = piece.evaluate(m, m, 1);
       const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
       const IntervalVec3 dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
@@ -109,11 +119,18 @@ class SegmentDistance {
     const double nx = median(n_m.x), ny = median(n_m.y), nz = median(n_m.z);
     const double length = std::sqrt(nx * nx + ny * ny + nz * nz);
     if (!(length > 0)) return std::numeric_limits<double>::infinity();
-    const IntervalVec3 w{Interval(nx) + Interval(nx >= 0 ? length : -length), Interval(ny), Interval(nz)};
-    const Interval w2 = dot(w, w);
+    const std::array<Interval, 3> w{Interval(nx) + Interval(nx >= 0 ? length : -length), Interval(ny), Interval(nz)};
+    const Interval w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    // H = I - 2 w w^T / |w|^2 as a matrix, applied row by row: each row a sum of v's
+    // components once each (v - 2 (w.v) w / |w|^2 has v twice: an enclosure of v as wide as
+    // a box's d2n reappeared across n(m), where a plane curve has nothing).
+    std::array<std::array<Interval, 3>, 3> H;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) H[i][j] = Interval(i == j ? 1.0 : 0.0) - Interval(2.0) * w[i] * w[j] / w2;
     const auto reflect = [&](const IntervalVec3& v) {
-      const Interval k = Interval(2.0) * dot(w, v) / w2;
-      return std::array<Interval, 3>{v.x - k * w.x, v.y - k * w.y, v.z - k * w.z};
+      std::array<Interval, 3> out;
+      for (int i = 0; i < 3; ++i) out[i] = H[i][0] * v.x + H[i][1] * v.y + H[i][2] * v.z;
+      return out;
     };
     const auto f = reflect(n_m), df = reflect(dn_m), d2f = reflect(d2n);
     Interval sum(0.0);
@@ -159,8 +176,11 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
     const double lo = pieces[i].lo(), hi = pieces[i].hi(), m = lo + (hi - lo) / 2;
     if (!(lo < hi)) continue;
     const std::optional<double> vertex = m > lo && m < hi ? distance.vertex(pieces[i]) : std::nullopt;
-    if (vertex) {  // a maximum inside: cut about it at once, the whole piece's bound unneeded
-      boxes.push({i, lo, hi, Interval(0.0, std::numeric_limits<double>::infinity()), *vertex});
+    if (vertex) {  // a maximum inside: the whole piece's forms about it (one box decides a
+                   // concave distance, the usual step), cut about it if they do not
+      point_bound(i, *vertex);
+      ++out.boxes;
+      boxes.push({i, lo, hi, distance.over(pieces[i], lo, hi, nullptr, out.lo, *vertex), *vertex});
       continue;
     }
     ++out.boxes;
