@@ -11,7 +11,9 @@
 #include "nurbs/batched.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
+#include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/gates.hpp"
+#include "nurbs_verify/measurement.hpp"
 
 namespace nurbs_stress {
 
@@ -270,7 +272,7 @@ struct RunRecord {
   std::vector<double> u;
   std::size_t periods = 0;
   bool ok = true;
-  double arc_per_feed_period = 0;      ///< largest arc bound / (V_k T) of a held period
+  double arc_per_feed_period = 0;      ///< largest arc / (V_k T) of a held period (certified upper end)
   double periods_per_stall_bound = 0;  ///< periods / the stall bound (plain runs)
   std::size_t allocations = 0;         ///< heap allocations of the calling thread in the periods
 };
@@ -391,14 +393,39 @@ class ArcBracket {
   mutable std::vector<Piece> pieces_;
 };
 
-/// The arc of a period against `limit` (ArcBracket::against; an undecided bracket counts as over).
+/// A period's arc judged: by the bracket (doubles, no allocation: inside the run's periods),
+/// and where it says over or cannot decide, met with the certified reference's enclosure
+/// (outward rounded; on a span whose weights it cannot separate from 0 it may be wide, even
+/// infinite: the overlap of the two holds the arc either way). The certified tier's
+/// allocations are not the interpolator's, so they are counted apart.
+struct ArcJudge {
+  ArcJudge(const nurbs_io::CurveData& curve, std::size_t (*allocations)())
+      : bracket(curve), certified(nurbs_verify::make_certified(curve)), allocations(allocations) {}
+  ArcBracket bracket;
+  nurbs_verify::CertifiedCurve certified;
+  std::size_t (*allocations)();
+  std::size_t certified_allocations = 0;
+
+  /// `arc` over [a, b] met with the certified enclosure, its allocations set apart.
+  ArcBracket::Bracket certified_arc(double a, double b, const ArcBracket::Bracket& arc) {
+    const std::size_t before = allocations ? allocations() : 0;
+    const nurbs_verify::CertifiedLength l = nurbs_verify::certified_arc_length(certified, a, b);
+    if (allocations) certified_allocations += allocations() - before;
+    const ArcBracket::Bracket met{std::max(arc.lower, l.lo), std::min(arc.upper, l.hi)};
+    return met.lower <= met.upper ? met : arc;  // disjoint only if the doubles' bracket slipped
+  }
+};
+
+/// The arc of a period against `limit`: the bracket's, met with the certified one where the
+/// bracket is over it (what is still over it, or straddles it, counts as over).
 struct ArcVerdict {
   ArcBracket::Bracket arc;
   bool over = false;
 };
-ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double limit, double tighten_above) {
+ArcVerdict arc_against(ArcJudge& judge, double a, double b, double limit, double tighten_above) {
   ArcVerdict v;
-  v.arc = bracket.against(a, b, limit, tighten_above);
+  v.arc = judge.bracket.against(a, b, limit, tighten_above);
+  if (v.arc.upper > limit) v.arc = judge.certified_arc(a, b, v.arc);
   v.over = v.arc.upper > limit;
   return v;
 }
@@ -409,7 +436,7 @@ ArcVerdict arc_against(const ArcBracket& bracket, double a, double b, double lim
 /// period's mean, plugin.h's one meaning, and it starts at rest, so only plain runs are held to it). `arc` gets the
 /// period's arc bound, mm (0 where it was not measured).
 std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, double T,
-                         bool planned, const ArcBracket& bracket, double& arc) {
+                         bool planned, ArcJudge& judge, double& arc) {
   arc = 0;
   if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
       !std::isfinite(p.feed) || !std::isfinite(p.u_end))
@@ -427,7 +454,7 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   if (planned || one_ulp) return "";
   const double nominal = p.feed * T;
   const ArcVerdict v =
-      arc_against(bracket, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal, nurbs::kMaxPeriodArcFactor * nominal);
+      arc_against(judge, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal, nurbs::kMaxPeriodArcFactor * nominal);
   arc = v.arc.upper;
   if (v.over) {
     std::ostringstream os;
@@ -464,8 +491,11 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   const std::size_t cap = static_cast<std::size_t>(std::max(plain_cap, 2.0 * planned_periods)) +
                           static_cast<std::size_t>(gates::kStallCapSlack);
   double u_prev = curve.u_begin(), v_min = feed;
-  const ArcBracket bracket(c.curve);
+  ArcJudge judge(c.curve, allocations);
   const auto& last_point = c.curve.control_points.back();
+  struct Worst {
+    double a = 0, b = 0, nominal = 0;
+  } worst;  // the period of the largest arc bound / (V_k T): its figure certified after the run
   rec.u.reserve(std::min<std::size_t>(cap, 1u << 20));
   const std::size_t reserved = rec.u.capacity();
   const std::size_t allocs_before = allocations ? allocations() : 0;  // after the reserve
@@ -481,18 +511,24 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
     double arc = 0;
-    if (const std::string fault = period_fault(p, n, u_prev, feed, T, planned_periods > 0, bracket, arc);
+    if (const std::string fault = period_fault(p, n, u_prev, feed, T, planned_periods > 0, judge, arc);
         !fault.empty()) {
       fail(fault);
       return rec;
     }
-    rec.arc_per_feed_period = std::max(rec.arc_per_feed_period, arc / (p.feed * T));
+    if (arc / (p.feed * T) > rec.arc_per_feed_period) {
+      rec.arc_per_feed_period = arc / (p.feed * T);
+      worst = {u_prev, p.u_end, p.feed * T};
+    }
     v_min = std::min(v_min, p.feed);
     u_prev = p.u_end;
     if (p.status != nurbs::StepStatus::kFull) break;
   }
   rec.periods = n;
-  if (allocations) rec.allocations = allocations() - allocs_before;
+  if (allocations) rec.allocations = allocations() - allocs_before - judge.certified_allocations;
+  if (worst.nominal > 0)
+    rec.arc_per_feed_period =
+        judge.certified_arc(worst.a, worst.b, {0, rec.arc_per_feed_period * worst.nominal}).upper / worst.nominal;
   if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
   const double end_error = nurbs::norm(p.position - last_point);
   if (!(end_error <= gates::kEndPositionTolMm))
