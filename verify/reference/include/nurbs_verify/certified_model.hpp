@@ -38,9 +38,13 @@ class TaylorPiece {
   /// C - O (unless !with_point), and C' and C'' up to `derivatives` (0 to 2; the others left
   /// 0), over [lo, hi], a part of the piece.
   CertifiedPoint evaluate(double lo, double hi, int derivatives = 2, bool with_point = true) const;
-  /// The same at one parameter: by the model where there is one (at most kModelRemainderMm
-  /// wider than de Boor's, for a fifth of its work), else by the curve itself.
-  CertifiedPoint evaluate_at(double u) const { return modelled_ ? evaluate(u, u, 2) : curve_->evaluate(span_, u, u, origin_); }
+  /// The same at one parameter: by the model where there is one above degree 1 (at most
+  /// kModelRemainderMm wider than de Boor's, for a fifth of its work), else by the curve itself
+  /// (a line's triangle is one step, and keeps a line's chord error at rounding width:
+  /// Measurement.StraightLineIsExact).
+  CertifiedPoint evaluate_at(double u) const {
+    return modelled_ && curve_->degree() > 1 ? evaluate(u, u, 2) : curve_->evaluate(span_, u, u, origin_);
+  }
 
  private:
   const CertifiedCurve* curve_;
