@@ -10,12 +10,17 @@
 namespace nurbs_verify {
 namespace {
 
+/// Newton steps on h' a box takes towards its probe (from its parent's probe, a hint or its
+/// midpoint): quadratic convergence, so a box beside a converged probe takes one.
+constexpr int kFootNewtonSteps = 4;
+
 struct Box {
   std::size_t span;  ///< index into the finder's spans
   double lo, hi;
   double lower;            ///< the distance is at least this over the box
   bool evaluated = false;  ///< lower from the box's own enclosure, not only its span's hull
   double probe = 0;        ///< a point of it whose distance was enclosed
+  double start = std::numeric_limits<double>::quiet_NaN();  ///< where Newton starts, if inside
   double probe_hi = std::numeric_limits<double>::infinity();
   bool operator<(const Box& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
@@ -88,15 +93,20 @@ Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>
   return {d.lower(), d.upper()};
 }
 
-std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm) const {
+std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm,
+                                                             double hint) const {
   const IntervalRounding upward;
   std::size_t boxes = 0;
   double best = std::numeric_limits<double>::infinity();  // the smallest distance's upper end so far
   std::priority_queue<Box> open;
-  for (std::size_t i = 0; i < spans_.size(); ++i)  // a span's lower bound: q to its hull's box
-    open.push({i, spans_[i].lo, spans_[i].hi, distance_to_box(q, spans_[i].min, spans_[i].max)});
-  // A box's own bounds: its lower bound (natural extension met with the second-order form of
-  // h = |C - q|^2 about its midpoint) and a probe, the form's vertex, whose distance is enclosed.
+  for (std::size_t i = 0; i < spans_.size(); ++i) {  // a span's lower bound: q to its hull's box
+    Box span{i, spans_[i].lo, spans_[i].hi, distance_to_box(q, spans_[i].min, spans_[i].max)};
+    span.start = hint;
+    open.push(span);
+  }
+  // A box's own bounds: its lower bound (natural extension met with the second-order forms of
+  // h = |C - q|^2 about its probe and its ends) and its probe, where Newton on h' from the box's
+  // start settles (the foot, in the box that holds it), whose distance is enclosed.
   const auto evaluate = [&](Box& b) {
     const Span& sp = spans_[b.span];
     const auto& o = curve_.control_point(sp.span - curve_.degree());
@@ -104,32 +114,34 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     const CertifiedPoint box = curve_.evaluate(sp.span, b.lo, b.hi, o);
     const IntervalVec3 v = box.c - Q;
     double lower = norm(v).lower();
-    const double m = b.lo + (b.hi - b.lo) / 2;
-    b.probe = m;
+    b.probe = b.lo;
+    CertifiedPoint at_probe = box;
     if (b.lo < b.hi) {
-      const CertifiedPoint at_m = curve_.evaluate(sp.span, m, m, o);
-      const IntervalVec3 vm = at_m.c - Q;
-      const Interval h0 = dot(vm, vm), h1 = Interval(2.0) * dot(vm, at_m.d1);
       const Interval h2 = Interval(2.0) * (dot(box.d1, box.d1) + dot(v, box.d2));  // h'' = 2 (C'.C' + (C - q).C'')
-      const Interval s = Interval(b.lo) - Interval(m), t = Interval(b.hi) - Interval(m);
-      const Interval du(s.lower(), t.upper());
-      const double h_lower = -second_order_upper(-h0, -h1, -h2, du);
-      if (h_lower > 0) lower = std::max(lower, sqrt(Interval(h_lower)).lower());
-      const double vertex = m - median(h1) / median(h2);
-      if (median(h2) > 0 && vertex > b.lo && vertex < b.hi) b.probe = vertex;
-      // The same form about each end: a box beside the foot, h convex over it and growing away
-      // from the foot (h'(end) >= 0 inward), has its minimum at that end, which the form finds
-      // exactly where the form about the midpoint, its slope tiny at the end, cannot.
-      for (const double e : {b.lo, b.hi}) {
-        const CertifiedPoint at_e = curve_.evaluate(sp.span, e, e, o);
+      double u = b.start > b.lo && b.start < b.hi ? b.start : b.lo + (b.hi - b.lo) / 2;
+      at_probe = curve_.evaluate(sp.span, u, u, o);
+      for (int step = 0; step < kFootNewtonSteps; ++step) {  // Newton on h' (halves of h', h'')
+        const IntervalVec3 vu = at_probe.c - Q;
+        const double slope = median(dot(vu, at_probe.d1)), bend = median(dot(at_probe.d1, at_probe.d1) + dot(vu, at_probe.d2));
+        const double next = u - slope / bend;
+        if (!(bend > 0 && next > b.lo && next < b.hi) || next == u) break;
+        u = next;
+        at_probe = curve_.evaluate(sp.span, u, u, o);
+      }
+      b.probe = u;
+      // The forms about the probe and about each end, minimised exactly: about the probe (h'
+      // nearly 0 there, the foot's box) the bound is within h'^2 / (2 h'') of the minimum; about
+      // an end, a box beside the foot (h convex over it, growing away from the foot) has its
+      // minimum at that end, which the form there finds exactly.
+      for (const double e : {u, b.lo, b.hi}) {
+        const CertifiedPoint at_e = e == u ? at_probe : curve_.evaluate(sp.span, e, e, o);
         const IntervalVec3 ve = at_e.c - Q;
-        const Interval from_e = Interval(e == b.lo ? 0.0 : (Interval(b.lo) - Interval(e)).lower(),
-                                         e == b.hi ? 0.0 : (Interval(b.hi) - Interval(e)).upper());
-        const double end_lower = -second_order_upper(-dot(ve, ve), -(Interval(2.0) * dot(ve, at_e.d1)), -h2, from_e);
-        if (end_lower > 0) lower = std::max(lower, sqrt(Interval(end_lower)).lower());
+        const Interval from_e((Interval(b.lo) - Interval(e)).lower(), (Interval(b.hi) - Interval(e)).upper());
+        const double e_lower = -second_order_upper(-dot(ve, ve), -(Interval(2.0) * dot(ve, at_e.d1)), -h2, from_e);
+        if (e_lower > 0) lower = std::max(lower, sqrt(Interval(e_lower)).lower());
       }
     }
-    const Interval d = norm(curve_.evaluate(sp.span, b.probe, b.probe, o).c - Q);
+    const Interval d = norm(at_probe.c - Q);
     b.probe_hi = d.upper();
     best = std::min(best, d.upper());
     b.lower = std::max(b.lower, std::min(lower, d.lower()));
@@ -161,6 +173,7 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       parts = {{top.lo, m}, {m, top.hi}};
     for (const auto& [lo, hi] : parts) {
       Box child{top.span, lo, hi, top.lower};
+      child.start = top.probe;  // Newton goes on from where the parent's stopped, if inside
       evaluate(child);
       if (child.lower <= best + tie_mm) open.push(child);
     }

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "nurbs_verify/certified_curve.hpp"
@@ -35,7 +36,9 @@ class CertifiedFootFinder {
 
   /// The closest point first, then one point per other place where the curve passes q within
   /// tie_mm of the closest distance (the start and the end of a closed curve), in order of u.
-  std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm) const;
+  /// `hint`, a parameter near the foot (a stream's previous one), only speeds the search.
+  std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm,
+                                          double hint = std::numeric_limits<double>::quiet_NaN()) const;
 
   /// |C(u) - q| enclosed: an upper bound of q's distance to the curve, from one point.
   Enclosure distance_at(double u, const std::array<double, 3>& q) const;
