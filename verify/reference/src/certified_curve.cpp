@@ -101,6 +101,32 @@ SeriesVec3 CertifiedCurve::series(std::size_t span, double lo, double hi, const 
           quotient(homogeneous[2], homogeneous[3], terms, weight_terms)};
 }
 
+std::array<IntervalVec3, 2> CertifiedCurve::piece_box(std::size_t span, double lo, double hi,
+                                                      const std::array<double, 3>& origin) const {
+  const std::size_t p = degree_;
+  const Window net = span_net(span, origin);
+  const Interval a(lo), b(hi);
+  std::array<Interval, 3> min, max;
+  for (std::size_t i = 0; i <= p; ++i) {  // Bezier point i: the blossom at (lo x (p - i), hi x i)
+    Window d = net;
+    for (std::size_t r = 1; r <= p; ++r) {
+      const Interval& t = r <= p - i ? a : b;
+      for (std::size_t j = p; j >= r; --j) {
+        const std::size_t k = j + span - p;
+        const Interval alpha = (t - Interval(knots_[k])) / (Interval(knots_[k + p - r + 1]) - Interval(knots_[k]));
+        for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      const Interval x = d[p][c] / d[p][3];
+      min[c] = i == 0 ? x : Interval(std::min(min[c].lower(), x.lower()));
+      max[c] = i == 0 ? x : Interval(std::max(max[c].upper(), x.upper()));
+    }
+  }
+  return {IntervalVec3{Interval(min[0].lower()), Interval(min[1].lower()), Interval(min[2].lower())},
+          IntervalVec3{Interval(max[0].upper()), Interval(max[1].upper()), Interval(max[2].upper())}};
+}
+
 std::size_t CertifiedCurve::span_of(double u) const {
   const std::size_t last = knots_.size() - degree_ - 2;  // the highest span index, n
   const auto first = knots_.begin() + static_cast<std::ptrdiff_t>(degree_);

@@ -25,6 +25,18 @@ struct Box {
   bool operator<(const Box& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
 
+/// A lower bound of Q's distance to the box [min, max] (enclosures of its corners, all about one
+/// origin), outward rounded.
+double distance_to_box(const IntervalVec3& Q, const IntervalVec3& min, const IntervalVec3& max) {
+  Interval gap2(0.0);
+  const std::array<const Interval*, 3> q{&Q.x, &Q.y, &Q.z}, lo{&min.x, &min.y, &min.z}, hi{&max.x, &max.y, &max.z};
+  for (int c = 0; c < 3; ++c) {
+    const Interval below = *lo[c] - *q[c], above = *q[c] - *hi[c];
+    gap2 += boost::numeric::square(Interval(std::max({0.0, below.lower(), above.lower()})));
+  }
+  return sqrt(gap2).lower();
+}
+
 /// A lower bound of q's distance to the box [min, max], outward rounded.
 double distance_to_box(const std::array<double, 3>& q, const std::array<double, 3>& min,
                        const std::array<double, 3>& max) {
@@ -111,6 +123,17 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     const Span& sp = spans_[b.span];
     const auto& o = curve_.control_point(sp.span - curve_.degree());
     const IntervalVec3 Q = relative_to(q, o);
+    ++boxes;
+    if (b.lo < b.hi && std::isfinite(best)) {  // a box far from the best point: its Bezier hull drops it
+      const auto [min, max] = curve_.piece_box(sp.span, b.lo, b.hi, o);
+      const double hull = distance_to_box(Q, min, max);
+      if (hull > best + tie_mm) {
+        b.lower = std::max(b.lower, hull);
+        b.probe_hi = std::numeric_limits<double>::infinity();
+        b.evaluated = true;
+        return;
+      }
+    }
     const CertifiedPoint box = curve_.evaluate(sp.span, b.lo, b.hi, o);
     const IntervalVec3 v = box.c - Q;
     double lower = norm(v).lower();
@@ -146,7 +169,6 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     best = std::min(best, d.upper());
     b.lower = std::max(b.lower, std::min(lower, d.lower()));
     b.evaluated = true;
-    ++boxes;
   };
   std::vector<Box> settled;
   while (!open.empty() && boxes < kCertifiedFootMaxBoxes) {

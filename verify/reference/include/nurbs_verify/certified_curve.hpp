@@ -41,6 +41,13 @@ class CertifiedCurve {
   /// 3.11), C = A / w by series division. The caller holds an IntervalRounding.
   SeriesVec3 series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
                     std::size_t terms) const;
+  /// A box that holds C - O over [lo, hi] (in span s): that of the piece's Bezier points,
+  /// blossoms of the span's homogeneous points at lo and hi (P&T eq. 5.13, de Boor's triangle
+  /// with lo or hi at each level), projected: a rational Bezier piece with positive weights lies
+  /// in their convex hull. Far tighter than evaluate() over a wide interval. The caller holds an
+  /// IntervalRounding.
+  std::array<IntervalVec3, 2> piece_box(std::size_t span, double lo, double hi,
+                                        const std::array<double, 3>& origin) const;
   const std::array<double, 3>& control_point(std::size_t i) const { return points_[i]; }
   std::size_t degree() const { return degree_; }
   /// The span s with knot(s) <= u < knot(s + 1) (the last non-empty one at u_end).
