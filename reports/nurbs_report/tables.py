@@ -40,6 +40,8 @@ def reference_of(run):
         notes.append(f"{run['steps_undecided']} undecided")
     if run.get("steps_by_fallback"):
         notes.append(f"{run['steps_by_fallback']} by mp50")
+    if run.get("feet_by_fallback"):
+        notes.append(f"{run['feet_by_fallback']} feet by mp50")
     return tier + (f" ({', '.join(notes)})" if notes else "")
 
 

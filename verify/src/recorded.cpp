@@ -1,6 +1,7 @@
 #include "nurbs_verify/recorded.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -34,26 +35,86 @@ std::size_t first_near(const std::vector<nurbs_io::StreamSample>& s, std::size_t
   return from;
 }
 
-/// The feet of samples [first, last) on one curve: every sample's ties, in parallel.
-std::vector<std::vector<FootPoint>> tied_feet(const FootPointFinder& finder,
-                                              const std::vector<nurbs_io::StreamSample>& samples, std::size_t first,
-                                              std::size_t last, unsigned threads) {
-  std::vector<std::vector<FootPoint>> out(last - first);
-  parallel_for(out.size(), threads, 4, [&](std::size_t i) { out[i] = finder.closest_ties(array(samples[first + i])); });
-  return out;
-}
+/// A sample's foot: its parameter and its distance to the curve, enclosed (the 50-digit
+/// search's figure is both ends).
+struct SampleFoot {
+  Real u;
+  double distance_lo = 0, distance_hi = 0;
+};
+
+/// Where a segment's feet come from: the certified search (the certified tier's), with the
+/// 50-digit one for a sample it cannot narrow to kDecidedErrorWidthMm (counted), or the 50-digit
+/// search alone (mp50).
+class FeetSource {
+ public:
+  FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier)
+      : mp50_(ref) {
+    if (tier == ReferenceTier::kCertified) {
+      certified_curve_.emplace(make_certified(seg.data));
+      certified_.emplace(*certified_curve_);
+    }
+  }
+
+  /// The ties of samples [first, last): contiguous runs in parallel, each sample's search hinted
+  /// by the foot before it (`hint` for the first of a run: the foot before the block, or NaN).
+  std::vector<std::vector<SampleFoot>> tied_feet(const std::vector<nurbs_io::StreamSample>& samples,
+                                                 std::size_t first, std::size_t last, unsigned threads, double hint) {
+    std::vector<std::vector<SampleFoot>> out(last - first);
+    const std::size_t runs = std::max<std::size_t>(1, std::min<std::size_t>(out.size(), 4 * std::max(1u, threads)));
+    const std::size_t per_run = (out.size() + runs - 1) / runs;
+    std::atomic<std::size_t> fallbacks{0};
+    parallel_for(runs, threads, 1, [&](std::size_t r) {
+      double previous = hint;
+      for (std::size_t i = r * per_run; i < std::min(out.size(), (r + 1) * per_run); ++i) {
+        out[i] = ties(array(samples[first + i]), previous, fallbacks);
+        previous = out[i].front().u.convert_to<double>();
+      }
+    });
+    feet_by_fallback += fallbacks;
+    return out;
+  }
+
+  std::size_t feet_by_fallback = 0;
+
+ private:
+  std::vector<SampleFoot> ties(const std::array<double, 3>& q, double hint, std::atomic<std::size_t>& fallbacks) const {
+    std::vector<SampleFoot> out;
+    if (certified_) {
+      const auto places = certified_->closest_ties(q, kFootTieMm, hint);
+      const bool decided =
+          !places.empty() && std::all_of(places.begin(), places.end(), [](const CertifiedFoot& f) {
+            return decides_error(f.distance);
+          });
+      if (decided) {
+        for (const auto& f : places) out.push_back({Real(f.u), f.distance.lo, f.distance.hi});
+        return out;
+      }
+      ++fallbacks;
+    }
+    for (const auto& f : mp50_.closest_ties(q)) {
+      const double d = f.distance.convert_to<double>();
+      out.push_back({f.u, d, d});
+    }
+    return out;
+  }
+
+  FootPointFinder mp50_;
+  std::optional<CertifiedCurve> certified_curve_;
+  std::optional<CertifiedFootFinder> certified_;
+};
 
 /// Feet chosen by continuity: of a sample's ties, the one nearest the previous foot.
 class FootTrack {
  public:
   explicit FootTrack(Real start) : previous_(std::move(start)) {}
-  const FootPoint& next(const std::vector<FootPoint>& ties) {
-    const FootPoint* pick = &ties.front();
+  const SampleFoot& next(const std::vector<SampleFoot>& ties) {
+    const SampleFoot* pick = &ties.front();
     for (const auto& t : ties)
       if (abs(t.u - previous_) < abs(pick->u - previous_)) pick = &t;
     previous_ = pick->u;
     return *pick;
   }
+  double previous() const { return previous_.convert_to<double>(); }
 
  private:
   Real previous_;
@@ -125,15 +186,14 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
 struct Candidates {
   std::size_t first = 0, end = 0;  ///< samples [first, end)
   std::vector<Real> feet;
-  std::vector<double> contour;
+  std::vector<double> contour, contour_lo;  ///< each sample's distance to its foot enclosed
   std::optional<double> end_contour;  ///< by the curve: the contour error of sample `end`, which left it
 };
 
 /// By line: the samples on the segment's program lines, with the one before when it lies within
 /// the tolerance of the curve's start (where the previous move left the machine).
-std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref,
-                                  const FootPointFinder& finder, const nurbs_io::PositionStream& stream,
-                                  std::size_t cursor, unsigned threads) {
+std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref, FeetSource& finder,
+                                  const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
   const auto& s = stream.samples;
   const auto on = [&](std::size_t i) {
     return *s[i].line >= static_cast<long>(seg.first_line) && *s[i].line <= static_cast<long>(seg.last_line);
@@ -144,31 +204,32 @@ std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const Refere
   std::size_t j1 = j0;
   while (j1 < s.size() && on(j1)) ++j1;
   if (j0 > 0 && distance(s[j0 - 1], array(ref.point(ref.u_begin()))) <= kRecordedMatchToleranceMm) --j0;
-  Candidates c{j0, j1, {}, {}};
+  Candidates c{j0, j1, {}, {}, {}};
   FootTrack track(ref.u_begin());
-  for (const auto& ties : tied_feet(finder, s, j0, j1, threads)) {
-    const FootPoint& f = track.next(ties);
+  for (const auto& ties : finder.tied_feet(s, j0, j1, threads, track.previous())) {
+    const SampleFoot& f = track.next(ties);
     c.feet.push_back(f.u);
-    c.contour.push_back(f.distance.convert_to<double>());
+    c.contour.push_back(f.distance_hi);
+    c.contour_lo.push_back(f.distance_lo);
   }
   return c;
 }
 
 /// By the curve: from the first sample within the tolerance of its start, while the samples
 /// stay within the tolerance of it (feet found a block at a time, in parallel).
-std::optional<Candidates> by_curve(const ReferenceCurve& ref, const FootPointFinder& finder,
-                                   const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
+std::optional<Candidates> by_curve(const ReferenceCurve& ref, FeetSource& finder, const nurbs_io::PositionStream& stream,
+                                   std::size_t cursor, unsigned threads) {
   const auto& s = stream.samples;
   const std::size_t j0 = first_near(s, cursor, array(ref.point(ref.u_begin())));
   if (j0 == s.size()) return std::nullopt;
-  Candidates c{j0, j0, {}, {}};
+  Candidates c{j0, j0, {}, {}, {}};
   FootTrack track(ref.u_begin());
   const std::size_t block = 64 * std::max(1u, threads);
   for (bool on = true; on && c.end < s.size();) {
     const std::size_t to = std::min(s.size(), c.end + block);
-    for (const auto& ties : tied_feet(finder, s, c.end, to, threads)) {
-      const FootPoint& f = track.next(ties);
-      const double contour = f.distance.convert_to<double>();
+    for (const auto& ties : finder.tied_feet(s, c.end, to, threads, track.previous())) {
+      const SampleFoot& f = track.next(ties);
+      const double contour = f.distance_hi;
       if (!(contour <= kRecordedMatchToleranceMm)) {
         on = false;
         c.end_contour = contour;
@@ -176,6 +237,7 @@ std::optional<Candidates> by_curve(const ReferenceCurve& ref, const FootPointFin
       }
       c.feet.push_back(f.u);
       c.contour.push_back(contour);
+      c.contour_lo.push_back(f.distance_lo);
       ++c.end;
     }
   }
@@ -312,27 +374,12 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
   }
 }
 
-/// The largest of the samples' distances to the curve, enclosed: a sample's distance to its foot
-/// is an upper bound of its distance to the curve, and the sample with the largest has its lower
-/// bound proven by the certified foot search; the maximum lies between the two.
-Enclosure certified_contour_max(const CertifiedCurve& cert, const std::vector<nurbs_io::StreamSample>& samples,
-                                std::size_t first, const std::vector<double>& feet) {
-  const CertifiedFootFinder finder(cert);
-  Enclosure out;
-  std::size_t at = 0;
-  for (std::size_t k = 0; k < feet.size() && !std::isnan(out.hi); ++k)
-    if (const Enclosure e = finder.distance_at(feet[k], array(samples[first + k])); !(e.hi <= out.hi))
-      out.hi = e.hi, at = k;  // NaN too, and kept: the maximum is then no figure
-  const auto places = finder.closest_ties(array(samples[first + at]), kFootTieMm);
-  out.lo = places.empty() ? 0.0 : places.front().distance.lo;
-  return out;
-}
-
 /// One matched segment measured: its samples trimmed to its ends, their feet and contour
 /// errors, its steps as a run, its coverage and direction.
 RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
                                 const nurbs_io::PositionStream& stream, const RecordedSettings& settings,
-                                const Candidates& c, bool lines, std::size_t cursor, double feed, unsigned threads) {
+                                const Candidates& c, bool lines, std::size_t cursor, double feed, unsigned threads,
+                                std::size_t feet_by_fallback) {
   const nurbs_io::LoadedCurve& seg = program.segments[i];
   const std::string label = segment_label(seg, i);
   RecordedSegment r;
@@ -343,9 +390,11 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   const auto [lo, hi] = trim(c, ref);
   r.first = c.first + lo;
   r.last = c.first + hi;
+  double contour_max_lo = 0;
   for (std::size_t k = lo; k <= hi; ++k) {
     r.u_foot.push_back(c.feet[k].convert_to<double>());
     r.contour_mm.push_back(c.contour[k]);
+    contour_max_lo = std::max(contour_max_lo, c.contour_lo[k]);
   }
   std::optional<Backwards> backwards;
   r.run = measure_steps(seg, ref, stream, settings, c, lo, hi, feed, threads, backwards);
@@ -355,12 +404,10 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
   r.run.metrics.contour_error_max_mm = r.contour_max_mm;
   r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
-  r.run.metrics.contour_error_max_lo_mm = r.run.metrics.contour_error_max_hi_mm = r.contour_max_mm;
-  if (settings.reference == ReferenceTier::kCertified) {
-    const Enclosure e = certified_contour_max(make_certified(seg.data), stream.samples, r.first, r.u_foot);
-    r.run.metrics.contour_error_max_lo_mm = e.lo;
-    r.run.metrics.contour_error_max_hi_mm = e.hi;
-  }
+  // The largest distance lies between the largest of the samples' lower ends and of their upper.
+  r.run.metrics.contour_error_max_lo_mm = contour_max_lo;
+  r.run.metrics.contour_error_max_hi_mm = r.contour_max_mm;
+  r.run.metrics.feet_by_fallback = feet_by_fallback;
   const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * feed * stream.period_s);
   const std::string limit = settings.coverage_gap_mm
                                 ? format(" (limit %g mm, --coverage-tol)", allowed)
@@ -387,14 +434,15 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
     if (!feed)
       throw RecordedError(program.path + ": " + segment_label(seg, i) + ": no feed (no F word before it); give --feed");
     const ReferenceCurve ref = make_reference(seg.data);
-    const FootPointFinder finder(ref);
+    FeetSource finder(ref, seg, settings.reference);
     const auto c =
         lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
     if (!c) {
       out.faults.push_back(unmatched(ref, segment_label(seg, i), lines, cursor));
       continue;
     }
-    RecordedSegment r = measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads);
+    RecordedSegment r =
+        measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads, finder.feet_by_fallback);
     for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);
     cursor = r.last;
     out.segments.push_back(std::move(r));

@@ -123,6 +123,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
     j["contour_error_max_mm_lo"] = m.contour_error_max_lo_mm;
     j["contour_error_max_mm_hi"] = m.contour_error_max_hi_mm;
     j["contour_error_rms_mm"] = m.contour_error_rms_mm;
+    j["feet_by_fallback"] = m.feet_by_fallback;  // certified runs: samples whose foot is the 50-digit search's
   } else {
     j["eval_error_max_mm"] = m.eval_error_max_mm;
     j["eval_error_max_mm_lo"] = m.eval_error_max_lo_mm;

@@ -156,13 +156,22 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       // nearly 0 there, the foot's box) the bound is within h'^2 / (2 h'') of the minimum; about
       // an end, a box beside the foot (h convex over it, growing away from the foot) has its
       // minimum at that end, which the form there finds exactly.
+      Interval d_probe = norm(at_probe.c - Q);
       for (const double e : {u, b.lo, b.hi}) {
         const CertifiedPoint at_e = e == u ? at_probe : curve_.evaluate(sp.span, e, e, o);
         const IntervalVec3 ve = at_e.c - Q;
         const Interval from_e((Interval(b.lo) - Interval(e)).lower(), (Interval(b.hi) - Interval(e)).upper());
         const double e_lower = -second_order_upper(-dot(ve, ve), -(Interval(2.0) * dot(ve, at_e.d1)), -h2, from_e);
         if (e_lower > 0) lower = std::max(lower, sqrt(Interval(e_lower)).lower());
+        // An end as close as the probe is the probe: a foot on a knot or the domain's end is
+        // found there exactly, not a rounding away from it.
+        if (const Interval d_e = norm(ve); e != u && d_e.upper() <= d_probe.upper()) b.probe = e, d_probe = d_e;
       }
+      b.probe_hi = d_probe.upper();
+      best = std::min(best, d_probe.upper());
+      b.lower = std::max(b.lower, std::min(lower, d_probe.lower()));
+      b.evaluated = true;
+      return;
     }
     const Interval d = norm(at_probe.c - Q);
     b.probe_hi = d.upper();

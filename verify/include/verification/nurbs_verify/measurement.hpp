@@ -109,8 +109,12 @@ struct RunMetrics {
   /// from the curve, their foot points', mm; 0 for commanded runs.
   double contour_error_max_mm = 0, contour_error_rms_mm = 0;
   /// The largest distance of a sample from the curve lies in [contour_error_max_lo_mm,
-  /// contour_error_max_hi_mm] (certified_contour_max; under mp50 both the figure above).
+  /// contour_error_max_hi_mm] (the largest of the samples' enclosures' ends; under mp50 both the
+  /// figure above).
   double contour_error_max_lo_mm = 0, contour_error_max_hi_mm = 0;
+  /// Certified runs of a stream: samples whose foot the 50-digit search found (the certified
+  /// one could not narrow their distance to kDecidedErrorWidthMm).
+  std::size_t feet_by_fallback = 0;
   double chord_estimate_max_mm = 0;    ///< largest eq. 14 estimate over the steps
   double last_step_fraction = 0;       ///< arc of the last (partial) period / (V_k T)
   std::size_t safeguarded_steps = 0;   ///< periods with a StepFlag set (degenerate points)
