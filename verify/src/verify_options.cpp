@@ -141,8 +141,8 @@ void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
          "--reference", g.reference,
          "The reference tier that measures the steps: certified (default; every figure an enclosure in "
          "double intervals, its ends in the JSON as KEY_lo and KEY_hi) or mp50 (the 50-digit tier it is "
-         "cross-checked with, docs/reference.md). --recorded: the steps between the samples' feet by it; the feet "
-         "and contour errors by mp50")
+         "cross-checked with, docs/reference.md). --recorded: the samples' feet and contour errors and the steps "
+         "between them by it")
       ->check(CLI::IsMember({"certified", "mp50"}));
   app.add_option("--max-chord-error", g.max_chord, "Exit 1 if any step's chord error exceeds this, mm")
       ->check(kNumberText);

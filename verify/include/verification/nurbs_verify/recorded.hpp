@@ -40,7 +40,7 @@ struct RecordedSettings {
   /// Steps of a segment measured at once, then folded into its metrics: memory bounded by the
   /// chunk, not the stream (as core runs' RunConfig::record_chunk).
   std::size_t record_chunk = std::size_t{1} << 16;
-  /// The tier that measures the steps between feet (the feet and contour errors are mp50's).
+  /// The tier that finds the samples' feet and contour errors and measures the steps between.
   ReferenceTier reference = ReferenceTier::kCertified;
 };
 
