@@ -17,6 +17,7 @@
 #include <boost/numeric/interval.hpp>
 
 #include <array>
+#include <cfenv>
 #include <cmath>
 
 namespace nurbs_verify {
@@ -56,8 +57,23 @@ using ProtectedInterval = boost::numeric::interval<
     double, boost::numeric::interval_lib::policies<boost::numeric::interval_lib::save_state<UpwardRounding>,
                                                    boost::numeric::interval_lib::checking_base<double>>>;
 /// The rounding mode upward for its lifetime, restored after: every public entry of the
-/// certified tier holds one.
-using IntervalRounding = ProtectedInterval::traits_type::rounding;
+/// certified tier holds one. One inside another (a step's arc length and chord error inside the
+/// step) finds it upward already and leaves it: fesetround, which Boost's save_state calls
+/// twice an entry, was 6 % of a circle step's time.
+class IntervalRounding {
+ public:
+  IntervalRounding() : previous_(std::fegetround()) {
+    if (previous_ != FE_UPWARD) std::fesetround(FE_UPWARD);
+  }
+  ~IntervalRounding() {
+    if (previous_ != FE_UPWARD) std::fesetround(previous_);
+  }
+  IntervalRounding(const IntervalRounding&) = delete;
+  IntervalRounding& operator=(const IntervalRounding&) = delete;
+
+ private:
+  int previous_;
+};
 using Interval = boost::numeric::interval_lib::unprotect<ProtectedInterval>::type;
 
 /// The intersection of two enclosures of one value (both hold it: so does their overlap).
