@@ -47,8 +47,7 @@ struct SampleFoot {
 /// search alone (mp50).
 class FeetSource {
  public:
-  FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier)
-      : mp50_(ref) {
+  FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier) : mp50_(ref) {
     if (tier == ReferenceTier::kCertified) {
       certified_curve_.emplace(make_certified(seg.data));
       certified_.emplace(*certified_curve_);
@@ -57,8 +56,8 @@ class FeetSource {
 
   /// The ties of samples [first, last): contiguous runs in parallel, each sample's search hinted
   /// by the foot before it (`hint` for the first of a run: the foot before the block, or NaN).
-  std::vector<std::vector<SampleFoot>> tied_feet(const std::vector<nurbs_io::StreamSample>& samples,
-                                                 std::size_t first, std::size_t last, unsigned threads, double hint) {
+  std::vector<std::vector<SampleFoot>> tied_feet(const std::vector<nurbs_io::StreamSample>& samples, std::size_t first,
+                                                 std::size_t last, unsigned threads, double hint) {
     std::vector<std::vector<SampleFoot>> out(last - first);
     const std::size_t runs = std::max<std::size_t>(1, std::min<std::size_t>(out.size(), 4 * std::max(1u, threads)));
     const std::size_t per_run = (out.size() + runs - 1) / runs;
@@ -81,10 +80,9 @@ class FeetSource {
     std::vector<SampleFoot> out;
     if (certified_) {
       const auto places = certified_->closest_ties(q, kFootTieMm, hint);
-      const bool decided =
-          !places.empty() && std::all_of(places.begin(), places.end(), [](const CertifiedFoot& f) {
-            return decides_error(f.distance);
-          });
+      const bool decided = !places.empty() && std::all_of(places.begin(), places.end(), [](const CertifiedFoot& f) {
+        return decides_error(f.distance);
+      });
       if (decided) {
         for (const auto& f : places) out.push_back({Real(f.u), f.distance.lo, f.distance.hi});
         return out;
@@ -187,7 +185,7 @@ struct Candidates {
   std::size_t first = 0, end = 0;  ///< samples [first, end)
   std::vector<Real> feet;
   std::vector<double> contour, contour_lo;  ///< each sample's distance to its foot enclosed
-  std::optional<double> end_contour;  ///< by the curve: the contour error of sample `end`, which left it
+  std::optional<double> end_contour;        ///< by the curve: the contour error of sample `end`, which left it
 };
 
 /// By line: the samples on the segment's program lines, with the one before when it lies within
@@ -217,8 +215,8 @@ std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const Refere
 
 /// By the curve: from the first sample within the tolerance of its start, while the samples
 /// stay within the tolerance of it (feet found a block at a time, in parallel).
-std::optional<Candidates> by_curve(const ReferenceCurve& ref, FeetSource& finder, const nurbs_io::PositionStream& stream,
-                                   std::size_t cursor, unsigned threads) {
+std::optional<Candidates> by_curve(const ReferenceCurve& ref, FeetSource& finder,
+                                   const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
   const auto& s = stream.samples;
   const std::size_t j0 = first_near(s, cursor, array(ref.point(ref.u_begin())));
   if (j0 == s.size()) return std::nullopt;

@@ -92,8 +92,7 @@ class SegmentDistance {
           .upper();
     };
     double hi_bound = upper();
-    if (hi_bound > enough && !point && (t.lower() < 0 || t.upper() > length2_.lower()) &&
-        dot(box.d1, e_).lower() > 0) {
+    if (hi_bound > enough && !point && (t.lower() < 0 || t.upper() > length2_.lower()) && dot(box.d1, e_).lower() > 0) {
       // t increases over the box (C' . e > 0): it lies between its ends' values, which a box
       // touching an end of the step gets only from them (its enclosure spills past the end).
       const auto t_at = [&](double u) { return dot(piece.evaluate(u, u, 0).c - A_, e_); };

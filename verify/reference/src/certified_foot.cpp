@@ -145,7 +145,8 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       at_probe = curve_.evaluate(sp.span, u, u, o);
       for (int step = 0; step < kFootNewtonSteps; ++step) {  // Newton on h' (halves of h', h'')
         const IntervalVec3 vu = at_probe.c - Q;
-        const double slope = median(dot(vu, at_probe.d1)), bend = median(dot(at_probe.d1, at_probe.d1) + dot(vu, at_probe.d2));
+        const double slope = median(dot(vu, at_probe.d1)),
+                     bend = median(dot(at_probe.d1, at_probe.d1) + dot(vu, at_probe.d2));
         const double next = u - slope / bend;
         if (!(bend > 0 && next > b.lo && next < b.hi) || next == u) break;
         u = next;
