@@ -12,6 +12,10 @@
 namespace nurbs_verify {
 namespace {
 
+/// Newton steps on g' that place a piece's likely maximum (the second makes its point's value
+/// the maximum's to far below kCertifiedChordWidthMm on a step's parabola).
+constexpr int kVertexNewtonSteps = 2;
+
 /// The distance from the curve to the segment [A, B], enclosed over parameter boxes. With e = B - A,
 /// v = C - A, n = v x e and t = v . e, the distance is sqrt(|n|^2 + x^2) / |e| where x is how far
 /// t lies outside [0, |e|^2] (0 inside: the line distance). Over a box U about its midpoint m,
@@ -19,10 +23,6 @@ namespace {
 /// over s exactly (a concave parabola's vertex, or an end): the bound's slack shrinks as |U|^3,
 /// and a box about a maximum is decided after a few halvings. t and n are enclosed by their
 /// first-order forms (their natural extension, met with them, never narrowed a bound).
-/// Newton steps on g' that place a piece's likely maximum (the second makes its point's value
-/// the maximum's to far below kCertifiedChordWidthMm on a step's parabola).
-constexpr int kVertexNewtonSteps = 2;
-
 class SegmentDistance {
  public:
   /// A and B about the origin O, as the curve is evaluated.

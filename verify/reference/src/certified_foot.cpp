@@ -138,11 +138,11 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     const IntervalVec3 v = box.c - Q;
     double lower = norm(v).lower();
     b.probe = b.lo;
-    CertifiedPoint at_probe = box;
+    Interval d_probe = norm(v);  // a point box: its one point is its probe
     if (b.lo < b.hi) {
       const Interval h2 = Interval(2.0) * (dot(box.d1, box.d1) + dot(v, box.d2));  // h'' = 2 (C'.C' + (C - q).C'')
       double u = b.start > b.lo && b.start < b.hi ? b.start : b.lo + (b.hi - b.lo) / 2;
-      at_probe = curve_.evaluate(sp.span, u, u, o);
+      CertifiedPoint at_probe = curve_.evaluate(sp.span, u, u, o);
       for (int step = 0; step < kFootNewtonSteps; ++step) {  // Newton on h' (halves of h', h'')
         const IntervalVec3 vu = at_probe.c - Q;
         const double slope = median(dot(vu, at_probe.d1)),
@@ -157,7 +157,7 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       // nearly 0 there, the foot's box) the bound is within h'^2 / (2 h'') of the minimum; about
       // an end, a box beside the foot (h convex over it, growing away from the foot) has its
       // minimum at that end, which the form there finds exactly.
-      Interval d_probe = norm(at_probe.c - Q);
+      d_probe = norm(at_probe.c - Q);
       for (const double e : {u, b.lo, b.hi}) {
         const CertifiedPoint at_e = e == u ? at_probe : curve_.evaluate(sp.span, e, e, o);
         const IntervalVec3 ve = at_e.c - Q;
@@ -168,16 +168,10 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
         // found there exactly, not a rounding away from it.
         if (const Interval d_e = norm(ve); e != u && d_e.upper() <= d_probe.upper()) b.probe = e, d_probe = d_e;
       }
-      b.probe_hi = d_probe.upper();
-      best = std::min(best, d_probe.upper());
-      b.lower = std::max(b.lower, std::min(lower, d_probe.lower()));
-      b.evaluated = true;
-      return;
     }
-    const Interval d = norm(at_probe.c - Q);
-    b.probe_hi = d.upper();
-    best = std::min(best, d.upper());
-    b.lower = std::max(b.lower, std::min(lower, d.lower()));
+    b.probe_hi = d_probe.upper();
+    best = std::min(best, d_probe.upper());
+    b.lower = std::max(b.lower, std::min(lower, d_probe.lower()));
     b.evaluated = true;
   };
   std::vector<Box> settled;

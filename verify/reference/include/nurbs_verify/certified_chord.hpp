@@ -2,14 +2,14 @@
 // The certified chord error of one step: an enclosure [lo, hi] of max over u in [a, b] of the
 // distance from C(u) to the chord segment, found by branch and bound.
 // What it proves: the true maximum lies in [lo, hi]. Each parameter box U is bounded above by
-// an enclosure of the distance over C(U): its natural interval extension (the step's Taylor
-// models, certified_model.hpp), tightened by second-order forms whose maxima are taken exactly;
-// below by the distance enclosed at points of the curve (the forms' vertices, box midpoints). A
+// an enclosure of the distance over C(U): first-order forms of the step's Taylor models
+// (certified_model.hpp), tightened by second-order forms about a point of U whose maxima are
+// taken exactly; below by the distance enclosed at points of the curve (the forms' vertices). A
 // box whose upper bound is under the best lower bound holds no maximum and is dropped; nothing
 // is assumed about how many maxima a piece has (CertifiedChord.FindsTheHighestOfManyMaxima).
-// Work is bounded: 3 evaluations a knot span of the step (its ends and its box), then
-// kCertifiedChordMaxBoxes, after which the enclosure is what was reached (its width says
-// whether it decides).
+// Work is bounded: 8 evaluations a knot span of the step (its ends, two Newton steps, the
+// vertex, its box and centre), then kCertifiedChordMaxBoxes, after which the enclosure is what
+// was reached (its width says whether it decides).
 
 #include <cstddef>
 #include <vector>

@@ -2,12 +2,13 @@
 // The closest point of the curve to a position, certified: an enclosure of min_u |C(u) - q| and
 // a parameter where it is reached within that enclosure, by branch and bound over the whole
 // domain. What it proves: the true minimum distance lies in [lo, hi]. Below: a knot span's
-// curve lies in the box of its control points (the convex hull property, weights > 0), and a
-// parameter box's distance by its natural extension and by the second-order forms of
-// |C - q|^2 about its midpoint and its ends, minimised exactly; above: distances enclosed at
-// points of the curve. A span or box whose lower bound is over the best point's distance (plus
-// the tie distance) holds neither the minimum nor a tie, and is dropped. Work is bounded by
-// kCertifiedFootMaxBoxes a position, after which the enclosure is what was reached.
+// curve lies in the box of its control points, a parameter box's in that of its Bezier points
+// (the convex hull property, weights > 0), and a box's distance by its natural extension and by
+// the second-order forms of |C - q|^2 about its probe (where Newton on its derivative settles)
+// and its ends, minimised exactly; above: distances enclosed at points of the curve. A span or
+// box whose lower bound is over the best point's distance (plus the tie distance) holds neither
+// the minimum nor a tie, and is dropped. Work is bounded by kCertifiedFootMaxBoxes a position,
+// after which the enclosure is what was reached.
 
 #include <array>
 #include <cstddef>
