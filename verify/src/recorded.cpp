@@ -77,19 +77,30 @@ class FeetSource {
 
  private:
   std::vector<SampleFoot> ties(const std::array<double, 3>& q, double hint, std::atomic<std::size_t>& fallbacks) const {
-    std::vector<SampleFoot> out;
     if (certified_) {
       const auto places = certified_->closest_ties(q, kFootTieMm, hint);
       const bool decided = !places.empty() && std::all_of(places.begin(), places.end(), [](const CertifiedFoot& f) {
         return decides_error(f.distance);
       });
-      if (decided) {
+      const auto certified = [&] {
+        std::vector<SampleFoot> out;
         for (const auto& f : places) out.push_back({Real(f.u), f.distance.lo, f.distance.hi});
         return out;
-      }
+      };
+      if (decided) return certified();
+      const auto mp50 = mp50_.closest_ties(q);
+      // Its closest point closer than the 50-digit search's (which missed the global minimum:
+      // 57 of 2,000 positions on random curves, CertifiedTier.SeededRandomCurvesFeet...): kept.
+      if (!places.empty() && Real(places.front().distance.hi) < mp50.front().distance) return certified();
       ++fallbacks;
+      return fifty_digit(mp50);
     }
-    for (const auto& f : mp50_.closest_ties(q)) {
+    return fifty_digit(mp50_.closest_ties(q));
+  }
+
+  static std::vector<SampleFoot> fifty_digit(const std::vector<FootPoint>& ties) {
+    std::vector<SampleFoot> out;
+    for (const auto& f : ties) {
       const double d = f.distance.convert_to<double>();
       out.push_back({f.u, d, d});
     }

@@ -1,17 +1,21 @@
 // The certified tier against the 50-digit one on the stress suite's seeded random curves
-// (issue #36: at least 10^4 steps). About 40 s in a release build, most of it the 50-digit
-// side: labelled heavy, it runs in the release suite, not under the sanitizers or qemu.
+// (issue #36: at least 10^4 steps) and 2,000 feet. About 50 s in a release build, most of it
+// the 50-digit side: labelled heavy, it runs in the release suite, not under the sanitizers or
+// qemu.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/certified_foot.hpp"
 #include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
+#include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "stress.hpp"
 
@@ -85,4 +89,53 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
       "%zu steps: %zu chord and %zu arc enclosures too wide to decide (the fallback's), %zu maxima the "
       "50-digit bracketing missed\n",
       steps, wide_chords, wide_arcs, missed);
+}
+
+// The certified foot search against the 50-digit one on the same curves: positions off every
+// 64th period's end (by up to a third of the step, in a direction that turns with k). The
+// certified lower bound is never above the 50-digit distance (that of a point of the curve);
+// where its upper bound is below, the 50-digit search missed the closest point, and the foot
+// the certified search names must be that close in 50 digits too.
+TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
+  constexpr std::size_t kPositions = 2000, kPerCurve = 8, kStride = 64;
+  std::size_t positions = 0, wide = 0, missed = 0, boxes = 0;
+  for (std::uint64_t i = 0; positions < kPositions; ++i) {
+    const auto c = i % 2 ? nurbs_stress::make_curl_case(1, i / 2) : nurbs_stress::make_case(1, i / 2);
+    const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+    const nurbs::InterpolationSettings<double> settings{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+    const auto points = points_of(c);
+    const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    const nurbs_verify::FootPointFinder mp50(reference);
+    const nurbs_verify::CertifiedFootFinder finder(cert);
+    auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, settings);
+    for (std::size_t k = 0, taken = 0; !run->finished() && taken < kPerCurve && positions < kPositions; ++k) {
+      const auto p = run->step();
+      if (k % kStride) continue;
+      ++taken, ++positions;
+      const std::string where = c.degeneracies + " case " + std::to_string(c.index) + (i % 2 ? " (curl)" : "") +
+                                " period " + std::to_string(k);
+      const double reach = p.feed * c.period_s / 3, angle = static_cast<double>(k);
+      const std::array<double, 3> q{p.position.x + reach * std::sin(angle), p.position.y + reach * std::cos(angle),
+                                    p.position.z + reach * std::sin(2 * angle)};
+      const auto feet = finder.closest_ties(q, nurbs_verify::kFootTieMm);
+      ASSERT_FALSE(feet.empty()) << where;
+      const auto& f = feet.front();
+      boxes += f.boxes;
+      const Real exact = mp50.closest(q).distance;
+      const Real noise(1e-40);  // the 50-digit distance's own rounding
+      ASSERT_LE(Real(f.distance.lo), exact + noise) << where << ": [" << f.distance.lo << ", " << f.distance.hi << "]";
+      if (Real(f.distance.hi) < exact - noise) {
+        ++missed;
+        const auto C = reference.point(Real(f.u));
+        const Real dx = C.x - q[0], dy = C.y - q[1], dz = C.z - q[2];
+        ASSERT_LE(sqrt(dx * dx + dy * dy + dz * dz), Real(f.distance.hi)) << where;
+      }
+      wide += !nurbs_verify::decides_error(f.distance);
+    }
+  }
+  std::printf(
+      "%zu positions: %zu foot distances too wide to decide (the fallback's), %zu closest points the "
+      "50-digit search missed, %.1f boxes a position\n",
+      positions, wide, missed, static_cast<double>(boxes) / static_cast<double>(positions));
 }
