@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <optional>
 #include <tuple>
 
@@ -47,7 +48,7 @@ struct SampleFoot {
 /// search alone (mp50).
 class FeetSource {
  public:
-  FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier) : mp50_(ref) {
+  FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier) : ref_(ref) {
     if (tier == ReferenceTier::kCertified) {
       certified_curve_.emplace(make_certified(seg.data));
       certified_.emplace(*certified_curve_);
@@ -88,14 +89,21 @@ class FeetSource {
         return out;
       };
       if (decided) return certified();
-      const auto mp50 = mp50_.closest_ties(q);
+      const auto mp50 = fifty_digit_finder().closest_ties(q);
       // Its closest point closer than the 50-digit search's (which missed the global minimum:
       // 57 of 2,000 positions on random curves, CertifiedTier.SeededRandomCurvesFeet...): kept.
       if (!places.empty() && Real(places.front().distance.hi) < mp50.front().distance) return certified();
       ++fallbacks;
       return fifty_digit(mp50);
     }
-    return fifty_digit(mp50_.closest_ties(q));
+    return fifty_digit(fifty_digit_finder().closest_ties(q));
+  }
+
+  /// The 50-digit search, built when first needed (sampling the curve in 50 digits costs more
+  /// than a short stream's certified feet).
+  const FootPointFinder& fifty_digit_finder() const {
+    std::call_once(mp50_built_, [&] { mp50_.emplace(ref_); });
+    return *mp50_;
   }
 
   static std::vector<SampleFoot> fifty_digit(const std::vector<FootPoint>& ties) {
@@ -107,7 +115,9 @@ class FeetSource {
     return out;
   }
 
-  FootPointFinder mp50_;
+  const ReferenceCurve& ref_;
+  mutable std::once_flag mp50_built_;
+  mutable std::optional<FootPointFinder> mp50_;
   std::optional<CertifiedCurve> certified_curve_;
   std::optional<CertifiedFootFinder> certified_;
 };
