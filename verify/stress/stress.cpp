@@ -409,7 +409,8 @@ struct ArcJudge {
   /// `arc` over [a, b] met with the certified enclosure, its allocations set apart.
   ArcBracket::Bracket certified_arc(double a, double b, const ArcBracket::Bracket& arc) {
     const std::size_t before = allocations ? allocations() : 0;
-    const nurbs_verify::CertifiedLength l = nurbs_verify::certified_arc_length(certified, a, b);
+    const nurbs_verify::CertifiedLength l =
+        nurbs_verify::certified_arc_length(certified, a, b, gates::kStressCertifiedArcPiecesPerSpan);
     if (allocations) certified_allocations += allocations() - before;
     const ArcBracket::Bracket met{std::max(arc.lower, l.lo), std::min(arc.upper, l.hi)};
     return met.lower <= met.upper ? met : arc;  // disjoint only if the doubles' bracket slipped

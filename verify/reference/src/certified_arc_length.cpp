@@ -93,10 +93,11 @@ std::size_t parts_for(const PieceLength& p) {
 
 }  // namespace
 
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces) {
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces,
+                                     std::size_t pieces_per_span) {
   const IntervalRounding upward;
   CertifiedLength out;
-  const std::size_t budget = kCertifiedArcPiecesPerSpan * std::max<std::size_t>(pieces.size(), 1);
+  const std::size_t budget = std::max<std::size_t>(pieces_per_span, 1) * std::max<std::size_t>(pieces.size(), 1);
   std::vector<TaylorPiece> todo;  // parts still to measure
   Interval total(0.0);
   const auto measure = [&](const TaylorPiece& p) {
@@ -125,10 +126,10 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vec
   return out;
 }
 
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b) {
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b, std::size_t pieces_per_span) {
   const IntervalRounding upward;
   // Each piece about its own span's point: a long range's rounding stays local.
-  return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan));
+  return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan), pieces_per_span);
 }
 
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {

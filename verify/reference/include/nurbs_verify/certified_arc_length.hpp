@@ -32,14 +32,17 @@ struct CertifiedLength {
   std::size_t pieces = 0;  ///< pieces evaluated: the work done
 };
 
-/// The length of C over [a, b], a <= b in the domain.
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b);
+/// The length of C over [a, b], a <= b in the domain, at most `pieces_per_span` pieces for each
+/// knot span it meets (a smaller budget: an enclosure reached sooner, maybe wider).
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b,
+                                     std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
 
 /// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
 /// spans measured apart, on several threads.
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths);
 
 /// The same over a step's pieces (taylor_pieces), whose series it reuses.
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces);
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces,
+                                     std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
 
 }  // namespace nurbs_verify
