@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/arc_length.hpp"
@@ -40,6 +41,42 @@ Real chord_distance_at(const nurbs_verify::ReferenceCurve& ref, const Real& a, c
   return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+/// One seeded case as both tiers see it.
+struct SeededCase {
+  const nurbs_stress::StressCase& c;
+  const nurbs_verify::ReferenceCurve& reference;
+  const nurbs_verify::CertifiedCurve& certified;
+  std::uint64_t curve = 0;  ///< which of the seeded curves, in order
+  std::size_t period = 0;   ///< the period's index in its run
+  std::string where;        ///< the case and period, for a failure's message
+};
+
+/// fn(case, period) for every `stride`-th taylor2 period of the seeded cases (classic and curl
+/// companions alternating, at their own feeds), `per_curve` a curve, `total` in all.
+template <class Fn>
+void for_seeded_periods(std::size_t total, std::size_t per_curve, std::size_t stride, Fn&& fn) {
+  std::size_t done = 0;
+  for (std::uint64_t i = 0; done < total; ++i) {
+    const auto c = i % 2 ? nurbs_stress::make_curl_case(1, i / 2) : nurbs_stress::make_case(1, i / 2);
+    const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+    const nurbs::InterpolationSettings<double> settings{c.feed_mm_s, c.period_s, c.chord_tol_mm};
+    const auto points = points_of(c);
+    const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
+    auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, settings);
+    for (std::size_t k = 0, taken = 0; !run->finished() && taken < per_curve && done < total; ++k) {
+      const auto p = run->step();
+      if (k % stride) continue;
+      ++taken, ++done;
+      fn(SeededCase{c, reference, cert, i, k,
+                    c.degeneracies + " case " + std::to_string(c.index) + (i % 2 ? " (curl)" : "") + " period " +
+                        std::to_string(k)},
+         p);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+}
+
 }  // namespace
 
 // Issue #36: the certified tier's enclosures hold the 50-digit figures on 10^4 steps of seeded
@@ -49,42 +86,31 @@ Real chord_distance_at(const nurbs_verify::ReferenceCurve& ref, const Real& a, c
 // is above the 50-digit chord error, the 50-digit bracketing missed a maximum: the point the
 // certified tier found must then be that far from the chord in 50 digits too.
 TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
-  constexpr std::size_t kSteps = 10000, kPerCurve = 25, kStride = 16;
   std::size_t steps = 0, wide_chords = 0, wide_arcs = 0, missed = 0;
-  for (std::uint64_t i = 0; steps < kSteps; ++i) {
-    const auto c = i % 2 ? nurbs_stress::make_curl_case(1, i / 2) : nurbs_stress::make_case(1, i / 2);
-    const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-    const nurbs::InterpolationSettings<double> settings{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-    const auto points = points_of(c);
-    const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
-    const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
-    auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, settings);
-    for (std::size_t k = 0, taken = 0; !run->finished() && taken < kPerCurve && steps < kSteps; ++k) {
-      const auto p = run->step();
-      if (k % kStride) continue;
-      ++taken, ++steps;
-      const std::string where = c.degeneracies + " case " + std::to_string(c.index) + (i % 2 ? " (curl)" : "") +
-                                " period " + std::to_string(k);
-      const Real a(p.u_start), b(p.u_end);
-      const auto arc = nurbs_verify::certified_arc_length(cert, p.u_start, p.u_end);
-      const auto chord = nurbs_verify::certified_chord_error(cert, p.u_start, p.u_end);
-      const auto exact_arc = nurbs_verify::arc_length(reference, a, b);
-      // The 50-digit length is good to its error estimate, or to its own tolerances (a stationary
-      // run's length is 50-digit rounding noise, 1e-47 mm, where the certified one is exactly 0).
-      const Real slack = std::max(exact_arc.error_estimate, nurbs_verify::kArcLengthAbsoluteToleranceMm +
-                                                                nurbs_verify::kArcLengthTolerance * exact_arc.length);
-      ASSERT_LE(Real(arc.lo), exact_arc.length + slack) << where;
-      ASSERT_GE(Real(arc.hi), exact_arc.length - slack) << where;
-      wide_arcs += !nurbs_verify::decides_length({arc.lo, arc.hi});
-      const Real exact_chord = nurbs_verify::chord_error(reference, a, b).distance;
-      ASSERT_GE(Real(chord.hi), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << where;  // its noise
-      if (Real(chord.lo) > exact_chord) {
-        ++missed;
-        ASSERT_GE(chord_distance_at(reference, a, b, Real(chord.at_u)), Real(chord.lo)) << where;
-      }
-      wide_chords += !nurbs_verify::decides_error({chord.lo, chord.hi});
+  for_seeded_periods(10000, 25, 16, [&](const SeededCase& s, const nurbs::Period<double>& p) {
+    ++steps;
+    const auto& reference = s.reference;
+    const auto& where = s.where;
+    const Real a(p.u_start), b(p.u_end);
+    const auto arc = nurbs_verify::certified_arc_length(s.certified, p.u_start, p.u_end);
+    const auto chord = nurbs_verify::certified_chord_error(s.certified, p.u_start, p.u_end);
+    const auto exact_arc = nurbs_verify::arc_length(reference, a, b);
+    // The 50-digit length is good to its error estimate, or to its own tolerances (a stationary
+    // run's length is 50-digit rounding noise, 1e-47 mm, where the certified one is exactly 0).
+    const Real slack = std::max(exact_arc.error_estimate, nurbs_verify::kArcLengthAbsoluteToleranceMm +
+                                                              nurbs_verify::kArcLengthTolerance * exact_arc.length);
+    ASSERT_LE(Real(arc.lo), exact_arc.length + slack) << where;
+    ASSERT_GE(Real(arc.hi), exact_arc.length - slack) << where;
+    wide_arcs += !nurbs_verify::decides_length({arc.lo, arc.hi});
+    const Real exact_chord = nurbs_verify::chord_error(reference, a, b).distance;
+    ASSERT_GE(Real(chord.hi), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << where;  // its noise
+    if (Real(chord.lo) > exact_chord) {
+      ++missed;
+      ASSERT_GE(chord_distance_at(reference, a, b, Real(chord.at_u)), Real(chord.lo)) << where;
     }
-  }
+    wide_chords += !nurbs_verify::decides_error({chord.lo, chord.hi});
+  });
+  EXPECT_EQ(steps, 10000u);
   std::printf(
       "%zu steps: %zu chord and %zu arc enclosures too wide to decide (the fallback's), %zu maxima the "
       "50-digit bracketing missed\n",
@@ -97,43 +123,32 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
 // where its upper bound is below, the 50-digit search missed the closest point, and the foot
 // the certified search names must be that close in 50 digits too.
 TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
-  constexpr std::size_t kPositions = 2000, kPerCurve = 8, kStride = 64;
   std::size_t positions = 0, wide = 0, missed = 0, boxes = 0;
-  for (std::uint64_t i = 0; positions < kPositions; ++i) {
-    const auto c = i % 2 ? nurbs_stress::make_curl_case(1, i / 2) : nurbs_stress::make_case(1, i / 2);
-    const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
-    const nurbs::InterpolationSettings<double> settings{c.feed_mm_s, c.period_s, c.chord_tol_mm};
-    const auto points = points_of(c);
-    const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
-    const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
-    const nurbs_verify::FootPointFinder mp50(reference);
-    const nurbs_verify::CertifiedFootFinder finder(cert);
-    auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve, settings);
-    for (std::size_t k = 0, taken = 0; !run->finished() && taken < kPerCurve && positions < kPositions; ++k) {
-      const auto p = run->step();
-      if (k % kStride) continue;
-      ++taken, ++positions;
-      const std::string where = c.degeneracies + " case " + std::to_string(c.index) + (i % 2 ? " (curl)" : "") +
-                                " period " + std::to_string(k);
-      const double reach = p.feed * c.period_s / 3, angle = static_cast<double>(k);
-      const std::array<double, 3> q{p.position.x + reach * std::sin(angle), p.position.y + reach * std::cos(angle),
-                                    p.position.z + reach * std::sin(2 * angle)};
-      const auto feet = finder.closest_ties(q, nurbs_verify::kFootTieMm);
-      ASSERT_FALSE(feet.empty()) << where;
-      const auto& f = feet.front();
-      boxes += f.boxes;
-      const Real exact = mp50.closest(q).distance;
-      const Real noise(1e-40);  // the 50-digit distance's own rounding
-      ASSERT_LE(Real(f.distance.lo), exact + noise) << where << ": [" << f.distance.lo << ", " << f.distance.hi << "]";
-      if (Real(f.distance.hi) < exact - noise) {
-        ++missed;
-        const auto C = reference.point(Real(f.u));
-        const Real dx = C.x - q[0], dy = C.y - q[1], dz = C.z - q[2];
-        ASSERT_LE(sqrt(dx * dx + dy * dy + dz * dz), Real(f.distance.hi)) << where;
-      }
-      wide += !nurbs_verify::decides_error(f.distance);
+  std::optional<nurbs_verify::FootPointFinder> mp50;  // both searches built once a curve
+  std::optional<nurbs_verify::CertifiedFootFinder> finder;
+  std::uint64_t built_for = ~std::uint64_t{0};
+  for_seeded_periods(2000, 8, 64, [&](const SeededCase& s, const nurbs::Period<double>& p) {
+    ++positions;
+    if (s.curve != built_for) mp50.emplace(s.reference), finder.emplace(s.certified), built_for = s.curve;
+    const double reach = p.feed * s.c.period_s / 3, angle = static_cast<double>(s.period);
+    const std::array<double, 3> q{p.position.x + reach * std::sin(angle), p.position.y + reach * std::cos(angle),
+                                  p.position.z + reach * std::sin(2 * angle)};
+    const auto feet = finder->closest_ties(q, nurbs_verify::kFootTieMm);
+    ASSERT_FALSE(feet.empty()) << s.where;
+    const auto& f = feet.front();
+    boxes += f.boxes;
+    const Real exact = mp50->closest(q).distance;
+    const Real noise(1e-40);  // the 50-digit distance's own rounding
+    ASSERT_LE(Real(f.distance.lo), exact + noise) << s.where << ": [" << f.distance.lo << ", " << f.distance.hi << "]";
+    if (Real(f.distance.hi) < exact - noise) {
+      ++missed;
+      const auto C = s.reference.point(Real(f.u));
+      const Real dx = C.x - q[0], dy = C.y - q[1], dz = C.z - q[2];
+      ASSERT_LE(sqrt(dx * dx + dy * dy + dz * dz), Real(f.distance.hi)) << s.where;
     }
-  }
+    wide += !nurbs_verify::decides_error(f.distance);
+  });
+  EXPECT_EQ(positions, 2000u);
   std::printf(
       "%zu positions: %zu foot distances too wide to decide (the fallback's), %zu closest points the "
       "50-digit search missed, %.1f boxes a position\n",
