@@ -90,8 +90,8 @@ class FeetSource {
       };
       if (decided) return certified();
       const auto mp50 = fifty_digit_finder().closest_ties(q);
-      // Its closest point closer than the 50-digit search's (which missed the global minimum:
-      // 57 of 2,000 positions on random curves, CertifiedTier.SeededRandomCurvesFeet...): kept.
+      // Its closest point closer than the 50-digit search's, which can miss the global minimum
+      // (CertifiedTier.SeededRandomCurvesFeetHoldTheFiftyDigitDistance): kept.
       if (!places.empty() && Real(places.front().distance.hi) < mp50.front().distance) return certified();
       ++fallbacks;
       return fifty_digit(mp50);

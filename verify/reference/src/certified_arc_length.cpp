@@ -81,8 +81,8 @@ PieceLength piece_length(const TaylorPiece& piece) {
 
 /// Into how many parts an undecided piece is cut: its Taylor enclosure's width shrinks as
 /// h^(n+2) and the tolerance as h, so parts of h (tolerance / width)^(1/(n+1)) each would just
-/// pass (no margin: while the series' overestimate dominates, the width shrinks faster; halving
-/// instead evaluated 37 % more pieces on the butterfly's whole length); halves for a crude bound.
+/// pass (no margin: while the series' overestimate dominates, the width shrinks faster than
+/// that); halves for a crude bound.
 std::size_t parts_for(const PieceLength& p) {
   const Interval& l = p.length;
   const double width = l.upper() - l.lower(), tolerance = kCertifiedArcRelative * l.lower() + kCertifiedArcAbsoluteMm;

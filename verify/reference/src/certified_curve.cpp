@@ -14,17 +14,24 @@ CertifiedCurve::CertifiedCurve(int degree, const std::vector<double>& knots,
 }
 
 // de Boor's triangle (P&T eq. 3.11) of degree q on the window d (its q + 1 points, the first of
-// index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector.
-CertifiedCurve::Homogeneous CertifiedCurve::de_boor(Window d, std::size_t q, std::size_t offset, std::size_t s,
-                                                    const Interval& u) const {
+// index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector, level
+// r at argument u(r): the blossom (P&T eq. 5.13); de Boor's evaluation where u(r) is one u.
+template <class Argument>
+CertifiedCurve::Homogeneous CertifiedCurve::triangle(Window d, std::size_t q, std::size_t offset, std::size_t s,
+                                                     const Argument& u) const {
   const auto K = [&](std::size_t j) { return Interval(knots_[j + offset]); };
   for (std::size_t r = 1; r <= q; ++r)
     for (std::size_t j = q; j >= r; --j) {
       const std::size_t i = j + s - q;
-      const Interval alpha = (u - K(i)) / (K(i + q - r + 1) - K(i));
+      const Interval alpha = (u(r) - K(i)) / (K(i + q - r + 1) - K(i));
       for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
     }
   return d[q];
+}
+
+CertifiedCurve::Homogeneous CertifiedCurve::de_boor(Window d, std::size_t q, std::size_t offset, std::size_t s,
+                                                    const Interval& u) const {
+  return triangle(d, q, offset, s, [&](std::size_t) -> const Interval& { return u; });
 }
 
 // The derivative net's window from the previous one's (P&T eq. 3.8, A3.3):
@@ -108,17 +115,10 @@ std::array<IntervalVec3, 2> CertifiedCurve::piece_box(std::size_t span, double l
   const Interval a(lo), b(hi);
   std::array<Interval, 3> min, max;
   for (std::size_t i = 0; i <= p; ++i) {  // Bezier point i: the blossom at (lo x (p - i), hi x i)
-    Window d = net;
-    for (std::size_t r = 1; r <= p; ++r) {
-      const Interval& t = r <= p - i ? a : b;
-      for (std::size_t j = p; j >= r; --j) {
-        const std::size_t k = j + span - p;
-        const Interval alpha = (t - Interval(knots_[k])) / (Interval(knots_[k + p - r + 1]) - Interval(knots_[k]));
-        for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
-      }
-    }
+    const Homogeneous d =
+        triangle(net, p, 0, span, [&](std::size_t r) -> const Interval& { return r <= p - i ? a : b; });
     for (int c = 0; c < 3; ++c) {
-      const Interval x = d[p][c] / d[p][3];
+      const Interval x = d[c] / d[3];
       min[c] = i == 0 ? x : Interval(std::min(min[c].lower(), x.lower()));
       max[c] = i == 0 ? x : Interval(std::max(max[c].upper(), x.upper()));
     }

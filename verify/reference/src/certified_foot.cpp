@@ -37,15 +37,13 @@ double distance_to_box(const IntervalVec3& Q, const IntervalVec3& min, const Int
   return sqrt(gap2).lower();
 }
 
-/// A lower bound of q's distance to the box [min, max], outward rounded.
+/// The same for doubles: q and the box's corners exact.
 double distance_to_box(const std::array<double, 3>& q, const std::array<double, 3>& min,
                        const std::array<double, 3>& max) {
-  Interval gap2(0.0);
-  for (int c = 0; c < 3; ++c) {
-    const Interval below = Interval(min[c]) - Interval(q[c]), above = Interval(q[c]) - Interval(max[c]);
-    gap2 += boost::numeric::square(Interval(std::max({0.0, below.lower(), above.lower()})));  // q outside, at least
-  }
-  return sqrt(gap2).lower();
+  const auto exact = [](const std::array<double, 3>& p) {
+    return IntervalVec3{Interval(p[0]), Interval(p[1]), Interval(p[2])};
+  };
+  return distance_to_box(exact(q), exact(min), exact(max));
 }
 
 /// The places of the settled boxes: runs of them that touch (in u), each at its best probe, those

@@ -67,8 +67,7 @@ inline constexpr double kEndPositionTolMm = 1e-9;
 inline constexpr int kStressArcMaxPieces = 1024;
 /// Pieces a knot span of a period the certified arc length may evaluate when it meets the
 /// bracket (certified_arc_length's own budget is 512): on curves whose weights the double
-/// intervals cannot tell from 0 it never narrows, and half the calls spent that whole budget
-/// (nurbs-stress 1,000 cases 20 s -> 34 s; 32 keeps it at 22 s).
+/// intervals cannot tell from 0 it never narrows, and would spend the whole budget each call.
 inline constexpr std::size_t kStressCertifiedArcPiecesPerSpan = 32;
 /// A bracket that had to be halved is narrowed on to this relative width (dimensionless), so
 /// that the sweep's worst arc figure is the arc's, not the limit's.

@@ -63,6 +63,9 @@ class CertifiedCurve {
   using Window = std::array<Homogeneous, kCertifiedMaxDegree + 1>;  // a span's points, the first q + 1 used
   Window derivative_window(const Window& previous, std::size_t size, std::size_t k, std::size_t first) const;
   Window span_net(std::size_t span, const std::array<double, 3>& origin) const;
+  template <class Argument>
+  Homogeneous triangle(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+                       const Argument& argument_at_level) const;
   Homogeneous de_boor(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                       const Interval& u) const;
 

@@ -58,8 +58,8 @@ using ProtectedInterval = boost::numeric::interval<
                                                    boost::numeric::interval_lib::checking_base<double>>>;
 /// The rounding mode upward for its lifetime, restored after: every public entry of the
 /// certified tier holds one. One inside another (a step's arc length and chord error inside the
-/// step) finds it upward already and leaves it: fesetround, which Boost's save_state calls
-/// twice an entry, was 6 % of a circle step's time.
+/// step) finds it upward already and leaves it (fesetround is slow; Boost's save_state calls it
+/// twice an entry).
 class IntervalRounding {
  public:
   IntervalRounding() : previous_(std::fegetround()) {
