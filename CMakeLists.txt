@@ -64,6 +64,8 @@ find_package(hwy REQUIRED)                   # Google Highway: the batched varia
 if(NURBS_BUILD_TOOLS OR NURBS_BUILD_TESTS)
   find_package(Boost 1.74 REQUIRED)            # Multiprecision and Math: header-only
   find_package(CGAL REQUIRED)                  # squared_distance in the reference
+  find_library(MPFR_LIBRARY mpfr REQUIRED)     # the certified reference's wide intervals (MPFR)
+  find_library(GMP_LIBRARY gmp REQUIRED)       # MPFR's integers
   find_package(CLI11 REQUIRED)                 # command lines
   find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 naming each plug-in measured
 endif()

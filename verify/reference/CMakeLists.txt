@@ -1,4 +1,5 @@
-# The independent reference: 50-digit Boost.Multiprecision evaluation by de Boor, Boost.Math
+# The independent reference: the certified tier in intervals of doubles (Boost.Interval) and of
+# MPFR's 134-bit numbers, the 50-digit Boost.Multiprecision cross-check by de Boor, Boost.Math
 # quadrature, CGAL distances. It links no project library, so it shares no code with core.
 add_library(nurbs_reference STATIC
   src/reference_curve.cpp
@@ -17,4 +18,4 @@ set_source_files_properties(src/certified_curve.cpp src/certified_chord.cpp src/
   src/certified_step.cpp src/certified_model.cpp src/certified_foot.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)
 add_library(nurbs::reference ALIAS nurbs_reference)
 target_include_directories(nurbs_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL)
+target_link_libraries(nurbs_reference PUBLIC Boost::boost PRIVATE CGAL::CGAL ${MPFR_LIBRARY} ${GMP_LIBRARY})

@@ -173,13 +173,14 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, do
 
 StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallback, const CommandedPeriod& p,
                          double period_s) {
-  const CertifiedStep c = certified_step(cert, p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z});
+  const CertifiedStep c = certified_step_widened(cert, p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z});
   if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm) || !decides_error(c.eval_error_mm)) {
     StepMeasure m = measure_step(fallback, p, period_s);
     m.by_fallback = true;
     return m;
   }
   StepMeasure m;
+  m.by_wide = c.precision == IntervalPrecision::kWide;
   m.arc_lo_mm = c.arc_mm.lo;
   m.arc_hi_mm = c.arc_mm.hi;
   m.arc_mm = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
@@ -291,6 +292,7 @@ class RunFold {
     m_.chord_estimate_max_mm = worst_max(m_.chord_estimate_max_mm, s.chord_estimate_mm);
     if (p.flags != 0) ++m_.safeguarded_steps;
     if (s.by_fallback) ++m_.steps_by_fallback;
+    if (s.by_wide) ++m_.steps_by_wide;
     if (full) {
       const Enclosure f = feed_fluctuation(s, planned);
       m_.feed_fluctuation_max = worst_max(m_.feed_fluctuation_max, f.hi);
@@ -360,14 +362,24 @@ class RunFold {
 };
 
 /// The curve's whole length, its knot spans measured apart over `threads` threads: of a
-/// certified run's reference work, the one part not spread over the steps.
-CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads) {
+/// certified run's reference work, the one part not spread over the steps. A span doubles do not
+/// decide is measured again in the wide arithmetic (`widened` says whether one was).
+CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads, bool& widened) {
   std::vector<double> cuts{cert.u_begin()};
   for (double k : cert.breakpoints_inside(cert.u_begin(), cert.u_end())) cuts.push_back(k);
   cuts.push_back(cert.u_end());
   std::vector<CertifiedLength> spans(cuts.size() - 1);
-  parallel_for(spans.size(), threads, 1,
-               [&](std::size_t i) { spans[i] = certified_arc_length(cert, cuts[i], cuts[i + 1]); });
+  std::atomic<bool> wide{false};
+  parallel_for(spans.size(), threads, 1, [&](std::size_t i) {
+    spans[i] = certified_arc_length(cert, cuts[i], cuts[i + 1]);
+    if (decides_length({spans[i].lo, spans[i].hi})) return;
+    const CertifiedLength w =
+        certified_arc_length(cert, cuts[i], cuts[i + 1], kWideArcPiecesPerSpan, IntervalPrecision::kWide);
+    const Enclosure both = meet(Enclosure{spans[i].lo, spans[i].hi}, Enclosure{w.lo, w.hi});
+    spans[i] = {both.lo, both.hi, spans[i].pieces + w.pieces};
+    wide = true;
+  });
+  widened = wide;
   return certified_sum(spans);
 }
 
@@ -379,8 +391,10 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
   run.curve_path = curve.path;
   run.config = cfg;
   RunMetrics& m = run.metrics;
-  const CertifiedLength whole = cert ? whole_length(*cert, threads) : CertifiedLength{};
+  bool widened = false;
+  const CertifiedLength whole = cert ? whole_length(*cert, threads, widened) : CertifiedLength{};
   if (cert && decides_length({whole.lo, whole.hi})) {
+    m.arc_length_by_wide = widened;
     m.arc_length_lo_mm = whole.lo;
     m.arc_length_hi_mm = whole.hi;
     m.arc_length_mm = whole.lo + (whole.hi - whole.lo) / 2;

@@ -62,33 +62,40 @@ class FeetSource {
     std::vector<std::vector<SampleFoot>> out(last - first);
     const std::size_t runs = std::max<std::size_t>(1, std::min<std::size_t>(out.size(), 4 * std::max(1u, threads)));
     const std::size_t per_run = (out.size() + runs - 1) / runs;
-    std::atomic<std::size_t> fallbacks{0};
+    std::atomic<std::size_t> fallbacks{0}, widened{0};
     parallel_for(runs, threads, 1, [&](std::size_t r) {
       double previous = hint;
       for (std::size_t i = r * per_run; i < std::min(out.size(), (r + 1) * per_run); ++i) {
-        out[i] = ties(array(samples[first + i]), previous, fallbacks);
+        out[i] = ties(array(samples[first + i]), previous, fallbacks, widened);
         previous = out[i].front().u.convert_to<double>();
       }
     });
     feet_by_fallback += fallbacks;
+    feet_by_wide += widened;
     return out;
   }
 
-  std::size_t feet_by_fallback = 0;
+  std::size_t feet_by_fallback = 0, feet_by_wide = 0;
 
  private:
-  std::vector<SampleFoot> ties(const std::array<double, 3>& q, double hint, std::atomic<std::size_t>& fallbacks) const {
+  std::vector<SampleFoot> ties(const std::array<double, 3>& q, double hint, std::atomic<std::size_t>& fallbacks,
+                               std::atomic<std::size_t>& widened) const {
     if (certified_) {
-      const auto places = certified_->closest_ties(q, kFootTieMm, hint);
-      const bool decided = !places.empty() && std::all_of(places.begin(), places.end(), [](const CertifiedFoot& f) {
-        return decides_error(f.distance);
-      });
+      const auto decides = [](const std::vector<CertifiedFoot>& places) {
+        return !places.empty() && std::all_of(places.begin(), places.end(),
+                                              [](const CertifiedFoot& f) { return decides_error(f.distance); });
+      };
+      auto places = certified_->closest_ties(q, kFootTieMm, hint);
+      if (!decides(places)) {  // the same search in the wide arithmetic
+        auto wide = certified_->closest_ties(q, kFootTieMm, hint, IntervalPrecision::kWide);
+        if (decides(wide)) places = std::move(wide), ++widened;
+      }
       const auto certified = [&] {
         std::vector<SampleFoot> out;
         for (const auto& f : places) out.push_back({Real(f.u), f.distance.lo, f.distance.hi});
         return out;
       };
-      if (decided) return certified();
+      if (decides(places)) return certified();
       const auto mp50 = fifty_digit_finder().closest_ties(q);
       // Its closest point closer than the 50-digit search's, which can miss the global minimum
       // (CertifiedTier.SeededRandomCurvesFeetHoldTheFiftyDigitDistance): kept.
@@ -169,13 +176,15 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const CertifiedCurve
                                                             const Real& u_to, double feed_mm_s, double period_s) {
   const bool back = u_to < u_from;
   const double a = (back ? u_to : u_from).convert_to<double>(), b = (back ? u_from : u_to).convert_to<double>();
-  const CertifiedSampleStep c = certified_sample_step(cert, a, b, array(back ? to : from), array(back ? from : to));
+  const CertifiedSampleStep c =
+      certified_sample_step_widened(cert, a, b, array(back ? to : from), array(back ? from : to));
   if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm)) {
     auto fallback = measure_sample_step(curve, from, to, u_from, u_to, feed_mm_s, period_s);
     fallback.second.by_fallback = true;
     return fallback;
   }
   StepMeasure m;
+  m.by_wide = c.precision == IntervalPrecision::kWide;
   const double arc = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
   m.arc_mm = back ? -arc : arc;
   m.arc_lo_mm = back ? -c.arc_mm.hi : c.arc_mm.lo;
@@ -398,7 +407,7 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
 RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
                                 const nurbs_io::PositionStream& stream, const RecordedSettings& settings,
                                 const Candidates& c, bool lines, std::size_t cursor, double feed, unsigned threads,
-                                std::size_t feet_by_fallback) {
+                                std::size_t feet_by_fallback, std::size_t feet_by_wide) {
   const nurbs_io::LoadedCurve& seg = program.segments[i];
   const std::string label = segment_label(seg, i);
   RecordedSegment r;
@@ -427,6 +436,7 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   r.run.metrics.contour_error_max_lo_mm = contour_max_lo;
   r.run.metrics.contour_error_max_hi_mm = r.contour_max_mm;
   r.run.metrics.feet_by_fallback = feet_by_fallback;
+  r.run.metrics.feet_by_wide = feet_by_wide;
   const double allowed = settings.coverage_gap_mm.value_or(kCoverageGapPeriods * feed * stream.period_s);
   const std::string limit = settings.coverage_gap_mm
                                 ? format(" (limit %g mm, --coverage-tol)", allowed)
@@ -460,8 +470,8 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
       out.faults.push_back(unmatched(ref, segment_label(seg, i), lines, cursor));
       continue;
     }
-    RecordedSegment r =
-        measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads, finder.feet_by_fallback);
+    RecordedSegment r = measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads,
+                                        finder.feet_by_fallback, finder.feet_by_wide);
     for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);
     cursor = r.last;
     out.segments.push_back(std::move(r));

@@ -98,6 +98,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["reference_tier"] = reference_tier_name(c.reference);
   j["steps_by_fallback"] = m.steps_by_fallback;  // certified runs: steps the 50-digit tier measured
   j["arc_length_by_fallback"] = m.arc_length_by_fallback;
+  j["steps_by_wide"] = m.steps_by_wide;  // certified runs: steps decided only in the wide (MPFR) intervals
+  j["arc_length_by_wide"] = m.arc_length_by_wide;
   j["steps"] = m.steps;
   j["duration_s"] = m.duration_s;
   // Each enclosed figure: the key (an error's upper end, a length's midpoint) and the ends beside it.
@@ -124,6 +126,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
     j["contour_error_max_mm_hi"] = m.contour_error_max_hi_mm;
     j["contour_error_rms_mm"] = m.contour_error_rms_mm;
     j["feet_by_fallback"] = m.feet_by_fallback;  // certified runs: samples whose foot is the 50-digit search's
+    j["feet_by_wide"] = m.feet_by_wide;
   } else {
     j["eval_error_max_mm"] = m.eval_error_max_mm;
     j["eval_error_max_mm_lo"] = m.eval_error_max_lo_mm;

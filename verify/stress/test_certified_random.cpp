@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
 #include "nurbs/variants.hpp"
@@ -17,6 +18,7 @@
 #include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/foot_point.hpp"
+#include "nurbs_verify/measurement.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 #include "stress.hpp"
 
@@ -86,7 +88,7 @@ void for_seeded_periods(std::size_t total, std::size_t per_curve, std::size_t st
 // is above the 50-digit chord error, the 50-digit bracketing missed a maximum: the point the
 // certified tier found must then be that far from the chord in 50 digits too.
 TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
-  std::size_t steps = 0, wide_chords = 0, wide_arcs = 0, missed = 0;
+  std::size_t steps = 0, wide_chords = 0, wide_arcs = 0, missed = 0, widened = 0, widened_decided = 0;
   for_seeded_periods(10000, 25, 16, [&](const SeededCase& s, const nurbs::Period<double>& p) {
     ++steps;
     const auto& reference = s.reference;
@@ -109,12 +111,60 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
       ASSERT_GE(chord_distance_at(reference, a, b, Real(chord.at_u)), Real(chord.lo)) << where;
     }
     wide_chords += !nurbs_verify::decides_error({chord.lo, chord.hi});
+    if (nurbs_verify::decides_error({chord.lo, chord.hi}) && nurbs_verify::decides_length({arc.lo, arc.hi})) return;
+    // Undecided in doubles: the wide arithmetic's enclosures must hold the same figures.
+    using nurbs_verify::IntervalPrecision;
+    const auto wide_arc = nurbs_verify::certified_arc_length(
+        s.certified, p.u_start, p.u_end, nurbs_verify::kWideArcPiecesPerSpan, IntervalPrecision::kWide);
+    const auto wide_chord =
+        nurbs_verify::certified_chord_error(s.certified, p.u_start, p.u_end, IntervalPrecision::kWide);
+    ++widened;
+    ASSERT_LE(Real(wide_arc.lo), exact_arc.length + slack) << where << " (wide)";
+    ASSERT_GE(Real(wide_arc.hi), exact_arc.length - slack) << where << " (wide)";
+    ASSERT_GE(Real(wide_chord.hi), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << where << " (wide)";
+    if (Real(wide_chord.lo) > exact_chord)
+      ASSERT_GE(chord_distance_at(reference, a, b, Real(wide_chord.at_u)), Real(wide_chord.lo)) << where << " (wide)";
+    const auto both = [](const auto& x, const auto& y) { return nurbs_verify::meet({x.lo, x.hi}, {y.lo, y.hi}); };
+    widened_decided +=
+        nurbs_verify::decides_error(both(chord, wide_chord)) && nurbs_verify::decides_length(both(arc, wide_arc));
   });
   EXPECT_EQ(steps, 10000u);
   std::printf(
-      "%zu steps: %zu chord and %zu arc enclosures too wide to decide (the fallback's), %zu maxima the "
-      "50-digit bracketing missed\n",
-      steps, wide_chords, wide_arcs, missed);
+      "%zu steps: %zu chord and %zu arc enclosures too wide to decide in doubles, %zu maxima the 50-digit "
+      "bracketing missed; of the %zu steps doubles left open, the wide arithmetic decided %zu (the rest: mp50's)\n",
+      steps, wide_chords, wide_arcs, missed, widened, widened_decided);
+}
+
+// Where doubles' rounding leaves a step open, the wide (MPFR) arithmetic decides it, certified:
+// the first such step of the seeded curves, measured as a run measures it (measure_step), comes
+// from the wide tier, not the 50-digit fallback, and its enclosures hold the 50-digit figures.
+TEST(CertifiedTier, TheWideArithmeticDecidesStepsDoublesLeaveOpen) {
+  bool found = false;
+  for_seeded_periods(10000, 25, 16, [&](const SeededCase& s, const nurbs::Period<double>& p) {
+    if (found) return;
+    const std::array<double, 3> end{p.position.x, p.position.y, p.position.z};
+    const auto doubles = nurbs_verify::certified_step(s.certified, p.u_start, p.u_end, end);
+    if (nurbs_verify::decides_error(doubles.chord_mm) && nurbs_verify::decides_length(doubles.arc_mm)) return;
+    const auto widened = nurbs_verify::certified_step_widened(s.certified, p.u_start, p.u_end, end);
+    if (!nurbs_verify::decides_error(widened.chord_mm) || !nurbs_verify::decides_length(widened.arc_mm)) return;
+    found = true;
+    EXPECT_EQ(widened.precision, nurbs_verify::IntervalPrecision::kWide) << s.where;
+    const auto m = nurbs_verify::measure_step(s.certified, s.reference, p, s.c.period_s);
+    EXPECT_TRUE(m.by_wide) << s.where;
+    EXPECT_FALSE(m.by_fallback) << s.where;
+    const Real a(p.u_start), b(p.u_end);
+    const auto exact_arc = nurbs_verify::arc_length(s.reference, a, b);
+    const Real exact_chord = nurbs_verify::chord_error(s.reference, a, b).distance;
+    const Real slack = std::max(exact_arc.error_estimate, nurbs_verify::kArcLengthAbsoluteToleranceMm +
+                                                              nurbs_verify::kArcLengthTolerance * exact_arc.length);
+    EXPECT_LE(Real(m.arc_lo_mm), exact_arc.length + slack) << s.where;
+    EXPECT_GE(Real(m.arc_hi_mm), exact_arc.length - slack) << s.where;
+    EXPECT_GE(Real(m.chord_mm), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << s.where;
+    EXPECT_LE(m.chord_mm - m.chord_lo_mm, nurbs_verify::kDecidedErrorWidthMm) << s.where;
+    std::printf("%s: doubles' chord [%.17g, %.17g], widened [%.17g, %.17g]\n", s.where.c_str(), doubles.chord_mm.lo,
+                doubles.chord_mm.hi, widened.chord_mm.lo, widened.chord_mm.hi);
+  });
+  EXPECT_TRUE(found) << "no seeded step needed the wide arithmetic and was decided by it";
 }
 
 // The certified foot search against the 50-digit one on the same curves: positions off every
@@ -123,7 +173,7 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
 // where its upper bound is below, the 50-digit search missed the closest point, and the foot
 // the certified search names must be that close in 50 digits too.
 TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
-  std::size_t positions = 0, wide = 0, missed = 0, boxes = 0;
+  std::size_t positions = 0, wide = 0, missed = 0, boxes = 0, widened_decided = 0;
   std::optional<nurbs_verify::FootPointFinder> mp50;  // both searches built once a curve
   std::optional<nurbs_verify::CertifiedFootFinder> finder;
   std::uint64_t built_for = ~std::uint64_t{0};
@@ -133,24 +183,35 @@ TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
     const double reach = p.feed * s.c.period_s / 3, angle = static_cast<double>(s.period);
     const std::array<double, 3> q{p.position.x + reach * std::sin(angle), p.position.y + reach * std::cos(angle),
                                   p.position.z + reach * std::sin(2 * angle)};
-    const auto feet = finder->closest_ties(q, nurbs_verify::kFootTieMm);
-    ASSERT_FALSE(feet.empty()) << s.where;
-    const auto& f = feet.front();
-    boxes += f.boxes;
     const Real exact = mp50->closest(q).distance;
     const Real noise(1e-40);  // the 50-digit distance's own rounding
-    ASSERT_LE(Real(f.distance.lo), exact + noise) << s.where << ": [" << f.distance.lo << ", " << f.distance.hi << "]";
-    if (Real(f.distance.hi) < exact - noise) {
-      ++missed;
-      const auto C = s.reference.point(Real(f.u));
-      const Real dx = C.x - q[0], dy = C.y - q[1], dz = C.z - q[2];
-      ASSERT_LE(sqrt(dx * dx + dy * dy + dz * dz), Real(f.distance.hi)) << s.where;
-    }
-    wide += !nurbs_verify::decides_error(f.distance);
+    // Each arithmetic's closest point: its lower bound at most the 50-digit distance; an upper one
+    // below it names a point that close in 50 digits (the 50-digit search missed it).
+    const auto check = [&](const nurbs_verify::CertifiedFoot& f, const char* tier) {
+      ASSERT_LE(Real(f.distance.lo), exact + noise)
+          << s.where << " (" << tier << "): [" << f.distance.lo << ", " << f.distance.hi << "]";
+      if (Real(f.distance.hi) < exact - noise) {
+        missed += tier[0] == 'd';
+        const auto C = s.reference.point(Real(f.u));
+        const Real dx = C.x - q[0], dy = C.y - q[1], dz = C.z - q[2];
+        ASSERT_LE(sqrt(dx * dx + dy * dy + dz * dz), Real(f.distance.hi)) << s.where << " (" << tier << ")";
+      }
+    };
+    const auto feet = finder->closest_ties(q, nurbs_verify::kFootTieMm);
+    ASSERT_FALSE(feet.empty()) << s.where;
+    boxes += feet.front().boxes;
+    check(feet.front(), "double");
+    if (nurbs_verify::decides_error(feet.front().distance)) return;
+    ++wide;
+    const auto wide_feet = finder->closest_ties(q, nurbs_verify::kFootTieMm, std::numeric_limits<double>::quiet_NaN(),
+                                                nurbs_verify::IntervalPrecision::kWide);
+    ASSERT_FALSE(wide_feet.empty()) << s.where << " (wide)";
+    check(wide_feet.front(), "wide");
+    widened_decided += nurbs_verify::decides_error(wide_feet.front().distance);
   });
   EXPECT_EQ(positions, 2000u);
   std::printf(
-      "%zu positions: %zu foot distances too wide to decide (the fallback's), %zu closest points the "
-      "50-digit search missed, %.1f boxes a position\n",
-      positions, wide, missed, static_cast<double>(boxes) / static_cast<double>(positions));
+      "%zu positions: %zu foot distances too wide to decide in doubles (the wide arithmetic decided %zu), %zu "
+      "closest points the 50-digit search missed, %.1f boxes a position\n",
+      positions, wide, widened_decided, missed, static_cast<double>(boxes) / static_cast<double>(positions));
 }

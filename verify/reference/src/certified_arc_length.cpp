@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "wide_interval.hpp"
+
 namespace nurbs_verify {
 namespace {
 
@@ -14,28 +16,33 @@ constexpr std::size_t kCurveTerms = kSpeedOrder + 3;
 static_assert(kCurveTerms <= kSeriesTerms);
 
 /// The series of |C'| from C's (orders 0 to order + 1).
-Series speed_series(const SeriesVec3& c, std::size_t order) {
+template <class I>
+SeriesOf<I> speed_series(const SeriesVec3Of<I>& c, std::size_t order) {
   const std::size_t n = order + 2;
-  const SeriesVec3 d1{derivative(c[0], n), derivative(c[1], n), derivative(c[2], n)};
+  const SeriesVec3Of<I> d1{derivative(c[0], n), derivative(c[1], n), derivative(c[2], n)};
   return square_root(dot(d1, d1, n), n);
 }
 
 /// The integral of t^k over [alpha, beta]: (beta^(k+1) - alpha^(k+1)) / (k + 1).
-Interval power_integral(const Interval& alpha, const Interval& beta, std::size_t k) {
+template <class I>
+I power_integral(const I& alpha, const I& beta, std::size_t k) {
   const int e = static_cast<int>(k + 1);
-  return (boost::numeric::pow(beta, e) - boost::numeric::pow(alpha, e)) / Interval(static_cast<double>(e));
+  return (boost::numeric::pow(beta, e) - boost::numeric::pow(alpha, e)) / I(static_cast<double>(e));
 }
 
 /// The integral of the speed's series of `order` over [alpha, beta] (about the midpoint), its
 /// remainder f_(n)(xi(t)) t^n, f_(n)(xi) in the series over the piece, integrated where t^n keeps
 /// one sign (both sides of 0 for an odd n): each side's integral mean value theorem applies.
-Interval taylor_length(const TaylorPiece& piece, const Interval& alpha, const Interval& beta, std::size_t order) {
-  const Series at_m = speed_series(piece.at_midpoint(), order);
-  const Series remainder = speed_series(piece.over_piece(), order);
+template <class I>
+I taylor_length(const TaylorPieceOf<I>& piece, const I& alpha, const I& beta, std::size_t order) {
+  using B = BoundOf<I>;
+  const SeriesOf<I> at_m = speed_series(piece.at_midpoint(), order);
+  const SeriesOf<I> remainder = speed_series(piece.over_piece(), order);
   const std::size_t n = order + 1;
-  const Interval zero(0.0), below(std::min(alpha.lower(), 0.0), std::min(alpha.upper(), 0.0)),
-      above(std::max(beta.lower(), 0.0), std::max(beta.upper(), 0.0));  // [alpha, 0] and [0, beta]
-  Interval sum = remainder[n] * power_integral(below, zero, n) + remainder[n] * power_integral(zero, above, n);
+  const B z(0);
+  const I zero(0.0), below(std::min(alpha.lower(), z), std::min(alpha.upper(), z)),
+      above(std::max(beta.lower(), z), std::max(beta.upper(), z));  // [alpha, 0] and [0, beta]
+  I sum = remainder[n] * power_integral(below, zero, n) + remainder[n] * power_integral(zero, above, n);
   for (std::size_t k = 0; k <= order; ++k) sum += at_m[k] * power_integral(alpha, beta, k);
   return sum;
 }
@@ -44,37 +51,41 @@ Interval taylor_length(const TaylorPiece& piece, const Interval& alpha, const In
 constexpr std::size_t kMostPartsOfAPiece = 8;
 
 /// Whether a piece's enclosure is narrow enough to be accepted.
-bool piece_decided(const Interval& length) {
+template <class I>
+bool piece_decided(const I& length) {
   return length.upper() - length.lower() <= kCertifiedArcRelative * length.lower() + kCertifiedArcAbsoluteMm;
 }
 
 /// A piece's length enclosure, and the speed's order it came from (0: the crude bound).
+template <class I>
 struct PieceLength {
-  Interval length;
+  I length;
   std::size_t order = 0;
 };
 
 /// An enclosure of the piece's length; the Taylor one where the speed's series is bounded,
 /// met with the crude [0, (hi - lo) max |C'|].
-PieceLength piece_length(const TaylorPiece& piece) {
+template <class I>
+PieceLength<I> piece_length(const TaylorPieceOf<I>& piece) {
+  using B = BoundOf<I>;
   const double lo = piece.lo(), hi = piece.hi();
-  if (!(lo < hi)) return {Interval(0.0)};
-  const Interval h = Interval(hi) - Interval(lo);
-  const SeriesVec3& over = piece.over_piece();
-  const Interval speed_over = norm({over[0][1], over[1][1], over[2][1]});
-  const Interval crude(0.0, (h * speed_over).upper());
+  if (!(lo < hi)) return {I(0.0)};
+  const I h = I(hi) - I(lo);
+  const SeriesVec3Of<I>& over = piece.over_piece();
+  const I speed_over = norm(Vec3Of<I>{over[0][1], over[1][1], over[2][1]});
+  const I crude(B(0), (h * speed_over).upper());
   if (crude.upper() <= kCertifiedArcAbsoluteMm || !(speed_over.lower() > 0)) return {crude};
   const double m = piece.midpoint();
-  const Interval alpha = Interval(lo) - Interval(m), beta = Interval(hi) - Interval(m);
-  const auto at_order = [&](std::size_t order) -> PieceLength {
-    const Interval sum = taylor_length(piece, alpha, beta, order);
-    const double l = std::max(sum.lower(), 0.0), u = std::min(sum.upper(), crude.upper());
+  const I alpha = I(lo) - I(m), beta = I(hi) - I(m);
+  const auto at_order = [&](std::size_t order) -> PieceLength<I> {
+    const I sum = taylor_length(piece, alpha, beta, order);
+    const B l = std::max(sum.lower(), B(0)), u = std::min(sum.upper(), crude.upper());
     if (!(l <= u)) return {crude};  // a NaN or a slip: the crude one holds
-    return {Interval(l, u), order};
+    return {I(l, u), order};
   };
   // The curve's model order first (the curve's own remainder is negligible there: so, nearly
   // always, is the speed's), the highest before the piece is cut.
-  const PieceLength first = at_order(piece.order());
+  const PieceLength<I> first = at_order(piece.order());
   if (piece_decided(first.length) || piece.order() >= kSpeedOrder) return first;
   return at_order(kSpeedOrder);
 }
@@ -83,9 +94,11 @@ PieceLength piece_length(const TaylorPiece& piece) {
 /// h^(n+2) and the tolerance as h, so parts of h (tolerance / width)^(1/(n+1)) each would just
 /// pass (no margin: while the series' overestimate dominates, the width shrinks faster than
 /// that); halves for a crude bound.
-std::size_t parts_for(const PieceLength& p) {
-  const Interval& l = p.length;
-  const double width = l.upper() - l.lower(), tolerance = kCertifiedArcRelative * l.lower() + kCertifiedArcAbsoluteMm;
+template <class I>
+std::size_t parts_for(const PieceLength<I>& p) {
+  const I& l = p.length;
+  const double width = nearest_double(l.upper() - l.lower()),
+               tolerance = nearest_double(kCertifiedArcRelative * l.lower() + kCertifiedArcAbsoluteMm);
   if (p.order == 0 || !(width > 0) || !(tolerance > 0)) return 2;
   const double parts = std::ceil(std::pow(width / tolerance, 1.0 / static_cast<double>(p.order + 1)));
   return static_cast<std::size_t>(std::clamp(parts, 2.0, static_cast<double>(kMostPartsOfAPiece)));
@@ -93,15 +106,16 @@ std::size_t parts_for(const PieceLength& p) {
 
 }  // namespace
 
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces,
+template <class I>
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPieceOf<I>>& pieces,
                                      std::size_t pieces_per_span) {
   const IntervalRounding upward;
   CertifiedLength out;
   const std::size_t budget = std::max<std::size_t>(pieces_per_span, 1) * std::max<std::size_t>(pieces.size(), 1);
-  std::vector<TaylorPiece> todo;  // parts still to measure
-  Interval total(0.0);
-  const auto measure = [&](const TaylorPiece& p) {
-    const PieceLength length = piece_length(p);
+  std::vector<TaylorPieceOf<I>> todo;  // parts still to measure
+  I total(0.0);
+  const auto measure = [&](const TaylorPieceOf<I>& p) {
+    const PieceLength<I> length = piece_length(p);
     ++out.pieces;
     const std::size_t parts = std::min(parts_for(length), budget - std::min(budget, out.pieces + todo.size()));
     const double lo = p.lo(), hi = p.hi(), first_cut = lo + (hi - lo) / static_cast<double>(std::max(parts, 2ul));
@@ -115,20 +129,28 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vec
       todo.emplace_back(curve, p.span(), a, std::max(a, b), p.origin());
     }
   };
-  for (const TaylorPiece& p : pieces) measure(p);
+  for (const TaylorPieceOf<I>& p : pieces) measure(p);
   while (!todo.empty()) {
-    const TaylorPiece p = todo.back();
+    const TaylorPieceOf<I> p = todo.back();
     todo.pop_back();
     measure(p);
   }
-  out.lo = total.lower();
-  out.hi = total.upper();
+  out.lo = round_down(total.lower());
+  out.hi = round_up(total.upper());
   return out;
 }
+template CertifiedLength certified_arc_length(const CertifiedCurve&, const std::vector<TaylorPieceOf<Interval>>&,
+                                              std::size_t);
+template CertifiedLength certified_arc_length(const CertifiedCurve&, const std::vector<TaylorPieceOf<WideInterval>>&,
+                                              std::size_t);
 
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b, std::size_t pieces_per_span) {
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b, std::size_t pieces_per_span,
+                                     IntervalPrecision precision) {
   const IntervalRounding upward;
   // Each piece about its own span's point: a long range's rounding stays local.
+  if (precision == IntervalPrecision::kWide)
+    return certified_arc_length(curve, taylor_pieces<WideInterval>(curve, a, b, PieceOrigin::kOwnSpan),
+                                pieces_per_span);
   return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan), pieces_per_span);
 }
 

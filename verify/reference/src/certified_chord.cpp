@@ -5,9 +5,11 @@
 #include <limits>
 #include <optional>
 #include <queue>
+#include <type_traits>
 #include <vector>
 
 #include "nurbs_verify/certified_series.hpp"
+#include "wide_interval.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -23,21 +25,25 @@ constexpr int kVertexNewtonSteps = 2;
 /// over s exactly (a concave parabola's vertex, or an end): the bound's slack shrinks as |U|^3,
 /// and a box about a maximum is decided after a few halvings. t and n are enclosed by their
 /// first-order forms (their natural extension, met with them, never narrowed a bound).
+template <class I>
 class SegmentDistance {
+  using B = BoundOf<I>;
+  using V = Vec3Of<I>;
+
  public:
   /// A and B about the origin O, as the curve is evaluated.
-  SegmentDistance(const IntervalVec3& A, const IntervalVec3& B)
-      : A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
+  SegmentDistance(const V& A, const V& B) : A_(A), e_(B - A), length_(norm(e_)), length2_(dot(e_, e_)) {}
 
   /// Where a piece's maximum is likely: the vertex of g's parabola (g = |n|^2) seen from its
   /// midpoint, then from that vertex (two Newton steps on g'), if it is a maximum inside.
-  std::optional<double> vertex(const TaylorPiece& piece) const {
+  std::optional<double> vertex(const TaylorPieceOf<I>& piece) const {
     const double lo = piece.lo(), hi = piece.hi();
     double v = lo + (hi - lo) / 2;
     for (int step = 0; step < kVertexNewtonSteps; ++step) {
-      const CertifiedPoint at = piece.evaluate(v, v, 2);
-      const IntervalVec3 n = cross(at.c - A_, e_), dn = cross(at.d1, e_), d2n = cross(at.d2, e_);
-      const double g1 = median(dot(n, dn)), g2 = median(dot(dn, dn) + dot(n, d2n));  // halves of g', g''
+      const CertifiedPointOf<I> at = piece.evaluate(v, v, 2);
+      const V n = cross(at.c - A_, e_), dn = cross(at.d1, e_), d2n = cross(at.d2, e_);
+      const double g1 = nearest_double(median(dot(n, dn))),
+                   g2 = nearest_double(median(dot(dn, dn) + dot(n, d2n)));  // halves of g', g''''
       const double next = v - g1 / g2;
       if (!(g2 < 0 && next > lo && next < hi)) return std::nullopt;
       v = next;
@@ -49,60 +55,59 @@ class SegmentDistance {
   /// taken about `centre` (in it; default its midpoint); `probe`, if given, gets where in it
   /// the maximum is likely (the parabola's vertex: a Newton step on g'). An upper end at most
   /// `enough` is not narrowed further (the box is dropped either way).
-  Interval over(const TaylorPiece& piece, double lo, double hi, double* probe = nullptr,
-                double enough = -std::numeric_limits<double>::infinity(),
-                std::optional<double> centre = std::nullopt) const {
+  I over(const TaylorPieceOf<I>& piece, double lo, double hi, double* probe = nullptr,
+         const B& enough = B(-std::numeric_limits<double>::infinity()),
+         std::optional<double> centre = std::nullopt) const {
     const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
     // A box needs C only for a chord of no certain length: its first-order forms are narrower.
-    const CertifiedPoint box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
-    Interval t(0.0);
-    IntervalVec3 n;
-    double g_upper = 0;
+    const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
+    I t(0.0);
+    V n;
+    B g_upper(0);
     if (point) {
-      const IntervalVec3 v = box.c - A_;
+      const V v = box.c - A_;
       t = dot(v, e_);
       n = cross(v, e_);
       g_upper = dot(n, n).upper();
     } else {
       const double m = centre.value_or(lo + (hi - lo) / 2);
-      const CertifiedPoint at_m = piece.evaluate(m, m, 1);
-      const IntervalVec3 n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
-      const IntervalVec3 dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
-      const Interval s = Interval(lo, hi) - Interval(m);
+      const CertifiedPointOf<I> at_m = piece.evaluate(m, m, 1);
+      const V n_m = cross(at_m.c - A_, e_), dn_m = cross(at_m.d1, e_);
+      const V dn = cross(box.d1, e_), d2n = cross(box.d2, e_);
+      const I s = I(lo, hi) - I(m);
       t = dot(at_m.c - A_, e_) + dot(box.d1, e_) * s;
       n = {n_m.x + dn.x * s, n_m.y + dn.y * s, n_m.z + dn.z * s};
       // g = n.n, g' = 2 n.n', g'' = 2 (n'.n' + n.n'').
-      const Interval g0 = dot(n_m, n_m), g1 = Interval(2.0) * dot(n_m, dn_m);
-      const Interval g2 = Interval(2.0) * (dot(dn, dn) + dot(n, d2n));
+      const I g0 = dot(n_m, n_m), g1 = I(2.0) * dot(n_m, dn_m);
+      const I g2 = I(2.0) * (dot(dn, dn) + dot(n, d2n));
       g_upper = std::min(second_order_upper(g0, g1, g2, s), frame_upper(n_m, dn_m, d2n, s));
       if (probe) {
-        const double vertex = m - median(g1) / median(g2);
-        *probe = median(g2) < 0 && vertex > lo && vertex < hi ? vertex : m;
+        const double c1 = nearest_double(median(g1)), c2 = nearest_double(median(g2)), vertex = m - c1 / c2;
+        *probe = c2 < 0 && vertex > lo && vertex < hi ? vertex : m;
       }
     }
     if (degenerate) {  // a chord of no certain length: the distance to A, within |e|
-      const Interval to_a = norm(box.c - A_);
-      return Interval(std::max(0.0, (to_a - length_).lower()), (to_a + length_).upper());
+      const I to_a = norm(box.c - A_);
+      return I(std::max(B(0), (to_a - length_).lower()), (to_a + length_).upper());
     }
-    const Interval line_hi = sqrt(Interval(std::max(g_upper, 0.0))) / length_;
+    const I line_hi = sqrt(I(std::max(g_upper, B(0)))) / length_;
     const auto upper = [&] {
-      const double outside = std::max({0.0, -t.lower(), (t - length2_).upper()});
-      const Interval x = Interval(outside) / length_;  // how far past an end the projection may fall
-      return sqrt(boost::numeric::square(Interval(line_hi.upper())) + boost::numeric::square(Interval(x.upper())))
-          .upper();
+      const B outside = std::max({B(0), B(-t.lower()), B((t - length2_).upper())});
+      const I x = I(outside) / length_;  // how far past an end the projection may fall
+      return sqrt(boost::numeric::square(I(line_hi.upper())) + boost::numeric::square(I(x.upper()))).upper();
     };
-    double hi_bound = upper();
+    B hi_bound = upper();
     if (hi_bound > enough && !point && (t.lower() < 0 || t.upper() > length2_.lower()) && dot(box.d1, e_).lower() > 0) {
       // t increases over the box (C' . e > 0): it lies between its ends' values, which a box
       // touching an end of the step gets only from them (its enclosure spills past the end).
       const auto t_at = [&](double u) { return dot(piece.evaluate(u, u, 0).c - A_, e_); };
-      if (t.lower() < 0) t = meet(t, Interval(t_at(lo).lower(), t.upper()));
-      if (t.upper() > length2_.lower()) t = meet(t, Interval(t.lower(), t_at(hi).upper()));
+      if (t.lower() < 0) t = meet(t, I(t_at(lo).lower(), t.upper()));
+      if (t.upper() > length2_.lower()) t = meet(t, I(t.lower(), t_at(hi).upper()));
       hi_bound = upper();
     }
     // A box's lower end is not needed (a point's gives the maximum's): only a point's is taken.
-    const double line_lo = point ? (norm(n) / length_).lower() : 0.0;
-    return Interval(std::min(line_lo, hi_bound), hi_bound);
+    const B line_lo = point ? B((norm(n) / length_).lower()) : B(0);
+    return I(std::min(line_lo, hi_bound), hi_bound);
   }
 
  private:
@@ -113,61 +118,70 @@ class SegmentDistance {
   /// (the components' second derivatives vary with the third), and the components across n(m),
   /// nearly 0 about m (0 for a plane curve), enter squared: this decides a box about a maximum
   /// long before g's own form, whose g'' holds |n'|^2, a square that varies as |U|^2.
-  static double frame_upper(const IntervalVec3& n_m, const IntervalVec3& dn_m, const IntervalVec3& d2n,
-                            const Interval& s) {
-    const double nx = median(n_m.x), ny = median(n_m.y), nz = median(n_m.z);
+  static B frame_upper(const V& n_m, const V& dn_m, const V& d2n, const I& s) {
+    // Any w gives an orthogonal H: w from n(m)'s midpoint, as a double.
+    const double nx = nearest_double(median(n_m.x)), ny = nearest_double(median(n_m.y)),
+                 nz = nearest_double(median(n_m.z));
     const double length = std::sqrt(nx * nx + ny * ny + nz * nz);
-    if (!(length > 0)) return std::numeric_limits<double>::infinity();
-    const std::array<Interval, 3> w{Interval(nx) + Interval(nx >= 0 ? length : -length), Interval(ny), Interval(nz)};
-    const Interval w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    if (!(length > 0)) return B(std::numeric_limits<double>::infinity());
+    const std::array<I, 3> w{I(nx) + I(nx >= 0 ? length : -length), I(ny), I(nz)};
+    const I w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     // H = I - 2 w w^T / |w|^2 as a matrix, applied row by row: each row a sum of v's
     // components once each (v - 2 (w.v) w / |w|^2 has v twice: an enclosure of v as wide as
     // a box's d2n reappeared across n(m), where a plane curve has nothing).
-    std::array<std::array<Interval, 3>, 3> H;
+    std::array<std::array<I, 3>, 3> H;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) H[i][j] = Interval(i == j ? 1.0 : 0.0) - Interval(2.0) * w[i] * w[j] / w2;
-    const auto reflect = [&](const IntervalVec3& v) {
-      std::array<Interval, 3> out;
+      for (int j = 0; j < 3; ++j) H[i][j] = I(i == j ? 1.0 : 0.0) - I(2.0) * w[i] * w[j] / w2;
+    const auto reflect = [&](const V& v) {
+      std::array<I, 3> out;
       for (int i = 0; i < 3; ++i) out[i] = H[i][0] * v.x + H[i][1] * v.y + H[i][2] * v.z;
       return out;
     };
     const auto f = reflect(n_m), df = reflect(dn_m), d2f = reflect(d2n);
-    Interval sum(0.0);
+    I sum(0.0);
     for (int c = 0; c < 3; ++c) {
-      const double up = second_order_upper(f[c], df[c], d2f[c], s);
-      const double down = second_order_upper(-f[c], -df[c], -d2f[c], s);  // -(the component's lower bound)
-      sum += boost::numeric::square(Interval(std::max({up, down, 0.0})));
+      const B up = second_order_upper(f[c], df[c], d2f[c], s);
+      const B down = second_order_upper(I(-f[c]), I(-df[c]), I(-d2f[c]), s);  // -(the component's lower bound)
+      sum += boost::numeric::square(I(std::max({up, down, B(0)})));
     }
     return sum.upper();
   }
 
-  IntervalVec3 A_, e_;
-  Interval length_, length2_;
+  V A_, e_;
+  I length_, length2_;
 };
 
 /// A box about the likely maximum is cut 2 / kProbeBoxFraction of its parent's width.
 constexpr double kProbeBoxFraction = 32;
 
+template <class I>
 struct Box {
   std::size_t piece;
   double lo, hi;
-  Interval d;
+  I d;
   double probe;  ///< where a point of it is measured for the lower bound
   bool operator<(const Box& o) const { return d.upper() < o.d.upper(); }  // max-heap on the upper bound
 };
 
+/// The most boxes a step's branch and bound evaluates in each arithmetic.
+template <class I>
+constexpr std::size_t kMaxBoxes = std::is_same_v<I, Interval> ? kCertifiedChordMaxBoxes : kWideChordMaxBoxes;
+
 /// The branch and bound over a step's pieces, everything about their origin O (A and B too);
 /// rounding already upward.
-CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A, const IntervalVec3& B,
+template <class I>
+CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A, const Vec3Of<I>& B,
                                 bool ends_on_curve) {
-  const SegmentDistance distance(A, B);
+  using Bound = BoundOf<I>;
+  const SegmentDistance<I> distance(A, B);
   CertifiedChordError out;
-  std::priority_queue<Box> boxes;
-  double unsplittable_hi = 0;  // boxes of one double: their enclosure is final
+  Bound best(0);  // the best lower bound: a point's distance
+  std::priority_queue<Box<I>> boxes;
+  Bound unsplittable_hi(0);  // boxes of one double: their enclosure is final
   const auto point_bound = [&](std::size_t piece, double u) {
-    const Interval d = distance.over(pieces[piece], u, u);
+    const I d = distance.over(pieces[piece], u, u);
     ++out.boxes;
-    if (d.lower() > out.lo) out.lo = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
+    if (d.lower() > best) best = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
   };
   for (std::size_t i = 0; i < pieces.size(); ++i) {  // the ends: knots (C' may jump) or a segment's ends
     if (i > 0 || !ends_on_curve) point_bound(i, pieces[i].lo());
@@ -179,17 +193,17 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
                    // concave distance, the usual step), cut about it if they do not
       point_bound(i, *vertex);
       ++out.boxes;
-      boxes.push({i, lo, hi, distance.over(pieces[i], lo, hi, nullptr, out.lo, *vertex), *vertex});
+      boxes.push({i, lo, hi, distance.over(pieces[i], lo, hi, nullptr, best, *vertex), *vertex});
       continue;
     }
     ++out.boxes;
-    Box box{i, lo, hi, {}, 0};
+    Box<I> box{i, lo, hi, {}, 0};
     box.d = distance.over(pieces[i], lo, hi, &box.probe);
     boxes.push(box);
   }
-  while (!boxes.empty() && out.boxes < kCertifiedChordMaxBoxes) {
-    const Box top = boxes.top();
-    if (top.d.upper() - out.lo <= kCertifiedChordWidthMm) break;
+  while (!boxes.empty() && out.boxes < kMaxBoxes<I>) {
+    const Box<I> top = boxes.top();
+    if (top.d.upper() - best <= kCertifiedChordWidthMm) break;
     boxes.pop();
     const double m = top.lo + (top.hi - top.lo) / 2;
     if (!(m > top.lo && m < top.hi)) {  // no double between its ends: as narrow as it gets
@@ -205,46 +219,55 @@ CertifiedChordError chord_about(const std::vector<TaylorPiece>& pieces, const In
     if (p - reach > top.lo && p + reach < top.hi) cut = {top.lo, p - reach, p + reach, top.hi}, cuts = 4;
     for (std::size_t i = 0; i + 1 < cuts; ++i) {
       ++out.boxes;
-      Box child{top.piece, cut[i], cut[i + 1], {}, 0};
-      child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe, out.lo);
-      if (child.d.upper() > out.lo) boxes.push(child);  // else it holds no maximum
+      Box<I> child{top.piece, cut[i], cut[i + 1], {}, 0};
+      child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe, best);
+      if (child.d.upper() > best) boxes.push(child);  // else it holds no maximum
     }
   }
-  out.hi = std::max({out.lo, unsplittable_hi, boxes.empty() ? 0.0 : boxes.top().d.upper()});
+  out.lo = round_down(best);
+  out.hi = round_up(std::max({best, unsplittable_hi, boxes.empty() ? Bound(0) : Bound(boxes.top().d.upper())}));
   return out;
 }
 
 }  // namespace
 
-CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
-                                          const IntervalVec3& B) {
+template <class I>
+CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A,
+                                          const Vec3Of<I>& B) {
   const IntervalRounding upward;
   return chord_about(pieces, A, B, true);
 }
 
-CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces) {
+template <class I>
+CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>& pieces) {
   const IntervalRounding upward;
   return chord_about(pieces, pieces.front().evaluate_at(pieces.front().lo()).c,
                      pieces.back().evaluate_at(pieces.back().hi()).c, true);
 }
 
-CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
-                                                     const IntervalVec3& B) {
+template <class I>
+CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A,
+                                                     const Vec3Of<I>& B) {
   const IntervalRounding upward;
   return chord_about(pieces, A, B, false);
 }
 
-CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
-                                                     const IntervalVec3& A, const IntervalVec3& B) {
+CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b,
+                                          IntervalPrecision precision) {
   const IntervalRounding upward;
-  const auto& o = step_origin(curve, a);
-  const IntervalVec3 O{Interval(o[0]), Interval(o[1]), Interval(o[2])};
-  return chord_about(taylor_pieces(curve, a, b), A - O, B - O, false);
-}
-
-CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b) {
-  const IntervalRounding upward;
+  if (precision == IntervalPrecision::kWide) return certified_chord_error(taylor_pieces<WideInterval>(curve, a, b));
   return certified_chord_error(taylor_pieces(curve, a, b));
 }
+
+// The two arithmetics the tier runs in (IntervalPrecision).
+#define NURBS_VERIFY_INSTANTIATE(I)                                                                          \
+  template CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>&, const Vec3Of<I>&, \
+                                                     const Vec3Of<I>&);                                      \
+  template CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>&);                  \
+  template CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPieceOf<I>>&,        \
+                                                                const Vec3Of<I>&, const Vec3Of<I>&);
+NURBS_VERIFY_INSTANTIATE(Interval)
+NURBS_VERIFY_INSTANTIATE(WideInterval)
+#undef NURBS_VERIFY_INSTANTIATE
 
 }  // namespace nurbs_verify

@@ -1,8 +1,11 @@
 #include "nurbs_verify/certified_curve.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "wide_interval.hpp"
 
 namespace nurbs_verify {
 
@@ -16,36 +19,38 @@ CertifiedCurve::CertifiedCurve(int degree, const std::vector<double>& knots,
 // de Boor's triangle (P&T eq. 3.11) of degree q on the window d (its q + 1 points, the first of
 // index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector, level
 // r at argument u(r): the blossom (P&T eq. 5.13); de Boor's evaluation where u(r) is one u.
-template <class Argument>
-CertifiedCurve::Homogeneous CertifiedCurve::triangle(Window d, std::size_t q, std::size_t offset, std::size_t s,
-                                                     const Argument& u) const {
-  const auto K = [&](std::size_t j) { return Interval(knots_[j + offset]); };
+template <class I, class Argument>
+CertifiedCurve::Homogeneous<I> CertifiedCurve::triangle(Window<I> d, std::size_t q, std::size_t offset, std::size_t s,
+                                                        const Argument& u) const {
+  const auto K = [&](std::size_t j) { return I(knots_[j + offset]); };
   for (std::size_t r = 1; r <= q; ++r)
     for (std::size_t j = q; j >= r; --j) {
       const std::size_t i = j + s - q;
-      const Interval alpha = (u(r) - K(i)) / (K(i + q - r + 1) - K(i));
+      const I alpha = (u(r) - K(i)) / (K(i + q - r + 1) - K(i));
       for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
     }
   return d[q];
 }
 
-CertifiedCurve::Homogeneous CertifiedCurve::de_boor(Window d, std::size_t q, std::size_t offset, std::size_t s,
-                                                    const Interval& u) const {
-  return triangle(d, q, offset, s, [&](std::size_t) -> const Interval& { return u; });
+template <class I>
+CertifiedCurve::Homogeneous<I> CertifiedCurve::de_boor(const Window<I>& d, std::size_t q, std::size_t offset,
+                                                       std::size_t s, const I& u) const {
+  return triangle<I>(d, q, offset, s, [&](std::size_t) -> const I& { return u; });
 }
 
 // The derivative net's window from the previous one's (P&T eq. 3.8, A3.3):
 //   Q^(k)_i = (p - k + 1) (Q^(k-1)_{i+1} - Q^(k-1)_i) / (u_{i+p+1} - u_{i+k}), i from `first`;
 // a zero denominator (a repeated knot's coincident points) contributes nothing.
-CertifiedCurve::Window CertifiedCurve::derivative_window(const Window& previous, std::size_t size, std::size_t k,
-                                                         std::size_t first) const {
-  const Interval factor(static_cast<double>(degree_ - k + 1));
-  Window next;
+template <class I>
+CertifiedCurve::Window<I> CertifiedCurve::derivative_window(const Window<I>& previous, std::size_t size, std::size_t k,
+                                                            std::size_t first) const {
+  const I factor(static_cast<double>(degree_ - k + 1));
+  Window<I> next;
   for (std::size_t j = 0; j + 1 < size; ++j) {
     const std::size_t i = first + j;
-    Homogeneous q{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+    Homogeneous<I> q{I(0.0), I(0.0), I(0.0), I(0.0)};
     if (knots_[i + degree_ + 1] != knots_[i + k]) {
-      const Interval span = Interval(knots_[i + degree_ + 1]) - Interval(knots_[i + k]);
+      const I span = I(knots_[i + degree_ + 1]) - I(knots_[i + k]);
       for (int c = 0; c < 4; ++c) q[c] = factor * (previous[j + 1][c] - previous[j][c]) / span;
     }
     next[j] = q;
@@ -55,52 +60,78 @@ CertifiedCurve::Window CertifiedCurve::derivative_window(const Window& previous,
 
 // The span's homogeneous points about the origin, w (P - O): their rounding is of the distance
 // to a nearby point, not of the coordinates' size.
-CertifiedCurve::Window CertifiedCurve::span_net(std::size_t span, const std::array<double, 3>& origin) const {
-  Window net;  // fixed size: evaluating allocates nothing
+template <class I>
+CertifiedCurve::Window<I> CertifiedCurve::span_net(std::size_t span, const std::array<double, 3>& origin) const {
+  Window<I> net;  // fixed size: evaluating allocates nothing
   for (std::size_t i = span - degree_; i <= span; ++i) {
-    const Interval w(weights_[i]);
-    net[i + degree_ - span] = {w * (Interval(points_[i][0]) - Interval(origin[0])),
-                               w * (Interval(points_[i][1]) - Interval(origin[1])),
-                               w * (Interval(points_[i][2]) - Interval(origin[2])), w};
+    const I w(weights_[i]);
+    net[i + degree_ - span] = {w * (I(points_[i][0]) - I(origin[0])), w * (I(points_[i][1]) - I(origin[1])),
+                               w * (I(points_[i][2]) - I(origin[2])), w};
   }
   return net;
 }
 
-CertifiedPoint CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
-                                        const std::array<double, 3>& origin) const {
-  const Interval u(lo, hi);
+template <class I>
+CertifiedPointOf<I> CertifiedCurve::evaluate(std::size_t span, double lo, double hi,
+                                             const std::array<double, 3>& origin) const {
+  const I u(lo, hi);
   const std::size_t p = degree_, first = span - p;
-  const Window net = span_net(span, origin);
-  const Window net1 = derivative_window(net, p + 1, 1, first);
-  const Homogeneous a = de_boor(net, p, 0, span, u);
-  const Homogeneous da = de_boor(net1, p - 1, 1, span - 1, u);
-  const Homogeneous d2a = p >= 2 ? de_boor(derivative_window(net1, p, 2, first), p - 2, 2, span - 2, u)
-                                 : Homogeneous{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
-  CertifiedPoint out;
+  const Window<I> net = span_net<I>(span, origin);
+  const Window<I> net1 = derivative_window(net, p + 1, 1, first);
+  const Homogeneous<I> a = de_boor(net, p, 0, span, u);
+  const Homogeneous<I> da = de_boor(net1, p - 1, 1, span - 1, u);
+  const Homogeneous<I> d2a = p >= 2 ? de_boor(derivative_window(net1, p, 2, first), p - 2, 2, span - 2, u)
+                                    : Homogeneous<I>{I(0.0), I(0.0), I(0.0), I(0.0)};
+  CertifiedPointOf<I> out;
   out.c = {a[0] / a[3], a[1] / a[3], a[2] / a[3]};
   // The quotient rule of C = A / w: C' = (A' - w' C) / w, C'' = (A'' - 2 w' C' - w'' C) / w.
   out.d1 = {(da[0] - da[3] * out.c.x) / a[3], (da[1] - da[3] * out.c.y) / a[3], (da[2] - da[3] * out.c.z) / a[3]};
-  const Interval two(2.0);
+  const I two(2.0);
   out.d2 = {(d2a[0] - two * da[3] * out.d1.x - d2a[3] * out.c.x) / a[3],
             (d2a[1] - two * da[3] * out.d1.y - d2a[3] * out.c.y) / a[3],
             (d2a[2] - two * da[3] * out.d1.z - d2a[3] * out.c.z) / a[3]};
   return out;
 }
 
-SeriesVec3 CertifiedCurve::series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
-                                  std::size_t terms) const {
-  const Interval u(lo, hi);
+template <class I>
+SeriesVec3Of<I> CertifiedCurve::series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
+                                       std::size_t terms) const {
+  const I u(lo, hi);
   const std::size_t p = degree_, first = span - p;
-  std::array<Series, 4> homogeneous{zero_series(), zero_series(), zero_series(), zero_series()};
-  Window net = span_net(span, origin);
-  Interval factorial(1.0);
-  for (std::size_t k = 0; k < terms && k <= p; ++k) {  // a polynomial of degree p: nothing beyond
-    if (k > 0) {
-      net = derivative_window(net, p + 2 - k, k, first);
-      factorial *= Interval(static_cast<double>(k));
+  std::array<SeriesOf<I>, 4> homogeneous{zero_series<I>(), zero_series<I>(), zero_series<I>(), zero_series<I>()};
+  Window<I> net = span_net<I>(span, origin);
+  if (lo < hi) {
+    // Over a box, from the piece's Bezier form (P&T eq. 5.13: blossoms at lo and hi): A^(k) / k!
+    // = binom(p, k) / h^k sum_i (Delta^k b_i) B_i^(p-k)(t) lies in the hull of its coefficients
+    // (Bernstein polynomials are >= 0 and sum to 1). De Boor on an interval of u re-uses u at
+    // every level: near a heavy weight that overestimate held 0 in w (issue #36's weight 1e14).
+    Window<I> bezier;
+    const I a(lo), b(hi), h = b - a;
+    for (std::size_t i = 0; i <= p; ++i)
+      bezier[i] = triangle<I>(net, p, 0, span, [&](std::size_t r) -> const I& { return r <= p - i ? a : b; });
+    I scale(1.0);  // binom(p, k) / h^k
+    for (std::size_t k = 0; k < terms && k <= p; ++k) {
+      if (k > 0) {
+        for (std::size_t i = 0; i + k <= p; ++i)
+          for (int c = 0; c < 4; ++c) bezier[i][c] = bezier[i + 1][c] - bezier[i][c];
+        scale = scale * I(static_cast<double>(p - k + 1)) / (I(static_cast<double>(k)) * h);
+      }
+      for (int c = 0; c < 4; ++c) {
+        I range = bezier[0][c];
+        for (std::size_t i = 1; i + k <= p; ++i) range = hull(range, bezier[i][c]);
+        homogeneous[c][k] = range * scale;
+      }
     }
-    const Homogeneous d = de_boor(net, p - k, k, span - k, u);
-    for (int c = 0; c < 4; ++c) homogeneous[c][k] = d[c] / factorial;
+  } else {
+    I factorial(1.0);
+    for (std::size_t k = 0; k < terms && k <= p; ++k) {  // a polynomial of degree p: nothing beyond
+      if (k > 0) {
+        net = derivative_window(net, p + 2 - k, k, first);
+        factorial *= I(static_cast<double>(k));
+      }
+      const Homogeneous<I> d = de_boor(net, p - k, k, span - k, u);
+      for (int c = 0; c < 4; ++c) homogeneous[c][k] = d[c] / factorial;
+    }
   }
   const std::size_t weight_terms = p + 1;  // w is a polynomial of degree p in the span
   return {quotient(homogeneous[0], homogeneous[3], terms, weight_terms),
@@ -108,23 +139,32 @@ SeriesVec3 CertifiedCurve::series(std::size_t span, double lo, double hi, const 
           quotient(homogeneous[2], homogeneous[3], terms, weight_terms)};
 }
 
-std::array<IntervalVec3, 2> CertifiedCurve::piece_box(std::size_t span, double lo, double hi,
-                                                      const std::array<double, 3>& origin) const {
+template <class I>
+std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box(std::size_t span, double lo, double hi,
+                                                   const std::array<double, 3>& origin) const {
   const std::size_t p = degree_;
-  const Window net = span_net(span, origin);
-  const Interval a(lo), b(hi);
-  std::array<Interval, 3> min, max;
+  const Window<I> net = span_net<I>(span, origin);
+  const I a(lo), b(hi);
+  std::array<I, 3> min, max;
   for (std::size_t i = 0; i <= p; ++i) {  // Bezier point i: the blossom at (lo x (p - i), hi x i)
-    const Homogeneous d =
-        triangle(net, p, 0, span, [&](std::size_t r) -> const Interval& { return r <= p - i ? a : b; });
+    const Homogeneous<I> d =
+        triangle<I>(net, p, 0, span, [&](std::size_t r) -> const I& { return r <= p - i ? a : b; });
     for (int c = 0; c < 3; ++c) {
-      const Interval x = d[c] / d[3];
-      min[c] = i == 0 ? x : Interval(std::min(min[c].lower(), x.lower()));
-      max[c] = i == 0 ? x : Interval(std::max(max[c].upper(), x.upper()));
+      const I x = d[c] / d[3];
+      min[c] = i == 0 ? x : I(std::min(min[c].lower(), x.lower()));
+      max[c] = i == 0 ? x : I(std::max(max[c].upper(), x.upper()));
     }
   }
-  return {IntervalVec3{Interval(min[0].lower()), Interval(min[1].lower()), Interval(min[2].lower())},
-          IntervalVec3{Interval(max[0].upper()), Interval(max[1].upper()), Interval(max[2].upper())}};
+  return {Vec3Of<I>{I(min[0].lower()), I(min[1].lower()), I(min[2].lower())},
+          Vec3Of<I>{I(max[0].upper()), I(max[1].upper()), I(max[2].upper())}};
+}
+
+std::array<double, 3> CertifiedCurve::point_near(double u) const {
+  const std::size_t s = span_of(u);
+  const std::array<double, 3>& first = points_[s - degree_];
+  const Vec3Of<Interval> c = evaluate<Interval>(s, u, u, first).c;
+  const std::array<double, 3> near{first[0] + median(c.x), first[1] + median(c.y), first[2] + median(c.z)};
+  return std::isfinite(near[0]) && std::isfinite(near[1]) && std::isfinite(near[2]) ? near : first;
 }
 
 std::size_t CertifiedCurve::span_of(double u) const {
@@ -145,5 +185,17 @@ std::vector<double> CertifiedCurve::breakpoints_inside(double a, double b) const
     if (knots_[i] > a && knots_[i] < b && (out.empty() || out.back() != knots_[i])) out.push_back(knots_[i]);
   return out;
 }
+
+// The two arithmetics the tier runs in (IntervalPrecision).
+#define NURBS_VERIFY_INSTANTIATE(I)                                                                                   \
+  template CertifiedPointOf<I> CertifiedCurve::evaluate<I>(std::size_t, double, double, const std::array<double, 3>&) \
+      const;                                                                                                          \
+  template SeriesVec3Of<I> CertifiedCurve::series<I>(std::size_t, double, double, const std::array<double, 3>&,       \
+                                                     std::size_t) const;                                              \
+  template std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box<I>(std::size_t, double, double,                         \
+                                                                 const std::array<double, 3>&) const;
+NURBS_VERIFY_INSTANTIATE(Interval)
+NURBS_VERIFY_INSTANTIATE(WideInterval)
+#undef NURBS_VERIFY_INSTANTIATE
 
 }  // namespace nurbs_verify

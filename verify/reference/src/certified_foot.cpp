@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <type_traits>
 
 #include "nurbs_verify/certified_model.hpp"
+#include "wide_interval.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -14,54 +16,60 @@ namespace {
 /// midpoint): quadratic convergence, so a box beside a converged probe takes one.
 constexpr int kFootNewtonSteps = 4;
 
+template <class I>
 struct Box {
+  using B = BoundOf<I>;
   std::size_t span;  ///< index into the finder's spans
   double lo, hi;
-  double lower;            ///< the distance is at least this over the box
+  B lower;                 ///< the distance is at least this over the box
   bool evaluated = false;  ///< lower from the box's own enclosure, not only its span's hull
   double probe = 0;        ///< a point of it whose distance was enclosed
   double start = std::numeric_limits<double>::quiet_NaN();  ///< where Newton starts, if inside
-  double probe_hi = std::numeric_limits<double>::infinity();
+  B probe_hi = B(std::numeric_limits<double>::infinity());
   bool operator<(const Box& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
 
 /// A lower bound of Q's distance to the box [min, max] (enclosures of its corners, all about one
 /// origin), outward rounded.
-double distance_to_box(const IntervalVec3& Q, const IntervalVec3& min, const IntervalVec3& max) {
-  Interval gap2(0.0);
-  const std::array<const Interval*, 3> q{&Q.x, &Q.y, &Q.z}, lo{&min.x, &min.y, &min.z}, hi{&max.x, &max.y, &max.z};
+template <class I>
+BoundOf<I> distance_to_box(const Vec3Of<I>& Q, const Vec3Of<I>& min, const Vec3Of<I>& max) {
+  using B = BoundOf<I>;
+  I gap2(0.0);
+  const std::array<const I*, 3> q{&Q.x, &Q.y, &Q.z}, lo{&min.x, &min.y, &min.z}, hi{&max.x, &max.y, &max.z};
   for (int c = 0; c < 3; ++c) {
-    const Interval below = *lo[c] - *q[c], above = *q[c] - *hi[c];
-    gap2 += boost::numeric::square(Interval(std::max({0.0, below.lower(), above.lower()})));
+    const I below = *lo[c] - *q[c], above = *q[c] - *hi[c];
+    gap2 += boost::numeric::square(I(std::max({B(0), B(below.lower()), B(above.lower())})));
   }
   return sqrt(gap2).lower();
 }
 
 /// The same for doubles: q and the box's corners exact.
-double distance_to_box(const std::array<double, 3>& q, const std::array<double, 3>& min,
-                       const std::array<double, 3>& max) {
-  const auto exact = [](const std::array<double, 3>& p) {
-    return IntervalVec3{Interval(p[0]), Interval(p[1]), Interval(p[2])};
-  };
+template <class I>
+BoundOf<I> distance_to_box(const std::array<double, 3>& q, const std::array<double, 3>& min,
+                           const std::array<double, 3>& max) {
+  const auto exact = [](const std::array<double, 3>& p) { return Vec3Of<I>{I(p[0]), I(p[1]), I(p[2])}; };
   return distance_to_box(exact(q), exact(min), exact(max));
 }
 
 /// The places of the settled boxes: runs of them that touch (in u), each at its best probe, those
 /// that may hold a point within the tie of the best; the closest first, its lower end the
 /// smallest of all (no place is closer than it), the others in order of u.
-std::vector<CertifiedFoot> places_of(std::vector<Box> settled, double best, double tie_mm, std::size_t boxes) {
-  std::sort(settled.begin(), settled.end(), [](const Box& a, const Box& b) { return a.lo < b.lo; });
+template <class I>
+std::vector<CertifiedFoot> places_of(std::vector<Box<I>> settled, const BoundOf<I>& best, double tie_mm,
+                                     std::size_t boxes) {
+  std::sort(settled.begin(), settled.end(), [](const Box<I>& a, const Box<I>& b) { return a.lo < b.lo; });
   std::vector<CertifiedFoot> places;
   for (std::size_t i = 0; i < settled.size();) {
-    CertifiedFoot f{settled[i].probe, {settled[i].lower, settled[i].probe_hi}, boxes};
-    double reach = settled[i].hi;
+    BoundOf<I> lower = settled[i].lower, upper = settled[i].probe_hi;
+    double u = settled[i].probe, reach = settled[i].hi;
     std::size_t j = i + 1;
     for (; j < settled.size() && settled[j].lo <= reach; ++j) {
       reach = std::max(reach, settled[j].hi);
-      f.distance.lo = std::min(f.distance.lo, settled[j].lower);
-      if (settled[j].probe_hi < f.distance.hi) f.u = settled[j].probe, f.distance.hi = settled[j].probe_hi;
+      lower = std::min(lower, settled[j].lower);
+      if (settled[j].probe_hi < upper) u = settled[j].probe, upper = settled[j].probe_hi;
     }
-    if (f.distance.lo <= best + tie_mm) places.push_back(f);  // it may hold a point within the tie
+    if (lower <= best + tie_mm)  // it may hold a point within the tie
+      places.push_back(CertifiedFoot{u, {round_down(lower), round_up(upper)}, boxes});
     i = j;
   }
   if (places.empty()) return {};
@@ -94,6 +102,10 @@ CertifiedFootFinder::CertifiedFootFinder(const CertifiedCurve& curve) : curve_(c
   }
 }
 
+/// The most boxes a position's search evaluates in each arithmetic.
+template <class I>
+constexpr std::size_t kMaxBoxes = std::is_same_v<I, Interval> ? kCertifiedFootMaxBoxes : kWideFootMaxBoxes;
+
 Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>& q) const {
   const IntervalRounding upward;
   const std::size_t s = curve_.span_of(u);
@@ -103,52 +115,62 @@ Enclosure CertifiedFootFinder::distance_at(double u, const std::array<double, 3>
   return {d.lower(), d.upper()};
 }
 
-std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm,
-                                                             double hint) const {
+std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<double, 3>& q, double tie_mm, double hint,
+                                                             IntervalPrecision precision) const {
+  return precision == IntervalPrecision::kWide ? search<WideInterval>(q, tie_mm, hint)
+                                               : search<Interval>(q, tie_mm, hint);
+}
+
+template <class I>
+std::vector<CertifiedFoot> CertifiedFootFinder::search(const std::array<double, 3>& q, double tie_mm,
+                                                       double hint) const {
+  using B = BoundOf<I>;
+  using V = Vec3Of<I>;
   const IntervalRounding upward;
   std::size_t boxes = 0;
-  double best = std::numeric_limits<double>::infinity();  // the smallest distance's upper end so far
-  std::priority_queue<Box> open;
+  B best(std::numeric_limits<double>::infinity());  // the smallest distance's upper end so far
+  std::priority_queue<Box<I>> open;
   for (std::size_t i = 0; i < spans_.size(); ++i) {  // a span's lower bound: q to its hull's box
-    Box span{i, spans_[i].lo, spans_[i].hi, distance_to_box(q, spans_[i].min, spans_[i].max)};
+    Box<I> span{i, spans_[i].lo, spans_[i].hi, distance_to_box<I>(q, spans_[i].min, spans_[i].max)};
     span.start = hint;
     open.push(span);
   }
   // A box's own bounds: its lower bound (natural extension met with the second-order forms of
   // h = |C - q|^2 about its probe and its ends) and its probe, where Newton on h' from the box's
   // start settles (the foot, in the box that holds it), whose distance is enclosed.
-  const auto evaluate = [&](Box& b) {
+  const auto evaluate = [&](Box<I>& b) {
     const Span& sp = spans_[b.span];
     const auto& o = curve_.control_point(sp.span - curve_.degree());
-    const IntervalVec3 Q = relative_to(q, o);
+    const V Q = relative_to<I>(q, o);
     ++boxes;
-    if (b.lo < b.hi && std::isfinite(best)) {  // a box far from the best point: its Bezier hull drops it
-      const auto [min, max] = curve_.piece_box(sp.span, b.lo, b.hi, o);
-      const double hull = distance_to_box(Q, min, max);
+    if (b.lo < b.hi &&
+        best < std::numeric_limits<double>::infinity()) {  // far from the best point: its Bezier hull drops it
+      const auto [min, max] = curve_.piece_box<I>(sp.span, b.lo, b.hi, o);
+      const B hull = distance_to_box(Q, min, max);
       if (hull > best + tie_mm) {
         b.lower = std::max(b.lower, hull);
-        b.probe_hi = std::numeric_limits<double>::infinity();
+        b.probe_hi = B(std::numeric_limits<double>::infinity());
         b.evaluated = true;
         return;
       }
     }
-    const CertifiedPoint box = curve_.evaluate(sp.span, b.lo, b.hi, o);
-    const IntervalVec3 v = box.c - Q;
-    double lower = norm(v).lower();
+    const CertifiedPointOf<I> box = curve_.evaluate<I>(sp.span, b.lo, b.hi, o);
+    const V v = box.c - Q;
+    B lower = norm(v).lower();
     b.probe = b.lo;
-    Interval d_probe = norm(v);  // a point box: its one point is its probe
+    I d_probe = norm(v);  // a point box: its one point is its probe
     if (b.lo < b.hi) {
-      const Interval h2 = Interval(2.0) * (dot(box.d1, box.d1) + dot(v, box.d2));  // h'' = 2 (C'.C' + (C - q).C'')
+      const I h2 = I(2.0) * (dot(box.d1, box.d1) + dot(v, box.d2));  // h'' = 2 (C'.C' + (C - q).C'')
       double u = b.start > b.lo && b.start < b.hi ? b.start : b.lo + (b.hi - b.lo) / 2;
-      CertifiedPoint at_probe = curve_.evaluate(sp.span, u, u, o);
+      CertifiedPointOf<I> at_probe = curve_.evaluate<I>(sp.span, u, u, o);
       for (int step = 0; step < kFootNewtonSteps; ++step) {  // Newton on h' (halves of h', h'')
-        const IntervalVec3 vu = at_probe.c - Q;
-        const double slope = median(dot(vu, at_probe.d1)),
-                     bend = median(dot(at_probe.d1, at_probe.d1) + dot(vu, at_probe.d2));
+        const V vu = at_probe.c - Q;
+        const double slope = nearest_double(median(dot(vu, at_probe.d1))),
+                     bend = nearest_double(median(dot(at_probe.d1, at_probe.d1) + dot(vu, at_probe.d2)));
         const double next = u - slope / bend;
         if (!(bend > 0 && next > b.lo && next < b.hi) || next == u) break;
         u = next;
-        at_probe = curve_.evaluate(sp.span, u, u, o);
+        at_probe = curve_.evaluate<I>(sp.span, u, u, o);
       }
       b.probe = u;
       // The forms about the probe and about each end, minimised exactly: about the probe (h'
@@ -157,24 +179,24 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
       // minimum at that end, which the form there finds exactly.
       d_probe = norm(at_probe.c - Q);
       for (const double e : {u, b.lo, b.hi}) {
-        const CertifiedPoint at_e = e == u ? at_probe : curve_.evaluate(sp.span, e, e, o);
-        const IntervalVec3 ve = at_e.c - Q;
-        const Interval from_e((Interval(b.lo) - Interval(e)).lower(), (Interval(b.hi) - Interval(e)).upper());
-        const double e_lower = -second_order_upper(-dot(ve, ve), -(Interval(2.0) * dot(ve, at_e.d1)), -h2, from_e);
-        if (e_lower > 0) lower = std::max(lower, sqrt(Interval(e_lower)).lower());
+        const CertifiedPointOf<I> at_e = e == u ? at_probe : curve_.evaluate<I>(sp.span, e, e, o);
+        const V ve = at_e.c - Q;
+        const I from_e((I(b.lo) - I(e)).lower(), (I(b.hi) - I(e)).upper());
+        const B e_lower = -second_order_upper(I(-dot(ve, ve)), I(-(I(2.0) * dot(ve, at_e.d1))), I(-h2), from_e);
+        if (e_lower > 0) lower = std::max(lower, B(sqrt(I(e_lower)).lower()));
         // An end as close as the probe is the probe: a foot on a knot or the domain's end is
         // found there exactly, not a rounding away from it.
-        if (const Interval d_e = norm(ve); e != u && d_e.upper() <= d_probe.upper()) b.probe = e, d_probe = d_e;
+        if (const I d_e = norm(ve); e != u && d_e.upper() <= d_probe.upper()) b.probe = e, d_probe = d_e;
       }
     }
     b.probe_hi = d_probe.upper();
     best = std::min(best, d_probe.upper());
-    b.lower = std::max(b.lower, std::min(lower, d_probe.lower()));
+    b.lower = std::max(b.lower, std::min(lower, B(d_probe.lower())));
     b.evaluated = true;
   };
-  std::vector<Box> settled;
-  while (!open.empty() && boxes < kCertifiedFootMaxBoxes) {
-    Box top = open.top();
+  std::vector<Box<I>> settled;
+  while (!open.empty() && boxes < kMaxBoxes<I>) {
+    Box<I> top = open.top();
     if (top.lower > best + tie_mm) break;  // neither the minimum nor a tie is left
     open.pop();
     if (!top.evaluated) {
@@ -196,7 +218,7 @@ std::vector<CertifiedFoot> CertifiedFootFinder::closest_ties(const std::array<do
     else
       parts = {{top.lo, m}, {m, top.hi}};
     for (const auto& [lo, hi] : parts) {
-      Box child{top.span, lo, hi, top.lower};
+      Box<I> child{top.span, lo, hi, top.lower};
       child.start = top.probe;  // Newton goes on from where the parent's stopped, if inside
       evaluate(child);
       if (child.lower <= best + tie_mm) open.push(child);

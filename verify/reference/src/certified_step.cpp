@@ -1,10 +1,12 @@
 #include "nurbs_verify/certified_step.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
 #include "nurbs_verify/certified_model.hpp"
+#include "wide_interval.hpp"
 
 namespace nurbs_verify {
 
@@ -17,38 +19,114 @@ bool decides_length(const Enclosure& e) {
          e.hi - e.lo <= kDecidedLengthRelative * e.hi + kDecidedLengthAbsoluteMm;
 }
 
-CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position) {
+Enclosure meet(const Enclosure& a, const Enclosure& b) {
+  const double lo = std::max(a.lo, b.lo), hi = std::min(a.hi, b.hi);
+  if (std::isnan(a.lo) || std::isnan(a.hi)) return b;
+  return lo <= hi ? Enclosure{lo, hi} : a;  // disjoint only through a rounding slip: keep one
+}
+
+namespace {
+
+template <class I>
+Enclosure enclosure(const I& x) {
+  return {round_down(x.lower()), round_up(x.upper())};
+}
+
+/// |C'(a)| and |C'(a) x C''(a)| from a's enclosure.
+template <class I>
+void speed_and_bend(const CertifiedPointOf<I>& at_a, Enclosure& speed, Enclosure& bend) {
+  speed = enclosure(norm(at_a.d1));
+  bend = enclosure(norm(cross(at_a.d1, at_a.d2)));
+}
+
+template <class I>
+CertifiedStep step_in(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position) {
   const IntervalRounding upward;
-  const std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);  // one set of series for every figure
-  const CertifiedPoint at_a = pieces.front().evaluate_at(a), at_b = pieces.back().evaluate_at(b);
+  const auto pieces = taylor_pieces<I>(curve, a, b);  // one set of series for every figure
+  const CertifiedPointOf<I> at_a = pieces.front().evaluate_at(a), at_b = pieces.back().evaluate_at(b);
   CertifiedStep out;
-  const CertifiedLength arc = certified_arc_length(curve, pieces);
+  const CertifiedLength arc = certified_arc_length(curve, pieces, arc_budget<I>());
   out.arc_mm = {arc.lo, arc.hi};
   const CertifiedChordError chord = certified_chord_error(pieces, at_a.c, at_b.c);
   out.chord_mm = {chord.lo, chord.hi};
-  const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));
-  out.speed = {speed.lower(), speed.upper()};
-  out.bend = {bend.lower(), bend.upper()};
-  const auto& o = pieces.front().origin();
-  const Interval miss = norm(relative_to(position, o) - at_b.c);
-  out.eval_error_mm = {miss.lower(), miss.upper()};
+  speed_and_bend(at_a, out.speed, out.bend);
+  out.eval_error_mm = enclosure(norm(relative_to<I>(position, pieces.front().origin()) - at_b.c));
   return out;
 }
 
-CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
-                                          const std::array<double, 3>& A, const std::array<double, 3>& B) {
+template <class I>
+CertifiedSampleStep sample_step_in(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& A,
+                                   const std::array<double, 3>& B) {
   const IntervalRounding upward;
-  const std::vector<TaylorPiece> pieces = taylor_pieces(curve, a, b);
+  const auto pieces = taylor_pieces<I>(curve, a, b);
   CertifiedSampleStep out;
-  const CertifiedLength arc = certified_arc_length(curve, pieces);
+  const CertifiedLength arc = certified_arc_length(curve, pieces, arc_budget<I>());
   out.arc_mm = {arc.lo, arc.hi};
   const auto& o = pieces.front().origin();
-  const CertifiedChordError chord = certified_chord_error_to_segment(pieces, relative_to(A, o), relative_to(B, o));
+  const CertifiedChordError chord =
+      certified_chord_error_to_segment(pieces, relative_to<I>(A, o), relative_to<I>(B, o));
   out.chord_mm = {chord.lo, chord.hi};
-  const CertifiedPoint at_a = pieces.front().evaluate_at(a);
-  const Interval speed = norm(at_a.d1), bend = norm(cross(at_a.d1, at_a.d2));
-  out.speed = {speed.lower(), speed.upper()};
-  out.bend = {bend.lower(), bend.upper()};
+  speed_and_bend(pieces.front().evaluate_at(a), out.speed, out.bend);
+  return out;
+}
+
+}  // namespace
+
+CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position,
+                             IntervalPrecision precision) {
+  return precision == IntervalPrecision::kWide ? step_in<WideInterval>(curve, a, b, position)
+                                               : step_in<Interval>(curve, a, b, position);
+}
+
+CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
+                                          const std::array<double, 3>& A, const std::array<double, 3>& B,
+                                          IntervalPrecision precision) {
+  return precision == IntervalPrecision::kWide ? sample_step_in<WideInterval>(curve, a, b, A, B)
+                                               : sample_step_in<Interval>(curve, a, b, A, B);
+}
+
+CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, double b,
+                                     const std::array<double, 3>& position) {
+  CertifiedStep out = certified_step(curve, a, b, position);
+  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm),
+             miss = decides_error(out.eval_error_mm);
+  if (arc && chord && miss) return out;
+  out.precision = IntervalPrecision::kWide;
+  const IntervalRounding upward;
+  const auto pieces = taylor_pieces<WideInterval>(curve, a, b);
+  if (!arc) {
+    const CertifiedLength l = certified_arc_length(curve, pieces, kWideArcPiecesPerSpan);
+    out.arc_mm = meet(out.arc_mm, {l.lo, l.hi});
+  }
+  const CertifiedPointOf<WideInterval> at_b = pieces.back().evaluate_at(b);
+  if (!chord) {
+    const CertifiedChordError c = certified_chord_error(pieces, pieces.front().evaluate_at(a).c, at_b.c);
+    out.chord_mm = meet(out.chord_mm, {c.lo, c.hi});
+  }
+  if (!miss)
+    out.eval_error_mm =
+        meet(out.eval_error_mm, enclosure(norm(relative_to<WideInterval>(position, pieces.front().origin()) - at_b.c)));
+  return out;
+}
+
+CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, double a, double b,
+                                                  const std::array<double, 3>& A, const std::array<double, 3>& B) {
+  CertifiedSampleStep out = certified_sample_step(curve, a, b, A, B);
+  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm);
+  if (arc && chord) return out;
+  out.precision = IntervalPrecision::kWide;
+  const IntervalRounding upward;
+  const auto pieces = taylor_pieces<WideInterval>(curve, a, b);
+  if (!arc) {
+    const CertifiedLength l = certified_arc_length(curve, pieces, kWideArcPiecesPerSpan);
+    out.arc_mm = meet(out.arc_mm, {l.lo, l.hi});
+  }
+  if (!chord) {
+    const auto& o = pieces.front().origin();
+    const CertifiedChordError c =
+        certified_chord_error_to_segment(pieces, relative_to<WideInterval>(A, o), relative_to<WideInterval>(B, o));
+    out.chord_mm = meet(out.chord_mm, {c.lo, c.hi});
+  }
   return out;
 }
 

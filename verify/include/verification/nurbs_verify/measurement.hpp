@@ -74,6 +74,7 @@ struct StepMeasure {
   double chord_lo_mm = 0;               ///< the chord error lies in [chord_lo_mm, chord_mm]
   double eval_error_lo_mm = 0;          ///< the evaluation error lies in [eval_error_lo_mm, eval_error_mm]
   bool by_fallback = false;             ///< the certified tier did not decide it: measured by mp50
+  bool by_wide = false;                 ///< decided by the certified tier in its wide arithmetic
   /// The paper's estimate of the same chord error, eq. 14: (V_k T)^2 / (8 rho(u_k)), with
   /// rho (eq. 15) from the reference's derivatives at u_start.
   double chord_estimate_mm = 0;
@@ -93,6 +94,10 @@ struct RunMetrics {
   /// and whether the whole length was.
   std::size_t steps_by_fallback = 0;
   bool arc_length_by_fallback = false;
+  /// Steps (and whether the whole length) the certified tier decided only in its wide arithmetic
+  /// (certified, as the double ones are).
+  std::size_t steps_by_wide = 0;
+  bool arc_length_by_wide = false;
   /// The enclosures' lower ends of the figures above and below: the true maximum lies in
   /// [X_lo, X] (the whole length in [arc_length_lo_mm, arc_length_hi_mm]).
   double chord_error_max_lo_mm = 0, eval_error_max_lo_mm = 0, feed_fluctuation_max_lo = 0;
@@ -115,6 +120,7 @@ struct RunMetrics {
   /// Certified runs of a stream: samples whose foot the 50-digit search found (the certified
   /// one could not narrow their distance to kDecidedErrorWidthMm).
   std::size_t feet_by_fallback = 0;
+  std::size_t feet_by_wide = 0;        ///< samples whose certified foot needed the wide arithmetic
   double chord_estimate_max_mm = 0;    ///< largest eq. 14 estimate over the steps
   double last_step_fraction = 0;       ///< arc of the last (partial) period / (V_k T)
   std::size_t safeguarded_steps = 0;   ///< periods with a StepFlag set (degenerate points)

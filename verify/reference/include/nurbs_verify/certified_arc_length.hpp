@@ -11,7 +11,7 @@
 // kCertifiedArcPiecesPerSpan pieces per knot span met, then what was reached.
 
 #include <cstddef>
-
+#include <type_traits>
 #include <vector>
 
 #include "nurbs_verify/certified_curve.hpp"
@@ -26,6 +26,14 @@ inline constexpr double kCertifiedArcRelative = 1e-13;
 inline constexpr double kCertifiedArcAbsoluteMm = 1e-16;
 /// Pieces one call may evaluate per knot span it meets: the bound on its work.
 inline constexpr std::size_t kCertifiedArcPiecesPerSpan = 512;
+/// The same in the wide arithmetic, which is tried where doubles did not decide and costs about
+/// 30 times as much a piece.
+inline constexpr std::size_t kWideArcPiecesPerSpan = 16;
+/// The budget of one arithmetic: Interval's or the wide one's.
+template <class I>
+constexpr std::size_t arc_budget() {
+  return std::is_same_v<I, Interval> ? kCertifiedArcPiecesPerSpan : kWideArcPiecesPerSpan;
+}
 
 struct CertifiedLength {
   double lo = 0, hi = 0;   ///< the length lies in [lo, hi], mm
@@ -33,16 +41,19 @@ struct CertifiedLength {
 };
 
 /// The length of C over [a, b], a <= b in the domain, at most `pieces_per_span` pieces for each
-/// knot span it meets (a smaller budget: an enclosure reached sooner, maybe wider).
+/// knot span it meets (a smaller budget: an enclosure reached sooner, maybe wider), in the
+/// arithmetic `precision` names.
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b,
-                                     std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
+                                     std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan,
+                                     IntervalPrecision precision = IntervalPrecision::kDouble);
 
 /// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
 /// spans measured apart, on several threads.
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths);
 
 /// The same over a step's pieces (taylor_pieces), whose series it reuses.
-CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPiece>& pieces,
+template <class I>
+CertifiedLength certified_arc_length(const CertifiedCurve& curve, const std::vector<TaylorPieceOf<I>>& pieces,
                                      std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
 
 }  // namespace nurbs_verify

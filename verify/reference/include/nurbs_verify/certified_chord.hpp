@@ -23,6 +23,8 @@ namespace nurbs_verify {
 inline constexpr double kCertifiedChordWidthMm = 5e-13;
 /// Boxes one step's branch and bound may evaluate beyond its spans' own: a bound on its work.
 inline constexpr std::size_t kCertifiedChordMaxBoxes = 4096;
+/// The same in the wide arithmetic (about 30 times a box's cost), tried where doubles did not decide.
+inline constexpr std::size_t kWideChordMaxBoxes = 64;
 
 struct CertifiedChordError {
   double lo = 0, hi = 0;  ///< the chord error lies in [lo, hi], mm
@@ -30,21 +32,23 @@ struct CertifiedChordError {
   std::size_t boxes = 0;  ///< parameter boxes evaluated: the work done
 };
 
-/// Against the chord [C(a), C(b)] (its ends enclosed by evaluation), a <= b in the domain.
-CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b);
+/// Against the chord [C(a), C(b)] (its ends enclosed by evaluation), a <= b in the domain, in
+/// the arithmetic `precision` names.
+CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b,
+                                          IntervalPrecision precision = IntervalPrecision::kDouble);
 
 /// The same over a step's pieces (taylor_pieces), against the chord between their ends; or
 /// between A and B, the caller's enclosures of C(a) and C(b) (about the pieces' origin).
-CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces);
-CertifiedChordError certified_chord_error(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
-                                          const IntervalVec3& B);
+template <class I>
+CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>& pieces);
+template <class I>
+CertifiedChordError certified_chord_error(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A,
+                                          const Vec3Of<I>& B);
 
-/// Against the segment [A, B] (about the pieces' origin) over a step's pieces.
-CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPiece>& pieces, const IntervalVec3& A,
-                                                     const IntervalVec3& B);
-
-/// Against the segment [A, B] whose ends need not lie on the curve (a recorded stream's samples).
-CertifiedChordError certified_chord_error_to_segment(const CertifiedCurve& curve, double a, double b,
-                                                     const IntervalVec3& A, const IntervalVec3& B);
+/// Against the segment [A, B] (about the pieces' origin) over a step's pieces; its ends need not
+/// lie on the curve (a recorded stream's samples).
+template <class I>
+CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A,
+                                                     const Vec3Of<I>& B);
 
 }  // namespace nurbs_verify

@@ -21,9 +21,11 @@ namespace nurbs_verify {
 inline constexpr std::size_t kCertifiedMaxDegree = 11;
 
 /// C, C' and C'' enclosed over a parameter interval, mm, mm/u and mm/u^2.
-struct CertifiedPoint {
-  IntervalVec3 c, d1, d2;
+template <class I>
+struct CertifiedPointOf {
+  Vec3Of<I> c, d1, d2;
 };
+using CertifiedPoint = CertifiedPointOf<Interval>;
 
 class CertifiedCurve {
  public:
@@ -33,22 +35,29 @@ class CertifiedCurve {
                  const std::vector<double>& weights);
 
   /// Encloses C - O, C' and C'' over [lo, hi], which lies in the span [knot(s), knot(s + 1)];
-  /// O the origin, a nearby point (control_point(s - degree) will do). The caller holds an
-  /// IntervalRounding.
-  CertifiedPoint evaluate(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
+  /// O the origin, a nearby point (point_near(lo) is the best). The caller holds an
+  /// IntervalRounding. I: Interval or WideInterval (wide_interval.hpp), the arithmetic.
+  template <class I = Interval>
+  CertifiedPointOf<I> evaluate(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
   /// The Taylor series of C - O about every x of X = [lo, hi] (in span s), its first `terms`
   /// coefficients: C^(k)(x) / k! from the homogeneous derivatives of every order (P&T A3.3, eq.
   /// 3.11), C = A / w by series division. The caller holds an IntervalRounding.
-  SeriesVec3 series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
-                    std::size_t terms) const;
+  template <class I = Interval>
+  SeriesVec3Of<I> series(std::size_t span, double lo, double hi, const std::array<double, 3>& origin,
+                         std::size_t terms) const;
   /// A box that holds C - O over [lo, hi] (in span s): that of the piece's Bezier points,
   /// blossoms of the span's homogeneous points at lo and hi (P&T eq. 5.13, de Boor's triangle
   /// with lo or hi at each level), projected: a rational Bezier piece with positive weights lies
   /// in their convex hull. Far tighter than evaluate() over a wide interval. The caller holds an
   /// IntervalRounding.
-  std::array<IntervalVec3, 2> piece_box(std::size_t span, double lo, double hi,
-                                        const std::array<double, 3>& origin) const;
+  template <class I = Interval>
+  std::array<Vec3Of<I>, 2> piece_box(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
   const std::array<double, 3>& control_point(std::size_t i) const { return points_[i]; }
+  /// A double point near C(u), the origin a step from u is best evaluated about: the homogeneous
+  /// points w (P - O) then carry only what moves the curve from there, so their rounding (and a
+  /// heavy weight's, whose point the curve lingers at) is of the step's size, not of the span's.
+  /// The caller holds an IntervalRounding.
+  std::array<double, 3> point_near(double u) const;
   std::size_t degree() const { return degree_; }
   /// The span s with knot(s) <= u < knot(s + 1) (the last non-empty one at u_end).
   std::size_t span_of(double u) const;
@@ -59,15 +68,20 @@ class CertifiedCurve {
   double u_end() const { return knots_[knots_.size() - 1 - degree_]; }
 
  private:
-  using Homogeneous = std::array<Interval, 4>;                      // (w x, w y, w z, w)
-  using Window = std::array<Homogeneous, kCertifiedMaxDegree + 1>;  // a span's points, the first q + 1 used
-  Window derivative_window(const Window& previous, std::size_t size, std::size_t k, std::size_t first) const;
-  Window span_net(std::size_t span, const std::array<double, 3>& origin) const;
-  template <class Argument>
-  Homogeneous triangle(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
-                       const Argument& argument_at_level) const;
-  Homogeneous de_boor(Window window, std::size_t degree, std::size_t knot_offset, std::size_t span,
-                      const Interval& u) const;
+  template <class I>
+  using Homogeneous = std::array<I, 4>;  // (w x, w y, w z, w)
+  template <class I>
+  using Window = std::array<Homogeneous<I>, kCertifiedMaxDegree + 1>;  // a span's points, the first q + 1 used
+  template <class I>
+  Window<I> derivative_window(const Window<I>& previous, std::size_t size, std::size_t k, std::size_t first) const;
+  template <class I>
+  Window<I> span_net(std::size_t span, const std::array<double, 3>& origin) const;
+  template <class I, class Argument>
+  Homogeneous<I> triangle(Window<I> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+                          const Argument& argument_at_level) const;
+  template <class I>
+  Homogeneous<I> de_boor(const Window<I>& window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+                         const I& u) const;
 
   std::size_t degree_;
   std::vector<double> knots_;

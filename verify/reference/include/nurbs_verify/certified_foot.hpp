@@ -24,6 +24,8 @@ namespace nurbs_verify {
 inline constexpr double kCertifiedFootWidthMm = 5e-13;
 /// Boxes one position's search may evaluate: the bound on its work.
 inline constexpr std::size_t kCertifiedFootMaxBoxes = 4096;
+/// The same in the wide arithmetic (about 30 times a box's cost), tried where doubles did not decide.
+inline constexpr std::size_t kWideFootMaxBoxes = 128;
 
 struct CertifiedFoot {
   double u = 0;           ///< a parameter whose distance to q lies in `distance`
@@ -37,9 +39,11 @@ class CertifiedFootFinder {
 
   /// The closest point first, then one point per other place where the curve passes q within
   /// tie_mm of the closest distance (the start and the end of a closed curve), in order of u.
-  /// `hint`, a parameter near the foot (a stream's previous one), only speeds the search.
+  /// `hint`, a parameter near the foot (a stream's previous one), only speeds the search;
+  /// `precision`, the arithmetic.
   std::vector<CertifiedFoot> closest_ties(const std::array<double, 3>& q, double tie_mm,
-                                          double hint = std::numeric_limits<double>::quiet_NaN()) const;
+                                          double hint = std::numeric_limits<double>::quiet_NaN(),
+                                          IntervalPrecision precision = IntervalPrecision::kDouble) const;
 
   /// |C(u) - q| enclosed: an upper bound of q's distance to the curve, from one point.
   Enclosure distance_at(double u, const std::array<double, 3>& q) const;
@@ -50,6 +54,8 @@ class CertifiedFootFinder {
     double lo, hi;
     std::array<double, 3> min, max;  ///< the box of its control points
   };
+  template <class I>
+  std::vector<CertifiedFoot> search(const std::array<double, 3>& q, double tie_mm, double hint) const;
   const CertifiedCurve& curve_;
   std::vector<Span> spans_;
 };

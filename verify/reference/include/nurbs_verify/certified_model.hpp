@@ -20,30 +20,32 @@ inline constexpr std::size_t kMinModelOrder = 3, kModelOrder = 7;
 /// A model is used where its remainder adds at most this to the curve's enclosure, mm.
 inline constexpr double kModelRemainderMm = 1e-15;
 
-class TaylorPiece {
+template <class I>
+class TaylorPieceOf {
  public:
   /// The piece [lo, hi] of span s, about the origin O. The caller holds an IntervalRounding.
-  TaylorPiece(const CertifiedCurve& curve, std::size_t span, double lo, double hi, const std::array<double, 3>& origin);
+  TaylorPieceOf(const CertifiedCurve& curve, std::size_t span, double lo, double hi,
+                const std::array<double, 3>& origin);
   std::size_t span() const { return span_; }
   double lo() const { return lo_; }
   double hi() const { return hi_; }
   const std::array<double, 3>& origin() const { return origin_; }
   /// C's series about the midpoint, and about every point of the piece (kSeriesTerms each; a
   /// piece of no length has none).
-  const SeriesVec3& at_midpoint() const { return at_m_; }
-  const SeriesVec3& over_piece() const { return over_; }
+  const SeriesVec3Of<I>& at_midpoint() const { return at_m_; }
+  const SeriesVec3Of<I>& over_piece() const { return over_; }
   double midpoint() const { return m_; }
   /// K, the model's order: its remainder (order K + 1) adds at most kModelRemainderMm.
   std::size_t order() const { return order_; }
   /// C - O (unless !with_point), and C' and C'' up to `derivatives` (0 to 2; the others left
   /// 0), over [lo, hi], a part of the piece.
-  CertifiedPoint evaluate(double lo, double hi, int derivatives = 2, bool with_point = true) const;
+  CertifiedPointOf<I> evaluate(double lo, double hi, int derivatives = 2, bool with_point = true) const;
   /// The same at one parameter: by the model where there is one above degree 1 (at most
   /// kModelRemainderMm wider than de Boor's, for a fifth of its work), else by the curve itself
   /// (a line's triangle is one step, and keeps a line's chord error at rounding width:
   /// Measurement.StraightLineIsExact).
-  CertifiedPoint evaluate_at(double u) const {
-    return modelled_ && curve_->degree() > 1 ? evaluate(u, u, 2) : curve_->evaluate(span_, u, u, origin_);
+  CertifiedPointOf<I> evaluate_at(double u) const {
+    return modelled_ && curve_->degree() > 1 ? evaluate(u, u, 2) : curve_->evaluate<I>(span_, u, u, origin_);
   }
 
  private:
@@ -51,21 +53,23 @@ class TaylorPiece {
   std::size_t span_;
   double lo_, hi_, m_;
   std::array<double, 3> origin_;
-  SeriesVec3 at_m_, over_;
+  SeriesVec3Of<I> at_m_, over_;
   /// The model's coefficients of C, C' and C'' by power of (u - m), remainders last.
-  std::array<IntervalVec3, kModelOrder + 2> c_, d1_, d2_;
+  std::array<Vec3Of<I>, kModelOrder + 2> c_, d1_, d2_;
   std::size_t order_ = kModelOrder;  ///< K, the model's order (its remainder's is K + 1)
   bool modelled_ = false;
 };
+using TaylorPiece = TaylorPieceOf<Interval>;
 
 /// An upper bound of g0 + g1 s + g2 s^2 / 2 over s in S (S about 0; g0, g1, g2 enclosures: a
 /// second-order form, g2 the second derivative over the box): g1 s is at most g1.hi s for s >= 0
 /// and g1.lo s below, g2 s^2 at most g2.hi s^2; each side's parabola is maximised in closed form,
 /// its value enclosed. The form's lower bound is -second_order_upper(-g0, -g1, -g2, S).
-double second_order_upper(const Interval& g0, const Interval& g1, const Interval& g2, const Interval& S);
+template <class I>
+BoundOf<I> second_order_upper(const I& g0, const I& g1, const I& g2, const I& S);
 
-/// The origin a step is evaluated about: a control point of its first span (near all of it).
-const std::array<double, 3>& step_origin(const CertifiedCurve& curve, double a);
+/// The origin a step is evaluated about: a double near C(a) (CertifiedCurve::point_near).
+std::array<double, 3> step_origin(const CertifiedCurve& curve, double a);
 
 /// About which point a range's pieces are evaluated: the step's (one origin for a chord whose
 /// ends every piece shares) or each piece's own span's (a long range's length).
@@ -73,7 +77,8 @@ enum class PieceOrigin { kStep, kOwnSpan };
 
 /// The pieces of [a, b] (a <= b), cut at its knots, about step_origin(curve, a) or their own
 /// span's. The caller holds an IntervalRounding.
-std::vector<TaylorPiece> taylor_pieces(const CertifiedCurve& curve, double a, double b,
-                                       PieceOrigin origin = PieceOrigin::kStep);
+template <class I = Interval>
+std::vector<TaylorPieceOf<I>> taylor_pieces(const CertifiedCurve& curve, double a, double b,
+                                            PieceOrigin origin = PieceOrigin::kStep);
 
 }  // namespace nurbs_verify

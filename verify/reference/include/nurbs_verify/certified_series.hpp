@@ -15,17 +15,21 @@ namespace nurbs_verify {
 
 /// Coefficients a series holds: orders 0 to 9 (a curve's to 9, its speed's to 8).
 inline constexpr std::size_t kSeriesTerms = 10;
-using Series = std::array<Interval, kSeriesTerms>;
+template <class I>
+using SeriesOf = std::array<I, kSeriesTerms>;
+using Series = SeriesOf<Interval>;
 
-inline Series zero_series() {
-  Series s;
-  s.fill(Interval(0.0));
+template <class I = Interval>
+SeriesOf<I> zero_series() {
+  SeriesOf<I> s;
+  s.fill(I(0.0));
   return s;
 }
 
 /// (a b)_k = sum_j a_j b_{k-j}, the first n coefficients.
-inline Series product(const Series& a, const Series& b, std::size_t n) {
-  Series out = zero_series();
+template <class I>
+SeriesOf<I> product(const SeriesOf<I>& a, const SeriesOf<I>& b, std::size_t n) {
+  SeriesOf<I> out = zero_series<I>();
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t j = 0; j <= k; ++j) out[k] += a[j] * b[k - j];
   return out;
@@ -34,10 +38,11 @@ inline Series product(const Series& a, const Series& b, std::size_t n) {
 /// q = a / b: q_k = (a_k - sum_{j=1..k} b_j q_{k-j}) / b_0, the first n, b's terms from
 /// b_terms on being 0 (a polynomial's: not multiplied). b_0 must exclude 0, else the
 /// coefficients are unbounded: an answer that decides nothing, never a wrong one.
-inline Series quotient(const Series& a, const Series& b, std::size_t n, std::size_t b_terms = kSeriesTerms) {
-  Series q = zero_series();
+template <class I>
+SeriesOf<I> quotient(const SeriesOf<I>& a, const SeriesOf<I>& b, std::size_t n, std::size_t b_terms = kSeriesTerms) {
+  SeriesOf<I> q = zero_series<I>();
   for (std::size_t k = 0; k < n; ++k) {
-    Interval r = a[k];
+    I r = a[k];
     for (std::size_t j = 1; j <= k && j < b_terms; ++j) r -= b[j] * q[k - j];
     q[k] = r / b[0];
   }
@@ -45,12 +50,13 @@ inline Series quotient(const Series& a, const Series& b, std::size_t n, std::siz
 }
 
 /// r = sqrt(a): r_0 = sqrt(a_0), r_k = (a_k - sum_{j=1..k-1} r_j r_{k-j}) / (2 r_0), the first n.
-inline Series square_root(const Series& a, std::size_t n) {
-  Series r = zero_series();
-  r[0] = sqrt(boost::numeric::max(a[0], Interval(0.0)));  // a square's series: never negative
-  const Interval twice = Interval(2.0) * r[0];
+template <class I>
+SeriesOf<I> square_root(const SeriesOf<I>& a, std::size_t n) {
+  SeriesOf<I> r = zero_series<I>();
+  r[0] = sqrt(boost::numeric::max(a[0], I(0.0)));  // a square's series: never negative
+  const I twice = I(2.0) * r[0];
   for (std::size_t k = 1; k < n; ++k) {
-    Interval s = a[k];
+    I s = a[k];
     for (std::size_t j = 1; j < k; ++j) s -= r[j] * r[k - j];
     r[k] = s / twice;
   }
@@ -58,20 +64,24 @@ inline Series square_root(const Series& a, std::size_t n) {
 }
 
 /// The series of f' from f's: (f')_k = (k + 1) f_{k+1}, the first n (f's first n + 1 used).
-inline Series derivative(const Series& f, std::size_t n) {
-  Series d = zero_series();
-  for (std::size_t k = 0; k < n; ++k) d[k] = Interval(static_cast<double>(k + 1)) * f[k + 1];
+template <class I>
+SeriesOf<I> derivative(const SeriesOf<I>& f, std::size_t n) {
+  SeriesOf<I> d = zero_series<I>();
+  for (std::size_t k = 0; k < n; ++k) d[k] = I(static_cast<double>(k + 1)) * f[k + 1];
   return d;
 }
 
 /// A point or vector of the curve as three series (x, y, z).
-using SeriesVec3 = std::array<Series, 3>;
+template <class I>
+using SeriesVec3Of = std::array<SeriesOf<I>, 3>;
+using SeriesVec3 = SeriesVec3Of<Interval>;
 
 /// a . b as a series, the first n coefficients.
-inline Series dot(const SeriesVec3& a, const SeriesVec3& b, std::size_t n) {
-  Series out = zero_series();
+template <class I>
+SeriesOf<I> dot(const SeriesVec3Of<I>& a, const SeriesVec3Of<I>& b, std::size_t n) {
+  SeriesOf<I> out = zero_series<I>();
   for (int c = 0; c < 3; ++c) {
-    const Series p = product(a[c], b[c], n);
+    const SeriesOf<I> p = product(a[c], b[c], n);
     for (std::size_t k = 0; k < n; ++k) out[k] += p[k];
   }
   return out;

@@ -21,6 +21,7 @@ struct CertifiedStep {
   Enclosure eval_error_mm;  ///< |position - C(b)|
   Enclosure speed;          ///< |C'(a)|, mm/u
   Enclosure bend;           ///< |C'(a) x C''(a)|, mm^2/u^3 (curvature = bend / speed^3, the paper's eq. 15)
+  IntervalPrecision precision = IntervalPrecision::kDouble;  ///< the widest arithmetic a figure needed
 };
 
 /// The widths an enclosure must keep to decide (issue #36): an error within 1e-12 mm, a length
@@ -33,15 +34,32 @@ inline constexpr double kDecidedLengthAbsoluteMm = 1e-15;
 bool decides_error(const Enclosure& e);
 bool decides_length(const Enclosure& e);
 
+/// The overlap of two enclosures of one value (both hold it, so does their overlap).
+Enclosure meet(const Enclosure& a, const Enclosure& b);
+
 /// A recorded stream's step from sample A (foot a) to sample B (foot b), a <= b: the arc between
 /// the feet and the chord error against the segment [A, B], whose ends need not lie on the curve.
 struct CertifiedSampleStep {
   Enclosure arc_mm, chord_mm, speed, bend;  ///< as CertifiedStep's (speed and bend at a)
+  IntervalPrecision precision = IntervalPrecision::kDouble;
 };
 CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
-                                          const std::array<double, 3>& A, const std::array<double, 3>& B);
+                                          const std::array<double, 3>& A, const std::array<double, 3>& B,
+                                          IntervalPrecision precision = IntervalPrecision::kDouble);
 
-/// The step from a to b (a <= b in the domain) that commanded `position` at its end, mm.
-CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position);
+/// The step from a to b (a <= b in the domain) that commanded `position` at its end, mm, in the
+/// arithmetic `precision` names (the wide one with the wide tier's budgets).
+CertifiedStep certified_step(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position,
+                             IntervalPrecision precision = IntervalPrecision::kDouble);
+
+/// The certified tier as a run uses it: certified_step in doubles, then each figure too wide to
+/// decide measured again in the wide arithmetic (within its budgets) and met with the double
+/// one; `precision` says whether the wide one was needed. A figure still too wide is the
+/// caller's to send to the 50-digit cross-check.
+CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, double b,
+                                     const std::array<double, 3>& position);
+/// The same for a recorded stream's step (certified_sample_step).
+CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, double a, double b,
+                                                  const std::array<double, 3>& A, const std::array<double, 3>& B);
 
 }  // namespace nurbs_verify

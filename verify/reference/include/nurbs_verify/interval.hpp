@@ -76,33 +76,59 @@ class IntervalRounding {
 };
 using Interval = boost::numeric::interval_lib::unprotect<ProtectedInterval>::type;
 
+/// Which arithmetic a certified figure is computed in: intervals of doubles (the fast path), or
+/// of MPFR's 134-bit numbers (wide_interval.hpp: the same algorithms, for what doubles' rounding
+/// leaves too wide to decide). Both round outward: either figure is proven.
+enum class IntervalPrecision { kDouble, kWide };
+
+/// An interval type's ends: double, or the wide tier's MPFR number.
+template <class I>
+using BoundOf = typename I::base_type;
+
+/// A double's own bounds (the wide tier's are in wide_interval.hpp): a figure reported as a double
+/// is its bound rounded outward; a probe's parameter is any nearby double.
+inline double round_down(double x) { return x; }
+inline double round_up(double x) { return x; }
+inline double nearest_double(double x) { return x; }
+
 /// The intersection of two enclosures of one value (both hold it: so does their overlap).
-inline Interval meet(const Interval& a, const Interval& b) {
-  const double lo = a.lower() > b.lower() ? a.lower() : b.lower(), hi = a.upper() < b.upper() ? a.upper() : b.upper();
-  return lo <= hi ? Interval(lo, hi) : a;  // disjoint only through a rounding slip: keep one
+template <class I>
+I meet(const I& a, const I& b) {
+  const BoundOf<I> lo = a.lower() > b.lower() ? a.lower() : b.lower(),
+                   hi = a.upper() < b.upper() ? a.upper() : b.upper();
+  return lo <= hi ? I(lo, hi) : a;  // disjoint only through a rounding slip: keep one
 }
 
 /// Three intervals: a point or vector of the curve enclosed coordinate by coordinate, mm.
-struct IntervalVec3 {
-  Interval x, y, z;
+template <class I>
+struct Vec3Of {
+  I x, y, z;
 };
+using IntervalVec3 = Vec3Of<Interval>;
 
 /// p - o enclosed: a position about the nearby origin the curve is evaluated about.
-inline IntervalVec3 relative_to(const std::array<double, 3>& p, const std::array<double, 3>& o) {
-  return {Interval(p[0]) - Interval(o[0]), Interval(p[1]) - Interval(o[1]), Interval(p[2]) - Interval(o[2])};
+template <class I = Interval>
+Vec3Of<I> relative_to(const std::array<double, 3>& p, const std::array<double, 3>& o) {
+  return {I(p[0]) - I(o[0]), I(p[1]) - I(o[1]), I(p[2]) - I(o[2])};
 }
 
-inline IntervalVec3 operator-(const IntervalVec3& a, const IntervalVec3& b) {
+template <class I>
+Vec3Of<I> operator-(const Vec3Of<I>& a, const Vec3Of<I>& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-inline Interval dot(const IntervalVec3& a, const IntervalVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline IntervalVec3 cross(const IntervalVec3& a, const IntervalVec3& b) {
+template <class I>
+I dot(const Vec3Of<I>& a, const Vec3Of<I>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class I>
+Vec3Of<I> cross(const Vec3Of<I>& a, const Vec3Of<I>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 /// |a|, enclosed (sqrt of an enclosure of a.a, clipped at 0: a square is never negative).
-inline Interval norm(const IntervalVec3& a) {
+template <class I>
+I norm(const Vec3Of<I>& a) {
   return sqrt(boost::numeric::max(
-      boost::numeric::square(a.x) + boost::numeric::square(a.y) + boost::numeric::square(a.z), Interval(0.0)));
+      boost::numeric::square(a.x) + boost::numeric::square(a.y) + boost::numeric::square(a.z), I(0.0)));
 }
 
 }  // namespace nurbs_verify
