@@ -110,7 +110,8 @@ def check_numbers(path, what, index, entry, keys):
     tol = entry.get("chord_tol_mm")
     if tol is not None and (isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol)):
         raise BadInput(f"{path}: {what} {index}: 'chord_tol_mm' is {repr(tol)[:40]}, not a finite number or null")
-    for key in ("steps_over_tol", "steps_undecided", "steps_by_fallback", "feet_by_fallback"):
+    for key in ("steps_over_tol", "steps_undecided", "steps_by_wide", "steps_by_fallback", "feet_by_wide",
+                "feet_by_fallback"):
         count = entry.get(key)
         if count is not None and (isinstance(count, bool) or not isinstance(count, int) or count < 0):
             raise BadInput(f"{path}: {what} {index}: '{key}' is {repr(count)[:40]}, not a whole number or null")

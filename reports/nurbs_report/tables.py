@@ -33,13 +33,18 @@ CERTIFIED_MARK = "†"
 
 
 def reference_of(run):
-    """Which reference tier measured a run, with the steps it left undecided or to the fallback."""
+    """Which reference tier measured a run, with the steps it left undecided, to its wide arithmetic
+    or to the fallback."""
     tier = run.get("reference_tier", "mp50")
     notes = []
     if run.get("steps_undecided"):
         notes.append(f"{run['steps_undecided']} undecided")
+    if run.get("steps_by_wide"):
+        notes.append(f"{run['steps_by_wide']} in wide intervals")
     if run.get("steps_by_fallback"):
         notes.append(f"{run['steps_by_fallback']} by mp50")
+    if run.get("feet_by_wide"):
+        notes.append(f"{run['feet_by_wide']} feet in wide intervals")
     if run.get("feet_by_fallback"):
         notes.append(f"{run['feet_by_fallback']} feet by mp50")
     return tier + (f" ({', '.join(notes)})" if notes else "")

@@ -65,7 +65,7 @@ class ReportTest(unittest.TestCase):
         run_.update(reference_tier="certified", chord_error_max_mm=1.7678039770764e-3,
                     chord_error_max_mm_lo=1.767803976615823e-3, chord_error_max_mm_hi=1.7678039770764e-3,
                     eval_error_max_mm=1.23e-13, eval_error_max_mm_lo=4.56e-14, eval_error_max_mm_hi=1.23e-13,
-                    steps_undecided=2, steps_by_fallback=7)
+                    steps_undecided=2, steps_by_wide=3, steps_by_fallback=7)
         doc["runs"][1].update(reference_tier="mp50")
         r = run("--verify", write_json(os.path.join(self.out, "certified.json"), doc), "--out", self.out)
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -73,7 +73,7 @@ class ReportTest(unittest.TestCase):
         # Both ends round to 1.767803977 um at 10 digits and differ at 11: ten digits, marked.
         self.assertIn("1.767803977\u2020", md)
         self.assertNotIn("1.7678039771", md)
-        self.assertIn("certified (2 undecided, 7 by mp50)", md)
+        self.assertIn("certified (2 undecided, 3 in wide intervals, 7 by mp50)", md)
         self.assertIn("| [4.56e-11, 1.23e-10] |", md)  # an evaluation error no digit of which is decided
         self.assertIn(f"{doc['runs'][1]['chord_error_max_mm'] * 1e3:.4f}", md)  # mp50: as before, unmarked
         self.assertIn("the digits the certified reference's enclosure decides", md)

@@ -32,6 +32,31 @@ CertifiedCurve::Homogeneous<I> CertifiedCurve::triangle(Window<I> d, std::size_t
   return d[q];
 }
 
+// The piece [lo, hi]'s Bezier points, homogeneous: point i is the blossom at (lo x (p - i),
+// hi x i) (P&T eq. 5.13). The triangle's first r levels at lo are shared: after each, the rest of
+// the levels at hi give point p - r.
+template <class I>
+CertifiedCurve::Window<I> CertifiedCurve::bezier_points(const Window<I>& net, std::size_t s, double lo,
+                                                        double hi) const {
+  const std::size_t p = degree_;
+  const I a(lo), b(hi);
+  const auto level = [&](Window<I>& d, std::size_t r, const I& u) {  // level r of the triangle at u
+    for (std::size_t j = p; j >= r; --j) {
+      const std::size_t i = j + s - p;
+      const I alpha = (u - I(knots_[i])) / (I(knots_[i + p - r + 1]) - I(knots_[i]));
+      for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
+    }
+  };
+  Window<I> at_lo = net, bezier;
+  for (std::size_t r = 0; r <= p; ++r) {
+    if (r > 0) level(at_lo, r, a);
+    Window<I> rest = at_lo;
+    for (std::size_t t = r + 1; t <= p; ++t) level(rest, t, b);
+    bezier[p - r] = rest[p];
+  }
+  return bezier;
+}
+
 template <class I>
 CertifiedCurve::Homogeneous<I> CertifiedCurve::de_boor(const Window<I>& d, std::size_t q, std::size_t offset,
                                                        std::size_t s, const I& u) const {
@@ -105,10 +130,8 @@ SeriesVec3Of<I> CertifiedCurve::series(std::size_t span, double lo, double hi, c
     // = binom(p, k) / h^k sum_i (Delta^k b_i) B_i^(p-k)(t) lies in the hull of its coefficients
     // (Bernstein polynomials are >= 0 and sum to 1). De Boor on an interval of u re-uses u at
     // every level: near a heavy weight that overestimate held 0 in w (issue #36's weight 1e14).
-    Window<I> bezier;
-    const I a(lo), b(hi), h = b - a;
-    for (std::size_t i = 0; i <= p; ++i)
-      bezier[i] = triangle<I>(net, p, 0, span, [&](std::size_t r) -> const I& { return r <= p - i ? a : b; });
+    Window<I> bezier = bezier_points<I>(net, span, lo, hi);
+    const I h = I(hi) - I(lo);
     I scale(1.0);  // binom(p, k) / h^k
     for (std::size_t k = 0; k < terms && k <= p; ++k) {
       if (k > 0) {
@@ -142,13 +165,10 @@ SeriesVec3Of<I> CertifiedCurve::series(std::size_t span, double lo, double hi, c
 template <class I>
 std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box(std::size_t span, double lo, double hi,
                                                    const std::array<double, 3>& origin) const {
-  const std::size_t p = degree_;
-  const Window<I> net = span_net<I>(span, origin);
-  const I a(lo), b(hi);
+  const Window<I> bezier = bezier_points<I>(span_net<I>(span, origin), span, lo, hi);
   std::array<I, 3> min, max;
-  for (std::size_t i = 0; i <= p; ++i) {  // Bezier point i: the blossom at (lo x (p - i), hi x i)
-    const Homogeneous<I> d =
-        triangle<I>(net, p, 0, span, [&](std::size_t r) -> const I& { return r <= p - i ? a : b; });
+  for (std::size_t i = 0; i <= degree_; ++i) {
+    const Homogeneous<I>& d = bezier[i];
     for (int c = 0; c < 3; ++c) {
       const I x = d[c] / d[3];
       min[c] = i == 0 ? x : I(std::min(min[c].lower(), x.lower()));
@@ -162,8 +182,9 @@ std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box(std::size_t span, double lo, 
 std::array<double, 3> CertifiedCurve::point_near(double u) const {
   const std::size_t s = span_of(u);
   const std::array<double, 3>& first = points_[s - degree_];
-  const Vec3Of<Interval> c = evaluate<Interval>(s, u, u, first).c;
-  const std::array<double, 3> near{first[0] + median(c.x), first[1] + median(c.y), first[2] + median(c.z)};
+  // Any nearby double will do: de Boor's triangle in plain doubles.
+  const Homogeneous<double> a = de_boor(span_net<double>(s, first), degree_, 0, s, u);
+  const std::array<double, 3> near{first[0] + a[0] / a[3], first[1] + a[1] / a[3], first[2] + a[2] / a[3]};
   return std::isfinite(near[0]) && std::isfinite(near[1]) && std::isfinite(near[2]) ? near : first;
 }
 

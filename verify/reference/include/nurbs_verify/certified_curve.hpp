@@ -80,6 +80,8 @@ class CertifiedCurve {
   Homogeneous<I> triangle(Window<I> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                           const Argument& argument_at_level) const;
   template <class I>
+  Window<I> bezier_points(const Window<I>& net, std::size_t span, double lo, double hi) const;
+  template <class I>
   Homogeneous<I> de_boor(const Window<I>& window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                          const I& u) const;
 
