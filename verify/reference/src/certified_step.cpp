@@ -85,6 +85,17 @@ CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a,
                                                : sample_step_in<Interval>(curve, a, b, A, B);
 }
 
+namespace {
+
+/// A length doubles left open, met with the wide arithmetic's over the same pieces.
+Enclosure widened_arc(const CertifiedCurve& curve, const std::vector<TaylorPieceOf<WideInterval>>& pieces,
+                      const Enclosure& doubles) {
+  const CertifiedLength l = certified_arc_length(curve, pieces, kWideArcPiecesPerSpan);
+  return meet(doubles, {l.lo, l.hi});
+}
+
+}  // namespace
+
 CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, double b,
                                      const std::array<double, 3>& position) {
   CertifiedStep out = certified_step(curve, a, b, position);
@@ -94,10 +105,7 @@ CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, doub
   out.precision = IntervalPrecision::kWide;
   const IntervalRounding upward;
   const auto pieces = taylor_pieces<WideInterval>(curve, a, b);
-  if (!arc) {
-    const CertifiedLength l = certified_arc_length(curve, pieces, kWideArcPiecesPerSpan);
-    out.arc_mm = meet(out.arc_mm, {l.lo, l.hi});
-  }
+  if (!arc) out.arc_mm = widened_arc(curve, pieces, out.arc_mm);
   const CertifiedPointOf<WideInterval> at_b = pieces.back().evaluate_at(b);
   if (!chord) {
     const CertifiedChordError c = certified_chord_error(pieces, pieces.front().evaluate_at(a).c, at_b.c);
@@ -117,10 +125,7 @@ CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, d
   out.precision = IntervalPrecision::kWide;
   const IntervalRounding upward;
   const auto pieces = taylor_pieces<WideInterval>(curve, a, b);
-  if (!arc) {
-    const CertifiedLength l = certified_arc_length(curve, pieces, kWideArcPiecesPerSpan);
-    out.arc_mm = meet(out.arc_mm, {l.lo, l.hi});
-  }
+  if (!arc) out.arc_mm = widened_arc(curve, pieces, out.arc_mm);
   if (!chord) {
     const auto& o = pieces.front().origin();
     const CertifiedChordError c =
