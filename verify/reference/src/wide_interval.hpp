@@ -59,6 +59,27 @@ struct MpfrRounding {
   }
 };
 
+}  // namespace nurbs_verify
+
+// Boost.Interval's sign tests compare with static_cast<T>(0): for an MPFR number that builds a zero
+// (mpfr_set) on every multiplication and division; its sign is a field read (mpfr_sgn).
+namespace boost::numeric::interval_lib::user {
+template <>
+inline bool is_zero<nurbs_verify::WideReal>(const nurbs_verify::WideReal& v) {
+  return v.is_zero();  // false for a NaN, as v == 0 is
+}
+template <>
+inline bool is_neg<nurbs_verify::WideReal>(const nurbs_verify::WideReal& v) {
+  return v.sign() < 0;  // mpfr_sgn: 0 for a NaN, as v < 0 is false
+}
+template <>
+inline bool is_pos<nurbs_verify::WideReal>(const nurbs_verify::WideReal& v) {
+  return v.sign() > 0;
+}
+}  // namespace boost::numeric::interval_lib::user
+
+namespace nurbs_verify {
+
 using WideInterval = boost::numeric::interval<
     WideReal,
     boost::numeric::interval_lib::policies<MpfrRounding, boost::numeric::interval_lib::checking_base<WideReal>>>;
