@@ -163,7 +163,9 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, do
   const CurvatureMeasures c = curvature_measures(ref, a, arc, p.feed, period_s);
   m.chord_estimate_mm = c.chord_estimate_mm;
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
-  m.chord_mm = chord_error(ref, a, b).distance.convert_to<double>();
+  const ChordError chord = chord_error(ref, a, b);
+  m.chord_mm = chord.distance.convert_to<double>();
+  m.chord_at_u = chord.at_u.convert_to<double>();
   m.eval_error_mm = distance(ref.point(b), p.position).convert_to<double>();
   m.arc_lo_mm = m.arc_hi_mm = m.arc_mm;  // a 50-digit figure: its own enclosure
   m.chord_lo_mm = m.chord_mm;
@@ -186,6 +188,7 @@ StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallb
   m.arc_mm = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
   m.chord_lo_mm = c.chord_mm.lo;
   m.chord_mm = c.chord_mm.hi;
+  m.chord_at_u = c.chord_at_u;
   m.eval_error_lo_mm = c.eval_error_mm.lo;
   m.eval_error_mm = c.eval_error_mm.hi;
   const CurvatureMeasures k = curvature_measures(c.speed, c.bend, m.arc_mm, p.feed, period_s);
@@ -280,6 +283,8 @@ class RunFold {
     const double T = cfg_.period_s, planned = p.feed * T;
     const bool full = p.status == nurbs::StepStatus::kFull;
     note_period_faults(k, p, s, T, run_.period_faults);
+    if (k == 0 || !(s.chord_mm <= m_.chord_error_max_mm))
+      m_.chord_error_max_step = k, m_.chord_error_max_at_u = s.chord_at_u;
     m_.chord_error_max_mm = worst_max(m_.chord_error_max_mm, s.chord_mm);
     m_.chord_error_max_lo_mm = worst_max(m_.chord_error_max_lo_mm, s.chord_lo_mm);
     chord_sq_ += s.chord_mm * s.chord_mm;

@@ -157,8 +157,9 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const ReferenceCurve
   const Real arc = arc_length(curve, lo, hi).length;
   StepMeasure m;
   m.arc_mm = (back ? -arc : arc).convert_to<double>();
-  m.chord_mm = chord_error_to_segment(curve, lo, hi, real(back ? to : from), real(back ? from : to))
-                   .distance.convert_to<double>();
+  const ChordError chord = chord_error_to_segment(curve, lo, hi, real(back ? to : from), real(back ? from : to));
+  m.chord_mm = chord.distance.convert_to<double>();
+  m.chord_at_u = chord.at_u.convert_to<double>();
   const CurvatureMeasures c = curvature_measures(curve, lo, arc, feed_mm_s, period_s);
   m.chord_estimate_mm = c.chord_estimate_mm;
   m.normal_accel_mm_s2 = c.normal_accel_mm_s2;
@@ -191,6 +192,7 @@ std::pair<CommandedPeriod, StepMeasure> measure_sample_step(const CertifiedCurve
   m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
   m.chord_lo_mm = c.chord_mm.lo;
   m.chord_mm = c.chord_mm.hi;
+  m.chord_at_u = c.chord_at_u;
   const CurvatureMeasures k = curvature_measures(c.speed, c.bend, arc, feed_mm_s, period_s);
   m.chord_estimate_mm = k.chord_estimate_mm;
   m.normal_accel_mm_s2 = k.normal_accel_mm_s2;

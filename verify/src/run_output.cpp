@@ -109,6 +109,8 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   j["chord_error_max_mm"] = m.chord_error_max_mm;
   j["chord_error_max_mm_lo"] = m.chord_error_max_lo_mm;
   j["chord_error_max_mm_hi"] = m.chord_error_max_mm;
+  j["chord_error_max_step"] = m.chord_error_max_step;  // the step (0-based) where it is, and its parameter
+  j["chord_error_max_at_u"] = m.chord_error_max_at_u;
   j["chord_error_rms_mm"] = m.chord_error_rms_mm;
   j["steps_over_tol"] = m.steps_over_tol ? nlohmann::json(*m.steps_over_tol) : nlohmann::json(nullptr);
   j["steps_undecided"] = m.steps_undecided ? nlohmann::json(*m.steps_undecided) : nlohmann::json(nullptr);

@@ -74,6 +74,12 @@ TEST(Cli, TheCertifiedTierEnclosesTheFiftyDigitFigures) {
     // A 50-digit figure is its own enclosure (a fluctuation's moved out by an ulp per rounding).
     EXPECT_NEAR(m[k + "_lo"].get<double>(), m[k + "_hi"].get<double>(), 1e-15) << key;
   }
+  // Where the largest chord error is: both tiers name the same step, and parameters in it that
+  // agree to far below the step's length (a maximum of a smooth distance is flat).
+  EXPECT_EQ(c["chord_error_max_step"], m["chord_error_max_step"]);
+  EXPECT_LT(c["chord_error_max_step"].get<std::size_t>(), c["steps"].get<std::size_t>());
+  EXPECT_NEAR(c["chord_error_max_at_u"].get<double>(), m["chord_error_max_at_u"].get<double>(), 1e-9);
+  EXPECT_GT(c["chord_error_max_at_u"].get<double>(), 0.0);
   expect_bad_input(args + " --reference mp25", "--reference: mp25 not in {certified,mp50}");
 }
 

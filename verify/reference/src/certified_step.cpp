@@ -49,6 +49,7 @@ CertifiedStep step_in(const CertifiedCurve& curve, double a, double b, const std
   out.arc_mm = {arc.lo, arc.hi};
   const CertifiedChordError chord = certified_chord_error(pieces, at_a.c, at_b.c);
   out.chord_mm = {chord.lo, chord.hi};
+  out.chord_at_u = chord.at_u;
   speed_and_bend(at_a, out.speed, out.bend);
   out.eval_error_mm = enclosure(norm(relative_to<I>(position, pieces.front().origin()) - at_b.c));
   return out;
@@ -66,6 +67,7 @@ CertifiedSampleStep sample_step_in(const CertifiedCurve& curve, double a, double
   const CertifiedChordError chord =
       certified_chord_error_to_segment(pieces, relative_to<I>(A, o), relative_to<I>(B, o));
   out.chord_mm = {chord.lo, chord.hi};
+  out.chord_at_u = chord.at_u;
   speed_and_bend(pieces.front().evaluate_at(a), out.speed, out.bend);
   return out;
 }
@@ -109,6 +111,7 @@ CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, doub
   const CertifiedPointOf<WideInterval> at_b = pieces.back().evaluate_at(b);
   if (!chord) {
     const CertifiedChordError c = certified_chord_error(pieces, pieces.front().evaluate_at(a).c, at_b.c);
+    if (c.lo > out.chord_mm.lo) out.chord_at_u = c.at_u;  // the lower end the overlap keeps
     out.chord_mm = meet(out.chord_mm, {c.lo, c.hi});
   }
   if (!miss)
@@ -130,6 +133,7 @@ CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, d
     const auto& o = pieces.front().origin();
     const CertifiedChordError c =
         certified_chord_error_to_segment(pieces, relative_to<WideInterval>(A, o), relative_to<WideInterval>(B, o));
+    if (c.lo > out.chord_mm.lo) out.chord_at_u = c.at_u;
     out.chord_mm = meet(out.chord_mm, {c.lo, c.hi});
   }
   return out;

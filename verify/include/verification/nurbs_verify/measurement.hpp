@@ -72,6 +72,7 @@ struct StepMeasure {
   double eval_error_mm = 0;             ///< |commanded position - reference C(u_end)|; 0 for a recorded step
   double arc_lo_mm = 0, arc_hi_mm = 0;  ///< the arc length lies in [arc_lo_mm, arc_hi_mm]
   double chord_lo_mm = 0;               ///< the chord error lies in [chord_lo_mm, chord_mm]
+  double chord_at_u = 0;                ///< where the chord error is reached (at least chord_lo_mm there)
   double eval_error_lo_mm = 0;          ///< the evaluation error lies in [eval_error_lo_mm, eval_error_mm]
   bool by_fallback = false;             ///< the certified tier did not decide it: measured by mp50
   bool by_wide = false;                 ///< decided by the certified tier in its wide arithmetic
@@ -87,6 +88,9 @@ struct RunMetrics {
   double duration_s = 0;     ///< steps * T (a controller spends whole periods)
   double arc_length_mm = 0;  ///< reference length of the whole curve
   double chord_error_max_mm = 0, chord_error_rms_mm = 0;
+  /// The step (0-based) with the largest chord error, and the parameter in it where it is reached.
+  std::size_t chord_error_max_step = 0;
+  double chord_error_max_at_u = 0;
   std::optional<std::size_t> steps_over_tol;  ///< chord error > e_max; none without e_max
   /// Steps whose chord error enclosure straddles e_max: neither over nor within (never guessed).
   std::optional<std::size_t> steps_undecided;

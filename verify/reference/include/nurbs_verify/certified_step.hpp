@@ -18,6 +18,7 @@ struct Enclosure {
 struct CertifiedStep {
   Enclosure arc_mm;         ///< arc length from a to b
   Enclosure chord_mm;       ///< chord error of the step (against [C(a), C(b)])
+  double chord_at_u = 0;    ///< a parameter whose distance to the chord is at least chord_mm.lo
   Enclosure eval_error_mm;  ///< |position - C(b)|
   Enclosure speed;          ///< |C'(a)|, mm/u
   Enclosure bend;           ///< |C'(a) x C''(a)|, mm^2/u^3 (curvature = bend / speed^3, the paper's eq. 15)
@@ -41,6 +42,7 @@ Enclosure meet(const Enclosure& a, const Enclosure& b);
 /// the feet and the chord error against the segment [A, B], whose ends need not lie on the curve.
 struct CertifiedSampleStep {
   Enclosure arc_mm, chord_mm, speed, bend;  ///< as CertifiedStep's (speed and bend at a)
+  double chord_at_u = 0;
   IntervalPrecision precision = IntervalPrecision::kDouble;
 };
 CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
