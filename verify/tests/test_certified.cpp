@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "nurbs_io/exact_moves.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
@@ -84,6 +85,33 @@ TEST(CertifiedChord, TheBundledCurvesStepsAreEnclosedNarrowly) {
     std::printf("%s: %zu of %zu steps, widest enclosure %.3g mm, %zu over 1e-12 mm, %.1f boxes a step\n", name, checked,
                 periods.size(), widest, wide, static_cast<double>(boxes) / static_cast<double>(checked));
   }
+}
+
+// Issue #37: a circle of radius R programmed as G2 (an exact rational quadratic, exact_moves.hpp)
+// has, for a chord of length c, the chord error R - sqrt(R^2 - c^2 / 4). Every step of a
+// chord-limited run on it: the certified enclosure holds that figure to 1e-12 mm.
+TEST(CertifiedChord, AG2CirclesStepsHaveTheSagittaOfTheirChord) {
+  const double R = 10;
+  nurbs_io::CurveData data = nurbs_io::arc_move({R, 0, 0}, {R, 0, 0}, {0, 0, 0}, nurbs_io::ArcPlane::kXY, false);
+  data.name = "g2-circle";
+  const nurbs_io::LoadedCurve loaded{
+      "g2-circle", data, nurbs::NurbsCurve<double>(data.degree, data.knots, data.control_points, data.weights)};
+  const auto ref = nurbs_verify::make_reference(loaded.data);
+  const CertifiedCurve cert = certified_of(loaded.data);
+  const auto periods = nurbs_verify::run_core(loaded, chord_limited(100));
+  ASSERT_GT(periods.size(), 600u);  // 2 pi R / (V T) = 628 periods
+  double worst = 0;
+  for (const auto& p : periods) {
+    const auto A = ref.point(Real(p.u_start)), B = ref.point(Real(p.u_end));
+    const Real dx = B.x - A.x, dy = B.y - A.y, dz = B.z - A.z, c2 = dx * dx + dy * dy + dz * dz;
+    const Real sagitta = Real(R) - sqrt(Real(R * R) - c2 / 4);
+    const auto c = nurbs_verify::certified_chord_error(cert, p.u_start, p.u_end);
+    ASSERT_LE(c.hi - c.lo, 1e-12) << "u " << p.u_start;
+    ASSERT_LE(Real(c.lo), sagitta + Real(1e-12)) << "u " << p.u_start;
+    ASSERT_GE(Real(c.hi), sagitta - Real(1e-12)) << "u " << p.u_start;
+    worst = std::max(worst, std::abs((Real(c.lo + (c.hi - c.lo) / 2) - sagitta).convert_to<double>()));
+  }
+  std::printf("G2 circle R 10: %zu steps, largest |certified midpoint - sagitta| %.3g mm\n", periods.size(), worst);
 }
 
 // A Bezier of degree 9 (the files' highest) whose control points alternate about the chord:
