@@ -43,7 +43,8 @@ CurveData line_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& 
 
 CurveData arc_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to, const nurbs::Vec3<double>& centre,
                    ArcPlane plane, bool ccw, int extra_turns) {
-  const auto [a, b, n] = axes_of(plane);
+  const std::array<int, 3> axes = axes_of(plane);  // not a structured binding: lambdas capture these (C++17)
+  const int a = axes[0], b = axes[1], n = axes[2];
   if (get(from, n) != get(to, n))
     throw MoveError("the ends differ across the arc's plane (" + mm(get(to, n) - get(from, n)) +
                     "): a helix, not a planar arc");
