@@ -2,7 +2,6 @@
 #include "nurbs_verify/jerk_time_bound.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -367,24 +366,15 @@ class RunFold {
 };
 
 /// The curve's whole length, its knot spans measured apart over `threads` threads: of a
-/// certified run's reference work, the one part not spread over the steps. A span doubles do not
-/// decide is measured again in the wide arithmetic (`widened` says whether one was).
-CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads, bool& widened) {
+/// certified run's reference work, the one part not spread over the steps (each span widened
+/// where doubles do not decide it).
+CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads) {
   std::vector<double> cuts{cert.u_begin()};
   for (double k : cert.breakpoints_inside(cert.u_begin(), cert.u_end())) cuts.push_back(k);
   cuts.push_back(cert.u_end());
   std::vector<CertifiedLength> spans(cuts.size() - 1);
-  std::atomic<bool> wide{false};
-  parallel_for(spans.size(), threads, 1, [&](std::size_t i) {
-    spans[i] = certified_arc_length(cert, cuts[i], cuts[i + 1]);
-    if (decides_length({spans[i].lo, spans[i].hi})) return;
-    const CertifiedLength w =
-        certified_arc_length(cert, cuts[i], cuts[i + 1], kWideArcPiecesPerSpan, IntervalPrecision::kWide);
-    const Enclosure both = meet(Enclosure{spans[i].lo, spans[i].hi}, Enclosure{w.lo, w.hi});
-    spans[i] = {both.lo, both.hi, spans[i].pieces + w.pieces};
-    wide = true;
-  });
-  widened = wide;
+  parallel_for(spans.size(), threads, 1,
+               [&](std::size_t i) { spans[i] = certified_arc_length_widened(cert, cuts[i], cuts[i + 1]); });
   return certified_sum(spans);
 }
 
@@ -396,10 +386,9 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
   run.curve_path = curve.path;
   run.config = cfg;
   RunMetrics& m = run.metrics;
-  bool widened = false;
-  const CertifiedLength whole = cert ? whole_length(*cert, threads, widened) : CertifiedLength{};
+  const CertifiedLength whole = cert ? whole_length(*cert, threads) : CertifiedLength{};
   if (cert && decides_length({whole.lo, whole.hi})) {
-    m.arc_length_by_wide = widened;
+    m.arc_length_by_wide = whole.precision == IntervalPrecision::kWide;
     m.arc_length_lo_mm = whole.lo;
     m.arc_length_hi_mm = whole.hi;
     m.arc_length_mm = whole.lo + (whole.hi - whole.lo) / 2;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "nurbs_verify/certified_step.hpp"
 #include "wide_interval.hpp"
 
 namespace nurbs_verify {
@@ -154,6 +155,14 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
   return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan), pieces_per_span);
 }
 
+CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b) {
+  const CertifiedLength doubles = certified_arc_length(curve, a, b);
+  if (decides_length({doubles.lo, doubles.hi})) return doubles;
+  const CertifiedLength wide = certified_arc_length(curve, a, b, kWideArcPiecesPerSpan, IntervalPrecision::kWide);
+  const Enclosure both = meet({doubles.lo, doubles.hi}, {wide.lo, wide.hi});
+  return {both.lo, both.hi, doubles.pieces + wide.pieces, IntervalPrecision::kWide};
+}
+
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {
   const IntervalRounding upward;
   Interval total(0.0);
@@ -161,6 +170,7 @@ CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {
   for (const CertifiedLength& l : lengths) {
     total += Interval(l.lo, l.hi);
     out.pieces += l.pieces;
+    if (l.precision == IntervalPrecision::kWide) out.precision = IntervalPrecision::kWide;
   }
   out.lo = total.lower();
   out.hi = total.upper();

@@ -16,56 +16,45 @@ CertifiedCurve::CertifiedCurve(int degree, const std::vector<double>& knots,
     throw std::invalid_argument("the certified tier evaluates degrees 1 to " + std::to_string(kCertifiedMaxDegree));
 }
 
-// de Boor's triangle (P&T eq. 3.11) of degree q on the window d (its q + 1 points, the first of
-// index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot vector, level
-// r at argument u(r): the blossom (P&T eq. 5.13); de Boor's evaluation where u(r) is one u.
-template <class I, class Argument>
-CertifiedCurve::Homogeneous<I> CertifiedCurve::triangle(Window<I> d, std::size_t q, std::size_t offset, std::size_t s,
-                                                        const Argument& u) const {
+// Level r of de Boor's triangle (P&T eq. 3.11) at u, of degree q on the window d (its q + 1 points,
+// the first of index s - q) of a net whose knot j is knots_[j + offset], in span s of that knot
+// vector. All levels at one u: de Boor's evaluation; at different ones: a blossom (P&T eq. 5.13).
+template <class I>
+void CertifiedCurve::triangle_level(Window<I>& d, std::size_t q, std::size_t offset, std::size_t s, std::size_t r,
+                                    const I& u) const {
   const auto K = [&](std::size_t j) { return I(knots_[j + offset]); };
-  for (std::size_t r = 1; r <= q; ++r)
-    for (std::size_t j = q; j >= r; --j) {
-      const std::size_t i = j + s - q;
-      const I alpha = (u(r) - K(i)) / (K(i + q - r + 1) - K(i));
-      for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
-    }
-  return d[q];
+  for (std::size_t j = q; j >= r; --j) {
+    const std::size_t i = j + s - q;
+    const I alpha = (u - K(i)) / (K(i + q - r + 1) - K(i));
+    for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
+  }
 }
 
 // The piece [lo, hi]'s Bezier points, homogeneous: point i is the blossom at (lo x (p - i),
-// hi x i) (P&T eq. 5.13). The triangle's first r levels at lo are shared: after each, the rest of
-// the levels at hi give point p - r.
+// hi x i). The triangle's first r levels at lo are shared: after each, the rest of the levels at
+// hi give point p - r.
 template <class I>
 CertifiedCurve::Window<I> CertifiedCurve::bezier_points(const Window<I>& net, std::size_t s, double lo,
                                                         double hi) const {
   const std::size_t p = degree_;
   const I a(lo), b(hi);
-  const auto level = [&](Window<I>& d, std::size_t r, const I& u) {  // level r of the triangle at u
-    for (std::size_t j = p; j >= r; --j) {
-      const std::size_t i = j + s - p;
-      const I alpha = (u - I(knots_[i])) / (I(knots_[i + p - r + 1]) - I(knots_[i]));
-      for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
-    }
-  };
   Window<I> at_lo = net, bezier;
   for (std::size_t r = 0; r <= p; ++r) {
-    if (r > 0) level(at_lo, r, a);
+    if (r > 0) triangle_level(at_lo, p, 0, s, r, a);
     Window<I> rest = at_lo;
-    for (std::size_t t = r + 1; t <= p; ++t) level(rest, t, b);
+    for (std::size_t t = r + 1; t <= p; ++t) triangle_level(rest, p, 0, s, t, b);
     bezier[p - r] = rest[p];
   }
   return bezier;
 }
 
 template <class I>
-CertifiedCurve::Homogeneous<I> CertifiedCurve::de_boor(const Window<I>& d, std::size_t q, std::size_t offset,
-                                                       std::size_t s, const I& u) const {
-  return triangle<I>(d, q, offset, s, [&](std::size_t) -> const I& { return u; });
+CertifiedCurve::Homogeneous<I> CertifiedCurve::de_boor(Window<I> d, std::size_t q, std::size_t offset, std::size_t s,
+                                                       const I& u) const {
+  for (std::size_t r = 1; r <= q; ++r) triangle_level(d, q, offset, s, r, u);
+  return d[q];
 }
 
-// The derivative net's window from the previous one's (P&T eq. 3.8, A3.3):
-//   Q^(k)_i = (p - k + 1) (Q^(k-1)_{i+1} - Q^(k-1)_i) / (u_{i+p+1} - u_{i+k}), i from `first`;
-// a zero denominator (a repeated knot's coincident points) contributes nothing.
 template <class I>
 CertifiedCurve::Window<I> CertifiedCurve::derivative_window(const Window<I>& previous, std::size_t size, std::size_t k,
                                                             std::size_t first) const {

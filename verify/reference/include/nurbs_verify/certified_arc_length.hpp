@@ -36,8 +36,9 @@ constexpr std::size_t arc_budget() {
 }
 
 struct CertifiedLength {
-  double lo = 0, hi = 0;   ///< the length lies in [lo, hi], mm
-  std::size_t pieces = 0;  ///< pieces evaluated: the work done
+  double lo = 0, hi = 0;                                     ///< the length lies in [lo, hi], mm
+  std::size_t pieces = 0;                                    ///< pieces evaluated: the work done
+  IntervalPrecision precision = IntervalPrecision::kDouble;  ///< the widest arithmetic it needed
 };
 
 /// The length of C over [a, b], a <= b in the domain, at most `pieces_per_span` pieces for each
@@ -46,6 +47,10 @@ struct CertifiedLength {
 CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, double b,
                                      std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan,
                                      IntervalPrecision precision = IntervalPrecision::kDouble);
+
+/// The length of C over [a, b] as a run uses it: in doubles, then, if too wide to decide, again in
+/// the wide arithmetic (kWideArcPiecesPerSpan) and met with the double enclosure.
+CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b);
 
 /// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
 /// spans measured apart, on several threads.

@@ -76,13 +76,13 @@ class CertifiedCurve {
   Window<I> derivative_window(const Window<I>& previous, std::size_t size, std::size_t k, std::size_t first) const;
   template <class I>
   Window<I> span_net(std::size_t span, const std::array<double, 3>& origin) const;
-  template <class I, class Argument>
-  Homogeneous<I> triangle(Window<I> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
-                          const Argument& argument_at_level) const;
+  template <class I>
+  void triangle_level(Window<I>& window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+                      std::size_t level, const I& u) const;
   template <class I>
   Window<I> bezier_points(const Window<I>& net, std::size_t span, double lo, double hi) const;
   template <class I>
-  Homogeneous<I> de_boor(const Window<I>& window, std::size_t degree, std::size_t knot_offset, std::size_t span,
+  Homogeneous<I> de_boor(Window<I> window, std::size_t degree, std::size_t knot_offset, std::size_t span,
                          const I& u) const;
 
   std::size_t degree_;
