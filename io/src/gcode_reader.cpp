@@ -1,20 +1,26 @@
-// G-code NURBS blocks: Fanuc G06.2, LinuxCNC G6.2, LinuxCNC G5.2 ... G5.3.
+// G-code programs' feed moves: lines G1, arcs and helices G2/G3 (I J K or R, P turns) and the
+// NURBS blocks Fanuc G06.2, LinuxCNC G6.2 and G5.2 ... G5.3, each a segment with its line, F
+// and the path control in force (G61, G61.1, G64 P).
 //
 // The reader keeps the modal state a controller keeps while it reads a program: units
-// (G20 inch / G21 mm), distance mode (G90 / G91), the current position and the motion
-// mode (group 01). Everything else a program says (spindle, coolant, tool, feed, G05 P10000
-// high-speed mode) does not change the curve and is skipped. What the reader cannot
-// represent (G91 inside a NURBS block, rotary or auxiliary axes) is refused with
-// file:line and the word; nothing is guessed.
+// (G20 inch / G21 mm), distance mode (G90 / G91), arc centre mode (G90.1 / G91.1), plane
+// (G17-G19), path control, the current position and the motion mode (group 01). Rapids (G0)
+// move the position and are no segment. Everything else a program says (spindle, coolant,
+// tool, G05 P10000 high-speed mode) does not change the path and is skipped. What the reader
+// cannot represent (G91 inside a NURBS block, rotary or auxiliary axes, offsets, canned cycles,
+// cutter compensation, O-words and parameters) is refused with file:line and the word;
+// nothing is guessed (LinuxCNC's own interpreter reads those: --interpreter rs274).
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "nurbs/curve_error.hpp"
 #include "nurbs/limits.hpp"
+#include "nurbs_io/exact_moves.hpp"
 #include "nurbs_io/toolpath.hpp"
 
 namespace nurbs_io {
@@ -68,7 +74,7 @@ class Reader {
                             std::to_string(order_) + " trailing knot blocks)");
     }
     if (mode_ == Mode::kG52) fail(nurbs_line_, "G5.2: the program ends before G5.3");
-    if (out.segments.empty()) fail(line, "no NURBS block (G06.2, G6.2 or G5.2) in the program");
+    if (out.segments.empty()) fail(line, "no feed move (G1, G2, G3, G5.2, G6.2 or G06.2) in the program");
     if (out.segments.size() > 1)
       for (std::size_t i = 0; i < out.segments.size(); ++i)
         out.segments[i].data.name = stem() + "-" + std::to_string(i + 1);
@@ -107,6 +113,10 @@ class Reader {
       }
       if (c == ' ' || c == '\t' || c == '\r' || c == '%') continue;
       if (c == '/' && s.empty()) continue;
+      if (c == '#' || c == '[')
+        fail(line,
+             std::string("'") + c +
+                 "': parameters and expressions are LinuxCNC's dialect: read the program with --interpreter rs274");
       s.push_back(c);
     }
     std::size_t i = 0;
@@ -117,6 +127,16 @@ class Reader {
         fail(line, "unexpected character '" + shown + "' (a word is a letter and a number)");
       }
       const char letter = static_cast<char>(std::toupper(c));
+      if (letter == 'O' && i + 1 < s.size() && !std::isdigit(static_cast<unsigned char>(s[i + 1])) && s[i + 1] != '.')
+        fail(line, "O-word '" + s.substr(i, 12) +
+                       "': subroutines are LinuxCNC's dialect: read the program with --interpreter rs274");
+      if (letter == 'O') {  // o100 sub, o100 call ...: the number and a keyword
+        std::size_t j = i + 1;
+        while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+        if (j < s.size() && std::isalpha(static_cast<unsigned char>(s[j])))
+          fail(line, "O-word '" + s.substr(i, 16) +
+                         "': subroutines and loops are LinuxCNC's dialect: read the program with --interpreter rs274");
+      }
       if (!known_word(letter)) {
         const bool exponent = letter == 'E' && i > 0 && std::isdigit(static_cast<unsigned char>(s[i - 1]));
         fail(line, std::string("unknown word '") + letter + "'" +
@@ -161,6 +181,19 @@ class Reader {
         inch_ = false;
       else if (g == 90)
         incremental_ = false;
+      else if (g == 90.1)
+        centre_absolute_ = true;
+      else if (g == 91.1)
+        centre_absolute_ = false;
+      else if (g == 61)
+        path_control_ = {PathMode::kExactPath, std::nullopt};
+      else if (g == 61.1)
+        path_control_ = {PathMode::kExactStop, std::nullopt};
+      else if (g == 64)
+        path_control_ = {PathMode::kBlend, blend_tolerance(b)};
+      else if (const char* why = unsupported(g, b))
+        fail(b.line, w.text + ": " + why +
+                         ": the suite's reader does not expand it; read the program with --interpreter rs274");
       else if (g == 91) {
         if (mode_ != Mode::kOther) fail(b.line, "G91 (incremental) inside a NURBS block is not supported");
         incremental_ = true;
@@ -170,6 +203,29 @@ class Reader {
       }
     }
     return motion;
+  }
+
+  /// G64's P, mm (none: blend as fast as the machine can, LinuxCNC's G64 without P).
+  std::optional<double> blend_tolerance(const Block& b) const {
+    const Word* p = b.find('P');
+    if (!p) return std::nullopt;
+    if (!(p->value >= 0)) fail(b.line, "word '" + p->text + "': G64's tolerance P must be >= 0");
+    return length(p->value);
+  }
+
+  /// G codes that change the path in ways the reader does not follow, with what they are.
+  static const char* unsupported(double g, const Block& b) {
+    if (g == 10 || g == 52 || g == 92 || g == 92.1 || g == 92.2 || g == 92.3) return "coordinate offsets";
+    if ((g >= 54 && g <= 59.3) && g != 54) return "a work coordinate system other than G54";
+    if (g == 28 || g == 30) return "a move to a stored position";
+    if (g == 33 || g == 33.1 || g == 76) return "spindle-synchronized motion";
+    if (g >= 38 && g < 39) return "probing";
+    if (g == 41 || g == 42 || g == 41.1 || g == 42.1) return "cutter compensation";
+    if (g == 73 || (g >= 81 && g <= 89)) return "a canned cycle";
+    if (g == 93) return "inverse-time feed";
+    if ((g == 5 && b.find('Q')) || g == 5.1) return "a cubic or quadratic spline";  // G05 P10000: Fanuc's HPCC
+    if (g == 7 || g == 8) return "lathe diameter mode";
+    return nullptr;
   }
 
   void refuse_unsupported_axes(const Block& b) const {
@@ -223,10 +279,126 @@ class Reader {
       return;
     }
     if (motion && *motion == 5.3) fail(b.line, "G5.3 without G5.2");
-    if (b.find('K') && !b.find('G') && motion_mode_ != 6.2 && !b.find('X') && !b.find('Y') && !b.find('Z'))
-      fail(b.line, "word '" + b.find('K')->text + "': a knot outside a NURBS block");
     if (motion) motion_mode_ = *motion;
+    const bool arc = motion_mode_ == 2 || motion_mode_ == 3;
+    if (b.find('K') && !arc && !b.find('G') && motion_mode_ != 6.2 && !b.find('X') && !b.find('Y') && !b.find('Z'))
+      fail(b.line, "word '" + b.find('K')->text + "': a knot outside a NURBS block");
+    const bool axis_words = b.find('X') || b.find('Y') || b.find('Z');
+    if (motion_mode_ == 1 && axis_words)
+      line_block(b, out);
+    else if (arc && (axis_words || (motion && (b.find('I') || b.find('J') || b.find('K') || b.find('R')))))
+      arc_block(b, out);
+    else
+      move_to(b);
+  }
+
+  // --- G1, G2, G3: a segment each, from the position before the block to the one after it.
+  void line_block(const Block& b, Toolpath& out) {
+    for (char c : {'X', 'Y', 'Z'})
+      if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
+    const nurbs::Vec3<double> from(x_, y_, z_);
     move_to(b);
+    const nurbs::Vec3<double> to(x_, y_, z_);
+    if (from.x == to.x && from.y == to.y && from.z == to.z) return;  // a controller does nothing
+    add_move(out, line_move(from, to), MoveKind::kLine, b.line, "G1 line", 0);
+  }
+
+  void arc_block(const Block& b, Toolpath& out) {
+    const char* code = motion_mode_ == 3 ? "G3" : "G2";
+    for (char c : {'X', 'Y', 'Z', 'I', 'J', 'K', 'R', 'P'})
+      if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
+    if (!b.find('X') && !b.find('Y') && !b.find('Z'))
+      fail(b.line, std::string(code) + " without an axis word (X, Y or Z)");
+    // The plane's axes: G17 X Y (offsets I J), G18 Z X (K I), G19 Y Z (J K).
+    const ArcPlane plane = plane_ == 18 ? ArcPlane::kZX : plane_ == 19 ? ArcPlane::kYZ : ArcPlane::kXY;
+    const char* const offsets = plane_ == 18 ? "KI" : plane_ == 19 ? "JK" : "IJ";
+    const char normal_offset = plane_ == 18 ? 'J' : plane_ == 19 ? 'I' : 'K';
+    if (const Word* w = b.find(normal_offset))
+      fail(b.line, "word '" + w->text + "': an arc in G" + std::to_string(plane_) + " takes " + offsets[0] + " and " +
+                       offsets[1]);
+    int extra_turns = 0;
+    if (const Word* p = b.find('P')) {
+      if (p->value != std::floor(p->value) || p->value < 1 || p->value > 10000)
+        fail(b.line, "word '" + p->text + "': the number of turns P must be an integer from 1 to 10000");
+      extra_turns = static_cast<int>(p->value) - 1;
+    }
+    const nurbs::Vec3<double> from(x_, y_, z_);
+    move_to(b);
+    const nurbs::Vec3<double> to(x_, y_, z_);
+    const int ia = plane_ == 18 ? 2 : plane_ == 19 ? 1 : 0, ib = plane_ == 18 ? 0 : plane_ == 19 ? 2 : 1;
+    const auto coord = [](const nurbs::Vec3<double>& v, int i) { return i == 0 ? v.x : i == 1 ? v.y : v.z; };
+    double ca = 0, cb = 0;
+    const Word* r = b.find('R');
+    if (r) {
+      if (b.find(offsets[0]) || b.find(offsets[1]))
+        fail(b.line, std::string(code) + ": both R and a centre offset (" + offsets[0] + ", " + offsets[1] + ")");
+      // R: the centre on the chord's bisector; R > 0 the shorter way round, R < 0 the longer.
+      const double ra = length(r->value), da = coord(to, ia) - coord(from, ia), db = coord(to, ib) - coord(from, ib);
+      const double chord = std::hypot(da, db), half = chord / 2;
+      if (!(chord > 0))
+        fail(b.line, "word '" + r->text + "': " + code + " in R form ends at its start (a full circle needs " +
+                         offsets[0] + " and " + offsets[1] + ")");
+      if (std::abs(ra) < half - kArcRadiusToleranceMm)
+        fail(b.line, "word '" + r->text + "': radius " + format_mm(std::abs(ra)) +
+                         " is too small for the chord to the end (half of it " + format_mm(half) + ")");
+      const double off = std::sqrt(std::max(0.0, ra * ra - half * half));
+      const double side = (motion_mode_ == 3 ? 1.0 : -1.0) * (ra > 0 ? 1.0 : -1.0);  // left of the chord: +
+      ca = coord(from, ia) + da / 2 - side * off * db / chord;
+      cb = coord(from, ib) + db / 2 + side * off * da / chord;
+    } else {
+      const Word* oa = b.find(offsets[0]);
+      const Word* ob = b.find(offsets[1]);
+      if (!oa && !ob)
+        fail(b.line, std::string(code) + " without a centre (" + offsets[0] + ", " + offsets[1] + " or R)");
+      const double va = oa ? length(oa->value) : 0, vb = ob ? length(ob->value) : 0;
+      ca = centre_absolute_ ? (oa ? va : coord(from, ia)) : coord(from, ia) + va;
+      cb = centre_absolute_ ? (ob ? vb : coord(from, ib)) : coord(from, ib) + vb;
+    }
+    nurbs::Vec3<double> centre = from;
+    (ia == 0 ? centre.x : ia == 1 ? centre.y : centre.z) = ca;
+    (ib == 0 ? centre.x : ib == 1 ? centre.y : centre.z) = cb;
+    try {
+      const ArcGeometry arc = arc_geometry(from, to, centre, plane, motion_mode_ == 3, extra_turns);
+      char what[96];
+      if (arc.rise_mm == 0) {
+        std::snprintf(what, sizeof what, "%s arc, R %.6g mm, %.6g deg", code, arc.radius_mm,
+                      std::abs(arc.sweep_rad) * 180 / 3.14159265358979323846);
+        add_move(out, arc_move(arc), MoveKind::kArc, b.line, what, 0);
+      } else {
+        std::snprintf(what, sizeof what, "%s helix, R %.6g mm, %.6g deg, rise %.6g mm", code, arc.radius_mm,
+                      std::abs(arc.sweep_rad) * 180 / 3.14159265358979323846, arc.rise_mm);
+        HelixFit fit = helix_move(arc);
+        add_move(out, std::move(fit.data), MoveKind::kHelix, b.line, what, fit.distance_bound_mm);
+      }
+    } catch (const MoveError& e) {
+      fail(b.line, std::string(code) + ": " + e.what());
+    }
+  }
+
+  static std::string format_mm(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g mm", v);
+    return buf;
+  }
+
+  void add_move(Toolpath& out, CurveData d, MoveKind kind, std::size_t line, const char* what, double fit_distance) {
+    if (out.segments.size() >= kMaxSegments) fail(line, "more than " + std::to_string(kMaxSegments) + " moves");
+    d.source = path_ + ":" + std::to_string(line) + " (" + what + ")";
+    d.planar = true;
+    for (const auto& p : d.control_points) d.planar = d.planar && p.z == 0.0;
+    // The next move starts where this one ends (an arc's end on its circle, within the radius tolerance).
+    const nurbs::Vec3<double> end = d.control_points.back();
+    x_ = end.x, y_ = end.y, z_ = end.z;
+    try {
+      nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
+      LoadedCurve seg{path_, std::move(d), std::move(curve), line, line, feed_mm_s_};
+      seg.move = kind;
+      seg.path_control = path_control_;
+      seg.fit_distance_mm = fit_distance;
+      out.segments.push_back(std::move(seg));
+    } catch (const nurbs::CurveError& e) {
+      fail(line, std::string(what) + ": " + e.what());
+    }
   }
 
   // --- G6.2 / G06.2 (Fanuc and LinuxCNC share the code and the layout: the first block
@@ -386,7 +558,9 @@ class Reader {
                " control points, order " + std::to_string(degree + 1) + ")";
     try {
       nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
-      out.segments.push_back(LoadedCurve{path_, std::move(d), std::move(curve), nurbs_line_, last_line, feed_mm_s_});
+      LoadedCurve seg{path_, std::move(d), std::move(curve), nurbs_line_, last_line, feed_mm_s_};
+      seg.path_control = path_control_;
+      out.segments.push_back(std::move(seg));
     } catch (const nurbs::CurveError& e) {
       fail(nurbs_line_, std::string(what) + ": " + e.what());
     }
@@ -395,7 +569,8 @@ class Reader {
   const std::string& text_;
   const std::string& path_;
   static constexpr std::size_t kMaxLine = 65536;
-  bool inch_ = false, incremental_ = false;
+  bool inch_ = false, incremental_ = false, centre_absolute_ = false;
+  PathControl path_control_;
   int plane_ = 17;
   double x_ = 0, y_ = 0, z_ = 0;
   std::optional<double> feed_mm_s_;

@@ -106,4 +106,50 @@ TEST(ExactMoves, ALineIsItsTwoEnds) {
   EXPECT_DOUBLE_EQ(p.z, 3.0);
 }
 
+// The lag of a linear axis carried by a quarter-or-less piece's weights, sampled densely at
+// piece angles up to 90 degrees, stays under the bound the helix fit states.
+TEST(ExactMoves, TheHelixLagBoundHoldsOnEveryPieceAngle) {
+  for (int k = 1; k <= 90; ++k) {
+    const double d = k * 3.14159265358979323846 / 180, a = d / 2, w = std::cos(a);
+    double worst = 0;
+    for (int i = 0; i <= 20000; ++i) {
+      const double u = i / 20000.0, t = 2 * u - 1;
+      const double s = (u * (1 - u) * w + u * u) / ((1 - u) * (1 - u) + 2 * u * (1 - u) * w + u * u);
+      const double angle = std::atan2(2 * t * std::sin(a), std::cos(a) * (1 + t * t) + 1 - t * t) + a;
+      worst = std::max(worst, std::abs(s - angle / d));
+    }
+    EXPECT_LE(worst, nurbs_io::kHelixLagPerSquareRadian * d * d) << k << " degrees";
+    EXPECT_GE(worst, 0.9 * nurbs_io::kHelixLagPerSquareRadian * d * d) << k << " degrees: the bound is not tight";
+  }
+}
+
+// A helix of three turns, R 8, rise 6 mm: every point of its fit lies within the stated bound of
+// the closed form at the point's own angle, and the fit ends where the helix does.
+TEST(ExactMoves, AHelixFitLiesWithinItsBoundOfTheClosedForm) {
+  const Vec3<double> from(18, 0, 0), centre(10, 0, 0), to(18, 0, -6);
+  const auto arc = nurbs_io::arc_geometry(from, to, centre, ArcPlane::kXY, true, 2);
+  EXPECT_NEAR(arc.sweep_rad, 6 * 3.14159265358979323846, 1e-12);
+  EXPECT_THROW(nurbs_io::arc_move(arc), nurbs_io::MoveError);
+  const auto fit = nurbs_io::helix_move(arc);
+  EXPECT_LE(fit.distance_bound_mm, nurbs_io::kHelixFitToleranceMm);
+  const auto c = curve_of(fit.data);
+  double worst = 0;
+  double turns = 0, last_angle = 0;
+  for (int i = 0; i <= 60000; ++i) {
+    const Vec3<double> p = nurbs::point(c, c.u_begin() + (c.u_end() - c.u_begin()) * i / 60000.0);
+    double angle = std::atan2(p.y, p.x - 10);
+    if (i > 0 && angle < last_angle - 3) turns += 1;  // unwrap
+    last_angle = angle;
+    const double fraction = (angle + 2 * 3.14159265358979323846 * turns) / arc.sweep_rad;
+    const Vec3<double> h = arc.point_at(fraction);
+    worst =
+        std::max(worst, std::sqrt((p.x - h.x) * (p.x - h.x) + (p.y - h.y) * (p.y - h.y) + (p.z - h.z) * (p.z - h.z)));
+  }
+  EXPECT_LE(worst, fit.distance_bound_mm);
+  EXPECT_GE(worst, 0.5 * fit.distance_bound_mm);  // the bound is near what the fit does
+  const Vec3<double> end = nurbs::point(c, c.u_end());
+  EXPECT_NEAR(end.z, -6, 1e-12);
+  EXPECT_NEAR(end.x, 18, 1e-12);
+}
+
 }  // namespace

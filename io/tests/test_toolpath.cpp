@@ -8,6 +8,7 @@
 #include <string>
 
 #include "nurbs/evaluate.hpp"
+#include "nurbs_io/exact_moves.hpp"
 #include "nurbs_io/toolpath.hpp"
 
 #ifndef NURBS_DATA_DIR
@@ -86,7 +87,9 @@ TEST(Gcode, LinuxCncG62WithTrailingKnotBlocksAndModalAxes) {
       "G6.2 K2\nG6.2 K2\nG6.2 K2\n"
       "G1 X5 Y5\nM2\n";
   const auto path = parse_gcode(prog, "prog.ngc");
-  ASSERT_EQ(path.segments.size(), 1u);
+  ASSERT_EQ(path.segments.size(), 2u);  // the NURBS block, then the line G1 from its end
+  EXPECT_EQ(path.segments[1].move, nurbs_io::MoveKind::kLine);
+  EXPECT_EQ(path.segments[1].data.control_points[0].x, 3.0);
   const auto& d = path.segments[0].data;
   EXPECT_EQ(d.degree, 2);
   EXPECT_EQ(d.knots, (std::vector<double>{0, 0, 0, 1, 2, 2, 2}));
@@ -159,7 +162,7 @@ TEST(Gcode, EveryDefectIsOneLineWithFileLineAndWord) {
   has(error_of(head + "G1 X1 A30\n"), "in.nc:3: axis word 'A30' (rotary or auxiliary axis) is not supported");
   has(error_of(head + "G1 X1 (unclosed\n"), "in.nc:3: comment '(' without ')'");
   has(error_of(std::string("G0 X1\n\x01\x02\xff garbage\n", 17)), "in.nc:2: unexpected character");
-  has(error_of(head + "G1 X1\n"), "no NURBS block");
+  has(error_of(head + "G0 X1\n"), "no feed move (G1, G2, G3, G5.2, G6.2 or G06.2)");
   has(error_of(head + "G5.2 X1 Y1\nX2 Y2 Q3\nG5.3\n"), "in.nc:4: G5.2: word 'Q3'");
   has(error_of(head + "G5.2 X1 Y1\nX2 Y2\n"), "in.nc:3: G5.2: the program ends before G5.3");
   has(error_of(head + "G5.2 X1 Y1\nG5.3\n"), "in.nc:4: G5.3: 2 control points, fewer than the order 3");
@@ -168,6 +171,75 @@ TEST(Gcode, EveryDefectIsOneLineWithFileLineAndWord) {
   has(error_of(head + std::string(70000, 'X') + "\n"), "in.nc:3: line longer than 65536 characters");
   has(error_of(head + "G06.2 P3 K0 X0 Y0\nK1 X1 Y1\nK1 X2 Y0\nK1 X3 Y1\nK1\nK1\nK1\n"),
       "in.nc:3: G6.2: the first 3 knots differ");
+}
+
+TEST(Gcode, LinesArcsAndHelicesAreSegmentsWithTheirLineFeedAndBlend) {
+  const std::string prog =
+      "G21 G17 G90 G64 P0.01\n"  // 1
+      "G0 X0 Y0 Z5\n"            // 2: a rapid moves, no segment
+      "G1 Z0 F600\n"             // 3: plunge, 10 mm/s
+      "X10\n"                    // 4: modal G1
+      "G2 X20 Y0 I5 J0 F1200\n"  // 5: half circle clockwise, centre (15, 0)
+      "G3 X30 Y0 R5\n"           // 6: R form, the shorter way, counterclockwise
+      "G61\n"                    // 7
+      "G2 X30 Y0 I-5 Z-2 P2\n"   // 8: two turns down 2 mm: a helix
+      "G18 G91 G1 X1\n"          // 9: incremental
+      "G20 G90 G1 X2\n";         // 10: inch
+  const auto path = parse_gcode(prog, "p.ngc");
+  ASSERT_EQ(path.segments.size(), 7u);
+  const auto& s = path.segments;
+  EXPECT_EQ(s[0].move, nurbs_io::MoveKind::kLine);
+  EXPECT_EQ(s[0].first_line, 3u);
+  EXPECT_DOUBLE_EQ(*s[0].feed_mm_s, 10.0);
+  ASSERT_TRUE(s[0].path_control.tolerance_mm);
+  EXPECT_DOUBLE_EQ(*s[0].path_control.tolerance_mm, 0.01);
+  EXPECT_EQ(s[1].first_line, 4u);
+  EXPECT_EQ(s[2].move, nurbs_io::MoveKind::kArc);
+  EXPECT_DOUBLE_EQ(*s[2].feed_mm_s, 20.0);
+  // G2 from (10, 0) about (15, 0) clockwise passes y = +5 halfway.
+  const auto mid = nurbs::point(s[2].curve, 0.5 * (s[2].curve.u_begin() + s[2].curve.u_end()));
+  EXPECT_NEAR(mid.x, 15.0, 1e-12);
+  EXPECT_NEAR(mid.y, 5.0, 1e-12);
+  // G3 R5 from (20, 0) to (30, 0): centre (25, 0), counterclockwise passes y = -5.
+  const auto mid3 = nurbs::point(s[3].curve, 0.5 * (s[3].curve.u_begin() + s[3].curve.u_end()));
+  EXPECT_NEAR(mid3.x, 25.0, 1e-12);
+  EXPECT_NEAR(mid3.y, -5.0, 1e-12);
+  EXPECT_EQ(s[4].move, nurbs_io::MoveKind::kHelix);
+  EXPECT_EQ(s[4].path_control.mode, nurbs_io::PathMode::kExactPath);
+  EXPECT_GT(s[4].fit_distance_mm, 0.0);
+  EXPECT_LE(s[4].fit_distance_mm, nurbs_io::kHelixFitToleranceMm);
+  const auto helix_end = s[4].data.control_points.back();
+  EXPECT_NEAR(helix_end.x, 30.0, 1e-12);
+  EXPECT_NEAR(helix_end.z, -2.0, 1e-12);
+  EXPECT_NE(s[4].data.source.find("p.ngc:8 (G2 helix, R 5 mm, 720 deg, rise -2 mm)"), std::string::npos)
+      << s[4].data.source;
+  EXPECT_DOUBLE_EQ(s[5].data.control_points.back().x, 31.0);
+  EXPECT_DOUBLE_EQ(s[6].data.control_points.back().x, 2 * 25.4);
+  EXPECT_EQ(s[6].first_line, 10u);
+}
+
+TEST(Gcode, BadMovesAreOneLineWithTheLineNumber) {
+  const std::string head = "G21 G90 F600\nG0 X0 Y0\n";
+  auto has = [](const std::string& m, const std::string& part) {
+    EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
+  };
+  has(error_of(head + "G2 X10 Y0 I4 J0\n"),
+      "in.nc:3: G2: radius to the end 6 mm differs from radius to the start 4 mm");
+  has(error_of(head + "G2 X10 Y0 R4\n"), "in.nc:3: word 'R4': radius 4 mm is too small for the chord to the end");
+  has(error_of(head + "G3 X10 Y0 I5 K0\n"), "in.nc:3: word 'K0': an arc in G17 takes I and J");
+  has(error_of(head + "G18\nG3 X10 I5 J1\n"), "in.nc:4: word 'J1': an arc in G18 takes K and I");
+  has(error_of(head + "G2 I5 J0\n"), "in.nc:3: G2 without an axis word");
+  has(error_of(head + "G2 X10 Y0\n"), "in.nc:3: G2 without a centre");
+  has(error_of(head + "G2 X10 R5 I5\n"), "in.nc:3: G2: both R and a centre offset");
+  has(error_of(head + "G2 X0 Y0 R5\n"), "in.nc:3: word 'R5': G2 in R form ends at its start");
+  has(error_of(head + "G2 X10 I5 P0\n"), "in.nc:3: word 'P0': the number of turns P must be an integer");
+  has(error_of(head + "G3 X0 Y0 I0 J0\n"), "in.nc:3: G3: the arc's start is its centre (radius 0)");
+  has(error_of(head + "G64 P-1\n"), "in.nc:3: word 'P-1': G64's tolerance P must be >= 0");
+  has(error_of(head + "G92 X0\n"), "in.nc:3: G92: coordinate offsets: the suite's reader does not expand it");
+  has(error_of(head + "G81 X1 Y1 Z-1 R1\n"), "in.nc:3: G81: a canned cycle");
+  has(error_of(head + "G41 D1\n"), "in.nc:3: G41: cutter compensation");
+  has(error_of(head + "o100 sub\n"), "in.nc:3: O-word 'o100sub': subroutines and loops are LinuxCNC's dialect");
+  has(error_of(head + "G1 X#1\n"), "in.nc:3: '#': parameters and expressions are LinuxCNC's dialect");
 }
 
 const std::string kDxfSpline =

@@ -35,11 +35,12 @@ struct PathTotals {
   json doc;
   double chord_sq_sum = 0;  ///< sum of steps x rms^2
 
-  PathTotals(const PlannedFile& file, const RunConfig& c, const RunMetrics& m) {
+  PathTotals(const PlannedFile& file, const RunConfig& c, const RunMetrics& m, bool program_feed) {
     doc = {{"toolpath_file", file.path},
            {"variant", source_name(c.source)},
            {"scalar", scalar_name(source_scalar(c.source))},
-           {"feed_mm_s", c.feed_mm_s},
+           {"feed_mm_s", program_feed ? json(nullptr) : json(c.feed_mm_s)},
+           {"feed_from_program", program_feed},
            {"period_s", c.period_s},
            {"chord_tol_mm", optional_json(c.chord_tol_mm)},
            {"segments", 0},
@@ -75,11 +76,11 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
     const PlannedFile& file = plan.files[r.place.file];
     if (file.segments.size() < 2) continue;
     const RunConfig& c = r.run.config;
-    const Key key{r.place.file, source_name(c.source), c.feed_mm_s, c.period_s,
+    const Key key{r.place.file, source_name(c.source), plan.program_feed ? 0.0 : c.feed_mm_s, c.period_s,
                   static_cast<int>(source_scalar(c.source))};
     auto [it, fresh] = index.try_emplace(key, totals.size());
     if (fresh) {
-      totals.emplace_back(file, c, r.run.metrics);
+      totals.emplace_back(file, c, r.run.metrics, plan.program_feed);
       totals.back().doc["first_run_index"] = r.index;  // its place in the plan, for nurbs-merge
     }
     totals[it->second].add(r.run.metrics);

@@ -143,8 +143,9 @@ void refuse_endless_runs(const RunPlan& plan) {
       if (!std::isfinite(length))
         throw PlanError(file.path + ": " + segment.data.name +
                         ": the control polygon's length overflows a double (coordinates too large for a run)");
-      for (double feed : plan.feeds_mm_s)
+      for (double plan_feed : plan.feeds_mm_s)
         for (double period : plan.periods_s) {
+          const double feed = plan.program_feed ? *segment.feed_mm_s : plan_feed;
           const double estimate = length / (feed * period);
           if (!(estimate <= static_cast<double>(plan.settings.max_periods))) {
             char line[400];
@@ -157,6 +158,19 @@ void refuse_endless_runs(const RunPlan& plan) {
           }
         }
     }
+}
+
+/// No --feed: every segment at its program's F, or refused naming the first move without one.
+void use_program_feeds(RunPlan& plan) {
+  for (const auto& file : plan.files)
+    for (const auto& segment : file.segments)
+      if (!segment.feed_mm_s)
+        throw PlanError(segment.first_line > 0
+                            ? "--feed is required: " + file.path + ":" + std::to_string(segment.first_line) +
+                                  ": no F word before this move"
+                            : std::string("--feed is required (a curve file has no feed of its own)"));
+  plan.program_feed = true;
+  plan.feeds_mm_s = {0.0};  // one placeholder: each run takes its segment's F
 }
 
 /// The recorded plan: the one program and its stream, each read, the settings checked.
@@ -210,7 +224,7 @@ std::vector<RunSpec> RunPlan::runs() const {
     RunConfig c;
     static_cast<RunSettings&>(c) = settings;
     c.source = std::move(source);
-    c.feed_mm_s = feeds_mm_s[i];
+    c.feed_mm_s = program_feed ? *curve(place).feed_mm_s : feeds_mm_s[i];
     c.period_s = periods_s[j];
     out.push_back({place, std::move(c), out.size(), unit(place.file, kind, i, j)});
   };
@@ -254,6 +268,7 @@ RunPlan make_plan(const PlanRequest& request) {
     }
   }
   if (request.stream) plan_recorded(request, plan);
+  if (!request.stream && plan.feeds_mm_s.empty()) use_program_feeds(plan);
   refuse_endless_runs(plan);
   return plan;
 }

@@ -100,7 +100,7 @@ void add_source_options(CLI::App& app, PlanRequest& r, GivenValues& g) {
                  "An interpolator compiled against nurbs_interp/plugin.h, PATH.so[:NAME] (NAME: one of the "
                  "library's interpolators, else its default); repeat it for several");
   app.add_option("--feed", r.feeds_mm_s,
-                 "Commanded feed(s) V_c, mm/s (required but with --recorded, where it defaults to each segment's F)")
+                 "Commanded feed(s) V_c, mm/s (default: each G-code move at its program's F; a curve file needs it)")
       ->delimiter(',')
       ->check(kNumberText);
   app.add_option("--period", r.periods_s,
@@ -248,7 +248,6 @@ void apply_interpolated(const GivenValues& g, VerifyOptions& o) {
   PlanRequest& r = o.request;
   if (r.variant_names.empty() && r.plugin_specs.empty())
     throw PlanError("--variant or --plugin is required (or --recorded STREAM to measure a controller's stream)");
-  if (r.feeds_mm_s.empty()) throw PlanError("--feed is required");
   if (r.periods_s.empty()) throw PlanError("--period is required");
   if (!g.columns.empty() || g.coverage_tol || g.max_contour)
     throw PlanError("--columns, --coverage-tol and --max-contour-error describe a stream: they need --recorded");

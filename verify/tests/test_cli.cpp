@@ -303,6 +303,38 @@ TEST(Cli, BadToolpathsAreOneLineWithFileAndLine) {
   expect_bad_input("--format step " + base + toolpath("s-curve-g62.ngc"), "--format: unknown format 'step'");
 }
 
+// A whole program of lines, arcs and a helix (issue #37 item 5): every move a run at its own F
+// without --feed, stopping at each corner; each arc's largest chord error is the sagitta of its
+// chord, and the totals say the feed came from the program.
+TEST(Cli, AProgramOfLinesArcsAndAHelixRunsEachMoveAtItsF) {
+  const std::string program = write_temp("moves.ngc",
+                                         "G21 G17 G90 G64 P0.01\nG0 X0 Y0 Z0\nG1 X20 F600\n"
+                                         "G3 X30 Y10 R10 F1200\nG1 Y30\nG2 X30 Y30 I-10 J0 Z-3 P2\nM2\n");
+  const std::string json = ::testing::TempDir() + "moves_" + std::to_string(getpid()) + ".json";
+  const Result r =
+      run("--curve " + program + " --variant chord-limited --period 0.001 --chord-tol 0.001 --quiet --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(json));
+  ASSERT_EQ(doc["runs"].size(), 4u);
+  EXPECT_DOUBLE_EQ(doc["runs"][0]["feed_mm_s"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(doc["runs"][1]["feed_mm_s"].get<double>(), 20.0);
+  EXPECT_NEAR(doc["runs"][0]["arc_length_mm"].get<double>(), 20.0, 1e-12);
+  EXPECT_NEAR(doc["runs"][1]["arc_length_mm"].get<double>(), 10 * 3.14159265358979323846 / 2, 1e-9);
+  // The arc's chord at 20 mm/s, T = 1 ms, is about 0.02 mm: its sagitta R - sqrt(R^2 - c^2/4), 5e-6 um.
+  const double c = 0.02, sagitta = 10 - std::sqrt(100 - c * c / 4);
+  EXPECT_NEAR(doc["runs"][1]["chord_error_max_mm"].get<double>(), sagitta, 1e-3 * sagitta);
+  ASSERT_EQ(doc["paths"].size(), 1u);
+  EXPECT_TRUE(doc["paths"][0]["feed_from_program"].get<bool>());
+  EXPECT_TRUE(doc["paths"][0]["feed_mm_s"].is_null());
+  EXPECT_EQ(doc["paths"][0]["segments"], 4);
+  // A move without an F before it cannot run without --feed: the line that needs one.
+  expect_bad_input("--variant taylor2 --period 0.001 --curve " + write_temp("nof.ngc", "G21\nG1 X5\nG1 X6 F60\n"),
+                   "--feed is required: ");
+  expect_bad_input("--variant taylor2 --period 0.001 --curve " + write_temp("nof.ngc", "G21\nG1 X5\nG1 X6 F60\n"),
+                   "nof.ngc:2: no F word before this move");
+  expect_bad_input("--variant taylor2 --period 0.001 " + kPaper, "--feed is required (a curve file has no feed");
+}
+
 }  // namespace
 
 namespace {

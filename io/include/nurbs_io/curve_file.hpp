@@ -24,6 +24,17 @@ struct CurveData {
   bool planar = false;                              ///< the file gave [x, y] points
 };
 
+/// What a program's block is: a NURBS block, a line (G1), a planar arc (G2/G3) or a helix's fit.
+enum class MoveKind { kNurbs, kLine, kArc, kHelix };
+
+/// How the controller may join a move to the next one (RS-274's group 13): blend within a
+/// tolerance (G64, P the tolerance, none without P), follow the path exactly (G61) or stop (G61.1).
+enum class PathMode { kBlend, kExactPath, kExactStop };
+struct PathControl {
+  PathMode mode = PathMode::kBlend;
+  std::optional<double> tolerance_mm;  ///< G64 P, mm
+};
+
 /// A file's data and the validated curve built from it.
 struct LoadedCurve {
   std::string path;
@@ -34,6 +45,9 @@ struct LoadedCurve {
   /// and the feed its modal F word commands, mm/s.
   std::size_t first_line = 0, last_line = 0;
   std::optional<double> feed_mm_s;
+  MoveKind move = MoveKind::kNurbs;
+  PathControl path_control{};  ///< in force when the move ends (how it joins the next)
+  double fit_distance_mm = 0;  ///< a helix: its fit's bound on the distance to the helix
 };
 
 /// Raised for every defect of a curve file; what() is one line starting with the path.

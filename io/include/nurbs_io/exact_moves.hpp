@@ -3,6 +3,9 @@
 // reference run them as they run NURBS blocks: a line G1 is a degree-1 curve of its two ends; a
 // planar arc G2/G3 is a rational quadratic of at most a quarter turn a piece, the circle exactly
 // (P&T A7.1, eq. 7.33: the middle point where the end tangents meet, weight cos(dtheta / 2)).
+// A helix (an arc whose ends differ along the plane's normal) is not rational: it is that
+// arc with the normal coordinate carried by the same weights, in pieces small enough that the
+// fit lies within kHelixFitToleranceMm of the helix, and the bound it meets is stated.
 
 #include <stdexcept>
 
@@ -19,21 +22,59 @@ enum class ArcPlane { kXY, kZX, kYZ };
 /// programmed radius from start and from end must agree; beyond: a mistyped centre or end).
 inline constexpr double kArcRadiusToleranceMm = 0.002;
 
+/// Largest distance a helix's NURBS fit may lie from the helix, mm (far below any contour error
+/// a controller is measured to; the bound a fit meets is in HelixFit::distance_bound_mm).
+inline constexpr double kHelixFitToleranceMm = 1e-6;
+/// On a rational quadratic piece of sweep d <= pi/2 (weight cos(d / 2)), the fraction of the
+/// piece its weights carry a linear axis differs from the fraction of its angle by at most this
+/// times d^2 (the lag is 0.02109 at d = pi/2, 0.008547 d^2, and its ratio to d^2 falls with d to
+/// 0.00802; test ExactMoves.TheHelixLagBoundHoldsOnEveryPieceAngle samples it).
+inline constexpr double kHelixLagPerSquareRadian = 0.0086;
+/// Most pieces a helix's fit may have (a thread of 100 turns of 1 mm pitch needs about 7,000).
+inline constexpr int kMaxHelixPieces = 1 << 17;
+
 /// Raised for a move that has no exact curve: its what() names the defect and the values.
 class MoveError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
 
+/// A circular or helical move as G-code gives it, checked: the closed form the reference and the
+/// tests evaluate (angle and rise linear in the fraction of the move).
+struct ArcGeometry {
+  nurbs::Vec3<double> from, centre;
+  ArcPlane plane = ArcPlane::kXY;
+  double radius_mm = 0;
+  double sweep_rad = 0;  ///< signed: > 0 counterclockwise about the plane's normal (G3)
+  double rise_mm = 0;    ///< along the plane's normal, end less start (0: a planar arc)
+  /// The move's point at `fraction` of its angle, 0 at `from`, 1 at its end.
+  nurbs::Vec3<double> point_at(double fraction) const;
+};
+
+/// The arc or helix from `from` to `to` about `centre` in `plane`, counterclockwise if `ccw`
+/// (G3), with `extra_turns` full turns beyond the first (G-code's P word less one). Its end is
+/// on the circle of the start's radius at the end's angle (within kArcRadiusToleranceMm of
+/// `to` across the normal); an end at its start's angle is a full turn. Throws MoveError.
+ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to,
+                         const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns = 0);
+
 /// The line from `from` to `to` (distinct points), mm.
 CurveData line_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to);
 
-/// The arc from `from` to `to` about `centre` in `plane`, counterclockwise if `ccw` (G3), with
-/// `extra_turns` full turns beyond the first (G-code's P word less one). Its end lies on the
-/// circle of the start's radius at the end's angle (within kArcRadiusToleranceMm of `to`); an
-/// end equal to its start is a full turn. Both ends must lie in one plane across its normal (a
-/// helix is not rational: refused here).
+/// A planar arc (rise 0) as its exact rational quadratic; a helix is refused here.
+CurveData arc_move(const ArcGeometry& arc);
+/// As arc_move(arc_geometry(...)).
 CurveData arc_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to, const nurbs::Vec3<double>& centre,
                    ArcPlane plane, bool ccw, int extra_turns = 0);
+
+/// A helix's NURBS fit and the bound on its distance to the helix, mm, both ways (every point
+/// of either lies within it of the other).
+struct HelixFit {
+  CurveData data;
+  double distance_bound_mm = 0;
+};
+/// The fit of an arc or helix: the arc's pieces (subdivided until the bound is at most
+/// kHelixFitToleranceMm) with the normal coordinate linear in each piece's weights.
+HelixFit helix_move(const ArcGeometry& arc);
 
 }  // namespace nurbs_io

@@ -88,6 +88,8 @@ struct RunPlan {
   bool isolate = false;
   std::size_t (*count_allocations)() noexcept = nullptr;  ///< as PlanRequest's
   std::vector<double> feeds_mm_s, periods_s;
+  /// No --feed: every segment runs at its program's F (feeds_mm_s holds one placeholder).
+  bool program_feed = false;
   std::vector<CoreScalar> scalars;
   RunSettings settings;
   std::optional<RecordedPlan> stream;  ///< the one program's segments against this stream
