@@ -15,6 +15,7 @@ add_library(nurbs_verification STATIC
   src/run_plan.cpp
   src/output_files.cpp
   src/plan_output.cpp
+  src/program_figures.cpp
   src/recorded.cpp
   src/run_source.cpp
   src/stream_output.cpp

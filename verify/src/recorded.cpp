@@ -480,11 +480,13 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
   }
   out.samples_outside =
       static_cast<std::size_t>(std::count(out.segment_of_sample.begin(), out.segment_of_sample.end(), -1));
+  out.program = measure_program(program, stream, out, settings.axis_limits, settings.max_accel_mm_s2);
   return out;
 }
 
 std::vector<std::string> recorded_failures(const RecordedRun& run) {
   std::vector<std::string> out = run.faults;
+  out.insert(out.end(), run.program.faults.begin(), run.program.faults.end());
   for (const auto& seg : run.segments) {
     out.insert(out.end(), seg.faults.begin(), seg.faults.end());
     for (const auto& f : seg.run.period_faults)

@@ -190,6 +190,7 @@ void plan_recorded(const PlanRequest& request, RunPlan& plan) {
   RecordedSettings& rs = plan.stream->settings;
   rs = {r.feed_mm_s, s.chord_tol_mm, s.max_accel_mm_s2, s.max_jerk_mm_s3, r.coverage_gap_mm, s.keep_records};
   rs.reference = s.reference;
+  rs.axis_limits = r.axis_limits;
 }
 
 }  // namespace

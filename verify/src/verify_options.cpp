@@ -75,6 +75,8 @@ const CLI::Validator kNumberText(
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
   std::optional<double> coverage_tol, max_contour, plugin_time_limit;
+  std::optional<double> axis_vel, axis_accel, axis_jerk;
+  std::string ini;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
   std::string format, stream_file, reference = "certified";
@@ -126,6 +128,15 @@ void add_stream_options(CLI::App& app, GivenValues& g) {
       ->check(kNumberText);
   app.add_option("--max-contour-error", g.max_contour,
                  "--recorded: exit 1 if any sample's contour error exceeds this, mm")
+      ->check(kNumberText);
+  app.add_option("--ini", g.ini,
+                 "--recorded: a LinuxCNC INI whose [AXIS_X|Y|Z] MAX_VELOCITY, MAX_ACCELERATION (and MAX_JERK) the "
+                 "stream's axes are held to: exit 1 above one, naming the axis and sample");
+  app.add_option("--axis-max-vel", g.axis_vel, "--recorded: every axis' velocity limit, mm/s (over --ini's)")
+      ->check(kNumberText);
+  app.add_option("--axis-max-accel", g.axis_accel, "--recorded: every axis' acceleration limit, mm/s^2 (over --ini's)")
+      ->check(kNumberText);
+  app.add_option("--axis-max-jerk", g.axis_jerk, "--recorded: every axis' jerk limit, mm/s^3 (over --ini's)")
       ->check(kNumberText);
 }
 
@@ -214,6 +225,27 @@ void add_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
   add_execution_options(app, o, g);
 }
 
+/// The axes' limits: the INI's, then each --axis-max-* for all three axes over them.
+AxisLimits axis_limits_of(const GivenValues& g) {
+  AxisLimits limits;
+  if (!g.ini.empty()) {
+    try {
+      limits = read_ini_axis_limits(g.ini);
+    } catch (const AxisLimitsError& e) {
+      throw PlanError(std::string("--ini: ") + e.what());
+    }
+  }
+  const auto set = [&](const std::optional<double>& v, std::array<std::optional<double>, 3>& slot, const char* name) {
+    if (!v) return;
+    slot = {v, v, v};
+    limits.source = limits.source.empty() ? name : limits.source + ", " + name;
+  };
+  set(g.axis_vel, limits.velocity_mm_s, "--axis-max-vel");
+  set(g.axis_accel, limits.accel_mm_s2, "--axis-max-accel");
+  set(g.axis_jerk, limits.jerk_mm_s3, "--axis-max-jerk");
+  return limits;
+}
+
 /// --recorded: the options of a run source that computes (variants, plug-ins, scalars, lookahead's
 /// boundary feeds, shards) have no meaning beside a stream; one program, one feed, one period.
 void apply_recorded(const GivenValues& g, VerifyOptions& o) {
@@ -237,6 +269,7 @@ void apply_recorded(const GivenValues& g, VerifyOptions& o) {
   if (!r.periods_s.empty()) rec.period_s = r.periods_s[0];
   if (!r.feeds_mm_s.empty()) rec.feed_mm_s = r.feeds_mm_s[0];
   rec.coverage_gap_mm = g.coverage_tol;
+  rec.axis_limits = axis_limits_of(g);
   r.stream = rec;
   r.feeds_mm_s.clear();
   r.periods_s.clear();
@@ -249,8 +282,11 @@ void apply_interpolated(const GivenValues& g, VerifyOptions& o) {
   if (r.variant_names.empty() && r.plugin_specs.empty())
     throw PlanError("--variant or --plugin is required (or --recorded STREAM to measure a controller's stream)");
   if (r.periods_s.empty()) throw PlanError("--period is required");
-  if (!g.columns.empty() || g.coverage_tol || g.max_contour)
-    throw PlanError("--columns, --coverage-tol and --max-contour-error describe a stream: they need --recorded");
+  if (!g.columns.empty() || g.coverage_tol || g.max_contour || !g.ini.empty() || g.axis_vel || g.axis_accel ||
+      g.axis_jerk)
+    throw PlanError(
+        "--columns, --coverage-tol, --max-contour-error, --ini and --axis-max-* describe a stream: they need "
+        "--recorded");
   r.scalars = scalars_of(g.scalars.empty() ? std::vector<std::string>{"double"} : g.scalars);
 }
 
@@ -261,6 +297,9 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   require_positive(g.plugin_time_limit, "--plugin-time-limit", "s");
   if (g.plugin_time_limit) o.request.settings.plugin_call_time_limit_s = *g.plugin_time_limit;
   require_positive(g.max_contour, "--max-contour-error", "mm");
+  require_positive(g.axis_vel, "--axis-max-vel", "mm/s");
+  require_positive(g.axis_accel, "--axis-max-accel", "mm/s^2");
+  require_positive(g.axis_jerk, "--axis-max-jerk", "mm/s^3");
   require_positive(r.feeds_mm_s, "--feed", "mm/s");
   require_positive(r.periods_s, "--period", "s");
   require_positive(g.chord_tol, "--chord-tol", "mm");

@@ -293,3 +293,66 @@ TEST(Recorded, TheLargestContourErrorIsEnclosed) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stream along G1 X10, then G1 Y10 at 10 mm/s that rounds the 90 degree corner with an arc
+// tangent to both lines whose middle lies `cut` mm from the corner (a sample exactly there).
+nurbs_io::PositionStream corner_stream(double cut) {
+  const double r = cut / (std::sqrt(2.0) - 1), step = 0.01, pi = 3.14159265358979323846;
+  nurbs_io::PositionStream s;
+  s.path = "corner.csv";
+  s.period_s = 1e-3;
+  s.has_line = true;
+  for (double x = 0; x < 10 - r; x += step) s.samples.push_back(sample(x, 0, 0, 2));
+  const int n = 2 * static_cast<int>(std::ceil(r * pi / 2 / step / 2));  // even: a sample at the middle
+  for (int i = 0; i <= n; ++i) {
+    const double a = -pi / 2 + pi / 2 * i / n;  // about (10 - r, r), from (10 - r, 0) to (10, r)
+    s.samples.push_back(sample(10 - r + r * std::cos(a), r + r * std::sin(a), 0, 2 * i <= n ? 2 : 3));
+  }
+  for (double y = r + step; y <= 10 + 1e-12; y += step) s.samples.push_back(sample(10, y, 0, 3));
+  return s;
+}
+
+// Issue #37's corner test: a 90 degree corner cut by exactly d reports d and d / P, fails over P
+// naming the line, and the axes' figures are held to their limits.
+TEST(Recorded, ACornerCutByDReportsDAndItsRatioToTheBlendTolerance) {
+  const auto program = nurbs_io::parse_gcode("G21 G90 G64 P0.01 F600\nG1 X10 Y0\nG1 X10 Y10\n", "corner.ngc");
+  ASSERT_EQ(program.segments.size(), 2u);
+  nurbs_verify::RecordedSettings settings{std::nullopt, std::nullopt, 0, 0, 1.0};
+  for (double cut : {0.008, 0.015}) {
+    const auto stream = corner_stream(cut);
+    const auto r = nurbs_verify::verify_recorded(program, stream, settings, 2);
+    ASSERT_EQ(r.segments.size(), 2u);
+    ASSERT_EQ(r.program.corners.size(), 1u);
+    const auto& c = r.program.corners[0];
+    EXPECT_EQ(c.line, 2u);
+    EXPECT_NEAR(c.turn_deg, 90, 1e-12);
+    EXPECT_NEAR(c.deviation_mm, cut, 1e-12);
+    ASSERT_TRUE(c.tolerance_mm);
+    EXPECT_DOUBLE_EQ(*c.tolerance_mm, 0.01);
+    EXPECT_EQ(c.over, cut > 0.01);
+    EXPECT_EQ(
+        has_fault(r, "line 2: the corner at its end (90 deg) is cut by 0.015 mm, over its blend tolerance 0.01 mm"),
+        cut > 0.01);
+    // One pass of 20 mm less the cut at 10 mm/s: the stream's time is its samples', at most 2 s.
+    ASSERT_EQ(r.program.passes.size(), 1u);
+    EXPECT_LT(r.program.passes[0].bound_s, 2.0);
+    EXPECT_GE(r.program.passes[0].time_s, r.program.passes[0].bound_s - 1e-3);
+    EXPECT_NEAR(r.program.axes[0].velocity_max_mm_s, 10, 1e-6);
+  }
+  // The same stream against axis limits: the fillet's 100 / 0.0193 mm/s^2 is over 2,000 on X.
+  settings.axis_limits.accel_mm_s2 = {2000.0, 2000.0, 2000.0};
+  settings.axis_limits.velocity_mm_s = {20.0, 20.0, 20.0};
+  settings.axis_limits.source = "test";
+  auto r = nurbs_verify::verify_recorded(program, corner_stream(0.008), settings, 2);
+  EXPECT_GT(r.program.axes[0].accel_max_mm_s2, 2000);
+  EXPECT_TRUE(has_fault(r, "axis X: acceleration ")) << (r.program.faults.empty() ? "" : r.program.faults[0]);
+  EXPECT_TRUE(has_fault(r, "over its limit 2000 (test), at sample "));
+  EXPECT_FALSE(has_fault(r, "velocity"));
+  settings.axis_limits.accel_mm_s2 = {1e5, 1e5, 1e5};
+  r = nurbs_verify::verify_recorded(program, corner_stream(0.008), settings, 2);
+  EXPECT_TRUE(r.program.faults.empty()) << r.program.faults[0];
+}
+
+}  // namespace

@@ -11,6 +11,7 @@
 #include "nurbs_io/position_stream.hpp"
 #include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/program_figures.hpp"
 #include "nurbs_verify/reference_curve.hpp"
 
 namespace nurbs_verify {
@@ -40,6 +41,8 @@ struct RecordedSettings {
   /// Steps of a segment measured at once, then folded into its metrics: memory bounded by the
   /// chunk, not the stream (as core runs' RunConfig::record_chunk).
   std::size_t record_chunk = std::size_t{1} << 16;
+  /// Each axis' limits (--ini, --axis-max-vel/-accel/-jerk): the stream's axes are held to them.
+  AxisLimits axis_limits;
   /// The tier that finds the samples' feet and contour errors and measures the steps between.
   ReferenceTier reference = ReferenceTier::kCertified;
 };
@@ -67,6 +70,7 @@ struct RecordedRun {
   std::vector<int> segment_of_sample;     ///< per sample: its segment (from 0), -1 outside every one
   std::size_t samples_outside = 0;        ///< approach moves, dwells and rest before and after
   std::vector<std::string> faults;        ///< segments no sample ran, one line each
+  ProgramFigures program;                 ///< corners, axes and passes over the whole program
 };
 
 /// Thrown for settings the program and stream cannot be measured with (no feed for a segment,

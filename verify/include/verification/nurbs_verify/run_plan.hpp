@@ -35,6 +35,7 @@ struct RecordedRequest {
   std::optional<double> period_s;         ///< --period: else the stream's t column
   std::optional<double> feed_mm_s;        ///< --feed: else each segment's F word
   std::optional<double> coverage_gap_mm;  ///< --coverage-tol
+  AxisLimits axis_limits;                 ///< --ini, --axis-max-vel, --axis-max-accel, --axis-max-jerk
 };
 
 /// What the command line asked for, before any file is read.
