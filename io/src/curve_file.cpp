@@ -32,9 +32,6 @@ std::string shorten(const json& v) {
   return s;
 }
 
-/// A parser's message cut to 200 characters (it quotes the offending token whole).
-std::string cut(const std::string& s) { return s.size() > 200 ? s.substr(0, 197) + "..." : s; }
-
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw CurveFileError(path + ": " + what); }
 
 const json& require(const json& root, const char* field, const std::string& path) {

@@ -61,7 +61,8 @@ nurbs::Vec3<double> ArcGeometry::point_at(double fraction) const {
 }
 
 ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to,
-                         const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns) {
+                         const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns,
+                         double radius_tolerance_mm) {
   const std::array<int, 3> axes = axes_of(plane);
   const int a = axes[0], b = axes[1], n = axes[2];
   if (extra_turns < 0) throw MoveError("a negative number of extra turns");
@@ -69,9 +70,10 @@ ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<doub
   const double sa = get(from, a) - ca, sb = get(from, b) - cb, ea = get(to, a) - ca, eb = get(to, b) - cb;
   const double r = std::hypot(sa, sb), r_end = std::hypot(ea, eb);
   if (!(r > 0)) throw MoveError("the arc's start is its centre (radius 0)");
-  if (!(std::abs(r_end - r) <= kArcRadiusToleranceMm))
+  if (!(r_end > 0)) throw MoveError("the arc's end is its centre (radius 0)");
+  if (!(std::abs(r_end - r) <= radius_tolerance_mm))
     throw MoveError("radius to the end " + mm(r_end) + " differs from radius to the start " + mm(r) + " by more than " +
-                    mm(kArcRadiusToleranceMm));
+                    mm(radius_tolerance_mm));
   // The swept angle, in (0, 2 pi] one way round, plus the extra turns.
   const double start = std::atan2(sb, sa), end = std::atan2(eb, ea);
   double sweep = ccw ? end - start : start - end;
@@ -81,6 +83,7 @@ ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<doub
   sweep += turn * extra_turns;
   ArcGeometry arc;
   arc.from = from;
+  arc.to = to;
   arc.centre = centre;
   arc.plane = plane;
   arc.radius_mm = r;
@@ -113,7 +116,8 @@ CurveData arc_pieces(const ArcGeometry& arc, int pieces) {
     d.control_points.push_back(
         at(end_angle - step / 2, r / w, base + rise_mid));  // where the end tangents meet (eq. 7.33)
     d.weights.push_back(w);
-    d.control_points.push_back(at(end_angle, r, base + rise_end));
+    // The last piece ends at the programmed end, as a controller does (an exact circle when it is on it).
+    d.control_points.push_back(i == pieces ? arc.to : at(end_angle, r, base + rise_end));
     d.weights.push_back(1);
     const double k = static_cast<double>(i) / pieces;
     if (i < pieces) d.knots.insert(d.knots.end(), {k, k});
@@ -155,6 +159,18 @@ HelixFit helix_move(const ArcGeometry& arc) {
   fit.data = arc_pieces(arc, static_cast<int>(n));
   fit.distance_bound_mm = bound(n);
   return fit;
+}
+
+LoadedCurve move_segment(const std::string& path, CurveData data, MoveKind kind, std::size_t line,
+                         std::optional<double> feed_mm_s, PathControl control, double fit_distance_mm) {
+  data.planar = true;
+  for (const auto& p : data.control_points) data.planar = data.planar && p.z == 0.0;
+  nurbs::NurbsCurve<double> curve(data.degree, data.knots, data.control_points, data.weights);
+  LoadedCurve seg{path, std::move(data), std::move(curve), line, line, feed_mm_s};
+  seg.move = kind;
+  seg.path_control = control;
+  seg.fit_distance_mm = fit_distance_mm;
+  return seg;
 }
 
 }  // namespace nurbs_io

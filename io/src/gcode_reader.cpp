@@ -307,8 +307,7 @@ class Reader {
     const char* code = motion_mode_ == 3 ? "G3" : "G2";
     for (char c : {'X', 'Y', 'Z', 'I', 'J', 'K', 'R', 'P'})
       if (b.count(c) > 1) fail(b.line, std::string("word '") + c + "' twice in one block");
-    if (!b.find('X') && !b.find('Y') && !b.find('Z'))
-      fail(b.line, std::string(code) + " without an axis word (X, Y or Z)");
+    // No axis word: a full circle from here, as LinuxCNC's interpreter reads "G2 I5 J0".
     // The plane's axes: G17 X Y (offsets I J), G18 Z X (K I), G19 Y Z (J K).
     const ArcPlane plane = plane_ == 18 ? ArcPlane::kZX : plane_ == 19 ? ArcPlane::kYZ : ArcPlane::kXY;
     const char* const offsets = plane_ == 18 ? "KI" : plane_ == 19 ? "JK" : "IJ";
@@ -384,18 +383,11 @@ class Reader {
   void add_move(Toolpath& out, CurveData d, MoveKind kind, std::size_t line, const char* what, double fit_distance) {
     if (out.segments.size() >= kMaxSegments) fail(line, "more than " + std::to_string(kMaxSegments) + " moves");
     d.source = path_ + ":" + std::to_string(line) + " (" + what + ")";
-    d.planar = true;
-    for (const auto& p : d.control_points) d.planar = d.planar && p.z == 0.0;
     // The next move starts where this one ends (an arc's end on its circle, within the radius tolerance).
     const nurbs::Vec3<double> end = d.control_points.back();
     x_ = end.x, y_ = end.y, z_ = end.z;
     try {
-      nurbs::NurbsCurve<double> curve(d.degree, d.knots, d.control_points, d.weights);
-      LoadedCurve seg{path_, std::move(d), std::move(curve), line, line, feed_mm_s_};
-      seg.move = kind;
-      seg.path_control = path_control_;
-      seg.fit_distance_mm = fit_distance;
-      out.segments.push_back(std::move(seg));
+      out.segments.push_back(move_segment(path_, std::move(d), kind, line, feed_mm_s_, path_control_, fit_distance));
     } catch (const nurbs::CurveError& e) {
       fail(line, std::string(what) + ": " + e.what());
     }

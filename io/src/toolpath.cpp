@@ -1,5 +1,6 @@
 #include "nurbs_io/toolpath.hpp"
 
+#include "nurbs_io/canonical_moves.hpp"
 #include "nurbs_io/read_file.hpp"
 
 #include <algorithm>
@@ -12,6 +13,7 @@ std::optional<ToolpathFormat> parse_toolpath_format(const std::string& name) {
   if (name == "json") return ToolpathFormat::kJson;
   if (name == "gcode") return ToolpathFormat::kGcode;
   if (name == "dxf") return ToolpathFormat::kDxf;
+  if (name == "rs274") return ToolpathFormat::kRs274;
   return std::nullopt;
 }
 
@@ -42,6 +44,7 @@ Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> fo
   if (!format)
     throw CurveFileError(path +
                          ": unknown file type (extension .json, .nc/.ngc/.tap/.gcode/.cnc or .dxf; or --format)");
+  if (*format == ToolpathFormat::kRs274) return interpret_with_rs274(path);
   const std::string text = read_file_limited(path, kMaxCurveFileBytes, "the curve file");
   switch (*format) {
     case ToolpathFormat::kJson: {
@@ -53,6 +56,7 @@ Toolpath load_toolpath(const std::string& path, std::optional<ToolpathFormat> fo
     }
     case ToolpathFormat::kGcode: return parse_gcode(text, path);
     case ToolpathFormat::kDxf: return parse_dxf(text, path);
+    case ToolpathFormat::kRs274: break;
   }
   throw CurveFileError(path + ": unknown file type");
 }

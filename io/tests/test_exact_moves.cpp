@@ -93,9 +93,12 @@ TEST(ExactMoves, MovesWithoutAnExactCurveAreRefusedWithTheirValues) {
             }).find("radius 0"),
             std::string::npos);
   EXPECT_NE(message([&] { nurbs_io::line_move({1, 2, 3}, {1, 2, 3}); }).find("no length"), std::string::npos);
-  // Within the tolerance the arc keeps the start's radius and ends that close to the end.
+  // Within the tolerance the arc ends at the programmed end, as a controller does, its last
+  // piece that close to the circle of the start's radius.
   const auto c = curve_of(nurbs_io::arc_move({10, 0, 0}, {0, 10.001, 0}, o, ArcPlane::kXY, true));
-  EXPECT_NEAR(nurbs::point(c, c.u_end()).y, 10.0, 1e-12);
+  EXPECT_EQ(nurbs::point(c, c.u_end()).y, 10.001);
+  EXPECT_LT(worst_radius_error(c, 10, 0, 0, 0, 1), 0.001 + 1e-12);
+  EXPECT_GT(worst_radius_error(c, 10, 0, 0, 0, 1), 0.0009);
 }
 
 TEST(ExactMoves, ALineIsItsTwoEnds) {

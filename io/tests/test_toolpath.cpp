@@ -228,7 +228,8 @@ TEST(Gcode, BadMovesAreOneLineWithTheLineNumber) {
   has(error_of(head + "G2 X10 Y0 R4\n"), "in.nc:3: word 'R4': radius 4 mm is too small for the chord to the end");
   has(error_of(head + "G3 X10 Y0 I5 K0\n"), "in.nc:3: word 'K0': an arc in G17 takes I and J");
   has(error_of(head + "G18\nG3 X10 I5 J1\n"), "in.nc:4: word 'J1': an arc in G18 takes K and I");
-  has(error_of(head + "G2 I5 J0\n"), "in.nc:3: G2 without an axis word");
+  EXPECT_NE(parse_gcode(head + "G2 I5 J0\n", "in.nc").segments[0].data.source.find("G2 arc, R 5 mm, 360 deg"),
+            std::string::npos);  // no axis word: a full circle, as LinuxCNC reads it
   has(error_of(head + "G2 X10 Y0\n"), "in.nc:3: G2 without a centre");
   has(error_of(head + "G2 X10 R5 I5\n"), "in.nc:3: G2: both R and a centre offset");
   has(error_of(head + "G2 X0 Y0 R5\n"), "in.nc:3: word 'R5': G2 in R form ends at its start");

@@ -79,7 +79,7 @@ struct GivenValues {
   std::string ini;
   std::vector<std::string> scalars;
   std::vector<std::string> columns;
-  std::string format, stream_file, reference = "certified";
+  std::string format, stream_file, reference = "certified", interpreter = "suite";
   std::optional<std::string> shard;  ///< given, if only as --shard '' (which is no shard: refused)
 };
 
@@ -93,6 +93,11 @@ void add_source_options(CLI::App& app, PlanRequest& r, GivenValues& g) {
       ->required()
       ->delimiter(',');
   app.add_option("--format", g.format, "Read every --curve file as json, gcode or dxf, whatever its extension");
+  app.add_option("--interpreter", g.interpreter,
+                 "Who reads G-code programs: suite (default: the suite's reader, full precision) or rs274 "
+                 "(LinuxCNC's own interpreter, linuxcnc-uspace's: O-word subroutines and loops, parameters, "
+                 "expressions, canned cycles, cutter compensation; its moves to 4 decimals)")
+      ->check(CLI::IsMember({"suite", "rs274"}));
   app.add_option("--variant", r.variant_names,
                  "Interpolator(s): " + nurbs::variant_names() +
                      " (lookahead is jerk-limited and needs --accel and --jerk), batched (SIMD lanes, one per curve x "
@@ -320,7 +325,12 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   require_boundary_feed(g.end_feed, "--end-feed", r.feeds_mm_s);
   if (!g.format.empty()) {
     r.format = nurbs_io::parse_toolpath_format(g.format);
-    if (!r.format) throw PlanError("--format: unknown format '" + g.format + "' (json, gcode, dxf)");
+    if (!r.format) throw PlanError("--format: unknown format '" + g.format + "' (json, gcode, dxf, rs274)");
+  }
+  if (g.interpreter == "rs274") {
+    if (r.format && *r.format != nurbs_io::ToolpathFormat::kGcode && *r.format != nurbs_io::ToolpathFormat::kRs274)
+      throw PlanError("--interpreter rs274 reads G-code: not with --format " + g.format);
+    r.format = nurbs_io::ToolpathFormat::kRs274;
   }
   RunSettings& s = r.settings;
   s.chord_tol_mm = g.chord_tol;

@@ -335,6 +335,52 @@ TEST(Cli, AProgramOfLinesArcsAndAHelixRunsEachMoveAtItsF) {
   expect_bad_input("--variant taylor2 --period 0.001 " + kPaper, "--feed is required (a curve file has no feed");
 }
 
+// LinuxCNC's dialect through LinuxCNC's own interpreter (issue #37 item 2): a subroutine with a
+// parameter called from a loop gives, move for move, the path of the same program unrolled by
+// hand and read by the suite's reader; rs274's own complaint is one line with the program line.
+TEST(Cli, Rs274ReadsASubroutineAndALoopAsTheirUnrolledProgram) {
+  if (std::system("command -v rs274 >/dev/null 2>&1") != 0) GTEST_SKIP() << "no rs274 (linuxcnc-uspace)";
+  const std::string looped = write_temp("looped.ngc",
+                                        "G21 G17 G90 G64 P0.01\n"
+                                        "o100 sub\n"
+                                        "  G91 G1 X#1 F600\n"
+                                        "  G3 X0 Y10 R5\n"
+                                        "  G90\n"
+                                        "o100 endsub\n"
+                                        "G0 X0 Y0 Z0\n"
+                                        "o101 repeat [3]\n"
+                                        "  o100 call [10]\n"
+                                        "o101 endrepeat\n"
+                                        "M2\n");
+  const std::string unrolled = write_temp("unrolled.ngc",
+                                          "G21 G17 G90 G64 P0.01\nG0 X0 Y0 Z0\n"
+                                          "G1 X10 F600\nG3 X10 Y10 R5\nG1 X20\nG3 X20 Y20 R5\nG1 X30\nG3 X30 Y30 R5\n");
+  const std::string common = " --variant chord-limited --period 0.001 --chord-tol 0.001 --quiet --json ";
+  const std::string a = ::testing::TempDir() + "looped_" + std::to_string(getpid()) + ".json";
+  const std::string b = ::testing::TempDir() + "unrolled_" + std::to_string(getpid()) + ".json";
+  const Result ra = run("--interpreter rs274 --curve " + looped + common + a);
+  const Result rb = run("--curve " + unrolled + common + b);
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  const auto da = nlohmann::json::parse(read_file(a)), db = nlohmann::json::parse(read_file(b));
+  ASSERT_EQ(da["runs"].size(), 6u);
+  ASSERT_EQ(db["runs"].size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(da["runs"][i]["steps"], db["runs"][i]["steps"]) << i;
+    EXPECT_NEAR(da["runs"][i]["arc_length_mm"].get<double>(), db["runs"][i]["arc_length_mm"].get<double>(), 1e-12) << i;
+    EXPECT_NEAR(da["runs"][i]["chord_error_max_mm"].get<double>(), db["runs"][i]["chord_error_max_mm"].get<double>(),
+                1e-15)
+        << i;
+    EXPECT_DOUBLE_EQ(da["runs"][i]["feed_mm_s"].get<double>(), 10.0);
+  }
+  EXPECT_NEAR(da["runs"][5]["arc_length_mm"].get<double>(), 5 * 3.14159265358979323846, 1e-9);
+  expect_bad_input("--interpreter rs274 --variant taylor2 --period 0.001 --curve " +
+                       write_temp("badarc.ngc", "G21 F600\nG1 X1\nG2 X5 Y0 I1 J0\nM2\n"),
+                   "badarc.ngc:3: rs274: Radius to end of arc differs from radius to start");
+  expect_bad_input("--interpreter rs274 --format dxf --variant taylor2 --period 0.001 --curve " + looped,
+                   "--interpreter rs274 reads G-code: not with --format dxf");
+}
+
 }  // namespace
 
 namespace {

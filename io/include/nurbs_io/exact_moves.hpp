@@ -7,7 +7,10 @@
 // arc with the normal coordinate carried by the same weights, in pieces small enough that the
 // fit lies within kHelixFitToleranceMm of the helix, and the bound it meets is stated.
 
+#include <cstddef>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "nurbs/vec3.hpp"
 #include "nurbs_io/curve_file.hpp"
@@ -43,6 +46,7 @@ class MoveError : public std::invalid_argument {
 /// tests evaluate (angle and rise linear in the fraction of the move).
 struct ArcGeometry {
   nurbs::Vec3<double> from, centre;
+  nurbs::Vec3<double> to;  ///< the programmed end: the last piece ends there (off the circle by at most the tolerance)
   ArcPlane plane = ArcPlane::kXY;
   double radius_mm = 0;
   double sweep_rad = 0;  ///< signed: > 0 counterclockwise about the plane's normal (G3)
@@ -53,10 +57,12 @@ struct ArcGeometry {
 
 /// The arc or helix from `from` to `to` about `centre` in `plane`, counterclockwise if `ccw`
 /// (G3), with `extra_turns` full turns beyond the first (G-code's P word less one). Its end is
-/// on the circle of the start's radius at the end's angle (within kArcRadiusToleranceMm of
-/// `to` across the normal); an end at its start's angle is a full turn. Throws MoveError.
+/// on the circle of the start's radius at the end's angle, within `radius_tolerance_mm` of `to`
+/// across the normal (the closed form ends there; the NURBS at `to`); an end at its start's angle
+/// is a full turn. Throws MoveError.
 ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to,
-                         const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns = 0);
+                         const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns = 0,
+                         double radius_tolerance_mm = kArcRadiusToleranceMm);
 
 /// The line from `from` to `to` (distinct points), mm.
 CurveData line_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to);
@@ -76,5 +82,10 @@ struct HelixFit {
 /// The fit of an arc or helix: the arc's pieces (subdivided until the bound is at most
 /// kHelixFitToleranceMm) with the normal coordinate linear in each piece's weights.
 HelixFit helix_move(const ArcGeometry& arc);
+
+/// A move of `path` as a segment of its path: the curve built and checked (throws
+/// nurbs::CurveError), with its program line, F, the path control in force and a helix's bound.
+LoadedCurve move_segment(const std::string& path, CurveData data, MoveKind kind, std::size_t line,
+                         std::optional<double> feed_mm_s, PathControl control, double fit_distance_mm = 0);
 
 }  // namespace nurbs_io

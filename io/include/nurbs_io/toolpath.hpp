@@ -14,7 +14,8 @@
 
 namespace nurbs_io {
 
-enum class ToolpathFormat { kJson, kGcode, kDxf };
+/// kRs274: G-code read by LinuxCNC's own interpreter (canonical_moves.hpp), for its dialect.
+enum class ToolpathFormat { kJson, kGcode, kDxf, kRs274 };
 
 /// A file's curves in order (one for a curve JSON file).
 struct Toolpath {
@@ -26,7 +27,7 @@ struct Toolpath {
 /// Most curves one file may hold; beyond, it is refused.
 inline constexpr std::size_t kMaxSegments = 100000;
 
-/// "json", "gcode", "dxf" (the --format values), or nothing.
+/// "json", "gcode", "dxf", "rs274" (the --format values), or nothing.
 std::optional<ToolpathFormat> parse_toolpath_format(const std::string& name);
 /// The format a path's extension names: .json; .nc, .ngc, .tap, .gcode, .cnc; .dxf.
 std::optional<ToolpathFormat> format_of_path(const std::string& path);
