@@ -2,14 +2,19 @@
 """The table of ci/linuxcnc (docs/linuxcnc.md): LinuxCNC's recordings beside the suite's variants.
 
   summarize.py OUT      reads OUT/NAME-linuxcnc.json and OUT/NAME-suite.json (nurbs-verify --json)
-                        and prints one Markdown table, a row per program x interpolator.
+                        and prints Markdown tables, the first a row per program x interpolator.
 
-Every figure is nurbs-verify's, over the NURBS segments of the program (the moves between them
-are not machining of the curve): contour error (a sample's distance from the curve; for the
-suite's variants the commanded point's, rounding only), chord error (the curve's largest distance
+Every figure is nurbs-verify's, over the moves of the program (rapids are none): contour error (a
+sample's distance from the curve; for the suite's variants the commanded point's, rounding only),
+chord error (the curve's largest distance
 from the segment between two successive samples), steps over 1 um, machining time (periods in the
 segments x T) and, for LinuxCNC, the time-optimal bound on the same curves under its 2,000 mm/s^2
 (nurbs-verify --accel), feed fluctuation |arc / (V T) - 1| and tangential acceleration from the arcs.
+
+A second table has each recording as a whole program: its moves and samples, the largest contour
+error, the worst corner's cut against the G64 P in force there, the largest axis acceleration
+against the INI's limit, and the time over its passes against their time at F. A third has every
+corner of the corner sweep.
 """
 
 import json
@@ -78,11 +83,55 @@ def main():
               f"{t['accel_max']:.4g} |")
         if rec:
             notes.append(f"{name}: {rec['samples']} samples, {rec['segments_matched']} of "
-                         f"{rec['segments_in_program']} NURBS segments matched, {rec['samples_outside_curves']} "
+                         f"{rec['segments_in_program']} moves matched, {rec['samples_outside_curves']} "
                          f"samples outside them{'; FAILED: ' + '; '.join(rec['failures']) if rec['failures'] else ''}")
     print()
     for n in notes:
         print(f"- {n}")
+    print()
+    whole_programs(out)
+    print()
+    corner_sweep(out)
+
+
+def worst_corner(corners):
+    """The corner cut most against its tolerance (or most, where none has one)."""
+    rated = [c for c in corners if c["ratio"] is not None]
+    if rated:
+        c = max(rated, key=lambda c: c["ratio"])
+        return f"{c['deviation_mm'] * 1e3:.4g} / {c['tolerance_mm'] * 1e3:.4g} um = {c['ratio']:.3f} (line {c['line']})"
+    if corners:
+        c = max(corners, key=lambda c: c["deviation_mm"])
+        return f"{c['deviation_mm'] * 1e3:.4g} um, no P (line {c['line']})"
+    return "-"
+
+
+def whole_programs(out):
+    print("| program | moves | samples | max contour (um) | worst blend: off the path / G64 P | max axis accel / limit "
+          "(mm/s^2) | time / time at F (s) |")
+    print("|---|---:|---:|---:|---|---:|---:|")
+    for recorded_file in sorted(out.glob("*-linuxcnc.json")):
+        rec = json.loads(recorded_file.read_text())["recorded"]
+        program = rec["program"]
+        axes = program["axes"]
+        a = max(axes, key=lambda x: x["accel_max_mm_s2"])
+        limit = a["accel_limit_mm_s2"]
+        accel = f"{a['accel_max_mm_s2']:.5g} / {number(limit, '.5g')} ({a['axis']})"
+        time = sum(p["time_s"] for p in program["passes"])
+        bound = sum(p["bound_s"] for p in program["passes"])
+        print(f"| {recorded_file.name[: -len('-linuxcnc.json')]} | {rec['segments_in_program']} | {rec['samples']} | "
+              f"{rec['contour_error_max_mm'] * 1e3:.4g} | {worst_corner(program['corners'])} | {accel} | "
+              f"{time:.3f} / {bound:.3f} = {time / bound if bound else 0:.3f} |")
+
+
+def corner_sweep(out):
+    print("| program | line | turn (deg) | G64 P (mm) | blend off the path (mm) | / P | polyline to corner (mm) |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for recorded_file in sorted(out.glob("corners-*-linuxcnc.json")):
+        for c in json.loads(recorded_file.read_text())["recorded"]["program"]["corners"]:
+            print(f"| {recorded_file.name[: -len('-linuxcnc.json')]} | {c['line']} | {c['turn_deg']:.4g} | "
+                  f"{number(c['tolerance_mm'], 'g')} | {c['deviation_mm']:.6f} | {number(c['ratio'], '.3f')} | "
+                  f"{c['closest_mm']:.6f} |")
 
 
 if __name__ == "__main__":

@@ -205,9 +205,11 @@ class CanonReader {
           arc_geometry(position_, to, centre, plane_, rotation > 0, extra_turns, kArcRadiusToleranceMm + rounding);
       if (g.rise_mm == 0) {
         add(out, c, arc_move(g), MoveKind::kArc, "ARC_FEED arc", 0);
+        out.segments.back().arc = g;
       } else {
         HelixFit fit = helix_move(g);
         add(out, c, std::move(fit.data), MoveKind::kHelix, "ARC_FEED helix", fit.distance_bound_mm);
+        out.segments.back().arc = g;
       }
     } catch (const MoveError& e) {
       fail(c, e.what());

@@ -363,11 +363,13 @@ class Reader {
         std::snprintf(what, sizeof what, "%s arc, R %.6g mm, %.6g deg", code, arc.radius_mm,
                       std::abs(arc.sweep_rad) * 180 / 3.14159265358979323846);
         add_move(out, arc_move(arc), MoveKind::kArc, b.line, what, 0);
+        out.segments.back().arc = arc;
       } else {
         std::snprintf(what, sizeof what, "%s helix, R %.6g mm, %.6g deg, rise %.6g mm", code, arc.radius_mm,
                       std::abs(arc.sweep_rad) * 180 / 3.14159265358979323846, arc.rise_mm);
         HelixFit fit = helix_move(arc);
         add_move(out, std::move(fit.data), MoveKind::kHelix, b.line, what, fit.distance_bound_mm);
+        out.segments.back().arc = arc;
       }
     } catch (const MoveError& e) {
       fail(b.line, std::string(code) + ": " + e.what());

@@ -26,7 +26,12 @@ MOTION_NOTE = ("lookahead's machining time against two lower bounds on the same 
                "acceleration-limited, jerk-free time-optimal profile, and the jerk-limited bound (the feed "
                "around each binding minimum of the limit as far as A_max and J_max let it rise; no motion "
                "within both limits is faster than either).")
-PATHS_NOTE = "Totals over the segments of each toolpath file (G-code NURBS blocks, DXF splines), in file order."
+# A toolpath of many moves has the figures of its first few and the tables of all: a program of
+# 1,000 arcs would take a quarter of an hour to draw (four figures a move).
+MAX_FIGURED_SEGMENTS = 8
+PATHS_NOTE = ("Totals over the segments of each toolpath file (G-code moves and NURBS blocks, DXF splines), in file "
+              f"order. Figures are drawn for the first {MAX_FIGURED_SEGMENTS} segments of a toolpath; the tables "
+              "hold every one.")
 
 
 def parse_args(argv):
@@ -101,7 +106,9 @@ def check_rows(inputs):
 def make_figures(inputs, out):
     figs = Figures(out)
     for curve in sorted({r["curve"] for r in inputs.runs}):
-        runs = [r for r in inputs.runs if r["curve"] == curve]
+        runs = [r for r in inputs.runs if r["curve"] == curve and r.get("segment", 1) <= MAX_FIGURED_SEGMENTS]
+        if not runs:
+            continue
         curve_figures(figs, curve, runs)
         motion_figure(figs, curve, runs)
     if inputs.extra_traces:

@@ -18,6 +18,9 @@ Point point(const nurbs_io::StreamSample& s) { return {s.x, s.y, s.z}; }
 Point minus(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Point& a) { return std::sqrt(dot(a, a)); }
+Point cross(const Point& a, const Point& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 
 std::string format(const char* spec, double v) {
   char buf[64];
@@ -56,6 +59,38 @@ bool joined(const nurbs_io::LoadedCurve& a, const nurbs_io::LoadedCurve& b) {
   return norm(minus(point(a.data.control_points.back()), point(b.data.control_points.front()))) <= kJoinedEndsMm;
 }
 
+/// The corner's turn between move a's end and move b's start, rad (0 where they are not joined).
+double turn_between(const nurbs_io::LoadedCurve& a, const nurbs_io::LoadedCurve& b) {
+  if (!joined(a, b)) return 0;
+  const Point t0 = end_direction(a.data.control_points, true), t1 = end_direction(b.data.control_points, false);
+  return std::acos(std::clamp(dot(t0, t1) / (norm(t0) * norm(t1)), -1.0, 1.0));
+}
+
+/// The angle of (a, b) about the origin measured from `start` the way `sweep` turns, in [0, 2 pi).
+double turned(double a, double b, double start, double sweep) {
+  const double turn = 2 * 3.14159265358979323846;
+  double d = std::fmod((sweep >= 0 ? 1 : -1) * (std::atan2(b, a) - start), turn);
+  return d < 0 ? d + turn : d;
+}
+
+/// Distance from q to a move where it has a closed form (a line; a planar arc), else nothing.
+std::optional<double> distance_to_move(const Point& q, const nurbs_io::LoadedCurve& m) {
+  if (m.move == nurbs_io::MoveKind::kLine)
+    return distance_to_chord(q, point(m.data.control_points.front()), point(m.data.control_points.back()));
+  if (m.move != nurbs_io::MoveKind::kArc || !m.arc) return std::nullopt;
+  const nurbs_io::ArcGeometry& g = *m.arc;
+  const std::size_t a = g.plane == nurbs_io::ArcPlane::kZX ? 2 : g.plane == nurbs_io::ArcPlane::kYZ ? 1 : 0;
+  const std::size_t b = g.plane == nurbs_io::ArcPlane::kZX ? 0 : g.plane == nurbs_io::ArcPlane::kYZ ? 2 : 1;
+  const std::size_t n = 3 - a - b;
+  const Point c = point(g.centre), from = point(g.from);
+  const double start = std::atan2(from[b] - c[b], from[a] - c[a]);
+  const double qa = q[a] - c[a], qb = q[b] - c[b];
+  if (std::abs(g.sweep_rad) >= 2 * 3.14159265358979323846 ||
+      turned(qa, qb, start, g.sweep_rad) <= std::abs(g.sweep_rad))
+    return std::hypot(std::hypot(qa, qb) - g.radius_mm, q[n] - from[n]);
+  return std::min(norm(minus(q, from)), norm(minus(q, point(m.data.control_points.back()))));
+}
+
 std::string where(const nurbs_io::PositionStream& stream, std::size_t k) {
   std::string s = "sample " + std::to_string(k + 1);
   if (stream.samples[k].line) s += " (line " + std::to_string(*stream.samples[k].line) + ")";
@@ -64,13 +99,11 @@ std::string where(const nurbs_io::PositionStream& stream, std::size_t k) {
 
 void measure_corners(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
                      const std::vector<const RecordedSegment*>& matched, ProgramFigures& out) {
+  const std::vector<BlendReach> reach = blend_reach(program);
   const auto& segs = program.segments;
   for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
     if (!matched[i] || !matched[i + 1] || !joined(segs[i], segs[i + 1])) continue;
-    const Point t0 = end_direction(segs[i].data.control_points, true);
-    const Point t1 = end_direction(segs[i + 1].data.control_points, false);
-    const double cosine = std::clamp(dot(t0, t1) / (norm(t0) * norm(t1)), -1.0, 1.0);
-    const double turn = std::acos(cosine);
+    const double turn = turn_between(segs[i], segs[i + 1]);
     if (!(turn > kCornerMinTurnRad)) continue;
     CornerFigure c;
     c.segment = i;
@@ -78,19 +111,31 @@ void measure_corners(const nurbs_io::Toolpath& program, const nurbs_io::Position
     c.turn_deg = turn * 180 / 3.14159265358979323846;
     c.point = point(segs[i].data.control_points.back());
     c.tolerance_mm = blend_tolerance(segs[i].path_control, segs[i + 1].path_control);
-    // The stream's polyline over both moves' samples: its nearest approach to the corner.
-    const std::size_t lo = matched[i]->first, hi = matched[i + 1]->last;
-    c.deviation_mm = norm(minus(point(stream.samples[lo]), c.point));
-    c.nearest_sample = lo;
-    for (std::size_t k = lo; k < hi; ++k) {
-      const double d = distance_to_chord(c.point, point(stream.samples[k]), point(stream.samples[k + 1]));
-      if (d < c.deviation_mm) c.deviation_mm = d, c.nearest_sample = k;
+    // The blend: the samples within twice its reach of the corner (kCornerWindowMinMm at least),
+    // each at its distance from the programmed path there (the nearer of the two moves; a NURBS
+    // move's own contour error where the sample ran it). Its largest is held to P.
+    const RecordedSegment& ra = *matched[i];
+    const RecordedSegment& rb = *matched[i + 1];
+    const double window = std::max(kCornerWindowMinMm, 2 * std::max(reach[i].end_mm, reach[i + 1].start_mm));
+    c.closest_mm = INFINITY;
+    for (std::size_t k = ra.first; k <= rb.last; ++k) {
+      const Point q = point(stream.samples[k]);
+      if (k + 1 <= rb.last)
+        c.closest_mm = std::min(c.closest_mm, distance_to_chord(c.point, q, point(stream.samples[k + 1])));
+      if (norm(minus(q, c.point)) > window) continue;
+      const auto own = [&](const RecordedSegment& r, const nurbs_io::LoadedCurve& m) {
+        if (const auto d = distance_to_move(q, m)) return *d;
+        return k >= r.first && k <= r.last ? r.contour_mm[k - r.first] : INFINITY;
+      };
+      const double d = std::min(own(ra, segs[i]), own(rb, segs[i + 1]));
+      if (std::isfinite(d) && d >= c.deviation_mm) c.deviation_mm = d, c.nearest_sample = k;
     }
     c.over = c.tolerance_mm && c.deviation_mm > *c.tolerance_mm + kCornerDeviationSlackMm;
     if (c.over)
-      out.faults.push_back("line " + std::to_string(c.line) + ": the corner at its end (" + format("%.4g", c.turn_deg) +
-                           " deg) is cut by " + format("%.6g mm", c.deviation_mm) + ", over its blend tolerance " +
-                           format("%.6g mm", *c.tolerance_mm) + " (G64 P; ratio " +
+      out.faults.push_back("line " + std::to_string(c.line) + ": the blend at its end (" + format("%.4g", c.turn_deg) +
+                           " deg corner) lies " + format("%.6g mm", c.deviation_mm) +
+                           " off the path, over its tolerance " + format("%.6g mm", *c.tolerance_mm) +
+                           " (G64 P; ratio " +
                            format("%.3f", *c.tolerance_mm > 0 ? c.deviation_mm / *c.tolerance_mm : INFINITY) +
                            "), at " + where(stream, c.nearest_sample));
     out.corners.push_back(c);
@@ -178,6 +223,24 @@ void measure_passes(const nurbs_io::Toolpath& program, const nurbs_io::PositionS
 }
 
 }  // namespace
+
+std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program) {
+  const auto& segs = program.segments;
+  std::vector<BlendReach> out(segs.size());
+  for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+    const double turn = turn_between(segs[i], segs[i + 1]);
+    if (!(turn > kCornerMinTurnRad)) continue;
+    const std::optional<double> tol = blend_tolerance(segs[i].path_control, segs[i + 1].path_control);
+    if (tol && *tol == 0) continue;
+    const double shorter = std::min(nurbs_io::control_polygon_length(segs[i].data.control_points),
+                                    nurbs_io::control_polygon_length(segs[i + 1].data.control_points));
+    const double theta = (3.14159265358979323846 - turn) / 2;
+    const double reach = tol ? std::min(shorter, std::cos(theta) * *tol / (1 - std::sin(theta))) : shorter;
+    out[i].end_mm = reach;
+    out[i + 1].start_mm = reach;
+  }
+  return out;
+}
 
 bool AxisLimits::any() const {
   for (std::size_t a = 0; a < 3; ++a)

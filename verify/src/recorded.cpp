@@ -376,22 +376,25 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
 /// What the segment's samples leave of it: the arc before the first foot and after the last,
 /// against the coverage tolerance, and the first foot moving back along the curve.
 void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidates& c, std::size_t lo, std::size_t hi,
-                   double allowed, const std::string& limit, const std::string& label,
+                   double allowed, const BlendReach& reach, const std::string& limit, const std::string& label,
                    const std::optional<Backwards>& backwards) {
   r.start_gap_mm = arc_length(ref, ref.u_begin(), c.feet[lo]).length.convert_to<double>();
   r.end_gap_mm = arc_length(ref, c.feet[hi], ref.u_end()).length.convert_to<double>();
   const double length = r.run.metrics.arc_length_mm;
-  if (r.start_gap_mm > allowed)
+  // A blend may join the move up to its reach after the start and leave it that far before the end.
+  if (r.start_gap_mm > std::max(allowed, reach.start_mm))
     r.faults.push_back(label + ": the stream starts " +
                        format("%.6g mm (%.1f %% of its length)", r.start_gap_mm, 100 * r.start_gap_mm / length) +
-                       " after its start, at sample " + std::to_string(r.first + 1) + limit);
-  if (r.end_gap_mm > allowed) {
+                       " after its start, at sample " + std::to_string(r.first + 1) +
+                       (reach.start_mm > allowed ? format(" (the blend's reach %g mm)", reach.start_mm) : limit));
+  if (r.end_gap_mm > std::max(allowed, reach.end_mm)) {
     // Where the stream went: a glitch of one sample far off the curve reads as one, not as a stop.
     const std::optional<double> next_off = hi + 1 < c.contour.size() ? std::optional(c.contour[hi + 1]) : c.end_contour;
     r.faults.push_back(
         label + ": the stream stops " +
         format("%.6g mm before its end, at %.1f %% of its length", r.end_gap_mm, 100 * (1 - r.end_gap_mm / length)) +
-        ", sample " + std::to_string(r.last + 1) + limit +
+        ", sample " + std::to_string(r.last + 1) +
+        (reach.end_mm > allowed ? format(" (the blend's reach %g mm)", reach.end_mm) : limit) +
         (next_off ? "; the next sample, " + std::to_string(r.last + 2) + ", lies " +
                         format("%.6g mm from the curve", *next_off)
                   : std::string()));
@@ -409,7 +412,7 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
 RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
                                 const nurbs_io::PositionStream& stream, const RecordedSettings& settings,
                                 const Candidates& c, bool lines, std::size_t cursor, double feed, unsigned threads,
-                                std::size_t feet_by_fallback, std::size_t feet_by_wide) {
+                                std::size_t feet_by_fallback, std::size_t feet_by_wide, const BlendReach& reach) {
   const nurbs_io::LoadedCurve& seg = program.segments[i];
   const std::string label = segment_label(seg, i);
   RecordedSegment r;
@@ -443,7 +446,7 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   const std::string limit = settings.coverage_gap_mm
                                 ? format(" (limit %g mm, --coverage-tol)", allowed)
                                 : format(" (limit %g mm, %g periods at the feed)", allowed, kCoverageGapPeriods);
-  note_coverage(r, ref, c, lo, hi, allowed, limit, label, backwards);
+  note_coverage(r, ref, c, lo, hi, allowed, reach, limit, label, backwards);
   return r;
 }
 
@@ -459,6 +462,7 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
   bool lines = stream.has_line;
   for (const auto& seg : program.segments) lines = lines && seg.first_line > 0;
   std::size_t cursor = 0;
+  const std::vector<BlendReach> reach = blend_reach(program);
   for (std::size_t i = 0; i < program.segments.size(); ++i) {
     const nurbs_io::LoadedCurve& seg = program.segments[i];
     const std::optional<double> feed = settings.feed_mm_s ? settings.feed_mm_s : seg.feed_mm_s;
@@ -473,7 +477,7 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
       continue;
     }
     RecordedSegment r = measure_segment(program, i, ref, stream, settings, *c, lines, cursor, *feed, threads,
-                                        finder.feet_by_fallback, finder.feet_by_wide);
+                                        finder.feet_by_fallback, finder.feet_by_wide, reach[i]);
     for (std::size_t k = r.first; k <= r.last; ++k) out.segment_of_sample[k] = static_cast<int>(i);
     cursor = r.last;
     out.segments.push_back(std::move(r));

@@ -28,6 +28,7 @@ nlohmann::json program_json(const ProgramFigures& p) {
          {"turn_deg", c.turn_deg},
          {"point", c.point},
          {"deviation_mm", c.deviation_mm},
+         {"closest_mm", c.closest_mm},
          {"nearest_sample", c.nearest_sample + 1},
          {"tolerance_mm", optional_json(c.tolerance_mm)},
          {"ratio", c.tolerance_mm && *c.tolerance_mm > 0 ? nlohmann::json(c.deviation_mm / *c.tolerance_mm)
@@ -133,7 +134,8 @@ void print_stream_summary(std::ostream& out, const RecordedRun& r, const RunPlan
       };
       return std::make_pair(ratio(a), a.deviation_mm) < std::make_pair(ratio(b), b.deviation_mm);
     });
-    std::snprintf(line, sizeof line, "corners: %zu; the most cut, after line %zu (%.4g deg): %.6g mm", p.corners.size(),
+    std::snprintf(line, sizeof line,
+                  "corners: %zu; the blend furthest off the path, after line %zu (%.4g deg): %.6g mm", p.corners.size(),
                   worst->line, worst->turn_deg, worst->deviation_mm);
     out << line;
     if (worst->tolerance_mm) {

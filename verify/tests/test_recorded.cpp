@@ -297,9 +297,9 @@ TEST(Recorded, TheLargestContourErrorIsEnclosed) {
 namespace {
 
 // A stream along G1 X10, then G1 Y10 at 10 mm/s that rounds the 90 degree corner with an arc
-// tangent to both lines whose middle lies `cut` mm from the corner (a sample exactly there).
+// tangent to both lines whose middle lies `cut` mm off both (a sample exactly there).
 nurbs_io::PositionStream corner_stream(double cut) {
-  const double r = cut / (std::sqrt(2.0) - 1), step = 0.01, pi = 3.14159265358979323846;
+  const double r = cut / (1 - 1 / std::sqrt(2.0)), step = 0.01, pi = 3.14159265358979323846;
   nurbs_io::PositionStream s;
   s.path = "corner.csv";
   s.period_s = 1e-3;
@@ -329,19 +329,21 @@ TEST(Recorded, ACornerCutByDReportsDAndItsRatioToTheBlendTolerance) {
     EXPECT_EQ(c.line, 2u);
     EXPECT_NEAR(c.turn_deg, 90, 1e-12);
     EXPECT_NEAR(c.deviation_mm, cut, 1e-12);
+    EXPECT_NEAR(c.closest_mm, cut * std::sqrt(2.0), 1e-4);  // the corner point is sqrt(2) further, to the chords
     ASSERT_TRUE(c.tolerance_mm);
     EXPECT_DOUBLE_EQ(*c.tolerance_mm, 0.01);
     EXPECT_EQ(c.over, cut > 0.01);
-    EXPECT_EQ(
-        has_fault(r, "line 2: the corner at its end (90 deg) is cut by 0.015 mm, over its blend tolerance 0.01 mm"),
-        cut > 0.01);
+    EXPECT_EQ(has_fault(r,
+                        "line 2: the blend at its end (90 deg corner) lies 0.015 mm off the path, over its "
+                        "tolerance 0.01 mm (G64 P; ratio 1.500), at sample "),
+              cut > 0.01);
     // One pass of 20 mm less the cut at 10 mm/s: the stream's time is its samples', at most 2 s.
     ASSERT_EQ(r.program.passes.size(), 1u);
     EXPECT_LT(r.program.passes[0].bound_s, 2.0);
     EXPECT_GE(r.program.passes[0].time_s, r.program.passes[0].bound_s - 1e-3);
     EXPECT_NEAR(r.program.axes[0].velocity_max_mm_s, 10, 1e-6);
   }
-  // The same stream against axis limits: the fillet's 100 / 0.0193 mm/s^2 is over 2,000 on X.
+  // The same stream against axis limits: the fillet's 100 / 0.027 mm/s^2 is over 2,000 on X.
   settings.axis_limits.accel_mm_s2 = {2000.0, 2000.0, 2000.0};
   settings.axis_limits.velocity_mm_s = {20.0, 20.0, 20.0};
   settings.axis_limits.source = "test";

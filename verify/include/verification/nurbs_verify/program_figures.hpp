@@ -23,6 +23,8 @@ struct RecordedRun;
 inline constexpr double kCornerMinTurnRad = 1e-3;
 /// Moves whose ends lie this close are joined, mm (a program's numbers, not a gap).
 inline constexpr double kJoinedEndsMm = 1e-9;
+/// The blend window's least half-width, mm: samples this near the corner are the blend's.
+inline constexpr double kCornerWindowMinMm = 0.01;
 /// A corner's deviation may exceed its tolerance by this, mm: the positions' rounding in a
 /// stream (halsampler prints micrometres to 6 decimals, 1e-9 mm) and more.
 inline constexpr double kCornerDeviationSlackMm = 1e-6;
@@ -36,8 +38,11 @@ struct CornerFigure {
   std::size_t line = 0;  ///< the program line of the move that ends there (0: none)
   double turn_deg = 0;   ///< how far the tangent turns
   std::array<double, 3> point{};
-  double deviation_mm = 0;         ///< distance from the corner to the stream's polyline
-  std::size_t nearest_sample = 0;  ///< from 0: where the stream passes closest
+  /// The blend's largest distance from the programmed path: over the samples within twice the
+  /// blend's reach of the corner, each sample's distance from the nearer of the two moves.
+  double deviation_mm = 0;
+  std::size_t nearest_sample = 0;  ///< from 0: the sample of that largest distance
+  double closest_mm = 0;           ///< how near the stream's polyline passes the corner point
   /// The blend tolerance there (LinuxCNC's tcFindBlendTolerance: the smaller of the two moves'
   /// G64 P; 0 under G61/G61.1; none for G64 without P).
   std::optional<double> tolerance_mm;
@@ -82,6 +87,15 @@ class AxisLimitsError : public std::invalid_argument {
 /// The limits of a LinuxCNC INI: [AXIS_X] ... MAX_VELOCITY, MAX_ACCELERATION, MAX_JERK (when
 /// present), in its [TRAJ] LINEAR_UNITS (mm or inch).
 AxisLimits read_ini_axis_limits(const std::string& path);
+
+/// How far along a move a blending controller may leave it before its end and join it after
+/// its start, mm: at a corner under G64 P the reach of a blend arc cutting it by P (LinuxCNC's
+/// blendComputeParameters: cos(theta) P / (1 - sin(theta)), theta half the lines' angle), at most
+/// the shorter move's length; the shorter move's length under G64 without P; 0 elsewhere.
+struct BlendReach {
+  double start_mm = 0, end_mm = 0;
+};
+std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program);
 
 /// The figures of a measured stream against its program. `accel_mm_s2` (0: none) adds the
 /// start from rest and the stop to each pass's bound.
