@@ -1,5 +1,5 @@
 # One libFuzzer binary per reader (ci/fuzz runs each; seeds in data/ and seeds/).
-foreach(_reader json gcode dxf stream)
+foreach(_reader json gcode dxf stream canon)
   add_executable(fuzz-${_reader} fuzz_reader.cpp)
   target_link_libraries(fuzz-${_reader} PRIVATE nurbs::io)
   target_link_options(fuzz-${_reader} PRIVATE -fsanitize=fuzzer)
@@ -8,3 +8,4 @@ target_compile_definitions(fuzz-json PRIVATE NURBS_FUZZ_READER=0)
 target_compile_definitions(fuzz-gcode PRIVATE NURBS_FUZZ_READER=1)
 target_compile_definitions(fuzz-dxf PRIVATE NURBS_FUZZ_READER=2)
 target_compile_definitions(fuzz-stream PRIVATE NURBS_FUZZ_READER=3)
+target_compile_definitions(fuzz-canon PRIVATE NURBS_FUZZ_READER=4)

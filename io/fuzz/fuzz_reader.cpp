@@ -1,8 +1,9 @@
 // libFuzzer harness of one reader (NURBS_FUZZ_READER: 0 curve JSON, 1 G-code, 2 DXF, 3 position
-// stream). Any input must end in a curve (a stream) or in a CurveFileError (StreamError);
-// anything else (a crash, a sanitizer report, another exception, a leak, a hang) is a finding.
-// Accepted curves are also evaluated across their domain, so a reader that lets through a
-// curve the core cannot evaluate is a finding too; accepted streams must hold finite samples.
+// stream, 4 rs274's canonical-move listing). Any input must end in a curve (a stream) or in a
+// CurveFileError (StreamError); anything else (a crash, a sanitizer report, another exception,
+// a leak, a hang) is a finding. Accepted curves are also evaluated across their domain, so a
+// reader that lets through a curve the core cannot evaluate is a finding too; accepted streams
+// must hold finite samples.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 
 #include "nurbs/evaluate.hpp"
+#include "nurbs_io/canonical_moves.hpp"
 #include "nurbs_io/position_stream.hpp"
 #include "nurbs_io/toolpath.hpp"
 
@@ -35,6 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     path.segments.push_back(nurbs_io::parse_curve(text, "fuzz.json"));
 #elif NURBS_FUZZ_READER == 1
     path = nurbs_io::parse_gcode(text, "fuzz.nc");
+#elif NURBS_FUZZ_READER == 4
+    path = nurbs_io::parse_canonical_moves(text, "fuzz.ngc");
 #else
     path = nurbs_io::parse_dxf(text, "fuzz.dxf");
 #endif

@@ -218,6 +218,9 @@ class CanonReader {
 
   void add(Toolpath& out, const Call& c, CurveData d, MoveKind kind, const char* what, double fit) {
     if (out.segments.size() >= kMaxSegments) fail(c, "more than " + std::to_string(kMaxSegments) + " moves");
+    path_points_ += d.control_points.size();
+    if (path_points_ > kMaxPathControlPoints)
+      fail(c, "the program's moves need more than " + std::to_string(kMaxPathControlPoints) + " control points");
     d.source = path_ + ":" + std::to_string(c.program_line) + " (" + what + ", by rs274)";
     position_ = d.control_points.back();
     try {
@@ -229,6 +232,7 @@ class CanonReader {
 
   const std::string& path_;
   bool inch_ = false;
+  std::size_t path_points_ = 0;
   ArcPlane plane_ = ArcPlane::kXY;
   std::optional<double> feed_;
   PathControl control_;

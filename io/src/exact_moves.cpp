@@ -151,10 +151,12 @@ HelixFit helix_move(const ArcGeometry& arc) {
   double n = quarter_pieces(arc);
   if (bound(n) > kHelixFitToleranceMm)
     n = std::max(n, std::ceil(std::cbrt(rise * kHelixLagPerSquareRadian * sweep * sweep / kHelixFitToleranceMm)));
-  if (n > kMaxHelixPieces)
+  if (!(n <= kMaxHelixPieces)) {  // n may be far beyond any integer type (fuzz-canon): printed as a double
+    char pieces[40];
+    std::snprintf(pieces, sizeof pieces, "%.3g", n);
     throw MoveError("a helix of " + mm(rise) + " rise over " + std::to_string(sweep / (2 * kPi)) + " turns needs " +
-                    std::to_string(static_cast<long long>(n)) + " pieces (at most " + std::to_string(kMaxHelixPieces) +
-                    ")");
+                    pieces + " pieces (at most " + std::to_string(kMaxHelixPieces) + ")");
+  }
   HelixFit fit;
   fit.data = arc_pieces(arc, static_cast<int>(n));
   fit.distance_bound_mm = bound(n);

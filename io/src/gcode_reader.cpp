@@ -384,6 +384,9 @@ class Reader {
 
   void add_move(Toolpath& out, CurveData d, MoveKind kind, std::size_t line, const char* what, double fit_distance) {
     if (out.segments.size() >= kMaxSegments) fail(line, "more than " + std::to_string(kMaxSegments) + " moves");
+    path_points_ += d.control_points.size();
+    if (path_points_ > kMaxPathControlPoints)
+      fail(line, "the program's moves need more than " + std::to_string(kMaxPathControlPoints) + " control points");
     d.source = path_ + ":" + std::to_string(line) + " (" + what + ")";
     // The next move starts where this one ends (an arc's end on its circle, within the radius tolerance).
     const nurbs::Vec3<double> end = d.control_points.back();
@@ -564,6 +567,7 @@ class Reader {
   const std::string& path_;
   static constexpr std::size_t kMaxLine = 65536;
   bool inch_ = false, incremental_ = false, centre_absolute_ = false;
+  std::size_t path_points_ = 0;
   PathControl path_control_;
   int plane_ = 17;
   double x_ = 0, y_ = 0, z_ = 0;

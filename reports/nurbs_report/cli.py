@@ -18,6 +18,7 @@ from .compare import COMPARE_HEAD, compare
 from .figures import Figures, curve_figures, extra_traces_figure, motion_figure, plt
 from .inputs import BadInput, bench_docs, expand, resolve, verify_runs
 from .outputs import OutputDir
+from .programs import PROGRAM_HEAD, PROGRAM_NOTE, program_docs, program_figure, program_rows
 from .render import Document
 
 DEFAULT_REGRESSION_PCT = 5.0  # flagged in the comparison table without --fail-on-regression
@@ -58,6 +59,7 @@ class Inputs:
     def __init__(self, args):
         verify_files = expand(args.verify, "*.json")
         self.runs, self.contexts, self.paths = verify_runs(verify_files)
+        self.programs = program_docs(verify_files)
         self.benches = bench_docs(expand(args.bench, "*.json") + [f for f in verify_files if f.endswith(".json")])
         self.baselines = bench_docs(expand(args.baseline, "*.json"))
         self.cyclic = cyclic_docs(expand(args.cyclic, "*.json"), [p for p in args.cyclic if os.path.isfile(p)])
@@ -111,6 +113,8 @@ def make_figures(inputs, out):
             continue
         curve_figures(figs, curve, runs)
         motion_figure(figs, curve, runs)
+    for path, rec, trace in inputs.programs:
+        program_figure(figs, plt, path, rec, trace)
     if inputs.extra_traces:
         extra_traces_figure(figs, inputs.extra_traces)
     if inputs.cyclic:
@@ -129,6 +133,8 @@ def accuracy_sections(doc, inputs):
     doc.section("Accuracy", tables.ACCURACY_HEAD, acc, note)
     if inputs.paths:
         doc.section("Toolpaths", tables.PATHS_HEAD, tables.path_rows(inputs.paths), PATHS_NOTE)
+    if inputs.programs:
+        doc.section("Whole programs (recorded)", PROGRAM_HEAD, program_rows(inputs.programs), PROGRAM_NOTE)
     kin = tables.kinematics_rows(inputs.runs)
     if kin:
         doc.section("Kinematics", tables.KINEMATICS_HEAD, kin)

@@ -13,11 +13,51 @@ sys.path.insert(0, os.path.dirname(HERE))
 
 from nurbs_report import compare, render, tables  # noqa: E402
 from nurbs_report.inputs import BadInput, verify_runs  # noqa: E402
+from nurbs_report.programs import PROGRAM_HEAD, program_docs, program_rows  # noqa: E402
 
 
 def load(name):
     with open(os.path.join(INPUTS, name)) as f:
         return json.load(f)
+
+
+def recorded_doc(ratio):
+    """A stream's JSON with one corner blended `ratio` times its G64 P off the path."""
+    corner = {"segment": 1, "line": 12, "turn_deg": 90.0, "point": [10, 0, 0], "deviation_mm": 0.01 * ratio,
+              "closest_mm": 0.014 * ratio, "nearest_sample": 40, "tolerance_mm": 0.01, "ratio": ratio,
+              "over": ratio > 1}
+    axis = {"axis": "X", "velocity_max_mm_s": 10, "velocity_at_sample": 3, "velocity_limit_mm_s": None,
+            "accel_max_mm_s2": 1500.0, "accel_at_sample": 9, "accel_limit_mm_s2": 2000.0, "jerk_max_mm_s3": 1e6,
+            "jerk_at_sample": 9, "jerk_limit_mm_s3": None}
+    return {"runs": [], "recorded": {
+        "stream_file": "s.csv", "samples": 100, "segments_in_program": 2, "contour_error_max_mm": 0.002,
+        "failures": ["line 12: ..."] if ratio > 1 else [],
+        "program": {"corners": [corner], "axes": [axis], "passes": [{"time_s": 2.2, "bound_s": 2.0}]}}}
+
+
+class ProgramsTest(unittest.TestCase):
+    def test_a_blend_over_its_p_is_flagged_with_its_ratio_and_line(self):
+        with tempfile.TemporaryDirectory() as d:
+            for ratio in (0.5, 1.25):
+                path = os.path.join(d, f"r{ratio}.json")
+                with open(path, "w") as f:
+                    json.dump(recorded_doc(ratio), f)
+                (row,) = program_rows(program_docs([path]))
+                self.assertEqual(len(row["cells"]), len(PROGRAM_HEAD))
+                self.assertEqual(row["flag"], ratio > 1)
+                self.assertIn(f"= {ratio:.3f} (line 12)", row["cells"][5])
+                self.assertEqual(row["cells"][6], "1500 / 2000 (X)")
+                self.assertEqual(row["cells"][7], "2.200 / 2.000 = 1.100")
+
+    def test_a_program_object_without_its_lists_is_refused(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.json")
+            doc = recorded_doc(0.5)
+            doc["recorded"]["program"]["corners"] = 3
+            with open(path, "w") as f:
+                json.dump(doc, f)
+            with self.assertRaises(BadInput):
+                program_docs([path])
 
 
 class TablesTest(unittest.TestCase):

@@ -47,9 +47,9 @@ struct LoadedCurve {
   std::size_t first_line = 0, last_line = 0;
   std::optional<double> feed_mm_s;
   MoveKind move = MoveKind::kNurbs;
-  PathControl path_control{};      ///< in force when the move ends (how it joins the next)
-  double fit_distance_mm = 0;      ///< a helix: its fit's bound on the distance to the helix
-  std::optional<ArcGeometry> arc;  ///< an arc or helix: its closed form
+  PathControl path_control{};        ///< in force when the move ends (how it joins the next)
+  double fit_distance_mm = 0;        ///< a helix: its fit's bound on the distance to the helix
+  std::optional<ArcGeometry> arc{};  ///< an arc or helix: its closed form
 };
 
 /// Raised for every defect of a curve file; what() is one line starting with the path.

@@ -24,8 +24,10 @@ struct Toolpath {
   std::vector<LoadedCurve> segments;
 };
 
-/// Most curves one file may hold; beyond, it is refused.
+/// Most curves one file may hold, and most control points over all of them (a program of
+/// helices, each up to kMaxHelixPieces, would otherwise fill memory); beyond, it is refused.
 inline constexpr std::size_t kMaxSegments = 100000;
+inline constexpr std::size_t kMaxPathControlPoints = std::size_t{1} << 21;
 
 /// "json", "gcode", "dxf", "rs274" (the --format values), or nothing.
 std::optional<ToolpathFormat> parse_toolpath_format(const std::string& name);
