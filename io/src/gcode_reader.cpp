@@ -388,7 +388,7 @@ class Reader {
     if (path_points_ > kMaxPathControlPoints)
       fail(line, "the program's moves need more than " + std::to_string(kMaxPathControlPoints) + " control points");
     d.source = path_ + ":" + std::to_string(line) + " (" + what + ")";
-    // The next move starts where this one ends (an arc's end on its circle, within the radius tolerance).
+    // The next move starts where this one ends (its programmed end).
     const nurbs::Vec3<double> end = d.control_points.back();
     x_ = end.x, y_ = end.y, z_ = end.z;
     try {

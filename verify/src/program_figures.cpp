@@ -29,7 +29,7 @@ std::string format(const char* spec, double v) {
 }
 
 /// A clamped curve's tangent at its end (or start) points along its last (first) two distinct
-/// control points (P&T eq. 3.7): no evaluation needed.
+/// control points (P&T eq. 4.9): no evaluation needed.
 Point end_direction(const std::vector<nurbs::Vec3<double>>& p, bool at_end) {
   const std::size_t n = p.size();
   for (std::size_t k = 1; k < n; ++k) {
@@ -39,7 +39,7 @@ Point end_direction(const std::vector<nurbs::Vec3<double>>& p, bool at_end) {
   return {0, 0, 0};
 }
 
-/// Distance from q to the segment [a, b], and the fraction of the way along it.
+/// Distance from q to the segment [a, b].
 double distance_to_chord(const Point& q, const Point& a, const Point& b) {
   const Point ab = minus(b, a), aq = minus(q, a);
   const double len2 = dot(ab, ab);
@@ -181,8 +181,17 @@ void measure_passes(const nurbs_io::Toolpath& program, const nurbs_io::PositionS
   double first_feed = 0, first_length = 0, last_feed = 0, last_length = 0;
   const auto close = [&] {
     if (!pass) return;
-    // Rest to F over F^2 / (2 A) costs F / (2 A) more than at F; likewise the stop.
-    if (accel > 0 && first_length >= first_feed * first_feed / accel && last_length >= last_feed * last_feed / accel)
+    // Rest to F over F^2 / (2 A) costs F / (2 A) more than at F; likewise the stop. Only where
+    // the stream starts (ends) the pass from rest: its step there at most 2 A T^2 (a pass a
+    // rapid blends into starts at speed).
+    const double T = stream.period_s;
+    const auto slow = [&](std::size_t k, std::size_t next) {
+      return next >= stream.samples.size() ||
+             norm(minus(point(stream.samples[next]), point(stream.samples[k]))) <= 2 * accel * T * T;
+    };
+    const std::size_t first = matched[pass->first_segment]->first, last = matched[pass->last_segment]->last;
+    if (accel > 0 && (first == 0 || slow(first - 1, first)) && slow(last, last + 1) &&
+        first_length >= first_feed * first_feed / accel && last_length >= last_feed * last_feed / accel)
       pass->bound_s += first_feed / (2 * accel) + last_feed / (2 * accel);
     if (pass->time_s < pass->bound_s - stream.period_s)
       out.faults.push_back("moves " + std::to_string(pass->first_segment + 1) + "-" +
