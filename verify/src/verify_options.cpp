@@ -86,8 +86,9 @@ struct GivenValues {
 /// What runs: the curves, the interpolators, their feeds and periods.
 void add_source_options(CLI::App& app, PlanRequest& r, GivenValues& g) {
   app.add_option("--curve", r.curve_files,
-                 "Curve or toolpath file(s): curve JSON (data/README.md), G-code with NURBS blocks (.nc .ngc .tap "
-                 ".gcode .cnc: Fanuc G06.2, LinuxCNC G6.2, G5.2), DXF splines (.dxf). A file of several curves is a "
+                 "Curve or toolpath file(s): curve JSON (data/README.md), G-code programs (.nc .ngc .tap .gcode "
+                 ".cnc: lines G1, arcs and helices G2/G3, NURBS blocks Fanuc G06.2, LinuxCNC G6.2, G5.2; LinuxCNC's "
+                 "dialect through --interpreter rs274), DXF splines (.dxf). A file of several curves or moves is a "
                  "path: its segments run in order, and the JSON gives totals. With --recorded, the one program the "
                  "stream was to follow")
       ->required()
