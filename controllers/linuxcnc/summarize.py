@@ -22,6 +22,10 @@ import math
 import pathlib
 import sys
 
+# The whole-program table is the report's own (one place for its figures).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "reports"))
+from nurbs_report.programs import PROGRAM_HEAD, program_docs, program_rows  # noqa: E402
+
 
 def totals(runs):
     """One row's figures over the segment runs of one interpolator."""
@@ -94,34 +98,13 @@ def main():
     corner_sweep(out)
 
 
-def worst_corner(corners):
-    """The corner cut most against its tolerance (or most, where none has one)."""
-    rated = [c for c in corners if c["ratio"] is not None]
-    if rated:
-        c = max(rated, key=lambda c: c["ratio"])
-        return f"{c['deviation_mm'] * 1e3:.4g} / {c['tolerance_mm'] * 1e3:.4g} um = {c['ratio']:.3f} (line {c['line']})"
-    if corners:
-        c = max(corners, key=lambda c: c["deviation_mm"])
-        return f"{c['deviation_mm'] * 1e3:.4g} um, no P (line {c['line']})"
-    return "-"
-
-
 def whole_programs(out):
-    print("| program | moves | samples | max contour (um) | worst blend: off the path / G64 P | max axis accel / limit "
-          "(mm/s^2) | time / time at F (s) |")
-    print("|---|---:|---:|---:|---|---:|---:|")
-    for recorded_file in sorted(out.glob("*-linuxcnc.json")):
-        rec = json.loads(recorded_file.read_text())["recorded"]
-        program = rec["program"]
-        axes = program["axes"]
-        a = max(axes, key=lambda x: x["accel_max_mm_s2"])
-        limit = a["accel_limit_mm_s2"]
-        accel = f"{a['accel_max_mm_s2']:.5g} / {number(limit, '.5g')} ({a['axis']})"
-        time = sum(p["time_s"] for p in program["passes"])
-        bound = sum(p["bound_s"] for p in program["passes"])
-        print(f"| {recorded_file.name[: -len('-linuxcnc.json')]} | {rec['segments_in_program']} | {rec['samples']} | "
-              f"{rec['contour_error_max_mm'] * 1e3:.4g} | {worst_corner(program['corners'])} | {accel} | "
-              f"{time:.3f} / {bound:.3f} = {time / bound if bound else 0:.3f} |")
+    """The report's table of whole programs (nurbs_report.programs), as Markdown."""
+    rows = program_rows(program_docs(sorted(str(f) for f in out.glob("*-linuxcnc.json"))))
+    print("| " + " | ".join(PROGRAM_HEAD) + " |")
+    print("|---|" + "---:|" * (len(PROGRAM_HEAD) - 1))
+    for row in rows:
+        print("| " + " | ".join(row["cells"]) + " |")
 
 
 def corner_sweep(out):

@@ -151,7 +151,7 @@ HelixFit helix_move(const ArcGeometry& arc) {
   double n = quarter_pieces(arc);
   if (bound(n) > kHelixFitToleranceMm)
     n = std::max(n, std::ceil(std::cbrt(rise * kHelixLagPerSquareRadian * sweep * sweep / kHelixFitToleranceMm)));
-  if (!(n <= kMaxHelixPieces)) {  // n may be far beyond any integer type (fuzz-canon): printed as a double
+  if (!(n <= kMaxHelixPieces)) {  // n may be beyond any integer type (seed canon/helix-rise-1e32.txt): a double
     char pieces[40];
     std::snprintf(pieces, sizeof pieces, "%.3g", n);
     throw MoveError("a helix of " + mm(rise) + " rise over " + std::to_string(sweep / (2 * kPi)) + " turns needs " +

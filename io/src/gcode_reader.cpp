@@ -127,13 +127,11 @@ class Reader {
         fail(line, "unexpected character '" + shown + "' (a word is a letter and a number)");
       }
       const char letter = static_cast<char>(std::toupper(c));
-      if (letter == 'O' && i + 1 < s.size() && !std::isdigit(static_cast<unsigned char>(s[i + 1])) && s[i + 1] != '.')
-        fail(line, "O-word '" + s.substr(i, 12) +
-                       "': subroutines are LinuxCNC's dialect: read the program with --interpreter rs274");
-      if (letter == 'O') {  // o100 sub, o100 call ...: the number and a keyword
+      if (letter == 'O') {  // o100 sub, o<name> call: a number or name, then a keyword (Fanuc's O1234 is a number)
         std::size_t j = i + 1;
         while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
-        if (j < s.size() && std::isalpha(static_cast<unsigned char>(s[j])))
+        const bool named = j == i + 1 && j < s.size() && s[j] != '.';
+        if (named || (j > i + 1 && j < s.size() && std::isalpha(static_cast<unsigned char>(s[j]))))
           fail(line, "O-word '" + s.substr(i, 16) +
                          "': subroutines and loops are LinuxCNC's dialect: read the program with --interpreter rs274");
       }

@@ -98,11 +98,11 @@ std::string where(const nurbs_io::PositionStream& stream, std::size_t k) {
 }
 
 void measure_corners(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
-                     const std::vector<const RecordedSegment*>& matched, ProgramFigures& out) {
-  const std::vector<BlendReach> reach = blend_reach(program);
+                     const std::vector<const RecordedSegment*>& matched, const std::vector<BlendReach>& reach,
+                     ProgramFigures& out) {
   const auto& segs = program.segments;
   for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
-    if (!matched[i] || !matched[i + 1] || !joined(segs[i], segs[i + 1])) continue;
+    if (!matched[i] || !matched[i + 1]) continue;
     const double turn = turn_between(segs[i], segs[i + 1]);
     if (!(turn > kCornerMinTurnRad)) continue;
     CornerFigure c;
@@ -315,12 +315,13 @@ AxisLimits read_ini_axis_limits(const std::string& path) {
 }
 
 ProgramFigures measure_program(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
-                               const RecordedRun& run, const AxisLimits& limits, double accel_mm_s2) {
+                               const RecordedRun& run, const std::vector<BlendReach>& reach, const AxisLimits& limits,
+                               double accel_mm_s2) {
   ProgramFigures out;
   out.limits = limits;
   std::vector<const RecordedSegment*> matched(program.segments.size(), nullptr);
   for (const auto& r : run.segments) matched[r.segment] = &r;
-  measure_corners(program, stream, matched, out);
+  measure_corners(program, stream, matched, reach, out);
   measure_axes(stream, limits, out);
   measure_passes(program, stream, matched, accel_mm_s2, out);
   return out;

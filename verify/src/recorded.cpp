@@ -519,7 +519,7 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
   }
   out.samples_outside =
       static_cast<std::size_t>(std::count(out.segment_of_sample.begin(), out.segment_of_sample.end(), -1));
-  out.program = measure_program(program, stream, out, settings.axis_limits, settings.max_accel_mm_s2);
+  out.program = measure_program(program, stream, out, reach, settings.axis_limits, settings.max_accel_mm_s2);
   return out;
 }
 

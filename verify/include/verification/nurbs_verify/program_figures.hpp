@@ -97,9 +97,11 @@ struct BlendReach {
 };
 std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program);
 
-/// The figures of a measured stream against its program. `accel_mm_s2` (0: none) adds the
-/// start from rest and the stop to each pass's bound.
+/// The figures of a measured stream against its program, `reach` its blend_reach (the window
+/// of each corner's blend). `accel_mm_s2` (0: none) adds the start from rest and the stop to
+/// each pass's bound.
 ProgramFigures measure_program(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
-                               const RecordedRun& run, const AxisLimits& limits, double accel_mm_s2);
+                               const RecordedRun& run, const std::vector<BlendReach>& reach, const AxisLimits& limits,
+                               double accel_mm_s2);
 
 }  // namespace nurbs_verify
