@@ -17,16 +17,6 @@ std::string mm(double v) {
   return buf;
 }
 
-/// The plane's axes as indices into (x, y, z): first, second, normal.
-std::array<int, 3> axes_of(ArcPlane plane) {
-  switch (plane) {
-    case ArcPlane::kZX: return {2, 0, 1};
-    case ArcPlane::kYZ: return {1, 2, 0};
-    case ArcPlane::kXY: break;
-  }
-  return {0, 1, 2};
-}
-
 double get(const nurbs::Vec3<double>& v, int i) { return i == 0 ? v.x : i == 1 ? v.y : v.z; }
 
 /// The point with the plane's coordinates (pa, pb) and normal coordinate pn.
@@ -52,8 +42,17 @@ CurveData line_move(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& 
   return d;
 }
 
+std::array<int, 3> plane_axes(ArcPlane plane) {
+  switch (plane) {
+    case ArcPlane::kZX: return {2, 0, 1};
+    case ArcPlane::kYZ: return {1, 2, 0};
+    case ArcPlane::kXY: break;
+  }
+  return {0, 1, 2};
+}
+
 nurbs::Vec3<double> ArcGeometry::point_at(double fraction) const {
-  const std::array<int, 3> axes = axes_of(plane);
+  const std::array<int, 3> axes = plane_axes(plane);
   const double ca = get(centre, axes[0]), cb = get(centre, axes[1]);
   const double start = std::atan2(get(from, axes[1]) - cb, get(from, axes[0]) - ca);
   return place(from, axes, ca + radius_mm * std::cos(start + sweep_rad * fraction),
@@ -63,7 +62,7 @@ nurbs::Vec3<double> ArcGeometry::point_at(double fraction) const {
 ArcGeometry arc_geometry(const nurbs::Vec3<double>& from, const nurbs::Vec3<double>& to,
                          const nurbs::Vec3<double>& centre, ArcPlane plane, bool ccw, int extra_turns,
                          double radius_tolerance_mm) {
-  const std::array<int, 3> axes = axes_of(plane);
+  const std::array<int, 3> axes = plane_axes(plane);
   const int a = axes[0], b = axes[1], n = axes[2];
   if (extra_turns < 0) throw MoveError("a negative number of extra turns");
   const double ca = get(centre, a), cb = get(centre, b);
@@ -97,7 +96,7 @@ namespace {
 /// The arc's pieces, `pieces` of them (each at most a quarter turn), the normal coordinate
 /// linear in each piece's weights: exact for a planar arc (P&T A7.1), a fit for a helix.
 CurveData arc_pieces(const ArcGeometry& arc, int pieces) {
-  const std::array<int, 3> axes = axes_of(arc.plane);
+  const std::array<int, 3> axes = plane_axes(arc.plane);
   const double ca = get(arc.centre, axes[0]), cb = get(arc.centre, axes[1]), base = get(arc.from, axes[2]);
   const double start = std::atan2(get(arc.from, axes[1]) - cb, get(arc.from, axes[0]) - ca);
   const double step = arc.sweep_rad / pieces, w = std::cos(step / 2), r = arc.radius_mm;

@@ -3,6 +3,7 @@
 # quadrature, CGAL distances. It links no project library, so it shares no code with core.
 add_library(nurbs_reference STATIC
   src/reference_curve.cpp
+  src/closed_helix.cpp
   src/arc_length.cpp
   src/chord_error.cpp
   src/foot_point.cpp

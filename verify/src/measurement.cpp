@@ -126,6 +126,20 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
   return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights);
 }
 
+ReferenceCurve make_reference(const nurbs_io::LoadedCurve& curve) {
+  if (curve.move != nurbs_io::MoveKind::kHelix || !curve.arc) return make_reference(curve.data);
+  const nurbs_io::ArcGeometry& arc = *curve.arc;
+  const HelixNumbers helix{{arc.from.x, arc.from.y, arc.from.z},
+                           {arc.to.x, arc.to.y, arc.to.z},
+                           {arc.centre.x, arc.centre.y, arc.centre.z},
+                           nurbs_io::plane_axes(arc.plane),
+                           arc.sweep_rad};
+  const nurbs_io::CurveData& d = curve.data;
+  return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights, helix);
+}
+
+bool certified_tier_measures(const nurbs_io::LoadedCurve& curve) { return curve.move != nurbs_io::MoveKind::kHelix; }
+
 CertifiedCurve make_certified(const nurbs_io::CurveData& d) {
   return CertifiedCurve(d.degree, d.knots, raw_points(d), d.weights);
 }
@@ -217,18 +231,23 @@ StepMeasure unmeasurable() {
   return m;
 }
 
-/// Every step measured against the reference, spread over `threads` threads.
-std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedCurve* cert,
+/// Every step measured against the reference, spread over `threads` threads; by the certified
+/// tier if `cert`, else by the 50-digit one (marked a fallback if `fallback`: a certified run's helix).
+std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedCurve* cert, bool fallback,
                                        const std::vector<CommandedPeriod>& periods, double period_s, unsigned threads,
                                        const Progress& progress) {
   std::vector<StepMeasure> measures(periods.size());
   parallel_for(
       periods.size(), threads, 8,
       [&](std::size_t i) {
-        if (!finite_period(periods[i]))
+        if (!finite_period(periods[i])) {
           measures[i] = unmeasurable();
-        else
-          measures[i] = cert ? measure_step(*cert, ref, periods[i], period_s) : measure_step(ref, periods[i], period_s);
+        } else if (cert) {
+          measures[i] = measure_step(*cert, ref, periods[i], period_s);
+        } else {
+          measures[i] = measure_step(ref, periods[i], period_s);
+          measures[i].by_fallback = fallback;
+        }
       },
       progress);
   return measures;
@@ -384,6 +403,7 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
   VerifiedRun run;
   run.curve_name = curve.data.name;
   run.curve_path = curve.path;
+  run.fit_distance_mm = curve.fit_distance_mm;
   run.config = cfg;
   RunMetrics& m = run.metrics;
   const CertifiedLength whole = cert ? whole_length(*cert, threads) : CertifiedLength{};
@@ -395,17 +415,21 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
     m.arc_quadrature_error_mm = (whole.hi - whole.lo) / 2;  // a bound, not an estimate
     return run;
   }
-  m.arc_length_by_fallback = cert != nullptr;
+  m.arc_length_by_fallback = cfg.reference == ReferenceTier::kCertified;
   const ArcLength mp50 = curve_length(ref);
   m.arc_length_mm = m.arc_length_lo_mm = m.arc_length_hi_mm = mp50.length.convert_to<double>();
   m.arc_quadrature_error_mm = mp50.error_estimate.convert_to<double>();
   return run;
 }
 
-/// The certified evaluator of a run's curve, if its tier is the certified one.
+/// The certified evaluator of a run's curve, if its tier is the certified one and it measures the curve.
 std::optional<CertifiedCurve> certified_for(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
-  if (cfg.reference != ReferenceTier::kCertified) return std::nullopt;
+  if (cfg.reference != ReferenceTier::kCertified || !certified_tier_measures(curve)) return std::nullopt;
   return make_certified(curve.data);
+}
+/// Whether a run's steps the 50-digit tier measures stand in for the certified tier's.
+bool by_fallback(const RunConfig& cfg, const std::optional<CertifiedCurve>& cert) {
+  return cfg.reference == ReferenceTier::kCertified && !cert;
 }
 const CertifiedCurve* pointer(const std::optional<CertifiedCurve>& c) { return c ? &*c : nullptr; }
 
@@ -414,7 +438,7 @@ const CertifiedCurve* pointer(const std::optional<CertifiedCurve>& c) { return c
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                            std::vector<CommandedPeriod> periods, unsigned threads, const Progress& progress) {
   const auto cert = certified_for(curve, cfg);
-  auto measures = measure_steps(ref, pointer(cert), periods, cfg.period_s, threads, progress);
+  auto measures = measure_steps(ref, pointer(cert), by_fallback(cfg, cert), periods, cfg.period_s, threads, progress);
   return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures), threads);
 }
 
@@ -484,7 +508,8 @@ struct PeriodStream::State {
   void measure_chunk() {
     Progress chunk_progress;
     if (progress) chunk_progress = [&](std::size_t done, std::size_t n) { progress(measured + done, measured + n); };
-    const auto measures = measure_steps(ref, pointer(cert), chunk, run.config.period_s, threads, chunk_progress);
+    const auto measures = measure_steps(ref, pointer(cert), by_fallback(run.config, cert), chunk, run.config.period_s,
+                                        threads, chunk_progress);
     for (std::size_t k = 0; k < chunk.size(); ++k) fold.add(chunk[k], measures[k]);
     measured += chunk.size();
     chunk.clear();

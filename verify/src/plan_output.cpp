@@ -130,7 +130,7 @@ void write_geometries(const RunPlan& plan, const OutputNames& names, int samples
   for (std::size_t f = 0; f < plan.files.size(); ++f)
     for (std::size_t s = 0; s < plan.files[f].segments.size(); ++s) {
       nurbs_io::OutputFile out(names.geometry({f, s}), "--geometry");
-      write_geometry(out.stream(), make_reference(plan.files[f].segments[s].data), samples);
+      write_geometry(out.stream(), make_reference(plan.files[f].segments[s]), samples);
       out.commit();
     }
 }

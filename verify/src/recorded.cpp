@@ -49,10 +49,11 @@ struct SampleFoot {
 class FeetSource {
  public:
   FeetSource(const ReferenceCurve& ref, const nurbs_io::LoadedCurve& seg, ReferenceTier tier) : ref_(ref) {
-    if (tier == ReferenceTier::kCertified) {
+    if (tier == ReferenceTier::kCertified && certified_tier_measures(seg)) {
       certified_curve_.emplace(make_certified(seg.data));
       certified_.emplace(*certified_curve_);
     }
+    fallback_ = tier == ReferenceTier::kCertified && !certified_;
   }
 
   /// The ties of samples [first, last): contiguous runs in parallel, each sample's search hinted
@@ -103,6 +104,7 @@ class FeetSource {
       ++fallbacks;
       return fifty_digit(mp50);
     }
+    if (fallback_) ++fallbacks;
     return fifty_digit(fifty_digit_finder().closest_ties(q));
   }
 
@@ -127,6 +129,7 @@ class FeetSource {
   mutable std::optional<FootPointFinder> mp50_;
   std::optional<CertifiedCurve> certified_curve_;
   std::optional<CertifiedFootFinder> certified_;
+  bool fallback_ = false;  ///< a certified run's helix: its feet are the 50-digit search's
 };
 
 /// Feet chosen by continuity: of a sample's ties, the one nearest the previous foot.
@@ -349,8 +352,9 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
   cfg.keep_records = settings.keep_records;
   const auto& s = stream.samples;
   MeasuredFold fold(seg, ref, cfg, threads);
+  const bool certified = cfg.reference == ReferenceTier::kCertified;
   const std::optional<CertifiedCurve> cert =
-      cfg.reference == ReferenceTier::kCertified ? std::optional(make_certified(seg.data)) : std::nullopt;
+      certified && certified_tier_measures(seg) ? std::optional(make_certified(seg.data)) : std::nullopt;
   const std::size_t steps = hi - lo, chunk = std::max<std::size_t>(1, std::min(steps, settings.record_chunk));
   std::vector<CommandedPeriod> periods(chunk);
   std::vector<StepMeasure> measures(chunk);
@@ -363,6 +367,7 @@ VerifiedRun measure_steps(const nurbs_io::LoadedCurve& seg, const ReferenceCurve
           cert
               ? measure_sample_step(*cert, ref, from_sample, to_sample, c.feet[k], c.feet[k + 1], feed, stream.period_s)
               : measure_sample_step(ref, from_sample, to_sample, c.feet[k], c.feet[k + 1], feed, stream.period_s);
+      measures[i].by_fallback = measures[i].by_fallback || (certified && !cert);
     });
     for (std::size_t i = 0; i < n; ++i) {
       fold.add(periods[i], measures[i]);
@@ -407,26 +412,6 @@ void note_coverage(RecordedSegment& r, const ReferenceCurve& ref, const Candidat
   }
 }
 
-/// Distance from q to a helix in closed form (ArcGeometry::point_at), its fraction searched by
-/// golden section within `half` of `hint` (the fit's foot: the fit's knots are uniform in angle,
-/// so its parameter is the helix's fraction to within a piece).
-double distance_to_helix(const nurbs_io::ArcGeometry& g, const nurbs_io::StreamSample& q, double hint, double half) {
-  const auto d2 = [&](double t) {
-    const nurbs::Vec3<double> p = g.point_at(t);
-    return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y) + (p.z - q.z) * (p.z - q.z);
-  };
-  double a = std::max(0.0, hint - half), b = std::min(1.0, hint + half);
-  const double phi = 0.6180339887498949;
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a), f1 = d2(x1), f2 = d2(x2);
-  for (int i = 0; i < 200 && b - a > 1e-16; ++i) {
-    if (f1 < f2)
-      b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = d2(x1);
-    else
-      a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = d2(x2);
-  }
-  return std::sqrt(std::min({f1, f2, d2(a), d2(b)}));
-}
-
 /// One matched segment measured: its samples trimmed to its ends, their feet and contour
 /// errors, its steps as a run, its coverage and direction.
 RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i, const ReferenceCurve& ref,
@@ -455,21 +440,6 @@ RecordedSegment measure_segment(const nurbs_io::Toolpath& program, std::size_t i
   double sq = 0;
   for (double d : r.contour_mm) r.contour_max_mm = std::max(r.contour_max_mm, d), sq += d * d;
   r.contour_rms_mm = std::sqrt(sq / static_cast<double>(r.contour_mm.size()));
-  if (seg.move == nurbs_io::MoveKind::kHelix && seg.arc) {
-    // The helix itself: each sample's distance lies within the fit's bound of its distance to the fit.
-    const double pieces = static_cast<double>(seg.data.control_points.size() - 1) / 2;
-    double worst = 0, worst_gap = 0;
-    for (std::size_t k = 0; k < r.u_foot.size(); ++k) {
-      const double d = distance_to_helix(*seg.arc, stream.samples[r.first + k], r.u_foot[k], 2 / pieces);
-      worst = std::max(worst, d);
-      worst_gap = std::max(worst_gap, std::abs(d - r.contour_mm[k]));
-    }
-    r.helix_contour_max_mm = worst;
-    if (worst_gap > seg.fit_distance_mm + kHelixCheckSlackMm)
-      r.faults.push_back(label + ": a sample's distance to the helix differs from its distance to the fit by " +
-                         format("%.3g mm", worst_gap) + ", over the fit's bound " +
-                         format("%.3g mm", seg.fit_distance_mm));
-  }
   r.run.metrics.contour_error_max_mm = r.contour_max_mm;
   r.run.metrics.contour_error_rms_mm = r.contour_rms_mm;
   // The largest distance lies between the largest of the samples' lower ends and of their upper.
@@ -503,7 +473,7 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
     const std::optional<double> feed = settings.feed_mm_s ? settings.feed_mm_s : seg.feed_mm_s;
     if (!feed)
       throw RecordedError(program.path + ": " + segment_label(seg, i) + ": no feed (no F word before it); give --feed");
-    const ReferenceCurve ref = make_reference(seg.data);
+    const ReferenceCurve ref = make_reference(seg);
     FeetSource finder(ref, seg, settings.reference);
     const auto c =
         lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);

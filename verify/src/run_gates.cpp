@@ -116,9 +116,11 @@ std::vector<std::string> run_failures(const VerifiedRun& r, const GateLimits& li
   }
   if (plans_under_motion_limits(r.config.source))
     for (auto& failure : motion_failures(r)) out.push_back(std::move(failure));
-  if (source_plugin(r.config.source) && m.eval_error_max_mm > gates::kPluginPositionTolMm) {
+  // A helix's plug-in evaluates the fit it was given, which lies up to its bound off the helix.
+  const double position_tol = gates::kPluginPositionTolMm + r.fit_distance_mm;
+  if (source_plugin(r.config.source) && m.eval_error_max_mm > position_tol) {
     std::snprintf(line, sizeof line, "commanded position off C(u) by %g mm (limit %g mm)", m.eval_error_max_mm,
-                  gates::kPluginPositionTolMm);
+                  position_tol);
     out.push_back(line);
   }
   if (limits.max_feed_fluctuation && m.feed_fluctuation_max > *limits.max_feed_fluctuation) {

@@ -86,6 +86,7 @@ nlohmann::json run_to_json(const VerifiedRun& run) {
   nlohmann::json j;
   j["curve"] = run.curve_name;
   j["curve_file"] = run.curve_path;
+  if (run.fit_distance_mm > 0) j["fit_distance_mm"] = run.fit_distance_mm;  // a helix run as its fit
   j["variant"] = source_name(c.source);
   if (const nurbs_plugin::Plugin* p = source_plugin(c.source))
     j["plugin"] = plugin_json(*p, run.plugin_facts.value_or(PluginFacts{}));

@@ -126,7 +126,7 @@ void execute_batched(const RunPlan& plan, const std::vector<const RunSpec*>& lan
   for (const RunSpec* lane : lanes) curves.push_back(&plan.curve(lane->place)), configs.push_back(lane->config);
   std::vector<ReferenceCurve> references;
   std::vector<std::unique_ptr<PeriodStream>> measured;  // each lane folded as it runs, as a scalar run is
-  for (std::size_t i = 0; i < lanes.size(); ++i) references.push_back(make_reference(curves[i]->data));
+  for (std::size_t i = 0; i < lanes.size(); ++i) references.push_back(make_reference(*curves[i]));
   for (std::size_t i = 0; i < lanes.size(); ++i)
     measured.push_back(std::make_unique<PeriodStream>(*curves[i], references[i], configs[i], threads));
   run_batched(curves, configs, [&](std::size_t lane, const CommandedPeriod& p) { measured[lane]->add(p); });
@@ -310,7 +310,7 @@ PlanResults execute(const RunPlan& plan, unsigned threads, const PlanProgress& p
     const nurbs_io::LoadedCurve& curve = plan.curve(spec.place);
     if (!reference_place || reference_place->file != spec.place.file ||
         reference_place->segment != spec.place.segment) {
-      reference.emplace(make_reference(curve.data));
+      reference.emplace(make_reference(curve));
       reference_place = spec.place;
     }
     if (std::holds_alternative<PluginSource>(spec.config.source)) {

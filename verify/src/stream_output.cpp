@@ -68,7 +68,6 @@ void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun
     nlohmann::json& j = doc["runs"][i];
     j["coverage"] = coverage_json(s);
     j["samples_outside_curves"] = r.samples_outside;
-    if (s.helix_contour_max_mm) j["helix_contour_max_mm"] = *s.helix_contour_max_mm;
     if (!trace.empty()) j["trace_file"] = trace;
     contour_max = std::max(contour_max, s.contour_max_mm);
     contour_sq += s.contour_rms_mm * s.contour_rms_mm * static_cast<double>(s.contour_mm.size());

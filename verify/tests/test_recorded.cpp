@@ -361,11 +361,13 @@ TEST(Recorded, ACornerCutByDReportsDAndItsRatioToTheBlendTolerance) {
 
 namespace {
 
-// Issue #37's helix: a stream 3 um outside a two-turn helix (R 10, 2 mm down) is 3 um from the
-// helix's closed form, and within the fit's stated bound of that from the fit the reference
-// measures; a bound stated too small is caught.
-TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItselfWithinTheFitsBound) {
-  auto program = nurbs_io::parse_gcode("G21 G17 G90 F3000\nG0 X10 Y0 Z0\nG3 X10 Y0 I-10 J0 Z-2 P2\n", "helix.ngc");
+// Issue #37's helix: the reference evaluates it in closed form, so a stream 3 um outside a
+// two-turn helix (R 10, 2 mm down) is 3 um from it to 1e-12 mm, not to the fit's bound; 3 um
+// along the axis is 3 um cos(slope) away. The certified tier leaves a helix to the 50-digit one,
+// and says so: every foot and step is counted a fallback.
+TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
+  const auto program =
+      nurbs_io::parse_gcode("G21 G17 G90 F3000\nG0 X10 Y0 Z0\nG3 X10 Y0 I-10 J0 Z-2 P2\n", "helix.ngc");
   ASSERT_EQ(program.segments.size(), 1u);
   ASSERT_EQ(program.segments[0].move, nurbs_io::MoveKind::kHelix);
   const auto& arc = *program.segments[0].arc;
@@ -373,32 +375,30 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItselfWithinTheFitsBound) {
   stream.path = "helix.csv";
   stream.period_s = 1e-3;
   const double d = 3e-3;
-  for (int i = 0; i <= 2500; ++i) {
-    const auto p = arc.point_at(i / 2500.0);
-    const double a = std::atan2(p.y, p.x - 0.0);  // the centre is (0, 0)
+  for (int i = 0; i <= 2600; ++i) {  // 2.6 s: the helix's 125.7 mm at F takes 2.514 s
+    const auto p = arc.point_at(i / 2600.0);
+    const double a = std::atan2(p.y, p.x);  // the centre is (0, 0)
     stream.samples.push_back(sample(p.x + d * std::cos(a), p.y + d * std::sin(a), p.z));
   }
   const auto r = nurbs_verify::verify_recorded(program, stream, {std::nullopt, std::nullopt, 0, 0, 0.1}, 2);
   ASSERT_EQ(r.segments.size(), 1u);
-  ASSERT_TRUE(r.segments[0].helix_contour_max_mm);
-  EXPECT_NEAR(*r.segments[0].helix_contour_max_mm, d, 1e-12);
-  EXPECT_NEAR(r.segments[0].contour_max_mm, d, program.segments[0].fit_distance_mm + 1e-12);
-  EXPECT_FALSE(has_fault(r, "distance to the helix")) << nurbs_verify::recorded_failures(r).front();
-  // 3 um along the axis instead: the fit's error (along the axis too) shows in full. The helix
-  // is d cos(slope) away along it, tan(slope) = 2 / (10 * 4 pi), and d at its two ends.
+  const auto& seg = r.segments[0];
+  EXPECT_NEAR(seg.contour_max_mm, d, 1e-12);
+  EXPECT_NEAR(*std::min_element(seg.contour_mm.begin(), seg.contour_mm.end()), d, 1e-12);
+  EXPECT_GT(program.segments[0].fit_distance_mm, 1e-9);  // what measuring the fit would have missed by
+  EXPECT_EQ(seg.run.metrics.feet_by_fallback, stream.samples.size());
+  EXPECT_EQ(seg.run.metrics.steps_by_fallback, seg.run.metrics.steps);
+  EXPECT_TRUE(seg.run.metrics.arc_length_by_fallback);
+  EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
   for (auto& q : stream.samples) {
     const double a = std::atan2(q.y, q.x), rr = std::hypot(q.x, q.y) - d;
     q.x = rr * std::cos(a), q.y = rr * std::sin(a), q.z += d;
   }
   const auto axial = nurbs_verify::verify_recorded(program, stream, {std::nullopt, std::nullopt, 0, 0, 0.1}, 2);
   ASSERT_EQ(axial.segments.size(), 1u);
-  EXPECT_NEAR(*axial.segments[0].helix_contour_max_mm, d, 1e-12);
-  EXPECT_NEAR(axial.segments[0].contour_mm[1250], d * std::cos(std::atan(2 / (40 * M_PI))),
-              program.segments[0].fit_distance_mm + 1e-9);
-  EXPECT_FALSE(has_fault(axial, "distance to the helix"));
-  program.segments[0].fit_distance_mm = 1e-8;  // a bound the fit does not meet
-  const auto wrong = nurbs_verify::verify_recorded(program, stream, {std::nullopt, std::nullopt, 0, 0, 0.1}, 2);
-  EXPECT_TRUE(has_fault(wrong, "differs from its distance to the fit by"));
+  // tan(slope) = rise / length of the turns = 2 / (10 * 4 pi); the two ends are d off the end points.
+  const double slope = std::atan(2 / (40 * M_PI));
+  for (std::size_t k : {100u, 1300u, 2500u}) EXPECT_NEAR(axial.segments[0].contour_mm[k], d * std::cos(slope), 1e-12);
 }
 
 }  // namespace

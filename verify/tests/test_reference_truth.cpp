@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <boost/math/constants/constants.hpp>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
 
 #include "nurbs/evaluate.hpp"
 #include "nurbs/parameter_update.hpp"
+#include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/arc_length.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/run_output.hpp"
@@ -164,6 +167,93 @@ TEST(ReferenceTruth, ArcLengthDoesNotDependOnTheScaleOfTheKnots) {
   EXPECT_LT(abs(plain.length - small.length), plain.length * Real("1e-40"));
   EXPECT_LT(small.error_estimate, small.length * Real("1e-40"));  // was 1e-24 of it, over 8,193 pieces
   EXPECT_EQ(small.pieces, plain.pieces);
+}
+
+// Issue #37: a helix is no NURBS, so the reference evaluates it in closed form over its fit's
+// parameter. Three clockwise turns of radius 10 in G18 (the Z-X plane) rising 3 mm along Y: every
+// point 10 from the axis and at the fit's angle, Y linear in the angle swept, the derivatives the
+// points' differences, the length sqrt((60 pi)^2 + 3^2), the ends the program's, all to 1e-30 or
+// better; a variant's positions (on the fit) lie within the fit's stated bound of it.
+TEST(ReferenceTruth, AHelixIsItsClosedFormAtItsFitsAngle) {
+  const auto program = nurbs_io::parse_gcode("G21 G18 G90 F6000\nG0 X10 Y0 Z0\nG2 X10 Z0 I-10 K0 Y3 P3\n", "h.ngc");
+  ASSERT_EQ(program.segments.size(), 1u);
+  const auto& seg = program.segments[0];
+  ASSERT_EQ(seg.move, nurbs_io::MoveKind::kHelix);
+  const auto helix = nurbs_verify::make_reference(seg), fit = nurbs_verify::make_reference(seg.data);
+  ASSERT_TRUE(helix.is_closed_helix());
+  ASSERT_FALSE(fit.is_closed_helix());
+  const Real tiny("1e-30");
+  const Real pi = boost::math::constants::pi<Real>();
+  // G18's plane angle runs from Z to X, atan2(x, z); G2 turns it down, from the start (10, 0, 0).
+  Real swept = 0, last_angle = atan2(Real(10), Real(0));
+  const int n = 3000;
+  for (int i = 0; i <= n; ++i) {
+    const Real u = (Real(i) + Real("0.5") * (i > 0 && i < n)) / n;  // off the knots, where C' jumps, but the ends
+    const auto p = helix.point(u), q = fit.point(u);
+    EXPECT_LT(abs(sqrt(p.x * p.x + p.z * p.z) - 10), tiny) << i;
+    EXPECT_LT(abs(atan2(p.x, p.z) - atan2(q.x, q.z)), tiny) << i;
+    Real step = atan2(p.x, p.z) - last_angle;
+    if (step > pi) step -= 2 * pi;
+    if (step < -pi) step += 2 * pi;
+    swept += step;
+    last_angle = atan2(p.x, p.z);
+    EXPECT_LT(abs(p.y + 3 * swept / (6 * pi)), tiny) << i;
+    if (i == 0 || i == n) continue;
+    const Real h("1e-16"), h2("1e-12");
+    const auto d = helix.derivatives(u);
+    const auto a = helix.point(u - h), b = helix.point(u + h), a2 = helix.point(u - h2), b2 = helix.point(u + h2);
+    EXPECT_LT(abs((b.y - a.y) / (2 * h) - d.d1.y) + abs((b.x - a.x) / (2 * h) - d.d1.x), Real("1e-20")) << i;
+    EXPECT_LT(abs((b2.z - 2 * p.z + a2.z) / (h2 * h2) - d.d2.z) + abs((b2.x - 2 * p.x + a2.x) / (h2 * h2) - d.d2.x),
+              Real("1e-18"))
+        << i;
+  }
+  EXPECT_LT(abs(swept + 6 * pi), tiny);
+  const Real length = nurbs_verify::curve_length(helix).length;
+  EXPECT_LT(abs(length - sqrt(3600 * pi * pi + 9)), Real("1e-45"));
+  const auto start = helix.point(helix.u_begin()), end = helix.point(helix.u_end());
+  EXPECT_LT(abs(start.x - 10) + abs(start.y) + abs(start.z), tiny);
+  EXPECT_LT(abs(end.x - 10) + abs(end.y - 3) + abs(end.z), tiny);
+  nurbs_verify::RunConfig cfg;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kTaylor2};
+  cfg.feed_mm_s = 100;
+  cfg.period_s = 1e-3;
+  const auto run = nurbs_verify::verify_run(seg, helix, cfg, 2);
+  EXPECT_GT(run.metrics.eval_error_max_mm, 1e-9);  // the fit's distance, which the fit's own reference hides
+  EXPECT_LE(run.metrics.eval_error_max_mm, seg.fit_distance_mm + 1e-12);
+  EXPECT_EQ(run.fit_distance_mm, seg.fit_distance_mm);
+  EXPECT_EQ(run.metrics.steps_by_fallback, run.metrics.steps);  // the certified tier has no helix
+  EXPECT_LT(run.metrics.end_error_mm, 1e-12);
+  EXPECT_NEAR(run.metrics.arc_length_mm, std::sqrt(3600 * M_PI * M_PI + 9), 1e-9);
+}
+
+// An end 1 um off the start's radius: the helix spirals to it (as LinuxCNC's arcs do), and its
+// closed-form length holds both the quadrature of its speed over the angle and that of |C'| over
+// the fit's parameter within one piece, to 1e-40 mm.
+TEST(ReferenceTruth, AHelixWhoseEndRadiusDiffersSpiralsToItsEnd) {
+  const auto program =
+      nurbs_io::parse_gcode("G21 G17 G90 F6000\nG0 X10 Y0 Z0\nG3 X10.001 Y0 I-10 J0 Z-2 P2\n", "s.ngc");
+  ASSERT_EQ(program.segments.size(), 1u);
+  const auto helix = nurbs_verify::make_reference(program.segments[0]);
+  const auto end = helix.point(helix.u_end());
+  EXPECT_LT(abs(end.x - Real(10.001)) + abs(end.y) + abs(end.z + 2), Real("1e-45"));  // the program's double
+  using Rule = boost::math::quadrature::gauss_kronrod<Real, 31>;
+  const Real pi = boost::math::constants::pi<Real>(), sweep = 4 * pi;
+  const Real dr = Real(10.001) - 10, slope2 = (dr / sweep) * (dr / sweep) + (2 / sweep) * (2 / sweep);
+  const auto speed_in_angle = [&](const Real& t) {
+    const Real r = 10 + dr * t / sweep;
+    return sqrt(r * r + slope2);
+  };
+  const Real by_angle = Rule::integrate(speed_in_angle, Real(0), sweep, 8, Real("1e-46"));
+  EXPECT_LT(abs(nurbs_verify::curve_length(helix).length - by_angle), Real("1e-40"));
+  const auto& bp = helix.breakpoints();
+  ASSERT_GT(bp.size(), 12u);
+  const auto speed_in_u = [&](const Real& u) {
+    const auto d = helix.derivatives(u).d1;
+    return sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+  };
+  const Real a = bp[10] + (bp[11] - bp[10]) / 7, b = bp[11] - (bp[11] - bp[10]) / 5;
+  const Real by_u = Rule::integrate(speed_in_u, a, b, 8, Real("1e-44"));
+  EXPECT_LT(abs(nurbs_verify::arc_length(helix, a, b).length - by_u), Real("1e-40"));
 }
 
 TEST(TaylorOrder, HalvingThePeriodCutsTaylor1ErrorFourfold) {

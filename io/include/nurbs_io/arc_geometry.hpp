@@ -3,6 +3,8 @@
 // and builds its NURBS from (exact_moves.hpp), and what the whole-program figures measure
 // distances to.
 
+#include <array>
+
 #include "nurbs/vec3.hpp"
 
 namespace nurbs_io {
@@ -10,6 +12,9 @@ namespace nurbs_io {
 /// The plane of an arc: G17 (X, Y; normal Z), G18 (Z, X; normal Y), G19 (Y, Z; normal X). An
 /// arc is counterclockwise (G3) about the normal, from the plane's first axis to its second.
 enum class ArcPlane { kXY, kZX, kYZ };
+
+/// The plane's axes as indices of (x, y, z): its first, its second and its normal.
+std::array<int, 3> plane_axes(ArcPlane plane);
 
 /// A circular or helical move as G-code gives it, checked: the closed form the reference and the
 /// tests evaluate (angle and rise linear in the fraction of the move).

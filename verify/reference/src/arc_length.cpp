@@ -78,6 +78,7 @@ ArcLength straight_piece(const ReferenceCurve& curve, const Real& a, const Real&
 ArcLength arc_length(const ReferenceCurve& curve, const Real& a, const Real& b) {
   ArcLength total{Real(0), Real(0)};
   if (!(b > a)) return total;
+  if (curve.is_closed_helix()) return {curve.helix_length(a, b), Real(0), 1};  // no quadrature: its closed form
   const auto& bp = curve.breakpoints();
   Real lo = a;
   auto it = std::upper_bound(bp.begin(), bp.end(), a);
@@ -102,8 +103,9 @@ ArcLength curve_length(const ReferenceCurve& curve) {
   if (const auto& known = curve.whole_length()) return {known->length, known->error_estimate, known->pieces};
   ArcLength total{Real(0), Real(0)};
   const auto& bp = curve.breakpoints();
-  if (curve.degree() == 1) total = arc_length(curve, curve.u_begin(), curve.u_end());  // chords: nothing to cut
-  for (std::size_t i = 0; curve.degree() > 1 && i + 1 < bp.size(); ++i)
+  const bool in_one = curve.degree() == 1 || curve.is_closed_helix();  // chords, a closed form: nothing to cut
+  if (in_one) total = arc_length(curve, curve.u_begin(), curve.u_end());
+  for (std::size_t i = 0; !in_one && i + 1 < bp.size(); ++i)
     for (int k = 0; k < kLengthPiecesPerSpan; ++k) {
       const Real a = bp[i] + (bp[i + 1] - bp[i]) * k / kLengthPiecesPerSpan;
       const Real b =

@@ -3,6 +3,9 @@
 #include <algorithm>
 
 namespace nurbs_verify {
+namespace {
+RealVec3 project(const std::array<Real, 4>& h) { return {h[0] / h[3], h[1] / h[3], h[2] / h[3]}; }
+}  // namespace
 
 ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
                                const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights)
@@ -45,6 +48,23 @@ ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
   }
 }
 
+ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
+                               const std::vector<std::array<double, 3>>& points, const std::vector<double>& weights,
+                               const HelixNumbers& helix)
+    : ReferenceCurve(degree, knots, points, weights) {
+  helix_.emplace(helix);
+}
+
+void ReferenceCurve::onto_helix(RealDerivatives& d, const Real& u, int order) const {
+  if (helix_) helix_->at_angle_of(d, (u - u_begin()) / (u_end() - u_begin()), order);
+}
+
+Real ReferenceCurve::helix_length(const Real& a, const Real& b) const {
+  const auto fraction = [&](const Real& u) { return (u - u_begin()) / (u_end() - u_begin()); };
+  const auto fit = [&](const Real& u) { return project(de_boor(0, span_of(u), u)); };
+  return helix_->length(fit(a), fraction(a), fit(b), fraction(b));
+}
+
 std::size_t ReferenceCurve::span_of(const Real& u) const {
   const std::size_t n = nets_[0].size() - 1;
   const auto it = std::upper_bound(knots_.begin(), knots_.end(), u);
@@ -72,19 +92,24 @@ ReferenceCurve::Homogeneous ReferenceCurve::de_boor(std::size_t k, std::size_t s
   return d[q];
 }
 
-namespace {
-RealVec3 project(const std::array<Real, 4>& h) { return {h[0] / h[3], h[1] / h[3], h[2] / h[3]}; }
-}  // namespace
-
-RealVec3 ReferenceCurve::point(const Real& u) const { return project(de_boor(0, span_of(u), u)); }
+RealVec3 ReferenceCurve::point(const Real& u) const {
+  RealDerivatives d;
+  d.c = project(de_boor(0, span_of(u), u));
+  onto_helix(d, u, 0);
+  return d.c;
+}
 
 void ReferenceCurve::point_and_tangent(const Real& u, RealVec3& c, RealVec3& d1) const {
   const std::size_t s = span_of(u);
   const auto A = de_boor(0, s, u);
   const auto A1 = de_boor(1, s, u);
-  c = project(A);
+  RealDerivatives d;
+  d.c = project(A);
   // C' = (A' - w' C) / w.
-  d1 = {(A1[0] - A1[3] * c.x) / A[3], (A1[1] - A1[3] * c.y) / A[3], (A1[2] - A1[3] * c.z) / A[3]};
+  d.d1 = {(A1[0] - A1[3] * d.c.x) / A[3], (A1[1] - A1[3] * d.c.y) / A[3], (A1[2] - A1[3] * d.c.z) / A[3]};
+  onto_helix(d, u, 1);
+  c = d.c;
+  d1 = d.d1;
 }
 
 RealDerivatives ReferenceCurve::derivatives(const Real& u) const {
@@ -102,6 +127,7 @@ RealDerivatives ReferenceCurve::derivatives(const Real& u) const {
     *d1[i] = (A1[i] - A1[3] * *cx[i]) / A[3];
     *d2[i] = (A2[i] - 2 * A1[3] * *d1[i] - A2[3] * *cx[i]) / A[3];
   }
+  onto_helix(r, u, 2);
   return r;
 }
 

@@ -178,6 +178,9 @@ struct PluginFacts {
 struct VerifiedRun {
   std::string curve_name;
   std::string curve_path;
+  /// A helix's: the stated bound on how far the NURBS fit a source runs lies from the helix the
+  /// reference measures against, mm (in eval_error_mm's figures); 0 for every other curve.
+  double fit_distance_mm = 0;
   RunConfig config;
   std::vector<CommandedPeriod> periods;  ///< every period, if config.keep_records
   std::vector<StepMeasure> measures;     ///< their measures, likewise
@@ -201,6 +204,12 @@ using Progress = std::function<void(std::size_t, std::size_t)>;
 
 /// The reference for a loaded curve file (its raw numbers, not the core object).
 ReferenceCurve make_reference(const nurbs_io::CurveData& data);
+/// The reference for a program's move: a helix's closed form over its fit's parameter, else its
+/// NURBS's numbers as above.
+ReferenceCurve make_reference(const nurbs_io::LoadedCurve& curve);
+/// Whether the certified tier measures a curve: not a helix, which the reference evaluates in
+/// closed form in 50 digits only (its steps and feet are the 50-digit tier's, counted as fallbacks).
+bool certified_tier_measures(const nurbs_io::LoadedCurve& curve);
 
 /// Runs every (curve, config) pair as one lane of a single batched interpolator (double),
 /// each lane to its own end, handing each lane's periods to sink(lane, period) as they come

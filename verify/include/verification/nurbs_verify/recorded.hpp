@@ -25,9 +25,6 @@ inline constexpr double kCoverageGapPeriods = 2;
 /// Feet within this fraction of the parameter domain of a segment's lowest or highest are at
 /// its start or end (a sample at C(u_end) rounded to double has its foot a few ulps short).
 inline constexpr double kFootEndSlack = 1e-12;
-/// The closed-form distance to a helix may differ from the distance to its fit by the fit's bound
-/// and this, mm: the double rounding of the two searches.
-inline constexpr double kHelixCheckSlackMm = 1e-9;
 /// A foot moving back less than this along the curve is rounding, mm.
 inline constexpr double kBackwardsToleranceMm = 1e-9;
 
@@ -63,10 +60,7 @@ struct RecordedSegment {
   VerifiedRun run;
   double contour_max_mm = 0, contour_rms_mm = 0;
   double start_gap_mm = 0, end_gap_mm = 0;  ///< arc of the curve before the first foot, after the last
-  /// A helix: the samples' largest distance from the helix itself (its closed form, not the fit
-  /// the reference measures); within the fit's stated bound of contour_max_mm, else a fault.
-  std::optional<double> helix_contour_max_mm;
-  std::vector<std::string> faults;  ///< coverage failures, one line each
+  std::vector<std::string> faults;          ///< coverage failures, one line each
 };
 
 struct RecordedRun {

@@ -5,13 +5,15 @@
 // homogeneous B-spline once (P&T eq. 3.8, A3.3), evaluates each net by de Boor's
 // triangle (P&T eq. 3.11 / de Boor 1972) in 50-digit arithmetic, and applies the quotient
 // rule in its own closed form. Its inputs are the file's raw numbers (doubles, converted
-// exactly), never a core object; this library includes no header of core/.
+// exactly), never a core object; this library includes no header of core/. A helix's move,
+// which no NURBS is, is its closed form (closed_helix.hpp) over its fit's parameter.
 
 #include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "nurbs_verify/closed_helix.hpp"
 #include "nurbs_verify/real.hpp"
 
 namespace nurbs_verify {
@@ -39,6 +41,9 @@ class ReferenceCurve {
   /// the data must already be valid (the loader checked them), this class only evaluates.
   ReferenceCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
                  const std::vector<double>& weights);
+  /// A helix in closed form (closed_helix.hpp), its parameter that of the fit given as the NURBS.
+  ReferenceCurve(int degree, const std::vector<double>& knots, const std::vector<std::array<double, 3>>& points,
+                 const std::vector<double>& weights, const HelixNumbers& helix);
 
   /// C(u) by de Boor on the homogeneous control points.
   RealVec3 point(const Real& u) const;
@@ -54,6 +59,10 @@ class ReferenceCurve {
   /// Multiplicity of each breakpoint (parallel to breakpoints()).
   const std::vector<int>& breakpoint_multiplicity() const { return multiplicity_; }
   std::size_t degree() const { return degree_; }
+  /// Whether its points are a helix's closed form rather than its NURBS's.
+  bool is_closed_helix() const { return helix_.has_value(); }
+  /// A closed helix's length from u = a to b (a <= b), mm, in closed form (ClosedHelix::length).
+  Real helix_length(const Real& a, const Real& b) const;
 
   /// The whole curve's length as curve_length() last computed it (length, error estimate,
   /// pieces), kept so that many runs on one curve compute it once; set from one thread.
@@ -77,6 +86,9 @@ class ReferenceCurve {
   std::vector<Real> breakpoints_;
   std::vector<int> multiplicity_;
   mutable std::optional<WholeLength> whole_length_;
+  std::optional<ClosedHelix> helix_;
+  /// The fit's evaluation at u moved onto the helix (order: derivatives wanted), if there is one.
+  void onto_helix(RealDerivatives& d, const Real& u, int order) const;
 };
 
 }  // namespace nurbs_verify
