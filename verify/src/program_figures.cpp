@@ -204,20 +204,19 @@ void measure_passes(const nurbs_io::Toolpath& program, const nurbs_io::PositionS
       continue;
     }
     const RecordedSegment& r = *matched[i];
-    // The stream's own path over the move (its polyline, never longer than what it travelled).
-    double length = 0;
-    for (std::size_t k = r.first; k < r.last; ++k)
-      length += norm(minus(point(stream.samples[k + 1]), point(stream.samples[k])));
     if (pass && !(matched[i - 1] && joined(segs[i - 1], segs[i]))) close();
+    // The stream's own path over the move (its polyline, never longer than what it travelled),
+    // in a pass from where the move before it ended: the samples between them (a blend the
+    // stream's lines leave to neither) count, and those two moves share count once
+    // (Recorded.ALoopsMovesOnOneLineAreSplitByGeometry).
+    const std::size_t from = pass ? matched[pass->last_segment]->last : r.first;
+    double length = 0;
+    for (std::size_t k = from; k < r.last; ++k)
+      length += norm(minus(point(stream.samples[k + 1]), point(stream.samples[k])));
     if (!pass) {
       pass.emplace();
       pass->first_segment = i;
       first_feed = feed_of(i), first_length = length;
-    } else {
-      // The samples between the moves (a blend the stream's lines leave to neither) count too.
-      const std::size_t before = matched[pass->last_segment]->last;
-      for (std::size_t k = before; k < r.first; ++k)
-        length += norm(minus(point(stream.samples[k + 1]), point(stream.samples[k])));
     }
     pass->last_segment = i;
     pass->length_mm += length;

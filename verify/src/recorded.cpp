@@ -223,10 +223,43 @@ struct Candidates {
   std::optional<double> end_contour;        ///< by the curve: the contour error of sample `end`, which left it
 };
 
+/// What a scan of samples does with one's foot: keeps it and goes on, keeps it as the last, or
+/// stops before it.
+enum class Scan { kGoOn, kLast, kStop };
+
+/// The feet of samples from c.end on, up to `limit`, until `judge` ends the scan: found a block at
+/// a time in parallel, the blocks growing from a few samples (a move may hold only a few).
+template <class Judge>
+void scan_feet(Candidates& c, FeetSource& finder, const std::vector<nurbs_io::StreamSample>& s, std::size_t limit,
+               unsigned threads, FootTrack& track, const Judge& judge) {
+  std::size_t block = 8 * std::max(1u, threads);
+  while (c.end < limit) {
+    const std::size_t to = std::min(limit, c.end + block);
+    for (const auto& ties : finder.tied_feet(s, c.end, to, threads, track.previous())) {
+      const SampleFoot& f = track.next(ties);
+      const Scan verdict = judge(f);
+      if (verdict == Scan::kStop) {
+        c.end_contour = f.distance_hi;
+        return;
+      }
+      c.feet.push_back(f.u);
+      c.contour.push_back(f.distance_hi);
+      c.contour_lo.push_back(f.distance_lo);
+      ++c.end;
+      if (verdict == Scan::kLast) return;
+    }
+    block = std::min<std::size_t>(block * 2, 64 * std::max(1u, threads));
+  }
+}
+
 /// By line: the samples on the segment's program lines, with the one before when it lies within
-/// the tolerance of the curve's start (where the previous move left the machine).
+/// the tolerance of the curve's start (where the previous move left the machine). When the next
+/// move shares its lines (a loop's body, a subroutine called again), they are split by geometry:
+/// this move's end at the first sample whose foot is its end, or before the first that lies
+/// farther than `leave_mm` from it.
 std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const ReferenceCurve& ref, FeetSource& finder,
-                                  const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
+                                  const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads,
+                                  bool shares_next, double leave_mm) {
   const auto& s = stream.samples;
   const auto on = [&](std::size_t i) {
     return *s[i].line >= static_cast<long>(seg.first_line) && *s[i].line <= static_cast<long>(seg.last_line);
@@ -237,8 +270,18 @@ std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const Refere
   std::size_t j1 = j0;
   while (j1 < s.size() && on(j1)) ++j1;
   if (j0 > 0 && distance(s[j0 - 1], array(ref.point(ref.u_begin()))) <= kRecordedMatchToleranceMm) --j0;
-  Candidates c{j0, j1, {}, {}, {}};
   FootTrack track(ref.u_begin());
+  if (shares_next) {
+    Candidates c{j0, j0, {}, {}, {}};
+    const Real end = ref.u_end() - (ref.u_end() - ref.u_begin()) * kFootEndSlack;
+    scan_feet(c, finder, s, j1, threads, track, [&](const SampleFoot& f) {
+      if (!(f.distance_hi <= leave_mm)) return Scan::kStop;
+      return f.u >= end ? Scan::kLast : Scan::kGoOn;
+    });
+    if (c.feet.empty()) return std::nullopt;
+    return c;
+  }
+  Candidates c{j0, j1, {}, {}, {}};
   for (const auto& ties : finder.tied_feet(s, j0, j1, threads, track.previous())) {
     const SampleFoot& f = track.next(ties);
     c.feet.push_back(f.u);
@@ -249,7 +292,7 @@ std::optional<Candidates> by_line(const nurbs_io::LoadedCurve& seg, const Refere
 }
 
 /// By the curve: from the first sample within the tolerance of its start, while the samples
-/// stay within the tolerance of it (feet found a block at a time, in parallel).
+/// stay within the tolerance of it.
 std::optional<Candidates> by_curve(const ReferenceCurve& ref, FeetSource& finder,
                                    const nurbs_io::PositionStream& stream, std::size_t cursor, unsigned threads) {
   const auto& s = stream.samples;
@@ -257,23 +300,8 @@ std::optional<Candidates> by_curve(const ReferenceCurve& ref, FeetSource& finder
   if (j0 == s.size()) return std::nullopt;
   Candidates c{j0, j0, {}, {}, {}};
   FootTrack track(ref.u_begin());
-  const std::size_t block = 64 * std::max(1u, threads);
-  for (bool on = true; on && c.end < s.size();) {
-    const std::size_t to = std::min(s.size(), c.end + block);
-    for (const auto& ties : finder.tied_feet(s, c.end, to, threads, track.previous())) {
-      const SampleFoot& f = track.next(ties);
-      const double contour = f.distance_hi;
-      if (!(contour <= kRecordedMatchToleranceMm)) {
-        on = false;
-        c.end_contour = contour;
-        break;
-      }
-      c.feet.push_back(f.u);
-      c.contour.push_back(contour);
-      c.contour_lo.push_back(f.distance_lo);
-      ++c.end;
-    }
-  }
+  scan_feet(c, finder, s, s.size(), threads, track,
+            [](const SampleFoot& f) { return f.distance_hi <= kRecordedMatchToleranceMm ? Scan::kGoOn : Scan::kStop; });
   return c;
 }
 
@@ -475,8 +503,12 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
       throw RecordedError(program.path + ": " + segment_label(seg, i) + ": no feed (no F word before it); give --feed");
     const ReferenceCurve ref = make_reference(seg);
     FeetSource finder(ref, seg, settings.reference);
-    const auto c =
-        lines ? by_line(seg, ref, finder, stream, cursor, threads) : by_curve(ref, finder, stream, cursor, threads);
+    const bool shares_next = i + 1 < program.segments.size() && program.segments[i + 1].first_line <= seg.last_line &&
+                             program.segments[i + 1].last_line >= seg.first_line;
+    // A blend's samples lie within its reach of the move: one farther has left it.
+    const double leave_mm = kRecordedMatchToleranceMm + reach[i].start_mm + reach[i].end_mm;
+    const auto c = lines ? by_line(seg, ref, finder, stream, cursor, threads, shares_next, leave_mm)
+                         : by_curve(ref, finder, stream, cursor, threads);
     if (!c) {
       out.faults.push_back(unmatched(ref, segment_label(seg, i), lines, cursor));
       continue;

@@ -361,6 +361,74 @@ TEST(Recorded, ACornerCutByDReportsDAndItsRatioToTheBlendTolerance) {
 
 namespace {
 
+/// Two laps of the 10 mm square from (0, 0), its corners rounded by arcs of radius r (the start
+/// and the end not), at 0.05 mm a period, every sample on program line 2.
+nurbs_io::PositionStream two_rounded_laps(double r) {
+  struct Piece {  // a line from (x, y) by (dx, dy), or a quarter turn about (x, y) from angle a0
+    bool arc;
+    double x, y, dx, dy, a0;
+  };
+  const double h = 1.5707963267948966;
+  std::vector<Piece> pieces;
+  for (int lap = 0; lap < 2; ++lap) {
+    const double start = lap == 0 ? 0 : r;
+    pieces.push_back({false, start, 0, 10 - r - start, 0, 0});
+    pieces.push_back({true, 10 - r, r, 0, 0, -h});
+    pieces.push_back({false, 10, r, 0, 10 - 2 * r, 0});
+    pieces.push_back({true, 10 - r, 10 - r, 0, 0, 0});
+    pieces.push_back({false, 10 - r, 10, -(10 - 2 * r), 0, 0});
+    pieces.push_back({true, r, 10 - r, 0, 0, h});
+    pieces.push_back({false, 0, 10 - r, 0, lap == 0 ? -(10 - 2 * r) : -(10 - r), 0});
+    if (lap == 0) pieces.push_back({true, r, r, 0, 0, 2 * h});
+  }
+  const auto length = [&](const Piece& p) { return p.arc ? r * h : std::hypot(p.dx, p.dy); };
+  nurbs_io::PositionStream stream;
+  stream.path = "loop.csv";
+  stream.period_s = 1e-3;
+  stream.has_line = true;
+  double total = 0;
+  for (const auto& p : pieces) total += length(p);
+  for (double s = 0;; s += 0.05) {
+    double along = std::min(s, total);
+    std::size_t i = 0;
+    while (i + 1 < pieces.size() && along > length(pieces[i])) along -= length(pieces[i++]);
+    const Piece& p = pieces[i];
+    const double t = along / length(p);
+    if (p.arc)
+      stream.samples.push_back(sample(p.x + r * std::cos(p.a0 + h * t), p.y + r * std::sin(p.a0 + h * t), 0, 2));
+    else
+      stream.samples.push_back(sample(p.x + t * p.dx, p.y + t * p.dy, 0, 2));
+    if (s >= total) break;
+  }
+  return stream;
+}
+
+// A loop's body is one program line that many moves share (rs274 numbers each move by it): two
+// laps of a 10 mm square on line 2, the stream at F rounding each corner with an arc of 0.05 mm. Split by
+// geometry, each move gets its own samples (the first lap's, not the second's), nothing fails,
+// and the pass's time at F counts the samples two moves share once: within a period of its time.
+TEST(Recorded, ALoopsMovesOnOneLineAreSplitByGeometry) {
+  const std::string lap = "G1 X10 Y0\nG1 X10 Y10\nG1 X0 Y10\nG1 X0 Y0\n";
+  auto program = nurbs_io::parse_gcode("G21 G90 G64 F3000\n" + lap + lap, "loop.ngc");
+  ASSERT_EQ(program.segments.size(), 8u);
+  for (auto& seg : program.segments) seg.first_line = seg.last_line = 2;
+  const auto stream = two_rounded_laps(0.05);
+  const auto r = nurbs_verify::verify_recorded(program, stream, {std::nullopt, std::nullopt, 0, 0, 0.1}, 2);
+  const auto failures = nurbs_verify::recorded_failures(r);
+  EXPECT_TRUE(failures.empty()) << failures.front();
+  ASSERT_EQ(r.segments.size(), 8u);
+  const double lap_samples = (stream.samples.size() - 1) / 2.0;
+  for (std::size_t i = 0; i < 8; ++i) {  // a side's share of a lap, give or take the corners' arcs
+    EXPECT_NEAR(static_cast<double>(r.segments[i].first), lap_samples * i / 4, 10) << i;
+    EXPECT_NEAR(static_cast<double>(r.segments[i].last), lap_samples * (i + 1) / 4, 10) << i;
+  }
+  ASSERT_EQ(r.program.passes.size(), 1u);
+  const auto& pass = r.program.passes[0];
+  EXPECT_NEAR(pass.time_s, static_cast<double>(stream.samples.size() - 1) * 1e-3, 1e-9);
+  EXPECT_LE(pass.bound_s, pass.time_s + 1e-9);
+  EXPECT_GT(pass.bound_s, pass.time_s - 2e-3);
+}
+
 // Issue #37's helix: the reference evaluates it in closed form, so a stream 3 um outside a
 // two-turn helix (R 10, 2 mm down) is 3 um from it to 1e-12 mm, not to the fit's bound; 3 um
 // along the axis is 3 um cos(slope) away. The certified tier leaves a helix to the 50-digit one,
