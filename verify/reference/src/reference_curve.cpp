@@ -56,13 +56,12 @@ ReferenceCurve::ReferenceCurve(int degree, const std::vector<double>& knots,
 }
 
 void ReferenceCurve::onto_helix(RealDerivatives& d, const Real& u, int order) const {
-  if (helix_) helix_->at_angle_of(d, (u - u_begin()) / (u_end() - u_begin()), order);
+  if (helix_) helix_->at_angle_of(d, fraction_of(u), order);
 }
 
 Real ReferenceCurve::helix_length(const Real& a, const Real& b) const {
-  const auto fraction = [&](const Real& u) { return (u - u_begin()) / (u_end() - u_begin()); };
   const auto fit = [&](const Real& u) { return project(de_boor(0, span_of(u), u)); };
-  return helix_->length(fit(a), fraction(a), fit(b), fraction(b));
+  return helix_->length(fit(a), fraction_of(a), fit(b), fraction_of(b));
 }
 
 std::size_t ReferenceCurve::span_of(const Real& u) const {

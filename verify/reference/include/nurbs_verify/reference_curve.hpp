@@ -89,6 +89,8 @@ class ReferenceCurve {
   std::optional<ClosedHelix> helix_;
   /// The fit's evaluation at u moved onto the helix (order: derivatives wanted), if there is one.
   void onto_helix(RealDerivatives& d, const Real& u, int order) const;
+  /// u's fraction of the domain: near the fit's fraction of the helix's sweep.
+  Real fraction_of(const Real& u) const { return (u - u_begin()) / (u_end() - u_begin()); }
 };
 
 }  // namespace nurbs_verify
