@@ -15,13 +15,19 @@ add_library(nurbs_verification STATIC
   src/run_plan.cpp
   src/output_files.cpp
   src/plan_output.cpp
-  src/program_figures.cpp
-  src/recorded.cpp
   src/run_source.cpp
-  src/stream_output.cpp
-  src/sweep.cpp)
+  src/sweep.cpp
+  # A recorded stream's reading, its matching to the path and the program's figures (issue #47).
+  stream/src/path_joints.cpp
+  stream/src/stream_path.cpp
+  stream/src/stream_match.cpp
+  stream/src/recorded.cpp
+  stream/src/program_figures.cpp
+  stream/src/stream_output.cpp)
 add_library(nurbs::verification ALIAS nurbs_verification)
-target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification)
+target_include_directories(nurbs_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include/verification
+                                                     ${CMAKE_CURRENT_SOURCE_DIR}/stream/include
+                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nurbs_verification
   PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::reference nurbs::gates nurbs::plugin_host Threads::Threads
          nlohmann_json::nlohmann_json)

@@ -143,8 +143,11 @@ class CanonReader {
         control_ = {PathMode::kExactPath, std::nullopt};
       else {
         const double tol = c.args.size() > 1 ? length(c, 1) : 0;  // 0: G64 without P
-        control_ = {PathMode::kBlend, tol > 0 ? std::optional<double>(tol) : std::nullopt};
+        control_ = {PathMode::kBlend, tol > 0 ? std::optional<double>(tol) : std::nullopt, naive_cam_};
       }
+    } else if (n == "SET_NAIVECAM_TOLERANCE") {  // G64 Q, printed after the mode
+      naive_cam_ = length(c, 0);
+      if (control_.mode == PathMode::kBlend) control_.naive_cam_mm = naive_cam_;
     } else if (n == "USE_TOOL_LENGTH_OFFSET") {  // (x y z, a b c, u v w)
       Call xyz = c;
       std::istringstream words(c.args.empty() ? std::string() : c.args[0]);
@@ -236,6 +239,7 @@ class CanonReader {
   ArcPlane plane_ = ArcPlane::kXY;
   std::optional<double> feed_;
   PathControl control_;
+  std::optional<double> naive_cam_;  ///< the last SET_NAIVECAM_TOLERANCE, mm
   std::array<double, 3> g5x_{}, g92_{}, tool_{}, offset_{};
   nurbs::Vec3<double> position_{0, 0, 0};
 };

@@ -188,7 +188,7 @@ class Reader {
       else if (g == 61.1)
         path_control_ = {PathMode::kExactStop, std::nullopt};
       else if (g == 64)
-        path_control_ = {PathMode::kBlend, blend_tolerance(b)};
+        path_control_ = {PathMode::kBlend, blend_tolerance(b, 'P'), blend_tolerance(b, 'Q')};
       else if (const char* why = unsupported(g, b))
         fail(b.line, w.text + ": " + why +
                          ": the suite's reader does not expand it; read the program with --interpreter rs274");
@@ -203,11 +203,12 @@ class Reader {
     return motion;
   }
 
-  /// G64's P, mm (none: blend as fast as the machine can, LinuxCNC's G64 without P).
-  std::optional<double> blend_tolerance(const Block& b) const {
-    const Word* p = b.find('P');
+  /// G64's P or Q, mm (no P: blend as fast as the machine can, LinuxCNC's G64 without P; no Q: P's).
+  std::optional<double> blend_tolerance(const Block& b, char letter) const {
+    const Word* p = b.find(letter);
     if (!p) return std::nullopt;
-    if (!(p->value >= 0)) fail(b.line, "word '" + p->text + "': G64's tolerance P must be >= 0");
+    if (!(p->value >= 0))
+      fail(b.line, "word '" + p->text + "': G64's tolerance " + std::string(1, letter) + " must be >= 0");
     return length(p->value);
   }
 

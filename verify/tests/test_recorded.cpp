@@ -59,6 +59,9 @@ struct OwnRunAsStream {
   std::vector<nurbs_io::StreamSample> samples;
 };
 
+/// Sample k's contour error: its distance to the path, the enclosure's upper end.
+double contour(const nurbs_verify::RecordedRun& r, std::size_t k) { return r.match.samples[k].distance.hi; }
+
 bool has_fault(const nurbs_verify::RecordedRun& r, const std::string& part) {
   const auto all = nurbs_verify::recorded_failures(r);
   return std::any_of(all.begin(), all.end(), [&](const std::string& f) { return f.find(part) != std::string::npos; });
@@ -75,7 +78,7 @@ TEST(Recorded, TheSuitesOwnRunAsAStreamMeasuresAsTheInternalRun) {
   for (std::size_t k = 0; k < seg.run.measures.size(); ++k) {
     worst_arc = std::max(worst_arc, std::abs(seg.run.measures[k].arc_mm - internal.measures[k].arc_mm));
     worst_chord = std::max(worst_chord, std::abs(seg.run.measures[k].chord_mm - internal.measures[k].chord_mm));
-    worst_contour = std::max(worst_contour, seg.contour_mm[k + 1]);
+    worst_contour = std::max(worst_contour, contour(r, k + 1));
     ASSERT_GT(seg.run.measures[k].arc_mm, 0) << "period " << k;
   }
   EXPECT_EQ(seg.run.metrics.contour_error_max_mm, seg.contour_max_mm);
@@ -96,8 +99,8 @@ TEST(Recorded, ThePaperCurveClosedAsItIsVerifiesWholeToTheInternalRunsErrorsAndF
   EXPECT_EQ(seg.first, 0u);
   EXPECT_EQ(seg.last, own.samples.size() - 1);
   EXPECT_EQ(r.samples_outside, 0u);
-  EXPECT_EQ(seg.u_foot.front(), own.ref.u_begin().convert_to<double>());
-  EXPECT_NEAR(seg.u_foot.back(), own.ref.u_end().convert_to<double>(), 1e-12);
+  EXPECT_EQ(r.match.samples.front().u, own.ref.u_begin().convert_to<double>());
+  EXPECT_NEAR(r.match.samples.back().u, own.ref.u_end().convert_to<double>(), 1e-12);
   ASSERT_EQ(seg.run.measures.size(), internal.measures.size());
   for (std::size_t k = 0; k < internal.measures.size(); ++k) {
     ASSERT_NEAR(seg.run.measures[k].chord_mm, internal.measures[k].chord_mm, 1e-12) << "step " << k;
@@ -147,7 +150,7 @@ TEST(Recorded, ACirclesSamplesDisplacedRadiallyReportTheirDisplacementAsContourE
   const auto& seg = recorded.segments[0];
   ASSERT_EQ(seg.first, 0u);
   ASSERT_EQ(seg.last, samples.size() - 1);
-  for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_NEAR(seg.contour_mm[i], d, 1e-12) << "sample " << i;
+  for (std::size_t i = 0; i < samples.size(); ++i) ASSERT_NEAR(contour(recorded, i), d, 1e-12) << "sample " << i;
   EXPECT_NEAR(seg.run.metrics.contour_error_rms_mm, d, 1e-12);
 }
 
@@ -172,7 +175,8 @@ TEST(Recorded, AStreamThatStopsAt60PercentFailsWithItsCoverage) {
   ASSERT_EQ(r.segments.size(), 1u);
   EXPECT_NEAR(r.segments[0].run.metrics.execution_rate, 0.6, 0.02);
   EXPECT_TRUE(has_fault(r, "the stream stops")) << "failures: " << nurbs_verify::recorded_failures(r).size();
-  EXPECT_TRUE(has_fault(r, "% of its length"));
+  EXPECT_TRUE(has_fault(r, "before its end, at sample " + std::to_string(own.samples.size())));
+  EXPECT_TRUE(has_fault(r, "the stream ends there"));
 }
 
 // Without a trace the steps are measured a chunk at a time and folded, not kept: the same
@@ -194,29 +198,30 @@ TEST(Recorded, StepsFoldedAChunkAtATimeGiveTheKeptRunsMetricsBitForBit) {
   EXPECT_EQ(nurbs_verify::recorded_failures(kept), nurbs_verify::recorded_failures(folded));
 }
 
-// One sample 1.4e6 mm off the curve ends the segment's match there: the fault says where the
-// stream went, not only that it "stops".
+// One sample 1.4e6 mm off the curve in the middle of the pass is named with its distance; the
+// stream goes on matched after it, and every other sample stays on the path.
 TEST(Recorded, AGlitchOfOneSampleIsNamedWithItsDistance) {
   OwnRunAsStream own(test_support::bundled("butterfly"), 300);
   own.samples[150].x += 1.4e6;
   const auto r = own.verify();
-  EXPECT_TRUE(has_fault(r, "the next sample, 151, lies 1.39996e+06 mm from the curve"))
+  EXPECT_TRUE(has_fault(r, "sample 151: the stream leaves the path in the middle of a pass (move 1): up to 1.39996e+06 mm off it"))
       << nurbs_verify::recorded_failures(r).front();
+  EXPECT_EQ(r.match.off_path, 1u);
+  EXPECT_EQ(r.match.on_path, own.samples.size() - 1);
 }
 
+// Run backwards, a closed curve (entered at its start, which is its end) runs back along the
+// path from its second sample on; an open one too where its ends lie near, else it is entered
+// only at its last sample, its start, and stops there at once: each fails, never exit 0.
 TEST(Recorded, AReversedStreamIsRefusedAsRunningTheCurveBackwards) {
   for (const char* name : {"butterfly", "paper-table1"}) {  // open, and closed
     OwnRunAsStream own(test_support::bundled(name), 0);
     std::reverse(own.samples.begin(), own.samples.end());
     const auto r = own.verify();
-    EXPECT_TRUE(has_fault(r, "backwards")) << name;
-    for (const auto& f : nurbs_verify::recorded_failures(r)) {  // "(N of M steps ... move the foot back)"
-      std::size_t back = 0, steps = 0;
-      const auto at = f.find("backwards (");
-      if (at == std::string::npos) continue;
-      ASSERT_EQ(std::sscanf(f.c_str() + at, "backwards (%zu of %zu", &back, &steps), 2) << f;
-      EXPECT_GT(back, steps * 9 / 10) << name << ": " << f;
-    }
+    const bool closed = std::string(name) == "paper-table1";
+    EXPECT_TRUE(has_fault(r, "runs back along the path") || has_fault(r, "the stream stops")) << name;
+    if (closed) EXPECT_TRUE(has_fault(r, "runs back along the path")) << name;
+    if (closed) EXPECT_GT(r.match.on_path, own.samples.size() * 9 / 10) << name;
   }
 }
 
@@ -254,11 +259,10 @@ TEST(Recorded, AProgramWithAG0ApproachAndTwoNurbsBlocksMatchesBoth) {
     const auto r = nurbs_verify::verify_recorded(program, stream, {100.0, 1e-3, 0, 0, std::nullopt}, 2);
     ASSERT_EQ(r.segments.size(), 2u) << "by " << (lines ? "line" : "curve");
     EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
-    EXPECT_STREQ(r.segments[0].matched_by, lines ? "line" : "curve");
     // The approach ends at the first lobe's start (0, 0): its last sample is the lobe's first.
     EXPECT_EQ(r.samples_outside, approach - 1);
     EXPECT_EQ(r.segments[0].first, approach - 1);
-    EXPECT_EQ(r.segments[1].first, r.segments[0].last);
+    EXPECT_EQ(r.segments[1].first, r.segments[0].last + 1);
     EXPECT_EQ(r.segments[1].last, stream.samples.size() - 1);
     for (const auto& seg : r.segments) {
       EXPECT_LT(seg.contour_max_mm, 1e-12);
@@ -452,7 +456,9 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   ASSERT_EQ(r.segments.size(), 1u);
   const auto& seg = r.segments[0];
   EXPECT_NEAR(seg.contour_max_mm, d, 1e-12);
-  EXPECT_NEAR(*std::min_element(seg.contour_mm.begin(), seg.contour_mm.end()), d, 1e-12);
+  double least = INFINITY;
+  for (std::size_t k = seg.first; k <= seg.last; ++k) least = std::min(least, contour(r, k));
+  EXPECT_NEAR(least, d, 1e-12);
   EXPECT_GT(program.segments[0].fit_distance_mm, 1e-9);  // what measuring the fit would have missed by
   EXPECT_EQ(seg.run.metrics.feet_by_fallback, stream.samples.size());
   EXPECT_EQ(seg.run.metrics.steps_by_fallback, seg.run.metrics.steps);
@@ -466,7 +472,7 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   ASSERT_EQ(axial.segments.size(), 1u);
   // tan(slope) = rise / length of the turns = 2 / (10 * 4 pi); the two ends are d off the end points.
   const double slope = std::atan(2 / (40 * M_PI));
-  for (std::size_t k : {100u, 1300u, 2500u}) EXPECT_NEAR(axial.segments[0].contour_mm[k], d * std::cos(slope), 1e-12);
+  for (std::size_t k : {100u, 1300u, 2500u}) EXPECT_NEAR(contour(axial, k), d * std::cos(slope), 1e-12);
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ enum class PathMode { kBlend, kExactPath, kExactStop };
 struct PathControl {
   PathMode mode = PathMode::kBlend;
   std::optional<double> tolerance_mm;  ///< G64 P, mm
+  std::optional<double> naive_cam_mm;  ///< G64 Q, mm: LinuxCNC's naive-CAM tolerance (none: P's)
 };
 
 /// A file's data and the validated curve built from it.

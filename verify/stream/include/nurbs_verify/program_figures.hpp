@@ -13,16 +13,13 @@
 
 #include "nurbs_io/position_stream.hpp"
 #include "nurbs_io/toolpath.hpp"
+#include "nurbs_verify/path_joints.hpp"
 
 namespace nurbs_verify {
 
 struct RecordedRun;
+class StreamPath;
 
-/// Two moves meet at a corner where their tangents turn by more than this, rad (below it a
-/// junction is tangent: a line into its tangent arc).
-inline constexpr double kCornerMinTurnRad = 1e-3;
-/// Moves whose ends lie this close are joined, mm (a program's numbers, not a gap).
-inline constexpr double kJoinedEndsMm = 1e-9;
 /// The blend window's least half-width, mm: samples this near the corner are the blend's.
 inline constexpr double kCornerWindowMinMm = 0.01;
 /// A corner's deviation may exceed its tolerance by this, mm: the positions' rounding in a
@@ -38,13 +35,14 @@ struct CornerFigure {
   std::size_t line = 0;  ///< the program line of the move that ends there (0: none)
   double turn_deg = 0;   ///< how far the tangent turns
   std::array<double, 3> point{};
-  /// The blend's largest distance from the programmed path: over the samples within twice the
-  /// blend's reach of the corner, each sample's distance from the nearer of the two moves.
+  /// The blend's largest distance from the programmed path: over the samples whose feet lie
+  /// within the corner's window along the path (twice the blend's reach, a period's travel at
+  /// least), each sample's contour error (its distance to the path there).
   double deviation_mm = 0;
   std::size_t nearest_sample = 0;  ///< from 0: the sample of that largest distance
   double closest_mm = 0;           ///< how near the stream's polyline passes the corner point
   /// The blend tolerance there (LinuxCNC's tcFindBlendTolerance: the smaller of the two moves'
-  /// G64 P; 0 under G61/G61.1; none for G64 without P).
+  /// G64 P, plus the naive-CAM Q between two lines; 0 under G61/G61.1; none for G64 without P).
   std::optional<double> tolerance_mm;
   bool over = false;  ///< deviation over tolerance + kCornerDeviationSlackMm
 };
@@ -65,9 +63,9 @@ struct AxisFigure {
 /// A pass: moves joined end to end, from one rapid or stop to the next.
 struct PassFigure {
   std::size_t first_segment = 0, last_segment = 0;
-  double length_mm = 0;
-  double time_s = 0;   ///< the stream's, from the first move's first sample to the last's last
-  double bound_s = 0;  ///< sum of L / F, plus the start from rest and the stop at A_max (if given)
+  double length_mm = 0;  ///< the stream's own path over it (its polyline: a blend's shortcut counts as run)
+  double time_s = 0;     ///< the stream's, from its first sample on the pass to its last
+  double bound_s = 0;    ///< sum of the polyline's steps over each one's F, plus the start from rest and the stop at A_max (if given)
 };
 
 struct ProgramFigures {
@@ -75,7 +73,7 @@ struct ProgramFigures {
   std::array<AxisFigure, 3> axes{};
   AxisLimits limits;
   std::vector<PassFigure> passes;
-  std::vector<std::string> faults;  ///< corners over their tolerance, axes over their limits
+  std::vector<std::string> faults;  ///< corners and samples over their tolerance, axes over their limits, passes faster than F
 };
 
 /// Thrown for an INI the limits cannot be read from (file:line and the value): exit 2.
@@ -88,20 +86,9 @@ class AxisLimitsError : public std::invalid_argument {
 /// present), in its [TRAJ] LINEAR_UNITS (mm or inch).
 AxisLimits read_ini_axis_limits(const std::string& path);
 
-/// How far along a move a blending controller may leave it before its end and join it after
-/// its start, mm: at a corner under G64 P the reach of a blend arc cutting it by P (LinuxCNC's
-/// blendComputeParameters: cos(theta) P / (1 - sin(theta)), theta half the lines' angle), at most
-/// the shorter move's length; the shorter move's length under G64 without P; 0 elsewhere.
-struct BlendReach {
-  double start_mm = 0, end_mm = 0;
-};
-std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program);
-
-/// The figures of a measured stream against its program, `reach` its blend_reach (the window
-/// of each corner's blend). `accel_mm_s2` (0: none) adds the start from rest and the stop to
-/// each pass's bound.
-ProgramFigures measure_program(const nurbs_io::Toolpath& program, const nurbs_io::PositionStream& stream,
-                               const RecordedRun& run, const std::vector<BlendReach>& reach, const AxisLimits& limits,
-                               double accel_mm_s2);
+/// The figures of a matched stream against its program's path. `accel_mm_s2` (0: none) adds
+/// the start from rest and the stop to each pass's bound.
+ProgramFigures measure_program(const StreamPath& path, const nurbs_io::PositionStream& stream, const RecordedRun& run,
+                               const AxisLimits& limits, double accel_mm_s2);
 
 }  // namespace nurbs_verify

@@ -9,10 +9,16 @@
 namespace nurbs_verify {
 namespace {
 
-nlohmann::json coverage_json(const RecordedSegment& s) {
-  return {{"matched_by", s.matched_by},  {"first_sample", s.first + 1}, {"last_sample", s.last + 1},
-          {"u_first", s.u_foot.front()}, {"u_last", s.u_foot.back()},   {"start_gap_mm", s.start_gap_mm},
-          {"end_gap_mm", s.end_gap_mm},  {"failures", s.faults}};
+nlohmann::json coverage_json(const RecordedSegment& s, const StreamMatch& m) {
+  return {{"matched_by", "geometry"},
+          {"first_sample", s.first + 1},
+          {"last_sample", s.last + 1},
+          {"samples", s.samples},
+          {"u_first", m.samples[s.first].u},
+          {"u_last", m.samples[s.last].u},
+          {"start_gap_mm", s.start_gap_mm},
+          {"end_gap_mm", s.end_gap_mm},
+          {"failures", s.faults}};
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {
@@ -61,70 +67,95 @@ nlohmann::json program_json(const ProgramFigures& p) {
 }  // namespace
 
 void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun& r, const std::string& trace) {
-  double contour_max = 0, contour_sq = 0;
-  std::size_t counted = 0;
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
-    const RecordedSegment& s = r.segments[i];
     nlohmann::json& j = doc["runs"][i];
-    j["coverage"] = coverage_json(s);
+    j["coverage"] = coverage_json(r.segments[i], r.match);
     j["samples_outside_curves"] = r.samples_outside;
     if (!trace.empty()) j["trace_file"] = trace;
-    contour_max = std::max(contour_max, s.contour_max_mm);
-    contour_sq += s.contour_rms_mm * s.contour_rms_mm * static_cast<double>(s.contour_mm.size());
-    counted += s.contour_mm.size();
+  }
+  nlohmann::json passes = nlohmann::json::array();
+  for (std::size_t p = 0; p < r.match.passes.size(); ++p) {
+    const PassCoverage& c = r.match.passes[p];
+    passes.push_back({{"pass", p + 1},
+                      {"first_sample", c.first_sample ? nlohmann::json(*c.first_sample + 1) : nlohmann::json(nullptr)},
+                      {"last_sample", c.last_sample ? nlohmann::json(*c.last_sample + 1) : nlohmann::json(nullptr)},
+                      {"start_gap_mm", c.start_gap_mm},
+                      {"end_gap_mm", c.end_gap_mm}});
   }
   doc["recorded"] = {{"stream_file", r.stream_path},
                      {"samples", r.samples},
                      {"period_s", plan.stream->stream.period_s},
+                     {"matched_by", "geometry"},
                      {"segments_in_program", plan.files[0].segments.size()},
                      {"segments_matched", r.segments.size()},
+                     {"samples_on_path", r.match.on_path},
+                     {"samples_between_passes", r.match.between_passes},
+                     {"samples_off_path", r.match.off_path},
                      {"samples_outside_curves", r.samples_outside},
-                     {"contour_error_max_mm", contour_max},
-                     {"contour_error_rms_mm", counted ? std::sqrt(contour_sq / static_cast<double>(counted)) : 0.0},
+                     {"off_path_mm", kOffPathMm},
+                     {"contour_error_max_mm", r.contour_max_mm},
+                     {"contour_error_rms_mm", r.contour_rms_mm},
+                     {"coverage", passes},
                      {"failures", recorded_failures(r)}};
   doc["recorded"]["program"] = program_json(r.program);
 }
 
 void write_stream_trace(const std::string& path, const nurbs_io::PositionStream& stream, const RecordedRun& r) {
   nurbs_io::OutputFile out(path, "--trace");
-  std::vector<const RecordedSegment*> at(stream.samples.size(), nullptr);
-  for (const auto& s : r.segments)
-    for (std::size_t k = s.first; k <= s.last; ++k) at[k] = &s;
-  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment\n";
+  // Each move's run, and the step of it each sample ends (its steps in sample order).
+  std::vector<const RecordedSegment*> run_of(r.feed_mm_s.size(), nullptr);
+  for (const auto& s : r.segments) run_of[s.segment] = &s;
+  std::vector<std::size_t> steps_seen(r.feed_mm_s.size(), 0);
+  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state\n";
   char line[512];
+  static const char* const kState[] = {"path", "between", "off"};
   for (std::size_t k = 0; k < stream.samples.size(); ++k) {
     const auto& q = stream.samples[k];
-    const RecordedSegment* s = at[k];
+    const SampleMatch& m = r.match.samples[k];
     int n = std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,", k, q.x, q.y, q.z);
-    if (!s) {
-      std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",,,,,0\n");
-    } else if (k == s->first) {
-      std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%.17g,%.17g,,,,%zu\n", s->u_foot[0],
-                    s->contour_mm[0], s->segment + 1);
+    const auto rest = [&] { return sizeof line - static_cast<std::size_t>(n); };
+    const char* state = kState[static_cast<int>(m.state)];
+    if (m.state == SampleState::kBetweenPasses) {
+      std::snprintf(line + n, rest(), ",,,,,0,%s\n", state);
+    } else if (m.state == SampleState::kOffPath) {
+      std::snprintf(line + n, rest(), ",%.17g,,,,%u,%s\n", m.distance.hi, m.move + 1, state);
     } else {
-      const std::size_t i = k - s->first;
-      const StepMeasure& m = s->run.measures[i - 1];
-      std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n",
-                    s->u_foot[i], s->contour_mm[i], m.arc_mm, m.chord_mm, m.arc_mm / stream.period_s, s->segment + 1);
+      const RecordedSegment* s = run_of[m.move];
+      const bool step = k > 0 && r.match.samples[k - 1].state == SampleState::kOnPath &&
+                        r.match.samples[k - 1].move == m.move && s && steps_seen[m.move] < s->run.measures.size();
+      if (step) {
+        const StepMeasure& sm = s->run.measures[steps_seen[m.move]++];
+        std::snprintf(line + n, rest(), "%.17g,%.17g,%.17g,%.17g,%.17g,%u,%s\n", m.u, m.distance.hi, sm.arc_mm,
+                      sm.chord_mm, sm.arc_mm / stream.period_s, m.move + 1, state);
+      } else {
+        std::snprintf(line + n, rest(), "%.17g,%.17g,,,,%u,%s\n", m.u, m.distance.hi, m.move + 1, state);
+      }
     }
     out.stream() << line;
   }
   out.commit();
 }
 
+/// Moves listed one a line in the summary, at most (a CAM program has thousands: its JSON has them).
+constexpr std::size_t kSummaryMoves = 20;
+
 void print_stream_summary(std::ostream& out, const RecordedRun& r, const RunPlan& plan) {
   const auto& segments = plan.files[0].segments;
   char line[512];
   for (const auto& s : r.segments) {
+    if (r.segments.size() > kSummaryMoves) break;
     std::snprintf(line, sizeof line,
-                  "%s segment %zu: samples %zu-%zu (by %s), contour max %.4f um, RMS %.4f um; uncovered %.4g mm "
+                  "%s segment %zu: samples %zu-%zu, contour max %.4f um, RMS %.4f um; uncovered %.4g mm "
                   "at the start, %.4g mm at the end\n",
-                  segments[s.segment].data.name.c_str(), s.segment + 1, s.first + 1, s.last + 1, s.matched_by,
+                  segments[s.segment].data.name.c_str(), s.segment + 1, s.first + 1, s.last + 1,
                   s.contour_max_mm * 1e3, s.contour_rms_mm * 1e3, s.start_gap_mm, s.end_gap_mm);
     out << line;
   }
-  std::snprintf(line, sizeof line, "%s: %zu samples, %zu outside every move; %zu of %zu moves matched\n",
-                r.stream_path.c_str(), r.samples, r.samples_outside, r.segments.size(), segments.size());
+  std::snprintf(line, sizeof line,
+                "%s: %zu samples: %zu on the path, %zu between passes, %zu off it; %zu of %zu moves ran; contour "
+                "max %.4f um, RMS %.4f um\n",
+                r.stream_path.c_str(), r.samples, r.match.on_path, r.match.between_passes, r.match.off_path,
+                r.segments.size(), segments.size(), r.contour_max_mm * 1e3, r.contour_rms_mm * 1e3);
   out << line;
   const ProgramFigures& p = r.program;
   if (!p.corners.empty()) {
@@ -163,13 +194,11 @@ std::vector<std::string> stream_failures(const RecordedRun& r, std::optional<dou
   std::vector<std::string> out = r.faults;
   out.insert(out.end(), r.program.faults.begin(), r.program.faults.end());
   char line[256];
-  for (const auto& s : r.segments) {
-    out.insert(out.end(), s.faults.begin(), s.faults.end());
-    if (max_contour_error_mm && s.contour_max_mm > *max_contour_error_mm) {
-      std::snprintf(line, sizeof line, "segment %zu: contour error %g mm exceeds --max-contour-error %g mm",
-                    s.segment + 1, s.contour_max_mm, *max_contour_error_mm);
-      out.push_back(line);
-    }
+  for (const auto& s : r.segments) out.insert(out.end(), s.faults.begin(), s.faults.end());
+  if (max_contour_error_mm && r.contour_max_mm > *max_contour_error_mm) {
+    std::snprintf(line, sizeof line, "contour error %g mm exceeds --max-contour-error %g mm", r.contour_max_mm,
+                  *max_contour_error_mm);
+    out.push_back(line);
   }
   return out;
 }

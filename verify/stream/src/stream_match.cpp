@@ -1,0 +1,320 @@
+#include "nurbs_verify/stream_match.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <unordered_map>
+
+namespace nurbs_verify {
+namespace {
+
+using Point = std::array<double, 3>;
+
+Point point(const nurbs_io::StreamSample& s) { return {s.x, s.y, s.z}; }
+double distance(const Point& a, const Point& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+
+std::string format(const char* spec, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, v);
+  return buf;
+}
+
+std::string sample_label(std::size_t k) { return "sample " + std::to_string(k + 1); }
+
+/// A run of consecutive samples with one fault (off the path, running back): one line for all.
+struct Excursion {
+  std::size_t first = 0, last = 0, worst = 0, move = 0;
+  double worst_mm = 0;
+};
+
+/// Pass start points in cells of kPassGridCellMm, for a stream that skips to a later pass.
+constexpr double kPassGridCellMm = 1;
+
+class PassStarts {
+ public:
+  explicit PassStarts(const StreamPath& path) {
+    for (std::size_t p = 0; p < path.passes().size(); ++p) cells_[key(path.moves()[path.passes()[p].first].start)].push_back(p);
+  }
+  /// Passes after `after` whose start lies within one cell of q, in order.
+  std::vector<std::size_t> near(const Point& q, std::size_t after) const {
+    std::vector<std::size_t> out;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(q, dx, dy, dz));
+          if (it == cells_.end()) continue;
+          for (std::size_t p : it->second)
+            if (p > after) out.push_back(p);
+        }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  static std::int64_t cell(double v) {
+    return static_cast<std::int64_t>(std::floor(std::clamp(v / kPassGridCellMm, -1e15, 1e15)));
+  }
+  static std::uint64_t key(const Point& p, int dx = 0, int dy = 0, int dz = 0) {
+    const auto h = [](std::int64_t v) { return static_cast<std::uint64_t>(v) * 0x9E3779B97F4A7C15ull; };
+    return h(cell(p[0]) + dx) ^ (h(cell(p[1]) + dy) >> 1) ^ (h(cell(p[2]) + dz) << 1);
+  }
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+};
+
+class Matcher {
+ public:
+  Matcher(const StreamPath& path, const nurbs_io::PositionStream& stream, const MatchSettings& settings)
+      : path_(path), stream_(stream), settings_(settings), starts_(path), hint_(path.moves().size(), kNone) {
+    out_.samples.resize(stream.samples.size());
+    out_.passes.resize(path.passes().size());
+  }
+
+  StreamMatch run() {
+    const auto& s = stream_.samples;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const Point q = point(s[k]);
+      step_ = k ? distance(q, point(s[k - 1])) : 0;
+      if (on_pass_) on_path_sample(k, q);
+      if (!on_pass_) between_sample(k, q);
+    }
+    close_excursions();
+    if (on_pass_) close_pass(s.size() - 1, true);
+    for (std::size_t p = next_pass_; p < path_.passes().size(); ++p) unrun(p, s.size());
+    for (const auto& m : out_.samples) {
+      if (m.state == SampleState::kOnPath) ++out_.on_path;
+      if (m.state == SampleState::kBetweenPasses) ++out_.between_passes;
+      if (m.state == SampleState::kOffPath) ++out_.off_path;
+    }
+    return std::move(out_);
+  }
+
+ private:
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+  const PathPass& pass() const { return path_.passes()[pass_]; }
+  double feed(std::size_t move) const { return settings_.feed_mm_s[move]; }
+  double coverage(std::size_t move) const {
+    return settings_.coverage_gap_mm.value_or(kCoverageGapPeriods * feed(move) * settings_.period_s);
+  }
+  double start_allowed(std::size_t p) const {
+    const PathPass& pp = path_.passes()[p];
+    return coverage(pp.first) + pp.start_reach_mm;
+  }
+  double end_allowed(std::size_t p) const {
+    const PathPass& pp = path_.passes()[p];
+    return coverage(pp.last) + pp.end_reach_mm;
+  }
+
+  PathFoot foot(std::size_t move, const Point& q) {
+    PathFoot f = path_.foot(move, q, hint_[move]);
+    hint_[move] = f.u;
+    return f;
+  }
+
+  /// The nearest point of moves [first, ...] to q: `first` always, then each following move of
+  /// the pass while its start lies within `reach` of `from` (at most kMaxWindowMoves), each
+  /// only where its box is nearer than the best so far. The distance is the union's.
+  PathFoot nearest(std::size_t first, std::size_t last, const Point& q, const Point& from, double reach) {
+    PathFoot best = foot(first, q);
+    double lo = best.distance.lo;
+    for (std::size_t j = first + 1; j <= last && j - first <= kMaxWindowMoves; ++j) {
+      if (distance(from, path_.moves()[j].start) > reach) break;
+      if (path_.box_distance(j, q) >= best.distance.hi) continue;
+      const PathFoot f = foot(j, q);
+      lo = std::min(lo, f.distance.lo);
+      if (f.distance.hi < best.distance.hi) best = f;
+    }
+    best.distance.lo = std::min(lo, best.distance.hi);
+    return best;
+  }
+
+  void record(std::size_t k, const PathFoot& f, SampleState state) {
+    SampleMatch& m = out_.samples[k];
+    m.move = static_cast<std::uint32_t>(f.move);
+    m.state = state;
+    m.by_fallback = f.by_fallback;
+    m.by_wide = f.by_wide;
+    m.fraction = f.fraction;
+    m.u = f.u;
+    m.distance = f.distance;
+  }
+
+  void on_path_sample(std::size_t k, const Point& q) {
+    // The last foot lies within d_prev of the last sample on the path, this sample within
+    // `away` of that one: its nearest point within 2 (away + d_prev) of the last foot, on moves
+    // that start within that of the last sample plus d_prev.
+    const Point anchor = point(stream_.samples[last_on_]);
+    const double away = distance(q, anchor);
+    const double reach = 2 * (away + d_prev_) + kMatchWindowSlackMm + d_prev_;
+    PathFoot best = nearest(move_, pass().last, q, anchor, reach);
+    // Near the pass's end, the next pass may already hold the stream (its start a hair away).
+    if (remaining() <= end_allowed(pass_) && pass_ + 1 < path_.passes().size()) {
+      if (const auto next = acquire(pass_ + 1, q); next && next->distance.hi < best.distance.hi) {
+        close_pass(k - 1, false);
+        enter(pass_ + 1, k, *next);
+        return;
+      }
+    }
+    if (!(best.distance.hi <= path_.on_path_mm(best))) {
+      if (remaining() <= end_allowed(pass_)) {  // it left the pass at its end
+        close_pass(k - 1, false);
+        return;
+      }
+      note(off_, k, move_, best.distance.hi);
+      record(k, best, SampleState::kOffPath);
+      out_.samples[k].move = static_cast<std::uint32_t>(move_);
+      return;
+    }
+    close(off_, "leaves the path in the middle of a pass", "off it");
+    const double s = path_.progress_mm(best);
+    if (s < progress_ - kProgressBackToleranceMm) {
+      note(back_, k, best.move, progress_ - s);
+    } else {
+      close(back_, "runs back along the path", "behind the stream's progress");
+    }
+    if (step_ > kStreamJumpFeedFactor * feed(best.move) * settings_.period_s && k > 0)
+      out_.faults.push_back(sample_label(k) + ": the stream jumps " + format("%.6g mm", step_) + " in one period (" +
+                            format("%.3g", step_ / (feed(best.move) * settings_.period_s)) + " F T at F " +
+                            format("%g mm/s", feed(best.move)) + "), to " + move_label(path_, best.move));
+    record(k, best, SampleState::kOnPath);
+    if (s >= progress_) progress_ = s, move_ = best.move;
+    d_prev_ = best.distance.hi;
+    last_on_ = k;
+  }
+
+  void between_sample(std::size_t k, const Point& q) {
+    if (next_pass_ < path_.passes().size()) {
+      if (const auto f = acquire(next_pass_, q)) return enter(next_pass_, k, *f);
+      // A later pass whose start is here (the ones between were skipped): by the line tag, if any.
+      for (std::size_t p : starts_.near(q, next_pass_)) {
+        const auto& tag = stream_.samples[k].line;
+        const nurbs_io::LoadedCurve& first = path_.program().segments[path_.passes()[p].first];
+        if (tag && first.first_line && (*tag < static_cast<long>(first.first_line) ||
+                                        *tag > static_cast<long>(path_.program().segments[path_.passes()[p].last].last_line)))
+          continue;
+        if (const auto f = acquire(p, q)) {
+          for (std::size_t skipped = next_pass_; skipped < p; ++skipped) unrun(skipped, k);
+          return enter(p, k, *f);
+        }
+      }
+    }
+    SampleMatch& m = out_.samples[k];
+    m.state = SampleState::kBetweenPasses;
+    m.distance = {0, 0};
+  }
+
+  /// The sample's foot near pass p's start, if it lies on the path there.
+  std::optional<PathFoot> acquire(std::size_t p, const Point& q) {
+    const PathPass& pp = path_.passes()[p];
+    const double allowed = start_allowed(p);
+    const Point& start = path_.moves()[pp.first].start;
+    if (distance(q, start) > allowed + kOffPathMm) return std::nullopt;
+    PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm);
+    if (!(best.distance.hi <= kOffPathMm)) return std::nullopt;
+    if (path_.progress_mm(best) - pp.s_begin_mm > allowed) return std::nullopt;
+    return best;
+  }
+
+  void enter(std::size_t p, std::size_t k, const PathFoot& f) {
+    on_pass_ = true;
+    pass_ = p;
+    next_pass_ = p + 1;
+    move_ = f.move;
+    progress_ = path_.progress_mm(f);
+    d_prev_ = f.distance.hi;
+    record(k, f, SampleState::kOnPath);
+    last_on_ = k;
+    PassCoverage& c = out_.passes[p];
+    c.first_sample = k;
+    c.start_gap_mm = progress_ - path_.passes()[p].s_begin_mm;
+    if (c.start_gap_mm > start_allowed(p))
+      out_.faults.push_back(pass_label(p) + ": the stream starts " + format("%.6g mm", c.start_gap_mm) +
+                            " after its start, at " + sample_label(k) + limit(start_allowed(p)));
+  }
+
+  double remaining() const { return pass().s_end_mm - progress_; }
+
+  void close_pass(std::size_t k, bool stream_ended) {
+    close_excursions();
+    PassCoverage& c = out_.passes[pass_];
+    c.last_sample = last_on_;
+    c.end_gap_mm = std::max(0.0, remaining());
+    if (c.end_gap_mm > end_allowed(pass_))
+      out_.faults.push_back(pass_label(pass_) + ": the stream stops " + format("%.6g mm", c.end_gap_mm) +
+                            " before its end, at " + sample_label(last_on_) + " (" + move_label(path_, move_) + ")" +
+                            limit(end_allowed(pass_)) + (stream_ended ? "; the stream ends there" : ""));
+    on_pass_ = false;
+    (void)k;
+  }
+
+  void unrun(std::size_t p, std::size_t k) {
+    out_.faults.push_back(pass_label(p) + ": no sample ran it" +
+                          (k < stream_.samples.size() ? " (the stream goes on at " + sample_label(k) + ")"
+                                                      : std::string(" (the stream ended first)")));
+  }
+
+  std::string limit(double allowed) const {
+    return settings_.coverage_gap_mm ? " (limit " + format("%g mm", allowed) + ", --coverage-tol and the blend's reach)"
+                                     : " (limit " + format("%g mm", allowed) + ": " + format("%g", kCoverageGapPeriods) +
+                                           " periods at the feed and the blend's reach)";
+  }
+
+  std::string pass_label(std::size_t p) const {
+    const PathPass& pp = path_.passes()[p];
+    std::string s = "pass " + std::to_string(p + 1) + " (moves " + std::to_string(pp.first + 1) + "-" +
+                    std::to_string(pp.last + 1);
+    const auto& segs = path_.program().segments;
+    if (segs[pp.first].first_line)
+      s += ", lines " + std::to_string(segs[pp.first].first_line) + "-" + std::to_string(segs[pp.last].last_line);
+    return s + ")";
+  }
+
+  void note(std::optional<Excursion>& e, std::size_t k, std::size_t move, double amount) {
+    if (!e) e = Excursion{k, k, k, move, amount};
+    e->last = k;
+    if (amount > e->worst_mm) e->worst_mm = amount, e->worst = k, e->move = move;
+  }
+
+  void close(std::optional<Excursion>& e, const char* what, const char* relative) {
+    if (!e) return;
+    const std::string samples = e->first == e->last ? sample_label(e->first)
+                                                    : "samples " + std::to_string(e->first + 1) + "-" +
+                                                          std::to_string(e->last + 1);
+    out_.faults.push_back(samples + ": the stream " + what + " (" + move_label(path_, e->move) + "): up to " +
+                          format("%.6g mm", e->worst_mm) + " " + relative + ", at " + sample_label(e->worst));
+    e.reset();
+  }
+
+  void close_excursions() {
+    close(off_, "leaves the path in the middle of a pass", "off it");
+    close(back_, "runs back along the path", "behind the stream's progress");
+  }
+
+  const StreamPath& path_;
+  const nurbs_io::PositionStream& stream_;
+  const MatchSettings& settings_;
+  PassStarts starts_;
+  std::vector<double> hint_;  ///< per move: the last foot's parameter on it
+  StreamMatch out_;
+  bool on_pass_ = false;
+  std::size_t pass_ = 0, next_pass_ = 0, move_ = 0, last_on_ = 0;
+  double progress_ = 0, d_prev_ = 0, step_ = 0;
+  std::optional<Excursion> off_, back_;
+};
+
+}  // namespace
+
+std::string move_label(const StreamPath& path, std::size_t move) {
+  const auto& seg = path.program().segments[move];
+  std::string s = "move " + std::to_string(move + 1);
+  if (seg.first_line) s += " (line " + std::to_string(seg.first_line) + ")";
+  return s;
+}
+
+StreamMatch match_stream(const StreamPath& path, const nurbs_io::PositionStream& stream,
+                         const MatchSettings& settings) {
+  return Matcher(path, stream, settings).run();
+}
+
+}  // namespace nurbs_verify
