@@ -7,7 +7,8 @@ add_executable(verify_tests
   test_jerk_time_bound.cpp
   test_run_gates.cpp
   test_foot_point.cpp
-  test_recorded.cpp)
+  test_recorded.cpp
+  test_stream_match.cpp)
 target_link_libraries(verify_tests PRIVATE nurbs::verification GTest::gtest_main)
 target_compile_definitions(verify_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(verify_tests DISCOVERY_TIMEOUT 120)

@@ -590,11 +590,11 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
   EXPECT_GT(doc["chord_error_max_mm"].get<double>(), 1.3e-3);  // the internal run's 1.34 um
   EXPECT_LT(doc["chord_error_max_mm"].get<double>(), 1.4e-3);
   EXPECT_EQ(doc["steps_over_tol"], 20);  // as the internal run: docs/paper.md
-  EXPECT_EQ(doc["coverage"]["matched_by"], "curve");
+  EXPECT_EQ(doc["coverage"]["matched_by"], "geometry");
   EXPECT_EQ(whole["recorded"]["samples_outside_curves"], 0);
   EXPECT_TRUE(whole["recorded"]["failures"].empty());
   const std::string csv = read_file(trace);
-  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state\n", 0), 0u);
 
   const std::string short_stream = own_run_stream("own-paper-short", 320);  // 60 % of its 533 periods
   const Result stops = run(kPaper + "--recorded " + short_stream + " --feed 100 --quiet");

@@ -81,21 +81,39 @@ void measure_corners(const StreamPath& path, const nurbs_io::PositionStream& str
     if (c.tolerance_mm && *c.tolerance_mm > 0 && near_mergeable_junction(path.program(), i))
       *c.tolerance_mm += std::min(naive_cam_tolerance(segs[i].path_control), naive_cam_tolerance(segs[i + 1].path_control));
     const double at = path.moves()[i + 1].s_begin_mm;
-    const double window = std::max({kCornerWindowMinMm, 2 * std::max(reach[i].end_mm, reach[i + 1].start_mm),
-                                    std::max(feed[i], feed[i + 1]) * stream.period_s});
-    c.closest_mm = INFINITY;
+    const double shorter = std::min(path.moves()[i].length_mm, path.moves()[i + 1].length_mm);
+    // The window: twice the blend's reach (a period's travel at least), widened to twice the
+    // reach of a round blend as deep as the deepest sample found (tan(t/2) / (1 - cos(t/2)) its
+    // depth along a leg), which a blend deeper than promised needs (StreamMatch.ABlendOverP...).
+    double window = std::max({kCornerWindowMinMm, 2 * std::max(reach[i].end_mm, reach[i + 1].start_mm),
+                              std::max(feed[i], feed[i + 1]) * stream.period_s});
+    // At least the last sample before the corner and the first after it (a sharp corner's deep
+    // blend keeps its feet far from it).
+    const auto after = std::lower_bound(progress.begin(), progress.end(), at);
+    if (after != progress.end()) window = std::max(window, *after - at);
+    if (after != progress.begin() && std::isfinite(*(after - 1))) window = std::max(window, at - *(after - 1));
+    window = std::min(window, std::max(kCornerWindowMinMm, 2 * shorter));
     bool seen = false;
-    const auto first = std::lower_bound(progress.begin(), progress.end(), at - window);
-    for (auto k = static_cast<std::size_t>(first - progress.begin()); k < progress.size() && progress[k] <= at + window;
-         ++k) {
-      const SampleMatch& m = match.samples[k];
-      if (m.state != SampleState::kOnPath || std::abs(progress_of(path, m) - at) > window) continue;
-      seen = true;
-      in_window[k] = true;
-      const Point q = point(stream.samples[k]);
-      if (k + 1 < stream.samples.size())
-        c.closest_mm = std::min(c.closest_mm, distance_to_chord(c.point, q, point(stream.samples[k + 1])));
-      if (m.distance.hi >= c.deviation_mm) c.deviation_mm = m.distance.hi, c.nearest_sample = k;
+    for (int widen = 0; widen < kCornerWindowWidenings; ++widen) {
+      seen = false;
+      c.deviation_mm = 0;
+      c.closest_mm = INFINITY;
+      const auto first = std::lower_bound(progress.begin(), progress.end(), at - window);
+      for (auto k = static_cast<std::size_t>(first - progress.begin());
+           k < progress.size() && progress[k] <= at + window; ++k) {
+        const SampleMatch& m = match.samples[k];
+        if (m.state != SampleState::kOnPath || std::abs(progress_of(path, m) - at) > window) continue;
+        seen = true;
+        in_window[k] = true;
+        const Point q = point(stream.samples[k]);
+        if (k + 1 < stream.samples.size())
+          c.closest_mm = std::min(c.closest_mm, distance_to_chord(c.point, q, point(stream.samples[k + 1])));
+        if (m.distance.hi >= c.deviation_mm) c.deviation_mm = m.distance.hi, c.nearest_sample = k;
+      }
+      const double round = c.deviation_mm * std::tan(turn / 2) / (1 - std::cos(turn / 2));
+      const double wider = std::min(2 * round, 2 * shorter);
+      if (!(wider > window)) break;
+      window = wider;
     }
     if (!seen) continue;  // no sample near it: the stream's coverage says why
     c.over = c.tolerance_mm && c.deviation_mm > *c.tolerance_mm + kCornerDeviationSlackMm;

@@ -113,13 +113,13 @@ class Matcher {
   }
 
   /// The nearest point of moves [first, ...] to q: `first` always, then each following move of
-  /// the pass while its start lies within `reach` of `from` (at most kMaxWindowMoves), each
-  /// only where its box is nearer than the best so far. The distance is the union's.
+  /// the pass while its box lies within `reach` of `from` (at most kMaxWindowMoves), each
+  /// only where its box is nearer q than the best so far. The distance is the union's.
   PathFoot nearest(std::size_t first, std::size_t last, const Point& q, const Point& from, double reach) {
     PathFoot best = foot(first, q);
     double lo = best.distance.lo;
     for (std::size_t j = first + 1; j <= last && j - first <= kMaxWindowMoves; ++j) {
-      if (distance(from, path_.moves()[j].start) > reach) break;
+      if (path_.box_distance(j, from) > reach) break;
       if (path_.box_distance(j, q) >= best.distance.hi) continue;
       const PathFoot f = foot(j, q);
       lo = std::min(lo, f.distance.lo);
@@ -143,7 +143,7 @@ class Matcher {
   void on_path_sample(std::size_t k, const Point& q) {
     // The last foot lies within d_prev of the last sample on the path, this sample within
     // `away` of that one: its nearest point within 2 (away + d_prev) of the last foot, on moves
-    // that start within that of the last sample plus d_prev.
+    // that pass within that of the last sample plus d_prev.
     const Point anchor = point(stream_.samples[last_on_]);
     const double away = distance(q, anchor);
     const double reach = 2 * (away + d_prev_) + kMatchWindowSlackMm + d_prev_;

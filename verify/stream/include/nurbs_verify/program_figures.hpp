@@ -22,6 +22,8 @@ class StreamPath;
 
 /// The blend window's least half-width, mm: samples this near the corner are the blend's.
 inline constexpr double kCornerWindowMinMm = 0.01;
+/// Times a corner's window is widened to the reach of a blend as deep as the deepest sample in it.
+inline constexpr int kCornerWindowWidenings = 3;
 /// A corner's deviation may exceed its tolerance by this, mm: the positions' rounding in a
 /// stream (halsampler prints micrometres to 6 decimals, 1e-9 mm) and more.
 inline constexpr double kCornerDeviationSlackMm = 1e-6;
