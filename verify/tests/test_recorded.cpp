@@ -204,7 +204,8 @@ TEST(Recorded, AGlitchOfOneSampleIsNamedWithItsDistance) {
   OwnRunAsStream own(test_support::bundled("butterfly"), 300);
   own.samples[150].x += 1.4e6;
   const auto r = own.verify();
-  EXPECT_TRUE(has_fault(r, "sample 151: the stream leaves the path in the middle of a pass (move 1): up to 1.39996e+06 mm off it"))
+  EXPECT_TRUE(has_fault(
+      r, "sample 151: the stream leaves the path in the middle of a pass (move 1): up to 1.39996e+06 mm off it"))
       << nurbs_verify::recorded_failures(r).front();
   EXPECT_EQ(r.match.off_path, 1u);
   EXPECT_EQ(r.match.on_path, own.samples.size() - 1);

@@ -36,7 +36,9 @@ nurbs_io::PositionStream blended(const std::vector<Point>& p, double d, double h
   s.path = "blended.csv";
   s.period_s = 1e-3;
   s.has_line = tags != Tags::kNone;
-  const auto add = [&](double x, double y, std::size_t move) { s.samples.push_back({x, y, 0, std::nullopt, tag(tags, move)}); };
+  const auto add = [&](double x, double y, std::size_t move) {
+    s.samples.push_back({x, y, 0, std::nullopt, tag(tags, move)});
+  };
   Point from = p[0];
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const double lx = p[i + 1][0] - p[i][0], ly = p[i + 1][1] - p[i][1], len = std::hypot(lx, ly);
@@ -137,7 +139,8 @@ TEST(StreamMatch, ABlendOverPFailsNamingItsLineAndOneWithoutPIsReportedOnly) {
   const auto p = three_corners();
   const auto over = verify(program_of(p, "G64 P0.01"), blended(p, 12e-3, 0.01, Tags::kCorrect));
   for (std::size_t line : {3u, 4u, 5u})
-    EXPECT_TRUE(has_fault(over, "line " + std::to_string(line) + ": the blend at its end")) << line << ": " << failures(over).back();
+    EXPECT_TRUE(has_fault(over, "line " + std::to_string(line) + ": the blend at its end"))
+        << line << ": " << failures(over).back();
   EXPECT_TRUE(has_fault(over, "lies 0.012 mm off the path, over its tolerance 0.01 mm (G64 P; ratio 1.200)"));
   const auto wide = three_corners(30);  // room for the blends: 12 mm of a leg at 30 degrees
   const auto free = verify(program_of(wide, "G64"), blended(wide, 1.5, 0.01, Tags::kCorrect));
@@ -213,8 +216,9 @@ TEST(StreamMatch, AStreamThatRunsBackJumpsOrLeavesThePathFailsNamingTheSample) {
     s.resize(9000);
     s.push_back({100, 0, 0, std::nullopt, 2});
   });
-  EXPECT_TRUE(has_fault(back, "samples 5002-7000: the stream runs back along the path (move 1 (line 2)): up to 10 mm "
-                              "behind the stream's progress, at sample 6001"))
+  EXPECT_TRUE(has_fault(back,
+                        "samples 5002-7000: the stream runs back along the path (move 1 (line 2)): up to 10 mm "
+                        "behind the stream's progress, at sample 6001"))
       << failures(back).front();
   const auto jump = long_line([](auto& s) {
     for (std::size_t k = 3001; k < s.size(); ++k) s[k].x = std::min(100.0, s[k].x + 10);
@@ -223,23 +227,26 @@ TEST(StreamMatch, AStreamThatRunsBackJumpsOrLeavesThePathFailsNamingTheSample) {
   const auto leaves = long_line([](auto& s) {
     for (std::size_t k = 4000; k <= 4100; ++k) s[k].y = 1;
   });
-  EXPECT_TRUE(has_fault(leaves, "samples 4001-4101: the stream leaves the path in the middle of a pass (move 1 (line "
-                                "2)): up to 1 mm off it"))
+  EXPECT_TRUE(has_fault(leaves,
+                        "samples 4001-4101: the stream leaves the path in the middle of a pass (move 1 (line "
+                        "2)): up to 1 mm off it"))
       << failures(leaves).front();
   EXPECT_EQ(leaves.match.off_path, 101u);
   // Off by 50 um, within kOffPathMm but over G64 P0.01: the same samples, over the move's tolerance.
   const auto over = long_line([](auto& s) {
     for (std::size_t k = 4000; k <= 4100; ++k) s[k].y = 0.05;
   });
-  EXPECT_TRUE(has_fault(over, "samples 4001-4101: the stream lies up to 0.05 mm off the path, over move 1 (line 2)'s "
-                              "tolerance 0.01 mm"))
+  EXPECT_TRUE(has_fault(over,
+                        "samples 4001-4101: the stream lies up to 0.05 mm off the path, over move 1 (line 2)'s "
+                        "tolerance 0.01 mm"))
       << (failures(over).empty() ? "" : failures(over).front());
 }
 
 // A program's path as the matcher sees it: an arc's NURBS parameter from its angle (the pieces'
 // stereographic parameter) names the same point as the closed form.
 TEST(StreamMatch, AnArcsParameterFromItsAngleIsItsNurbsPoint) {
-  const auto program = nurbs_io::parse_gcode("G21 G90 G17 F600\nG0 X10 Y0\nG3 X-7 Y7.1414284285428499 I-10 J0\n", "arc.ngc");
+  const auto program =
+      nurbs_io::parse_gcode("G21 G90 G17 F600\nG0 X10 Y0\nG3 X-7 Y7.1414284285428499 I-10 J0\n", "arc.ngc");
   ASSERT_EQ(program.segments.size(), 1u);
   const nurbs_verify::StreamPath path(program, nurbs_verify::ReferenceTier::kCertified);
   ASSERT_EQ(path.moves()[0].geometry, nurbs_verify::MoveGeometry::kArc);

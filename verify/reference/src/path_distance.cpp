@@ -52,8 +52,8 @@ MoveFoot arc_foot(const PlanarArc& arc, const std::array<double, 3>& q) {
   const double sweep = std::abs(arc.sweep_rad);
   const double angle = turned(q[ia] - arc.centre[ia], q[ib] - arc.centre[ib], arc.start_angle_rad, arc.sweep_rad);
   const auto circle = [&] {
-    const Interval rho = sqrt(square(Interval(q[ia]) - Interval(arc.centre[ia])) +
-                              square(Interval(q[ib]) - Interval(arc.centre[ib])));
+    const Interval rho =
+        sqrt(square(Interval(q[ia]) - Interval(arc.centre[ia])) + square(Interval(q[ib]) - Interval(arc.centre[ib])));
     return sqrt(square(rho - Interval(arc.radius_mm)) + square(Interval(q[in]) - Interval(arc.centre[in])));
   };
   if (sweep >= kTurn || (angle >= kArcEndAngleMarginRad && angle <= sweep - kArcEndAngleMarginRad))

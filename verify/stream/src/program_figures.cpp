@@ -79,7 +79,8 @@ void measure_corners(const StreamPath& path, const nurbs_io::PositionStream& str
     c.point = point(segs[i].data.control_points.back());
     c.tolerance_mm = blend_tolerance(segs[i].path_control, segs[i + 1].path_control);
     if (c.tolerance_mm && *c.tolerance_mm > 0 && near_mergeable_junction(path.program(), i))
-      *c.tolerance_mm += std::min(naive_cam_tolerance(segs[i].path_control), naive_cam_tolerance(segs[i + 1].path_control));
+      *c.tolerance_mm +=
+          std::min(naive_cam_tolerance(segs[i].path_control), naive_cam_tolerance(segs[i + 1].path_control));
     const double at = path.moves()[i + 1].s_begin_mm;
     const double shorter = std::min(path.moves()[i].length_mm, path.moves()[i + 1].length_mm);
     // The window: twice the blend's reach (a period's travel at least), widened to twice the
@@ -148,8 +149,8 @@ void measure_tolerance(const StreamPath& path, const nurbs_io::PositionStream& s
   for (std::size_t k = 0; k < match.samples.size(); ++k) {
     const SampleMatch& m = match.samples[k];
     const std::optional<double>& tol = path.moves()[m.move].tolerance_mm;
-    const bool over = m.state == SampleState::kOnPath && !in_window[k] && tol &&
-                      m.distance.lo > *tol + kCornerDeviationSlackMm;
+    const bool over =
+        m.state == SampleState::kOnPath && !in_window[k] && tol && m.distance.lo > *tol + kCornerDeviationSlackMm;
     if (!over) {
       flush(k ? k - 1 : 0);
       continue;

@@ -22,7 +22,8 @@ Point array(const nurbs_io::StreamSample& s) { return {s.x, s.y, s.z}; }
 
 /// One step between two samples whose feet are known, in 50 digits: the period as the run
 /// records it and its measures (arc signed by the feet's order, chord error against the samples' segment).
-std::pair<CommandedPeriod, StepMeasure> fifty_digit_step(const ReferenceCurve& curve, const nurbs_io::StreamSample& from,
+std::pair<CommandedPeriod, StepMeasure> fifty_digit_step(const ReferenceCurve& curve,
+                                                         const nurbs_io::StreamSample& from,
                                                          const nurbs_io::StreamSample& to, double u_from, double u_to,
                                                          double feed_mm_s, double period_s) {
   const bool back = u_to < u_from;
@@ -230,8 +231,8 @@ RecordedRun verify_recorded(const nurbs_io::Toolpath& program, const nurbs_io::P
   // Many short moves: in parallel, one a thread; few long ones: each one's steps in parallel.
   const bool by_move = ran.size() >= 4 * std::max(1u, threads);
   const auto one = [&](std::size_t j, unsigned inner) {
-    out.segments[j] = measure_move(path, ran[j], stream, out.match, on[ran[j]], settings,
-                                   match_settings.feed_mm_s[ran[j]], inner);
+    out.segments[j] =
+        measure_move(path, ran[j], stream, out.match, on[ran[j]], settings, match_settings.feed_mm_s[ran[j]], inner);
   };
   if (by_move) {
     for (std::size_t i : ran) path.reference(i);  // built before the threads share the path

@@ -34,7 +34,8 @@ constexpr double kPassGridCellMm = 1;
 class PassStarts {
  public:
   explicit PassStarts(const StreamPath& path) {
-    for (std::size_t p = 0; p < path.passes().size(); ++p) cells_[key(path.moves()[path.passes()[p].first].start)].push_back(p);
+    for (std::size_t p = 0; p < path.passes().size(); ++p)
+      cells_[key(path.moves()[path.passes()[p].first].start)].push_back(p);
   }
   /// Passes after `after` whose start lies within one cell of q, in order.
   std::vector<std::size_t> near(const Point& q, std::size_t after) const {
@@ -190,8 +191,9 @@ class Matcher {
       for (std::size_t p : starts_.near(q, next_pass_)) {
         const auto& tag = stream_.samples[k].line;
         const nurbs_io::LoadedCurve& first = path_.program().segments[path_.passes()[p].first];
-        if (tag && first.first_line && (*tag < static_cast<long>(first.first_line) ||
-                                        *tag > static_cast<long>(path_.program().segments[path_.passes()[p].last].last_line)))
+        if (tag && first.first_line &&
+            (*tag < static_cast<long>(first.first_line) ||
+             *tag > static_cast<long>(path_.program().segments[path_.passes()[p].last].last_line)))
           continue;
         if (const auto f = acquire(p, q)) {
           for (std::size_t skipped = next_pass_; skipped < p; ++skipped) unrun(skipped, k);
@@ -255,15 +257,16 @@ class Matcher {
   }
 
   std::string limit(double allowed) const {
-    return settings_.coverage_gap_mm ? " (limit " + format("%g mm", allowed) + ", --coverage-tol and the blend's reach)"
-                                     : " (limit " + format("%g mm", allowed) + ": " + format("%g", kCoverageGapPeriods) +
-                                           " periods at the feed and the blend's reach)";
+    return settings_.coverage_gap_mm
+               ? " (limit " + format("%g mm", allowed) + ", --coverage-tol and the blend's reach)"
+               : " (limit " + format("%g mm", allowed) + ": " + format("%g", kCoverageGapPeriods) +
+                     " periods at the feed and the blend's reach)";
   }
 
   std::string pass_label(std::size_t p) const {
     const PathPass& pp = path_.passes()[p];
-    std::string s = "pass " + std::to_string(p + 1) + " (moves " + std::to_string(pp.first + 1) + "-" +
-                    std::to_string(pp.last + 1);
+    std::string s =
+        "pass " + std::to_string(p + 1) + " (moves " + std::to_string(pp.first + 1) + "-" + std::to_string(pp.last + 1);
     const auto& segs = path_.program().segments;
     if (segs[pp.first].first_line)
       s += ", lines " + std::to_string(segs[pp.first].first_line) + "-" + std::to_string(segs[pp.last].last_line);
@@ -278,9 +281,9 @@ class Matcher {
 
   void close(std::optional<Excursion>& e, const char* what, const char* relative) {
     if (!e) return;
-    const std::string samples = e->first == e->last ? sample_label(e->first)
-                                                    : "samples " + std::to_string(e->first + 1) + "-" +
-                                                          std::to_string(e->last + 1);
+    const std::string samples = e->first == e->last
+                                    ? sample_label(e->first)
+                                    : "samples " + std::to_string(e->first + 1) + "-" + std::to_string(e->last + 1);
     out_.faults.push_back(samples + ": the stream " + what + " (" + move_label(path_, e->move) + "): up to " +
                           format("%.6g mm", e->worst_mm) + " " + relative + ", at " + sample_label(e->worst));
     e.reset();

@@ -10,15 +10,9 @@ namespace nurbs_verify {
 namespace {
 
 nlohmann::json coverage_json(const RecordedSegment& s, const StreamMatch& m) {
-  return {{"matched_by", "geometry"},
-          {"first_sample", s.first + 1},
-          {"last_sample", s.last + 1},
-          {"samples", s.samples},
-          {"u_first", m.samples[s.first].u},
-          {"u_last", m.samples[s.last].u},
-          {"start_gap_mm", s.start_gap_mm},
-          {"end_gap_mm", s.end_gap_mm},
-          {"failures", s.faults}};
+  return {{"matched_by", "geometry"},       {"first_sample", s.first + 1},     {"last_sample", s.last + 1},
+          {"samples", s.samples},           {"u_first", m.samples[s.first].u}, {"u_last", m.samples[s.last].u},
+          {"start_gap_mm", s.start_gap_mm}, {"end_gap_mm", s.end_gap_mm},      {"failures", s.faults}};
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {
@@ -147,8 +141,8 @@ void print_stream_summary(std::ostream& out, const RecordedRun& r, const RunPlan
     std::snprintf(line, sizeof line,
                   "%s segment %zu: samples %zu-%zu, contour max %.4f um, RMS %.4f um; uncovered %.4g mm "
                   "at the start, %.4g mm at the end\n",
-                  segments[s.segment].data.name.c_str(), s.segment + 1, s.first + 1, s.last + 1,
-                  s.contour_max_mm * 1e3, s.contour_rms_mm * 1e3, s.start_gap_mm, s.end_gap_mm);
+                  segments[s.segment].data.name.c_str(), s.segment + 1, s.first + 1, s.last + 1, s.contour_max_mm * 1e3,
+                  s.contour_rms_mm * 1e3, s.start_gap_mm, s.end_gap_mm);
     out << line;
   }
   std::snprintf(line, sizeof line,

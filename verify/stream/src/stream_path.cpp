@@ -36,8 +36,8 @@ std::optional<PlanarArc> closed_arc(const nurbs_io::LoadedCurve& m) {
   if (!(std::abs(radius_of(a.to) - a.radius_mm) <= kArcEndOnCircleRelTol * a.radius_mm) ||
       get(a.to, a.axes[2]) != get(a.from, a.axes[2]))
     return std::nullopt;
-  a.start_angle_rad = std::atan2(get(a.from, a.axes[1]) - get(a.centre, a.axes[1]),
-                                 get(a.from, a.axes[0]) - get(a.centre, a.axes[0]));
+  a.start_angle_rad =
+      std::atan2(get(a.from, a.axes[1]) - get(a.centre, a.axes[1]), get(a.from, a.axes[0]) - get(a.centre, a.axes[0]));
   return a;
 }
 
@@ -127,20 +127,22 @@ StreamPath::StreamPath(const nurbs_io::Toolpath& program, ReferenceTier tier)
       if (pc.mode != nurbs_io::PathMode::kBlend) return 0.0;
       const double length = moves_[move].length_mm;
       if (!pc.tolerance_mm) return length;
-      const Point rapid = at_end ? Point{other[0] - tangent_end[0], other[1] - tangent_end[1], other[2] - tangent_end[2]}
-                                 : Point{tangent_end[0] - other[0], tangent_end[1] - other[1], tangent_end[2] - other[2]};
+      const Point rapid = at_end
+                              ? Point{other[0] - tangent_end[0], other[1] - tangent_end[1], other[2] - tangent_end[2]}
+                              : Point{tangent_end[0] - other[0], tangent_end[1] - other[1], tangent_end[2] - other[2]};
       const Point tangent = move_tangent(segs[move], at_end);
       const double nr = std::hypot(rapid[0], rapid[1], rapid[2]), nt = std::hypot(tangent[0], tangent[1], tangent[2]);
-      const double turn = nr > 0 && nt > 0 ? std::acos(std::clamp((rapid[0] * tangent[0] + rapid[1] * tangent[1] +
-                                                                   rapid[2] * tangent[2]) /
-                                                                      (nr * nt),
-                                                                  -1.0, 1.0))
-                                           : kPi / 2;
+      const double turn =
+          nr > 0 && nt > 0
+              ? std::acos(std::clamp(
+                    (rapid[0] * tangent[0] + rapid[1] * tangent[1] + rapid[2] * tangent[2]) / (nr * nt), -1.0, 1.0))
+              : kPi / 2;
       return std::min(length, blend_reach_at(turn, *pc.tolerance_mm));
     };
     if (p + 1 < passes_.size())
       pass.end_reach_mm = reach_into(pass.last, moves_[pass.last].end, moves_[passes_[p + 1].first].start, true);
-    if (p > 0) pass.start_reach_mm = reach_into(pass.first, moves_[pass.first].start, moves_[passes_[p - 1].last].end, false);
+    if (p > 0)
+      pass.start_reach_mm = reach_into(pass.first, moves_[pass.first].start, moves_[passes_[p - 1].last].end, false);
   }
 }
 
@@ -226,7 +228,8 @@ std::array<double, 3> StreamPath::point(std::size_t i, double fraction) const {
   const Curve& c = *curves_[i];
   const double s = std::clamp(fraction, 0.0, 1.0) * c.s_table.back();
   const auto it = std::lower_bound(c.s_table.begin(), c.s_table.end(), s);
-  const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - c.s_table.begin()), 1, c.s_table.size() - 1);
+  const std::size_t k =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - c.s_table.begin()), 1, c.s_table.size() - 1);
   const double ds = c.s_table[k] - c.s_table[k - 1];
   const double u = c.u_table[k - 1] + (ds > 0 ? (s - c.s_table[k - 1]) / ds : 0) * (c.u_table[k] - c.u_table[k - 1]);
   const RealVec3 p = c.ref.point(Real(u));
@@ -300,7 +303,8 @@ PathFoot StreamPath::foot(std::size_t i, const std::array<double, 3>& q, double 
   f.u = pick->u;
   f.distance = pick->d;
   const auto it = std::lower_bound(c.u_table.begin(), c.u_table.end(), f.u);
-  const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - c.u_table.begin()), 1, c.u_table.size() - 1);
+  const std::size_t k =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - c.u_table.begin()), 1, c.u_table.size() - 1);
   const double du = c.u_table[k] - c.u_table[k - 1];
   const double s = c.s_table[k - 1] + (du > 0 ? (f.u - c.u_table[k - 1]) / du : 0) * (c.s_table[k] - c.s_table[k - 1]);
   f.fraction = c.s_table.back() > 0 ? std::clamp(s / c.s_table.back(), 0.0, 1.0) : 0.0;

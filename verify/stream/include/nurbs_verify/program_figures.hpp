@@ -67,7 +67,8 @@ struct PassFigure {
   std::size_t first_segment = 0, last_segment = 0;
   double length_mm = 0;  ///< the stream's own path over it (its polyline: a blend's shortcut counts as run)
   double time_s = 0;     ///< the stream's, from its first sample on the pass to its last
-  double bound_s = 0;    ///< sum of the polyline's steps over each one's F, plus the start from rest and the stop at A_max (if given)
+  double bound_s =
+      0;  ///< sum of the polyline's steps over each one's F, plus the start from rest and the stop at A_max (if given)
 };
 
 struct ProgramFigures {
@@ -75,7 +76,8 @@ struct ProgramFigures {
   std::array<AxisFigure, 3> axes{};
   AxisLimits limits;
   std::vector<PassFigure> passes;
-  std::vector<std::string> faults;  ///< corners and samples over their tolerance, axes over their limits, passes faster than F
+  std::vector<std::string>
+      faults;  ///< corners and samples over their tolerance, axes over their limits, passes faster than F
 };
 
 /// Thrown for an INI the limits cannot be read from (file:line and the value): exit 2.

@@ -55,10 +55,10 @@ struct RecordedSegment {
 struct RecordedRun {
   std::string stream_path;
   std::size_t samples = 0;
-  StreamMatch match;                      ///< every sample's foot, distance and state
-  std::vector<double> feed_mm_s;          ///< per move: the commanded feed it is measured at
-  std::vector<RecordedSegment> segments;  ///< the moves samples ran, in program order
-  std::size_t samples_outside = 0;        ///< between passes (traverses, rest) and off the path
+  StreamMatch match;                              ///< every sample's foot, distance and state
+  std::vector<double> feed_mm_s;                  ///< per move: the commanded feed it is measured at
+  std::vector<RecordedSegment> segments;          ///< the moves samples ran, in program order
+  std::size_t samples_outside = 0;                ///< between passes (traverses, rest) and off the path
   double contour_max_mm = 0, contour_rms_mm = 0;  ///< over every sample on the path
   std::vector<std::string> faults;                ///< the match's: off the path, back, jumps, coverage
   ProgramFigures program;                         ///< corners, axes and passes over the whole program

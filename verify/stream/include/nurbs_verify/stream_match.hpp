@@ -49,7 +49,7 @@ struct SampleMatch {
 
 struct PassCoverage {
   std::optional<std::size_t> first_sample, last_sample;  ///< from 0; none: no sample ran it
-  double start_gap_mm = 0, end_gap_mm = 0;  ///< arc of the pass before the first foot, after the last
+  double start_gap_mm = 0, end_gap_mm = 0;               ///< arc of the pass before the first foot, after the last
 };
 
 struct StreamMatch {
@@ -61,12 +61,11 @@ struct StreamMatch {
 
 struct MatchSettings {
   double period_s = 0;
-  std::vector<double> feed_mm_s;           ///< per move: its commanded feed
+  std::vector<double> feed_mm_s;          ///< per move: its commanded feed
   std::optional<double> coverage_gap_mm;  ///< --coverage-tol: else kCoverageGapPeriods x F T
 };
 
-StreamMatch match_stream(const StreamPath& path, const nurbs_io::PositionStream& stream,
-                         const MatchSettings& settings);
+StreamMatch match_stream(const StreamPath& path, const nurbs_io::PositionStream& stream, const MatchSettings& settings);
 
 /// "move 12 (line 40)": a move's label in a fault.
 std::string move_label(const StreamPath& path, std::size_t move);

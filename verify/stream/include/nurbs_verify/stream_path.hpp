@@ -32,8 +32,8 @@ enum class MoveGeometry { kLine, kArc, kCurve };
 struct PathMove {
   MoveGeometry geometry = MoveGeometry::kCurve;
   std::size_t pass = 0;
-  double s_begin_mm = 0, length_mm = 0;     ///< where it starts along the path, and its length
-  std::array<double, 3> start{}, end{};     ///< its ends
+  double s_begin_mm = 0, length_mm = 0;        ///< where it starts along the path, and its length
+  std::array<double, 3> start{}, end{};        ///< its ends
   std::array<double, 3> box_min{}, box_max{};  ///< a box that holds it (its control points')
   double u_begin = 0, u_end = 0;               ///< its NURBS's domain
   PlanarArc arc;                               ///< kArc: its closed form
