@@ -6,6 +6,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include "nurbs_verify/program_figures.hpp"
+
 namespace nurbs_verify {
 namespace {
 
@@ -157,7 +159,10 @@ class Matcher {
         return;
       }
     }
-    if (!(best.distance.hi <= path_.on_path_mm(best))) {
+    // Over its move's promise near the pass's end: the blend into the rapid after it, a move
+    // the path does not hold (as near its start, acquire()).
+    const bool leaving = remaining() <= end_allowed(pass_) && over_promise(best);
+    if (leaving || !(best.distance.hi <= path_.on_path_mm(best))) {
       if (remaining() <= end_allowed(pass_)) {  // it left the pass at its end
         close_pass(k - 1, false);
         return;
@@ -213,9 +218,16 @@ class Matcher {
     const Point& start = path_.moves()[pp.first].start;
     if (distance(q, start) > allowed + kOffPathMm) return std::nullopt;
     PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm);
-    if (!(best.distance.hi <= kOffPathMm)) return std::nullopt;
+    if (!(best.distance.hi <= kOffPathMm) || over_promise(best)) return std::nullopt;
     if (path_.progress_mm(best) - pp.s_begin_mm > allowed) return std::nullopt;
     return best;
+  }
+
+  /// Whether the foot lies farther from the path than its move's path control promises: near a
+  /// pass's ends, the stream still (already) in its blend with a rapid.
+  bool over_promise(const PathFoot& f) const {
+    const std::optional<double>& tol = path_.moves()[f.move].tolerance_mm;
+    return tol && f.distance.lo > *tol + kCornerDeviationSlackMm;
   }
 
   void enter(std::size_t p, std::size_t k, const PathFoot& f) {
