@@ -88,3 +88,7 @@ if(NURBS_BUILD_TESTS)
   gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bench)
   gtest_discover_tests(cyclic_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cyclic)
 endif()
+
+# nurbs-bench-stream: samples per second of nurbs-verify --recorded per kind of move (docs/timing.md).
+add_executable(nurbs-bench-stream src/stream_rate.cpp)
+target_link_libraries(nurbs-bench-stream PRIVATE nurbs::verification nurbs::io CLI11::CLI11)

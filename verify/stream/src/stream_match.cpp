@@ -75,6 +75,10 @@ class Matcher {
 
   StreamMatch run() {
     const auto& s = stream_.samples;
+    // The first pass's rapid comes from where the stream starts (a G-code program's: a curve
+    // file has none): a blend with it reaches into the pass as far as between passes.
+    if (!path_.passes().empty() && !s.empty() && path_.program().segments[0].first_line)
+      first_reach_ = path_.rapid_blend_reach(path_.passes()[0].first, point(s[0]), false);
     for (std::size_t k = 0; k < s.size(); ++k) {
       const Point q = point(s[k]);
       step_ = k ? distance(q, point(s[k - 1])) : 0;
@@ -100,10 +104,8 @@ class Matcher {
   double coverage(std::size_t move) const {
     return settings_.coverage_gap_mm.value_or(kCoverageGapPeriods * feed(move) * settings_.period_s);
   }
-  double start_allowed(std::size_t p) const {
-    const PathPass& pp = path_.passes()[p];
-    return coverage(pp.first) + pp.start_reach_mm;
-  }
+  double start_reach(std::size_t p) const { return p == 0 ? first_reach_ : path_.passes()[p].start_reach_mm; }
+  double start_allowed(std::size_t p) const { return coverage(path_.passes()[p].first) + start_reach(p); }
   double end_allowed(std::size_t p) const {
     const PathPass& pp = path_.passes()[p];
     return coverage(pp.last) + pp.end_reach_mm;
@@ -219,7 +221,9 @@ class Matcher {
     if (distance(q, start) > allowed + kOffPathMm) return std::nullopt;
     PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm);
     if (!(best.distance.hi <= kOffPathMm) || over_promise(best)) return std::nullopt;
-    if (path_.progress_mm(best) - pp.s_begin_mm > allowed) return std::nullopt;
+    // Within the blend's reach of the start: still the rapid's blend, unless on the path itself.
+    const double in = path_.progress_mm(best) - pp.s_begin_mm;
+    if (in > allowed || (in < start_reach(p) && best.distance.lo > kCornerDeviationSlackMm)) return std::nullopt;
     return best;
   }
 
@@ -314,7 +318,7 @@ class Matcher {
   StreamMatch out_;
   bool on_pass_ = false;
   std::size_t pass_ = 0, next_pass_ = 0, move_ = 0, last_on_ = 0;
-  double progress_ = 0, d_prev_ = 0, step_ = 0;
+  double progress_ = 0, d_prev_ = 0, step_ = 0, first_reach_ = 0;
   std::optional<Excursion> off_, back_;
 };
 

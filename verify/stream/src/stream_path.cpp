@@ -122,31 +122,29 @@ StreamPath::StreamPath(const nurbs_io::Toolpath& program, ReferenceTier tier)
   // rapid to the next pass (from the one before), at the pass's G64 P (its last move's length without P).
   for (std::size_t p = 0; p < passes_.size(); ++p) {
     PathPass& pass = passes_[p];
-    const auto reach_into = [&](std::size_t move, const Point& tangent_end, const Point& other, bool at_end) {
-      const nurbs_io::PathControl& pc = segs[move].path_control;
-      if (pc.mode != nurbs_io::PathMode::kBlend) return 0.0;
-      const double length = moves_[move].length_mm;
-      if (!pc.tolerance_mm) return length;
-      const Point rapid = at_end
-                              ? Point{other[0] - tangent_end[0], other[1] - tangent_end[1], other[2] - tangent_end[2]}
-                              : Point{tangent_end[0] - other[0], tangent_end[1] - other[1], tangent_end[2] - other[2]};
-      const Point tangent = move_tangent(segs[move], at_end);
-      const double nr = std::hypot(rapid[0], rapid[1], rapid[2]), nt = std::hypot(tangent[0], tangent[1], tangent[2]);
-      const double turn =
-          nr > 0 && nt > 0
-              ? std::acos(std::clamp(
-                    (rapid[0] * tangent[0] + rapid[1] * tangent[1] + rapid[2] * tangent[2]) / (nr * nt), -1.0, 1.0))
-              : kPi / 2;
-      return std::min(length, blend_reach_at(turn, *pc.tolerance_mm));
-    };
-    if (p + 1 < passes_.size())
-      pass.end_reach_mm = reach_into(pass.last, moves_[pass.last].end, moves_[passes_[p + 1].first].start, true);
-    if (p > 0)
-      pass.start_reach_mm = reach_into(pass.first, moves_[pass.first].start, moves_[passes_[p - 1].last].end, false);
+    if (p + 1 < passes_.size() && program.segments[pass.last].first_line)
+      pass.end_reach_mm = rapid_blend_reach(pass.last, moves_[passes_[p + 1].first].start, true);
+    if (p > 0 && program.segments[pass.first].first_line)
+      pass.start_reach_mm = rapid_blend_reach(pass.first, moves_[passes_[p - 1].last].end, false);
   }
 }
 
 StreamPath::~StreamPath() = default;
+
+double StreamPath::rapid_blend_reach(std::size_t i, const std::array<double, 3>& other, bool at_end) const {
+  const nurbs_io::PathControl& pc = program_.segments[i].path_control;
+  const Point& end = at_end ? moves_[i].end : moves_[i].start;
+  if (pc.mode != nurbs_io::PathMode::kBlend || distance(end, other) <= kJoinedEndsMm) return 0;
+  const double length = moves_[i].length_mm;
+  if (!pc.tolerance_mm) return length;
+  const Point rapid = at_end ? Point{other[0] - end[0], other[1] - end[1], other[2] - end[2]}
+                             : Point{end[0] - other[0], end[1] - other[1], end[2] - other[2]};
+  const Point tangent = move_tangent(program_.segments[i], at_end);
+  const double nr = std::hypot(rapid[0], rapid[1], rapid[2]), nt = std::hypot(tangent[0], tangent[1], tangent[2]);
+  const double cosine = (rapid[0] * tangent[0] + rapid[1] * tangent[1] + rapid[2] * tangent[2]) / (nr * nt);
+  const double turn = nt > 0 ? std::acos(std::clamp(cosine, -1.0, 1.0)) : kPi / 2;
+  return std::min(length, blend_reach_at(turn, *pc.tolerance_mm));
+}
 
 void StreamPath::prepare(std::size_t i) const {
   if (curves_[i]) return;

@@ -90,6 +90,10 @@ class StreamPath {
   double on_path_mm(const PathFoot& f) const;
   /// A point of move i at `fraction` of it (approximate on a NURBS: its progress scale's).
   std::array<double, 3> point(std::size_t i, double fraction) const;
+  /// How far a blend with a straight rapid from (to) `other` reaches into move i from its start
+  /// (end), mm: LinuxCNC's reach at the turn between them under the move's G64 P; the move's
+  /// length under G64 without P; 0 under G61 or where `other` is the move's end itself.
+  double rapid_blend_reach(std::size_t i, const std::array<double, 3>& other, bool at_end) const;
   /// The distance from q to move i's box: a lower bound of its distance, mm.
   double box_distance(std::size_t i, const std::array<double, 3>& q) const;
   /// Move i's reference curve (built on first use).
