@@ -84,9 +84,12 @@ std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program) {
     if (tol && *tol == 0) continue;
     const double shorter = std::min(nurbs_io::control_polygon_length(segs[i].data.control_points),
                                     nurbs_io::control_polygon_length(segs[i + 1].data.control_points));
-    const double reach = tol ? std::min(shorter, blend_reach_at(turn, *tol)) : shorter;
-    out[i].end_mm = reach;
-    out[i + 1].start_mm = reach;
+    // LinuxCNC's tcFindBlendTolerance: a blend cuts a corner by at most a quarter of the shorter
+    // move (kBlendLengthRatio), by P where that is less.
+    const double cut = std::min(tol ? *tol : INFINITY, kBlendLengthRatio * shorter);
+    const double reach = std::min(shorter, blend_reach_at(turn, cut));
+    out[i].end_mm = out[i + 1].start_mm = reach;
+    out[i].end_cut_mm = out[i + 1].start_cut_mm = cut;
   }
   return out;
 }

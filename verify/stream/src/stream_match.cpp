@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/program_figures.hpp"
 
 namespace nurbs_verify {
@@ -75,9 +76,10 @@ class Matcher {
 
   StreamMatch run() {
     const auto& s = stream_.samples;
-    // The first pass's rapid comes from where the stream starts (a G-code program's: a curve
-    // file has none): a blend with it reaches into the pass as far as between passes.
-    if (!path_.passes().empty() && !s.empty() && path_.program().segments[0].first_line)
+    // The first pass's rapid comes from where the stream starts, if it starts away from it (a
+    // G-code program's: a curve file has none): a blend with it reaches into the pass as between passes.
+    if (!path_.passes().empty() && !s.empty() && path_.program().segments[0].first_line &&
+        distance(point(s[0]), path_.moves()[path_.passes()[0].first].start) > kOffPathMm)
       first_reach_ = path_.rapid_blend_reach(path_.passes()[0].first, point(s[0]), false);
     for (std::size_t k = 0; k < s.size(); ++k) {
       const Point q = point(s[k]);
@@ -119,19 +121,38 @@ class Matcher {
 
   /// The nearest point of moves [first, ...] to q: `first` always, then each following move of
   /// the pass while its box lies within `reach` of `from` (at most kMaxWindowMoves), each
-  /// only where its box is nearer q than the best so far. The distance is the union's.
-  PathFoot nearest(std::size_t first, std::size_t last, const Point& q, const Point& from, double reach) {
-    PathFoot best = foot(first, q);
-    double lo = best.distance.lo;
+  /// only where its box is nearer q than the best so far. The distance is the union's. Of points
+  /// as near within kFootTieMm (a path that folds back over itself), the first not behind
+  /// `progress`: the stream goes on along the path, not back.
+  PathFoot nearest(std::size_t first, std::size_t last, const Point& q, const Point& from, double reach,
+                   double progress) {
+    ties_.assign(1, foot(first, q));
+    double lo = ties_[0].distance.lo, best = ties_[0].distance.hi;
     for (std::size_t j = first + 1; j <= last && j - first <= kMaxWindowMoves; ++j) {
+      if (path_.box_distance(j, q) > best + kFootTieMm) {
+        if (path_.box_distance(j, from) > reach) break;
+        continue;
+      }
       if (path_.box_distance(j, from) > reach) break;
-      if (path_.box_distance(j, q) >= best.distance.hi) continue;
       const PathFoot f = foot(j, q);
       lo = std::min(lo, f.distance.lo);
-      if (f.distance.hi < best.distance.hi) best = f;
+      best = std::min(best, f.distance.hi);
+      ties_.push_back(f);
     }
-    best.distance.lo = std::min(lo, best.distance.hi);
-    return best;
+    const PathFoot* pick = nullptr;
+    for (const PathFoot& f : ties_) {
+      if (!(f.distance.hi <= best + kFootTieMm)) continue;
+      const bool ahead = path_.progress_mm(f) >= progress - kProgressBackToleranceMm;
+      if (!pick) {
+        pick = &f;
+        continue;
+      }
+      const bool pick_ahead = path_.progress_mm(*pick) >= progress - kProgressBackToleranceMm;
+      if (ahead && !pick_ahead) pick = &f;
+    }
+    PathFoot out = *pick;
+    out.distance.lo = std::min(lo, out.distance.hi);
+    return out;
   }
 
   void record(std::size_t k, const PathFoot& f, SampleState state) {
@@ -152,7 +173,7 @@ class Matcher {
     const Point anchor = point(stream_.samples[last_on_]);
     const double away = distance(q, anchor);
     const double reach = 2 * (away + d_prev_) + kMatchWindowSlackMm + d_prev_;
-    PathFoot best = nearest(move_, pass().last, q, anchor, reach);
+    PathFoot best = nearest(move_, pass().last, q, anchor, reach, progress_);
     // Near the pass's end, the next pass may already hold the stream (its start a hair away).
     if (remaining() <= end_allowed(pass_) && pass_ + 1 < path_.passes().size()) {
       if (const auto next = acquire(pass_ + 1, q); next && next->distance.hi < best.distance.hi) {
@@ -164,7 +185,16 @@ class Matcher {
     // Over its move's promise near the pass's end: the blend into the rapid after it, a move
     // the path does not hold (as near its start, acquire()).
     const bool leaving = remaining() <= end_allowed(pass_) && over_promise(best);
-    if (leaving || !(best.distance.hi <= path_.on_path_mm(best))) {
+    const bool off = !(best.distance.hi <= path_.on_path_mm(best));
+    // Still entering the pass (its start's allowance): a stream that leaves was passing by (a
+    // rapid along the pass's first move), one that runs back is still coming to the start.
+    if (entering_ && (off || leaving)) return cancel_entry(k, q);
+    if (entering_ && path_.progress_mm(best) < progress_ - kProgressBackToleranceMm) {
+      unmark(entry_sample_, k);
+      return enter(pass_, k, best);
+    }
+    if (entering_ && path_.progress_mm(best) - pass().s_begin_mm > start_allowed(pass_)) entering_ = false;
+    if (leaving || off) {
       if (remaining() <= end_allowed(pass_)) {  // it left the pass at its end
         close_pass(k - 1, false);
         return;
@@ -175,13 +205,17 @@ class Matcher {
       return;
     }
     close(off_, "leaves the path in the middle of a pass", "off it");
+    // A sample d off the path may have its foot behind the last by up to about 2 d where the
+    // path bends tighter than d (an offset curve's evolute): that much is no running back.
     const double s = path_.progress_mm(best);
-    if (s < progress_ - kProgressBackToleranceMm) {
+    if (s < progress_ - kProgressBackToleranceMm - 2 * (best.distance.hi + d_prev_)) {
       note(back_, k, best.move, progress_ - s);
     } else {
       close(back_, "runs back along the path", "behind the stream's progress");
     }
-    if (step_ > kStreamJumpFeedFactor * feed(best.move) * settings_.period_s && k > 0)
+    // A jump: a step over 3 F T away from the pass's ends, where rapids blend in and out.
+    if (step_ > kStreamJumpFeedFactor * feed(best.move) * settings_.period_s && k > 0 && !entering_ &&
+        remaining() > end_allowed(pass_))
       out_.faults.push_back(sample_label(k) + ": the stream jumps " + format("%.6g mm", step_) + " in one period (" +
                             format("%.3g", step_ / (feed(best.move) * settings_.period_s)) + " F T at F " +
                             format("%g mm/s", feed(best.move)) + "), to " + move_label(path_, best.move));
@@ -219,7 +253,7 @@ class Matcher {
     const double allowed = start_allowed(p);
     const Point& start = path_.moves()[pp.first].start;
     if (distance(q, start) > allowed + kOffPathMm) return std::nullopt;
-    PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm);
+    PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm, pp.s_begin_mm);
     if (!(best.distance.hi <= kOffPathMm) || over_promise(best)) return std::nullopt;
     // Within the blend's reach of the start: still the rapid's blend, unless on the path itself.
     const double in = path_.progress_mm(best) - pp.s_begin_mm;
@@ -234,8 +268,23 @@ class Matcher {
     return tol && f.distance.lo > *tol + kCornerDeviationSlackMm;
   }
 
+  /// Samples [from, to) back to between passes: an entry taken back.
+  void unmark(std::size_t from, std::size_t to) {
+    for (std::size_t j = from; j < to; ++j) out_.samples[j] = SampleMatch{};
+  }
+
+  /// The entry into the current pass taken back: the stream passed by its start.
+  void cancel_entry(std::size_t k, const Point& q) {
+    unmark(entry_sample_, k);
+    out_.passes[pass_] = PassCoverage{};
+    on_pass_ = entering_ = false;
+    next_pass_ = pass_;
+    between_sample(k, q);
+  }
+
   void enter(std::size_t p, std::size_t k, const PathFoot& f) {
-    on_pass_ = true;
+    on_pass_ = entering_ = true;
+    entry_sample_ = k;
     pass_ = p;
     next_pass_ = p + 1;
     move_ = f.move;
@@ -246,16 +295,17 @@ class Matcher {
     PassCoverage& c = out_.passes[p];
     c.first_sample = k;
     c.start_gap_mm = progress_ - path_.passes()[p].s_begin_mm;
-    if (c.start_gap_mm > start_allowed(p))
-      out_.faults.push_back(pass_label(p) + ": the stream starts " + format("%.6g mm", c.start_gap_mm) +
-                            " after its start, at " + sample_label(k) + limit(start_allowed(p)));
   }
 
   double remaining() const { return pass().s_end_mm - progress_; }
 
   void close_pass(std::size_t k, bool stream_ended) {
     close_excursions();
+    entering_ = false;
     PassCoverage& c = out_.passes[pass_];
+    if (c.start_gap_mm > start_allowed(pass_))
+      out_.faults.push_back(pass_label(pass_) + ": the stream starts " + format("%.6g mm", c.start_gap_mm) +
+                            " after its start, at " + sample_label(*c.first_sample) + limit(start_allowed(pass_)));
     c.last_sample = last_on_;
     c.end_gap_mm = std::max(0.0, remaining());
     if (c.end_gap_mm > end_allowed(pass_))
@@ -314,9 +364,11 @@ class Matcher {
   const nurbs_io::PositionStream& stream_;
   const MatchSettings& settings_;
   PassStarts starts_;
-  std::vector<double> hint_;  ///< per move: the last foot's parameter on it
+  std::vector<double> hint_;    ///< per move: the last foot's parameter on it
+  std::vector<PathFoot> ties_;  ///< nearest()'s candidates
   StreamMatch out_;
-  bool on_pass_ = false;
+  bool on_pass_ = false, entering_ = false;
+  std::size_t entry_sample_ = 0;
   std::size_t pass_ = 0, next_pass_ = 0, move_ = 0, last_on_ = 0;
   double progress_ = 0, d_prev_ = 0, step_ = 0, first_reach_ = 0;
   std::optional<Excursion> off_, back_;

@@ -13,6 +13,8 @@ namespace {
 
 using Point = std::array<double, 3>;
 constexpr double kPi = 3.14159265358979323846;
+/// An arc's sweep from which on its ends are one point (within a double's rounding of 2 pi).
+constexpr double kWholeTurnRad = 2 * kPi * (1 - 1e-12);
 
 Point vec_point(const nurbs::Vec3<double>& v) { return {v.x, v.y, v.z}; }
 double distance(const Point& a, const Point& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
@@ -33,7 +35,9 @@ std::optional<PlanarArc> closed_arc(const nurbs_io::LoadedCurve& m) {
   const auto radius_of = [&](const Point& p) {
     return std::hypot(get(p, a.axes[0]) - get(a.centre, a.axes[0]), get(p, a.axes[1]) - get(a.centre, a.axes[1]));
   };
-  if (!(std::abs(radius_of(a.to) - a.radius_mm) <= kArcEndOnCircleRelTol * a.radius_mm) ||
+  // A whole circle's ends are one point: its NURBS's search tells them apart by continuity.
+  if (!(std::abs(a.sweep_rad) < kWholeTurnRad) ||
+      !(std::abs(radius_of(a.to) - a.radius_mm) <= kArcEndOnCircleRelTol * a.radius_mm) ||
       get(a.to, a.axes[2]) != get(a.from, a.axes[2]))
     return std::nullopt;
   a.start_angle_rad =
@@ -114,8 +118,10 @@ StreamPath::StreamPath(const nurbs_io::Toolpath& program, ReferenceTier tier)
     const auto free_blend = [&](std::size_t a, std::size_t b) {
       return !blend_tolerance(segs[a].path_control, segs[b].path_control);
     };
-    if (i > 0 && free_blend(i - 1, i)) m.free_blend_start_mm = reach[i].start_mm;
-    if (i + 1 < segs.size() && free_blend(i, i + 1)) m.free_blend_end_mm = reach[i].end_mm;
+    if (i > 0 && free_blend(i - 1, i))
+      m.free_blend_start_mm = reach[i].start_mm, m.free_cut_start_mm = reach[i].start_cut_mm;
+    if (i + 1 < segs.size() && free_blend(i, i + 1))
+      m.free_blend_end_mm = reach[i].end_mm, m.free_cut_end_mm = reach[i].end_cut_mm;
     moves_.push_back(m);
   }
   // A pass's ends meet rapids, which a blend may join: the reach of a blend with the straight
@@ -136,14 +142,16 @@ double StreamPath::rapid_blend_reach(std::size_t i, const std::array<double, 3>&
   const Point& end = at_end ? moves_[i].end : moves_[i].start;
   if (pc.mode != nurbs_io::PathMode::kBlend || distance(end, other) <= kJoinedEndsMm) return 0;
   const double length = moves_[i].length_mm;
-  if (!pc.tolerance_mm) return length;
+  // A quarter of the shorter of the move and the rapid (taken straight) at most.
+  const double cut = std::min(pc.tolerance_mm ? *pc.tolerance_mm : INFINITY,
+                              kBlendLengthRatio * std::min(length, distance(end, other)));
   const Point rapid = at_end ? Point{other[0] - end[0], other[1] - end[1], other[2] - end[2]}
                              : Point{end[0] - other[0], end[1] - other[1], end[2] - other[2]};
   const Point tangent = move_tangent(program_.segments[i], at_end);
   const double nr = std::hypot(rapid[0], rapid[1], rapid[2]), nt = std::hypot(tangent[0], tangent[1], tangent[2]);
   const double cosine = (rapid[0] * tangent[0] + rapid[1] * tangent[1] + rapid[2] * tangent[2]) / (nr * nt);
   const double turn = nt > 0 ? std::acos(std::clamp(cosine, -1.0, 1.0)) : kPi / 2;
-  return std::min(length, blend_reach_at(turn, *pc.tolerance_mm));
+  return std::min(length, blend_reach_at(turn, cut));
 }
 
 void StreamPath::prepare(std::size_t i) const {
@@ -182,8 +190,8 @@ double StreamPath::progress_mm(const PathFoot& f) const {
 double StreamPath::on_path_mm(const PathFoot& f) const {
   const PathMove& m = moves_[f.move];
   const double from_start = f.fraction * m.length_mm, to_end = (1 - f.fraction) * m.length_mm;
-  return kOffPathMm + std::max(from_start <= m.free_blend_start_mm ? m.free_blend_start_mm : 0.0,
-                               to_end <= m.free_blend_end_mm ? m.free_blend_end_mm : 0.0);
+  return kOffPathMm + std::max(from_start <= m.free_blend_start_mm ? m.free_cut_start_mm : 0.0,
+                               to_end <= m.free_blend_end_mm ? m.free_cut_end_mm : 0.0);
 }
 
 double StreamPath::box_distance(std::size_t i, const std::array<double, 3>& q) const {
@@ -294,10 +302,10 @@ PathFoot StreamPath::foot(std::size_t i, const std::array<double, 3>& q, double 
       ties.push_back({p.u.convert_to<double>(), {d, d}});
     }
   }
+  // Without a hint (the stream enters the move), the place nearest the move's start.
   const Tie* pick = &ties.front();
-  if (std::isfinite(hint))
-    for (const auto& t : ties)
-      if (std::abs(t.u - hint) < std::abs(pick->u - hint)) pick = &t;
+  for (const auto& t : ties)
+    if (std::isfinite(hint) ? std::abs(t.u - hint) < std::abs(pick->u - hint) : t.u < pick->u) pick = &t;
   f.u = pick->u;
   f.distance = pick->d;
   const auto it = std::lower_bound(c.u_table.begin(), c.u_table.end(), f.u);

@@ -44,11 +44,17 @@ bool near_mergeable_junction(const nurbs_io::Toolpath& program, std::size_t j);
 /// (LinuxCNC's blendComputeParameters: cos(theta) P / (1 - sin(theta)), theta half the lines' angle), mm.
 double blend_reach_at(double turn_rad, double tolerance_mm);
 
+/// The largest share of the shorter move's length by which LinuxCNC 2.9 lets a blend cut a
+/// corner (tc.c, tcFindBlendTolerance's tolerance_ratio): G64 without P blends that far at most.
+inline constexpr double kBlendLengthRatio = 0.25;
+
 /// How far along a move a blending controller may leave it before its end and join it after
-/// its start, mm: at a corner under G64 P the reach of a blend cutting it by P, at most the
-/// shorter move's length; the shorter move's length under G64 without P; 0 elsewhere.
+/// its start, mm, and how far from the corner point it may pass: the cut is G64 P, at most a
+/// quarter of the shorter move (kBlendLengthRatio; that quarter without P); the reach that of a
+/// blend making that cut (blend_reach_at), at most the shorter move; 0 under G61.
 struct BlendReach {
   double start_mm = 0, end_mm = 0;
+  double start_cut_mm = 0, end_cut_mm = 0;
 };
 std::vector<BlendReach> blend_reach(const nurbs_io::Toolpath& program);
 

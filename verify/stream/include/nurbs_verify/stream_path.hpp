@@ -41,9 +41,11 @@ struct PathMove {
   /// tolerance Q where LinuxCNC may merge it with a neighbour; 0 under G61; none under G64
   /// without P (and for a curve file), whose deviation is reported, not judged.
   std::optional<double> tolerance_mm;
-  /// Reach of a blend without P (G64 alone: as far as the machine likes) at its start and end,
-  /// mm: near there a sample may lie that much farther from the path (on_path_mm).
+  /// Reach of a blend without P (G64 alone) at its start and end along it, mm, and how far such
+  /// a blend may cut the corner (a quarter of the shorter move): within the reach a sample may
+  /// lie that much farther from the path (on_path_mm).
   double free_blend_start_mm = 0, free_blend_end_mm = 0;
+  double free_cut_start_mm = 0, free_cut_end_mm = 0;
 };
 
 /// Moves joined end to end, from one rapid or stop to the next.
@@ -91,8 +93,8 @@ class StreamPath {
   /// A point of move i at `fraction` of it (approximate on a NURBS: its progress scale's).
   std::array<double, 3> point(std::size_t i, double fraction) const;
   /// How far a blend with a straight rapid from (to) `other` reaches into move i from its start
-  /// (end), mm: LinuxCNC's reach at the turn between them under the move's G64 P; the move's
-  /// length under G64 without P; 0 under G61 or where `other` is the move's end itself.
+  /// (end), mm: LinuxCNC's reach at the turn between them for a cut of the move's G64 P, at most
+  /// a quarter of its length (kBlendLengthRatio); 0 under G61 or where `other` is its end itself.
   double rapid_blend_reach(std::size_t i, const std::array<double, 3>& other, bool at_end) const;
   /// The distance from q to move i's box: a lower bound of its distance, mm.
   double box_distance(std::size_t i, const std::array<double, 3>& q) const;
