@@ -107,7 +107,7 @@ def check_rows(inputs):
 
 def make_figures(inputs, out):
     figs = Figures(out)
-    for curve in sorted({r["curve"] for r in inputs.runs}):
+    for curve in sorted({r["curve"] for r in inputs.runs}, key=tables.program_order):
         runs = [r for r in inputs.runs if r["curve"] == curve and r.get("segment", 1) <= MAX_FIGURED_SEGMENTS]
         if not runs:
             continue
@@ -130,11 +130,12 @@ def accuracy_sections(doc, inputs):
     if any(tables.CERTIFIED_MARK in r["cells"][6] for r in acc):
         note += (f" {tables.CERTIFIED_MARK}: the digits the certified reference's enclosure decides (both of its"
                  " ends agree on them).")
+    # A recorded program leads with the program: its row, its worst corners, its figure's path.
+    if inputs.programs:
+        doc.section("Whole programs (recorded)", PROGRAM_HEAD, program_rows(inputs.programs), PROGRAM_NOTE)
     doc.section("Accuracy", tables.ACCURACY_HEAD, acc, note)
     if inputs.paths:
         doc.section("Toolpaths", tables.PATHS_HEAD, tables.path_rows(inputs.paths), PATHS_NOTE)
-    if inputs.programs:
-        doc.section("Whole programs (recorded)", PROGRAM_HEAD, program_rows(inputs.programs), PROGRAM_NOTE)
     kin = tables.kinematics_rows(inputs.runs)
     if kin:
         doc.section("Kinematics", tables.KINEMATICS_HEAD, kin)

@@ -88,8 +88,13 @@ def motion_figure(figs, curve, runs):
                 ax_v.set_ylabel("feed (mm/s)")
                 ax_a.set_ylabel("accel. (mm/s²)")
                 ax_j.set_ylabel("jerk (mm/s³)")
-        fig.suptitle(f"{literal(curve)} at {la['feed_mm_s']:g} mm/s: A_max = {lim.get('accel_mm_s2', 0):g} mm/s², "
-                     f"J_max = {lim.get('jerk_mm_s3', 0):g} mm/s³ (dashed; each column on its own scale)", fontsize=9)
+        held = [f"{name} = {lim[key]:g} {unit}" for key, name, unit in
+                (("accel_mm_s2", "A_max", "mm/s²"), ("jerk_mm_s3", "J_max", "mm/s³")) if lim.get(key)]
+        what = ("held to " + ", ".join(held) + " (dashed)") if held else "no motion limit given"
+        if la["variant"] == "recorded":
+            what = "the stream's own motion, " + what
+        fig.suptitle(f"{literal(curve)} at {la['feed_mm_s']:g} mm/s:\n{what}; each column on its own scale",
+                     fontsize=9)
         tag = "" if la["variant"] == "lookahead" else "-recorded" + (f"-s{la['segment']}" if la.get("segment") else "")
         figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}{tag}.png",
                  f"{curve}: feed, acceleration and jerk against time, "

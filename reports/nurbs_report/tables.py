@@ -1,8 +1,14 @@
 """The report's tables: rows built from the tools' JSON, one function per table, each with
 its header (units in the column names)."""
 import os
+import re
 
 import numpy as np
+
+
+def program_order(name):
+    """A sort key that puts a program's moves in their order: "part 2" before "part 10"."""
+    return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.findall(r"\d+|\D+", name)]
 
 
 def fmt(v, spec):
@@ -52,7 +58,7 @@ def reference_of(run):
 
 def accuracy_rows(runs):
     rows = []
-    for r in sorted(runs, key=lambda r: (r["curve"], r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
+    for r in sorted(runs, key=lambda r: (program_order(r["curve"]), r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
         tol = r.get("chord_tol_mm")
         over_tol = tol is not None and r["chord_error_max_mm"] > tol
         rows.append({
@@ -153,7 +159,7 @@ PATHS_HEAD = ["toolpath", "variant", "feed (mm/s)", "T (ms)", "segments", "steps
 
 def kinematics_rows(runs):
     rows = []
-    for r in sorted(runs, key=lambda r: (r["curve"], r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
+    for r in sorted(runs, key=lambda r: (program_order(r["curve"]), r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
         if "accel_max_mm_s2" not in r:
             continue
         rows.append([r["curve"], r["variant"], r.get("scalar", "double"), fmt(r["feed_mm_s"], "g"),

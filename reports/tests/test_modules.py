@@ -83,6 +83,11 @@ class TablesTest(unittest.TestCase):
         self.assertEqual(rows[0]["cells"][4], str(paths[0]["segments"]))
         self.assertEqual(rows[0]["cells"][5], str(paths[0]["steps"]))
 
+    def test_a_programs_moves_sort_in_program_order(self):
+        names = ["part 10", "part 2", "part 1", "part 20", "other", "part 3"]
+        self.assertEqual(sorted(names, key=tables.program_order),
+                         ["other", "part 1", "part 2", "part 3", "part 10", "part 20"])
+
     def test_a_run_without_a_required_key_is_bad_input(self):
         doc = load("verify-paper.json")
         del doc["runs"][0]["steps"]
