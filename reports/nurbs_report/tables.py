@@ -11,6 +11,11 @@ def program_order(name):
     return [(0, int(t), "") if t.isdigit() else (1, 0, t) for t in re.findall(r"\d+|\D+", name)]
 
 
+def run_order(r):
+    """Runs by curve (in program order), variant, scalar type and feed."""
+    return program_order(r["curve"]), r["variant"], r.get("scalar", "double"), r["feed_mm_s"]
+
+
 def fmt(v, spec):
     return "-" if v is None else format(v, spec)
 
@@ -58,7 +63,7 @@ def reference_of(run):
 
 def accuracy_rows(runs):
     rows = []
-    for r in sorted(runs, key=lambda r: (program_order(r["curve"]), r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
+    for r in sorted(runs, key=run_order):
         tol = r.get("chord_tol_mm")
         over_tol = tol is not None and r["chord_error_max_mm"] > tol
         rows.append({
@@ -159,7 +164,7 @@ PATHS_HEAD = ["toolpath", "variant", "feed (mm/s)", "T (ms)", "segments", "steps
 
 def kinematics_rows(runs):
     rows = []
-    for r in sorted(runs, key=lambda r: (program_order(r["curve"]), r["variant"], r.get("scalar", "double"), r["feed_mm_s"])):
+    for r in sorted(runs, key=run_order):
         if "accel_max_mm_s2" not in r:
             continue
         rows.append([r["curve"], r["variant"], r.get("scalar", "double"), fmt(r["feed_mm_s"], "g"),

@@ -88,7 +88,7 @@ class Matcher {
       if (!on_pass_) between_sample(k, q);
     }
     close_excursions();
-    if (on_pass_) close_pass(s.size() - 1, true);
+    if (on_pass_) close_pass(true);
     for (std::size_t p = next_pass_; p < path_.passes().size(); ++p) unrun(p, s.size());
     for (const auto& m : out_.samples) {
       if (m.state == SampleState::kOnPath) ++out_.on_path;
@@ -177,7 +177,7 @@ class Matcher {
     // Near the pass's end, the next pass may already hold the stream (its start a hair away).
     if (remaining() <= end_allowed(pass_) && pass_ + 1 < path_.passes().size()) {
       if (const auto next = acquire(pass_ + 1, q); next && next->distance.hi < best.distance.hi) {
-        close_pass(k - 1, false);
+        close_pass(false);
         enter(pass_ + 1, k, *next);
         return;
       }
@@ -196,7 +196,7 @@ class Matcher {
     if (entering_ && path_.progress_mm(best) - pass().s_begin_mm > start_allowed(pass_)) entering_ = false;
     if (leaving || off) {
       if (remaining() <= end_allowed(pass_)) {  // it left the pass at its end
-        close_pass(k - 1, false);
+        close_pass(false);
         return;
       }
       note(off_, k, move_, best.distance.hi);
@@ -299,7 +299,7 @@ class Matcher {
 
   double remaining() const { return pass().s_end_mm - progress_; }
 
-  void close_pass(std::size_t k, bool stream_ended) {
+  void close_pass(bool stream_ended) {
     close_excursions();
     entering_ = false;
     PassCoverage& c = out_.passes[pass_];
@@ -313,7 +313,6 @@ class Matcher {
                             " before its end, at " + sample_label(last_on_) + " (" + move_label(path_, move_) + ")" +
                             limit(end_allowed(pass_)) + (stream_ended ? "; the stream ends there" : ""));
     on_pass_ = false;
-    (void)k;
   }
 
   void unrun(std::size_t p, std::size_t k) {
