@@ -30,6 +30,13 @@ void parallel_for(std::size_t n, unsigned threads, std::size_t chunk, const Job&
       done += last - first;
     }
   };
+  // One thread's worth of work runs on the calling thread: a thread started per short job (a
+  // move of a few samples, 10^5 of them in a CAM program) costs more than the job.
+  if (threads == 1 || n <= chunk) {
+    worker();
+    if (progress) progress(n, n);
+    return;
+  }
   std::vector<std::thread> pool;
   try {
     for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);

@@ -461,7 +461,9 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   for (std::size_t k = seg.first; k <= seg.last; ++k) least = std::min(least, contour(r, k));
   EXPECT_NEAR(least, d, 1e-12);
   EXPECT_GT(program.segments[0].fit_distance_mm, 1e-9);  // what measuring the fit would have missed by
-  EXPECT_EQ(seg.run.metrics.feet_by_fallback, stream.samples.size());
+  // Every sample but the two beside its ends (their feet clamped there: not yet, no longer on it).
+  EXPECT_EQ(seg.samples, stream.samples.size() - 2);
+  EXPECT_EQ(seg.run.metrics.feet_by_fallback, seg.samples);
   EXPECT_EQ(seg.run.metrics.steps_by_fallback, seg.run.metrics.steps);
   EXPECT_TRUE(seg.run.metrics.arc_length_by_fallback);
   EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/recorded.hpp"
 
 namespace {
@@ -258,6 +259,39 @@ TEST(StreamMatch, AnArcsParameterFromItsAngleIsItsNurbsPoint) {
     const auto foot = path.foot(0, q, NAN);
     EXPECT_NEAR(foot.fraction, f, 1e-12) << f;
     EXPECT_LT(foot.distance.hi, 1e-12);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// An arc's steps in the circle's closed form (arc_step) are the certified tier's steps on the
+// arc's NURBS (its rational quadratic pieces) to 1e-12 mm: the arc and the chord error against
+// the samples' segment, for a stream 3 um outside and inside a 270 degree arc.
+TEST(StreamMatch, AnArcsClosedFormStepsAreTheCertifiedNurbsSteps) {
+  const auto program = nurbs_io::parse_gcode("G21 G90 G17 F600\nG0 X10 Y0\nG3 X0 Y-10 I-10 J0\n", "arc270.ngc");
+  const nurbs_verify::StreamPath path(program, nurbs_verify::ReferenceTier::kCertified);
+  ASSERT_EQ(path.moves()[0].geometry, nurbs_verify::MoveGeometry::kArc);
+  const auto cert = nurbs_verify::make_certified(program.segments[0].data);
+  for (double offset : {3e-3, -3e-3}) {
+    double worst_arc = 0, worst_chord = 0;
+    for (int k = 0; k < 200; ++k) {
+      const double fa = k / 200.0, fb = (k + 1.7) / 200.0;  // steps longer than the samples' spacing
+      auto A = path.point(0, fa), B = path.point(0, std::min(1.0, fb));
+      for (auto* p : {&A, &B}) {
+        const double r = std::hypot((*p)[0], (*p)[1]);
+        (*p)[0] *= (r + offset) / r, (*p)[1] *= (r + offset) / r;
+      }
+      const auto a = path.foot(0, A, NAN), b = path.foot(0, B, NAN);
+      const auto closed = nurbs_verify::arc_step(path.moves()[0].arc, a.fraction, b.fraction, A, B);
+      const auto nurbs = nurbs_verify::certified_sample_step_widened(cert, a.u, b.u, A, B);
+      ASSERT_LE(closed.chord_mm.hi - closed.chord_mm.lo, 1e-12) << k;
+      worst_arc = std::max(worst_arc, std::abs(closed.arc_mm.hi - nurbs.arc_mm.hi));
+      worst_chord = std::max(worst_chord, std::abs(closed.chord_mm.hi - nurbs.chord_mm.hi));
+    }
+    EXPECT_LT(worst_arc, 1e-12) << offset;
+    EXPECT_LT(worst_chord, 1e-12) << offset;
   }
 }
 

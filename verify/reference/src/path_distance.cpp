@@ -79,4 +79,44 @@ LineStep line_step(const std::array<double, 3>& a, const std::array<double, 3>& 
   return out;
 }
 
+ArcStep arc_step(const PlanarArc& arc, double fa, double fb, const std::array<double, 3>& A,
+                 const std::array<double, 3>& B) {
+  IntervalRounding rounding;
+  const int ia = arc.axes[0], ib = arc.axes[1];
+  const double sweep = std::abs(arc.sweep_rad);
+  ArcStep out;
+  out.arc_mm = enclose(Interval(arc.radius_mm) * Interval(sweep) * (Interval(fb) - Interval(fa)));
+  // The circle's point at a fraction of the sweep, enclosed through the trigonometric error.
+  const auto at = [&](double f) {
+    const double angle = arc.start_angle_rad + f * arc.sweep_rad;
+    const auto trig = [](double v) { return Interval(v - kArcTrigErrorRel, v + kArcTrigErrorRel); };
+    IntervalVec3 p{Interval(arc.centre[0]), Interval(arc.centre[1]), Interval(arc.centre[2])};
+    Interval* axis[3] = {&p.x, &p.y, &p.z};
+    *axis[ia] += Interval(arc.radius_mm) * trig(std::cos(angle));
+    *axis[ib] += Interval(arc.radius_mm) * trig(std::sin(angle));
+    return p;
+  };
+  std::array<double, 8> candidates{fa, fb};
+  std::size_t n = 2;
+  const double na = -(B[ib] - A[ib]), nb = B[ia] - A[ia];  // the chord's normal in the plane
+  const double directions[][2] = {{na, nb},
+                                  {-na, -nb},
+                                  {A[ia] - arc.centre[ia], A[ib] - arc.centre[ib]},
+                                  {arc.centre[ia] - A[ia], arc.centre[ib] - A[ib]},
+                                  {B[ia] - arc.centre[ia], B[ib] - arc.centre[ib]},
+                                  {arc.centre[ia] - B[ia], arc.centre[ib] - B[ib]}};
+  for (const auto& d : directions) {
+    if (d[0] == 0 && d[1] == 0) continue;
+    const double f = turned(d[0], d[1], arc.start_angle_rad, arc.sweep_rad) / sweep;
+    if (f > fa && f < fb) candidates[n++] = f;
+  }
+  out.chord_mm = {0, 0};
+  for (std::size_t k = 0; k < n; ++k) {
+    const MoveFoot d = segment_distance(A, B, at(candidates[k]));
+    if (d.distance.hi > out.chord_mm.hi) out.chord_at_fraction = candidates[k];
+    out.chord_mm = {std::max(out.chord_mm.lo, d.distance.lo), std::max(out.chord_mm.hi, d.distance.hi)};
+  }
+  return out;
+}
+
 }  // namespace nurbs_verify

@@ -89,6 +89,33 @@ std::pair<CommandedPeriod, StepMeasure> line_move_step(const PathMove& move, con
   return {CommandedPeriod{a.u, b.u, {to.x, to.y, to.z}, feed_mm_s}, m};
 }
 
+/// Whether a sample lies in an arc's plane (within kArcPlaneSlackMm): its step has a closed form.
+bool in_plane(const PlanarArc& arc, const nurbs_io::StreamSample& s) {
+  const std::size_t n = static_cast<std::size_t>(arc.axes[2]);
+  return std::abs(array(s)[n] - arc.centre[n]) <= kArcPlaneSlackMm;
+}
+
+/// A step on a circular arc, in closed form (path_distance.hpp), the curvature 1 / R.
+std::pair<CommandedPeriod, StepMeasure> arc_move_step(const PathMove& move, const nurbs_io::StreamSample& from,
+                                                      const nurbs_io::StreamSample& to, const SampleMatch& a,
+                                                      const SampleMatch& b, double feed_mm_s, double period_s) {
+  const bool back = b.fraction < a.fraction;
+  const ArcStep c = arc_step(move.arc, back ? b.fraction : a.fraction, back ? a.fraction : b.fraction,
+                             array(back ? to : from), array(back ? from : to));
+  StepMeasure m;
+  const double arc = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
+  m.arc_mm = back ? -arc : arc;
+  m.arc_lo_mm = back ? -c.arc_mm.hi : c.arc_mm.lo;
+  m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
+  m.chord_lo_mm = c.chord_mm.lo;
+  m.chord_mm = c.chord_mm.hi;
+  m.chord_at_u = move.u_begin + c.chord_at_fraction * (move.u_end - move.u_begin);
+  const double v = arc / period_s, planned = feed_mm_s * period_s;
+  m.chord_estimate_mm = planned * planned / (8 * move.arc.radius_mm);  // eq. 14, rho = R
+  m.normal_accel_mm_s2 = v * v / move.arc.radius_mm;
+  return {CommandedPeriod{a.u, b.u, {to.x, to.y, to.z}, feed_mm_s}, m};
+}
+
 /// The stream's own speed, acceleration and jerk over samples [first, last] (backward
 /// differences of consecutive positions), in place of the feet's: a blend between moves moves
 /// the feet, not the tool.
@@ -132,15 +159,18 @@ RecordedSegment measure_move(const StreamPath& path, std::size_t i, const nurbs_
   cfg.keep_records = settings.keep_records;
   MeasuredFold fold(seg, ref, cfg, threads);
   const bool certified = cfg.reference == ReferenceTier::kCertified;
-  const std::optional<CertifiedCurve> cert =
-      certified && move.geometry != MoveGeometry::kLine && certified_tier_measures(seg)
-          ? std::optional(make_certified(seg.data))
-          : std::nullopt;
-  // Its steps: consecutive samples both on it.
+  // Its steps: consecutive samples both on it. A line's, and an arc's in its plane, in closed form.
+  const auto& s = stream.samples;
   std::vector<std::size_t> steps;
   for (std::size_t j = 0; j + 1 < samples.size(); ++j)
     if (samples[j + 1] == samples[j] + 1) steps.push_back(samples[j]);
-  const auto& s = stream.samples;
+  const auto closed = [&](std::size_t k) {
+    return move.geometry == MoveGeometry::kLine ||
+           (move.geometry == MoveGeometry::kArc && in_plane(move.arc, s[k]) && in_plane(move.arc, s[k + 1]));
+  };
+  const bool all_closed = std::all_of(steps.begin(), steps.end(), closed);
+  const std::optional<CertifiedCurve> cert =
+      certified && !all_closed && certified_tier_measures(seg) ? std::optional(make_certified(seg.data)) : std::nullopt;
   const std::size_t chunk = std::max<std::size_t>(1, std::min(steps.size(), settings.record_chunk));
   std::vector<CommandedPeriod> periods(chunk);
   std::vector<StepMeasure> measures(chunk);
@@ -151,12 +181,14 @@ RecordedSegment measure_move(const StreamPath& path, std::size_t i, const nurbs_
       const SampleMatch &a = match.samples[k], &b = match.samples[k + 1];
       if (move.geometry == MoveGeometry::kLine)
         std::tie(periods[j], measures[j]) = line_move_step(move, s[k], s[k + 1], a, b, feed);
+      else if (closed(k))
+        std::tie(periods[j], measures[j]) = arc_move_step(move, s[k], s[k + 1], a, b, feed, stream.period_s);
       else if (cert)
         std::tie(periods[j], measures[j]) =
             certified_curve_step(*cert, ref, s[k], s[k + 1], a.u, b.u, feed, stream.period_s);
       else
         std::tie(periods[j], measures[j]) = fifty_digit_step(ref, s[k], s[k + 1], a.u, b.u, feed, stream.period_s);
-      measures[j].by_fallback = measures[j].by_fallback || (certified && !cert && move.geometry != MoveGeometry::kLine);
+      measures[j].by_fallback = measures[j].by_fallback || (certified && !cert && !closed(k));
     });
     for (std::size_t j = 0; j < n; ++j) fold.add(periods[j], measures[j]);
   }

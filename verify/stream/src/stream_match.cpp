@@ -184,7 +184,14 @@ class Matcher {
     }
     // Over its move's promise near the pass's end: the blend into the rapid after it, a move
     // the path does not hold (as near its start, acquire()).
-    const bool leaving = remaining() <= end_allowed(pass_) && over_promise(best);
+    // Off its promise near the end, or beside the end itself (its foot clamped there): the
+    // stream has left into what follows, a rapid the path does not hold.
+    const bool beyond_end =
+        path_.progress_mm(best) >= pass().s_end_mm - kPassEndFootMm && best.distance.lo > kCornerDeviationSlackMm;
+    // Or moving away from the path near its end, the foot all but still: a retract.
+    const bool away_from_end = best.distance.hi > d_prev_ + kPassEndFootMm &&
+                               path_.progress_mm(best) - progress_ < kLeavingFootAdvance * step_;
+    const bool leaving = remaining() <= end_allowed(pass_) && (over_promise(best) || beyond_end || away_from_end);
     const bool off = !(best.distance.hi <= path_.on_path_mm(best));
     // Still entering the pass (its start's allowance): a stream that leaves was passing by (a
     // rapid along the pass's first move), one that runs back is still coming to the start.
@@ -256,8 +263,12 @@ class Matcher {
     PathFoot best = nearest(pp.first, pp.last, q, start, allowed + kMatchWindowSlackMm, pp.s_begin_mm);
     if (!(best.distance.hi <= kOffPathMm) || over_promise(best)) return std::nullopt;
     // Within the blend's reach of the start: still the rapid's blend, unless on the path itself.
+    // Beside an open pass's start itself (its foot clamped there): still coming. (A closed
+    // pass's start is its end too: a sample there may lie beside the path.)
     const double in = path_.progress_mm(best) - pp.s_begin_mm;
-    if (in > allowed || (in < start_reach(p) && best.distance.lo > kCornerDeviationSlackMm)) return std::nullopt;
+    const bool off_start = best.distance.lo > kCornerDeviationSlackMm;
+    const bool closed = distance(start, path_.moves()[pp.last].end) <= kJoinedEndsMm;
+    if (in > allowed || (off_start && (in < start_reach(p) || (in <= kPassEndFootMm && !closed)))) return std::nullopt;
     return best;
   }
 

@@ -190,8 +190,9 @@ double StreamPath::progress_mm(const PathFoot& f) const {
 double StreamPath::on_path_mm(const PathFoot& f) const {
   const PathMove& m = moves_[f.move];
   const double from_start = f.fraction * m.length_mm, to_end = (1 - f.fraction) * m.length_mm;
-  return kOffPathMm + std::max(from_start <= m.free_blend_start_mm ? m.free_cut_start_mm : 0.0,
-                               to_end <= m.free_blend_end_mm ? m.free_cut_end_mm : 0.0);
+  return kOffPathMm + m.tolerance_mm.value_or(0.0) +
+         std::max(from_start <= m.free_blend_start_mm ? m.free_cut_start_mm : 0.0,
+                  to_end <= m.free_blend_end_mm ? m.free_cut_end_mm : 0.0);
 }
 
 double StreamPath::box_distance(std::size_t i, const std::array<double, 3>& q) const {

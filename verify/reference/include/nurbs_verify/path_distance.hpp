@@ -51,4 +51,18 @@ struct LineStep {
 LineStep line_step(const std::array<double, 3>& a, const std::array<double, 3>& b, double fa, double fb,
                    const std::array<double, 3>& A, const std::array<double, 3>& B);
 
+/// The step from sample A to sample B whose feet lie on one circular arc at fractions fa <= fb,
+/// both samples in the arc's plane: its arc, R |sweep| (fb - fa), and its chord error, the arc
+/// piece's largest distance from [A, B], reached at an end of the piece or where that distance
+/// is stationary along the circle (the radius along the chord's normal, or through A or B). The
+/// circle's points there are enclosed (a double's cosine and sine within kArcTrigErrorRel).
+struct ArcStep {
+  Enclosure arc_mm, chord_mm;
+  double chord_at_fraction = 0;
+};
+/// A double's cosine or sine lies within this of the true value (glibc's are within 1 ulp).
+inline constexpr double kArcTrigErrorRel = 4.5e-16;
+ArcStep arc_step(const PlanarArc& arc, double fa, double fb, const std::array<double, 3>& A,
+                 const std::array<double, 3>& B);
+
 }  // namespace nurbs_verify

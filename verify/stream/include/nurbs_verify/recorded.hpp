@@ -19,6 +19,10 @@
 
 namespace nurbs_verify {
 
+/// A sample this near an arc's plane has its step measured in the circle's closed form, mm
+/// (farther: by the arc's NURBS, the certified tier's).
+inline constexpr double kArcPlaneSlackMm = 1e-9;
+
 struct RecordedSettings {
   std::optional<double> feed_mm_s;                 ///< --feed: else each move's F word
   std::optional<double> chord_tol_mm;              ///< counts steps over it

@@ -27,6 +27,13 @@ inline constexpr double kMatchWindowSlackMm = 0.01;
 inline constexpr std::size_t kMaxWindowMoves = 4096;
 /// A foot moving back less than this along the path is the positions' rounding, mm.
 inline constexpr double kProgressBackToleranceMm = 1e-6;
+/// A foot this near a pass's start or end (along the path) is there: a sample beside it (off by
+/// more than the positions' rounding) is coming to the pass or leaving it, not on it, mm.
+inline constexpr double kPassEndFootMm = 1e-9;
+/// Near a pass's end, a sample moving away from the path while its foot advances by less than
+/// this share of its step is leaving (a retract), not following: a blend's foot keeps pace
+/// within cos(turn / 2) of it up to a 168 degree turn.
+inline constexpr double kLeavingFootAdvance = 0.1;
 /// A period's step over this many times F T is a jump (a feed override of 300 % at most).
 inline constexpr double kStreamJumpFeedFactor = 3;
 /// Arc of a pass's ends the stream may leave uncovered, in periods of its commanded feed,

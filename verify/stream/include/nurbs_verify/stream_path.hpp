@@ -65,8 +65,8 @@ struct PathFoot {
   bool by_fallback = false, by_wide = false;
 };
 
-/// A sample farther than this from the path (and from a blend's reach without P) is off it, mm:
-/// above any contour error a controller keeps, below any approach move.
+/// A sample farther than this beyond its move's promise from the path is off it, mm: above any
+/// contour error a controller keeps, below any approach move.
 inline constexpr double kOffPathMm = 0.1;
 
 class StreamPath {
@@ -88,7 +88,8 @@ class StreamPath {
   /// Where a foot lies along the path, mm.
   double progress_mm(const PathFoot& f) const;
   /// How far a sample whose foot is `f` may lie from the path and still be on it, mm:
-  /// kOffPathMm, plus a free blend's reach where the foot lies within it of a corner.
+  /// kOffPathMm beyond its move's promise (G64 P and Q), plus a free blend's cut where the foot
+  /// lies within its reach of a corner. Nearer, a deviation is measured and judged.
   double on_path_mm(const PathFoot& f) const;
   /// A point of move i at `fraction` of it (approximate on a NURBS: its progress scale's).
   std::array<double, 3> point(std::size_t i, double fraction) const;
