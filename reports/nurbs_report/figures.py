@@ -3,6 +3,7 @@ motion, extra traces. Each is saved as PNG beside the report and kept for embedd
 import base64
 import io
 import os
+import textwrap
 
 import matplotlib
 
@@ -46,9 +47,11 @@ class Figures:
 def motion_of(run, tr):
     """Feed, tangential acceleration and jerk per period from the reference arcs, as
     nurbs-verify measures them (v_k = arc_k / T, differences over the full periods; the
-    last, partial period is left out)."""
+    last, partial period is left out); a recorded stream's from its own steps, as its run's
+    accelerations are."""
     T = run["period_s"]
-    arc = tr["arc"][:-1] if len(tr["arc"]) > 1 else tr["arc"]
+    steps = tr.get("step", tr["arc"])  # a recorded stream's own steps where its trace has them
+    arc = steps[:-1] if len(steps) > 1 else steps
     t = tr["t"][: len(arc)]
     v = arc / T
     a = np.diff(v) / T
@@ -93,8 +96,8 @@ def motion_figure(figs, curve, runs):
         what = ("held to " + ", ".join(held) + " (dashed)") if held else "no motion limit given"
         if la["variant"] == "recorded":
             what = "the stream's own motion, " + what
-        fig.suptitle(f"{literal(curve)} at {la['feed_mm_s']:g} mm/s:\n{what}; each column on its own scale",
-                     fontsize=9)
+        fig.suptitle(textwrap.fill(f"{literal(curve)} at {la['feed_mm_s']:g} mm/s: {what}; each column on its own "
+                                   "scale", 64 * len(columns)), fontsize=9)
         tag = "" if la["variant"] == "lookahead" else "-recorded" + (f"-s{la['segment']}" if la.get("segment") else "")
         figs.add(fig, f"motion-{safe}-{la['feed_mm_s']:g}{tag}.png",
                  f"{curve}: feed, acceleration and jerk against time, "

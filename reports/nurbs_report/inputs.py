@@ -274,7 +274,7 @@ def trace_of(run):
 
         def keep(row, at):
             return len(row) == len(at) and row[at["segment"]] == segment and row[at["chord_mm"]] != ""
-    c = read_columns(path, ("k", "chord_mm", "feed_mm_s", "arc_mm", "contour_mm"), keep)
+    c = read_columns(path, ("k", "chord_mm", "feed_mm_s", "arc_mm", "contour_mm", "step_mm"), keep)
     for needed in ("k", "feed_mm_s"):
         if needed not in c:
             raise BadInput(f"{path}: not a nurbs-verify trace (no {needed} column)")
@@ -286,6 +286,8 @@ def trace_of(run):
     if recorded:
         out["t"] = out["t"] - out["t"][0]
         out["contour_um"] = c["contour_mm"] * 1e3
+        if "step_mm" in c:  # the stream's own steps: its motion, not its feet's
+            out["step"] = c["step_mm"]
     return out
 
 

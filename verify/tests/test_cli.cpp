@@ -594,7 +594,7 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
   EXPECT_EQ(whole["recorded"]["samples_outside_curves"], 0);
   EXPECT_TRUE(whole["recorded"]["failures"].empty());
   const std::string csv = read_file(trace);
-  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm\n", 0), 0u);
 
   const std::string short_stream = own_run_stream("own-paper-short", 320);  // 60 % of its 533 periods
   const Result stops = run(kPaper + "--recorded " + short_stream + " --feed 100 --quiet");

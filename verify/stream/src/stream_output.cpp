@@ -100,7 +100,7 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
   std::vector<const RecordedSegment*> run_of(r.feed_mm_s.size(), nullptr);
   for (const auto& s : r.segments) run_of[s.segment] = &s;
   std::vector<std::size_t> steps_seen(r.feed_mm_s.size(), 0);
-  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state\n";
+  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm\n";
   char line[512];
   static const char* const kState[] = {"path", "between", "off"};
   for (std::size_t k = 0; k < stream.samples.size(); ++k) {
@@ -110,21 +110,27 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
     const auto rest = [&] { return sizeof line - static_cast<std::size_t>(n); };
     const char* state = kState[static_cast<int>(m.state)];
     if (m.state == SampleState::kBetweenPasses) {
-      std::snprintf(line + n, rest(), ",,,,,0,%s\n", state);
+      n += std::snprintf(line + n, rest(), ",,,,,0,%s,", state);
     } else if (m.state == SampleState::kOffPath) {
-      std::snprintf(line + n, rest(), ",%.17g,,,,%u,%s\n", m.distance.hi, m.move + 1, state);
+      n += std::snprintf(line + n, rest(), ",%.17g,,,,%u,%s,", m.distance.hi, m.move + 1, state);
     } else {
       const RecordedSegment* s = run_of[m.move];
       const bool step = k > 0 && r.match.samples[k - 1].state == SampleState::kOnPath &&
                         r.match.samples[k - 1].move == m.move && s && steps_seen[m.move] < s->run.measures.size();
       if (step) {
         const StepMeasure& sm = s->run.measures[steps_seen[m.move]++];
-        std::snprintf(line + n, rest(), "%.17g,%.17g,%.17g,%.17g,%.17g,%u,%s\n", m.u, m.distance.hi, sm.arc_mm,
-                      sm.chord_mm, sm.arc_mm / stream.period_s, m.move + 1, state);
+        n += std::snprintf(line + n, rest(), "%.17g,%.17g,%.17g,%.17g,%.17g,%u,%s,", m.u, m.distance.hi, sm.arc_mm,
+                           sm.chord_mm, sm.arc_mm / stream.period_s, m.move + 1, state);
       } else {
-        std::snprintf(line + n, rest(), "%.17g,%.17g,,,,%u,%s\n", m.u, m.distance.hi, m.move + 1, state);
+        n += std::snprintf(line + n, rest(), "%.17g,%.17g,,,,%u,%s,", m.u, m.distance.hi, m.move + 1, state);
       }
     }
+    // The stream's own step into the sample: its motion, whatever the feet do.
+    if (k > 0) {
+      const auto& p = stream.samples[k - 1];
+      n += std::snprintf(line + n, rest(), "%.17g", std::hypot(q.x - p.x, q.y - p.y, q.z - p.z));
+    }
+    std::snprintf(line + n, rest(), "\n");
     out.stream() << line;
   }
   out.commit();
