@@ -42,6 +42,19 @@ std::pair<CommandedPeriod, StepMeasure> fifty_digit_step(const ReferenceCurve& c
   return {CommandedPeriod{u_from, u_to, {to.x, to.y, to.z}, feed_mm_s}, m};
 }
 
+/// A step's measures from its enclosures, measured from the lower foot to the higher: the arc
+/// signed by the step's direction (back: the stream's foot moved back), the chord error as is.
+StepMeasure enclosed_step(const Enclosure& arc_mm, const Enclosure& chord_mm, bool back) {
+  StepMeasure m;
+  const double arc = arc_mm.lo + (arc_mm.hi - arc_mm.lo) / 2;
+  m.arc_mm = back ? -arc : arc;
+  m.arc_lo_mm = back ? -arc_mm.hi : arc_mm.lo;
+  m.arc_hi_mm = back ? -arc_mm.lo : arc_mm.hi;
+  m.chord_lo_mm = chord_mm.lo;
+  m.chord_mm = chord_mm.hi;
+  return m;
+}
+
 /// The same step by the certified tier between the feet: the arc and the chord error against the
 /// samples' segment enclosed; a step it cannot narrow enough by the 50-digit tier.
 std::pair<CommandedPeriod, StepMeasure> certified_curve_step(const CertifiedCurve& cert, const ReferenceCurve& curve,
@@ -56,14 +69,9 @@ std::pair<CommandedPeriod, StepMeasure> certified_curve_step(const CertifiedCurv
     fallback.second.by_fallback = true;
     return fallback;
   }
-  StepMeasure m;
+  StepMeasure m = enclosed_step(c.arc_mm, c.chord_mm, back);
   m.by_wide = c.precision == IntervalPrecision::kWide;
-  const double arc = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
-  m.arc_mm = back ? -arc : arc;
-  m.arc_lo_mm = back ? -c.arc_mm.hi : c.arc_mm.lo;
-  m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
-  m.chord_lo_mm = c.chord_mm.lo;
-  m.chord_mm = c.chord_mm.hi;
+  const double arc = std::abs(m.arc_mm);
   m.chord_at_u = c.chord_at_u;
   const CurvatureMeasures k = curvature_measures(c.speed, c.bend, arc, feed_mm_s, period_s);
   m.chord_estimate_mm = k.chord_estimate_mm;
@@ -78,13 +86,7 @@ std::pair<CommandedPeriod, StepMeasure> line_move_step(const PathMove& move, con
   const bool back = b.fraction < a.fraction;
   const LineStep l = line_step(move.start, move.end, back ? b.fraction : a.fraction, back ? a.fraction : b.fraction,
                                array(back ? to : from), array(back ? from : to));
-  StepMeasure m;
-  const double arc = l.arc_mm.lo + (l.arc_mm.hi - l.arc_mm.lo) / 2;
-  m.arc_mm = back ? -arc : arc;
-  m.arc_lo_mm = back ? -l.arc_mm.hi : l.arc_mm.lo;
-  m.arc_hi_mm = back ? -l.arc_mm.lo : l.arc_mm.hi;
-  m.chord_lo_mm = l.chord_mm.lo;
-  m.chord_mm = l.chord_mm.hi;
+  StepMeasure m = enclosed_step(l.arc_mm, l.chord_mm, back);
   m.chord_at_u = move.u_begin + l.chord_at_fraction * (move.u_end - move.u_begin);
   return {CommandedPeriod{a.u, b.u, {to.x, to.y, to.z}, feed_mm_s}, m};
 }
@@ -102,15 +104,9 @@ std::pair<CommandedPeriod, StepMeasure> arc_move_step(const PathMove& move, cons
   const bool back = b.fraction < a.fraction;
   const ArcStep c = arc_step(move.arc, back ? b.fraction : a.fraction, back ? a.fraction : b.fraction,
                              array(back ? to : from), array(back ? from : to));
-  StepMeasure m;
-  const double arc = c.arc_mm.lo + (c.arc_mm.hi - c.arc_mm.lo) / 2;
-  m.arc_mm = back ? -arc : arc;
-  m.arc_lo_mm = back ? -c.arc_mm.hi : c.arc_mm.lo;
-  m.arc_hi_mm = back ? -c.arc_mm.lo : c.arc_mm.hi;
-  m.chord_lo_mm = c.chord_mm.lo;
-  m.chord_mm = c.chord_mm.hi;
+  StepMeasure m = enclosed_step(c.arc_mm, c.chord_mm, back);
   m.chord_at_u = move.u_begin + c.chord_at_fraction * (move.u_end - move.u_begin);
-  const double v = arc / period_s, planned = feed_mm_s * period_s;
+  const double v = std::abs(m.arc_mm) / period_s, planned = feed_mm_s * period_s;
   m.chord_estimate_mm = planned * planned / (8 * move.arc.radius_mm);  // eq. 14, rho = R
   m.normal_accel_mm_s2 = v * v / move.arc.radius_mm;
   return {CommandedPeriod{a.u, b.u, {to.x, to.y, to.z}, feed_mm_s}, m};
