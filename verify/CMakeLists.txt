@@ -61,7 +61,9 @@ if(NURBS_BUILD_TESTS)
   gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60)
   # 10^4 random steps in both reference tiers (~50 s release): not under the sanitizers or qemu,
   # and alone, so that its load does not starve the tests that time a real-time loop.
-  add_executable(certified_random_tests stress/test_certified_random.cpp)
+  # The arc screen against the reference on 10^4 stress curves (~15 s release) runs beside them.
+  add_executable(certified_random_tests stress/test_certified_random.cpp stress/test_arc_screen.cpp)
   target_link_libraries(certified_random_tests PRIVATE nurbs_stress nurbs::reference GTest::gtest_main)
+  target_compile_definitions(certified_random_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   gtest_discover_tests(certified_random_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS heavy RUN_SERIAL TRUE)
 endif()

@@ -25,7 +25,8 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
                   &L.g_bend,      &L.feed,         &L.period,
                   &L.rho_c,       &L.min_feed,     &L.u_end,
                   &L.end_snap,    &L.out_u_start,  &L.out_feed,
-                  &L.span_origin, &L.span_end,     &L.span_stationary})
+                  &L.span_origin, &L.span_end,     &L.span_stationary,
+                  &L.span_screen})
     sized(*v);
   for (auto* v : {&L.span, &L.active, &L.knot_offset, &L.coeff_offset, &L.slot_base, &L.rational, &L.out_status,
                   &L.out_flags, &L.needs_scalar})
@@ -62,14 +63,17 @@ BatchedChordLimited::BatchedChordLimited(const std::vector<Channel>& channels) :
   }
   // Origins: one per span, at coeff_offset / (4 * stride) in span units.
   L.origins.assign(L.coeffs.size() / (4 * L.stride), 0.0);
+  L.screens.assign(L.origins.size(), 0.0);
   for (std::size_t i = 0; i < L.count; ++i) {
     const NurbsCurve<double>& curve = *channels_[i < n ? i : 0].curve;
     const auto& scalar = *scalar_[i < n ? i : 0];
     const auto base = static_cast<std::size_t>(L.coeff_offset[i]) / (4 * L.stride);
     L.slot_base[i] = static_cast<std::int64_t>(base) - curve.degree();
     for (std::size_t s = static_cast<std::size_t>(curve.degree()); s <= curve.n(); ++s)
-      if (curve.knots()[s] < curve.knots()[s + 1])
+      if (curve.knots()[s] < curve.knots()[s + 1]) {
         L.origins[base + s - static_cast<std::size_t>(curve.degree())] = scalar.polynomials().origin(s);
+        L.screens[base + s - static_cast<std::size_t>(curve.degree())] = scalar.screen().half_bound(s);
+      }
   }
   L.span_coef.assign(L.terms * 4 * L.count, 0.0);
   reset();
@@ -83,6 +87,7 @@ void BatchedChordLimited::refresh_span(std::size_t i) noexcept {
     for (std::size_t c = 0; c < 4; ++c)
       L.span_coef[(k * 4 + c) * L.count + i] = L.coeffs[(slot * L.stride + k) * 4 + c];
   L.span_origin[i] = L.origins[slot];
+  L.span_screen[i] = L.screens[slot];
   L.span_end[i] = L.knots[static_cast<std::size_t>(L.knot_offset[i] + span + 1)];
   L.span_stationary[i] = L.stationary[static_cast<std::size_t>(L.knot_offset[i] + span)];
 }

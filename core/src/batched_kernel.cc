@@ -196,43 +196,14 @@ void StepKernelFor(BatchedLanes& L) {
       G[5] = hn::Sqrt(dot3(b, b));
     }
 
-    // The arc bound's L1 screen over [u_k, u_next] (arc_bound.hpp, the same operation order): a
-    // lane over kMaxPeriodArcFactor V_k T is the scalar code's to bound (BasicInterpolator::bounded_step).
+    // The arc screen over [u_k, u_next] (ArcScreen::within, the same operation order; a lane
+    // crossing a knot is already the scalar code's): a lane it does not clear is the scalar
+    // code's to bound (BasicInterpolator::bounded_step).
     {
-      const std::int64_t p = terms - 1;
-      V a[kMaxDegree + 1][4];
-      for (std::int64_t k = 0; k <= p; ++k)
-        for (int m = 0; m < 4; ++m) a[k][m] = coeff(k, m);
-      const V t0 = hn::Sub(u, hn::LoadU(d, &L.span_origin[i]));
-      for (std::int64_t j = 0; j < p; ++j)
-        for (std::int64_t k = p - 1; k >= j; --k)
-          for (int m = 0; m < 4; ++m) a[k][m] = hn::Add(a[k][m], hn::Mul(a[k + 1][m], t0));
       const V h = hn::Sub(u_next, u);
-      V power = h;
-      for (std::int64_t j = 1; j <= p; ++j) {
-        const V scale = hn::Mul(power, hn::Set(d, detail::kInverseBinomials.v[p][j]));
-        for (int m = 0; m < 4; ++m) a[j][m] = hn::Mul(a[j][m], scale);
-        power = hn::Mul(power, h);
-      }
-      V length = zero;
-      V q[4] = {a[0][0], a[0][1], a[0][2], a[0][3]};
-      for (std::int64_t j = 0; j < p; ++j) {
-        V dq[4] = {a[1][0], a[1][1], a[1][2], a[1][3]};
-        for (std::int64_t k = 2; k <= j + 1; ++k) {
-          const V n = hn::Set(d, detail::binomial(static_cast<int>(j), static_cast<int>(k - 1)));
-          for (int m = 0; m < 4; ++m) dq[m] = hn::Add(dq[m], hn::Mul(a[k][m], n));
-        }
-        const V w_next = hn::Add(q[3], dq[3]);
-        const V inv = hn::Div(one, hn::Mul(q[3], w_next));
-        V e[3];
-        for (int m = 0; m < 3; ++m)
-          e[m] = hn::IfThenElse(rational, hn::Mul(hn::Sub(hn::Mul(dq[m], q[3]), hn::Mul(q[m], dq[3])), inv), dq[m]);
-        for (int m = 0; m < 3; ++m) q[m] = hn::Add(q[m], dq[m]);
-        q[3] = w_next;
-        length = hn::Add(length, hn::Add(hn::Add(hn::Abs(e[0]), hn::Abs(e[1])), hn::Abs(e[2])));
-      }
+      const V arc = hn::Mul(h, hn::Add(speed, hn::Mul(h, hn::LoadU(d, &L.span_screen[i]))));
       const V longest = hn::Mul(feed, hn::Mul(hn::Set(d, kMaxPeriodArcFactor), T));
-      slow = hn::Or(slow, hn::Gt(length, longest));
+      slow = hn::Or(slow, hn::Not(hn::Le(arc, longest)));
     }
     const auto fast = hn::Not(slow);
 

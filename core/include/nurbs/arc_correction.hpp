@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nurbs/arc_bound.hpp"
+#include "nurbs/arc_screen.hpp"
 #include "nurbs/knot_span.hpp"
 #include "nurbs/period.hpp"
 #include "nurbs/span_polynomials.hpp"
@@ -123,9 +124,9 @@ Scalar arc_length_resolved(const SpanPolynomials<Scalar>& poly, const std::vecto
 /// that holds after kArcNewtonSteps, at no extra cost
 /// (StressRegression.ArcCorrectorConvergesWhereTheArcLiesInASliverAtTheStepsEnd).
 template <class Scalar, class ArcLength>
-Scalar newton_on_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
-                     std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du, const Scalar& arc,
-                     ArcLength&& arc_length) noexcept {
+NURBS_ALWAYS_INLINE Scalar newton_on_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
+                                         std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du,
+                                         const Scalar& arc, ArcLength&& arc_length) noexcept {
   using std::sqrt;
   const Scalar rest = U[last_span + 1] - u_k;  // the step to u_end
   Scalar lo(0), hi = rest;
@@ -190,21 +191,35 @@ NURBS_COLD Scalar resolved_correction(const SpanPolynomials<Scalar>& poly, const
   return out;
 }
 
-/// Newton with 5-point Gauss-Legendre per span; where the corrected step's arc bound exceeds
-/// kArcQuadratureTrust x arc, again on the resolved arc length, and a step that still misses its
-/// arc by over kArcHeldResidual raises kFlagArcUnresolved in `flags`
-/// (ArcBound.NoPeriodCutsTheCurlOffTheCurve).
+/// A corrected step the screen did not clear: trusted if its polygon is within kArcQuadratureTrust
+/// x arc (L1, then Euclidean), else corrected again on the resolved arc length.
 template <class Scalar>
-Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, int degree,
-                           std::size_t last_span, const Scalar& u_k, std::size_t span, Scalar du, const Scalar& arc,
-                           std::uint32_t& flags) noexcept {
-  const Scalar predicted = du;
-  du = newton_on_arc(poly, U, degree, last_span, u_k, span, du, arc,
-                     [&](const Scalar& u) { return arc_length_gauss_legendre(poly, U, last_span, span, u_k, u); });
+NURBS_COLD Scalar polygon_checked_correction(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U,
+                                             int degree, std::size_t last_span, const Scalar& u_k, std::size_t span,
+                                             const Scalar& predicted, const Scalar& du, const Scalar& arc,
+                                             std::uint32_t& flags) noexcept {
   const Scalar trusted = Scalar(kArcQuadratureTrust) * arc;
   if (!(arc_upper_bound<EdgeNorm::kL1>(poly, U, last_span, span, u_k, u_k + du) > trusted)) return du;
   if (!(arc_upper_bound<EdgeNorm::kEuclidean>(poly, U, last_span, span, u_k, u_k + du) > trusted)) return du;
   return resolved_correction(poly, U, degree, last_span, u_k, span, predicted, arc, flags);
+}
+
+/// Newton with 5-point Gauss-Legendre per span; where the corrected step's arc bound exceeds
+/// kArcQuadratureTrust x arc, again on the resolved arc length, and a step that still misses its
+/// arc by over kArcHeldResidual raises kFlagArcUnresolved in `flags`
+/// (ArcBound.NoPeriodCutsTheCurlOffTheCurve). The screen (arc_screen.hpp, with the speed
+/// |C'(u_k)|) clears the ordinary period before any polygon is built.
+template <class Scalar>
+NURBS_ALWAYS_INLINE Scalar correct_step_to_arc(const SpanPolynomials<Scalar>& poly, const ArcScreen<Scalar>& screen,
+                                               const std::vector<Scalar>& U, int degree, std::size_t last_span,
+                                               const Scalar& u_k, std::size_t span, const Scalar& speed_k, Scalar du,
+                                               const Scalar& arc, std::uint32_t& flags) noexcept {
+  const Scalar predicted = du;
+  du = newton_on_arc(poly, U, degree, last_span, u_k, span, du, arc,
+                     [&](const Scalar& u) { return arc_length_gauss_legendre(poly, U, last_span, span, u_k, u); });
+  const Scalar trusted = Scalar(kArcQuadratureTrust) * arc;
+  if (screen.within(span, find_span(U, degree, u_k + du, span), speed_k, du, trusted)) return du;
+  return polygon_checked_correction(poly, U, degree, last_span, u_k, span, predicted, du, arc, flags);
 }
 
 }  // namespace nurbs

@@ -11,6 +11,7 @@
 
 #include "nurbs/arc_bound.hpp"
 #include "nurbs/arc_correction.hpp"
+#include "nurbs/arc_screen.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/inline.hpp"
 #include "nurbs/interpolator.hpp"
@@ -32,7 +33,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
  public:
   /// The curve must outlive the interpolator (it is referenced, not copied).
   BasicInterpolator(const NurbsCurve<Scalar>& curve, const InterpolationSettings<Scalar>& settings)
-      : curve_(&curve), polynomials_(curve), settings_(settings), rule_(settings) {
+      : curve_(&curve), polynomials_(curve), screen_(curve), settings_(settings), rule_(settings) {
     validate_settings(settings, Rule::kNeedsChordTolerance);
     using std::abs;
     using std::max;
@@ -92,9 +93,10 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     // Where |C'| varies by orders within one step (a heavy weight, a curl, a curve doubling
     // back) the local update misjudges its arc: a step whose arc bound exceeds
     // kMaxPeriodArcFactor V_k T is shortened until within (ArcBound.NoPeriodCutsTheCurlOffTheCurve,
-    // StressRegression.AHeavyWeightDoesNotLetAPeriodJump). A NaN is the verifier's to report.
+    // StressRegression.AHeavyWeightDoesNotLetAPeriodJump). The screen (arc_screen.hpp) clears
+    // the ordinary period; the polygon runs where it trips. A NaN is the verifier's to report.
     const Scalar longest = feed * longest_per_feed_;
-    if (arc_bound<EdgeNorm::kL1>(start_span, u_next) > longest) {
+    if (!screen_.within(start_span, span_, g.speed, u_next - u_, longest)) {
       u_next = bounded_step(start_span, u_next, longest, flags);
       if (!finished_) out.status = StepStatus::kFull;
     }
@@ -108,11 +110,12 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   }
 
   /// Calls f(pointer, bytes) for every memory block a period reads: this object, the span
-  /// polynomials, the knots (for cache-state benchmarks).
+  /// polynomials, the arc screen, the knots (for cache-state benchmarks).
   template <class F>
   void for_each_buffer(F&& f) const {
     f(static_cast<const void*>(this), sizeof(*this));
     polynomials_.for_each_buffer(f);
+    screen_.for_each_buffer(f);
     f(static_cast<const void*>(curve_->knots().data()), curve_->knots().size() * sizeof(Scalar));
     f(static_cast<const void*>(stationary_span_.data()), stationary_span_.size());
   }
@@ -138,6 +141,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   const Scalar& end_snap() const noexcept { return end_snap_; }
   const Rule& rule() const noexcept { return rule_; }
   const SpanPolynomials<Scalar>& polynomials() const noexcept { return polynomials_; }
+  const ArcScreen<Scalar>& screen() const noexcept { return screen_; }
   bool stationary_span(std::size_t span) const noexcept { return stationary_span_[span] != 0; }
 
   /// What a Rule's refine() may ask of the period being planned.
@@ -256,7 +260,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
     return bound;
   }
 
-  /// u_next, or where the L1 screen was pessimistic and the Euclidean bound is over `longest`
+  /// u_next, or where the screen tripped and the L1 and Euclidean polygons are over `longest`
   /// (2 V_k T), u_next moved back towards u_: halved until the bound is within; then, where the
   /// halving fell below V_k T (the step's motion crowded at its far end, as before a heavy
   /// weight), bisected between the last two steps until the bound is between V_k T and
@@ -266,6 +270,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
   /// step's end.
   NURBS_COLD Scalar bounded_step(const std::size_t start_span, const Scalar u_next, const Scalar longest,
                                  std::uint32_t& flags) noexcept {
+    if (!(arc_bound<EdgeNorm::kL1>(start_span, u_next) > longest)) return u_next;
     if (!(refined_arc_bound(start_span, u_next, longest) > longest)) return u_next;
     flags |= kFlagStepBounded;
     const bool was_last = finished_;
@@ -311,8 +316,8 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   /// Newton on the step's arc length (arc_correction.hpp), for the rules that refine by it.
   Scalar arc_corrected(const Scalar& du, const Scalar& feed, std::uint32_t& flags) const noexcept {
-    return correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du,
-                               feed * settings_.period, flags);
+    return correct_step_to_arc(polynomials_, screen_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_,
+                               at_.g.speed, du, feed * settings_.period, flags);
   }
 
   /// A span over which the curve stands still (its p+1 control points coincide, e.g.
@@ -343,6 +348,7 @@ class BasicInterpolator final : public Interpolator<Scalar> {
 
   const NurbsCurve<Scalar>* curve_;
   SpanPolynomials<Scalar> polynomials_;
+  ArcScreen<Scalar> screen_;
   InterpolationSettings<Scalar> settings_;
   Rule rule_;
   Scalar end_snap_{0};

@@ -6,10 +6,10 @@
 // Highway's runtime dispatch (AVX-512: 8 doubles, AVX2: 4, SSE4/NEON: 2).
 //
 // The common period runs in SIMD: the feed and the update from the lane's local geometry,
-// Estrin's scheme on the lane's cached span coefficients, the quotient rule, the arc bound's
-// L1 screen (arc_bound.hpp) and the next local geometry, written to match the scalar code
+// Estrin's scheme on the lane's cached span coefficients, the quotient rule, the arc
+// screen (arc_screen.hpp) and the next local geometry, written to match the scalar code
 // operation for operation. A lane whose period needs a safeguard (degenerate speed, feed
-// floor, stationary span, an arc over the screen's bound), crosses a knot or reaches the end
+// floor, stationary span, a step the arc screen does not clear), crosses a knot or reaches the end
 // of its curve is handed, for that period, to a scalar BasicInterpolator holding the same
 // state, so the two can never diverge in those cases either.
 
@@ -43,13 +43,14 @@ struct BatchedLanes {
   std::vector<std::int64_t> slot_base;  // (this lane's first span slot) - degree: slot = slot_base + span
   std::vector<std::int64_t> rational;   // 0: all weights 1 (the scalar code then skips the quotient rule)
   // All lanes' data, flat: knots; stationary flags per span (1.0 / 0.0, indexed like the
-  // knots); span origins; coefficients (span-major, stride per span, 4 per coefficient).
-  std::vector<double> knots, stationary, origins, coeffs;
+  // knots); span origins and arc screens (M2 / 2, arc_screen.hpp); coefficients (span-major,
+  // stride per span, 4 per coefficient).
+  std::vector<double> knots, stationary, origins, screens, coeffs;
   // The current span of each lane, cached in SoA form so the SIMD period needs no gather:
   // coefficient k, component c of lane i at span_coef[(k * 4 + c) * count + i]; the span's
-  // origin, its end knot, and whether it is stationary. Refreshed when a lane's span changes
-  // (the scalar code handles those periods).
-  std::vector<double> span_coef, span_origin, span_end, span_stationary;
+  // origin, its end knot, whether it is stationary, its arc screen. Refreshed when a lane's span
+  // changes (the scalar code handles those periods).
+  std::vector<double> span_coef, span_origin, span_end, span_stationary, span_screen;
   // Results of the last period.
   std::vector<double> out_u_start, out_feed;
   std::vector<std::int64_t> out_status, out_flags;

@@ -22,6 +22,7 @@
 
 #include "nurbs/arc_bound.hpp"
 #include "nurbs/arc_correction.hpp"
+#include "nurbs/arc_screen.hpp"
 #include "nurbs/evaluate.hpp"
 #include "nurbs/feed_profile.hpp"
 #include "nurbs/interpolator.hpp"
@@ -43,7 +44,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
 
   /// Plans the motion (allocates; throws std::invalid_argument for bad settings).
   LookaheadInterpolator(const NurbsCurve<Scalar>& curve, const InterpolationSettings<Scalar>& s)
-      : curve_(&curve), polynomials_(curve), settings_(s) {
+      : curve_(&curve), polynomials_(curve), screen_(curve), settings_(s) {
     validate(s);
     const FeedLimits<Scalar> limits{s.feed, s.chord_tolerance, s.period, s.normal_accel};
     Scalar length(0);
@@ -71,6 +72,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
     sample_ = 0;
     finished_ = false;
     at_.d = derivatives_in_span<2>(*curve_, u_, span_);
+    at_.g = local_geometry(at_.d);  // the arc screen's |C'(u_k)|
   }
 
   Period<Scalar> step() noexcept override {
@@ -101,8 +103,8 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
         const Scalar rest = u_end - u_;
         du = predicted_u(s_next) - u_;
         if (!(du > Scalar(0)) || !(du < rest)) du = rest * Scalar(0.5);
-        du = correct_step_to_arc(polynomials_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_, du, arc,
-                                 out.flags);
+        du = correct_step_to_arc(polynomials_, screen_, curve_->knots(), curve_->degree(), curve_->n(), u_, span_,
+                                 at_.g.speed, du, arc, out.flags);
       }
       u_next = u_ + du;
       // A period of no arc (at rest, or below the resolution of s) still moves u by one ulp.
@@ -112,7 +114,9 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
       // A step whose arc bound is over kMaxPeriodArcFactor x its planned arc is halved until within
       // (flagged); the plan's s then follows the tool (ArcBound.NoPeriodCutsTheCurlOffTheCurve).
       const Scalar longest = Scalar(kMaxPeriodArcFactor) * arc;
-      if (arc > Scalar(0) && arc_bound<EdgeNorm::kL1>(u_next) > longest) {
+      const std::size_t end_span = find_span(curve_->knots(), curve_->degree(), u_next, span_);
+      if (arc > Scalar(0) && !screen_.within(span_, end_span, at_.g.speed, u_next - u_, longest) &&
+          arc_bound<EdgeNorm::kL1>(u_next) > longest) {
         const Scalar bounded = bounded_step(u_next, longest);
         if (bounded != u_next) {
           out.flags |= kFlagStepBounded;
@@ -218,6 +222,7 @@ class LookaheadInterpolator final : public Interpolator<Scalar> {
 
   const NurbsCurve<Scalar>* curve_;
   SpanPolynomials<Scalar> polynomials_;
+  ArcScreen<Scalar> screen_;
   InterpolationSettings<Scalar> settings_;
   std::vector<FeedSample<Scalar>> samples_;
   FeedProfile<Scalar> profile_;
