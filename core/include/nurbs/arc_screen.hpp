@@ -32,7 +32,7 @@
 // Across a knot of multiplicity 1 on a curve of degree >= 2, C' is continuous and M2 is the
 // larger of the two spans'; any other crossing, or a span whose w has no positive bound, says
 // nothing and the polygon decides. The batched SIMD kernel (core/src/batched_kernel.cc)
-// repeats the screen's operation order (ArcScreen.HoldsAboveEverySpansSecondDerivative).
+// repeats the screen's operation order. Test: ArcScreen.HoldsAboveEverySpansSecondDerivative.
 
 #include <algorithm>
 #include <array>
@@ -125,9 +125,10 @@ class ArcScreen {
                           const Scalar& factor, std::array<Row, O>& out) {
     for (int i = 0; i <= m; ++i)
       for (int j = 0; j <= n; ++j) {
-        const Scalar c = Scalar(detail::binomial(m, i)) * Scalar(detail::binomial(n, j)) /
-                         Scalar(detail::binomial(m + n, i + j)) * factor *
-                         g[j];  // binomials exact, the ratio rounds once
+        // The binomials are exact; their ratio rounds once (within gamma).
+        const Scalar ratio =
+            Scalar(detail::binomial(m, i)) * Scalar(detail::binomial(n, j)) / Scalar(detail::binomial(m + n, i + j));
+        const Scalar c = ratio * factor * g[j];
         for (int q = 0; q < 3; ++q) out[i + j][q] = out[i + j][q] + c * f[i][q];
       }
   }
