@@ -160,6 +160,17 @@ def unlimited_figure(figs, curve, runs, safe):
     figs.add(fig, f"fig4-{safe}.png", f"{curve}: chord error against time without limit (Fig. 4)")
 
 
+def enclosed(ax, x, tr, key, color):
+    """A step figure as what is proven of it: its enclosure [lo, hi] shaded (visible only where it
+    is wide), its upper end drawn, which is the figure the gates hold."""
+    lo, hi = tr.get(key + "_lo"), tr.get(key + "_hi")
+    if lo is None or hi is None:
+        ax.plot(x, tr[key], lw=0.8, color=color)
+        return
+    ax.fill_between(x, lo, hi, color=color, alpha=0.3, lw=0, label="enclosure")
+    ax.plot(x, hi, lw=0.8, color=color, label="upper end")
+
+
 def limited_figures(figs, curve, runs, safe):
     """Fig. 5: chord error and feed against time, one figure per chord-limited run."""
     limited = [r for r in runs
@@ -171,12 +182,12 @@ def limited_figures(figs, curve, runs, safe):
         x = np.cumsum(tr["arc"]) if recorded else tr["t"]
         fig, axes = plt.subplots(3 if recorded else 2, 1, sharex=True, figsize=(7.0, 6.4 if recorded else 4.6))
         a1, a2 = axes[0], axes[-1]
-        a1.plot(x, tr["chord_um"], lw=0.8, color="C0")
+        enclosed(a1, x, tr, "chord_um", "C0")
         a1.axhline(r["chord_tol_mm"] * 1e3, color="C3", ls="--", lw=0.8, label="e_max")
         a1.set_ylabel("chord error (µm)")
         a1.legend(fontsize=8)
         if recorded:
-            axes[1].plot(x, tr["contour_um"], lw=0.8, color="C1")
+            enclosed(axes[1], x, tr, "contour_um", "C1")
             axes[1].set_ylabel("contour error (µm)")
         a2.plot(x, tr["feed"], lw=0.8, color="C2")
         a2.set_ylabel("feed (mm/s)")

@@ -274,7 +274,8 @@ def trace_of(run):
 
         def keep(row, at):
             return len(row) == len(at) and row[at["segment"]] == segment and row[at["chord_mm"]] != ""
-    c = read_columns(path, ("k", "chord_mm", "feed_mm_s", "arc_mm", "contour_mm", "step_mm"), keep)
+    c = read_columns(path, ("k", "chord_mm", "feed_mm_s", "arc_mm", "contour_mm", "step_mm", "chord_mm_lo",
+                            "chord_mm_hi", "contour_mm_lo", "contour_mm_hi"), keep)
     for needed in ("k", "feed_mm_s"):
         if needed not in c:
             raise BadInput(f"{path}: not a nurbs-verify trace (no {needed} column)")
@@ -283,9 +284,13 @@ def trace_of(run):
     out = {"t": (c["k"] + 1) * run["period_s"], "chord_um": c["chord_mm"] * 1e3, "feed": c["feed_mm_s"]}
     if "arc_mm" in c:
         out["arc"] = c["arc_mm"]
+    if "chord_mm_lo" in c and "chord_mm_hi" in c:  # what is proven about each step (traces since issue 49)
+        out["chord_um_lo"], out["chord_um_hi"] = c["chord_mm_lo"] * 1e3, c["chord_mm_hi"] * 1e3
     if recorded:
         out["t"] = out["t"] - out["t"][0]
         out["contour_um"] = c["contour_mm"] * 1e3
+        if "contour_mm_lo" in c and "contour_mm_hi" in c:
+            out["contour_um_lo"], out["contour_um_hi"] = c["contour_mm_lo"] * 1e3, c["contour_mm_hi"] * 1e3
         if "step_mm" in c:  # the stream's own steps: its motion, not its feet's
             out["step"] = c["step_mm"]
     return out

@@ -131,5 +131,29 @@ class CompareTest(unittest.TestCase):
         self.assertAlmostEqual(regressions[0][1], 50.0, places=6)
 
 
+class TraceTest(unittest.TestCase):
+    def test_a_steps_enclosure_reaches_the_figure_and_the_drawn_line_is_its_upper_end(self):
+        from nurbs_report.inputs import trace_of
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "t.csv")
+            with open(path, "w") as f:
+                f.write("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment,arc_mm_lo,arc_mm_hi,chord_mm_lo,"
+                        "chord_mm_hi,tier\n")
+                f.write("0,0,0.1,1,0,0,100,0.1,2e-3,1,0.0999,0.1001,1e-3,2e-3,mp50\n")
+                f.write("1,0.1,0.2,2,0,0,100,0.1,3e-3,1,0.1,0.1,3e-3,3e-3,certified\n")
+            tr = trace_of({"trace_file": path, "_source": path, "period_s": 1e-3})
+        self.assertEqual(list(tr["chord_um_lo"]), [1.0, 3.0])
+        self.assertEqual(list(tr["chord_um_hi"]), [2.0, 3.0])
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from nurbs_report.figures import enclosed
+        fig, ax = plt.subplots()
+        enclosed(ax, tr["t"], tr, "chord_um", "C0")
+        self.assertEqual(list(ax.lines[0].get_ydata()), [2.0, 3.0])  # the upper end, the gated figure
+        self.assertEqual(len(ax.collections), 1)  # the shaded enclosure
+        plt.close(fig)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -190,13 +190,18 @@ std::vector<std::string> non_finite_figures(const nlohmann::json& doc) {
 }
 
 void write_trace(std::ostream& out, const VerifiedRun& run, std::size_t segment, bool header) {
-  if (header) out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n";
-  char line[512];
+  // arc_mm is the middle of [arc_mm_lo, arc_mm_hi]; chord_mm is chord_mm_hi, the proven bound.
+  if (header)
+    out << "k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment,arc_mm_lo,arc_mm_hi,chord_mm_lo,chord_mm_hi,"
+           "tier\n";
+  char line[768];
   for (std::size_t k = 0; k < run.periods.size(); ++k) {
     const CommandedPeriod& p = run.periods[k];
     const StepMeasure& s = run.measures[k];
-    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu\n", k, p.u_start, p.u_end,
-                  p.position.x, p.position.y, p.position.z, p.feed, s.arc_mm, s.chord_mm, segment);
+    std::snprintf(line, sizeof line,
+                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%s\n", k, p.u_start,
+                  p.u_end, p.position.x, p.position.y, p.position.z, p.feed, s.arc_mm, s.chord_mm, segment, s.arc_lo_mm,
+                  s.arc_hi_mm, s.chord_lo_mm, s.chord_mm, step_tier_name(s.by_fallback, s.by_wide));
     out << line;
   }
 }

@@ -192,10 +192,12 @@ void add_output_options(CLI::App& app, VerifyOptions& o) {
   app.add_option("--json", o.json_out,
                  "Write the metrics as JSON to this file ({\"runs\": [...]}, docs/nurbs-verify.md)");
   app.add_option("--trace", o.trace_out,
-                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment); with several "
-                 "runs, one file each, named after the run. --recorded: one per-sample CSV "
+                 "Write a per-period CSV (k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment, then the "
+                 "enclosures arc_mm_lo,arc_mm_hi,chord_mm_lo,chord_mm_hi and the tier that decided them); with "
+                 "several runs, one file each, named after the run. --recorded: one per-sample CSV "
                  "(k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state: path, between passes or off, "
-                 "step_mm: the stream's own step)");
+                 "step_mm: the stream's own step, then contour_mm_lo,contour_mm_hi,arc_mm_lo,arc_mm_hi,chord_mm_lo,"
+                 "chord_mm_hi,tier)");
   app.add_option("--markdown", o.markdown_out, "Write the table as Markdown to this file");
   app.add_option("--geometry", o.geometry_out,
                  "Write the curve itself as CSV (u,x,y,z,curvature_per_mm,speed_mm_per_u; --geometry-samples + knots, "

@@ -4,10 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -23,6 +25,31 @@ inline std::string read_file(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The cells of a CSV (with a header) split on commas, the last one kept even if empty.
+inline std::vector<std::vector<std::string>> csv_rows(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream in(line + ",");
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+/// One named column of a trace, row by row (header left out; empty if the header lacks it).
+inline std::vector<std::string> trace_column(const std::string& csv, const std::string& name) {
+  const auto rows = csv_rows(csv);
+  std::vector<std::string> out;
+  if (rows.empty()) return out;
+  const auto at = std::find(rows[0].begin(), rows[0].end(), name);
+  if (at == rows[0].end()) return out;
+  const auto i = static_cast<std::size_t>(at - rows[0].begin());
+  for (std::size_t r = 1; r < rows.size(); ++r) out.push_back(i < rows[r].size() ? rows[r][i] : "");
+  return out;
 }
 
 inline Result run_tool(const std::string& tool, const std::string& args) {

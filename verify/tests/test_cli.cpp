@@ -179,8 +179,31 @@ TEST(Cli, JsonTraceAndGates) {
         "feed_min_mm_s", "end_error_mm", "eval_error_max_mm"})
     EXPECT_TRUE(doc.contains(key)) << key;
   const std::string csv = read_file(trace);
-  EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("k,u_start,u_end,x,y,z,feed_mm_s,arc_mm,chord_mm,segment,arc_mm_lo,arc_mm_hi,chord_mm_lo,"
+                      "chord_mm_hi,tier\n",
+                      0),
+            0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), doc["steps"].get<std::size_t>() + 1);
+  // Every step's enclosures bracket its figures, narrowly, and the certified tier decided them all.
+  std::size_t checked = 0;
+  double widest_chord = 0, widest_arc = 0;
+  const auto rows = csv_rows(csv);
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r];
+    const std::string row = "row " + std::to_string(r);
+    ASSERT_EQ(f.size(), 15u) << row;
+    const double arc = std::stod(f[7]), chord = std::stod(f[8]), arc_lo = std::stod(f[10]), arc_hi = std::stod(f[11]);
+    const double chord_lo = std::stod(f[12]), chord_hi = std::stod(f[13]);
+    EXPECT_TRUE(arc_lo <= arc && arc <= arc_hi) << row;
+    EXPECT_TRUE(chord_lo <= chord_hi && chord_hi == chord) << row;
+    EXPECT_EQ(f[14], "certified") << row;
+    widest_chord = std::max(widest_chord, chord_hi - chord_lo);
+    widest_arc = std::max(widest_arc, (arc_hi - arc_lo) / arc);
+    ++checked;
+  }
+  EXPECT_EQ(checked, doc["steps"].get<std::size_t>());
+  EXPECT_LT(widest_chord, 1e-12);  // mm
+  EXPECT_LT(widest_arc, 1e-12);    // relative
 
   // The chord error of this run is about 1.34 um: a 1 um gate fails, a 2 um gate passes.
   const Result tight = run(kPaper +
@@ -279,9 +302,11 @@ TEST(Cli, ToolpathOfSeveralCurvesIsOnePathWithTotals) {
   // One trace for the path: rows of segment 1, then of segment 2, one header.
   const std::string csv = read_file(p["trace_file"].get<std::string>());
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(steps) + 1);
-  EXPECT_NE(csv.find(",1\n"), std::string::npos);
-  EXPECT_NE(csv.rfind(",2\n"), std::string::npos);
-  EXPECT_LT(csv.find(",1\n"), csv.find(",2\n"));
+  const auto segments = trace_column(csv, "segment");
+  ASSERT_EQ(segments.size(), steps);
+  EXPECT_EQ(segments.front(), "1");
+  EXPECT_EQ(segments.back(), "2");
+  EXPECT_TRUE(std::is_sorted(segments.begin(), segments.end()));  // every row of 1 before those of 2
 }
 
 TEST(Cli, GcodeOfTheButterflyMeasuresAsTheButterfly) {
@@ -424,9 +449,9 @@ TEST(Cli, TwoToolpathsWithOneStemInDifferentFoldersKeepTheirOwnTraceAndTotals) {
   const std::string first = doc["paths"][0]["trace_file"], second = doc["paths"][1]["trace_file"];
   EXPECT_NE(first, second);
   for (const std::string& trace : {first, second}) {
-    const std::string csv = read_file(trace);
-    EXPECT_NE(csv.find(",1\n"), std::string::npos) << trace;
-    EXPECT_NE(csv.find(",2\n"), std::string::npos) << trace;
+    const auto segments = trace_column(read_file(trace), "segment");
+    EXPECT_NE(std::find(segments.begin(), segments.end(), "1"), segments.end()) << trace;
+    EXPECT_NE(std::find(segments.begin(), segments.end(), "2"), segments.end()) << trace;
   }
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(doc["runs"][i]["toolpath_file"], doc["paths"][i / 2]["toolpath_file"]) << i;
@@ -594,7 +619,25 @@ TEST(Cli, ARecordedStreamIsMeasuredAndOneThatStopsShortFails) {
   EXPECT_EQ(whole["recorded"]["samples_outside_curves"], 0);
   EXPECT_TRUE(whole["recorded"]["failures"].empty());
   const std::string csv = read_file(trace);
-  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm,contour_mm_lo,"
+                      "contour_mm_hi,arc_mm_lo,arc_mm_hi,chord_mm_lo,chord_mm_hi,tier\n",
+                      0),
+            0u);
+  {  // every sample on the path: its distance enclosed, its upper end the contour figure, certified
+    std::size_t on_path = 0;
+    const auto rows = csv_rows(csv);
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+      const auto& f = rows[r];
+      const std::string row = "row " + std::to_string(r);
+      ASSERT_EQ(f.size(), 19u) << row;
+      if (f[10] != "path") continue;
+      ++on_path;
+      EXPECT_TRUE(std::stod(f[12]) <= std::stod(f[13]) && std::stod(f[13]) == std::stod(f[5])) << row;
+      if (!f[7].empty()) EXPECT_TRUE(std::stod(f[16]) <= std::stod(f[17]) && std::stod(f[17]) == std::stod(f[7]));
+      EXPECT_EQ(f[18], "certified") << row;
+    }
+    EXPECT_EQ(on_path, whole["recorded"]["samples_on_path"].get<std::size_t>());
+  }
 
   const std::string short_stream = own_run_stream("own-paper-short", 320);  // 60 % of its 533 periods
   const Result stops = run(kPaper + "--recorded " + short_stream + " --feed 100 --quiet");

@@ -100,8 +100,11 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
   std::vector<const RecordedSegment*> run_of(r.feed_mm_s.size(), nullptr);
   for (const auto& s : r.segments) run_of[s.segment] = &s;
   std::vector<std::size_t> steps_seen(r.feed_mm_s.size(), 0);
-  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm\n";
-  char line[512];
+  // contour_mm is contour_mm_hi and chord_mm chord_mm_hi (the proven bounds), arc_mm the middle of its
+  // enclosure; tier: the least certain tier among the sample's foot and step (step_tier_name).
+  out.stream() << "k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment,state,step_mm,contour_mm_lo,"
+                  "contour_mm_hi,arc_mm_lo,arc_mm_hi,chord_mm_lo,chord_mm_hi,tier\n";
+  char line[1024];
   static const char* const kState[] = {"path", "between", "off"};
   for (std::size_t k = 0; k < stream.samples.size(); ++k) {
     const auto& q = stream.samples[k];
@@ -109,6 +112,7 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
     int n = std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,", k, q.x, q.y, q.z);
     const auto rest = [&] { return sizeof line - static_cast<std::size_t>(n); };
     const char* state = kState[static_cast<int>(m.state)];
+    const StepMeasure* sm = nullptr;  // the step this sample ends, if it is measured
     if (m.state == SampleState::kBetweenPasses) {
       n += std::snprintf(line + n, rest(), ",,,,,0,%s,", state);
     } else if (m.state == SampleState::kOffPath) {
@@ -118,9 +122,9 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
       const bool step = k > 0 && r.match.samples[k - 1].state == SampleState::kOnPath &&
                         r.match.samples[k - 1].move == m.move && s && steps_seen[m.move] < s->run.measures.size();
       if (step) {
-        const StepMeasure& sm = s->run.measures[steps_seen[m.move]++];
-        n += std::snprintf(line + n, rest(), "%.17g,%.17g,%.17g,%.17g,%.17g,%u,%s,", m.u, m.distance.hi, sm.arc_mm,
-                           sm.chord_mm, sm.arc_mm / stream.period_s, m.move + 1, state);
+        sm = &s->run.measures[steps_seen[m.move]++];
+        n += std::snprintf(line + n, rest(), "%.17g,%.17g,%.17g,%.17g,%.17g,%u,%s,", m.u, m.distance.hi, sm->arc_mm,
+                           sm->chord_mm, sm->arc_mm / stream.period_s, m.move + 1, state);
       } else {
         n += std::snprintf(line + n, rest(), "%.17g,%.17g,,,,%u,%s,", m.u, m.distance.hi, m.move + 1, state);
       }
@@ -130,7 +134,19 @@ void write_stream_trace(const std::string& path, const nurbs_io::PositionStream&
       const auto& p = stream.samples[k - 1];
       n += std::snprintf(line + n, rest(), "%.17g", std::hypot(q.x - p.x, q.y - p.y, q.z - p.z));
     }
-    std::snprintf(line + n, rest(), "\n");
+    // The enclosures: the foot's distance wherever there is a foot, the step's where it is measured.
+    if (m.state == SampleState::kBetweenPasses)
+      n += std::snprintf(line + n, rest(), ",,");
+    else
+      n += std::snprintf(line + n, rest(), ",%.17g,%.17g", m.distance.lo, m.distance.hi);
+    if (sm)
+      n += std::snprintf(line + n, rest(), ",%.17g,%.17g,%.17g,%.17g", sm->arc_lo_mm, sm->arc_hi_mm, sm->chord_lo_mm,
+                         sm->chord_mm);
+    else
+      n += std::snprintf(line + n, rest(), ",,,,");
+    const bool fallback = m.by_fallback || (sm && sm->by_fallback), wide = m.by_wide || (sm && sm->by_wide);
+    const char* tier = m.state == SampleState::kBetweenPasses ? "" : step_tier_name(fallback, wide);
+    std::snprintf(line + n, rest(), ",%s\n", tier);
     out.stream() << line;
   }
   out.commit();

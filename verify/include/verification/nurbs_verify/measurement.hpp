@@ -83,6 +83,13 @@ struct StepMeasure {
   double normal_accel_mm_s2 = 0;
 };
 
+/// The tier that decided a figure, as a trace's `tier` column spells it: "certified" (double
+/// intervals), "certified-wide" (the certified tier's MPFR intervals) or "mp50" (the 50-digit
+/// path, whose figure is its own enclosure).
+inline const char* step_tier_name(bool by_fallback, bool by_wide) {
+  return by_fallback ? "mp50" : by_wide ? "certified-wide" : "certified";
+}
+
 struct RunMetrics {
   std::size_t steps = 0;     ///< periods, the partial last one included
   double duration_s = 0;     ///< steps * T (a controller spends whole periods)
