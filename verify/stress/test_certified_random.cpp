@@ -215,3 +215,25 @@ TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
       "closest points the 50-digit search missed, %.1f boxes a position\n",
       positions, wide, widened_decided, missed, static_cast<double>(boxes) / static_cast<double>(positions));
 }
+
+// The first step of seeded case 498 crosses four spans of 0.04 to 1.5e-7 in u, one with a
+// near-stationary knot among speeds of 7e5 mm/u: doubles' rounding about the step's origin left
+// its length 3 % wide. Its pieces about their own span's point, and the parts whose width
+// cutting no longer narrows measured in the wide arithmetic, decide it without the fallback.
+TEST(CertifiedTier, StepsAcrossShortSpansAreDecided) {
+  const auto c = nurbs_stress::make_case(1, 498);
+  const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);
+  const auto points = points_of(c);
+  const nurbs_verify::ReferenceCurve reference(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  const nurbs_verify::CertifiedCurve cert(c.curve.degree, c.curve.knots, points, c.curve.weights);
+  auto run = nurbs::make_interpolator(nurbs::Variant::kTaylor2, curve,
+                                      nurbs::InterpolationSettings<double>{c.feed_mm_s, c.period_s, c.chord_tol_mm});
+  const auto p = run->step();
+  ASSERT_GT(cert.breakpoints_inside(p.u_start, p.u_end).size(), 2u);
+  const auto m = nurbs_verify::measure_step(cert, reference, p, c.period_s);
+  EXPECT_FALSE(m.by_fallback);
+  EXPECT_LE(m.arc_hi_mm - m.arc_lo_mm, nurbs_verify::kDecidedLengthRelative * m.arc_hi_mm);
+  const auto exact = nurbs_verify::arc_length(reference, Real(p.u_start), Real(p.u_end));
+  EXPECT_LE(Real(m.arc_lo_mm), exact.length + exact.error_estimate);
+  EXPECT_GE(Real(m.arc_hi_mm), exact.length - exact.error_estimate);
+}

@@ -14,6 +14,7 @@
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
 #include "nurbs_verify/certified_foot.hpp"
+#include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -271,3 +272,38 @@ TEST(CertifiedFoot, AClosedCurvesStartAndEndAreTwoTies) {
 }
 
 }  // namespace
+
+// A rational line (degree 1, weights 0.26 beside 5.4) and a straight run of a rational cubic:
+// the chord error of a step on a segment is decided at its ends, where the distance to the chord
+// is largest (it is convex), and at the corner between two segments the point past the chord's
+// end bounds it from below; the cubic's run by the hull of its Bezier points. Before, doubles
+// left all three open and the 50-digit fallback measured them.
+TEST(CertifiedChord, RationalLinesAndStraightRunsDecide) {
+  nurbs_io::CurveData line;
+  line.degree = 1;
+  line.knots = {0.0, 0.0, 0.290856478429369, 0.46466285337431434, 0.5165356940444077, 0.6720015786552359, 1.0, 1.0};
+  line.control_points = {{26.866, 4.682, 10.221},    {14.453, -0.856, -39.735},  {19.861, 0.238, 2.816},
+                         {-34.716, 18.943, -19.825}, {-21.217, 20.515, -21.541}, {-3.173, 27.643, -33.861}};
+  line.weights = {0.08755384407035931, 0.18273462443024993, 5.366013637416285,
+                  0.2589711670164161,  1.5969271096912818,  0.034467329820500374};
+  nurbs_io::CurveData run;
+  run.degree = 3;
+  run.knots = {0, 0, 0, 0, 0.5, 1, 1, 1, 1};
+  run.control_points = {{0, 0, 0}, {1, 2, 3}, {2, 4, 6}, {5, 10, 15}, {9, 1, 4}};
+  run.weights = {1, 3, 0.5, 1, 2};
+  struct Step {
+    const nurbs_io::CurveData* curve;
+    double a, b;
+  };
+  const Step steps[] = {{&line, 0.51350048250312574, 0.51353771368913059},  // on one segment
+                        {&line, 0.28884036803727581, 0.29088605010568158},  // across a corner
+                        {&run, 0.1, 0.3}};                                  // the cubic's straight span
+  for (const Step& s : steps) {
+    const auto cert = certified_of(*s.curve);
+    const auto ref = nurbs_verify::make_reference(*s.curve);
+    const auto c = nurbs_verify::certified_chord_error(cert, s.a, s.b);
+    const Real exact = nurbs_verify::chord_error(ref, Real(s.a), Real(s.b)).distance;
+    EXPECT_LE(c.hi - c.lo, nurbs_verify::kDecidedErrorWidthMm) << s.a << ".." << s.b << ": [" << c.lo << ", " << c.hi;
+    EXPECT_TRUE(contains(c, exact)) << s.a << ".." << s.b << ": [" << c.lo << ", " << c.hi << "] misses " << exact;
+  }
+}

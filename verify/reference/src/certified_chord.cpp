@@ -105,9 +105,37 @@ class SegmentDistance {
       if (t.upper() > length2_.lower()) t = meet(t, I(t.lower(), t_at(hi).upper()));
       hi_bound = upper();
     }
-    // A box's lower end is not needed (a point's gives the maximum's): only a point's is taken.
-    const B line_lo = point ? B((norm(n) / length_).lower()) : B(0);
-    return I(std::min(line_lo, hi_bound), hi_bound);
+    // A box's lower end is not needed (a point's gives the maximum's): only a point's is taken,
+    // past an end of the segment too (CertifiedChord.RationalLinesAndStraightRunsDecide).
+    B point_lo(0);
+    if (point) {
+      const B outside = std::max({B(0), B(-t.upper()), B((t - length2_).lower())});
+      const I x = I(outside) / I(length_.upper());
+      point_lo = sqrt(boost::numeric::square(norm(n) / I(length_.upper())) + boost::numeric::square(x)).lower();
+    }
+    return I(std::min(point_lo, hi_bound), hi_bound);
+  }
+
+  /// An upper bound of the distance over [lo, hi] by the hull of its Bezier points: the distance
+  /// to a segment is convex, so on their hull it is at most its largest value on them. Its slack
+  /// is the points' offset from the curve across the chord: none on a straight run, whose forms
+  /// decide only in boxes their third derivative makes tiny (CertifiedChord.RationalLinesAndStraightRunsDecide).
+  B hull_upper(const TaylorPieceOf<I>& piece, double lo, double hi) const {
+    const auto points = piece.hull(lo, hi);
+    B upper(0);
+    for (std::size_t i = 0; i <= piece.degree(); ++i) {
+      const V v = points[i] - A_;
+      const I t = dot(v, e_);
+      const B outside = std::max({B(0), B(-t.lower()), B((t - length2_).upper())});
+      const I line = norm(cross(v, e_)) / length_, x = I(outside) / length_;
+      const B d = sqrt(boost::numeric::square(I(line.upper())) + boost::numeric::square(I(x.upper()))).upper();
+      if (!(d >= upper)) {
+        if (d < upper) continue;
+        return B(std::numeric_limits<double>::infinity());  // a NaN (a weight's enclosure held 0): no bound
+      }
+      upper = d;
+    }
+    return upper;
   }
 
  private:
@@ -178,27 +206,41 @@ CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, con
   Bound best(0);  // the best lower bound: a point's distance
   std::priority_queue<Box<I>> boxes;
   Bound unsplittable_hi(0);  // boxes of one double: their enclosure is final
+  Bound ends_hi(0);          // the highest upper end at the pieces' ends
   const auto point_bound = [&](std::size_t piece, double u) {
     const I d = distance.over(pieces[piece], u, u);
     ++out.boxes;
     if (d.lower() > best) best = d.lower(), out.at_u = u;  // a point of the curve: the maximum is no less
+    return d.upper();
   };
+  const auto by_hull = [&](Box<I>& box) {  // where the forms left a box open, its hull may not
+    if (!(box.d.upper() - best > kCertifiedChordWidthMm)) return;
+    const Bound hull = distance.hull_upper(pieces[box.piece], box.lo, box.hi);
+    if (hull < box.d.upper()) box.d = I(std::min(box.d.lower(), hull), hull);
+  };
+  // A degree-1 piece is the straight segment between its ends, and the distance to a segment is
+  // convex along a segment: its ends hold its maximum (CertifiedChord.RationalLinesAndStraightRunsDecide).
+  const bool straight = !pieces.empty() && pieces.front().degree() == 1;
   for (std::size_t i = 0; i < pieces.size(); ++i) {  // the ends: knots (C' may jump) or a segment's ends
-    if (i > 0 || !ends_on_curve) point_bound(i, pieces[i].lo());
-    if (i + 1 < pieces.size() || !ends_on_curve) point_bound(i, pieces[i].hi());  // on the chord: 0
+    if (i > 0 || !ends_on_curve || straight) ends_hi = std::max(ends_hi, point_bound(i, pieces[i].lo()));
+    if (i + 1 < pieces.size() || !ends_on_curve || straight)  // on the chord: 0 but for rounding
+      ends_hi = std::max(ends_hi, point_bound(i, pieces[i].hi()));
     const double lo = pieces[i].lo(), hi = pieces[i].hi(), m = lo + (hi - lo) / 2;
-    if (!(lo < hi)) continue;
+    if (!(lo < hi) || straight) continue;
     const std::optional<double> vertex = m > lo && m < hi ? distance.vertex(pieces[i]) : std::nullopt;
     if (vertex) {  // a maximum inside: the whole piece's forms about it (one box decides a
                    // concave distance, the usual step), cut about it if they do not
       point_bound(i, *vertex);
       ++out.boxes;
-      boxes.push({i, lo, hi, distance.over(pieces[i], lo, hi, nullptr, best, *vertex), *vertex});
+      Box<I> box{i, lo, hi, distance.over(pieces[i], lo, hi, nullptr, best, *vertex), *vertex};
+      by_hull(box);
+      boxes.push(box);
       continue;
     }
     ++out.boxes;
     Box<I> box{i, lo, hi, {}, 0};
     box.d = distance.over(pieces[i], lo, hi, &box.probe);
+    by_hull(box);
     boxes.push(box);
   }
   while (!boxes.empty() && out.boxes < kMaxBoxes<I>) {
@@ -221,11 +263,13 @@ CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, con
       ++out.boxes;
       Box<I> child{top.piece, cut[i], cut[i + 1], {}, 0};
       child.d = distance.over(pieces[top.piece], child.lo, child.hi, &child.probe, best);
+      by_hull(child);
       if (child.d.upper() > best) boxes.push(child);  // else it holds no maximum
     }
   }
   out.lo = round_down(best);
-  out.hi = round_up(std::max({best, unsplittable_hi, boxes.empty() ? Bound(0) : Bound(boxes.top().d.upper())}));
+  out.hi = round_up(std::max(
+      {best, straight ? ends_hi : Bound(0), unsplittable_hi, boxes.empty() ? Bound(0) : Bound(boxes.top().d.upper())}));
   return out;
 }
 

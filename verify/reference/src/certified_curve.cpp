@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "wide_interval.hpp"
 
@@ -23,10 +24,17 @@ template <class I>
 void CertifiedCurve::triangle_level(Window<I>& d, std::size_t q, std::size_t offset, std::size_t s, std::size_t r,
                                     const I& u) const {
   const auto K = [&](std::size_t j) { return I(knots_[j + offset]); };
+  bool at_a_point = true;
+  if constexpr (!std::is_same_v<I, double>) at_a_point = u.lower() == u.upper();
   for (std::size_t j = q; j >= r; --j) {
     const std::size_t i = j + s - q;
     const I alpha = (u - K(i)) / (K(i + q - r + 1) - K(i));
-    for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
+    if (at_a_point) {                 // the convex form: d[j - 1]'s rounding enters once, weighed by 1 - alpha
+      const I beta = I(1.0) - alpha;  // (CertifiedChord.RationalLinesAndStraightRunsDecide)
+      for (int c = 0; c < 4; ++c) d[j][c] = beta * d[j - 1][c] + alpha * d[j][c];
+    } else {  // over an interval of u the difference form is exact in alpha
+      for (int c = 0; c < 4; ++c) d[j][c] = d[j - 1][c] + alpha * (d[j][c] - d[j - 1][c]);
+    }
   }
 }
 
@@ -168,6 +176,18 @@ std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box(std::size_t span, double lo, 
           Vec3Of<I>{I(max[0].upper()), I(max[1].upper()), I(max[2].upper())}};
 }
 
+template <class I>
+std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> CertifiedCurve::bezier_hull(std::size_t span, double lo, double hi,
+                                                                           const std::array<double, 3>& origin) const {
+  const Window<I> bezier = bezier_points<I>(span_net<I>(span, origin), span, lo, hi);
+  std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> out;
+  for (std::size_t i = 0; i <= degree_; ++i) {
+    const Homogeneous<I>& d = bezier[i];
+    out[i] = {d[0] / d[3], d[1] / d[3], d[2] / d[3]};
+  }
+  return out;
+}
+
 std::array<double, 3> CertifiedCurve::point_near(double u) const {
   const std::size_t s = span_of(u);
   const std::array<double, 3>& first = points_[s - degree_];
@@ -203,7 +223,9 @@ std::vector<double> CertifiedCurve::breakpoints_inside(double a, double b) const
   template SeriesVec3Of<I> CertifiedCurve::series<I>(std::size_t, double, double, const std::array<double, 3>&,       \
                                                      std::size_t) const;                                              \
   template std::array<Vec3Of<I>, 2> CertifiedCurve::piece_box<I>(std::size_t, double, double,                         \
-                                                                 const std::array<double, 3>&) const;
+                                                                 const std::array<double, 3>&) const;                 \
+  template std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> CertifiedCurve::bezier_hull<I>(                             \
+      std::size_t, double, double, const std::array<double, 3>&) const;
 NURBS_VERIFY_INSTANTIATE(Interval)
 NURBS_VERIFY_INSTANTIATE(WideInterval)
 #undef NURBS_VERIFY_INSTANTIATE

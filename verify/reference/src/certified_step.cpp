@@ -27,6 +27,22 @@ Enclosure meet(const Enclosure& a, const Enclosure& b) {
 
 namespace {
 
+/// A step's length from its pieces; where that is open and the step crosses a knot, again from
+/// pieces about their own span's point: the derivative nets' rounding is of the distance to the
+/// origin, which a step across a short span takes far from it (CertifiedTier.StepsAcrossShortSpansAreDecided).
+template <class I>
+Enclosure step_length(const CertifiedCurve& curve, const std::vector<TaylorPieceOf<I>>& pieces, double a, double b,
+                      IntervalPrecision& precision) {
+  const CertifiedLength arc = certified_arc_length(curve, pieces, arc_budget<I>());
+  Enclosure out{arc.lo, arc.hi};
+  if (arc.precision == IntervalPrecision::kWide) precision = IntervalPrecision::kWide;  // a part needed it
+  if (decides_length(out) || pieces.size() < 2) return out;
+  const CertifiedLength own =
+      certified_arc_length(curve, taylor_pieces<I>(curve, a, b, PieceOrigin::kOwnSpan), arc_budget<I>());
+  if (own.precision == IntervalPrecision::kWide) precision = IntervalPrecision::kWide;
+  return meet(out, {own.lo, own.hi});
+}
+
 template <class I>
 Enclosure enclosure(const I& x) {
   return {round_down(x.lower()), round_up(x.upper())};
@@ -45,8 +61,7 @@ CertifiedStep step_in(const CertifiedCurve& curve, double a, double b, const std
   const auto pieces = taylor_pieces<I>(curve, a, b);  // one set of series for every figure
   const CertifiedPointOf<I> at_a = pieces.front().evaluate_at(a), at_b = pieces.back().evaluate_at(b);
   CertifiedStep out;
-  const CertifiedLength arc = certified_arc_length(curve, pieces, arc_budget<I>());
-  out.arc_mm = {arc.lo, arc.hi};
+  out.arc_mm = step_length(curve, pieces, a, b, out.precision);
   const CertifiedChordError chord = certified_chord_error(pieces, at_a.c, at_b.c);
   out.chord_mm = {chord.lo, chord.hi};
   out.chord_at_u = chord.at_u;
@@ -61,8 +76,7 @@ CertifiedSampleStep sample_step_in(const CertifiedCurve& curve, double a, double
   const IntervalRounding upward;
   const auto pieces = taylor_pieces<I>(curve, a, b);
   CertifiedSampleStep out;
-  const CertifiedLength arc = certified_arc_length(curve, pieces, arc_budget<I>());
-  out.arc_mm = {arc.lo, arc.hi};
+  out.arc_mm = step_length(curve, pieces, a, b, out.precision);
   const auto& o = pieces.front().origin();
   const CertifiedChordError chord =
       certified_chord_error_to_segment(pieces, relative_to<I>(A, o), relative_to<I>(B, o));

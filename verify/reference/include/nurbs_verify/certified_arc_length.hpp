@@ -19,11 +19,14 @@
 
 namespace nurbs_verify {
 
-/// A piece is accepted when its enclosure is at most this wide relative to its length (issue
-/// #36: a length within 1e-12 relative, a step's few pieces and the rounding well inside it)...
-inline constexpr double kCertifiedArcRelative = 1e-13;
-/// ...or at most this wide, mm (a piece of a point curve, or of no length).
-inline constexpr double kCertifiedArcAbsoluteMm = 1e-16;
+/// A piece is accepted when its enclosure is at most this wide relative to its own length...
+inline constexpr double kCertifiedArcRelative = 5e-13;
+/// ...plus its share, by parameter, of this much of the range's chord (a piece about a zero of
+/// the speed, whose own length vanishes, gets its share)...
+inline constexpr double kCertifiedArcSharedRelative = 4e-13;
+/// ...and of this, mm (a point curve's). All pieces together then stay within a decided length
+/// (kDecidedLengthRelative = 1e-12 relative plus 1e-15 mm, certified_step.hpp), however many.
+inline constexpr double kCertifiedArcAbsoluteMm = 5e-16;
 /// Pieces one call may evaluate per knot span it meets: the bound on its work.
 inline constexpr std::size_t kCertifiedArcPiecesPerSpan = 512;
 /// The same in the wide arithmetic, which is tried where doubles did not decide and costs about

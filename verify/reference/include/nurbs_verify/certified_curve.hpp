@@ -52,6 +52,12 @@ class CertifiedCurve {
   /// IntervalRounding.
   template <class I = Interval>
   std::array<Vec3Of<I>, 2> piece_box(std::size_t span, double lo, double hi, const std::array<double, 3>& origin) const;
+  /// The piece's Bezier points (degree() + 1 of them), projected, about O: the piece lies in their
+  /// convex hull (positive weights), so a convex function of C is at most its largest value on
+  /// them. The caller holds an IntervalRounding.
+  template <class I = Interval>
+  std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> bezier_hull(std::size_t span, double lo, double hi,
+                                                             const std::array<double, 3>& origin) const;
   const std::array<double, 3>& control_point(std::size_t i) const { return points_[i]; }
   /// A double point near C(u), the origin a step from u is best evaluated about: the homogeneous
   /// points w (P - O) then carry only what moves the curve from there, so their rounding (and a

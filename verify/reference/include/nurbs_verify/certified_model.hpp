@@ -30,10 +30,18 @@ class TaylorPieceOf {
   double lo() const { return lo_; }
   double hi() const { return hi_; }
   const std::array<double, 3>& origin() const { return origin_; }
+  /// The curve's degree: 1 makes the piece a straight segment between its ends.
+  std::size_t degree() const { return curve_->degree(); }
+  /// The Bezier points of [lo, hi], a part of the piece, about its origin (CertifiedCurve::bezier_hull).
+  std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> hull(double lo, double hi) const {
+    return curve_->bezier_hull<I>(span_, lo, hi, origin_);
+  }
   /// C's series about the midpoint, and about every point of the piece (kSeriesTerms each; a
   /// piece of no length has none).
   const SeriesVec3Of<I>& at_midpoint() const { return at_m_; }
   const SeriesVec3Of<I>& over_piece() const { return over_; }
+  /// C's series about u, a point of the piece (kSeriesTerms). The caller holds an IntervalRounding.
+  SeriesVec3Of<I> series_at(double u) const { return curve_->series<I>(span_, u, u, origin_, kSeriesTerms); }
   double midpoint() const { return m_; }
   /// K, the model's order: its remainder (order K + 1) adds at most kModelRemainderMm.
   std::size_t order() const { return order_; }
