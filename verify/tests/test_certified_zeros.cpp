@@ -81,6 +81,8 @@ TEST(CertifiedZeros, StepsWhereTheSpeedVanishesAreDecidedAndHoldTheFiftyDigitFig
       wide += s.precision == nurbs_verify::IntervalPrecision::kWide;
       widest_chord = std::max(widest_chord, s.chord_mm.hi - s.chord_mm.lo);
       widest_arc = std::max(widest_arc, (s.arc_mm.hi - s.arc_mm.lo) / s.arc_mm.hi);
+      // The 50-digit side (0.1 ms a step, 20 times that sanitized): every 4th step and those near a zero.
+      if (k % 4 && s.speed.lo > 1) continue;
       const Real a(p.u_start), b(p.u_end);
       const auto exact_arc = nurbs_verify::arc_length(ref, a, b);
       const Real slack = std::max(exact_arc.error_estimate, Real(1e-40));

@@ -179,6 +179,10 @@ class SegmentDistance {
   I length_, length2_;
 };
 
+/// Boxes after which the gap between the bounds must have halved, or the search stops (the wide
+/// arithmetic takes over where doubles' rounding floors it: 4,096 boxes were 5 ms a step).
+constexpr std::size_t kChordProgressBoxes = 64;
+
 /// A box about the likely maximum is cut 2 / kProbeBoxFraction of its parent's width.
 constexpr double kProbeBoxFraction = 32;
 
@@ -243,9 +247,16 @@ CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, con
     by_hull(box);
     boxes.push(box);
   }
+  std::size_t next_check = out.boxes + kChordProgressBoxes;
+  Bound gap_at_check(std::numeric_limits<double>::infinity());
   while (!boxes.empty() && out.boxes < kMaxBoxes<I>) {
     const Box<I> top = boxes.top();
-    if (top.d.upper() - best <= kCertifiedChordWidthMm) break;
+    const Bound gap = top.d.upper() - best;
+    if (gap <= kCertifiedChordWidthMm) break;
+    if (out.boxes >= next_check) {  // the gap no longer halves: rounding is its width, not the boxes
+      if (!(gap < gap_at_check / 2)) break;
+      gap_at_check = gap, next_check = out.boxes + kChordProgressBoxes;
+    }
     boxes.pop();
     const double m = top.lo + (top.hi - top.lo) / 2;
     if (!(m > top.lo && m < top.hi)) {  // no double between its ends: as narrow as it gets
