@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "nurbs_verify/certified_step.hpp"
@@ -262,6 +263,8 @@ template <class I>
 struct Part {
   TaylorPieceOf<I> piece;
   double parent_width_per_u;
+  double parent_width;  ///< mm: the parts of the widest piece are measured first
+  bool operator<(const Part& o) const { return parent_width < o.parent_width; }
 };
 
 template <class I>
@@ -269,13 +272,17 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
                                std::size_t pieces_per_span, const PieceTolerance& tolerance) {
   CertifiedLength out;
   const std::size_t budget = std::max<std::size_t>(pieces_per_span, 1) * std::max<std::size_t>(pieces.size(), 1);
-  std::vector<Part<I>> todo;  // parts still to measure
+  std::vector<Part<I>> todo;  // parts still to measure, a heap: the widest piece's first
+  const auto cut = [&](Part<I> part) {
+    todo.push_back(std::move(part));
+    std::push_heap(todo.begin(), todo.end());
+  };
   I total(0.0);
   const auto measure = [&](const TaylorPieceOf<I>& p, double parent_width_per_u) {
     const double lo = p.lo(), hi = p.hi();
     PieceLength<I> length = piece_length(p, tolerance);
     ++out.pieces;
-    const double width_per_u = nearest_double(length.length.upper() - length.length.lower()) / (hi - lo);
+    const double width = nearest_double(length.length.upper() - length.length.lower()), width_per_u = width / (hi - lo);
     if constexpr (std::is_same_v<I, Interval>) {
       // Cutting no longer narrows it: doubles' rounding is its width (a near-zero of the speed
       // among fast spans: CertifiedTier.StepsAcrossShortSpansAreDecided). The wide
@@ -304,19 +311,20 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
       const std::optional<double> slowest = slowest_point(p);
       const double margin = (hi - lo) / 16;  // near an end, halving serves better
       if (slowest && *slowest > lo + margin && *slowest < hi - margin) {
-        todo.push_back({TaylorPieceOf<I>(curve, p.span(), *slowest, hi, p.origin()), width_per_u});
-        todo.push_back({TaylorPieceOf<I>(curve, p.span(), lo, *slowest, p.origin()), width_per_u});
+        cut({TaylorPieceOf<I>(curve, p.span(), *slowest, hi, p.origin()), width_per_u, width});
+        cut({TaylorPieceOf<I>(curve, p.span(), lo, *slowest, p.origin()), width_per_u, width});
         return;
       }
     }
-    for (std::size_t i = parts; i-- > 0;) {  // the last part first: the first is measured next
+    for (std::size_t i = 0; i < parts; ++i) {
       const double a = i == 0 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(parts);
       const double b = i + 1 == parts ? hi : lo + (hi - lo) * static_cast<double>(i + 1) / static_cast<double>(parts);
-      todo.push_back({TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), p.origin()), width_per_u});
+      cut({TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), p.origin()), width_per_u, width});
     }
   };
   for (const TaylorPieceOf<I>& p : pieces) measure(p, std::numeric_limits<double>::infinity());
   while (!todo.empty()) {
+    std::pop_heap(todo.begin(), todo.end());
     const Part<I> part = todo.back();
     todo.pop_back();
     measure(part.piece, part.parent_width_per_u);
