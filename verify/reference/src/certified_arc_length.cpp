@@ -282,7 +282,9 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
     const double lo = p.lo(), hi = p.hi();
     PieceLength<I> length = piece_length(p, tolerance);
     ++out.pieces;
-    const double width = nearest_double(length.length.upper() - length.length.lower()), width_per_u = width / (hi - lo);
+    const double measured = nearest_double(length.length.upper() - length.length.lower());
+    const double width = std::isnan(measured) ? std::numeric_limits<double>::infinity() : measured,
+                 width_per_u = width / (hi - lo);  // a NaN would break the heap's order
     if constexpr (std::is_same_v<I, Interval>) {
       // Cutting no longer narrows it: doubles' rounding is its width (a near-zero of the speed
       // among fast spans: CertifiedTier.StepsAcrossShortSpansAreDecided). The wide
