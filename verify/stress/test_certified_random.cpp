@@ -217,9 +217,9 @@ TEST(CertifiedTier, SeededRandomCurvesFeetHoldTheFiftyDigitDistance) {
 }
 
 // The first step of seeded case 498 crosses four spans of 0.04 to 1.5e-7 in u, one with a
-// near-stationary knot among speeds of 7e5 mm/u: doubles' rounding about the step's origin left
-// its length 3 % wide. Its pieces about their own span's point, and the parts whose width
-// cutting no longer narrows measured in the wide arithmetic, decide it without the fallback.
+// near-stationary knot among speeds of 7e5 mm/u, where doubles' rounding about the step's
+// origin is wide: its pieces about their own span's point, and the parts whose width cutting
+// no longer narrows measured in the wide arithmetic, decide it without the fallback.
 TEST(CertifiedTier, StepsAcrossShortSpansAreDecided) {
   const auto c = nurbs_stress::make_case(1, 498);
   const nurbs::NurbsCurve<double> curve(c.curve.degree, c.curve.knots, c.curve.control_points, c.curve.weights);

@@ -276,8 +276,8 @@ TEST(CertifiedFoot, AClosedCurvesStartAndEndAreTwoTies) {
 // A rational line (degree 1, weights 0.26 beside 5.4) and a straight run of a rational cubic:
 // the chord error of a step on a segment is decided at its ends, where the distance to the chord
 // is largest (it is convex), and at the corner between two segments the point past the chord's
-// end bounds it from below; the cubic's run by the hull of its Bezier points. Before, doubles
-// left all three open and the 50-digit fallback measured them.
+// end bounds it from below; the cubic's run by the hull of its Bezier points. Each decides in
+// doubles, holding the 50-digit figure.
 TEST(CertifiedChord, RationalLinesAndStraightRunsDecide) {
   nurbs_io::CurveData line;
   line.degree = 1;

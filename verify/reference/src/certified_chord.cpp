@@ -179,8 +179,8 @@ class SegmentDistance {
   I length_, length2_;
 };
 
-/// Boxes after which the gap between the bounds must have halved, or the search stops (the wide
-/// arithmetic takes over where doubles' rounding floors it: 4,096 boxes were 5 ms a step).
+/// Boxes after which the gap between the bounds must have halved, or the search stops: doubles'
+/// rounding floors it there, and the wide arithmetic takes over.
 constexpr std::size_t kChordProgressBoxes = 64;
 
 /// A box about the likely maximum is cut 2 / kProbeBoxFraction of its parent's width.
