@@ -126,22 +126,31 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& d) {
   return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights);
 }
 
-ReferenceCurve make_reference(const nurbs_io::LoadedCurve& curve) {
-  if (curve.move != nurbs_io::MoveKind::kHelix || !curve.arc) return make_reference(curve.data);
+std::optional<HelixNumbers> helix_numbers(const nurbs_io::LoadedCurve& curve) {
+  if (curve.move != nurbs_io::MoveKind::kHelix || !curve.arc) return std::nullopt;
   const nurbs_io::ArcGeometry& arc = *curve.arc;
-  const HelixNumbers helix{{arc.from.x, arc.from.y, arc.from.z},
-                           {arc.to.x, arc.to.y, arc.to.z},
-                           {arc.centre.x, arc.centre.y, arc.centre.z},
-                           nurbs_io::plane_axes(arc.plane),
-                           arc.sweep_rad};
-  const nurbs_io::CurveData& d = curve.data;
-  return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights, helix);
+  return HelixNumbers{{arc.from.x, arc.from.y, arc.from.z},
+                      {arc.to.x, arc.to.y, arc.to.z},
+                      {arc.centre.x, arc.centre.y, arc.centre.z},
+                      nurbs_io::plane_axes(arc.plane),
+                      arc.sweep_rad};
 }
 
-bool certified_tier_measures(const nurbs_io::LoadedCurve& curve) { return curve.move != nurbs_io::MoveKind::kHelix; }
+ReferenceCurve make_reference(const nurbs_io::LoadedCurve& curve) {
+  const auto helix = helix_numbers(curve);
+  if (!helix) return make_reference(curve.data);
+  const nurbs_io::CurveData& d = curve.data;
+  return ReferenceCurve(d.degree, d.knots, raw_points(d), d.weights, *helix);
+}
 
 CertifiedCurve make_certified(const nurbs_io::CurveData& d) {
   return CertifiedCurve(d.degree, d.knots, raw_points(d), d.weights);
+}
+
+std::optional<CertifiedHelix> make_certified_helix(const nurbs_io::LoadedCurve& curve) {
+  const auto helix = helix_numbers(curve);
+  if (!helix) return std::nullopt;
+  return CertifiedHelix(*helix, make_certified(curve.data));
 }
 
 CurvatureMeasures curvature_measures(const ReferenceCurve& ref, const Real& a, const Real& arc, double feed_mm_s,
@@ -186,9 +195,12 @@ StepMeasure measure_step(const ReferenceCurve& ref, const CommandedPeriod& p, do
   return m;
 }
 
-StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallback, const CommandedPeriod& p,
-                         double period_s) {
-  const CertifiedStep c = certified_step_widened(cert, p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z});
+namespace {
+
+/// A step's measures from the certified tier's enclosures, or by the 50-digit fallback (marked)
+/// where one is too wide to decide.
+StepMeasure from_certified(const CertifiedStep& c, const ReferenceCurve& fallback, const CommandedPeriod& p,
+                           double period_s) {
   if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm) || !decides_error(c.eval_error_mm)) {
     StepMeasure m = measure_step(fallback, p, period_s);
     m.by_fallback = true;
@@ -208,6 +220,20 @@ StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallb
   m.chord_estimate_mm = k.chord_estimate_mm;
   m.normal_accel_mm_s2 = k.normal_accel_mm_s2;
   return m;
+}
+
+}  // namespace
+
+StepMeasure measure_step(const CertifiedCurve& cert, const ReferenceCurve& fallback, const CommandedPeriod& p,
+                         double period_s) {
+  return from_certified(certified_step_widened(cert, p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z}),
+                        fallback, p, period_s);
+}
+
+StepMeasure measure_step(const CertifiedHelix& helix, const ReferenceCurve& fallback, const CommandedPeriod& p,
+                         double period_s) {
+  return from_certified(helix.step(p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z}), fallback, p,
+                        period_s);
 }
 
 namespace {
@@ -231,9 +257,15 @@ StepMeasure unmeasurable() {
   return m;
 }
 
+/// The certified tier's curve of a run: a NURBS, or a helix over its fit; neither in a 50-digit run.
+struct CertifiedTier {
+  std::optional<CertifiedCurve> curve;
+  std::optional<CertifiedHelix> helix;
+};
+
 /// Every step measured against the reference, spread over `threads` threads; by the certified
-/// tier if `cert`, else by the 50-digit one (marked a fallback if `fallback`: a certified run's helix).
-std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedCurve* cert, bool fallback,
+/// tier, else (a 50-digit run) by the 50-digit one.
+std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const CertifiedTier& cert,
                                        const std::vector<CommandedPeriod>& periods, double period_s, unsigned threads,
                                        const Progress& progress) {
   std::vector<StepMeasure> measures(periods.size());
@@ -242,11 +274,12 @@ std::vector<StepMeasure> measure_steps(const ReferenceCurve& ref, const Certifie
       [&](std::size_t i) {
         if (!finite_period(periods[i])) {
           measures[i] = unmeasurable();
-        } else if (cert) {
-          measures[i] = measure_step(*cert, ref, periods[i], period_s);
+        } else if (cert.helix) {
+          measures[i] = measure_step(*cert.helix, ref, periods[i], period_s);
+        } else if (cert.curve) {
+          measures[i] = measure_step(*cert.curve, ref, periods[i], period_s);
         } else {
           measures[i] = measure_step(ref, periods[i], period_s);
-          measures[i].by_fallback = fallback;
         }
       },
       progress);
@@ -398,7 +431,7 @@ CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads) {
 }
 
 /// A run of `curve` with its name, settings and the curve's whole length, nothing measured yet.
-VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const CertifiedCurve* cert,
+VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const CertifiedTier& cert,
                     const RunConfig& cfg, unsigned threads) {
   VerifiedRun run;
   run.curve_name = curve.data.name;
@@ -406,8 +439,14 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
   run.fit_distance_mm = curve.fit_distance_mm;
   run.config = cfg;
   RunMetrics& m = run.metrics;
-  const CertifiedLength whole = cert ? whole_length(*cert, threads) : CertifiedLength{};
-  if (cert && decides_length({whole.lo, whole.hi})) {
+  CertifiedLength whole{};
+  if (cert.helix) {
+    const Enclosure l = cert.helix->length();
+    whole = {l.lo, l.hi};
+  } else if (cert.curve) {
+    whole = whole_length(*cert.curve, threads);
+  }
+  if ((cert.helix || cert.curve) && decides_length({whole.lo, whole.hi})) {
     m.arc_length_by_wide = whole.precision == IntervalPrecision::kWide;
     m.arc_length_lo_mm = whole.lo;
     m.arc_length_hi_mm = whole.hi;
@@ -422,23 +461,21 @@ VerifiedRun new_run(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& re
   return run;
 }
 
-/// The certified evaluator of a run's curve, if its tier is the certified one and it measures the curve.
-std::optional<CertifiedCurve> certified_for(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
-  if (cfg.reference != ReferenceTier::kCertified || !certified_tier_measures(curve)) return std::nullopt;
-  return make_certified(curve.data);
+/// The certified tier's curve of a run, if its tier is the certified one.
+CertifiedTier certified_for(const nurbs_io::LoadedCurve& curve, const RunConfig& cfg) {
+  CertifiedTier t;
+  if (cfg.reference != ReferenceTier::kCertified) return t;
+  t.helix = make_certified_helix(curve);
+  if (!t.helix) t.curve = make_certified(curve.data);
+  return t;
 }
-/// Whether a run's steps the 50-digit tier measures stand in for the certified tier's.
-bool by_fallback(const RunConfig& cfg, const std::optional<CertifiedCurve>& cert) {
-  return cfg.reference == ReferenceTier::kCertified && !cert;
-}
-const CertifiedCurve* pointer(const std::optional<CertifiedCurve>& c) { return c ? &*c : nullptr; }
 
 }  // namespace
 
 VerifiedRun verify_periods(const nurbs_io::LoadedCurve& curve, const ReferenceCurve& ref, const RunConfig& cfg,
                            std::vector<CommandedPeriod> periods, unsigned threads, const Progress& progress) {
-  const auto cert = certified_for(curve, cfg);
-  auto measures = measure_steps(ref, pointer(cert), by_fallback(cfg, cert), periods, cfg.period_s, threads, progress);
+  const CertifiedTier cert = certified_for(curve, cfg);
+  auto measures = measure_steps(ref, cert, periods, cfg.period_s, threads, progress);
   return fold_measured_steps(curve, ref, cfg, std::move(periods), std::move(measures), threads);
 }
 
@@ -454,10 +491,10 @@ VerifiedRun fold_measured_steps(const nurbs_io::LoadedCurve& curve, const Refere
 
 struct MeasuredFold::State {
   State(const nurbs_io::LoadedCurve& c, const ReferenceCurve& r, const RunConfig& cfg, unsigned threads)
-      : curve(c), ref(r), cert(certified_for(c, cfg)), run(new_run(c, r, pointer(cert), cfg, threads)), fold(r, run) {}
+      : curve(c), ref(r), cert(certified_for(c, cfg)), run(new_run(c, r, cert, cfg, threads)), fold(r, run) {}
   const nurbs_io::LoadedCurve& curve;
   const ReferenceCurve& ref;
-  std::optional<CertifiedCurve> cert;
+  CertifiedTier cert;
   VerifiedRun run;
   RunFold fold;
 };
@@ -491,13 +528,13 @@ struct PeriodStream::State {
         cert(certified_for(c, cfg)),
         threads(t),
         progress(std::move(p)),
-        run(new_run(c, r, pointer(cert), cfg, t)),
+        run(new_run(c, r, cert, cfg, t)),
         fold(r, run) {
     chunk.reserve(std::min<std::size_t>(cfg.record_chunk, 1 << 20));
   }
   const nurbs_io::LoadedCurve& curve;
   const ReferenceCurve& ref;
-  std::optional<CertifiedCurve> cert;
+  CertifiedTier cert;
   unsigned threads;
   Progress progress;
   VerifiedRun run;
@@ -508,8 +545,7 @@ struct PeriodStream::State {
   void measure_chunk() {
     Progress chunk_progress;
     if (progress) chunk_progress = [&](std::size_t done, std::size_t n) { progress(measured + done, measured + n); };
-    const auto measures = measure_steps(ref, pointer(cert), by_fallback(run.config, cert), chunk, run.config.period_s,
-                                        threads, chunk_progress);
+    const auto measures = measure_steps(ref, cert, chunk, run.config.period_s, threads, chunk_progress);
     for (std::size_t k = 0; k < chunk.size(); ++k) fold.add(chunk[k], measures[k]);
     measured += chunk.size();
     chunk.clear();

@@ -5,6 +5,7 @@ add_executable(verify_tests
   test_reference_truth.cpp
   test_certified.cpp
   test_certified_zeros.cpp
+  test_certified_helix.cpp
   test_jerk_time_bound.cpp
   test_run_gates.cpp
   test_foot_point.cpp

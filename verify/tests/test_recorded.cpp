@@ -436,8 +436,8 @@ TEST(Recorded, ALoopsMovesOnOneLineAreSplitByGeometry) {
 
 // Issue #37's helix: the reference evaluates it in closed form, so a stream 3 um outside a
 // two-turn helix (R 10, 2 mm down) is 3 um from it to 1e-12 mm, not to the fit's bound; 3 um
-// along the axis is 3 um cos(slope) away. The certified tier leaves a helix to the 50-digit one,
-// and says so: every foot and step is counted a fallback.
+// along the axis is 3 um cos(slope) away. The certified tier measures every foot and step
+// (certified_helix.hpp), each enclosure holding the 50-digit tier's figure.
 TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   const auto program =
       nurbs_io::parse_gcode("G21 G17 G90 F3000\nG0 X10 Y0 Z0\nG3 X10 Y0 I-10 J0 Z-2 P2\n", "helix.ngc");
@@ -463,10 +463,31 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   EXPECT_GT(program.segments[0].fit_distance_mm, 1e-9);  // what measuring the fit would have missed by
   // Every sample but the two beside its ends (their feet clamped there: not yet, no longer on it).
   EXPECT_EQ(seg.samples, stream.samples.size() - 2);
-  EXPECT_EQ(seg.run.metrics.feet_by_fallback, seg.samples);
-  EXPECT_EQ(seg.run.metrics.steps_by_fallback, seg.run.metrics.steps);
-  EXPECT_TRUE(seg.run.metrics.arc_length_by_fallback);
+  EXPECT_EQ(seg.run.metrics.feet_by_fallback, 0u);
+  EXPECT_EQ(seg.run.metrics.steps_by_fallback, 0u);
+  EXPECT_FALSE(seg.run.metrics.arc_length_by_fallback);
   EXPECT_TRUE(nurbs_verify::recorded_failures(r).empty()) << nurbs_verify::recorded_failures(r).front();
+  nurbs_verify::RecordedSettings fifty{std::nullopt, std::nullopt, 0, 0, 0.1};
+  fifty.reference = nurbs_verify::ReferenceTier::kMp50;
+  const auto mp = nurbs_verify::verify_recorded(program, stream, fifty, 2);
+  ASSERT_EQ(mp.segments.size(), 1u);
+  const auto holds = [](double lo, double hi, double v) { return lo - 1e-15 <= v && v <= hi + 1e-15; };
+  for (std::size_t k = seg.first; k <= seg.last; ++k) {
+    const auto& d = r.match.samples[k].distance;
+    EXPECT_TRUE(holds(d.lo, d.hi, contour(mp, k))) << k;
+    EXPECT_LE(d.hi - d.lo, 1e-12) << k;
+  }
+  const auto& ours = seg.run.measures;
+  const auto& theirs = mp.segments[0].run.measures;
+  ASSERT_EQ(ours.size(), theirs.size());
+  ASSERT_GT(ours.size(), 2500u);
+  for (std::size_t j = 0; j < ours.size(); ++j) {
+    // Between feet the two searches place a rounding apart (1e-16 of the sweep: ~1e-14 mm of arc).
+    EXPECT_NEAR(ours[j].arc_mm, theirs[j].arc_mm, 1e-13) << j;
+    EXPECT_LE(ours[j].arc_hi_mm - ours[j].arc_lo_mm, 1e-12 * ours[j].arc_hi_mm) << j;
+    EXPECT_TRUE(holds(ours[j].chord_lo_mm, ours[j].chord_mm, theirs[j].chord_mm)) << j;
+    EXPECT_LE(ours[j].chord_mm - ours[j].chord_lo_mm, 1e-12) << j;
+  }
   for (auto& q : stream.samples) {
     const double a = std::atan2(q.y, q.x), rr = std::hypot(q.x, q.y) - d;
     q.x = rr * std::cos(a), q.y = rr * std::sin(a), q.z += d;

@@ -221,7 +221,7 @@ TEST(ReferenceTruth, AHelixIsItsClosedFormAtItsFitsAngle) {
   EXPECT_GT(run.metrics.eval_error_max_mm, 1e-9);  // the fit's distance, which the fit's own reference hides
   EXPECT_LE(run.metrics.eval_error_max_mm, seg.fit_distance_mm + 1e-12);
   EXPECT_EQ(run.fit_distance_mm, seg.fit_distance_mm);
-  EXPECT_EQ(run.metrics.steps_by_fallback, run.metrics.steps);  // the certified tier has no helix
+  EXPECT_EQ(run.metrics.steps_by_fallback, 0u);  // the certified tier measures a helix (certified_helix.hpp)
   EXPECT_LT(run.metrics.end_error_mm, 1e-12);
   EXPECT_NEAR(run.metrics.arc_length_mm, std::sqrt(3600 * M_PI * M_PI + 9), 1e-9);
 }

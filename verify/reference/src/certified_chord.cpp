@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "nurbs_verify/certified_helix_piece.hpp"
 #include "nurbs_verify/certified_series.hpp"
 #include "wide_interval.hpp"
 
@@ -36,7 +37,8 @@ class SegmentDistance {
 
   /// Where a piece's maximum is likely: the vertex of g's parabola (g = |n|^2) seen from its
   /// midpoint, then from that vertex (two Newton steps on g'), if it is a maximum inside.
-  std::optional<double> vertex(const TaylorPieceOf<I>& piece) const {
+  template <class Piece>
+  std::optional<double> vertex(const Piece& piece) const {
     const double lo = piece.lo(), hi = piece.hi();
     double v = lo + (hi - lo) / 2;
     for (int step = 0; step < kVertexNewtonSteps; ++step) {
@@ -55,7 +57,8 @@ class SegmentDistance {
   /// taken about `centre` (in it; default its midpoint); `probe`, if given, gets where in it
   /// the maximum is likely (the parabola's vertex: a Newton step on g'). An upper end at most
   /// `enough` is not narrowed further (the box is dropped either way).
-  I over(const TaylorPieceOf<I>& piece, double lo, double hi, double* probe = nullptr,
+  template <class Piece>
+  I over(const Piece& piece, double lo, double hi, double* probe = nullptr,
          const B& enough = B(-std::numeric_limits<double>::infinity()),
          std::optional<double> centre = std::nullopt) const {
     const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
@@ -120,10 +123,11 @@ class SegmentDistance {
   /// to a segment is convex, so on their hull it is at most its largest value on them. Its slack
   /// is the points' offset from the curve across the chord: none on a straight run, whose forms
   /// decide only in boxes their third derivative makes tiny (CertifiedChord.RationalLinesAndStraightRunsDecide).
-  B hull_upper(const TaylorPieceOf<I>& piece, double lo, double hi) const {
+  template <class Piece>
+  B hull_upper(const Piece& piece, double lo, double hi) const {
     const auto points = piece.hull(lo, hi);
     B upper(0);
-    for (std::size_t i = 0; i <= piece.degree(); ++i) {
+    for (std::size_t i = 0; i < piece.hull_size(); ++i) {
       const V v = points[i] - A_;
       const I t = dot(v, e_);
       const B outside = std::max({B(0), B(-t.lower()), B((t - length2_).upper())});
@@ -201,8 +205,8 @@ constexpr std::size_t kMaxBoxes = std::is_same_v<I, Interval> ? kCertifiedChordM
 
 /// The branch and bound over a step's pieces, everything about their origin O (A and B too);
 /// rounding already upward.
-template <class I>
-CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A, const Vec3Of<I>& B,
+template <class I, class Piece>
+CertifiedChordError chord_about(const std::vector<Piece>& pieces, const Vec3Of<I>& A, const Vec3Of<I>& B,
                                 bool ends_on_curve) {
   using Bound = BoundOf<I>;
   const SegmentDistance<I> distance(A, B);
@@ -224,7 +228,7 @@ CertifiedChordError chord_about(const std::vector<TaylorPieceOf<I>>& pieces, con
   };
   // A degree-1 piece is the straight segment between its ends, and the distance to a segment is
   // convex along a segment: its ends hold its maximum (CertifiedChord.RationalLinesAndStraightRunsDecide).
-  const bool straight = !pieces.empty() && pieces.front().degree() == 1;
+  const bool straight = !pieces.empty() && pieces.front().straight();
   for (std::size_t i = 0; i < pieces.size(); ++i) {  // the ends: knots (C' may jump) or a segment's ends
     if (i > 0 || !ends_on_curve || straight) ends_hi = std::max(ends_hi, point_bound(i, pieces[i].lo()));
     if (i + 1 < pieces.size() || !ends_on_curve || straight)  // on the chord: 0 but for rounding
@@ -305,6 +309,12 @@ CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPie
                                                      const Vec3Of<I>& B) {
   const IntervalRounding upward;
   return chord_about(pieces, A, B, false);
+}
+
+CertifiedChordError certified_helix_chord_error(const HelixPiece& piece, const IntervalVec3& A, const IntervalVec3& B,
+                                                bool ends_on_curve) {
+  const IntervalRounding upward;
+  return chord_about(std::vector<HelixPiece>{piece}, A, B, ends_on_curve);
 }
 
 CertifiedChordError certified_chord_error(const CertifiedCurve& curve, double a, double b,

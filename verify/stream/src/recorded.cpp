@@ -57,13 +57,22 @@ StepMeasure enclosed_step(const Enclosure& arc_mm, const Enclosure& chord_mm, bo
 
 /// The same step by the certified tier between the feet: the arc and the chord error against the
 /// samples' segment enclosed; a step it cannot narrow enough by the 50-digit tier.
-std::pair<CommandedPeriod, StepMeasure> certified_curve_step(const CertifiedCurve& cert, const ReferenceCurve& curve,
+/// The certified tier of a move that is no line nor planar arc: its NURBS, or a helix over its fit.
+struct CertifiedMove {
+  std::optional<CertifiedCurve> curve;
+  std::optional<CertifiedHelix> helix;
+  CertifiedSampleStep sample_step(double a, double b, const Point& A, const Point& B) const {
+    return helix ? helix->sample_step(a, b, A, B) : certified_sample_step_widened(*curve, a, b, A, B);
+  }
+};
+
+std::pair<CommandedPeriod, StepMeasure> certified_curve_step(const CertifiedMove& cert, const ReferenceCurve& curve,
                                                              const nurbs_io::StreamSample& from,
                                                              const nurbs_io::StreamSample& to, double u_from,
                                                              double u_to, double feed_mm_s, double period_s) {
   const bool back = u_to < u_from;
-  const CertifiedSampleStep c = certified_sample_step_widened(cert, back ? u_to : u_from, back ? u_from : u_to,
-                                                              array(back ? to : from), array(back ? from : to));
+  const CertifiedSampleStep c =
+      cert.sample_step(back ? u_to : u_from, back ? u_from : u_to, array(back ? to : from), array(back ? from : to));
   if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm)) {
     auto fallback = fifty_digit_step(curve, from, to, u_from, u_to, feed_mm_s, period_s);
     fallback.second.by_fallback = true;
@@ -165,8 +174,12 @@ RecordedSegment measure_move(const StreamPath& path, std::size_t i, const nurbs_
            (move.geometry == MoveGeometry::kArc && in_plane(move.arc, s[k]) && in_plane(move.arc, s[k + 1]));
   };
   const bool all_closed = std::all_of(steps.begin(), steps.end(), closed);
-  const std::optional<CertifiedCurve> cert =
-      certified && !all_closed && certified_tier_measures(seg) ? std::optional(make_certified(seg.data)) : std::nullopt;
+  std::optional<CertifiedMove> cert;
+  if (certified && !all_closed) {
+    cert.emplace();
+    cert->helix = make_certified_helix(seg);
+    if (!cert->helix) cert->curve = make_certified(seg.data);
+  }
   const std::size_t chunk = std::max<std::size_t>(1, std::min(steps.size(), settings.record_chunk));
   std::vector<CommandedPeriod> periods(chunk);
   std::vector<StepMeasure> measures(chunk);
@@ -184,7 +197,6 @@ RecordedSegment measure_move(const StreamPath& path, std::size_t i, const nurbs_
             certified_curve_step(*cert, ref, s[k], s[k + 1], a.u, b.u, feed, stream.period_s);
       else
         std::tie(periods[j], measures[j]) = fifty_digit_step(ref, s[k], s[k + 1], a.u, b.u, feed, stream.period_s);
-      measures[j].by_fallback = measures[j].by_fallback || (certified && !cert && !closed(k));
     });
     for (std::size_t j = 0; j < n; ++j) fold.add(periods[j], measures[j]);
   }

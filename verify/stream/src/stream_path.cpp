@@ -50,16 +50,16 @@ std::optional<PlanarArc> closed_arc(const nurbs_io::LoadedCurve& m) {
 /// A move's reference, and for a NURBS or helix its nearest-point search and progress scale.
 struct StreamPath::Curve {
   Curve(const nurbs_io::LoadedCurve& seg, ReferenceTier tier) : ref(make_reference(seg)) {
-    if (tier == ReferenceTier::kCertified && certified_tier_measures(seg)) {
-      certified_curve.emplace(make_certified(seg.data));
-      certified.emplace(*certified_curve);
-    }
-    fallback_only = tier == ReferenceTier::kCertified && !certified;
+    if (tier != ReferenceTier::kCertified) return;
+    helix = make_certified_helix(seg);
+    if (helix) return;
+    certified_curve.emplace(make_certified(seg.data));
+    certified.emplace(*certified_curve);
   }
   ReferenceCurve ref;
   std::optional<CertifiedCurve> certified_curve;
   std::optional<CertifiedFootFinder> certified;
-  bool fallback_only = false;  ///< a certified run's helix: its feet are the 50-digit search's
+  std::optional<CertifiedHelix> helix;  ///< a helix's certified tier, its own foot search
   std::once_flag mp50_built;
   std::optional<FootPointFinder> mp50;
   std::vector<double> u_table, s_table;  ///< the progress scale: arc length (mm) at parameters
@@ -269,13 +269,13 @@ PathFoot StreamPath::foot(std::size_t i, const std::array<double, 3>& q, double 
     Enclosure d;
   };
   std::vector<Tie> ties;
-  if (c.certified) {
+  if (c.certified || c.helix) {
     const auto decides = [](const std::vector<CertifiedFoot>& places) {
       return !places.empty() && std::all_of(places.begin(), places.end(),
                                             [](const CertifiedFoot& p) { return decides_error(p.distance); });
     };
-    auto places = c.certified->closest_ties(q, kFootTieMm, hint);
-    if (!decides(places)) {  // the same search in the wide arithmetic
+    auto places = c.helix ? c.helix->closest_ties(q, kFootTieMm) : c.certified->closest_ties(q, kFootTieMm, hint);
+    if (!decides(places) && c.certified) {  // the same search in the wide arithmetic
       auto wide = c.certified->closest_ties(q, kFootTieMm, hint, IntervalPrecision::kWide);
       if (decides(wide)) places = std::move(wide), f.by_wide = true;
     }
@@ -297,7 +297,6 @@ PathFoot StreamPath::foot(std::size_t i, const std::array<double, 3>& q, double 
       }
     }
   } else {
-    f.by_fallback = c.fallback_only;
     for (const auto& p : c.fifty_digit().closest_ties(q)) {
       const double d = p.distance.convert_to<double>();
       ties.push_back({p.u.convert_to<double>(), {d, d}});

@@ -14,6 +14,7 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_verify/certified_curve.hpp"
+#include "nurbs_verify/certified_helix.hpp"
 #include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/gates.hpp"
 #include "nurbs_verify/reference_curve.hpp"
@@ -214,9 +215,8 @@ ReferenceCurve make_reference(const nurbs_io::CurveData& data);
 /// The reference for a program's move: a helix's closed form over its fit's parameter, else its
 /// NURBS's numbers as above.
 ReferenceCurve make_reference(const nurbs_io::LoadedCurve& curve);
-/// Whether the certified tier measures a curve: not a helix, which the reference evaluates in
-/// closed form in 50 digits only (its steps and feet are the 50-digit tier's, counted as fallbacks).
-bool certified_tier_measures(const nurbs_io::LoadedCurve& curve);
+/// A helix move's closed form (its program's numbers), or none for any other curve.
+std::optional<HelixNumbers> helix_numbers(const nurbs_io::LoadedCurve& curve);
 
 /// Runs every (curve, config) pair as one lane of a single batched interpolator (double),
 /// each lane to its own end, handing each lane's periods to sink(lane, period) as they come
@@ -297,9 +297,15 @@ StepMeasure measure_step(const ReferenceCurve& reference, const CommandedPeriod&
 /// The certified tier's evaluator for a loaded curve file (its raw numbers, as make_reference).
 CertifiedCurve make_certified(const nurbs_io::CurveData& data);
 
+/// The certified tier's helix for a program's helical move (certified_helix.hpp), over its fit.
+std::optional<CertifiedHelix> make_certified_helix(const nurbs_io::LoadedCurve& curve);
+
 /// Measures one step by the certified tier: its figures enclosed (certified_step.hpp); a step
 /// whose enclosures are too wide to decide (extreme weights) by the 50-digit fallback, marked.
 StepMeasure measure_step(const CertifiedCurve& reference, const ReferenceCurve& fallback, const CommandedPeriod& period,
+                         double period_s);
+/// The same on a helix (certified_helix.hpp), whose fallback is its closed form in 50 digits.
+StepMeasure measure_step(const CertifiedHelix& reference, const ReferenceCurve& fallback, const CommandedPeriod& period,
                          double period_s);
 
 }  // namespace nurbs_verify

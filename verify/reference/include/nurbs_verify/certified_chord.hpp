@@ -51,4 +51,10 @@ template <class I>
 CertifiedChordError certified_chord_error_to_segment(const std::vector<TaylorPieceOf<I>>& pieces, const Vec3Of<I>& A,
                                                      const Vec3Of<I>& B);
 
+class HelixPiece;  // certified_helix_piece.hpp
+/// Over one step of a helix (certified_helix.hpp), against [A, B] in the step's frame; A and B
+/// the step's ends on the helix if `ends_on_curve`, else a recorded stream's samples.
+CertifiedChordError certified_helix_chord_error(const HelixPiece& piece, const IntervalVec3& A, const IntervalVec3& B,
+                                                bool ends_on_curve);
+
 }  // namespace nurbs_verify

@@ -32,10 +32,13 @@ class TaylorPieceOf {
   const std::array<double, 3>& origin() const { return origin_; }
   /// The curve's degree: 1 makes the piece a straight segment between its ends.
   std::size_t degree() const { return curve_->degree(); }
+  /// Whether the piece is a straight segment between its ends (degree 1).
+  bool straight() const { return degree() == 1; }
   /// The Bezier points of [lo, hi], a part of the piece, about its origin (CertifiedCurve::bezier_hull).
   std::array<Vec3Of<I>, kCertifiedMaxDegree + 1> hull(double lo, double hi) const {
     return curve_->bezier_hull<I>(span_, lo, hi, origin_);
   }
+  std::size_t hull_size() const { return degree() + 1; }
   /// C's series about the midpoint, and about every point of the piece (kSeriesTerms each; a
   /// piece of no length has none).
   const SeriesVec3Of<I>& at_midpoint() const { return at_m_; }

@@ -1,0 +1,111 @@
+// The certified tier on a helix (certified_helix.hpp) against closed forms computed apart from
+// it: the fit's angles in 50 digits (its de Boor, ReferenceCurve), then a constant-radius helix's
+// arc sqrt(R^2 + c^2) |dphi|, its chord error 2 R sin^2(dphi / 4) (at the step's middle, the
+// farthest point for a step of a few degrees), its length and a position's distance to it. And
+// certified_trig.hpp's enclosures against 50-digit sine, cosine and arctangent.
+#include <gtest/gtest.h>
+
+#include <boost/math/constants/constants.hpp>
+#include <cmath>
+#include <random>
+
+#include "nurbs_io/toolpath.hpp"
+#include "nurbs_verify/certified_trig.hpp"
+#include "nurbs_verify/measurement.hpp"
+
+namespace {
+
+using nurbs_verify::Real;
+
+bool holds(const nurbs_verify::Enclosure& e, const Real& v) { return Real(e.lo) <= v && v <= Real(e.hi); }
+
+// Ten turns of radius 10 counterclockwise in G17, 30 mm down: every taylor2 step at 100 mm/s,
+// 1 ms decided, each enclosure holding the closed form and at most 1e-12 mm (chord) and 1e-12
+// relative (arc) wide; the whole length sqrt((200 pi)^2 + 30^2).
+TEST(CertifiedHelix, TenTurnStepsHoldTheirClosedForm) {
+  const auto program = nurbs_io::parse_gcode("G21 G17 G90 F6000\nG0 X10 Y0 Z0\nG3 X10 Y0 I-10 J0 Z-30 P10\n", "t.ngc");
+  ASSERT_EQ(program.segments.size(), 1u);
+  const auto& seg = program.segments[0];
+  const auto helix = nurbs_verify::make_certified_helix(seg);
+  ASSERT_TRUE(helix.has_value());
+  const auto fit = nurbs_verify::make_reference(seg.data);
+  const Real pi = boost::math::constants::pi<Real>(), R(10), c = Real(30) / (20 * pi);
+  nurbs_verify::RunConfig cfg;
+  cfg.source = nurbs_verify::CoreSource{nurbs::Variant::kTaylor2};
+  cfg.feed_mm_s = 100;
+  cfg.period_s = 1e-3;
+  const auto periods = nurbs_verify::run_core(seg, cfg);
+  ASSERT_GT(periods.size(), 6000u);
+  const auto angle = [&](double u) {
+    const auto p = fit.point(Real(u));
+    return atan2(p.y, p.x);
+  };
+  double widest_chord = 0, widest_arc = 0;
+  for (std::size_t k = 0; k < periods.size(); ++k) {
+    const auto& p = periods[k];
+    const auto step = helix->step(p.u_start, p.u_end, {p.position.x, p.position.y, p.position.z});
+    Real dphi = angle(p.u_end) - angle(p.u_start);
+    if (dphi < 0) dphi += 2 * pi;  // counterclockwise, a step of far under a turn
+    const Real arc = sqrt(R * R + c * c) * dphi, chord = 2 * R * pow(sin(dphi / 4), 2);
+    ASSERT_TRUE(holds(step.arc_mm, arc)) << k << " " << step.arc_mm.lo << " " << arc;
+    ASSERT_TRUE(holds(step.chord_mm, chord)) << k << " " << step.chord_mm.lo << " " << chord;
+    widest_chord = std::max(widest_chord, step.chord_mm.hi - step.chord_mm.lo);
+    widest_arc = std::max(widest_arc, (step.arc_mm.hi - step.arc_mm.lo) / step.arc_mm.hi);
+  }
+  EXPECT_LE(widest_chord, 1e-12);
+  EXPECT_LE(widest_arc, 1e-12);
+  EXPECT_TRUE(holds(helix->length(), sqrt(pow(20 * pi * R, 2) + 900)));
+  const auto run = nurbs_verify::verify_periods(seg, nurbs_verify::make_reference(seg), cfg, periods, 2);
+  EXPECT_EQ(run.metrics.steps_by_fallback, 0u);
+  EXPECT_FALSE(run.metrics.arc_length_by_fallback);
+}
+
+// A position off a clockwise helix of radius 10 rising 3 mm a turn in G18 (Z-X plane, along Y),
+// d outward from its axis at a turn's angle: its distance is d, whatever turn it lies beside; on
+// the axis no angle is closer than another, and the search says nothing rather than guess.
+TEST(CertifiedHelix, APositionsDistanceIsTheClosedForms) {
+  const auto program = nurbs_io::parse_gcode("G21 G18 G90 F6000\nG0 X10 Y0 Z0\nG2 X10 Z0 I-10 K0 Y12 P4\n", "h.ngc");
+  const auto helix = nurbs_verify::make_certified_helix(program.segments[0]);
+  ASSERT_TRUE(helix.has_value());
+  const double d = 2.5e-3;
+  for (int i = 1; i < 40; ++i) {
+    const double phi = i * 0.6123, rise = 3 * phi / (2 * M_PI);  // G18's angle from Z towards X, turned down
+    const std::array<double, 3> q{(10 + d) * std::cos(phi), rise, (10 + d) * std::sin(phi)};
+    const auto feet = helix->closest_ties(q, 1e-9);
+    ASSERT_FALSE(feet.empty()) << i;
+    EXPECT_LE(feet[0].distance.lo, d + 1e-15) << i;
+    EXPECT_GE(feet[0].distance.hi, d - 1e-15) << i;
+    EXPECT_LE(feet[0].distance.hi - feet[0].distance.lo, 1e-12) << i;
+    EXPECT_NEAR(feet[0].u, phi / (8 * M_PI), 1e-3) << i;  // the fit's parameter, near the fraction swept
+  }
+  EXPECT_TRUE(helix->closest_ties({0, 5, 0}, 1e-9).empty());
+}
+
+// sin, cos and the angle of a vector hold the 50-digit values over points and boxes of angles up
+// to 40 rad, near 0, across pi / 2 and in every quadrant.
+TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-40, 40), narrow(-2, 2), width(0, 0.3);
+  const nurbs_verify::IntervalRounding upward;
+  for (int i = 0; i < 4000; ++i) {
+    const double lo = i % 2 ? wide(rng) : narrow(rng), hi = lo + (i % 3 ? width(rng) : 0.0);
+    const auto sc = nurbs_verify::sin_cos(nurbs_verify::Interval(lo, hi));
+    for (int k = 0; k <= 8; ++k) {
+      const Real x = Real(lo) + (Real(hi) - Real(lo)) * k / 8;
+      ASSERT_LE(Real(sc.sin.lower()), sin(x)) << lo << " " << hi;
+      ASSERT_GE(Real(sc.sin.upper()), sin(x)) << lo << " " << hi;
+      ASSERT_LE(Real(sc.cos.lower()), cos(x)) << lo << " " << hi;
+      ASSERT_GE(Real(sc.cos.upper()), cos(x)) << lo << " " << hi;
+    }
+    if (hi == lo) EXPECT_LE(sc.sin.upper() - sc.sin.lower(), 4e-16 * (1 + std::abs(lo)));
+    const double x = narrow(rng), y = narrow(rng);
+    const auto a = nurbs_verify::angle_of(nurbs_verify::Interval(x), nurbs_verify::Interval(y));
+    const Real exact = atan2(Real(y), Real(x)), turn = 2 * boost::math::constants::pi<Real>();
+    const Real on_turn = exact + turn * round((Real(boost::numeric::median(a)) - exact) / turn);
+    ASSERT_LE(Real(a.lower()), on_turn) << x << " " << y;
+    ASSERT_GE(Real(a.upper()), on_turn) << x << " " << y;
+    EXPECT_LE(a.upper() - a.lower(), 2e-15);
+  }
+}
+
+}  // namespace
