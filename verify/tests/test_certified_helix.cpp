@@ -7,10 +7,12 @@
 
 #include <boost/math/constants/constants.hpp>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "nurbs_io/toolpath.hpp"
 #include "nurbs_verify/certified_trig.hpp"
+#include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/measurement.hpp"
 
 namespace {
@@ -81,8 +83,38 @@ TEST(CertifiedHelix, APositionsDistanceIsTheClosedForms) {
   EXPECT_TRUE(helix->closest_ties({0, 5, 0}, 1e-9).empty());
 }
 
+// Far from the origin (a turn of radius 318 mm, a move of 1/10^4 of it) a radius rounds to 1e-13
+// mm, and a foot's gap stops narrowing there: its box is settled, not cut on until the work bound
+// (every cut lay within the tie: the search once returned nothing, and a stream's feet went to
+// the 50-digit search). Positions beside, before and past the move: decided, holding the 50-digit
+// search's distance.
+TEST(CertifiedHelix, AFootFarFromTheOriginSettlesAtTheRoundingFloor) {
+  const double r = 317.95, a0 = 2 * M_PI * 1256 / 10000, a1 = 2 * M_PI * 1257 / 10000;
+  char text[400];
+  std::snprintf(
+      text, sizeof text, "G21 G90 G17 F6000\nG0 X%.12f Y%.12f Z0.628\nG3 X%.12f Y%.12f Z0.6285 I%.12f J%.12f\n",
+      r * std::cos(a0), r * std::sin(a0), r * std::cos(a1), r * std::sin(a1), -r * std::cos(a0), -r * std::sin(a0));
+  const auto program = nurbs_io::parse_gcode(text, "far.ngc");
+  const auto helix = nurbs_verify::make_certified_helix(program.segments[0]);
+  ASSERT_TRUE(helix.has_value());
+  const auto reference = nurbs_verify::make_reference(program.segments[0]);
+  const nurbs_verify::FootPointFinder fifty(reference);
+  for (const double a : {a0 - 2e-4, a0, a0 + 3e-4, a1, a1 + 1e-5, a1 + 4e-4}) {
+    for (const double off : {0.0, 3e-3, -0.2}) {
+      const std::array<double, 3> q{(r + off) * std::cos(a), (r + off) * std::sin(a), 0.6282};
+      const auto feet = helix->closest_ties(q, nurbs_verify::kFootTieMm);
+      ASSERT_FALSE(feet.empty()) << a << " " << off;
+      EXPECT_TRUE(nurbs_verify::decides_error(feet[0].distance)) << a << " " << off;
+      const Real exact = fifty.closest(q).distance;
+      EXPECT_LE(Real(feet[0].distance.lo), exact + Real(1e-15)) << a << " " << off;
+      EXPECT_GE(Real(feet[0].distance.hi), exact - Real(1e-15)) << a << " " << off;
+    }
+  }
+}
+
 // sin, cos and the angle of a vector hold the 50-digit values over points and boxes of angles up
-// to 40 rad, near 0, across pi / 2 and in every quadrant.
+// to 40 rad, near 0, across pi / 2 and in every quadrant, and on the diagonals, where the ratio's
+// enclosure reaches past 1 (a stream's samples were once left undecided there).
 TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> wide(-40, 40), narrow(-2, 2), width(0, 0.3);
@@ -97,7 +129,7 @@ TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
       ASSERT_LE(Real(sc.cos.lower()), cos(x)) << lo << " " << hi;
       ASSERT_GE(Real(sc.cos.upper()), cos(x)) << lo << " " << hi;
     }
-    if (hi == lo) EXPECT_LE(sc.sin.upper() - sc.sin.lower(), 4e-16 * (1 + std::abs(lo)));
+    if (hi == lo) EXPECT_LE(sc.sin.upper() - sc.sin.lower(), 2e-15);  // a few ulps at a point
     const double x = narrow(rng), y = narrow(rng);
     const auto a = nurbs_verify::angle_of(nurbs_verify::Interval(x), nurbs_verify::Interval(y));
     const Real exact = atan2(Real(y), Real(x)), turn = 2 * boost::math::constants::pi<Real>();
@@ -106,6 +138,24 @@ TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
     ASSERT_GE(Real(a.upper()), on_turn) << x << " " << y;
     EXPECT_LE(a.upper() - a.lower(), 2e-15);
   }
+  // Boxes on a diagonal, |y| = |x| to an ulp: y / x encloses ratios just past 1 (a stream's
+  // samples were once left undecided there).
+  for (const double x : {1.0, -0.75, 3.5e-3, -1e5})
+    for (const double y : {x, -x}) {
+      const nurbs_verify::Interval X(std::min(x, std::nextafter(x, INFINITY)),
+                                     std::max(x, std::nextafter(x, INFINITY)));
+      const nurbs_verify::Interval Y(std::min(y, std::nextafter(y, INFINITY)),
+                                     std::max(y, std::nextafter(y, INFINITY)));
+      const auto a = nurbs_verify::angle_of(X, Y);
+      EXPECT_LE(a.upper() - a.lower(), 2e-15) << x << " " << y;  // not [-inf, inf]
+      for (const double cx : {X.lower(), X.upper()})
+        for (const double cy : {Y.lower(), Y.upper()}) {
+          const Real exact = atan2(Real(cy), Real(cx)), turn = 2 * boost::math::constants::pi<Real>();
+          const Real on_turn = exact + turn * round((Real(boost::numeric::median(a)) - exact) / turn);
+          EXPECT_LE(Real(a.lower()), on_turn) << x << " " << y;
+          EXPECT_GE(Real(a.upper()), on_turn) << x << " " << y;
+        }
+    }
 }
 
 }  // namespace

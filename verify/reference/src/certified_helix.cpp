@@ -71,24 +71,22 @@ HelixPiece::HelixPiece(double a, double b, const Interval& radius, const Interva
 Interval HelixPiece::angle_at(double u) const { return (Interval(u) - Interval(a_)) * per_u_; }
 
 CertifiedPoint HelixPiece::evaluate(double lo, double hi, int derivatives, bool with_point) const {
+  // The branch and bound asks for one point several times (its vertex: a probe, a point bound, a
+  // form's centre): the last two answers are kept, each with the point and both derivatives.
+  for (const Cached& c : cache_)
+    if (c.lo == lo && c.hi == hi) return c.at;
   const Interval phi = (Interval(lo, hi) - Interval(a_)) * per_u_;
   const SinCos t = sin_cos(phi);
   const Interval r = radius_ + radius_per_rad_ * phi;
-  CertifiedPoint out{{Interval(0.0), Interval(0.0), Interval(0.0)},
-                     {Interval(0.0), Interval(0.0), Interval(0.0)},
-                     {Interval(0.0), Interval(0.0), Interval(0.0)}};
-  if (with_point) {
-    const Interval half = sin_cos(phi / Interval(2.0)).sin;
-    out.c = {radius_per_rad_ * phi - Interval(2.0) * r * boost::numeric::square(half), r * t.sin, rise_per_rad_ * phi};
-  }
-  if (derivatives >= 1)
-    out.d1 = {per_u_ * (radius_per_rad_ * t.cos - r * t.sin), per_u_ * (radius_per_rad_ * t.sin + r * t.cos),
-              per_u_ * rise_per_rad_};
-  if (derivatives >= 2) {
-    const Interval k2 = boost::numeric::square(per_u_);
-    out.d2 = {k2 * (Interval(-2.0) * radius_per_rad_ * t.sin - r * t.cos),
-              k2 * (Interval(2.0) * radius_per_rad_ * t.cos - r * t.sin), Interval(0.0)};
-  }
+  const Interval k2 = boost::numeric::square(per_u_);
+  CertifiedPoint out{{radius_per_rad_ * phi - r * t.vers, r * t.sin, rise_per_rad_ * phi},
+                     {per_u_ * (radius_per_rad_ * t.cos - r * t.sin), per_u_ * (radius_per_rad_ * t.sin + r * t.cos),
+                      per_u_ * rise_per_rad_},
+                     {k2 * (Interval(-2.0) * radius_per_rad_ * t.sin - r * t.cos),
+                      k2 * (Interval(2.0) * radius_per_rad_ * t.cos - r * t.sin), Interval(0.0)}};
+  cache_[next_] = {lo, hi, out};
+  next_ = 1 - next_;
+  (void)derivatives, (void)with_point;  // all of them, at the cost of one sine and versine
   return out;
 }
 
@@ -156,12 +154,12 @@ CertifiedHelix::Frame CertifiedHelix::frame(double a, double b) const {
   f.at_a = {component(f.fit_a.c, ia) + oa, component(f.fit_a.c, ib) + ob};
   f.move = {component(f.fit_b.c, ia) - component(f.fit_a.c, ia), component(f.fit_b.c, ib) - component(f.fit_a.c, ib)};
   const Interval angle_a = angle_on_turn(angle_of(f.at_a.x, f.at_a.y), a);
-  const Planar at_b{f.at_a.x + f.move.x, f.at_a.y + f.move.y};
-  const Interval angle_b = angle_on_turn(angle_of(at_b.x, at_b.y), b);
-  // The step's own angle, from a's radius and the move: precise however small the step.
+  // The step's own angle, from a's radius and the move: precise however small the step; on the
+  // turn the fit's parameter says (the fit's angle is within a fraction of a turn of its share).
   const Interval turned = angle_of(dot(f.at_a, f.at_a) + dot(f.at_a, f.move), cross(f.at_a, f.move));
   const Interval turn = Interval(2.0) * pi_interval();
-  f.dphi = turned + turn * Interval(std::round((median(angle_b) - median(angle_a) - median(turned)) / median(turn)));
+  const double expected = sweep_mid_ * (b - a) / (fit_.u_end() - fit_.u_begin());
+  f.dphi = turned + turn * Interval(std::round((expected - median(turned)) / median(turn)));
   const Interval fraction = (angle_a - start_angle_) / sweep_;
   f.radius = start_radius_ + radius_rise_ * fraction;
   f.normal = start_normal_ + normal_rise_ * fraction;
@@ -279,9 +277,9 @@ namespace {
 
 /// Boxes one position's search on a helix evaluates: the bound on its work.
 constexpr std::size_t kHelixFootMaxBoxes = 1024;
-/// The widest box of the first cut, in angle, rad: within a turn's reduction of beta, and where
-/// the sine's series serves.
-constexpr double kHelixFootBoxRad = 1.0;
+/// The widest box of the first cut, in angle, rad: within a turn's reduction of beta, where the
+/// sine's series serves, and narrow enough that its natural extension prunes most of the turn.
+constexpr double kHelixFootBoxRad = 0.5;
 constexpr int kHelixFootNewtonSteps = 4;
 
 struct FootBox {
@@ -290,8 +288,16 @@ struct FootBox {
   bool evaluated = false;
   double probe = 0, probe_hi = kInf;  ///< a point of the box and an upper bound of its distance
   double start = kNaN;                ///< where Newton starts, if inside
+  double parent_gap = kInf;           ///< its parent's probe_hi - lower
   bool operator<(const FootBox& o) const { return lower > o.lower; }  // a min-heap on the lower bound
 };
+
+/// A box whose gap (probe_hi - lower) is under kFootStalledGapMm and which cutting its parent
+/// narrowed by less than kFootStalledGapShare is at doubles' rounding floor (far from the origin a
+/// radius rounds to 1e-13 mm): it is settled as it is, not cut on (every cut of it lies within the
+/// tie and was kept: 1,024 boxes of one place). Its width then says whether it decides.
+constexpr double kFootStalledGapMm = 1e-11;
+constexpr double kFootStalledGapShare = 0.75;
 
 }  // namespace
 
@@ -325,7 +331,7 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
   const Interval qx = Interval(q[ia]) - Interval(centre_[ia]), qy = Interval(q[ib]) - Interval(centre_[ib]);
   const Interval rho = norm(Planar{qx, qy}), nq(q[in]);
   if (!(rho.lower() > 0)) return {};
-  const Interval psi = angle_of(qx, qy), turn = Interval(2.0) * pi_interval();
+  const Interval pi = pi_interval(), psi = angle_of(qx, qy), turn = Interval(2.0) * pi;
   if (!(psi.upper() - psi.lower() < 1)) return {};
   const double turn_mid = median(turn);
   const Interval& sweep = sweep_;
@@ -345,10 +351,14 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
     if (trig) {
       const SinCos sc = sin_cos(beta);
       t.sin = sc.sin, t.cos = sc.cos;
-      t.half2 = boost::numeric::square(sin_cos(beta / Interval(2.0)).sin);
-    } else if (beta.lower() <= 0 && beta.upper() >= 0) {  // sin^2 over the box, from its ends (unimodal on each side)
+      t.half2 = sc.vers / Interval(2.0);
+    } else if (beta.lower() <= 0 && beta.upper() >= 0) {  // a lower bound of sin^2(beta / 2) over the box
       t.half2 = Interval(0.0, 1.0);
-    } else {
+    } else if (beta.lower() >= -pi.lower() && beta.upper() <= pi.lower()) {
+      // Jordan's inequality, |sin t| >= 2 |t| / pi for |t| <= pi / 2, at the end nearer 0.
+      const double nearest = std::min(std::abs(beta.lower()), std::abs(beta.upper()));
+      t.half2 = Interval(boost::numeric::square(Interval(nearest) / pi).lower(), 1.0);
+    } else {  // sin^2 is unimodal on each side of 0 within the turn: its ends' values
       const Interval a = boost::numeric::square(sin_of(beta.lower() / 2)),
                      b = boost::numeric::square(sin_of(beta.upper() / 2));
       t.half2 = Interval(std::min(a.lower(), b.lower()), 1.0);
@@ -370,13 +380,21 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
   };
   const auto root = [](const Interval& h) { return sqrt(boost::numeric::max(h, Interval(0.0))); };
 
+  struct Mid {  // the enclosures' midpoints, for Newton's probes
+    double angle, sweep, psi, radius, radius_rise, normal, normal_rise, rho, nq;
+  };
+  const Mid mid{median(start_angle_),  sweep_mid_,           median(psi),
+                median(start_radius_), median(radius_rise_), median(start_normal_),
+                median(normal_rise_),  median(rho),          q[in]};
   std::size_t boxes = 0;
   double best = kInf;
   std::priority_queue<FootBox> open;
   const int first = std::max(1, static_cast<int>(std::ceil(std::abs(sweep_mid_) / kHelixFootBoxRad)));
+  // The first cut's boxes bounded by their natural extension alone (no trigonometry over a
+  // box), so that the one nearest q is searched first and the others are dropped unsearched.
   for (int i = 0; i < first; ++i) {
     const double lo = double(i) / first, hi = i + 1 == first ? 1.0 : double(i + 1) / first;
-    open.push(FootBox{lo, hi});
+    open.push(FootBox{lo, hi, root(value(terms_at(Interval(lo, hi), false))).lower()});
   }
   const auto evaluate = [&](FootBox& b) {
     ++boxes;
@@ -387,14 +405,20 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
     if (b.lower > best + tie_mm) return;  // far from the best point
     const Terms over_trig = terms_at(box, true);
     const Interval h2 = bend(over_trig);
+    // The probe: Newton on h' in doubles (a probe need only be near the foot), then enclosed.
     double f = b.start > b.lo && b.start < b.hi ? b.start : b.lo + (b.hi - b.lo) / 2;
-    Terms at = terms_at(Interval(f), true);
-    for (int step = 0; step < kHelixFootNewtonSteps; ++step) {  // Newton on h'
-      const double s = median(slope(at)), c = median(bend(at)), next = f - s / c;
-      if (!(c > 0 && next > b.lo && next < b.hi) || next == f) break;
+    for (int step = 0; step < kHelixFootNewtonSteps; ++step) {
+      const double beta = mid.angle + mid.sweep * f - mid.psi, r = mid.radius + mid.radius_rise * f,
+                   n = mid.normal + mid.normal_rise * f, sn = std::sin(beta), cs = std::cos(beta);
+      const double slope_f = 2 * (r - mid.rho) * mid.radius_rise + 2 * mid.radius_rise * mid.rho * (1 - cs) +
+                             2 * r * mid.rho * mid.sweep * sn + 2 * (n - mid.nq) * mid.normal_rise;
+      const double bend_f = 2 * mid.radius_rise * mid.radius_rise + 4 * mid.radius_rise * mid.rho * mid.sweep * sn +
+                            2 * r * mid.rho * mid.sweep * mid.sweep * cs + 2 * mid.normal_rise * mid.normal_rise;
+      const double next = f - slope_f / bend_f;
+      if (!(bend_f > 0 && next > b.lo && next < b.hi) || next == f) break;
       f = next;
-      at = terms_at(Interval(f), true);
     }
+    const Terms at = terms_at(Interval(f), true);
     b.probe = f;
     Interval d_probe = root(value(at));
     double lower = b.lower;
@@ -419,8 +443,9 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
       open.push(top);
       continue;
     }
-    const double m = top.lo + (top.hi - top.lo) / 2;
-    if (top.lower >= top.probe_hi - kCertifiedFootWidthMm || !(m > top.lo && m < top.hi)) {
+    const double m = top.lo + (top.hi - top.lo) / 2, gap = top.probe_hi - top.lower;
+    if (gap <= kCertifiedFootWidthMm || !(m > top.lo && m < top.hi) ||
+        (gap <= kFootStalledGapMm && gap >= kFootStalledGapShare * top.parent_gap)) {
       settled.push_back(top);
       continue;
     }
@@ -433,6 +458,7 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
     for (const auto& [lo, hi] : parts) {
       FootBox child{lo, hi, top.lower};
       child.start = top.probe;
+      child.parent_gap = gap;
       evaluate(child);
       if (child.lower <= best + tie_mm) open.push(child);
     }

@@ -3,6 +3,7 @@
 #include <mpfr.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -11,15 +12,54 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Terms of the Taylor polynomials: the remainder |x|^25 / 25! (sine) or |x|^24 / 24! (cosine)
-/// is under 1.3e-19 for |x| <= 1.6, 3e-18 for |x| <= 2.
-constexpr int kTrigTerms = 12;
-/// Upper bounds of 1 / 25! and 1 / 24!.
-constexpr double kInverseFactorial25 = 6.5e-26, kInverseFactorial24 = 1.7e-24;
-/// Terms of the arctangent's series, z - z^3 / 3 + ...: remainder |z|^19 / 19, under 4e-19 |z|
-/// for |z| <= kTaylorAtanReach.
-constexpr int kAtanTerms = 9;
-constexpr double kTaylorAtanReach = 0.125;
+/// The most terms of the sine's and the versine's polynomials: their remainders |x|^(2K+1) /
+/// (2K+1)! and |x|^(2K+2) / (2K+2)! are under 3e-18 for |x| <= 2 at K = 12.
+constexpr int kMaxTrigTerms = 12;
+/// Fewer where |x| is smaller, each keeping the remainder under 1e-19 |x|: (reach, terms).
+constexpr std::array<std::pair<double, int>, 6> kTrigTermsByReach{
+    {{0.002, 3}, {0.01, 4}, {0.05, 5}, {0.3, 7}, {1.0, 10}, {2.0, 12}}};
+/// A width under which an interval's polynomial is evaluated on it once (its overestimate is of
+/// the width's order), not at both ends.
+constexpr double kNarrowRad = 1e-9;
+
+/// An enclosure of 1 / n for an integer n < 2^53: its ends rounded outward (the constructor of
+/// the tables holds an IntervalRounding of its own).
+std::pair<double, double> reciprocal(double n) {
+  const Interval q = Interval(1.0) / Interval(n);
+  return {q.lower(), q.upper()};
+}
+
+/// Enclosures of 1 / ((2k)(2k+1)) (the sine's), 1 / ((2k+1)(2k+2)) (the versine's), k = 1..K,
+/// upper bounds of 1 / (2K+1)! and 1 / (2K+2)! for every K, the remainders' factors, and
+/// 1 / (2k+1) for the arctangent's series.
+struct TrigTables {
+  std::array<std::pair<double, double>, kMaxTrigTerms + 1> sin_step, vers_step, atan_step;
+  std::array<double, kMaxTrigTerms + 1> sin_rest, vers_rest;
+  TrigTables() {
+    const IntervalRounding upward;
+    double factorial = 1;  // (2K+1)!, rounded: each product within an ulp, so 1.01 / it bounds 1 / the exact
+    for (int k = 0; k <= kMaxTrigTerms; ++k) {
+      if (k > 0) {
+        sin_step[k] = reciprocal(double((2 * k) * (2 * k + 1)));
+        vers_step[k] = reciprocal(double((2 * k + 1) * (2 * k + 2)));
+        factorial *= double((2 * k) * (2 * k + 1));
+      }
+      atan_step[k] = reciprocal(double(2 * k + 1));
+      sin_rest[k] = 1.01 / factorial;
+      vers_rest[k] = 1.01 / (factorial * double(2 * k + 2));
+    }
+  }
+};
+const TrigTables& tables() {
+  static const TrigTables t;
+  return t;
+}
+
+int terms_for(double reach) {
+  for (const auto& [r, k] : kTrigTermsByReach)
+    if (reach <= r) return k;
+  return kMaxTrigTerms;
+}
 
 Interval power(const Interval& x, int n) {
   Interval p(1.0);
@@ -27,22 +67,26 @@ Interval power(const Interval& x, int n) {
   return p;
 }
 
-/// sin x at a point by Horner's nested form of its Taylor polynomial, x (1 - s/6 (1 - s/20 (...))),
-/// s = x^2, plus the remainder.
-Interval sin_point(double x) {
-  const Interval X(x), s = X * X;
-  Interval p(1.0);
-  for (int k = kTrigTerms - 1; k >= 1; --k) p = Interval(1.0) - s * p / Interval(double((2 * k) * (2 * k + 1)));
-  const double r = (power(Interval(std::abs(x)), 2 * kTrigTerms + 1) * Interval(kInverseFactorial25)).upper();
-  return X * p + Interval(-r, r);
-}
+Interval step(const std::pair<double, double>& c) { return Interval(c.first, c.second); }
 
-Interval cos_point(double x) {
-  const Interval X(x), s = X * X;
-  Interval p(1.0);
-  for (int k = kTrigTerms - 1; k >= 1; --k) p = Interval(1.0) - s * p / Interval(double((2 * k - 1) * (2 * k)));
-  const double r = (power(Interval(std::abs(x)), 2 * kTrigTerms) * Interval(kInverseFactorial24)).upper();
-  return p + Interval(-r, r);
+/// sin x and vers x = 1 - cos x on X (|X| <= 2) by Horner's nested forms of their Taylor
+/// polynomials, x (1 - s/(2 3) (1 - s/(4 5) (...))) and s/2 (1 - s/(3 4) (1 - s/(5 6) (...))),
+/// s = x^2, each plus its Lagrange remainder (|sin^(n)|, |cos^(n)| <= 1). Valid for any such X.
+SinCos series(const Interval& x) {
+  const TrigTables& t = tables();
+  const double reach = std::max(-x.lower(), x.upper());
+  const int K = terms_for(reach);
+  const Interval s = boost::numeric::square(x);
+  Interval p(1.0), v(1.0);
+  for (int k = K - 1; k >= 1; --k) {
+    p = Interval(1.0) - s * p * step(t.sin_step[k]);
+    v = Interval(1.0) - s * v * step(t.vers_step[k]);
+  }
+  const Interval R(reach);
+  const double rs = (power(R, 2 * K + 1) * Interval(t.sin_rest[K])).upper();
+  const double rv = (power(R, 2 * K + 2) * Interval(t.vers_rest[K])).upper();
+  const Interval vers = s * v / Interval(2.0) + Interval(-rv, rv);
+  return {x * p + Interval(-rs, rs), Interval(1.0) - vers, vers};
 }
 
 using MpfrFunction = int (*)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t);
@@ -71,6 +115,46 @@ Interval hull(const Interval& a, const Interval& b) {
   return Interval(std::min(a.lower(), b.lower()), std::max(a.upper(), b.upper()));
 }
 
+/// Points c_j = j / 8 and enclosures of atan(c_j) (MPFR, rounded both ways), j = 0..8: atan z =
+/// atan c + atan((z - c) / (1 + z c)), the second's argument within 1/16 of 0.
+constexpr int kAtanTablePoints = 8;
+struct AtanTable {
+  std::array<std::pair<double, double>, kAtanTablePoints + 1> at;
+  AtanTable() {
+    const IntervalRounding upward;
+    for (int j = 0; j <= kAtanTablePoints; ++j) {
+      MPFR_DECL_INIT(in, 53);
+      MPFR_DECL_INIT(out, 53);
+      mpfr_set_d(in, double(j) / kAtanTablePoints, MPFR_RNDN);
+      mpfr_atan(out, in, MPFR_RNDD);
+      at[j].first = mpfr_get_d(out, MPFR_RNDD);
+      mpfr_atan(out, in, MPFR_RNDU);
+      at[j].second = mpfr_get_d(out, MPFR_RNDU);
+    }
+  }
+};
+const AtanTable& atan_table() {
+  static const AtanTable t;
+  return t;
+}
+
+/// Terms of the arctangent's series z - z^3/3 + ... for |z| <= kAtanSeriesReach: the remainder
+/// |z|^19 / 19 is under 3e-18 |z|.
+constexpr int kAtanTerms = 9;
+constexpr double kAtanSeriesReach = 0.125;
+
+/// atan over Z (|Z| <= kAtanSeriesReach), by the series, Horner's form, plus its remainder (an
+/// alternating series of falling terms).
+Interval atan_series(const Interval& z) {
+  const TrigTables& t = tables();
+  const Interval s = boost::numeric::square(z);
+  Interval p = step(t.atan_step[kAtanTerms - 1]);
+  for (int k = kAtanTerms - 2; k >= 0; --k) p = step(t.atan_step[k]) - s * p;
+  const double reach = std::max(-z.lower(), z.upper());
+  const double r = power(Interval(reach), 2 * kAtanTerms + 1).upper() / (2 * kAtanTerms + 1);
+  return z * p + Interval(-r, r);
+}
+
 double atan_bound(double z, mpfr_rnd_t mode) {
   MPFR_DECL_INIT(in, 53);
   MPFR_DECL_INIT(out, 53);
@@ -79,24 +163,31 @@ double atan_bound(double z, mpfr_rnd_t mode) {
   return mpfr_get_d(out, mode);
 }
 
-/// atan over Z: increasing, so its ends' values; by the series near 0, else by MPFR.
+/// atan at one narrow Z: the table's nearest point c, then the series on (z - c) / (1 + z c)
+/// (1 + z c > 0: no branch between); by MPFR where that argument is out of the series' reach.
+Interval atan_narrow(const Interval& x) {
+  const double m = median(x);
+  const int j = std::min(kAtanTablePoints, static_cast<int>(std::lround(std::abs(m) * kAtanTablePoints)));
+  const double c = (m < 0 ? -1.0 : 1.0) * double(j) / kAtanTablePoints;
+  const Interval arg = (x - Interval(c)) / (Interval(1.0) + x * Interval(c));
+  if (!(std::max(-arg.lower(), arg.upper()) <= kAtanSeriesReach))
+    return Interval(atan_bound(x.lower(), MPFR_RNDD), atan_bound(x.upper(), MPFR_RNDU));
+  const auto& a = atan_table().at[static_cast<std::size_t>(j)];
+  const Interval base = m < 0 ? Interval(-a.second, -a.first) : Interval(a.first, a.second);
+  return base + atan_series(arg);
+}
+
+/// atan over Z: increasing, so from its ends unless Z is narrow.
 Interval atan_of(const Interval& z) {
-  if (std::max(-z.lower(), z.upper()) <= kTaylorAtanReach) {
-    const auto at = [](double v) {
-      const Interval Z(v), s = Z * Z;
-      Interval p = Interval(1.0) / Interval(double(2 * kAtanTerms - 1));
-      for (int k = kAtanTerms - 2; k >= 0; --k) p = Interval(1.0) / Interval(double(2 * k + 1)) - s * p;
-      const double r = power(Interval(std::abs(v)), 2 * kAtanTerms + 1).upper() / (2 * kAtanTerms + 1);
-      return Z * p + Interval(-r, r);
-    };
-    return Interval(at(z.lower()).lower(), at(z.upper()).upper());
-  }
-  return Interval(atan_bound(z.lower(), MPFR_RNDD), atan_bound(z.upper(), MPFR_RNDU));
+  if (z.upper() - z.lower() < kNarrowRad) return atan_narrow(z);
+  return Interval(atan_narrow(Interval(z.lower())).lower(), atan_narrow(Interval(z.upper())).upper());
 }
 
 }  // namespace
 
-Interval sin_of(double x) { return std::abs(x) <= kTaylorSinPointReach ? sin_point(x) : mpfr_enclose(mpfr_sin, x); }
+Interval sin_of(double x) {
+  return std::abs(x) <= kTaylorTrigReachRad ? series(Interval(x)).sin : mpfr_enclose(mpfr_sin, x);
+}
 
 Interval pi_interval() {
   static const double lo = [] {
@@ -114,22 +205,27 @@ Interval pi_interval() {
 
 SinCos sin_cos(const Interval& x) {
   const double lo = x.lower(), hi = x.upper();
-  if (!(hi - lo < 6.0)) return {Interval(-1.0, 1.0), Interval(-1.0, 1.0)};  // a turn or more (or a NaN)
+  if (!(hi - lo < 6.0)) return {Interval(-1.0, 1.0), Interval(-1.0, 1.0), Interval(0.0, 2.0)};  // a turn or more
+  constexpr double half_pi_lo = 1.5707963267948966, half_pi_hi = 1.5707963267948968;            // pi/2 between them
   if (lo >= -kTaylorTrigReachRad && hi <= kTaylorTrigReachRad) {
-    // sine increases on (-pi/2, pi/2); cosine rises to 1 at 0 and falls after.
-    const Interval c_lo = cos_point(lo), c_hi = cos_point(hi);
-    Interval c = hull(c_lo, c_hi);
-    if (lo <= 0 && hi >= 0) c = Interval(c.lower(), 1.0);
-    return {Interval(sin_point(lo).lower(), sin_point(hi).upper()), c};
+    if (hi - lo < kNarrowRad) return series(x);
+    // Within (-pi, pi): the versine falls to 0 at 0 and rises after; sine rises to 1 at pi/2
+    // and falls after (likewise to -1 at -pi/2).
+    const SinCos a = series(Interval(lo)), b = series(Interval(hi));
+    Interval vers = hull(a.vers, b.vers), sin = hull(a.sin, b.sin);
+    if (lo <= 0 && hi >= 0) vers = Interval(0.0, vers.upper());
+    if (lo <= half_pi_hi && hi >= half_pi_lo) sin = Interval(sin.lower(), 1.0);
+    if (lo <= -half_pi_lo && hi >= -half_pi_hi) sin = Interval(-1.0, sin.upper());
+    return {sin, Interval(1.0) - vers, vers};
   }
-  constexpr double half_pi = 1.5707963267948966, pi = 3.141592653589793;
+  constexpr double pi = 3.141592653589793;
   Interval s = hull(mpfr_enclose(mpfr_sin, lo), mpfr_enclose(mpfr_sin, hi));
   Interval c = hull(mpfr_enclose(mpfr_cos, lo), mpfr_enclose(mpfr_cos, hi));
-  if (may_hold(lo, hi, half_pi)) s = Interval(s.lower(), 1.0);
-  if (may_hold(lo, hi, -half_pi)) s = Interval(-1.0, s.upper());
+  if (may_hold(lo, hi, half_pi_lo)) s = Interval(s.lower(), 1.0);
+  if (may_hold(lo, hi, -half_pi_lo)) s = Interval(-1.0, s.upper());
   if (may_hold(lo, hi, 0.0)) c = Interval(c.lower(), 1.0);
   if (may_hold(lo, hi, pi)) c = Interval(-1.0, c.upper());
-  return {s, c};
+  return {s, c, Interval(1.0) - c};
 }
 
 Interval angle_of(const Interval& x, const Interval& y) {

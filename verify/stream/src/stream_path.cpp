@@ -159,15 +159,23 @@ void StreamPath::prepare(std::size_t i) const {
   const nurbs_io::LoadedCurve& seg = program_.segments[i];
   auto c = std::make_unique<Curve>(seg, tier_);
   if (i >= moves_.size() || moves_[i].geometry == MoveGeometry::kCurve) {
-    // The progress scale: the polyline through kCurveProgressPointsPerSpan points a span.
+    // The progress scale: the polyline through kCurveProgressPointsPerSpan points a span, in
+    // doubles where the certified tier has the curve (a helix's fit: within its bound of it).
     const auto& bp = c->ref.breakpoints();
+    const CertifiedCurve* fit = c->helix ? &c->helix->fit() : c->certified_curve ? &*c->certified_curve : nullptr;
     Point previous{};
     double s = 0;
     for (std::size_t k = 0; k + 1 < bp.size(); ++k)
       for (int j = k == 0 ? 0 : 1; j <= kCurveProgressPointsPerSpan; ++j) {
         const Real u = bp[k] + (bp[k + 1] - bp[k]) * j / kCurveProgressPointsPerSpan;
-        const RealVec3 p = c->ref.point(u);
-        const Point q{p.x.convert_to<double>(), p.y.convert_to<double>(), p.z.convert_to<double>()};
+        Point q;
+        if (fit) {
+          const IntervalRounding upward;
+          q = fit->point_near(u.convert_to<double>());
+        } else {
+          const RealVec3 p = c->ref.point(u);
+          q = {p.x.convert_to<double>(), p.y.convert_to<double>(), p.z.convert_to<double>()};
+        }
         if (!c->u_table.empty()) s += distance(previous, q);
         c->u_table.push_back(u.convert_to<double>());
         c->s_table.push_back(s);

@@ -27,8 +27,8 @@ class HelixPiece {
   double hi() const { return b_; }
   /// Never a straight segment (certified_chord.hpp's shortcut for degree-1 pieces).
   bool straight() const { return false; }
-  /// H - H(0), H' and H'' (in u) over [lo, hi]; the point only if `with_point`, derivatives up to
-  /// `derivatives`. The caller holds an IntervalRounding.
+  /// H - H(0), H' and H'' (in u) over [lo, hi] (all of them, whatever `derivatives` and
+  /// `with_point` ask: their cost is the sine's). The caller holds an IntervalRounding.
   CertifiedPoint evaluate(double lo, double hi, int derivatives = 2, bool with_point = true) const;
   /// Points whose convex hull holds the piece over [lo, hi]: its box's corners.
   std::array<IntervalVec3, kCertifiedMaxDegree + 1> hull(double lo, double hi) const;
@@ -39,6 +39,12 @@ class HelixPiece {
  private:
   double a_, b_;
   Interval radius_, radius_per_rad_, rise_per_rad_, per_u_;  ///< per_u_: dphi / (b - a), rad/u
+  struct Cached {
+    double lo = 1, hi = 0;  ///< no box yet
+    CertifiedPoint at;
+  };
+  mutable std::array<Cached, 2> cache_{};
+  mutable std::size_t next_ = 0;
 };
 
 }  // namespace nurbs_verify
