@@ -296,3 +296,42 @@ TEST(StreamMatch, AnArcsClosedFormStepsAreTheCertifiedNurbsSteps) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stream along the segment a -> b, `n` samples (b itself last), each tagged `line`.
+void run_along(nurbs_io::PositionStream& s, const std::array<double, 3>& a, const std::array<double, 3>& b, int n,
+               long line) {
+  for (int j = 1; j <= n; ++j) {
+    const double t = static_cast<double>(j) / n;
+    s.samples.push_back(
+        {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]), std::nullopt, line});
+  }
+}
+
+}  // namespace
+
+// LinuxCNC's tort.ngc: a 7.2 mm G1 between two rapids, shorter than its start's allowance (the
+// rapid's blend reach), was entered and then, still "entering" at its end, taken back as a rapid
+// passing by: "no sample ran it", though 484 samples tagged with its line ran it. The stream's own
+// tags now say it ran the pass.
+TEST(StreamMatch, AShortPassBetweenRapidsThatTheStreamTagsIsRun) {
+  const auto program = nurbs_io::parse_gcode(
+      "G21 G90\nG0 X0 Y0 Z20\nG1 F900 X10.5 Y10.5 Z15.5\nG0 X15 Y7 Z13\nG1 F900 X19.5 Y4.5 Z8\nG0 X22.5 Y6 Z5\n"
+      "G1 F900 X25 Y6 Z5\n",
+      "short.ngc");
+  nurbs_io::PositionStream s;
+  s.path = "short.csv";
+  s.period_s = 1e-3;
+  s.has_line = true;
+  s.samples.push_back({0, 0, 20, std::nullopt, 2L});
+  run_along(s, {0, 0, 20}, {10.5, 10.5, 15.5}, 1060, 3);  // 15.5 mm at 15 mm/s
+  run_along(s, {10.5, 10.5, 15.5}, {15, 7, 13}, 31, 4);   // a rapid, 21 degrees off the G1 after it
+  run_along(s, {15, 7, 13}, {19.5, 4.5, 8}, 480, 5);      // 7.2 mm at 15 mm/s
+  run_along(s, {19.5, 4.5, 8}, {22.5, 6, 5}, 30, 6);      // a rapid
+  run_along(s, {22.5, 6, 5}, {25, 6, 5}, 170, 7);         // 2.5 mm at 15 mm/s
+  const auto r = verify(program, s);
+  EXPECT_FALSE(has_fault(r, "no sample ran it")) << failures(r).front();
+  ASSERT_EQ(r.match.passes.size(), 3u);
+  EXPECT_TRUE(r.match.passes[1].first_sample.has_value());
+}

@@ -195,7 +195,13 @@ class Matcher {
     const bool off = !(best.distance.hi <= path_.on_path_mm(best));
     // Still entering the pass (its start's allowance): a stream that leaves was passing by (a
     // rapid along the pass's first move), one that runs back is still coming to the start.
-    if (entering_ && (off || leaving)) return cancel_entry(k, q);
+    if (entering_ && (off || leaving)) {
+      // Leaving a pass it is still entering: passing by, unless the samples on it carry the
+      // pass's own line tags (a pass shorter than its start's allowance, between two rapids,
+      // run whole: StreamMatch.AShortPassBetweenRapidsThatTheStreamTagsIsRun).
+      if (!(leaving && tagged_on_pass(last_on_))) return cancel_entry(k, q);
+      entering_ = false;
+    }
     if (entering_ && path_.progress_mm(best) < progress_ - kProgressBackToleranceMm) {
       unmark(entry_sample_, k);
       return enter(pass_, k, best);
@@ -270,6 +276,14 @@ class Matcher {
     const bool closed = distance(start, path_.moves()[pp.last].end) <= kJoinedEndsMm;
     if (in > allowed || (off_start && (in < start_reach(p) || (in <= kPassEndFootMm && !closed)))) return std::nullopt;
     return best;
+  }
+
+  /// Whether sample k's line tag names a line of the current pass.
+  bool tagged_on_pass(std::size_t k) const {
+    const auto& tag = stream_.samples[k].line;
+    const auto& segs = path_.program().segments;
+    const std::size_t first = segs[pass().first].first_line, last = segs[pass().last].last_line;
+    return tag && first && *tag >= static_cast<long>(first) && *tag <= static_cast<long>(last);
   }
 
   /// Whether the foot lies farther from the path than its move's path control promises: near a
