@@ -68,8 +68,6 @@ HelixPiece::HelixPiece(double a, double b, const Interval& radius, const Interva
       rise_per_rad_(rise_per_rad),
       per_u_(dphi / (Interval(b) - Interval(a))) {}
 
-Interval HelixPiece::angle_at(double u) const { return (Interval(u) - Interval(a_)) * per_u_; }
-
 CertifiedPoint HelixPiece::evaluate(double lo, double hi, int derivatives, bool with_point) const {
   // The branch and bound asks for one point several times (its vertex: a probe, a point bound, a
   // form's centre): the last two answers are kept, each with the point and both derivatives.
@@ -121,7 +119,7 @@ CertifiedHelix::CertifiedHelix(const HelixNumbers& n, CertifiedCurve fit)
   const Planar from{Interval(n.from[ia]) - Interval(n.centre[ia]), Interval(n.from[ib]) - Interval(n.centre[ib])};
   const Planar to{Interval(n.to[ia]) - Interval(n.centre[ia]), Interval(n.to[ib]) - Interval(n.centre[ib])};
   start_angle_ = angle_of(from.x, from.y);
-  // The sweep: the ends' angle apart, on the turn the program's sweep says (closed_helix.cpp).
+  // The sweep: the ends' angle apart, on the turn the program's sweep says.
   const Interval turn = Interval(2.0) * pi_interval(), between = angle_of(dot(from, to), cross(from, to));
   sweep_ = between + turn * Interval(std::round((n.sweep_rad - median(between)) / median(turn)));
   start_radius_ = norm(from);

@@ -1,5 +1,5 @@
 #pragma once
-// The certified tier's helix: closed_helix.hpp's closed form (G2/G3 with a rise, or a spiral),
+// The certified tier's helix: the closed form closed_helix.hpp defines (G2/G3 with a rise, or a spiral),
 // over its NURBS fit's parameter through the angle of the fit's point about the helix's axis,
 // enclosed in intervals of doubles. It shares no code with closed_helix.cpp, its 50-digit
 // cross-check. What it proves, for a step [a, b] of the fit's parameter:
@@ -25,7 +25,7 @@
 #include "nurbs_verify/certified_curve.hpp"
 #include "nurbs_verify/certified_foot.hpp"
 #include "nurbs_verify/certified_step.hpp"
-#include "nurbs_verify/closed_helix.hpp"
+#include "nurbs_verify/helix_numbers.hpp"
 
 namespace nurbs_verify {
 

@@ -1,7 +1,7 @@
 #pragma once
 // One step of a helix in the frame of its start point H(angle_a): first axis the radius there,
 // second the tangent direction of increasing angle, third the helix's normal. With phi the angle
-// turned from there, r(phi) = r_a + r' phi and the normal rise n' phi (closed_helix.hpp):
+// turned from there, r(phi) = r_a + r' phi and the normal rise n' phi (certified_helix.hpp):
 //   H(phi) - H(0) = (r(phi) cos phi - r_a, r(phi) sin phi, n' phi)
 //                 = (r' phi - 2 r(phi) sin^2(phi / 2), r(phi) sin phi, n' phi),
 // the second form free of the cancellation of cos phi - 1. Its parameter is the fit's u over the
@@ -33,8 +33,6 @@ class HelixPiece {
   /// Points whose convex hull holds the piece over [lo, hi]: its box's corners.
   std::array<IntervalVec3, kCertifiedMaxDegree + 1> hull(double lo, double hi) const;
   std::size_t hull_size() const { return 8; }
-  /// The angle turned at u, rad.
-  Interval angle_at(double u) const;
 
  private:
   double a_, b_;

@@ -8,19 +8,13 @@
 
 #include <array>
 
+#include "nurbs_verify/helix_numbers.hpp"
 #include "nurbs_verify/real.hpp"
 
 namespace nurbs_verify {
 
 struct RealVec3;
 struct RealDerivatives;
-
-/// A helix as a program gives it: raw numbers, mm and rad.
-struct HelixNumbers {
-  std::array<double, 3> from, to, centre;
-  std::array<int, 3> axes;  ///< the plane's first axis, its second and its normal, as indices of (x, y, z)
-  double sweep_rad = 0;     ///< signed (> 0 counterclockwise about the normal), with its whole turns
-};
 
 class ClosedHelix {
  public:
