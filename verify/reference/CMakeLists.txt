@@ -10,6 +10,7 @@ add_library(nurbs_reference STATIC
   src/certified_curve.cpp
   src/certified_chord.cpp
   src/certified_arc_length.cpp
+  src/certified_arc_bracket.cpp
   src/certified_step.cpp
   src/certified_model.cpp
   src/certified_foot.cpp
@@ -21,8 +22,8 @@ add_library(nurbs_reference STATIC
 # the double and the MPFR instantiations of its templates: GCC's inliner, past its unit-growth
 # limit, then left Boost's interval operators out of line in the double ones (13 % slower a step).
 set(certified_sources src/certified_curve.cpp src/certified_chord.cpp src/certified_arc_length.cpp
-  src/certified_step.cpp src/certified_model.cpp src/certified_foot.cpp src/certified_trig.cpp src/certified_helix.cpp
-  src/path_distance.cpp)
+  src/certified_arc_bracket.cpp src/certified_step.cpp src/certified_model.cpp src/certified_foot.cpp
+  src/certified_trig.cpp src/certified_helix.cpp src/path_distance.cpp)
 set_source_files_properties(${certified_sources} PROPERTIES COMPILE_OPTIONS
   "-frounding-math;$<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=400;--param=large-unit-insns=100000>")
 add_library(nurbs::reference ALIAS nurbs_reference)

@@ -11,6 +11,7 @@
 #include "nurbs/batched.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
+#include "nurbs_verify/certified_arc_bracket.hpp"
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/gates.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -277,157 +278,53 @@ struct RunRecord {
   std::size_t allocations = 0;         ///< heap allocations of the calling thread in the periods
 };
 
-/// A period's arc bracketed from the curve's own control points, sharing no code with the core's
-/// bound (arc_bound.hpp): on each knot span the step touches, the Bezier points of its piece are
-/// blossoms, de Boor's triangle with argument a or b at each level (on the
-/// weighted points); their polygon bounds the piece's arc from above (rational de Casteljau cuts
-/// corners), the chord between its end points from below. Halving pieces closes the bracket.
-class ArcBracket {
- public:
-  explicit ArcBracket(const nurbs_io::CurveData& d) : p_(d.degree), knots_(d.knots) {
-    for (std::size_t i = 0; i < d.control_points.size(); ++i) {
-      const double w = d.weights.empty() ? 1.0 : d.weights[i];
-      const auto& q = d.control_points[i];
-      points_.push_back({w * q.x, w * q.y, w * q.z, w});
-    }
-    pieces_.reserve(static_cast<std::size_t>(gates::kStressArcMaxPieces) + points_.size() + 2);
-  }
-
-  struct Bracket {
-    double lower = 0, upper = 0;
-  };
-
-  /// The arc over [a, b] (a <= b) bracketed, the piece of widest bracket halved first until the
-  /// sum's upper end is within `limit`, its lower end over it, or gates::kStressArcMaxPieces pieces (a sliver of
-  /// u holding the motion, beside a stationary span, is found in a few dozen halvings).
-  Bracket against(double a, double b, double limit, double tighten_above) const {
-    std::vector<Piece>& pieces = pieces_;  // reserved: no allocation inside a run's periods
-    pieces.clear();
-    add_span_pieces(a, b, pieces);
-    const int max_pieces = std::max(gates::kStressArcMaxPieces, static_cast<int>(pieces.size()));
-    Bracket sum;
-    for (const Piece& q : pieces) sum.lower += q.arc.lower, sum.upper += q.arc.upper;
-    auto narrower = [](const Piece& x, const Piece& y) { return x.gap() < y.gap(); };
-    std::make_heap(pieces.begin(), pieces.end(), narrower);
-    // A bracket over `tighten_above` (the core's promise, kMaxPeriodArcFactor V_k T) is narrowed
-    // on to kStressArcResolution once decided, so that the figure reported is the arc, not a
-    // polygon that over-states it.
-    const bool refined = sum.upper > tighten_above;
-    auto open = [&] {
-      if (sum.upper > limit) return !(sum.lower > limit);
-      return refined && sum.upper - sum.lower > gates::kStressArcResolution * sum.upper;
-    };
-    while (open() && static_cast<int>(pieces.size()) < max_pieces) {
-      std::pop_heap(pieces.begin(), pieces.end(), narrower);
-      const Piece widest = pieces.back();
-      pieces.pop_back();
-      const double mid = 0.5 * (widest.lo + widest.hi);
-      if (!(mid > widest.lo && mid < widest.hi)) break;  // a piece of two adjacent doubles: no narrower bracket
-      sum.lower -= widest.arc.lower, sum.upper -= widest.arc.upper;
-      for (const Piece& half : {piece(widest.span, widest.lo, mid), piece(widest.span, mid, widest.hi)}) {
-        sum.lower += half.arc.lower, sum.upper += half.arc.upper;
-        pieces.push_back(half);
-        std::push_heap(pieces.begin(), pieces.end(), narrower);
-      }
-    }
-    return sum;
-  }
-
- private:
-  using Homogeneous = std::array<double, 4>;
-
-  /// The blossom of span s's piece at the p arguments t (de Boor's recurrence, level r at t[r - 1]).
-  Homogeneous blossom(std::size_t s, const double* t) const {
-    std::array<Homogeneous, nurbs::kMaxDegree + 1> q;
-    for (int j = 0; j <= p_; ++j) q[j] = points_[s - p_ + j];
-    for (int r = 1; r <= p_; ++r)
-      for (int j = p_; j >= r; --j) {
-        const std::size_t i = s - p_ + j;
-        const double alpha = (t[r - 1] - knots_[i]) / (knots_[i + p_ + 1 - r] - knots_[i]);
-        for (int m = 0; m < 4; ++m) q[j][m] = (1 - alpha) * q[j - 1][m] + alpha * q[j][m];
-      }
-    return q[p_];
-  }
-
-  /// The part of [lo, hi] on knot span `span` with its bracket [chord, control polygon].
-  struct Piece {
-    std::size_t span = 0;
-    double lo = 0, hi = 0;
-    Bracket arc;
-    double gap() const { return arc.upper - arc.lower; }
-  };
-
-  Piece piece(std::size_t span, double lo, double hi) const {
-    Piece out{span, lo, hi, {}};
-    double t[nurbs::kMaxDegree];
-    nurbs::Vec3<double> first, prev;
-    for (int i = 0; i <= p_; ++i) {
-      for (int k = 0; k < p_; ++k) t[k] = k < p_ - i ? lo : hi;
-      const Homogeneous q = blossom(span, t);
-      const nurbs::Vec3<double> point(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
-      if (i == 0) first = point;
-      if (i > 0) out.arc.upper += nurbs::norm(point - prev);
-      if (i == p_) out.arc.lower = nurbs::norm(point - first);
-      prev = point;
-    }
-    return out;
-  }
-
-  /// The pieces of [a, b] on each non-empty knot span it touches.
-  void add_span_pieces(double a, double b, std::vector<Piece>& out) const {
-    const std::size_t n = points_.size() - 1;
-    auto span = static_cast<std::size_t>(std::upper_bound(knots_.begin(), knots_.end(), a) - knots_.begin()) - 1;
-    span = std::clamp<std::size_t>(span, p_, n);
-    for (double lo = a; lo < b; ++span) {
-      if (!(knots_[span + 1] > knots_[span])) continue;
-      const double hi = span < n && knots_[span + 1] < b ? knots_[span + 1] : b;
-      out.push_back(piece(span, lo, hi));
-      lo = hi;
-      if (span == n) break;
-    }
-  }
-
-  int p_;
-  std::vector<double> knots_;
-  std::vector<Homogeneous> points_;
-  mutable std::vector<Piece> pieces_;
-};
-
-/// A period's arc judged: by the bracket (doubles, no allocation: inside the run's periods),
-/// and where it says over or cannot decide, met with the certified reference's enclosure
-/// (outward rounded; on a span whose weights it cannot separate from 0 it may be wide, even
-/// infinite: the overlap of the two holds the arc either way). The certified tier's
-/// allocations are not the interpolator's, so they are counted apart.
+/// A period's arc judged by the certified reference (docs/reference.md; it shares no code with
+/// the core's bound): first between its pieces' chords and control polygons
+/// (CertifiedArcBracket: halved up to gates::kStressArcMaxPieces pieces, nothing allocated);
+/// where that is over the limit or cannot decide, met with the Taylor models' enclosure
+/// (certified_arc_length, at most gates::kStressCertifiedArcPiecesPerSpan pieces a span), then
+/// with the wide arithmetic's. The Taylor tiers' allocations are not the interpolator's, so they
+/// are counted apart.
 struct ArcJudge {
   ArcJudge(const nurbs_io::CurveData& curve, std::size_t (*allocations)())
-      : bracket(curve), certified(nurbs_verify::make_certified(curve)), allocations(allocations) {}
-  ArcBracket bracket;
+      : certified(nurbs_verify::make_certified(curve)),
+        bracket(certified, static_cast<std::size_t>(gates::kStressArcMaxPieces)),
+        allocations(allocations) {}
   nurbs_verify::CertifiedCurve certified;
+  nurbs_verify::CertifiedArcBracket bracket;
   std::size_t (*allocations)();
   std::size_t certified_allocations = 0;
 
-  /// `arc` over [a, b] met with the certified enclosure, its allocations set apart.
-  ArcBracket::Bracket certified_arc(double a, double b, const ArcBracket::Bracket& arc) {
+  /// `arc` over [a, b] met with the Taylor models' enclosure (`widened`: and the wide
+  /// arithmetic's), their allocations set apart.
+  nurbs_verify::Enclosure certified_arc(double a, double b, const nurbs_verify::Enclosure& arc, bool widened) {
     const std::size_t before = allocations ? allocations() : 0;
     const nurbs_verify::CertifiedLength l =
-        nurbs_verify::certified_arc_length(certified, a, b, gates::kStressCertifiedArcPiecesPerSpan);
+        widened ? nurbs_verify::certified_arc_length_widened(certified, a, b)
+                : nurbs_verify::certified_arc_length(certified, a, b, gates::kStressCertifiedArcPiecesPerSpan);
     if (allocations) certified_allocations += allocations() - before;
-    const ArcBracket::Bracket met{std::max(arc.lower, l.lo), std::min(arc.upper, l.hi)};
-    return met.lower <= met.upper ? met : arc;  // disjoint only if the doubles' bracket slipped
+    return nurbs_verify::meet(arc, {l.lo, l.hi});
   }
 };
 
-/// The arc of a period against `limit`: the bracket's, met with the certified one where the
-/// bracket is over it (what is still over it, or straddles it, counts as over).
+/// The arc of a period against `limit` (what is still over it, or straddles it, counts as over).
 struct ArcVerdict {
-  ArcBracket::Bracket arc;
+  nurbs_verify::Enclosure arc;
   bool over = false;
 };
 ArcVerdict arc_against(ArcJudge& judge, double a, double b, double limit, double tighten_above) {
+  // An enclosure over `tighten_above` (the core's promise, kMaxPeriodArcFactor V_k T) is
+  // narrowed on to kStressArcResolution, so that the figure reported is the arc, not a polygon
+  // that over-states it.
+  const auto open = [&](const nurbs_verify::Enclosure& arc) {
+    if (arc.hi > limit) return !(arc.lo > limit);
+    return arc.hi > tighten_above && arc.hi - arc.lo > gates::kStressArcResolution * arc.hi;
+  };
   ArcVerdict v;
-  v.arc = judge.bracket.against(a, b, limit, tighten_above);
-  if (v.arc.upper > limit) v.arc = judge.certified_arc(a, b, v.arc);
-  v.over = v.arc.upper > limit;
+  v.arc = judge.bracket.against(a, b, limit, tighten_above, gates::kStressArcResolution);
+  for (const bool widened : {false, true})
+    if (open(v.arc)) v.arc = judge.certified_arc(a, b, v.arc, widened);
+  v.over = v.arc.hi > limit;
   return v;
 }
 
@@ -456,12 +353,12 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   const double nominal = p.feed * T;
   const ArcVerdict v =
       arc_against(judge, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal, nurbs::kMaxPeriodArcFactor * nominal);
-  arc = v.arc.upper;
+  arc = v.arc.hi;
   if (v.over) {
     std::ostringstream os;
     os.precision(6);
-    os << "period " << n << " covers an arc of " << v.arc.lower << " to " << v.arc.upper << " mm, "
-       << v.arc.lower / nominal << " x its V T (limit " << gates::kMaxStepArcFactor << ")";
+    os << "period " << n << " covers an arc of " << v.arc.lo << " to " << v.arc.hi << " mm, " << v.arc.lo / nominal
+       << " x its V T (limit " << gates::kMaxStepArcFactor << ")";
     return os.str();
   }
   return "";
@@ -529,7 +426,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
   if (allocations) rec.allocations = allocations() - allocs_before - judge.certified_allocations;
   if (worst.nominal > 0)
     rec.arc_per_feed_period =
-        judge.certified_arc(worst.a, worst.b, {0, rec.arc_per_feed_period * worst.nominal}).upper / worst.nominal;
+        judge.certified_arc(worst.a, worst.b, {0, rec.arc_per_feed_period * worst.nominal}, false).hi / worst.nominal;
   if (p.status != nurbs::StepStatus::kLast || p.u_end != curve.u_end()) fail("the last period does not end at u_end");
   const double end_error = nurbs::norm(p.position - last_point);
   if (!(end_error <= gates::kEndPositionTolMm))

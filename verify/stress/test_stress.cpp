@@ -192,7 +192,7 @@ TEST(ArcBound, NoPeriodCutsTheCurlOffTheCurve) {
   expect_lanes_follow_chord_limited(curve, settings);
 }
 
-// Pins the stress bracket's widest-first halving (ArcBracket::against): a period whose motion
+// Pins the stress bracket's widest-first halving (CertifiedArcBracket::against): a period whose motion
 // lies in a sliver of u (a span 4.5e-6 wide beside a stationary one) is still decided.
 TEST(StressRegression, TheArcBracketFindsTheSliverOfUThatHoldsTheMotion) {
   for (std::uint64_t index : {24588u, 171023u, 175242u, 185168u})

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "nurbs_verify/arc_length.hpp"
+#include "nurbs_verify/certified_arc_bracket.hpp"
 #include "nurbs_verify/certified_step.hpp"
 #include "nurbs_verify/chord_error.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -94,6 +95,35 @@ TEST(CertifiedZeros, StepsWhereTheSpeedVanishesAreDecidedAndHoldTheFiftyDigitFig
     }
     std::printf("%s: %zu steps, %zu by the wide arithmetic, widest chord %.3g mm, arc %.3g relative\n",
                 z.curve.data.name.c_str(), periods.size(), wide, widest_chord, widest_arc);
+  }
+}
+
+// nurbs-stress's first judge of a period's arc (CertifiedArcBracket): on every step of these
+// runs, and on ten times longer ranges, its enclosure holds the 50-digit arc length, decides a
+// limit 1 % under or over the arc, and narrows to the resolution asked where the upper end is over
+// `refine_above`.
+TEST(CertifiedZeros, TheStressArcBracketHoldsTheFiftyDigitArcAndDecidesBesideIt) {
+  for (const ZeroCase& z : zero_cases()) {
+    const auto ref = nurbs_verify::make_reference(z.curve.data);
+    const nurbs_verify::CertifiedCurve cert = nurbs_verify::make_certified(z.curve.data);
+    const nurbs_verify::CertifiedArcBracket bracket(cert, 1024);
+    const auto periods = nurbs_verify::run_core(z.curve, taylor2_at(z.feed_mm_s));
+    double widest = 0;
+    for (std::size_t k = 0; k < periods.size(); k += 3) {
+      const double a = periods[k].u_start, b = periods[std::min(k + 9, periods.size() - 1)].u_end;
+      const std::string where = z.curve.data.name + " [" + std::to_string(a) + ", " + std::to_string(b) + "]";
+      const auto exact = nurbs_verify::arc_length(ref, Real(a), Real(b));
+      const double arc = static_cast<double>(exact.length);
+      const Real slack = std::max(exact.error_estimate, Real(1e-40));
+      const auto fine = bracket.against(a, b, 1e300, 0, 1e-6);
+      EXPECT_LE(Real(fine.lo), exact.length + slack) << where;
+      EXPECT_GE(Real(fine.hi), exact.length - slack) << where;
+      ASSERT_LE(fine.hi - fine.lo, 1e-6 * fine.hi) << where;
+      widest = std::max(widest, (fine.hi - fine.lo) / fine.hi);
+      EXPECT_GT(bracket.against(a, b, 0.99 * arc, 1e300, 1).lo, 0.99 * arc) << where;
+      EXPECT_LE(bracket.against(a, b, 1.01 * arc, 1e300, 1).hi, 1.01 * arc) << where;
+    }
+    std::printf("%s: the bracket's widest at 1e-6 asked: %.3g relative\n", z.curve.data.name.c_str(), widest);
   }
 }
 

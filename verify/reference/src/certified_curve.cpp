@@ -46,11 +46,22 @@ CertifiedCurve::Window<I> CertifiedCurve::bezier_points(const Window<I>& net, st
                                                         double hi) const {
   const std::size_t p = degree_;
   const I a(lo), b(hi);
+  // Level t's alphas at hi, used by every r below it: computed once (triangle_level's convex form).
+  std::array<std::array<I, kCertifiedMaxDegree + 1>, kCertifiedMaxDegree + 1> alpha_hi;
+  for (std::size_t t = 1; t <= p; ++t)
+    for (std::size_t j = t; j <= p; ++j) {
+      const std::size_t i = j + s - p;
+      alpha_hi[t][j] = (b - I(knots_[i])) / (I(knots_[i + p - t + 1]) - I(knots_[i]));
+    }
   Window<I> at_lo = net, bezier;
   for (std::size_t r = 0; r <= p; ++r) {
     if (r > 0) triangle_level(at_lo, p, 0, s, r, a);
     Window<I> rest = at_lo;
-    for (std::size_t t = r + 1; t <= p; ++t) triangle_level(rest, p, 0, s, t, b);
+    for (std::size_t t = r + 1; t <= p; ++t)
+      for (std::size_t j = p; j >= t; --j) {
+        const I alpha = alpha_hi[t][j], beta = I(1.0) - alpha;
+        for (int c = 0; c < 4; ++c) rest[j][c] = beta * rest[j - 1][c] + alpha * rest[j][c];
+      }
     bezier[p - r] = rest[p];
   }
   return bezier;

@@ -61,12 +61,12 @@ inline constexpr double kEndPositionTolMm = 1e-9;
 
 // --- nurbs-stress: the invariants every period of a random case keeps -------------------
 
-/// Pieces a period's arc is split into at most, halving the widest first, before its bracket
-/// [sum of chords, sum of control polygons] decides it against kMaxStepArcFactor (an undecided
-/// bracket fails).
+/// Pieces a period's arc is split into at most, halving the widest first, before its certified
+/// bracket [sum of chords, sum of control polygons] decides it against kMaxStepArcFactor (an
+/// undecided bracket goes to the Taylor models; what they leave undecided fails).
 inline constexpr int kStressArcMaxPieces = 1024;
-/// Pieces a knot span of a period the certified arc length may evaluate when it meets the
-/// bracket (certified_arc_length's own budget is 512): on curves whose weights the double
+/// Pieces a knot span of a period the certified Taylor models may evaluate where the bracket
+/// did not decide (certified_arc_length's own budget is 512): on curves whose weights the double
 /// intervals cannot tell from 0 it never narrows, and would spend the whole budget each call.
 inline constexpr std::size_t kStressCertifiedArcPiecesPerSpan = 32;
 /// A bracket that had to be halved is narrowed on to this relative width (dimensionless), so
