@@ -129,6 +129,9 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
         nurbs_verify::decides_error(both(chord, wide_chord)) && nurbs_verify::decides_length(both(arc, wide_arc));
   });
   EXPECT_EQ(steps, 10000u);
+  // What the wide arithmetic leaves open goes to mp50: 36 first steps of curves that start at a
+  // light weight or a stationary run, whose pieces reach doubles' rounding floor (issue #49).
+  EXPECT_LE(widened - widened_decided, 36u);
   std::printf(
       "%zu steps: %zu chord and %zu arc enclosures too wide to decide in doubles, %zu maxima the 50-digit "
       "bracketing missed; of the %zu steps doubles left open, the wide arithmetic decided %zu (the rest: mp50's)\n",

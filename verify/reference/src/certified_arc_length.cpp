@@ -53,6 +53,8 @@ I taylor_length(const TaylorPieceOf<I>& piece, const I& alpha, const I& beta, st
 
 /// The most parts an undecided piece is cut into at once (one wide enclosure says little).
 constexpr std::size_t kMostPartsOfAPiece = 8;
+/// Parts of a piece whose speed's series was wider than its polygon (parts_for).
+constexpr std::size_t kMovingCrudeParts = 4;
 
 static_assert(kCertifiedArcRelative + kCertifiedArcSharedRelative < kDecidedLengthRelative &&
               kCertifiedArcAbsoluteMm < kDecidedLengthAbsoluteMm);
@@ -77,6 +79,7 @@ template <class I>
 struct PieceLength {
   I length;
   std::size_t order = 0;
+  bool moving = false;  ///< the speed is bounded away from 0 over the piece
 };
 
 /// The piece's length between its chord and its Bezier polygon: a rational Bezier piece with
@@ -209,6 +212,7 @@ PieceLength<I> piece_length(const TaylorPieceOf<I>& piece, const PieceTolerance&
     if (polygon.upper() - polygon.lower() < best.length.upper() - best.length.lower()) best.order = 0;
     best.length = I(l, u);
   }
+  best.moving = true;
   return best;
 }
 
@@ -220,6 +224,9 @@ template <class I>
 std::size_t parts_for(const PieceLength<I>& p, double lo, double hi, const PieceTolerance& allowed) {
   const I& l = p.length;
   const double width = nearest_double(l.upper() - l.lower()), tolerance = nearest_double(allowed.of(l, lo, hi));
+  // A moving piece whose series is wider than its polygon is wider than their radius of
+  // convergence (a light weight's pole nearby): quarters reach it in half the evaluations.
+  if (p.order == 0 && p.moving) return kMovingCrudeParts;
   if (p.order == 0 || !(width > 0) || !(tolerance > 0)) return 2;
   const double parts = std::ceil(std::pow(width / tolerance, 1.0 / static_cast<double>(p.order + 1)));
   return static_cast<std::size_t>(std::clamp(parts, 2.0, static_cast<double>(kMostPartsOfAPiece)));
@@ -258,26 +265,28 @@ PieceTolerance range_tolerance(const std::vector<TaylorPieceOf<I>>& pieces) {
                     : 0};
 }
 
-/// A part to measure and the width per unit of parameter of the piece it was cut from.
+/// A measured piece still open to cutting: its enclosure, and the width per unit of parameter of
+/// the piece it was cut from (cutting that no longer narrows goes to the wide arithmetic).
 template <class I>
-struct Part {
+struct OpenPiece {
   TaylorPieceOf<I> piece;
-  double parent_width_per_u;
-  double parent_width;  ///< mm: the parts of the widest piece are measured first
-  bool operator<(const Part& o) const { return parent_width < o.parent_width; }
+  PieceLength<I> length;
+  double width;    ///< mm: the widest piece is cut first
+  double allowed;  ///< mm: its share of the range's tolerance
+  bool operator<(const OpenPiece& o) const { return width < o.width; }
 };
 
+// The range is decided when its pieces' widths sum to at most their tolerances' sum: the widest
+// piece is cut first, so the budget goes where the width is, not to pieces already narrow
+// enough for the sum (CertifiedTier.SeededRandomCurvesStepsHoldTheFiftyDigitFigures).
 template <class I>
 CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<TaylorPieceOf<I>>& pieces,
                                std::size_t pieces_per_span, const PieceTolerance& tolerance) {
   CertifiedLength out;
   const std::size_t budget = std::max<std::size_t>(pieces_per_span, 1) * std::max<std::size_t>(pieces.size(), 1);
-  std::vector<Part<I>> todo;  // parts still to measure, a heap: the widest piece's first
-  const auto cut = [&](Part<I> part) {
-    todo.push_back(std::move(part));
-    std::push_heap(todo.begin(), todo.end());
-  };
-  I total(0.0);
+  std::vector<OpenPiece<I>> open;         // a heap, the widest first
+  I closed(0.0);                          // the sum of the pieces no longer cut
+  double width_sum = 0, allowed_sum = 0;  // in doubles: the stopping rule's, not the answer's
   const auto measure = [&](const TaylorPieceOf<I>& p, double parent_width_per_u) {
     const double lo = p.lo(), hi = p.hi();
     PieceLength<I> length = piece_length(p, tolerance);
@@ -285,6 +294,7 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
     const double measured = nearest_double(length.length.upper() - length.length.lower());
     const double width = std::isnan(measured) ? std::numeric_limits<double>::infinity() : measured,
                  width_per_u = width / (hi - lo);  // a NaN would break the heap's order
+    const double allowed = nearest_double(tolerance.of(length.length, lo, hi));
     if constexpr (std::is_same_v<I, Interval>) {
       // Cutting no longer narrows it: doubles' rounding is its width (a near-zero of the speed
       // among fast spans: CertifiedTier.StepsAcrossShortSpansAreDecided). The wide
@@ -296,41 +306,54 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
                            kWideArcPiecesPerSpan, tolerance);
         const Enclosure both =
             meet({round_down(length.length.lower()), round_up(length.length.upper())}, {wide.lo, wide.hi});
-        total += I(both.lo, both.hi);
+        closed += I(both.lo, both.hi);
+        width_sum += both.hi - both.lo, allowed_sum += allowed;
         out.pieces += wide.pieces;
         out.precision = IntervalPrecision::kWide;
         return;
       }
     }
-    const std::size_t parts =
-        std::min(parts_for(length, lo, hi, tolerance), budget - std::min(budget, out.pieces + todo.size()));
-    const double first_cut = lo + (hi - lo) / static_cast<double>(std::max(parts, 2ul));
-    if (piece_decided(length.length, lo, hi, tolerance) || parts < 2 || !(first_cut > lo && first_cut < hi)) {
-      total += length.length;
+    if (piece_decided(length.length, lo, hi, tolerance)) {
+      closed += length.length;
+      width_sum += width, allowed_sum += allowed;
       return;
     }
-    if (length.order == 0 && parts == 2) {  // a crude bound: cut where the speed may vanish
+    open.push_back({p, length, width, allowed});
+    std::push_heap(open.begin(), open.end());
+    width_sum += width, allowed_sum += allowed;
+  };
+  const auto cut = [&](const OpenPiece<I>& widest) {
+    const TaylorPieceOf<I>& p = widest.piece;
+    const double lo = p.lo(), hi = p.hi(), width_per_u = widest.width / (hi - lo);
+    const std::size_t parts = std::min(parts_for(widest.length, lo, hi, tolerance), budget - out.pieces);
+    const double first_cut = lo + (hi - lo) / static_cast<double>(std::max(parts, 2ul));
+    if (parts < 2 || !(first_cut > lo && first_cut < hi)) return false;
+    width_sum -= widest.width, allowed_sum -= widest.allowed;
+    if (widest.length.order == 0 && parts == 2) {  // a crude bound: cut where the speed may vanish
       const std::optional<double> slowest = slowest_point(p);
       const double margin = (hi - lo) / 16;  // near an end, halving serves better
       if (slowest && *slowest > lo + margin && *slowest < hi - margin) {
-        cut({TaylorPieceOf<I>(curve, p.span(), *slowest, hi, p.origin()), width_per_u, width});
-        cut({TaylorPieceOf<I>(curve, p.span(), lo, *slowest, p.origin()), width_per_u, width});
-        return;
+        measure(TaylorPieceOf<I>(curve, p.span(), lo, *slowest, p.origin()), width_per_u);
+        measure(TaylorPieceOf<I>(curve, p.span(), *slowest, hi, p.origin()), width_per_u);
+        return true;
       }
     }
     for (std::size_t i = 0; i < parts; ++i) {
       const double a = i == 0 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(parts);
       const double b = i + 1 == parts ? hi : lo + (hi - lo) * static_cast<double>(i + 1) / static_cast<double>(parts);
-      cut({TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), p.origin()), width_per_u, width});
+      measure(TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), p.origin()), width_per_u);
     }
+    return true;
   };
   for (const TaylorPieceOf<I>& p : pieces) measure(p, std::numeric_limits<double>::infinity());
-  while (!todo.empty()) {
-    std::pop_heap(todo.begin(), todo.end());
-    const Part<I> part = todo.back();
-    todo.pop_back();
-    measure(part.piece, part.parent_width_per_u);
+  while (!open.empty() && width_sum > allowed_sum && out.pieces < budget) {
+    std::pop_heap(open.begin(), open.end());
+    const OpenPiece<I> widest = open.back();
+    open.pop_back();
+    if (!cut(widest)) closed += widest.length.length;  // its sums stay as they were
   }
+  I total = closed;
+  for (const OpenPiece<I>& q : open) total += q.length.length;
   out.lo = round_down(total.lower());
   out.hi = round_up(total.upper());
   return out;
