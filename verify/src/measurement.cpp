@@ -425,8 +425,9 @@ CertifiedLength whole_length(const CertifiedCurve& cert, unsigned threads) {
   for (double k : cert.breakpoints_inside(cert.u_begin(), cert.u_end())) cuts.push_back(k);
   cuts.push_back(cert.u_end());
   std::vector<CertifiedLength> spans(cuts.size() - 1);
-  parallel_for(spans.size(), threads, 1,
-               [&](std::size_t i) { spans[i] = certified_arc_length_widened(cert, cuts[i], cuts[i + 1]); });
+  parallel_for(spans.size(), threads, 1, [&](std::size_t i) {
+    spans[i] = certified_arc_length_widened(cert, cuts[i], cuts[i + 1], kWholeLengthPiecesPerSpan);
+  });
   return certified_sum(spans);
 }
 

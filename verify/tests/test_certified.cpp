@@ -198,6 +198,55 @@ TEST(CertifiedArcLength, TheCircleIsTwentyPi) {
 
 // The two curves that held the 50-digit quadrature for minutes (issue #36), and a curve of 10^4
 // coincident-point spans: each answered in bounded work, the first and last with length 0.
+// A run's whole length, span by span (kWholeLengthPiecesPerSpan): a degree-6 random rational
+// curve (ci/random-rational-curves 120 11, r0017) whose last span, 72.7 mm, a step's budget of
+// 512 pieces left 8.3e-12 relative wide, so the 50-digit quadrature measured it in 0.9 s.
+TEST(CertifiedArcLength, ALongSpansWholeLengthIsDecidedWithoutTheFallback) {
+  nurbs_io::CurveData d;
+  d.name = "random-11-17";
+  d.degree = 6;
+  d.knots = {0.0,
+             0.0,
+             0.0,
+             0.0,
+             0.0,
+             0.0,
+             0.0,
+             0.09241912873546387,
+             0.13429226578338183,
+             0.21742010077476626,
+             0.39942549951156125,
+             0.7716803920046936,
+             0.8625773580447229,
+             1.0,
+             1.0,
+             1.0,
+             1.0,
+             1.0,
+             1.0,
+             1.0};
+  d.control_points = {{-20.364, -22.364, 21.228}, {21.177, -8.449, -12.975}, {13.791, -0.507, 2.987},
+                      {16.651, 33.198, -7.152},   {13.339, 28.28, 24.473},   {31.092, 36.623, 11.222},
+                      {16.807, 24.18, -6.271},    {-28.305, 19.299, 39.281}, {-26.588, -23.651, -6.004},
+                      {-2.284, 18.462, -15.72},   {32.976, 20.251, -38.626}, {24.032, -14.996, -24.19},
+                      {7.068, 8.002, -2.247}};
+  d.weights = {0.6696675237576688, 15.260296714565255, 0.5098706404226404, 17.062183885665466, 20.514218823493955,
+               2.4003125934768135, 21.183073909698606, 1.4165493022456555, 11.486050552220787, 0.9000784401036007,
+               0.5103252323278632, 23.285719767115808, 3.025175645099269};
+  const nurbs_io::LoadedCurve curve{
+      d.name, d, nurbs::NurbsCurve<double>(d.degree, d.knots, d.control_points, d.weights), 0, 0, {}};
+  auto cfg = chord_limited(200);
+  cfg.chord_tol_mm = 5e-4;
+  const auto reference = nurbs_verify::make_reference(d);
+  const auto run = nurbs_verify::verify_run(curve, reference, cfg);
+  const auto& m = run.metrics;
+  EXPECT_FALSE(m.arc_length_by_fallback);
+  EXPECT_LE(m.arc_length_hi_mm - m.arc_length_lo_mm, 1e-12 * m.arc_length_hi_mm);
+  const auto exact = nurbs_verify::curve_length(reference);
+  EXPECT_LE(Real(m.arc_length_lo_mm), exact.length + exact.error_estimate);
+  EXPECT_GE(Real(m.arc_length_hi_mm), exact.length - exact.error_estimate);
+}
+
 TEST(CertifiedArcLength, DegenerateCurvesAnswerAtOnce) {
   const std::vector<double> cubic{0, 0, 0, 0, 1, 1, 1, 1};
   const CertifiedCurve point(3, cubic, std::vector<std::array<double, 3>>(4, {2, -3, 1}), {1, 2, 1, 1});

@@ -382,8 +382,9 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
   return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan), pieces_per_span);
 }
 
-CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b) {
-  const CertifiedLength doubles = certified_arc_length(curve, a, b);
+CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b,
+                                             std::size_t pieces_per_span) {
+  const CertifiedLength doubles = certified_arc_length(curve, a, b, pieces_per_span);
   if (decides_length({doubles.lo, doubles.hi})) return doubles;
   const CertifiedLength wide = certified_arc_length(curve, a, b, kWideArcPiecesPerSpan, IntervalPrecision::kWide);
   const Enclosure both = meet({doubles.lo, doubles.hi}, {wide.lo, wide.hi});

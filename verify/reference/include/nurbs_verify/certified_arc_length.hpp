@@ -32,6 +32,9 @@ inline constexpr std::size_t kCertifiedArcPiecesPerSpan = 512;
 /// The same in the wide arithmetic, which is tried where doubles did not decide and costs about
 /// 30 times as much a piece.
 inline constexpr std::size_t kWideArcPiecesPerSpan = 16;
+/// Pieces a knot span of the whole curve's length may take: measured once a run, not once a step,
+/// where a long span's 1e-12 relative can need more than a step's budget.
+inline constexpr std::size_t kWholeLengthPiecesPerSpan = 8192;
 /// The budget of one arithmetic: Interval's or the wide one's.
 template <class I>
 constexpr std::size_t arc_budget() {
@@ -53,7 +56,8 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
 
 /// The length of C over [a, b] as a run uses it: in doubles, then, if too wide to decide, again in
 /// the wide arithmetic (kWideArcPiecesPerSpan) and met with the double enclosure.
-CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b);
+CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b,
+                                             std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
 
 /// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
 /// spans measured apart, on several threads.
