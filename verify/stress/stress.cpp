@@ -290,6 +290,8 @@ struct ArcJudge {
       : certified(nurbs_verify::make_certified(curve)),
         bracket(certified, static_cast<std::size_t>(gates::kStressArcMaxPieces)),
         allocations(allocations) {}
+  ArcJudge(const ArcJudge&) = delete;  // the bracket refers to `certified`
+  ArcJudge& operator=(const ArcJudge&) = delete;
   nurbs_verify::CertifiedCurve certified;
   nurbs_verify::CertifiedArcBracket bracket;
   std::size_t (*allocations)();
