@@ -8,6 +8,8 @@
 
 #include "nurbs_verify/certified_model.hpp"
 #include "wide_interval.hpp"
+// After wide_interval.hpp: its rounding of the wide bounds is the one foot_places.hpp calls.
+#include "foot_places.hpp"
 
 namespace nurbs_verify {
 namespace {
@@ -49,39 +51,6 @@ BoundOf<I> distance_to_box(const std::array<double, 3>& q, const std::array<doub
                            const std::array<double, 3>& max) {
   const auto exact = [](const std::array<double, 3>& p) { return Vec3Of<I>{I(p[0]), I(p[1]), I(p[2])}; };
   return distance_to_box(exact(q), exact(min), exact(max));
-}
-
-/// The places of the settled boxes: runs of them that touch (in u), each at its best probe, those
-/// that may hold a point within the tie of the best; the closest first, its lower end the
-/// smallest of all (no place is closer than it), the others in order of u.
-template <class I>
-std::vector<CertifiedFoot> places_of(std::vector<Box<I>> settled, const BoundOf<I>& best, double tie_mm,
-                                     std::size_t boxes) {
-  std::sort(settled.begin(), settled.end(), [](const Box<I>& a, const Box<I>& b) { return a.lo < b.lo; });
-  std::vector<CertifiedFoot> places;
-  for (std::size_t i = 0; i < settled.size();) {
-    BoundOf<I> lower = settled[i].lower, upper = settled[i].probe_hi;
-    double u = settled[i].probe, reach = settled[i].hi;
-    std::size_t j = i + 1;
-    for (; j < settled.size() && settled[j].lo <= reach; ++j) {
-      reach = std::max(reach, settled[j].hi);
-      lower = std::min(lower, settled[j].lower);
-      if (settled[j].probe_hi < upper) u = settled[j].probe, upper = settled[j].probe_hi;
-    }
-    if (lower <= best + tie_mm)  // it may hold a point within the tie
-      places.push_back(CertifiedFoot{u, {round_down(lower), round_up(upper)}, boxes});
-    i = j;
-  }
-  if (places.empty()) return {};
-  // The closest first (its lower end the smallest of all: no place is closer than it).
-  auto closest = std::min_element(places.begin(), places.end(), [](const CertifiedFoot& a, const CertifiedFoot& b) {
-    return a.distance.hi < b.distance.hi;
-  });
-  double lowest = closest->distance.lo;
-  for (const auto& f : places) lowest = std::min(lowest, f.distance.lo);
-  closest->distance.lo = lowest;
-  std::rotate(places.begin(), closest, closest + 1);
-  return places;
 }
 
 }  // namespace

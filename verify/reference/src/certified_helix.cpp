@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "foot_places.hpp"
 #include "nurbs_verify/certified_chord.hpp"
 #include "nurbs_verify/certified_helix_piece.hpp"
 #include "nurbs_verify/certified_model.hpp"
@@ -462,29 +463,7 @@ std::vector<CertifiedFoot> CertifiedHelix::closest_ties(const std::array<double,
     }
   }
   if (!open.empty() && open.top().lower <= best + tie_mm) return {};  // the budget's end, undecided
-  // The places: runs of settled boxes that touch, each at its best probe, that may hold a point
-  // within the tie of the best; the closest first, its lower end the least of all.
-  std::sort(settled.begin(), settled.end(), [](const FootBox& a, const FootBox& b) { return a.lo < b.lo; });
-  std::vector<CertifiedFoot> places;
-  for (std::size_t i = 0; i < settled.size();) {
-    double lower = settled[i].lower, upper = settled[i].probe_hi, f = settled[i].probe, reach = settled[i].hi;
-    std::size_t j = i + 1;
-    for (; j < settled.size() && settled[j].lo <= reach; ++j) {
-      reach = std::max(reach, settled[j].hi);
-      lower = std::min(lower, settled[j].lower);
-      if (settled[j].probe_hi < upper) f = settled[j].probe, upper = settled[j].probe_hi;
-    }
-    if (lower <= best + tie_mm) places.push_back(CertifiedFoot{f, {lower, upper}, boxes});
-    i = j;
-  }
-  if (places.empty()) return {};
-  auto closest = std::min_element(places.begin(), places.end(), [](const CertifiedFoot& a, const CertifiedFoot& b) {
-    return a.distance.hi < b.distance.hi;
-  });
-  double lowest = closest->distance.lo;
-  for (const auto& p : places) lowest = std::min(lowest, p.distance.lo);
-  closest->distance.lo = lowest;
-  std::rotate(places.begin(), closest, closest + 1);
+  std::vector<CertifiedFoot> places = places_of(std::move(settled), best, tie_mm, boxes);
   for (auto& p : places) p.u = u_at_fraction(p.u);  // fractions to the fit's parameter
   return places;
 }
