@@ -109,6 +109,7 @@ struct CertifiedHelix::Frame {
   Planar at_a, move;            ///< C_fit(a) - centre and C_fit(b) - C_fit(a) in the plane
   Interval radius, normal;      ///< r and the normal coordinate at a, mm
   Interval dphi;                ///< the angle from a to b, rad (signed as the sweep)
+  Interval rate;                ///< the fit's angle's rate at a, rad/u
   bool monotone = false;        ///< the fit's angle proven to move one way over [a, b]
 };
 
@@ -151,6 +152,7 @@ CertifiedHelix::Frame CertifiedHelix::frame(double a, double b) const {
   const Interval ob =
       Interval(f.origin[static_cast<std::size_t>(ib)]) - Interval(centre_[static_cast<std::size_t>(ib)]);
   f.at_a = {component(f.fit_a.c, ia) + oa, component(f.fit_a.c, ib) + ob};
+  f.rate = cross(f.at_a, Planar{component(f.fit_a.d1, ia), component(f.fit_a.d1, ib)}) / dot(f.at_a, f.at_a);
   f.move = {component(f.fit_b.c, ia) - component(f.fit_a.c, ia), component(f.fit_b.c, ib) - component(f.fit_a.c, ib)};
   const Interval angle_a = angle_on_turn(angle_of(f.at_a.x, f.at_a.y), a);
   // The step's own angle, from a's radius and the move: precise however small the step; on the
@@ -197,9 +199,7 @@ CertifiedStep CertifiedHelix::step(double a, double b, const std::array<double, 
   const Frame f = frame(a, b);
   const int ia = axes_[0], ib = axes_[1], in = axes_[2];
   CertifiedStep out;
-  const Interval rate =
-      cross(f.at_a, Planar{component(f.fit_a.d1, ia), component(f.fit_a.d1, ib)}) / dot(f.at_a, f.at_a);
-  helix_speed_and_bend(f.radius, radius_per_rad_, normal_per_rad_, rate, out.speed, out.bend);
+  helix_speed_and_bend(f.radius, radius_per_rad_, normal_per_rad_, f.rate, out.speed, out.bend);
   // Where the step ends on the helix, about O: C_fit(b) moved along its radius onto r(b).
   const Planar at_b{f.at_a.x + f.move.x, f.at_a.y + f.move.y};
   const Interval rho_b = norm(at_b), r_b = f.radius + radius_per_rad_ * f.dphi;
@@ -233,9 +233,7 @@ CertifiedSampleStep CertifiedHelix::sample_step(double a, double b, const std::a
   const Frame f = frame(a, b);
   const int ia = axes_[0], ib = axes_[1], in = axes_[2];
   CertifiedSampleStep out;
-  const Interval rate =
-      cross(f.at_a, Planar{component(f.fit_a.d1, ia), component(f.fit_a.d1, ib)}) / dot(f.at_a, f.at_a);
-  helix_speed_and_bend(f.radius, radius_per_rad_, normal_per_rad_, rate, out.speed, out.bend);
+  helix_speed_and_bend(f.radius, radius_per_rad_, normal_per_rad_, f.rate, out.speed, out.bend);
   if (a < b && !f.monotone) {
     out.arc_mm = out.chord_mm = {kNaN, kNaN};
     return out;
