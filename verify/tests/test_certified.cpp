@@ -196,11 +196,8 @@ TEST(CertifiedArcLength, TheCircleIsTwentyPi) {
   std::printf("circle r10: [%.17g, %.17g] mm in %zu pieces\n", l.lo, l.hi, l.pieces);
 }
 
-// The two curves that held the 50-digit quadrature for minutes (issue #36), and a curve of 10^4
-// coincident-point spans: each answered in bounded work, the first and last with length 0.
-// A run's whole length, span by span (kWholeLengthPiecesPerSpan): a degree-6 random rational
-// curve (ci/random-rational-curves 120 11, r0017) whose last span, 72.7 mm, a step's budget of
-// 512 pieces left 8.3e-12 relative wide, so the 50-digit quadrature measured it in 0.9 s.
+// A run's whole length, span by span (kWholeLengthPiecesPerSpan): a long span of a degree-6
+// random rational curve (ci/random-rational-curves 120 11, r0017) is decided in doubles.
 TEST(CertifiedArcLength, ALongSpansWholeLengthIsDecidedWithoutTheFallback) {
   nurbs_io::CurveData d;
   d.name = "random-11-17";
@@ -247,6 +244,8 @@ TEST(CertifiedArcLength, ALongSpansWholeLengthIsDecidedWithoutTheFallback) {
   EXPECT_GE(Real(m.arc_length_hi_mm), exact.length - exact.error_estimate);
 }
 
+// The two curves that held the 50-digit quadrature for minutes (issue #36), and a curve of 10^4
+// coincident-point spans: each answered in bounded work, the first and last with length 0.
 TEST(CertifiedArcLength, DegenerateCurvesAnswerAtOnce) {
   const std::vector<double> cubic{0, 0, 0, 0, 1, 1, 1, 1};
   const CertifiedCurve point(3, cubic, std::vector<std::array<double, 3>>(4, {2, -3, 1}), {1, 2, 1, 1});
