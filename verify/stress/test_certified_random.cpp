@@ -112,8 +112,12 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
     }
     wide_chords += !nurbs_verify::decides_error({chord.lo, chord.hi});
     if (nurbs_verify::decides_error({chord.lo, chord.hi}) && nurbs_verify::decides_length({arc.lo, arc.hi})) return;
-    // Undecided in doubles: the wide arithmetic's enclosures must hold the same figures.
+    // Undecided in doubles: their deeper measure's and the wide arithmetic's enclosures must hold
+    // the same figures.
     using nurbs_verify::IntervalPrecision;
+    const auto deep_arc = nurbs_verify::deepened_arc_length(s.certified, p.u_start, p.u_end, arc);
+    ASSERT_LE(Real(deep_arc.lo), exact_arc.length + slack) << where << " (deep)";
+    ASSERT_GE(Real(deep_arc.hi), exact_arc.length - slack) << where << " (deep)";
     const auto wide_arc = nurbs_verify::certified_arc_length(
         s.certified, p.u_start, p.u_end, nurbs_verify::kWideArcPiecesPerSpan, IntervalPrecision::kWide);
     const auto wide_chord =
@@ -122,16 +126,20 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
     ASSERT_LE(Real(wide_arc.lo), exact_arc.length + slack) << where << " (wide)";
     ASSERT_GE(Real(wide_arc.hi), exact_arc.length - slack) << where << " (wide)";
     ASSERT_GE(Real(wide_chord.hi), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << where << " (wide)";
-    if (Real(wide_chord.lo) > exact_chord)
+    if (Real(wide_chord.lo) > exact_chord) {
       ASSERT_GE(chord_distance_at(reference, a, b, Real(wide_chord.at_u)), Real(wide_chord.lo)) << where << " (wide)";
+    }
     const auto both = [](const auto& x, const auto& y) { return nurbs_verify::meet({x.lo, x.hi}, {y.lo, y.hi}); };
-    widened_decided +=
-        nurbs_verify::decides_error(both(chord, wide_chord)) && nurbs_verify::decides_length(both(arc, wide_arc));
+    const auto chord_both = both(chord, wide_chord), arc_both = both(deep_arc, wide_arc);
+    const bool decided = nurbs_verify::decides_error(chord_both) && nurbs_verify::decides_length(arc_both);
+    widened_decided += decided;
+    EXPECT_TRUE(decided) << where << ": left to mp50, chord [" << chord_both.lo << ", " << chord_both.hi << "] arc ["
+                         << arc_both.lo << ", " << arc_both.hi << "]";
   });
   EXPECT_EQ(steps, 10000u);
-  // What the wide arithmetic leaves open goes to mp50: 36 first steps of curves that start at a
-  // light weight or a stationary run, whose pieces reach doubles' rounding floor (issue #49).
-  EXPECT_LE(widened - widened_decided, 36u);
+  // None goes to mp50 (36 did while a step's 10^4 pieces were summed in a row and cut about the
+  // span's origin, and a step out and back was boxed by first-order forms).
+  EXPECT_EQ(widened - widened_decided, 0u);
   std::printf(
       "%zu steps: %zu chord and %zu arc enclosures too wide to decide in doubles, %zu maxima the 50-digit "
       "bracketing missed; of the %zu steps doubles left open, the wide arithmetic decided %zu (the rest: mp50's)\n",

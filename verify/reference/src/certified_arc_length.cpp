@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "nurbs_verify/certified_step.hpp"
+#include "pairwise_sum.hpp"
 #include "wide_interval.hpp"
 
 namespace nurbs_verify {
@@ -285,7 +286,7 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
   CertifiedLength out;
   const std::size_t budget = std::max<std::size_t>(pieces_per_span, 1) * std::max<std::size_t>(pieces.size(), 1);
   std::vector<OpenPiece<I>> open;         // a heap, the widest first
-  I closed(0.0);                          // the sum of the pieces no longer cut
+  PairwiseSum<I> closed;                  // the sum of the pieces no longer cut
   double width_sum = 0, allowed_sum = 0;  // in doubles: the stopping rule's, not the answer's
   const auto measure = [&](const TaylorPieceOf<I>& p, double parent_width_per_u) {
     const double lo = p.lo(), hi = p.hi();
@@ -306,7 +307,7 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
                            kWideArcPiecesPerSpan, tolerance);
         const Enclosure both =
             meet({round_down(length.length.lower()), round_up(length.length.upper())}, {wide.lo, wide.hi});
-        closed += I(both.lo, both.hi);
+        closed.add(I(both.lo, both.hi));
         width_sum += both.hi - both.lo, allowed_sum += allowed;
         out.pieces += wide.pieces;
         out.precision = IntervalPrecision::kWide;
@@ -314,7 +315,7 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
       }
     }
     if (piece_decided(length.length, lo, hi, tolerance)) {
-      closed += length.length;
+      closed.add(length.length);
       width_sum += width, allowed_sum += allowed;
       return;
     }
@@ -329,19 +330,22 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
     const double first_cut = lo + (hi - lo) / static_cast<double>(std::max(parts, 2ul));
     if (parts < 2 || !(first_cut > lo && first_cut < hi)) return false;
     width_sum -= widest.width, allowed_sum -= widest.allowed;
+    // A crude bound's parts about their own points: where the speed nearly vanishes, the
+    // points' rounding is that of their distance from the origin, not of the piece's length.
+    const auto origin_at = [&](double a) { return widest.length.order == 0 ? curve.point_near(a) : p.origin(); };
     if (widest.length.order == 0 && parts == 2) {  // a crude bound: cut where the speed may vanish
       const std::optional<double> slowest = slowest_point(p);
       const double margin = (hi - lo) / 16;  // near an end, halving serves better
       if (slowest && *slowest > lo + margin && *slowest < hi - margin) {
-        measure(TaylorPieceOf<I>(curve, p.span(), lo, *slowest, p.origin()), width_per_u);
-        measure(TaylorPieceOf<I>(curve, p.span(), *slowest, hi, p.origin()), width_per_u);
+        measure(TaylorPieceOf<I>(curve, p.span(), lo, *slowest, origin_at(lo)), width_per_u);
+        measure(TaylorPieceOf<I>(curve, p.span(), *slowest, hi, origin_at(*slowest)), width_per_u);
         return true;
       }
     }
     for (std::size_t i = 0; i < parts; ++i) {
       const double a = i == 0 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(parts);
       const double b = i + 1 == parts ? hi : lo + (hi - lo) * static_cast<double>(i + 1) / static_cast<double>(parts);
-      measure(TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), p.origin()), width_per_u);
+      measure(TaylorPieceOf<I>(curve, p.span(), a, std::max(a, b), origin_at(a)), width_per_u);
     }
     return true;
   };
@@ -350,10 +354,10 @@ CertifiedLength measure_pieces(const CertifiedCurve& curve, const std::vector<Ta
     std::pop_heap(open.begin(), open.end());
     const OpenPiece<I> widest = open.back();
     open.pop_back();
-    if (!cut(widest)) closed += widest.length.length;  // its sums stay as they were
+    if (!cut(widest)) closed.add(widest.length.length);  // its sums stay as they were
   }
-  I total = closed;
-  for (const OpenPiece<I>& q : open) total += q.length.length;
+  for (const OpenPiece<I>& q : open) closed.add(q.length.length);
+  const I total = closed.total();
   out.lo = round_down(total.lower());
   out.hi = round_up(total.upper());
   return out;
@@ -382,9 +386,20 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
   return certified_arc_length(curve, taylor_pieces(curve, a, b, PieceOrigin::kOwnSpan), pieces_per_span);
 }
 
+CertifiedLength deepened_arc_length(const CertifiedCurve& curve, double a, double b, const CertifiedLength& open,
+                                    std::size_t pieces_per_span) {
+  if (pieces_per_span >= kDeepArcPiecesPerSpan) return open;
+  const CertifiedLength deep = certified_arc_length(curve, a, b, kDeepArcPiecesPerSpan);
+  const Enclosure both = meet({open.lo, open.hi}, {deep.lo, deep.hi});
+  const bool wide = open.precision == IntervalPrecision::kWide || deep.precision == IntervalPrecision::kWide;
+  return {both.lo, both.hi, open.pieces + deep.pieces, wide ? IntervalPrecision::kWide : IntervalPrecision::kDouble};
+}
+
 CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b,
                                              std::size_t pieces_per_span) {
-  const CertifiedLength doubles = certified_arc_length(curve, a, b, pieces_per_span);
+  CertifiedLength doubles = certified_arc_length(curve, a, b, pieces_per_span);
+  if (decides_length({doubles.lo, doubles.hi})) return doubles;
+  doubles = deepened_arc_length(curve, a, b, doubles, pieces_per_span);
   if (decides_length({doubles.lo, doubles.hi})) return doubles;
   const CertifiedLength wide = certified_arc_length(curve, a, b, kWideArcPiecesPerSpan, IntervalPrecision::kWide);
   const Enclosure both = meet({doubles.lo, doubles.hi}, {wide.lo, wide.hi});

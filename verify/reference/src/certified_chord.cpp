@@ -61,9 +61,9 @@ class SegmentDistance {
   I over(const Piece& piece, double lo, double hi, double* probe = nullptr,
          const B& enough = B(-std::numeric_limits<double>::infinity()),
          std::optional<double> centre = std::nullopt) const {
-    const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
-    // A box needs C only for a chord of no certain length: its first-order forms are narrower.
-    const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
+    const bool point = !(lo < hi);
+    const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point);
+    if (!(length_.lower() > 0)) return about_start(piece, lo, hi, box, probe, centre);
     I t(0.0);
     V n;
     B g_upper(0);
@@ -89,10 +89,6 @@ class SegmentDistance {
         *probe = c2 < 0 && vertex > lo && vertex < hi ? vertex : m;
       }
     }
-    if (degenerate) {  // a chord of no certain length: the distance to A, within |e|
-      const I to_a = norm(box.c - A_);
-      return I(std::max(B(0), (to_a - length_).lower()), (to_a + length_).upper());
-    }
     const I line_hi = sqrt(I(std::max(g_upper, B(0)))) / length_;
     const auto upper = [&] {
       const B outside = std::max({B(0), B(-t.lower()), B((t - length2_).upper())});
@@ -117,6 +113,33 @@ class SegmentDistance {
       point_lo = sqrt(boost::numeric::square(norm(n) / I(length_.upper())) + boost::numeric::square(x)).lower();
     }
     return I(std::min(point_lo, hi_bound), hi_bound);
+  }
+
+  /// A chord of no certain length (a step that ends where it began): the distance to A, within
+  /// |e|; over a box, |C - A|^2 by the second-order forms g's are bounded by, about `centre`
+  /// (CertifiedTier.SeededRandomCurvesStepsHoldTheFiftyDigitFigures: the first-order box of a
+  /// step out and back took more boxes than the budget).
+  template <class Piece>
+  I about_start(const Piece& piece, double lo, double hi, const CertifiedPointOf<I>& box, double* probe,
+                std::optional<double> centre) const {
+    const I to_box = norm(box.c - A_);
+    B lower = to_box.lower(), upper = to_box.upper();
+    if (lo < hi) {
+      lower = B(0);  // a box's lower end is not needed
+      const double m = centre.value_or(lo + (hi - lo) / 2);
+      const CertifiedPointOf<I> at_m = piece.evaluate(m, m, 1);
+      const V v_m = at_m.c - A_;
+      const I s = I(lo, hi) - I(m);
+      const V v{v_m.x + box.d1.x * s, v_m.y + box.d1.y * s, v_m.z + box.d1.z * s};
+      const I g0 = dot(v_m, v_m), g1 = I(2.0) * dot(v_m, at_m.d1), g2 = I(2.0) * (dot(box.d1, box.d1) + dot(v, box.d2));
+      const B g_upper = std::min(second_order_upper(g0, g1, g2, s), frame_upper(v_m, at_m.d1, box.d2, s));
+      upper = std::min(upper, sqrt(I(std::max(g_upper, B(0)))).upper());
+      if (probe) {
+        const double c1 = nearest_double(median(g1)), c2 = nearest_double(median(g2)), vertex = m - c1 / c2;
+        *probe = c2 < 0 && vertex > lo && vertex < hi ? vertex : m;
+      }
+    }
+    return I(std::max(B(0), (I(lower) - length_).lower()), (I(upper) + length_).upper());
   }
 
   /// An upper bound of the distance over [lo, hi] by the hull of its Bezier points: the distance

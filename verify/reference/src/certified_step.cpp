@@ -110,11 +110,20 @@ Enclosure widened_arc(const CertifiedCurve& curve, const std::vector<TaylorPiece
   return meet(doubles, {l.lo, l.hi});
 }
 
+/// A length a step's budget left open, met with its measure in doubles at kDeepArcPiecesPerSpan.
+Enclosure deepened_arc(const CertifiedCurve& curve, double a, double b, const Enclosure& open,
+                       IntervalPrecision& precision) {
+  const CertifiedLength deep = deepened_arc_length(curve, a, b, {open.lo, open.hi});
+  if (deep.precision == IntervalPrecision::kWide) precision = IntervalPrecision::kWide;  // a part needed it
+  return {deep.lo, deep.hi};
+}
+
 }  // namespace
 
 CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, double b,
                                      const std::array<double, 3>& position) {
   CertifiedStep out = certified_step(curve, a, b, position);
+  if (!decides_length(out.arc_mm)) out.arc_mm = deepened_arc(curve, a, b, out.arc_mm, out.precision);
   const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm),
              miss = decides_error(out.eval_error_mm);
   if (arc && chord && miss) return out;
@@ -137,6 +146,7 @@ CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, doub
 CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, double a, double b,
                                                   const std::array<double, 3>& A, const std::array<double, 3>& B) {
   CertifiedSampleStep out = certified_sample_step(curve, a, b, A, B);
+  if (!decides_length(out.arc_mm)) out.arc_mm = deepened_arc(curve, a, b, out.arc_mm, out.precision);
   const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm);
   if (arc && chord) return out;
   out.precision = IntervalPrecision::kWide;

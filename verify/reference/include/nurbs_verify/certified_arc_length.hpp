@@ -29,6 +29,9 @@ inline constexpr double kCertifiedArcSharedRelative = 4e-13;
 inline constexpr double kCertifiedArcAbsoluteMm = 5e-16;
 /// Pieces one call may evaluate per knot span it meets: the bound on its work.
 inline constexpr std::size_t kCertifiedArcPiecesPerSpan = 512;
+/// A length a step's budget left open is measured again in doubles with this many (near a light
+/// weight or a stationary run a step can need a little more than 512) before the wide arithmetic.
+inline constexpr std::size_t kDeepArcPiecesPerSpan = 4096;
 /// The same in the wide arithmetic, which is tried where doubles did not decide and costs about
 /// 30 times as much a piece.
 inline constexpr std::size_t kWideArcPiecesPerSpan = 16;
@@ -54,10 +57,16 @@ CertifiedLength certified_arc_length(const CertifiedCurve& curve, double a, doub
                                      std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan,
                                      IntervalPrecision precision = IntervalPrecision::kDouble);
 
-/// The length of C over [a, b] as a run uses it: in doubles, then, if too wide to decide, again in
-/// the wide arithmetic (kWideArcPiecesPerSpan) and met with the double enclosure.
+/// The length of C over [a, b] as a run uses it: in doubles, then, if too wide to decide, in
+/// doubles with kDeepArcPiecesPerSpan (deepened_arc_length), then in the wide arithmetic
+/// (kWideArcPiecesPerSpan), each met with the enclosures before it.
 CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double a, double b,
                                              std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
+
+/// `open`, a length of [a, b] too wide to decide, met with a measure in doubles with
+/// kDeepArcPiecesPerSpan (none where `pieces_per_span` was already that many).
+CertifiedLength deepened_arc_length(const CertifiedCurve& curve, double a, double b, const CertifiedLength& open,
+                                    std::size_t pieces_per_span = kCertifiedArcPiecesPerSpan);
 
 /// The length of consecutive ranges from theirs (their sum, rounded outward): a long curve's
 /// spans measured apart, on several threads.
