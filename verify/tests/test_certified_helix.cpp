@@ -11,6 +11,8 @@
 #include <random>
 
 #include "nurbs_io/toolpath.hpp"
+#include "nurbs_verify/certified_chord.hpp"
+#include "nurbs_verify/certified_helix_piece.hpp"
 #include "nurbs_verify/certified_trig.hpp"
 #include "nurbs_verify/foot_point.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -156,6 +158,58 @@ TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
           EXPECT_GE(Real(a.upper()), on_turn) << x << " " << y;
         }
     }
+}
+
+// A recorded stream's step on a helix of radius R rising 5 mm a turn: samples d = 3 um outside
+// it at the step's ends (the stream of nurbs-bench-stream's helices row), steps of 0.01-0.2 mm. The distance is
+// largest at the ends, as 1,000 points of the step in 50 digits confirm; near an end it is
+// monotone, so a box there is bounded by its end's point, and each step is decided in a few
+// boxes (19 a step before: SegmentDistance::over).
+TEST(CertifiedChord, MonotoneBoxesAreBoundedByTheirEnd) {
+  const Real pi = boost::math::constants::pi<Real>();
+  const double d = 3e-3, rise_per_rad = 5 / (2 * M_PI);
+  std::size_t steps = 0, boxes = 0;
+  for (const double R : {5.0, 50.0, 500.0})
+    for (const double step_mm : {0.01, 0.1, 0.2}) {  // 0.1: 100 mm/s at 1 ms; sagittas under d
+      const double dphi = step_mm / R;
+      const Real r(R), n(rise_per_rad), a(dphi);
+      // H(phi) - H(0) in the start's frame (certified_helix_piece.hpp), and d further out.
+      const auto H = [&](const Real& phi, const Real& out) {
+        return std::array<Real, 3>{(r + out) * cos(phi) - r, (r + out) * sin(phi), n * phi};
+      };
+      const auto rounded = [](const std::array<Real, 3>& p) {
+        return std::array<double, 3>{p[0].convert_to<double>(), p[1].convert_to<double>(), p[2].convert_to<double>()};
+      };
+      const std::array<double, 3> A = rounded(H(Real(0), Real(d))), B = rounded(H(a, Real(d)));
+      const auto distance = [&](const std::array<Real, 3>& P) {  // to the segment [A, B], 50 digits
+        Real e2 = 0, ev = 0;
+        for (int i = 0; i < 3; ++i)
+          e2 += (Real(B[i]) - A[i]) * (Real(B[i]) - A[i]), ev += (P[i] - A[i]) * (Real(B[i]) - A[i]);
+        const Real t = std::min(Real(1), std::max(Real(0), ev / e2));
+        Real sum = 0;
+        for (int i = 0; i < 3; ++i) sum += pow(P[i] - A[i] - t * (Real(B[i]) - A[i]), 2);
+        return sqrt(sum);
+      };
+      const Real exact = std::max(distance(H(Real(0), Real(0))), distance(H(a, Real(0))));
+      for (int k = 1; k < 1000; ++k)
+        ASSERT_LT(distance(H(a * k / 1000, Real(0))), exact) << R << " " << step_mm << " " << k;
+      const nurbs_verify::IntervalRounding upward;
+      const nurbs_verify::Interval zero(0.0);
+      const nurbs_verify::HelixPiece piece(0, 1, nurbs_verify::Interval(R), zero, nurbs_verify::Interval(rise_per_rad),
+                                           nurbs_verify::Interval(dphi));
+      const auto as_interval = [](const std::array<double, 3>& p) {
+        return nurbs_verify::IntervalVec3{nurbs_verify::Interval(p[0]), nurbs_verify::Interval(p[1]),
+                                          nurbs_verify::Interval(p[2])};
+      };
+      const auto c = nurbs_verify::certified_helix_chord_error(piece, as_interval(A), as_interval(B), false);
+      EXPECT_LE(Real(c.lo), exact) << R << " " << step_mm;
+      EXPECT_GE(Real(c.hi), exact) << R << " " << step_mm;
+      EXPECT_LE(c.hi - c.lo, 1e-12) << R << " " << step_mm;
+      ++steps, boxes += c.boxes;
+    }
+  std::printf("samples 3 um outside helices: %zu steps, %.1f boxes a step\n", steps,
+              static_cast<double>(boxes) / static_cast<double>(steps));
+  EXPECT_LE(boxes, 8 * steps);
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ class SegmentDistance {
     const bool point = !(lo < hi);
     const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point);
     if (!(length_.lower() > 0)) return about_start(piece, lo, hi, box, probe, centre);
-    I t(0.0);
+    I t(0.0), slope(0.0);  // slope: g' / 2 over the box
     V n;
     B g_upper(0);
     if (point) {
@@ -80,6 +80,7 @@ class SegmentDistance {
       const I s = I(lo, hi) - I(m);
       t = dot(at_m.c - A_, e_) + dot(box.d1, e_) * s;
       n = {n_m.x + dn.x * s, n_m.y + dn.y * s, n_m.z + dn.z * s};
+      slope = dot(n, dn);
       // g = n.n, g' = 2 n.n', g'' = 2 (n'.n' + n.n'').
       const I g0 = dot(n_m, n_m), g1 = I(2.0) * dot(n_m, dn_m);
       const I g2 = I(2.0) * (dot(dn, dn) + dot(n, d2n));
@@ -103,6 +104,16 @@ class SegmentDistance {
       if (t.lower() < 0) t = meet(t, I(t_at(lo).lower(), t.upper()));
       if (t.upper() > length2_.lower()) t = meet(t, I(t.lower(), t_at(hi).upper()));
       hi_bound = upper();
+    }
+    if (hi_bound > enough && !point && t.lower() >= 0 && t.upper() <= length2_.lower() &&
+        !(slope.lower() <= 0 && slope.upper() >= 0)) {
+      // g monotone over the box, its projections inside the segment: the distance is largest at
+      // one end, whose point encloses the box (a stream's step, largest at its samples, is
+      // decided in a few boxes: CertifiedChord.MonotoneBoxesAreBoundedByTheirEnd).
+      const double end = slope.lower() > 0 ? hi : lo;
+      const V at_end = cross(piece.evaluate(end, end, 0).c - A_, e_);
+      hi_bound = std::min(hi_bound, (norm(at_end) / length_).upper());
+      if (probe) *probe = end;
     }
     // A box's lower end is not needed (a point's gives the maximum's): only a point's is taken,
     // past an end of the segment too (CertifiedChord.RationalLinesAndStraightRunsDecide).
