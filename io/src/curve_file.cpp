@@ -60,11 +60,48 @@ std::string index_of(const char* field, std::size_t i) {
   return std::string("field '") + field + "', index " + std::to_string(i);
 }
 
+/// A curve file's fields (data/README.md): any other is a misspelling, not a field to skip (a
+/// "weigths" would run the unweighted curve: CurveFile.AnUnknownFieldIsRefusedWithTheNearestKnownOne).
+constexpr const char* kCurveFields[] = {"name", "units", "source", "degree", "knots", "control_points", "weights"};
+
+/// Levenshtein's edit distance, for the nearest known field (keys are short: O(|a| |b|)).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void refuse_unknown_fields(const json& root, const std::string& path) {
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string& key = it.key();
+    if (std::find_if(std::begin(kCurveFields), std::end(kCurveFields), [&](const char* f) { return key == f; }) !=
+        std::end(kCurveFields))
+      continue;
+    const std::string shown = key.size() > 40 ? key.substr(0, 37) + "..." : key;
+    const char* nearest =
+        *std::min_element(std::begin(kCurveFields), std::end(kCurveFields), [&](const char* x, const char* y) {
+          return edit_distance(key.substr(0, 64), x) < edit_distance(key.substr(0, 64), y);
+        });
+    fail(path, "field " + json(shown).dump(-1, ' ', false, json::error_handler_t::replace) +
+                   ": not a curve file's field (the nearest is '" + nearest + "'; data/README.md lists them)");
+  }
+}
+
 }  // namespace
 
 LoadedCurve parse_curve(const std::string& text, const std::string& path) {
   const json root = parse_bounded_json(text, path);
   if (!root.is_object()) fail(path, "top level: value " + shorten(root) + " is not an object");
+  refuse_unknown_fields(root, path);
 
   CurveData d;
   const json& name = require(root, "name", path);

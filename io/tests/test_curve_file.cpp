@@ -97,6 +97,14 @@ TEST(CurveFile, NonFiniteNumbers) {
   expect_message(replace(kValid, "0.5", "NaN"), "not valid JSON");
 }
 
+TEST(CurveFile, AnUnknownFieldIsRefusedWithTheNearestKnownOne) {
+  expect_message(replace(kValid, R"("weights")", R"("weigths")"),
+                 "field \"weigths\": not a curve file's field (the nearest is 'weights'");
+  expect_message(replace(kValid, R"("source": "test")", R"("source": "test", "controlpoints": [])"),
+                 "the nearest is 'control_points'");
+  expect_message(replace(kValid, R"("source": "test")", R"("source": "test", "": 1)"), "field \"\": not a curve");
+}
+
 TEST(CurveFile, UnitsMustBeMillimetres) {
   expect_message(replace(kValid, R"("units": "mm")", R"("units": "inch")"), "field 'units': value \"inch\"");
 }
