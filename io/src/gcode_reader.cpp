@@ -6,10 +6,12 @@
 // (G20 inch / G21 mm), distance mode (G90 / G91), arc centre mode (G90.1 / G91.1), plane
 // (G17-G19), path control, the current position and the motion mode (group 01). Rapids (G0)
 // move the position and are no segment. Everything else a program says (spindle, coolant,
-// tool, G05 P10000 high-speed mode) does not change the path and is skipped. What the reader
-// cannot represent (G91 inside a NURBS block, rotary or auxiliary axes, offsets, canned cycles,
-// cutter compensation, O-words and parameters) is refused with file:line and the word;
-// nothing is guessed (LinuxCNC's own interpreter reads those: --interpreter rs274).
+// tool, G05 P10000 high-speed mode) does not change the path and is skipped; the program ends at
+// M2, M30 or a closing '%', and nothing after it is read. A G code the reader does not know, and
+// what it cannot represent (G91 inside a NURBS block, rotary or auxiliary axes, offsets,
+// rotation and scaling, canned cycles, cutter compensation, M98 subprograms, O-words and
+// parameters), is refused with file:line and the word; nothing is guessed (LinuxCNC's own
+// interpreter reads those: --interpreter rs274).
 
 #include <cctype>
 #include <cmath>
@@ -64,8 +66,17 @@ class Reader {
       ++line;
       // A block is a few dozen words; a longer line is not G-code (and would cost memory).
       if (end - start > kMaxLine) fail(line, "line longer than " + std::to_string(kMaxLine) + " characters");
-      Block b = tokenize(text_.substr(start, end - start), line);
-      process(b, out);
+      const std::string raw = text_.substr(start, end - start);
+      // '%' before the first block opens the program; another one ends it (RS-274NGC, Fanuc).
+      if (percent_line(raw)) {
+        if (opened_ || read_any_) break;
+        opened_ = true;
+      } else {
+        Block b = tokenize(raw, line);
+        read_any_ = read_any_ || !b.words.empty();
+        process(b, out);
+        if (ends_program(b)) break;  // M2 or M30: nothing after it is read
+      }
       if (end == text_.size()) break;
       start = next;
     }
@@ -85,6 +96,27 @@ class Reader {
 
  private:
   enum class Mode { kOther, kG62, kG52 };
+
+  /// A line that is '%' (spaces and a comment after it aside).
+  static bool percent_line(const std::string& raw) {
+    const std::size_t first = raw.find_first_not_of(" \t");
+    return first != std::string::npos && raw[first] == '%';
+  }
+
+  /// M2 or M30 in the block: the program's end (its other words still act, as a controller's do);
+  /// M98 and M99 are refused (a subprogram call or return the reader does not follow).
+  bool ends_program(const Block& b) const {
+    bool end = false;
+    for (const auto& w : b.words) {
+      if (w.letter != 'M') continue;
+      if (w.value == 98 || w.value == 99)
+        fail(b.line, w.text + ": a subprogram " + (w.value == 98 ? "call" : "return") +
+                         ", which the suite's reader does not follow (LinuxCNC's O-word subroutines: read the "
+                         "program with --interpreter rs274)");
+      end = end || w.value == 2 || w.value == 30;
+    }
+    return end;
+  }
 
   [[noreturn]] void fail(std::size_t line, const std::string& what) const {
     throw CurveFileError(path_ + ":" + std::to_string(line) + ": " + what);
@@ -170,7 +202,7 @@ class Reader {
     std::optional<double> motion;
     for (const auto& w : b.words) {
       if (w.letter != 'G') continue;
-      const double g = std::round(w.value * 10.0) / 10.0;
+      const double g = g_code(w, b.line);
       if (g == 17 || g == 18 || g == 19)
         plane_ = static_cast<int>(g);
       else if (g == 20)
@@ -198,9 +230,35 @@ class Reader {
       } else if (g == 0 || g == 1 || g == 2 || g == 3 || g == 5.2 || g == 6.2 || g == 5.3) {
         if (motion) fail(b.line, "two motion codes in one block (" + w.text + ")");
         motion = g;
+      } else if (!path_neutral(g)) {
+        fail(b.line, w.text +
+                         ": a G code the suite's reader does not know (LinuxCNC's interpreter may: read the "
+                         "program with --interpreter rs274)");
       }
     }
     return motion;
+  }
+
+  /// A G word's code: a whole number or one decimal (G61.1), as written; G2.96 is no code, not G3.
+  double g_code(const Word& w, std::size_t line) const {
+    const std::size_t dot = w.text.find('.');
+    if (dot != std::string::npos) {
+      const std::string fraction = w.text.substr(dot + 1);
+      const std::size_t last = fraction.find_last_not_of('0');
+      if (last != std::string::npos && last > 0)
+        fail(line, w.text + ": not a G code (codes have at most one decimal, as G61.1)");
+    }
+    if (!(w.value >= 0)) fail(line, w.text + ": not a G code");
+    return std::round(w.value * 10.0) / 10.0;
+  }
+
+  /// G codes that leave the path as the reader reads it: dwell, Fanuc's G05 P high-speed mode,
+  /// the cancels (cutter compensation, tool length, scaling, mirroring, rotation, canned
+  /// cycles), G54, feed per minute, spindle speed modes and canned-cycle return levels.
+  static bool path_neutral(double g) {
+    for (double n : {4.0, 5.0, 40.0, 49.0, 50.0, 50.1, 54.0, 69.0, 80.0, 94.0, 96.0, 97.0, 98.0, 99.0})
+      if (g == n) return true;
+    return false;
   }
 
   /// G64's P or Q, mm (no P: blend as fast as the machine can, LinuxCNC's G64 without P; no Q: P's).
@@ -224,6 +282,12 @@ class Reader {
     if (g == 93) return "inverse-time feed";
     if ((g == 5 && b.find('Q')) || g == 5.1) return "a cubic or quadratic spline";  // G05 P10000: Fanuc's HPCC
     if (g == 7 || g == 8) return "lathe diameter mode";
+    if (g == 43 || g == 43.1 || g == 43.2) return "a tool length offset";
+    if (g == 68 || g == 68.1 || g == 68.2) return "a coordinate rotation";
+    if (g == 51 || g == 51.1) return "scaling or mirroring";
+    if (g == 15 || g == 16) return "polar coordinates";
+    if (g == 53) return "a move in machine coordinates";
+    if (g == 95) return "feed per revolution";
     return nullptr;
   }
 
@@ -573,6 +637,8 @@ class Reader {
   std::optional<double> feed_mm_s_;
   double motion_mode_ = 0;
   Mode mode_ = Mode::kOther;
+  bool opened_ = false;    ///< a '%' line opened the program
+  bool read_any_ = false;  ///< a block with words was read
   int order_ = 4;
   std::size_t nurbs_line_ = 0;
   std::vector<double> knots_, weights_, trailing_;

@@ -243,6 +243,28 @@ TEST(Gcode, BadMovesAreOneLineWithTheLineNumber) {
   has(error_of(head + "G1 X#1\n"), "in.nc:3: '#': parameters and expressions are LinuxCNC's dialect");
 }
 
+// The program ends at M2, M30 or its closing '%'; M98 is refused, and so is a G code the reader
+// does not know or that changes the path in a way it does not follow: nothing is guessed.
+TEST(Gcode, TheProgramEndsWhereItSaysAndUnknownCodesAreRefused) {
+  const std::string head = "G21 G90 F600\nG0 X0 Y0\nG1 X1\n";
+  EXPECT_EQ(parse_gcode(head + "M30\nG1 X2\nG1 X3\n", "in.nc").segments.size(), 1u);
+  EXPECT_EQ(parse_gcode(head + "G1 X2 M2\nG1 X3\n", "in.nc").segments.size(), 2u);  // the block's move acts
+  EXPECT_EQ(parse_gcode("%\n" + head + "G1 X2\n%\nG1 X3\n", "in.nc").segments.size(), 2u);
+  EXPECT_EQ(parse_gcode(head + "%\nG1 X3\n", "in.nc").segments.size(), 1u);  // a % after blocks ends it
+  auto has = [](const std::string& m, const std::string& part) {
+    EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
+  };
+  has(error_of(head + "M98 P100\n"), "in.nc:4: M98: a subprogram call, which the suite's reader does not follow");
+  has(error_of(head + "G2.96 X2 Y1 R1\n"), "in.nc:4: G2.96: not a G code (codes have at most one decimal");
+  has(error_of(head + "G0.96 X2\n"), "in.nc:4: G0.96: not a G code");
+  has(error_of(head + "G1.5 X2\n"), "in.nc:4: G1.5: a G code the suite's reader does not know");
+  has(error_of(head + "G68 X0 Y0 R45\n"), "in.nc:4: G68: a coordinate rotation");
+  has(error_of(head + "G51 X0 Y0 P2\n"), "in.nc:4: G51: scaling or mirroring");
+  has(error_of(head + "G43 H1\n"), "in.nc:4: G43: a tool length offset");
+  // G01.0 is G1; the cancels change nothing.
+  EXPECT_EQ(parse_gcode(head + "G01.0 X2\nG40 G49 G80 G94\n", "in.nc").segments.size(), 2u);
+}
+
 const std::string kDxfSpline =
     "0\nSECTION\n2\nENTITIES\n"
     "0\nSPLINE\n8\n0\n70\n12\n71\n2\n72\n7\n73\n4\n"
