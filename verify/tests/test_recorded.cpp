@@ -499,4 +499,23 @@ TEST(Recorded, AHelixStreamIsMeasuredAgainstTheHelixItself) {
   for (std::size_t k : {100u, 1300u, 2500u}) EXPECT_NEAR(contour(axial, k), d * std::cos(slope), 1e-12);
 }
 
+// A sample of 1e300 in a rapid (between the two feed moves, where no contour is judged) gives
+// an axis an infinite jerk: a fault naming it, not a figure written as null under exit 0.
+TEST(RecordedProgram, FiguresThatAreNotFiniteFail) {
+  const auto program = nurbs_io::parse_gcode("G21 G90 F600\nG1 X10 Y0\nG0 X20 Y0\nG1 X30 Y0\n", "rapid.ngc");
+  ASSERT_EQ(program.segments.size(), 2u);
+  nurbs_io::PositionStream s;
+  s.path = "rapid.csv";
+  s.period_s = 1e-3;
+  for (int i = 0; i <= 1000; ++i) s.samples.push_back(sample(i * 0.01, 0, 0));
+  for (int i = 1; i < 10; ++i) s.samples.push_back(sample(i == 5 ? 1e300 : 10 + i, 0, 0));
+  for (int i = 0; i <= 1000; ++i) s.samples.push_back(sample(20 + i * 0.01, 0, 0));
+  const nurbs_verify::RecordedSettings settings{std::nullopt, std::nullopt, 0, 0, 1.0};
+  const auto r = nurbs_verify::verify_recorded(program, s, settings, 2);
+  EXPECT_TRUE(has_fault(r, "axis X: jerk at sample ")) << (r.program.faults.empty() ? "none" : r.program.faults[0]);
+  EXPECT_TRUE(has_fault(r, "is inf: not a measurement"));
+  s.samples[1005] = sample(15, 0, 0);  // the same stream without it: no such fault
+  EXPECT_FALSE(has_fault(nurbs_verify::verify_recorded(program, s, settings, 2), "not a measurement"));
+}
+
 }  // namespace

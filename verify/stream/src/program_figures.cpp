@@ -294,6 +294,31 @@ AxisLimits read_ini_axis_limits(const std::string& path) {
   return limits;
 }
 
+/// A figure that is not finite measures nothing (a sample of 1e300 in a rapid gives an axis an
+/// infinite jerk): each one is a fault, whether or not a limit was given
+/// (RecordedProgram.FiguresThatAreNotFiniteFail).
+void fault_non_finite(ProgramFigures& out) {
+  const auto check = [&](double v, const std::string& what) {
+    if (!std::isfinite(v)) out.faults.push_back(what + " is " + format("%g", v) + ": not a measurement");
+  };
+  for (const AxisFigure& f : out.axes) {
+    const std::string axis = std::string("axis ") + f.axis + ": ";
+    check(f.velocity_max_mm_s, axis + "velocity at sample " + std::to_string(f.velocity_at + 1));
+    check(f.accel_max_mm_s2, axis + "acceleration at sample " + std::to_string(f.accel_at + 1));
+    check(f.jerk_max_mm_s3, axis + "jerk at sample " + std::to_string(f.jerk_at + 1));
+  }
+  for (const CornerFigure& c : out.corners) {
+    check(c.deviation_mm, "line " + std::to_string(c.line) + ": the blend's deviation");
+    check(c.closest_mm, "line " + std::to_string(c.line) + ": the stream's distance from the corner");
+  }
+  for (const PassFigure& p : out.passes) {
+    const std::string pass = "moves " + std::to_string(p.first_segment + 1) + "-" + std::to_string(p.last_segment + 1);
+    check(p.length_mm, pass + ": the stream's length");
+    check(p.time_s, pass + ": the stream's time");
+    check(p.bound_s, pass + ": the time bound");
+  }
+}
+
 ProgramFigures measure_program(const StreamPath& path, const nurbs_io::PositionStream& stream, const RecordedRun& run,
                                const AxisLimits& limits, double accel_mm_s2) {
   ProgramFigures out;
@@ -305,6 +330,7 @@ ProgramFigures measure_program(const StreamPath& path, const nurbs_io::PositionS
   measure_tolerance(path, stream, run.match, in_window, out);
   measure_axes(stream, limits, out);
   measure_passes(path, stream, run.match, feed, accel_mm_s2, out);
+  fault_non_finite(out);
   return out;
 }
 
