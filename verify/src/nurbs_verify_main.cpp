@@ -83,8 +83,9 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
   if (!o.trace_out.empty()) {
     if (results.stream)
       nurbs_verify::write_stream_trace(o.trace_out, plan.stream->stream, *results.stream);
-    else
-      nurbs_verify::write_traces(results.runs, names);
+    else if (const auto written = nurbs_verify::write_traces(results.runs, names); written.size() > 1 && !o.quiet)
+      std::cerr << "nurbs-verify: --trace " << o.trace_out << ": " << written.size() << " files, " << written.front()
+                << " to " << written.back() << " (each run's trace_file in the JSON)\n";
   }
   if (!o.json_out.empty()) {
     auto doc = nurbs_verify::results_json(plan, results.runs, names);

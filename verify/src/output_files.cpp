@@ -1,5 +1,6 @@
 #include "nurbs_verify/output_files.hpp"
 
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -38,10 +39,7 @@ std::string file_name_part(const std::string& name) {
 }
 
 OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::string geometry_base)
-    : plan_(&plan),
-      run_count_(plan.run_count()),
-      trace_base_(std::move(trace_base)),
-      geometry_base_(std::move(geometry_base)) {
+    : plan_(&plan), trace_base_(std::move(trace_base)), geometry_base_(std::move(geometry_base)) {
   UniqueKeys trace_keys, curve_keys;
   for (const auto& file : plan.files) {
     const bool several = file.segments.size() > 1;
@@ -53,16 +51,32 @@ OutputNames::OutputNames(const RunPlan& plan, std::string trace_base, std::strin
       if (!several) file_keys_.back() = trace_keys.take(segment.data.name);
     }
   }
+  if (trace_base_.empty()) return;
+  // One trace a run unit (a file's runs of one source, feed and period: a toolpath's segments
+  // share it), each name handed out once: "--feed 100,100", or curve "p" under plug-in
+  // "c-taylor2" beside curve "p-c" under "taylor2", would otherwise write one file twice.
+  const std::vector<RunSpec> runs = plan.runs();
+  std::map<std::size_t, std::string> unit_names;
+  for (const RunSpec& r : runs) unit_names.try_emplace(r.unit);
+  UniqueKeys trace_files;
+  for (const RunSpec& r : runs) {
+    std::string& name = unit_names[r.unit];
+    if (name.empty()) {
+      const RunConfig& c = r.config;
+      std::ostringstream suffix;
+      suffix << file_keys_[r.place.file] << "-" << file_name_part(source_name(c.source)) << "-f" << c.feed_mm_s << "-T"
+             << c.period_s << "-" << scalar_name(source_scalar(c.source));
+      // A stream has one per-sample trace, whatever its segments; one unit has the base itself.
+      name = plan.stream || unit_names.size() == 1 ? trace_base_
+                                                   : with_suffix(trace_base_, "-" + trace_files.take(suffix.str()));
+    }
+    trace_by_run_[r.index] = name;
+  }
 }
 
-std::string OutputNames::trace(const RunPlace& place, const RunConfig& c) const {
-  if (trace_base_.empty()) return "";
-  // A stream has one per-sample trace, whatever its segments; one run has its base.
-  if (plan_->stream || run_count_ == 1) return trace_base_;
-  std::ostringstream suffix;
-  suffix << "-" << file_keys_[place.file] << "-" << file_name_part(source_name(c.source)) << "-f" << c.feed_mm_s << "-T"
-         << c.period_s << "-" << scalar_name(source_scalar(c.source));
-  return with_suffix(trace_base_, suffix.str());
+std::string OutputNames::trace(const PlannedRun& run) const {
+  const auto it = trace_by_run_.find(run.index);
+  return it == trace_by_run_.end() ? std::string() : it->second;
 }
 
 std::string OutputNames::geometry(const RunPlace& place) const {
@@ -77,7 +91,7 @@ std::vector<std::pair<std::string, std::string>> OutputNames::all_files() const 
   const auto add = [&](const char* option, const std::string& name) {
     if (!name.empty() && seen.insert(name).second) out.emplace_back(option, name);
   };
-  for (const RunSpec& run : plan_->runs()) add("--trace", trace(run.place, run.config));
+  for (const auto& [index, name] : trace_by_run_) add("--trace", name);
   for (std::size_t f = 0; f < plan_->files.size(); ++f)
     for (std::size_t s = 0; s < plan_->files[f].segments.size(); ++s) add("--geometry", geometry({f, s}));
   return out;

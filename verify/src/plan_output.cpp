@@ -115,15 +115,17 @@ void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, con
   nurbs_io::refuse_collisions(outputs, inputs);
 }
 
-void write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names) {
+std::vector<std::string> write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names) {
   std::map<std::string, std::unique_ptr<nurbs_io::OutputFile>> open;
+  std::vector<std::string> written;
   for (const auto& r : runs) {
     const std::string path = names.trace(r);
     auto [it, fresh] = open.try_emplace(path);
-    if (fresh) it->second = std::make_unique<nurbs_io::OutputFile>(path, "--trace");
+    if (fresh) it->second = std::make_unique<nurbs_io::OutputFile>(path, "--trace"), written.push_back(path);
     write_trace(it->second->stream(), r.run, r.place.segment + 1, fresh);
   }
   for (auto& [path, file] : open) file->commit();
+  return written;
 }
 
 void write_geometries(const RunPlan& plan, const OutputNames& names, int samples) {

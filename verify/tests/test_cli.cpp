@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -751,6 +752,45 @@ TEST(Cli, APluginRunsTraceThatCollidesWithAnOutputIsRefusedBeforeAnythingIsWritt
   EXPECT_EQ(runs[1]["trace_file"], json);
   EXPECT_GT(read_file(json).size(), 1000u);
   EXPECT_GT(read_file(dir + "/t-paper-table1-taylor2-f100-T0.001-double.csv").size(), 1000u);
+}
+
+// Each trace file is one run unit's: two runs of one configuration (--feed 100,100) get two
+// files, and so do curve "p" under plug-in "c-taylor2" beside curve "p-c" under taylor2, whose
+// names would otherwise be one; a program of several moves run once keeps the name it was given.
+TEST(Cli, EveryTraceFileIsOneRunsAndOneTraceKeepsItsName) {
+  const std::string dir = ::testing::TempDir() + "trace-names";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto traces = [&](const std::string& args) {
+    const std::string json = dir + "/runs.json";
+    const Result r = run(args + " --period 0.001 --quiet --json " + json + " --trace " + dir + "/t.csv");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::set<std::string> files;
+    std::size_t runs = 0;
+    const auto doc = nlohmann::json::parse(read_file(json));
+    for (const auto& one_run : doc["runs"]) ++runs, files.insert(one_run["trace_file"].get<std::string>());
+    for (const auto& f : files) EXPECT_GT(read_file(f).size(), 100u) << f;
+    return std::make_pair(runs, files);
+  };
+  const auto [twice, twice_files] = traces(kPaper + "--variant taylor2 --feed 100,100");
+  EXPECT_EQ(twice, 2u);
+  EXPECT_EQ(twice_files.size(), 2u);
+  auto curve_named = [&](const std::string& name) {
+    auto doc = nlohmann::json::parse(read_file(curve("paper-table1")));
+    doc["name"] = name;
+    const std::string path = dir + "/" + name + ".json";
+    std::ofstream(path) << doc.dump();
+    return path;
+  };
+  const auto [four, four_files] = traces("--curve " + curve_named("p") + " --curve " + curve_named("p-c") +
+                                         " --variant taylor2 --plugin " NURBS_C_PLUGIN " --feed 100");
+  EXPECT_EQ(four, 4u);
+  EXPECT_EQ(four_files.size(), 4u);
+  std::ofstream(dir + "/two.ngc") << "G21 G90 F600\nG1 X10 Y0\nG1 X10 Y10\nM2\n";
+  const auto [one, one_files] = traces("--curve " + dir + "/two.ngc --variant taylor2");
+  EXPECT_EQ(one, 2u);  // a run a move, one trace for the program
+  ASSERT_EQ(one_files.size(), 1u);
+  EXPECT_EQ(*one_files.begin(), dir + "/t.csv");
 }
 
 TEST(Cli, ACPluginAgreesWithTheBuiltInTaylor2AndIsNamedByItsDigest) {

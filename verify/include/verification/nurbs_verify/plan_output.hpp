@@ -29,8 +29,9 @@ void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, con
 nlohmann::json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names);
 
 /// Writes every run's trace; the runs of one toolpath under one configuration share a
-/// file, told apart by the segment column. Throws OutputError.
-void write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names);
+/// file, told apart by the segment column. Returns the files written, in the runs' order.
+/// Throws OutputError.
+std::vector<std::string> write_traces(const std::vector<PlannedRun>& runs, const OutputNames& names);
 
 /// Writes every curve's geometry CSV (write_geometry). Throws OutputError.
 void write_geometries(const RunPlan& plan, const OutputNames& names, int samples);
