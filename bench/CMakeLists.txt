@@ -3,6 +3,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(nurbs-bench
   src/nurbs_bench.cpp
+  src/benchmark_out.cpp
   src/peer_registry.cpp)
 target_link_libraries(nurbs-bench
   PRIVATE nurbs::allocation_counter nurbs::core nurbs::batched nurbs::io nurbs::plugin_host hwy::hwy
@@ -62,7 +63,7 @@ target_compile_definitions(nurbs-cyclic PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE
 # for AVX2 + FMA (x86-64-v3): what a controller PC runs, and valgrind 3.19 cannot run
 # AVX-512 code.
 # The reference's cost a step, certified tier beside the 50-digit one (docs/timing.md).
-add_executable(nurbs-bench-reference src/reference_tiers.cpp)
+add_executable(nurbs-bench-reference src/reference_tiers.cpp src/benchmark_out.cpp)
 target_link_libraries(nurbs-bench-reference PRIVATE nurbs::verification nurbs::io benchmark::benchmark)
 target_compile_definitions(nurbs-bench-reference PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
@@ -77,7 +78,7 @@ if(NURBS_BUILD_TESTS)
   target_link_libraries(bench_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(bench_tests PRIVATE NURBS_BENCH_BIN="$<TARGET_FILE:nurbs-bench>"
     NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
-    $<$<BOOL:${SISL_FOUND}>:NURBS_HAVE_SISL>)
+    NURBS_DATA_DIR="${PROJECT_SOURCE_DIR}/data" $<$<BOOL:${SISL_FOUND}>:NURBS_HAVE_SISL>)
   add_dependencies(bench_tests nurbs-bench c_taylor2 misbehaving)
   add_executable(cyclic_tests tests/test_cyclic.cpp)
   target_link_libraries(cyclic_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -29,6 +29,7 @@
 
 #include <hwy/targets.h>
 #include "allocation_counter.hpp"
+#include "benchmark_out.hpp"
 #include "bundled_data.hpp"
 #include "cache_state.hpp"
 #include "latency.hpp"
@@ -521,6 +522,13 @@ bool take_own_options(int& argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (!take_own_options(argc, argv)) return 2;
+  bench::BenchmarkOut out;
+  try {
+    out = bench::take_benchmark_out(argc, argv);
+  } catch (const nurbs_io::OutputError& e) {
+    std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
+    return 2;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   try {
@@ -563,7 +571,18 @@ int main(int argc, char** argv) {
   for (const auto& p : g_plugins)
     plugins += (plugins.empty() ? "" : ", ") + p->name() + " " + p->path() + " sha256 " + p->sha256();
   benchmark::AddCustomContext("nurbs_plugins", plugins.empty() ? "none" : plugins);
-  benchmark::RunSpecifiedBenchmarks();
+  // What the run reads, which --benchmark_out may not replace.
+  std::vector<std::string> inputs = g_curve_files;
+  if (g_curve_files.empty())
+    for (const char* name : {"paper-table1", "butterfly", "circle-r10"})
+      inputs.push_back(g_data_dir + "/curves/" + name + ".json");
+  for (const auto& p : g_plugins) inputs.push_back(p->path());
+  try {
+    bench::run_benchmarks(out, inputs);
+  } catch (const nurbs_io::OutputError& e) {
+    std::fprintf(stderr, "nurbs-bench: %s\n", e.what());
+    return 2;
+  }
   benchmark::Shutdown();
   if (g_plugin_failures > 0) {
     std::fprintf(stderr, "nurbs-bench: %d plug-in benchmark(s) are errors, not timings (see error_message)\n",

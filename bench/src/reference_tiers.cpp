@@ -5,9 +5,11 @@
 // steps/s counter is the figure; the ratio of the two tiers' is the speed-up.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "benchmark_out.hpp"
 #include "bundled_data.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_verify/measurement.hpp"
@@ -61,9 +63,18 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark((std::string("reference/mp50/") + name).c_str(), bm_step<false>, name)
         ->Unit(benchmark::kMicrosecond);
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-  benchmark::RunSpecifiedBenchmarks();
+  try {
+    const bench::BenchmarkOut out = bench::take_benchmark_out(argc, argv);
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+    std::vector<std::string> inputs;
+    for (const char* name : {"paper-table1", "butterfly", "circle-r10", "line-3d"})
+      inputs.push_back(bench::bundled_data_dir() + "/curves/" + name + ".json");
+    bench::run_benchmarks(out, inputs);
+  } catch (const nurbs_io::OutputError& e) {
+    std::fprintf(stderr, "nurbs-bench-reference: %s\n", e.what());
+    return 2;
+  }
   benchmark::Shutdown();
   return 0;
 }

@@ -102,6 +102,41 @@ TEST(BenchOutput, APluginWhosePeriodsFailIsAnErrorNotATiming) {
             std::string::npos);
 }
 
+/// The exit code of a shell command.
+int exit_code_of(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// --benchmark_out is written as every tool writes a file: never over an input (the curve stays
+// whole, even when the filter matches nothing), a failed write and a filter that matches no
+// benchmark are exit 2, and an earlier file survives a run that writes nothing.
+TEST(BenchOutput, ABenchmarkOutNeverReplacesAnInputAndAFailedWriteIsExit2) {
+  const std::string dir = ::testing::TempDir() + "bench_out_" + std::to_string(getpid());
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const std::string curve = dir + "/c.json";
+  ASSERT_EQ(std::system(("cp " NURBS_DATA_DIR "/curves/paper-table1.json " + curve).c_str()), 0);
+  const auto size_of = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    return static_cast<long>(in.tellg());
+  };
+  const long size = size_of(curve);
+  ASSERT_GT(size, 100);
+  const std::string bench = std::string(NURBS_BENCH_BIN) + " --curve " + curve + " --benchmark_min_time=0.01 ";
+  const std::string one = "--benchmark_filter='period/taylor2/double/paper-table1/warm' ";
+  EXPECT_EQ(exit_code_of(bench + "--benchmark_filter=none --benchmark_out=" + curve + " >/dev/null 2>&1"), 2);
+  EXPECT_EQ(exit_code_of(bench + one + "--benchmark_out=" + curve + " >/dev/null 2>&1"), 2);
+  EXPECT_EQ(size_of(curve), size);
+  EXPECT_EQ(exit_code_of(bench + one + "--benchmark_out=/dev/full >/dev/null 2>&1"), 2);
+  const std::string out = dir + "/out.json";
+  ASSERT_EQ(exit_code_of(bench + one + "--benchmark_out=" + out + " >/dev/null 2>&1"), 0);
+  std::ifstream in(out);
+  EXPECT_EQ(nlohmann::json::parse(in)["benchmarks"].size(), 1u);
+  const long written = size_of(out);
+  EXPECT_EQ(exit_code_of(bench + "--benchmark_filter=none --benchmark_out=" + out + " >/dev/null 2>&1"), 2);
+  EXPECT_EQ(size_of(out), written);  // nothing measured: the earlier file stays
+}
+
 TEST(BenchOutput, TheAllocationCounterSeesSislAllocate) {
   // SISL's s1221 allocates for rational curves: the counter must see it, or a zero for ours
   // would prove nothing.
