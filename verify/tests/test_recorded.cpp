@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "nurbs_verify/measurement.hpp"
+#include "nurbs_verify/program_figures.hpp"
 #include "nurbs_verify/run_output.hpp"
 #include "test_support.hpp"
 
@@ -516,6 +518,25 @@ TEST(RecordedProgram, FiguresThatAreNotFiniteFail) {
   EXPECT_TRUE(has_fault(r, "is inf: not a measurement"));
   s.samples[1005] = sample(15, 0, 0);  // the same stream without it: no such fault
   EXPECT_FALSE(has_fault(nurbs_verify::verify_recorded(program, s, settings, 2), "not a measurement"));
+}
+
+// --ini is read as every input is: a FIFO or a device is refused (a FIFO blocked for ever,
+// /dev/zero filled 2 GB), one line naming it; a real INI is read.
+TEST(RecordedProgram, AnIniThatIsNoRegularFileIsRefused) {
+  for (const char* path : {"/dev/zero", "/dev/null", "/"}) {
+    try {
+      nurbs_verify::read_ini_axis_limits(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const nurbs_verify::AxisLimitsError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  const std::string ini = ::testing::TempDir() + "limits.ini";
+  std::ofstream(ini) << "[TRAJ]\nLINEAR_UNITS = mm\n[AXIS_X]\nMAX_VELOCITY = 50\nMAX_ACCELERATION = 500\n";
+  const auto limits = nurbs_verify::read_ini_axis_limits(ini);
+  ASSERT_TRUE(limits.accel_mm_s2[0]);
+  EXPECT_EQ(*limits.accel_mm_s2[0], 500);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "nurbs_io/curve_file.hpp"
+#include "nurbs_io/read_file.hpp"
 #include "nurbs_verify/recorded.hpp"
 #include "nurbs_verify/stream_path.hpp"
 
@@ -238,8 +240,14 @@ bool AxisLimits::any() const {
 }
 
 AxisLimits read_ini_axis_limits(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw AxisLimitsError(path + ": cannot read the INI file");
+  // Read as every input is (a regular file, under a size cap): a FIFO blocked for ever and
+  // /dev/zero filled 2 GB (RecordedProgram.AnIniThatIsNoRegularFileIsRefused).
+  std::istringstream in;
+  try {
+    in.str(nurbs_io::read_file_limited(path, kMaxIniBytes, "the INI file"));
+  } catch (const nurbs_io::CurveFileError& e) {
+    throw AxisLimitsError(e.what());
+  }
   AxisLimits limits;
   limits.source = path;
   std::string line, section;

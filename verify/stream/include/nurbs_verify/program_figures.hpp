@@ -86,6 +86,9 @@ class AxisLimitsError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The largest INI read, bytes (LinuxCNC's sample configurations are under 10 kB).
+inline constexpr std::size_t kMaxIniBytes = 1 << 20;
+
 /// The limits of a LinuxCNC INI: [AXIS_X] ... MAX_VELOCITY, MAX_ACCELERATION, MAX_JERK (when
 /// present), in its [TRAJ] LINEAR_UNITS (mm or inch).
 AxisLimits read_ini_axis_limits(const std::string& path);
