@@ -39,13 +39,15 @@ namespace {
 
 /// Most threads a run may ask for (cases are independent; beyond the machine's cores it only costs memory).
 constexpr unsigned kMaxThreads = 1024;
+/// The longest --plugin-time-limit, s: an hour a call (a NaN or 1e308 is no limit).
+constexpr double kMaxPluginTimeLimitS = 3600;
 /// Most cases one call may run: 10^9 is about a year of this 2-core machine (3-6 ms a case).
 constexpr std::uint64_t kMaxCases = 1'000'000'000;
 
 struct StressOptions {
   std::uint64_t seed = 1, count = 1000, first = 0;
   std::uint64_t sweep_first = 0, sweep_count = 0;  ///< the whole sweep's cases; first/count are this shard's
-  std::int64_t single = -1;                        ///< --case, or -1
+  std::optional<std::uint64_t> single;             ///< --case
   std::vector<nurbs::Variant> variants;
   bool batched = false;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
@@ -147,7 +149,16 @@ void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
   app.add_option("--plugin-time-limit", o.plugin_time_limit_s,
                  "Seconds one call of a plug-in may take (default 10): beyond, the case fails naming the call and "
                  "period, and the sweep goes on")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end || !(v > 0 && v <= kMaxPluginTimeLimitS))
+              return "'" + text.substr(0, 40) + "' is not a time from 0 to " +
+                     std::to_string(static_cast<int>(kMaxPluginTimeLimitS)) + " s";
+            return "";
+          },
+          "SECONDS"));
   app.add_flag("--fail-on-allocations", o.fail_on_allocations,
                "A plug-in's heap allocations in step() fail its case (default: counted and reported apart, the "
                "verdict is the geometry's)");
@@ -189,12 +200,12 @@ bool apply_ranges(const GivenValues& g, StressOptions& o) {
                  static_cast<unsigned long long>(o.count), static_cast<unsigned long long>(o.first));
     return false;
   }
-  if (o.single >= 0) {
+  if (o.single) {
     if (g.shard) {
       std::fprintf(stderr, "nurbs-stress: --shard: a single --case is no sweep to shard\n");
       return false;
     }
-    o.first = static_cast<std::uint64_t>(o.single);
+    o.first = *o.single;
     o.count = 1;
     o.threads = 1;
   }
@@ -242,6 +253,11 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   }
   o.command = nurbs_verify::sweep_command("nurbs-stress", argc, argv, {"--shard", "--json", "--threads"}, {"--quiet"});
   if (!apply_sources(given, o) || !apply_ranges(given, o)) return 2;
+  if (app.count("--plugin-time-limit")) {  // a replay holds the plug-in to the same limit
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.17g", o.plugin_time_limit_s);
+    o.replay_options += std::string(" --plugin-time-limit ") + limit;
+  }
   return std::nullopt;
 }
 
@@ -305,12 +321,13 @@ void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase
 /// Runs every case on o.threads threads.
 StressResult run_cases(const StressOptions& o) {
   std::mutex io;
-  std::atomic<std::uint64_t> next{o.first};
+  std::atomic<std::uint64_t> next{0};  // cases taken, from o.first: it cannot wrap (count <= kMaxCases)
   StressResult result;
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
     nurbs_stress::StressFigures figures;  // this thread's, folded in at the end
-    for (std::uint64_t i; (i = next.fetch_add(1)) < o.first + o.count;) {
+    for (std::uint64_t taken; (taken = next.fetch_add(1)) < o.count;) {
+      const std::uint64_t i = o.first + taken;
       const nurbs_stress::StressCase c = nurbs_stress::make_case(o.seed, i);
       const nurbs_stress::StressCase curl = nurbs_stress::make_curl_case(o.seed, i);
       std::vector<nurbs_stress::Failure> failures;
@@ -329,9 +346,9 @@ StressResult run_cases(const StressOptions& o) {
                      static_cast<unsigned long long>(result.failed_cases),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
-      if (failures.empty() && o.single < 0) continue;
+      if (failures.empty() && !o.single) continue;
       std::lock_guard<std::mutex> lock(io);
-      if (o.single >= 0) std::fprintf(g_out, "%s\n", describe_with_companion(c, curl).c_str());
+      if (o.single) std::fprintf(g_out, "%s\n", describe_with_companion(c, curl).c_str());
       if (failures.empty()) continue;
       print_failure(o, c, curl, failures);
       std::fflush(g_out);

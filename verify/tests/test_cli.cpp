@@ -534,11 +534,21 @@ TEST(Cli, StressRefusesCountsAndIndicesThatDoNotFit) {
            {"--case -1", "--case: '-1' is not a whole number >= 0"},
            {"--seed 18446744073709551616", "--seed: '18446744073709551616' does not fit in 64 bits"},
            {"--threads 100000", "--threads: 100000 is more than 1024"},
+           {"--plugin-time-limit nan", "--plugin-time-limit: 'nan' is not a time from 0 to 3600 s"},
+           {"--plugin-time-limit 1e308", "'1e308' is not a time from 0 to 3600 s"},
            {"--variant taylor3", "unknown variant 'taylor3'"}}) {
     const Result r = run_tool(NURBS_STRESS_BIN, args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(part), std::string::npos) << args << ": " << r.err;
   }
+  // The last cases of the index range end on 2 threads (an index wrapped and ran for ever), and a
+  // --case above 2^63 runs that case (it once ran 2^63 - 1).
+  const Result last = run_tool(NURBS_STRESS_BIN, "--first 18446744073709551613 --count 2 --threads 2 --quiet");
+  EXPECT_EQ(last.exit_code, 0) << last.err;
+  EXPECT_NE(last.out.find("cases 18446744073709551613..18446744073709551614: 0 failed"), std::string::npos) << last.out;
+  const Result high = run_tool(NURBS_STRESS_BIN, "--case 9223372036854775808 --variant taylor2 --quiet");
+  EXPECT_EQ(high.exit_code, 0) << high.err;
+  EXPECT_NE(high.out.find("case 9223372036854775808:"), std::string::npos) << high.out;
   const Result threads =
       run("--curve " + curve("line-3d") + " --variant taylor2 --feed 100 --period 0.001 --threads 100000");
   EXPECT_EQ(threads.exit_code, 2) << threads.err;
@@ -920,6 +930,7 @@ TEST(Cli, StressGoesOnPastAPluginCallThatNeverReturns) {
   const auto doc = nlohmann::json::parse(read_file(::testing::TempDir() + "stress-hangs.json"));
   EXPECT_EQ(doc["cases"]["count"], 3);
   EXPECT_EQ(doc["failed_cases"], 3) << "each case failed, none was lost";
+  EXPECT_NE(hangs.out.find(":hangs --plugin-time-limit 1"), std::string::npos) << "the replay keeps the limit";
   const Result exits = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --plugin-time-limit 1 --plugin " +
                                                       std::string(NURBS_BAD_PLUGIN) + ":exits");
   EXPECT_EQ(exits.exit_code, 1) << exits.err;
