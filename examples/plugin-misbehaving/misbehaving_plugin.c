@@ -20,7 +20,12 @@
  *   chatty      prints a line on stdout every period and notes every 50th in its message
  *   abi-1       declares ABI version 1 (no kind, no message): loads and runs as before
  *   hogs        asks create() for 10 GiB (untouched) and refuses the run if it gets none
- * One X(selector, name, ABI version) line per interpolator; the selector is what PATH.so:NAME
+ *   leaps       a planner (keeping A and the end feeds) that crosses the curve in 2 periods at
+ *               the commanded feed: 100 V T a period on the paper curve
+ *   flies       a planner (keeping A and the end feeds) at the commanded feed from its first
+ *               period, whatever its start feed
+ *   flags-ulp   half the domain a period, each flagged NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION
+ * One X(selector, name, ABI version, kind) line per interpolator; the selector is what PATH.so:NAME
  * picks, the name what the interpolator calls itself. */
 #include <math.h>
 #include <stdio.h>
@@ -34,9 +39,11 @@ struct nurbs_plugin_instance {
   const char* mode;
   long k;
   double u, u_begin, u_end;
+  double feed_mm_s; /* the commanded feed */
 };
 
-static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const char* mode, char* error, size_t n) {
+static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s,
+                                           const char* mode, char* error, size_t n) {
   if (strcmp(mode, "refuses") == 0) {
     snprintf(error, n, "this interpolator refuses every curve (degree %d, %zu points)", c->degree, c->point_count);
     return NULL;
@@ -54,42 +61,46 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const ch
   self->mode = mode;
   self->u_begin = self->u = c->knots[c->degree];
   self->u_end = c->knots[c->point_count];
+  self->feed_mm_s = s->feed_mm_s;
   return self;
 }
 
-#define MISBEHAVIOURS(X)                                  \
-  X(backwards, "backwards", NURBS_PLUGIN_ABI_VERSION)     \
-  X(nan, "nan", NURBS_PLUGIN_ABI_VERSION)                 \
-  X(crash, "crash", NURBS_PLUGIN_ABI_VERSION)             \
-  X(never_ends, "never-ends", NURBS_PLUGIN_ABI_VERSION)   \
-  X(off_curve, "off-curve", NURBS_PLUGIN_ABI_VERSION)     \
-  X(refuses, "refuses", NURBS_PLUGIN_ABI_VERSION)         \
-  X(old_abi, "old-abi", 0)                                \
-  X(allocates, "allocates", NURBS_PLUGIN_ABI_VERSION)     \
-  X(stops_short, "stops-short", NURBS_PLUGIN_ABI_VERSION) \
-  X(finishes, "finishes", NURBS_PLUGIN_ABI_VERSION)       \
-  X(hangs, "hangs", NURBS_PLUGIN_ABI_VERSION)             \
-  X(exits, "exits", NURBS_PLUGIN_ABI_VERSION)             \
-  X(as_taylor2, "as-taylor2", NURBS_PLUGIN_ABI_VERSION)   \
-  X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION)       \
-  X(says_why, "says-why", NURBS_PLUGIN_ABI_VERSION)       \
-  X(chatty, "chatty", NURBS_PLUGIN_ABI_VERSION)           \
-  X(abi_1, "abi-1", 1)                                    \
-  X(hogs, "hogs", NURBS_PLUGIN_ABI_VERSION)
+#define MISBEHAVIOURS(X)                                                              \
+  X(backwards, "backwards", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)     \
+  X(nan, "nan", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)                 \
+  X(crash, "crash", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)             \
+  X(never_ends, "never-ends", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)   \
+  X(off_curve, "off-curve", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)     \
+  X(refuses, "refuses", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)         \
+  X(old_abi, "old-abi", 0, NURBS_PLUGIN_CONSTANT_FEED)                                \
+  X(allocates, "allocates", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)     \
+  X(stops_short, "stops-short", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED) \
+  X(finishes, "finishes", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)       \
+  X(hangs, "hangs", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)             \
+  X(exits, "exits", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)             \
+  X(as_taylor2, "as-taylor2", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)   \
+  X(bad_name, "bad-name", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)       \
+  X(says_why, "says-why", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)       \
+  X(chatty, "chatty", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)           \
+  X(abi_1, "abi-1", 1, NURBS_PLUGIN_CONSTANT_FEED)                                    \
+  X(hogs, "hogs", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)               \
+  X(leaps, "leaps", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_PLANNER)                   \
+  X(flies, "flies", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_PLANNER)                   \
+  X(flags_ulp, "flags-ulp", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)
 
-#define CREATE(ID, SELECTOR, ABI)                                                                                 \
+#define CREATE(ID, SELECTOR, ABI, KIND)                                                                           \
   static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \
                                             size_t n) {                                                           \
-    (void)s;                                                                                                      \
-    return create_named(c, SELECTOR, e, n);                                                                       \
+    return create_named(c, s, SELECTOR, e, n);                                                                    \
   }
 MISBEHAVIOURS(CREATE)
 
 static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
-  const double du = (self->u_end - self->u_begin) / 200.0;
+  const int halves = strcmp(self->mode, "leaps") == 0 || strcmp(self->mode, "flags-ulp") == 0;
+  const double du = (self->u_end - self->u_begin) / (halves ? 2.0 : 200.0);
   out->u_start = self->u;
-  out->flags = 0;
-  out->feed_mm_s = 1.0;
+  out->flags = strcmp(self->mode, "flags-ulp") == 0 ? NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION : 0;
+  out->feed_mm_s = halves || strcmp(self->mode, "flies") == 0 ? self->feed_mm_s : 1.0;
   double u_next = self->u + du;
   if (self->k == 50 && strcmp(self->mode, "backwards") == 0) u_next = self->u - du;
   if (self->k >= 50 && strcmp(self->mode, "never-ends") == 0) u_next = self->u;
@@ -146,9 +157,11 @@ static const char* own_name(const char* selector) {
   return selector;
 }
 
-#define SELECTOR(ID, SELECTOR, ABI) SELECTOR,
+#define SELECTOR(ID, SELECTOR, ABI, KIND) SELECTOR,
 static const char* const kSelectors[] = {MISBEHAVIOURS(SELECTOR)};
-#define TABLE(ID, SELECTOR, ABI) {ABI, NULL, create_##ID, step, reset, destroy, NURBS_PLUGIN_CONSTANT_FEED, 0},
+#define TABLE(ID, SELECTOR, ABI, KIND) \
+  {ABI,   NULL,    create_##ID, step,  \
+   reset, destroy, KIND,        KIND ? NURBS_PLUGIN_KEEPS_ACCEL | NURBS_PLUGIN_KEEPS_END_FEEDS : 0},
 static nurbs_plugin_api kApis[] = {MISBEHAVIOURS(TABLE)};
 
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {

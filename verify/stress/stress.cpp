@@ -332,11 +332,11 @@ ArcVerdict arc_against(ArcJudge& judge, double a, double b, double limit, double
 
 /// What is wrong with one period (empty: nothing): a NaN or infinity, u not strictly
 /// increasing, a feed outside (0, commanded] (a planned motion may stand at rest), an arc over
-/// gates::kMaxStepArcFactor x V_k T but for a one-ulp step (a planned motion's feed is its
-/// period's mean, plugin.h's one meaning, and it starts at rest, so only plain runs are held to it). `arc` gets the
-/// period's arc bound, mm (0 where it was not measured).
+/// gates::kMaxStepArcFactor x V_k T but for a one-ulp step, as nurbs-verify holds every run; a
+/// planned motion only where its feed is its mean over the period (`mean_feed`: a plug-in's,
+/// plugin.h's one meaning). `arc` gets the period's arc bound, mm (0 where it was not measured).
 std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u_prev, double feed, double T,
-                         bool planned, ArcJudge& judge, double& arc) {
+                         bool planned, bool mean_feed, ArcJudge& judge, double& arc) {
   arc = 0;
   if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z) ||
       !std::isfinite(p.feed) || !std::isfinite(p.u_end))
@@ -350,8 +350,13 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned && p.feed == 0)))
     return "feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n);
-  const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0;  // nothing shorter exists
-  if (planned || one_ulp) return "";
+  // Excused only where nothing shorter exists: u_end the next double after u_start (a flag on a
+  // longer step is a claim, not a fact: Stress.APluginsFlagsAndPlansAreHeldToTheArcRule).
+  const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0 &&
+                       p.u_end == std::nextafter(u_prev, std::numeric_limits<double>::infinity());
+  // A planned motion's feed is held only where it is the period's mean (a plug-in's, plugin.h):
+  // the built-in lookahead's is not, and a period at rest is an empty curve's.
+  if (one_ulp || (planned && (!mean_feed || p.feed == 0))) return "";
   const double nominal = p.feed * T;
   const ArcVerdict v =
       arc_against(judge, u_prev, p.u_end, gates::kMaxStepArcFactor * nominal, nurbs::kMaxPeriodArcFactor * nominal);
@@ -372,7 +377,7 @@ static_assert(NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION == nurbs::kFlagParameterRes
 template <class MakeStep>
 RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve, const std::string& name,
                     MakeStep&& step, std::size_t (*allocations)(), std::vector<Failure>& out,
-                    double planned_periods = 0) {
+                    double planned_periods = 0, bool mean_feed = false) {
   RunRecord rec;
   auto fail = [&](const std::string& what) {
     if (rec.ok) out.push_back({name, what});
@@ -411,7 +416,7 @@ RunRecord check_run(const StressCase& c, const nurbs::NurbsCurve<double>& curve,
     if (rec.u.size() < reserved) rec.u.push_back(p.u_end);
     // A planned motion starts and may end at rest: its feed may be 0 there (an empty curve).
     double arc = 0;
-    if (const std::string fault = period_fault(p, n, u_prev, feed, T, planned_periods > 0, judge, arc);
+    if (const std::string fault = period_fault(p, n, u_prev, feed, T, planned_periods > 0, mean_feed, judge, arc);
         !fault.empty()) {
       fail(fault);
       return rec;
@@ -628,6 +633,25 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
     }
   }
   std::size_t n = 0;
+  // A planner keeps its start feed and its acceleration: its periods' mean feeds start within
+  // A T of the start feed and change by at most A T a period (nurbs-verify's start feed and
+  // acceleration rules, from the feeds it reports: Stress.APluginsFlagsAndPlansAreHeldToTheArcRule).
+  std::optional<double> feed_before;
+  std::string planner_fault;
+  const nurbs_plugin_settings kept = nurbs_plugin::given_settings(plugin, settings);  // what it keeps
+  const double ramp = gates::kAccelLimitFactor * kept.max_accel_mm_s2 * c.period_s;
+  const auto hold_planner = [&](double feed) {
+    if (!plugin.is_planner() || kept.max_accel_mm_s2 <= 0 || !planner_fault.empty() || !std::isfinite(feed)) return;
+    const double from = feed_before.value_or(kept.start_feed_mm_s);
+    if (std::abs(feed - from) > ramp + gates::kStressFeedRelTol * c.feed_mm_s) {
+      std::ostringstream os;
+      os.precision(6);
+      os << "period " << n << ": feed " << feed << " mm/s after " << from << " mm/s"
+         << (feed_before ? "" : " (the start feed)") << ", a change over A T = " << ramp << " mm/s";
+      planner_fault = os.str();
+    }
+    feed_before = feed;
+  };
   const RunRecord rec = check_run(
       c, curve, plugin.name(),
       [&] {
@@ -649,9 +673,11 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
                    : q.status == NURBS_PLUGIN_FINISHED ? nurbs::StepStatus::kFinished
                                                        : nurbs::StepStatus::kFull;
         p.flags = q.flags;  // NURBS_PLUGIN_FLAG_* bits mean what the built-ins' do
+        if (p.status == nurbs::StepStatus::kFull) hold_planner(p.feed);  // the last period's mean is its own
         return p;
       },
-      allocations, out, plugin.is_planner() ? planner_allowance(c) : 0.0);
+      allocations, out, plugin.is_planner() ? planner_allowance(c) : 0.0, true);
+  if (!planner_fault.empty()) out.push_back({plugin.name(), planner_fault});
   watched("destroy()", n, [&] { instance.reset(); });
   if (verdict == AllocationVerdict::kFailure) fail_on_allocations(plugin.name(), rec, out);
   fold_run(figures, c, plugin.name(), rec);

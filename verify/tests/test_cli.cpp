@@ -995,10 +995,29 @@ TEST(Cli, APlannerPluginIsHeldToTheLimitsItKeeps) {
     EXPECT_EQ(refused.exit_code, 2) << options << ": " << refused.err;
     EXPECT_NE(refused.err.find("the planner c-taylor2-scurve " + why), std::string::npos) << refused.err;
   }
-  // nurbs-stress hands it each case's lookahead bounds and start and end feeds.
-  const Result stress =
-      run_tool(NURBS_STRESS_BIN, "--count 8 --threads 2 --quiet --plugin " NURBS_C_PLUGIN ":c-taylor2-scurve");
-  EXPECT_EQ(stress.exit_code, 0) << stress.out << stress.err;
+  // nurbs-stress hands it each case's lookahead bounds and start and end feeds, and holds its
+  // periods to the arc rule as nurbs-verify does: on case 0 (weights 1e-3..1e3) its period 7
+  // covers 21 V T, which nurbs-verify fails too (period 6 of its run, 22 x, and A and J far over).
+  const Result stress = run_tool(NURBS_STRESS_BIN, "--case 0 --quiet --plugin " NURBS_C_PLUGIN ":c-taylor2-scurve");
+  EXPECT_EQ(stress.exit_code, 1) << stress.out << stress.err;
+  EXPECT_NE(stress.out.find("c-taylor2-scurve: period 7 covers an arc of"), std::string::npos) << stress.out;
+}
+
+// nurbs-stress holds a plug-in to nurbs-verify's rules: a planner's periods to the arc rule (one
+// that crosses the curve in 2 periods passed, 0 of 200 failing) and to its start feed and
+// acceleration (one at full feed from its first period passed), and the one-ulp flag is
+// excused only where u_end is the next double after u_start (half-domain steps carrying it passed).
+TEST(Cli, StressHoldsAPluginsPlansAndFlagsToTheArcRule) {
+  for (const auto& [mode, part] :
+       std::vector<std::pair<std::string, std::string>>{{"leaps", "leaps: period 1 covers an arc of"},
+                                                        {"flies", "(the start feed), a change over A T"},
+                                                        {"flags-ulp", "flags-ulp: period 1 covers an arc of"}}) {
+    const Result r = run_tool(NURBS_STRESS_BIN,
+                              "--count 4 --threads 2 --quiet --plugin " + std::string(NURBS_BAD_PLUGIN) + ":" + mode);
+    EXPECT_EQ(r.exit_code, 1) << mode << ": " << r.err;
+    EXPECT_NE(r.out.find(part), std::string::npos) << mode << ": " << r.out;
+    EXPECT_NE(r.out.find("cases 0..3: 4 failed"), std::string::npos) << mode << ": " << r.out;
+  }
 }
 
 // ABI 2: a plug-in says why in its period's message, which reaches the failure and the JSON; what
