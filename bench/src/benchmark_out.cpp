@@ -39,9 +39,14 @@ class TeeReporter : public benchmark::BenchmarkReporter {
   benchmark::BenchmarkReporter* file_;
 };
 
+/// The file's reporter for --benchmark_out_format. Google Benchmark deprecates its CSV reporter
+/// but still offers it (its own --benchmark_out_format=csv): kept, its warning quiet.
 std::unique_ptr<benchmark::BenchmarkReporter> file_reporter(const std::string& format) {
   if (format == "json") return std::make_unique<benchmark::JSONReporter>();
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
   if (format == "csv") return std::make_unique<benchmark::CSVReporter>();
+#pragma GCC diagnostic pop
   return std::make_unique<benchmark::ConsoleReporter>(benchmark::ConsoleReporter::OO_None);
 }
 
