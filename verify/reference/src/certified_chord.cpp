@@ -61,9 +61,10 @@ class SegmentDistance {
   I over(const Piece& piece, double lo, double hi, double* probe = nullptr,
          const B& enough = B(-std::numeric_limits<double>::infinity()),
          std::optional<double> centre = std::nullopt) const {
-    const bool point = !(lo < hi);
-    const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point);
-    if (!(length_.lower() > 0)) return about_start(piece, lo, hi, box, probe, centre);
+    const bool point = !(lo < hi), degenerate = !(length_.lower() > 0);
+    // A box needs C itself only for a chord of no certain length (about_start's bound of |C - A|).
+    const CertifiedPointOf<I> box = piece.evaluate(lo, hi, point ? 0 : 2, point || degenerate);
+    if (degenerate) return about_start(piece, lo, hi, box, probe, centre);
     I t(0.0), slope(0.0);  // slope: g' / 2 over the box
     V n;
     B g_upper(0);
@@ -127,7 +128,8 @@ class SegmentDistance {
   }
 
   /// A chord of no certain length (a step that ends where it began): the distance to A, within
-  /// |e|; over a box, |C - A|^2 by the second-order forms g's are bounded by, about `centre`
+  /// |e|; `box` holds C over [lo, hi] (evaluated with its point); over a box, |C - A|^2 is also
+  /// bounded by the second-order forms g's are bounded by, about `centre`
   /// (CertifiedTier.SeededRandomCurvesStepsHoldTheFiftyDigitFigures: the first-order box of a
   /// step out and back took more boxes than the budget).
   template <class Piece>
