@@ -137,8 +137,8 @@ TEST(CertifiedTier, SeededRandomCurvesStepsHoldTheFiftyDigitFigures) {
                          << arc_both.lo << ", " << arc_both.hi << "]";
   });
   EXPECT_EQ(steps, 10000u);
-  // None goes to mp50 (36 did while a step's 10^4 pieces were summed in a row and cut about the
-  // span's origin, and a step out and back was boxed by first-order forms).
+  // None goes to mp50: every step doubles leave open is decided by the deeper doubles or the
+  // wide arithmetic.
   EXPECT_EQ(widened - widened_decided, 0u);
   std::printf(
       "%zu steps: %zu chord and %zu arc enclosures too wide to decide in doubles, %zu maxima the 50-digit "

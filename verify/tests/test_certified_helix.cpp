@@ -164,7 +164,7 @@ TEST(CertifiedTrig, EnclosuresHoldTheFiftyDigitValues) {
 // it at the step's ends (the stream of nurbs-bench-stream's helices row), steps of 0.01-0.2 mm. The distance is
 // largest at the ends, as 1,000 points of the step in 50 digits confirm; near an end it is
 // monotone, so a box there is bounded by its end's point, and each step is decided in a few
-// boxes (19 a step before: SegmentDistance::over).
+// boxes (SegmentDistance::over).
 TEST(CertifiedChord, MonotoneBoxesAreBoundedByTheirEnd) {
   const Real pi = boost::math::constants::pi<Real>();
   const double d = 3e-3, rise_per_rad = 5 / (2 * M_PI);

@@ -541,8 +541,7 @@ TEST(Cli, StressRefusesCountsAndIndicesThatDoNotFit) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(part), std::string::npos) << args << ": " << r.err;
   }
-  // The last cases of the index range end on 2 threads (an index wrapped and ran for ever), and a
-  // --case above 2^63 runs that case (it once ran 2^63 - 1).
+  // The last cases of the index range end on 2 threads, and a --case above 2^63 runs that case.
   const Result last = run_tool(NURBS_STRESS_BIN, "--first 18446744073709551613 --count 2 --threads 2 --quiet");
   EXPECT_EQ(last.exit_code, 0) << last.err;
   EXPECT_NE(last.out.find("cases 18446744073709551613..18446744073709551614: 0 failed"), std::string::npos) << last.out;

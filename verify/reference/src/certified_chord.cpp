@@ -129,9 +129,8 @@ class SegmentDistance {
 
   /// A chord of no certain length (a step that ends where it began): the distance to A, within
   /// |e|; `box` holds C over [lo, hi] (evaluated with its point); over a box, |C - A|^2 is also
-  /// bounded by the second-order forms g's are bounded by, about `centre`
-  /// (CertifiedTier.SeededRandomCurvesStepsHoldTheFiftyDigitFigures: the first-order box of a
-  /// step out and back took more boxes than the budget).
+  /// bounded by the second-order forms g's are bounded by, about `centre`, so a box about a
+  /// maximum decides (CertifiedTier.SeededRandomCurvesStepsHoldTheFiftyDigitFigures).
   template <class Piece>
   I about_start(const Piece& piece, double lo, double hi, const CertifiedPointOf<I>& box, double* probe,
                 std::optional<double> centre) const {
