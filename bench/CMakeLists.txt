@@ -50,8 +50,7 @@ add_executable(nurbs-cyclic
   src/cyclic/cyclic_loop.cpp
   src/cyclic/realtime.cpp
   src/cyclic/background_load.cpp
-  src/cyclic/cyclictest_baseline.cpp
-  src/cyclic/child_process.cpp)
+  src/cyclic/cyclictest_baseline.cpp)
 target_include_directories(nurbs-cyclic PRIVATE src src/cyclic)
 target_link_libraries(nurbs-cyclic
   PRIVATE nurbs::allocation_counter nurbs::core nurbs::batched nurbs::io CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -2,8 +2,8 @@
 # Kept out of core/, which is free of I/O.
 add_library(nurbs_io STATIC
   src/curve_file.cpp src/toolpath.cpp src/gcode_reader.cpp src/dxf_reader.cpp src/read_file.cpp src/bounded_json.cpp
-  src/cpu_info.cpp src/output_file.cpp src/position_stream.cpp src/exact_moves.cpp
-  src/canonical_moves.cpp)
+  src/cpu_info.cpp src/output_file.cpp src/tool_stdout.cpp src/child_process.cpp src/position_stream.cpp
+  src/exact_moves.cpp src/canonical_moves.cpp)
 add_library(nurbs::io ALIAS nurbs_io)
 set_target_properties(nurbs_io PROPERTIES EXPORT_NAME io)
 target_include_directories(nurbs_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

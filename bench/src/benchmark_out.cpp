@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "nurbs_io/tool_stdout.hpp"
+
 namespace bench {
 namespace {
 
@@ -64,6 +66,7 @@ BenchmarkOut take_benchmark_out(int& argc, char** argv) {
 
 std::size_t run_benchmarks(const BenchmarkOut& out, const std::vector<std::string>& inputs) {
   benchmark::BenchmarkReporter* display = benchmark::CreateDefaultDisplayReporter();
+  display->SetOutputStream(&nurbs_io::tool_cout());  // a plug-in's prints are not the table's
   if (out.path.empty()) {
     const std::size_t ran = benchmark::RunSpecifiedBenchmarks(display);
     if (ran == 0) throw nurbs_io::OutputError("--benchmark_filter: no benchmark matched (nothing was measured)");

@@ -197,7 +197,7 @@ TEST(Cyclic, BadInputIsOneLineAndExitTwo) {
 
 // Each terminating signal during the cyclictest baseline under --load: the tool ends by that
 // signal, and neither cyclictest nor stress-ng (nor their workers) nor the temporary folder is
-// left behind (child_process.hpp).
+// left behind (nurbs_io/child_process.hpp).
 TEST(Cyclic, ASignalLeavesNoChildBehind) {
   if (!have("stress-ng") || !have("cyclictest")) GTEST_SKIP() << "no stress-ng or cyclictest (ci/install-deps)";
   for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {

@@ -8,6 +8,12 @@ endif()
 add_library(misbehaving MODULE misbehaving_plugin.c)
 set_target_properties(misbehaving PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
 target_link_libraries(misbehaving PRIVATE nurbs::plugin_abi m)
+# The same, printing from a constructor, its entry and a thread of its own, outside every call.
+find_package(Threads REQUIRED)
+add_library(loud MODULE misbehaving_plugin.c)
+target_compile_definitions(loud PRIVATE LOUD_OUTSIDE_CALLS)
+set_target_properties(loud PROPERTIES PREFIX "lib" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
+target_link_libraries(loud PRIVATE nurbs::plugin_abi m Threads::Threads)
 # A shared library without the entry symbol.
 add_library(no_entry MODULE no_entry.c)
 set_target_properties(no_entry PROPERTIES PREFIX "lib")

@@ -25,12 +25,21 @@
  *   flies       a planner (keeping A and the end feeds) at the commanded feed from its first
  *               period, whatever its start feed
  *   flags-ulp   half the domain a period, each flagged NURBS_PLUGIN_FLAG_PARAMETER_RESOLUTION
+ *   forks       forks at period 50; the child prints a line, holds every descriptor for 3 s, exits
+ *   wanders     changes the working directory to / at period 50
+ *   sticks      runs as off-curve, but destroy() never returns
+ * Built as libloud.so (LOUD_OUTSIDE_CALLS), it also prints from a constructor, from its entry and
+ * from a thread of its own (50 lines, one a millisecond), outside every call.
  * One X(selector, name, ABI version, kind) line per interpolator; the selector is what PATH.so:NAME
  * picks, the name what the interpolator calls itself. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+#ifdef LOUD_OUTSIDE_CALLS
+#include <pthread.h>
+#endif
 
 #include "nurbs_interp/plugin.h"
 
@@ -86,7 +95,10 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const nu
   X(hogs, "hogs", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)               \
   X(leaps, "leaps", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_PLANNER)                   \
   X(flies, "flies", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_PLANNER)                   \
-  X(flags_ulp, "flags-ulp", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)
+  X(flags_ulp, "flags-ulp", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)     \
+  X(forks, "forks", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)             \
+  X(wanders, "wanders", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)         \
+  X(sticks, "sticks", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)
 
 #define CREATE(ID, SELECTOR, ABI, KIND)                                                                           \
   static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \
@@ -116,6 +128,13 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     for (volatile int forever = 1; forever;) {
     }
   if (self->k == 50 && strcmp(self->mode, "exits") == 0) exit(0);
+  if (self->k == 50 && strcmp(self->mode, "forks") == 0 && fork() == 0) {
+    printf("forks: the child of period 50\n");
+    fflush(stdout);
+    sleep(3);
+    _exit(0);
+  }
+  if (self->k == 50 && strcmp(self->mode, "wanders") == 0 && chdir("/") != 0) return 5;
   if (self->k == 50 && strcmp(self->mode, "says-why") == 0) {
     snprintf(out->message, sizeof out->message, "the span at u = %g has no tangent", self->u);
     return 7;
@@ -148,7 +167,12 @@ static void reset(nurbs_plugin_instance* self) {
   self->k = 0;
 }
 
-static void destroy(nurbs_plugin_instance* self) { free(self); }
+static void destroy(nurbs_plugin_instance* self) {
+  if (strcmp(self->mode, "sticks") == 0)
+    for (volatile int forever = 1; forever;) {
+    }
+  free(self);
+}
 
 /* The name each interpolator calls itself: its selector, but for the two that misname themselves. */
 static const char* own_name(const char* selector) {
@@ -164,7 +188,28 @@ static const char* const kSelectors[] = {MISBEHAVIOURS(SELECTOR)};
    reset, destroy, KIND,        KIND ? NURBS_PLUGIN_KEEPS_ACCEL | NURBS_PLUGIN_KEEPS_END_FEEDS : 0},
 static nurbs_plugin_api kApis[] = {MISBEHAVIOURS(TABLE)};
 
+#ifdef LOUD_OUTSIDE_CALLS
+static void* print_from_a_thread(void* unused) {
+  (void)unused;
+  for (int i = 0; i < 50; ++i) {
+    printf("loud: thread line %d\n", i);
+    fflush(stdout);
+    usleep(1000);
+  }
+  return NULL;
+}
+
+__attribute__((constructor)) static void on_load(void) {
+  printf("loud: loaded\n");
+  pthread_t thread;
+  if (pthread_create(&thread, NULL, print_from_a_thread, NULL) == 0) pthread_detach(thread);
+}
+#endif
+
 NURBS_PLUGIN_EXPORT const nurbs_plugin_api* nurbs_plugin_entry(const char* name) {
+#ifdef LOUD_OUTSIDE_CALLS
+  printf("loud: entry asked for %s\n", name ? name : "its default");
+#endif
   const size_t count = sizeof kApis / sizeof kApis[0];
   for (size_t i = 0; i < count; ++i) kApis[i].name = own_name(kSelectors[i]);
   if (!name) name = "off-curve";

@@ -6,7 +6,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,15 +20,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
 #include "nurbs/curve_error.hpp"
+#include "nurbs_io/child_process.hpp"
 #include "nurbs_io/exact_moves.hpp"
 #include "nurbs_io/read_file.hpp"
-
-extern char** environ;
 
 namespace nurbs_io {
 namespace {
@@ -311,8 +310,9 @@ Toolpath parse_canonical_moves(const std::string& listing, const std::string& pa
 
 Toolpath interpret_with_rs274(const std::string& path) {
   const std::string text = read_file_limited(path, kMaxCurveFileBytes, "the program");
-  char folder_template[] = "/tmp/nurbs-rs274.XXXXXX";
-  const char* folder = ::mkdtemp(folder_template);
+  const char* tmp = std::getenv("TMPDIR");
+  std::string folder_template = std::string(tmp && *tmp ? tmp : "/tmp") + "/nurbs-rs274.XXXXXX";
+  const char* folder = ::mkdtemp(folder_template.data());
   if (!folder) throw CurveFileError(path + ": rs274: no temporary folder (" + std::strerror(errno) + ")");
   const std::string dir = folder, program = dir + "/program.ngc", listing = dir + "/moves.txt", err = dir + "/err.txt";
   struct Remove {
@@ -323,51 +323,42 @@ Toolpath interpret_with_rs274(const std::string& path) {
     }
   } remove{dir};
   std::ofstream(program, std::ios::binary) << numbered(text);
-  // In the program's folder, so that "o<name> call" finds name.ngc beside it.
-  const std::filesystem::path absolute = std::filesystem::absolute(path);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);
-  const std::string cwd = absolute.parent_path().string();
-  // posix_spawn has no working folder in glibc 2.36's portable API: a shell changes to it.
-  const char* argv[] = {
-      "/bin/sh",       "-c",   "cd \"$1\" && exec rs274 -g \"$2\" \"$3\"", "sh", cwd.c_str(), program.c_str(),
-      listing.c_str(), nullptr};
-  pid_t pid = 0;
-  const int spawned =
-      posix_spawn(&pid, "/bin/sh", &actions, &attributes, const_cast<char* const*>(argv), environ);  // NOLINT
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  if (spawned != 0) throw CurveFileError(path + ": rs274: cannot start /bin/sh (" + std::strerror(spawned) + ")");
+  // In the program's folder, so that "o<name> call" finds name.ngc beside it; stopped with its
+  // group and its folder removed on a signal to the tool (Cli.Rs274EndsWithTheToolOnASignal).
+  const std::string cwd = std::filesystem::absolute(path).parent_path().string();
+  stop_children_on_signals();
+  for (const auto& file : {dir, program, listing, err}) remove_on_signal(file);
+  struct Unregister {
+    std::vector<std::string> files;
+    ~Unregister() {
+      for (const auto& f : files) unregister_removal(f);
+    }
+  } unregister{{dir, program, listing, err}};
+  std::optional<ChildProcess> rs274;
+  try {
+    rs274.emplace(std::vector<std::string>{"rs274", "-g", program, listing}, "", err, cwd);
+  } catch (const SpawnError&) {
+    throw CurveFileError(path +
+                         ": rs274: not found (LinuxCNC's interpreter; ci/install-deps installs linuxcnc-uspace)");
+  }
   const auto start = std::chrono::steady_clock::now();
-  int status = 0;
-  std::string over;
-  while (true) {
-    const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
+  std::optional<int> status;
+  while (!(status = rs274->poll())) {
     struct stat st {};
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::string over;
     if (::stat(listing.c_str(), &st) == 0 && static_cast<std::size_t>(st.st_size) > kRs274MaxOutputBytes)
       over = "printed over " + std::to_string(kRs274MaxOutputBytes >> 20) + " MiB of moves";
     else if (elapsed > kRs274TimeLimitS)
       over = "still interpreting after " + std::to_string(static_cast<int>(kRs274TimeLimitS)) + " s";
     if (!over.empty()) {
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      rs274->stop();
       throw CurveFileError(path + ": rs274 " + over + " (a loop that does not end?): stopped");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw CurveFileError(path +
-                         ": rs274: not found (LinuxCNC's interpreter; ci/install-deps installs linuxcnc-uspace)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw CurveFileError(complaint(path, read_small(err, 4096)));
+  rs274->stop();  // what it started ends with it
+  if (*status != 0) throw CurveFileError(complaint(path, read_small(err, 4096)));
   return parse_canonical_moves(read_file_limited(listing, kRs274MaxOutputBytes, "rs274's listing"), path);
 }
 

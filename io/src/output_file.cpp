@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <map>
 
+#include "nurbs_io/tool_stdout.hpp"
+
 namespace nurbs_io {
 
 std::string resolved_path(const std::string& path) {
@@ -38,13 +40,15 @@ bool special_file(const std::string& path) {
 }  // namespace
 
 OutputFile::OutputFile(std::string path, std::string option) : path_(std::move(path)), option_(std::move(option)) {
-  temp_ = special_file(path_) ? path_ : path_ + ".tmp-" + std::to_string(::getpid());
+  const std::string opened = tool_output_path(path_);  // "/dev/stdout" is the tool's, not a plug-in's
+  in_place_ = opened != path_ || special_file(opened);
+  temp_ = in_place_ ? opened : path_ + ".tmp-" + std::to_string(::getpid());
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw OutputError(option_ + ": cannot write '" + path_ + "' (" + std::strerror(errno) + ")");
 }
 
 OutputFile::~OutputFile() {
-  if (!committed_ && temp_ != path_ && !temp_.empty()) {
+  if (!committed_ && !in_place_ && !temp_.empty()) {
     out_.close();
     std::remove(temp_.c_str());
   }
@@ -54,7 +58,7 @@ void OutputFile::commit() {
   out_.flush();
   out_.close();
   if (!out_) throw OutputError(option_ + ": cannot write '" + path_ + "' (a write failed: disk full?)");
-  if (temp_ != path_ && std::rename(temp_.c_str(), path_.c_str()) != 0)
+  if (!in_place_ && std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw OutputError(option_ + ": cannot write '" + path_ + "' (" + std::strerror(errno) + ")");
   committed_ = true;
 }

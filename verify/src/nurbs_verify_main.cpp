@@ -12,6 +12,7 @@
 
 #include "allocation_counter.hpp"
 #include "nurbs/batched.hpp"
+#include "nurbs_io/tool_stdout.hpp"
 #include "nurbs_verify/plan_output.hpp"
 #include "nurbs_verify/run_output.hpp"
 #include "nurbs_verify/stream_output.hpp"
@@ -71,9 +72,9 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
   std::vector<nurbs_verify::VerifiedRun> measured;
   for (const auto& r : results.runs) measured.push_back(r.run);
   if (!o.quiet) {
-    nurbs_verify::print_table(std::cout, measured);
-    nurbs_verify::print_motion(std::cout, measured);
-    if (results.stream) nurbs_verify::print_stream_summary(std::cout, *results.stream, plan);
+    nurbs_verify::print_table(nurbs_io::tool_cout(), measured);  // never where a plug-in prints
+    nurbs_verify::print_motion(nurbs_io::tool_cout(), measured);
+    if (results.stream) nurbs_verify::print_stream_summary(nurbs_io::tool_cout(), *results.stream, plan);
   }
   if (!o.markdown_out.empty()) {
     std::ostringstream md;

@@ -28,6 +28,7 @@
 #include "allocation_counter.hpp"
 #include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
+#include "nurbs_io/tool_stdout.hpp"
 #include "nurbs_io/whole_number_option.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/host.hpp"
@@ -63,8 +64,8 @@ struct StressOptions {
   std::string json_out, command;
 };
 
-/// Where the sweep's own lines go: stdout, or while plug-ins run, the stdout the capture of
-/// theirs left the tool (main).
+/// Where the sweep's own lines go: the tool's stdout, which a plug-in's prints never reach
+/// (nurbs_io/tool_stdout.hpp; set in main once the plug-ins are loaded).
 std::FILE* g_out = stdout;
 
 /// A failed case as the result file records it.
@@ -437,26 +438,20 @@ int main(int argc, char** argv) {
   StressOptions options;
   if (const auto exit_code = parse_options(argc, argv, options)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
-  std::optional<nurbs_plugin::StdoutCapture> capture;  // a plug-in's prints stay out of the sweep's lines
-  if (!options.plugins.empty()) {
-    try {
-      capture.emplace();
-      g_out = capture->tool_stdout();
-    } catch (const std::runtime_error& e) {
-      std::fprintf(stderr, "nurbs-stress: %s\n", e.what());
-      return 2;
-    }
-  }
+  g_out = nurbs_io::tool_stdout();
+  std::optional<nurbs_plugin::PrintsDuring> prints;  // a plug-in's prints stay out of the sweep's lines
+  if (!options.plugins.empty()) prints.emplace();
   StressResult result = run_cases(options);
-  if (capture) {
-    const auto printed = capture->close();
-    g_out = stdout;
-    result.printed_lines = printed.lines;
-    if (printed.lines > 0)
-      std::printf(
-          "nurbs-stress: the plug-ins printed %zu lines on stdout during the sweep, kept out of this output "
-          "(the first: \"%s\")\n",
-          printed.lines, printed.first.empty() ? "" : printed.first.front().c_str());
+  if (prints) {
+    const auto during = prints->close();
+    const auto loading = nurbs_plugin::printed_outside_runs();
+    result.printed_lines = during.lines + loading.lines;
+    const auto& first = !loading.first.empty() ? loading.first : during.first;
+    if (result.printed_lines > 0)
+      std::fprintf(
+          g_out,
+          "nurbs-stress: the plug-ins printed %zu lines on stdout, kept out of this output (the first: \"%s\")\n",
+          result.printed_lines, first.empty() ? "" : first.front().c_str());
   }
   const std::uint64_t failed = result.failed_cases;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -29,8 +29,8 @@ target_compile_definitions(cli_tests PRIVATE NURBS_DATA_DIR="${PROJECT_SOURCE_DI
   NURBS_C_PLUGIN="$<TARGET_FILE:c_taylor2>" NURBS_BAD_PLUGIN="$<TARGET_FILE:misbehaving>"
   NURBS_NO_ENTRY_PLUGIN="$<TARGET_FILE:no_entry>" NURBS_MERGE_BIN="$<TARGET_FILE:nurbs-merge>"
   NURBS_ALLOCATING_PLUGIN="$<TARGET_FILE:allocating_taylor2>" NURBS_EXITS_ON_LOAD="$<TARGET_FILE:exits_on_load>"
-  NURBS_ABORTS_ON_LOAD="$<TARGET_FILE:aborts_on_load>"
+  NURBS_ABORTS_ON_LOAD="$<TARGET_FILE:aborts_on_load>" NURBS_LOUD_PLUGIN="$<TARGET_FILE:loud>"
   NURBS_COUNTS_C_ALLOCATIONS=$<IF:$<BOOL:${NURBS_SANITIZE}>,0,1>)  # a sanitizer owns malloc
 add_dependencies(cli_tests nurbs-verify nurbs-stress nurbs-merge c_taylor2 misbehaving no_entry allocating_taylor2
-  exits_on_load aborts_on_load)
+  exits_on_load aborts_on_load loud)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli")

@@ -2,6 +2,7 @@
 // gates exit 1; the JSON has the documented keys and the trace its header.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -405,6 +406,45 @@ TEST(Cli, Rs274ReadsASubroutineAndALoopAsTheirUnrolledProgram) {
                    "badarc.ngc:3: rs274: Radius to end of arc differs from radius to start");
   expect_bad_input("--interpreter rs274 --format dxf --variant taylor2 --period 0.001 --curve " + looped,
                    "--interpreter rs274 reads G-code: not with --format dxf");
+}
+
+// rs274 runs in a group of its own: a signal that ends the tool ends it too and removes its
+// folder, even while an endless loop prints moves.
+TEST(Cli, Rs274EndsWithTheToolOnASignal) {
+  if (std::system("command -v rs274 >/dev/null 2>&1") != 0) GTEST_SKIP() << "no rs274 (linuxcnc-uspace)";
+  const std::string loop =
+      write_temp("endless.ngc", "G21 G90 F600\no100 while [1]\n  G1 X10\n  G1 X0\no100 endwhile\nM2\n");
+  for (const int sig : {SIGTERM, SIGINT}) {
+    const std::string tmp =
+        ::testing::TempDir() + "rs274_signal_" + std::to_string(getpid()) + "_" + std::to_string(sig);
+    std::filesystem::create_directories(tmp);
+    const pid_t tool = fork();
+    if (tool == 0) {
+      setenv("TMPDIR", tmp.c_str(), 1);
+      const std::string cmd = std::string("exec " NURBS_VERIFY_BIN
+                                          " --interpreter rs274 --variant taylor2 "
+                                          "--period 0.001 --quiet --curve ") +
+                              loop + " >/dev/null 2>&1";
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const std::string running = "pgrep -f '^rs274 -g " + tmp + "/' >/dev/null";
+    bool started = false;
+    for (int i = 0; i < 500 && !started; ++i) {
+      started = std::system(running.c_str()) == 0;
+      if (!started) usleep(20000);
+    }
+    ASSERT_TRUE(started) << "rs274 never ran in " << tmp;
+    kill(tool, sig);
+    int status = 0;
+    waitpid(tool, &status, 0);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "ended by the signal it was sent: " << status;
+    usleep(100000);
+    EXPECT_NE(std::system(running.c_str()), 0) << "rs274 outlived the tool";
+    EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "its folder is left in " << tmp;
+    std::system(("pkill -KILL -f '^rs274 -g " + tmp + "/'").c_str());
+    std::filesystem::remove_all(tmp);
+  }
 }
 
 }  // namespace
@@ -1071,6 +1111,86 @@ TEST(Cli, APluginThatEndsTheProcessWhileLoadingIsRefused) {
     EXPECT_EQ(hogs.exit_code, 2) << hogs.err;
     EXPECT_NE(hogs.err.find("create() refused the run: could not allocate 10 GiB"), std::string::npos) << hogs.err;
   }
+}
+
+// A plug-in's prints from its constructor, its entry and a thread of its own are counted with
+// the rest and never reach the tool's output: --json /dev/stdout stays JSON, the table stays a
+// table, nurbs-stress's lines stay its own.
+TEST(Cli, APluginsPrintsOutsideItsCallsStayOutOfTheToolsOutput) {
+  const std::string paper = kPaper + "--feed 100 --period 0.001 ";
+  const Result json = run(paper + "--quiet --json /dev/stdout --plugin " NURBS_LOUD_PLUGIN ":chatty");
+  EXPECT_EQ(json.exit_code, 1) << json.err;  // its positions are off the curve
+  const auto doc = nlohmann::json::parse(json.out, nullptr, false);
+  ASSERT_FALSE(doc.is_discarded()) << "stdout is no JSON: " << json.out.substr(0, 300);
+  EXPECT_GE(doc["runs"][0]["plugin"]["printed_lines"], 200) << "its run's lines (and its thread's meanwhile)";
+  EXPECT_EQ(doc["runs"][0]["plugin"]["printed"][0], "chatty: period 0 at u = 0") << "not its library's loading";
+  const Result table = run(paper + "--plugin " NURBS_LOUD_PLUGIN ":chatty");
+  EXPECT_NE(table.out.find("chatty"), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("loud:"), std::string::npos) << table.out;
+  const Result stress =
+      run_tool(NURBS_STRESS_BIN, "--count 2 --threads 1 --quiet --plugin " NURBS_LOUD_PLUGIN ":chatty");
+  EXPECT_EQ(("\n" + stress.out).find("\nloud: "), std::string::npos) << "a line of its own: " << stress.out;
+  EXPECT_NE(stress.out.find("the plug-ins printed "), std::string::npos) << stress.out;
+}
+
+// A library the loader would map past its file's end (an interrupted copy: SIGBUS on first touch)
+// or one built for another machine is refused before dlopen, naming why (exit 2).
+TEST(Cli, ATruncatedOrForeignLibraryIsRefusedBeforeItIsLoaded) {
+  const std::string whole = read_file(NURBS_C_PLUGIN);
+  ASSERT_GT(whole.size(), 9000u);
+  const std::string truncated = write_temp("truncated_taylor2.so", whole.substr(0, 9000));
+  const std::string paper = kPaper + "--feed 100 --period 0.001 --quiet ";
+  const Result verify = run(paper + "--plugin " + truncated);
+  EXPECT_EQ(verify.exit_code, 2) << verify.err;
+  EXPECT_NE(verify.err.find("of a file of 9000 bytes: the file is truncated"), std::string::npos) << verify.err;
+  const Result stress = run_tool(NURBS_STRESS_BIN, "--count 1 --plugin " + truncated);
+  EXPECT_EQ(stress.exit_code, 2) << stress.err;
+  EXPECT_NE(stress.err.find("the file is truncated"), std::string::npos) << stress.err;
+  std::string foreign = whole;
+  foreign[18] = static_cast<char>(183), foreign[19] = 0;            // e_machine: EM_AARCH64
+  if (foreign.compare(18, 2, whole, 18, 2) == 0) foreign[18] = 62;  // EM_X86_64, on an aarch64 host
+  const Result other = run(paper + "--plugin " + write_temp("foreign_taylor2.so", foreign));
+  EXPECT_EQ(other.exit_code, 2) << other.err;
+  EXPECT_NE(other.err.find(": built for "), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("rebuild it for this machine"), std::string::npos) << other.err;
+}
+
+// A plug-in that forks: the run ends with its last record, and under --isolate the child it
+// forked ends with its process group; what that child printed is the run's.
+TEST(Cli, APluginThatForksEndsWithItsRun) {
+  const std::string json = ::testing::TempDir() + "forks_" + std::to_string(getpid()) + ".json";
+  const Result isolated =
+      run(kPaper + "--feed 100 --period 0.001 --quiet --isolate --plugin " NURBS_BAD_PLUGIN ":forks --json " + json);
+  EXPECT_EQ(isolated.exit_code, 1) << isolated.err;  // off the curve, as every misbehaving plug-in
+  EXPECT_EQ(isolated.err.find("no call returned"), std::string::npos) << isolated.err;
+  const auto p = nlohmann::json::parse(read_file(json))["runs"][0];
+  EXPECT_EQ(p["steps"], 200) << isolated.err;
+  EXPECT_LE(p["plugin"]["printed_lines"], 1) << "the forked child's line, if it printed before its group ended";
+  const std::string left = "pgrep -f '[" + json.substr(0, 1) + "]" + json.substr(1) + "' >/dev/null";  // not itself
+  EXPECT_NE(std::system(left.c_str()), 0) << "the forked child is left";
+  const Result here =
+      run(kPaper + "--feed 100 --period 0.001 --quiet --plugin " NURBS_BAD_PLUGIN ":forks --json " + json);
+  EXPECT_EQ(here.exit_code, 1) << here.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(json))["runs"][0]["steps"], 200) << here.err;
+}
+
+// A plug-in's chdir() does not move the tool's relative outputs, and a call that never returns
+// after the last period is named so.
+TEST(Cli, PluginChdirKeepsTheToolsOutputs) {
+  const std::string dir = ::testing::TempDir() + "wanders_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const Result r = run_tool("cd " + dir + " && " NURBS_VERIFY_BIN,
+                            kPaper + "--feed 100 --period 0.001 --quiet --plugin " NURBS_BAD_PLUGIN
+                                     ":wanders --json wanders.json --trace wanders.csv");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/wanders.json")) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/wanders.csv")) << r.err;
+  const Result sticks =
+      run(kPaper + "--feed 100 --period 0.001 --quiet --plugin-time-limit 0.5 --plugin " NURBS_BAD_PLUGIN ":sticks");
+  EXPECT_EQ(sticks.exit_code, 1) << sticks.err;
+  EXPECT_NE(sticks.err.find("destroy() did not return within 0.5 s after 200 periods"), std::string::npos)
+      << sticks.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {

@@ -34,7 +34,7 @@ BackgroundLoad::BackgroundLoad(const std::vector<int>& cpus, double seconds) {
   for (const auto& a : args) command_ += (command_.empty() ? "" : " ") + a;
   try {
     stress_ng_.emplace(args, "", "");
-  } catch (const SpawnError& e) {
+  } catch (const nurbs_io::SpawnError& e) {
     throw LoadError(std::string("--load: ") + e.what() + " (Debian's stress-ng; ci/install-deps installs it)");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // its workers start, or it fails

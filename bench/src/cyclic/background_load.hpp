@@ -1,6 +1,6 @@
 #pragma once
 // Interference during a measurement, as people load a machine around cyclictest: Debian's
-// stress-ng with CPU, cache and memory stressors on chosen CPUs, a ChildProcess: stopped with
+// stress-ng with CPU, cache and memory stressors on chosen CPUs, a nurbs_io::ChildProcess: stopped with
 // its whole process group, so that no stressor outlives the run. Its own --timeout ends it even
 // if this process is killed without a chance to stop it (SIGKILL).
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
+#include "nurbs_io/child_process.hpp"
 
 namespace nurbs_cyclic {
 
@@ -24,12 +24,12 @@ class BackgroundLoad {
   /// `seconds` (the run's duration and a margin). Throws LoadError.
   BackgroundLoad(const std::vector<int>& cpus, double seconds);
 
-  /// Ends the stressors (ChildProcess::stop). Idempotent.
+  /// Ends the stressors (nurbs_io::ChildProcess::stop). Idempotent.
   void stop() noexcept { stress_ng_.reset(); }
   const std::string& command() const { return command_; }
 
  private:
-  std::optional<ChildProcess> stress_ng_;
+  std::optional<nurbs_io::ChildProcess> stress_ng_;
   std::string command_;
 };
 

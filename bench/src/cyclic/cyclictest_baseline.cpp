@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "child_process.hpp"
+#include "nurbs_io/child_process.hpp"
 
 namespace nurbs_cyclic {
 
@@ -60,7 +60,7 @@ std::optional<CyclictestResult> run_cyclictest(std::uint64_t period_ns, double s
     return std::nullopt;
   }
   const std::string json_path = dir + "/cyclictest.json", stderr_path = dir + "/stderr.txt";
-  for (const auto& path : {dir, json_path, stderr_path}) remove_on_signal(path);
+  for (const auto& path : {dir, json_path, stderr_path}) nurbs_io::remove_on_signal(path);
   std::vector<std::string> args = {"cyclictest",
                                    "-t1",
                                    "-q",
@@ -80,9 +80,9 @@ std::optional<CyclictestResult> run_cyclictest(std::uint64_t period_ns, double s
   args.push_back("--json=" + json_path);
   int code = -1;
   try {
-    ChildProcess cyclictest(args, "", stderr_path);
+    nurbs_io::ChildProcess cyclictest(args, "", stderr_path);
     code = cyclictest.wait();
-  } catch (const SpawnError& e) {
+  } catch (const nurbs_io::SpawnError& e) {
     error = std::string(e.what()) + " (Debian's rt-tests)";
   }
   if (code == 0) try {
@@ -95,7 +95,7 @@ std::optional<CyclictestResult> run_cyclictest(std::uint64_t period_ns, double s
   if (const std::string why = first_line_of(stderr_path); !why.empty() && !error.empty()) error += ": " + why;
   for (const auto& path : {json_path, stderr_path, dir}) {
     if (std::remove(path.c_str()) != 0) rmdir(path.c_str());
-    unregister_removal(path);
+    nurbs_io::unregister_removal(path);
   }
   if (!error.empty()) return std::nullopt;
   return r;

@@ -25,10 +25,10 @@
 #include "allocation_counter.hpp"
 #include "background_load.hpp"
 #include "bundled_data.hpp"
-#include "child_process.hpp"
 #include "cyclic_loop.hpp"
 #include "cyclictest_baseline.hpp"
 #include "nurbs/nurbs.hpp"
+#include "nurbs_io/child_process.hpp"
 #include "nurbs_io/cpu_info.hpp"
 #include "nurbs_io/curve_file.hpp"
 #include "nurbs_io/output_file.hpp"
@@ -338,11 +338,11 @@ void print_table(const CyclicOptions& o, const std::string& curve_name, const nu
 int main(int argc, char** argv) {
   CyclicOptions o;
   if (const auto exit_code = parse(argc, argv, o)) return *exit_code;
-  nurbs_cyclic::stop_children_on_signals();
+  nurbs_io::stop_children_on_signals();
   try {
     const int cpus = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
     const nurbs_cyclic::LoopLength length = check(o, cpus);
-    require(!o.cyclictest || nurbs_cyclic::on_path("cyclictest"),
+    require(!o.cyclictest || nurbs_io::on_path("cyclictest"),
             "--cyclictest: no cyclictest on PATH (Debian's rt-tests; ci/install-deps installs it)");
     if (o.curve_file.empty()) o.curve_file = bench::bundled_data_dir() + "/curves/paper-table1.json";
     if (!o.json_out.empty()) nurbs_io::refuse_collisions({{"--json", o.json_out}}, {o.curve_file});

@@ -42,6 +42,7 @@ class OutputFile {
   std::string path_, temp_, option_;
   std::ofstream out_;
   bool committed_ = false;
+  bool in_place_ = false;  ///< a device, a FIFO or the tool's standard output: written, never renamed
 };
 
 /// Writes `text` to `path` through an OutputFile.

@@ -20,9 +20,6 @@
 namespace nurbs_plugin {
 namespace {
 
-/// An ExitGuard's "period": its call is no period's.
-constexpr std::size_t kNoPeriod = static_cast<std::size_t>(-1);
-
 /// This thread's watch, for the exit() handler: a watched run's calls are made on its thread.
 thread_local CallWatch* t_watch = nullptr;
 
@@ -48,7 +45,13 @@ void CallWatch::begin(const char* who, const char* call, std::size_t period) noe
   who_.store(who, std::memory_order_relaxed);
   call_.store(call, std::memory_order_relaxed);
   period_.store(period, std::memory_order_relaxed);
+  after_.store(false, std::memory_order_relaxed);
   started_ns_.store(now_ns(), std::memory_order_release);
+}
+
+void CallWatch::begin_after(const char* who, const char* call, std::size_t periods) noexcept {
+  begin(who, call, periods);
+  after_.store(true, std::memory_order_relaxed);
 }
 
 void CallWatch::end() noexcept { started_ns_.store(0, std::memory_order_release); }
@@ -58,17 +61,19 @@ long long CallWatch::running_ns() const noexcept {
   return started == 0 ? -1 : now_ns() - started;
 }
 
-std::string CallWatch::call() const {
-  return std::string(call_.load()) + " in period " + std::to_string(period_.load());
+std::string CallWatch::where() const {
+  const std::size_t period = period_.load();
+  if (period == kNoPeriod) return "";
+  return after_.load() ? " after " + std::to_string(period) + " periods" : " in period " + std::to_string(period);
 }
+
+std::string CallWatch::call() const { return call_.load() + where(); }
 
 void CallWatch::on_exit() noexcept {
   // exit() from inside a plug-in call: the tool did not mean to end here, with its results lost.
   CallWatch* w = t_watch;
   if (!w || w->started_ns_.load() == 0) return;
-  const std::size_t period = w->period_.load();
-  const std::string line = std::string(w->call_.load()) + " called exit()" +
-                           (period == kNoPeriod ? std::string() : " in period " + std::to_string(period));
+  const std::string line = w->call_.load() + std::string(" called exit()") + w->where();
   w->report_(w->context_, w->who_.load(), line.c_str());
   _exit(1);  // a Report returns only if it is broken
 }
@@ -82,7 +87,7 @@ ExitGuard::ExitGuard(const char* who, const char* call, CallWatch::Report report
     : watch_(report, context), previous_(t_watch) {
   CallWatch::register_exit_handler();
   t_watch = &watch_;
-  watch_.begin(who, call, kNoPeriod);
+  watch_.begin(who, call, CallWatch::kNoPeriod);
 }
 
 ExitGuard::~ExitGuard() {

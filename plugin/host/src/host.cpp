@@ -1,11 +1,13 @@
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_plugin/call_watch.hpp"
+#include "nurbs_plugin/elf_check.hpp"
 
 #include <errno.h>  // program_invocation_short_name: the tool a load's exit() report names
 #include <poll.h>
 #include <signal.h>
 
 #include <dlfcn.h>
+#include <fcntl.h>
 #include <openssl/evp.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -31,6 +33,26 @@ extern "C" void __asan_init() __attribute__((weak));
 
 namespace nurbs_plugin {
 namespace {
+
+/// Whether this process is an --isolate child (its descriptor 1 is its parent's pipe already).
+bool g_in_child = false;
+
+/// The working directory as it was, back after the plug-in's code ran: its chdir() would move
+/// every relative output the tool writes after it (Cli.PluginChdirKeepsTheToolsOutputs).
+class WorkingDirectoryKept {
+ public:
+  WorkingDirectoryKept() : fd_(::open(".", O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {}
+  ~WorkingDirectoryKept() {
+    if (fd_ < 0) return;
+    [[maybe_unused]] const int ignored = ::fchdir(fd_);
+    ::close(fd_);
+  }
+  WorkingDirectoryKept(const WorkingDirectoryKept&) = delete;
+  WorkingDirectoryKept& operator=(const WorkingDirectoryKept&) = delete;
+
+ private:
+  int fd_;
+};
 
 /// The file's SHA-256 (OpenSSL's EVP), lower-case hex: what a report names the plug-in by.
 std::string sha256_of(const std::string& path) {
@@ -89,14 +111,16 @@ void note_message(PluginRun& run, std::size_t period, std::string text) {
 /// The periods of a created instance, each checked: step() succeeding, finite values, u
 /// continuing from the previous period and not going back or beyond the domain, the end within
 /// the cap; each good period, the first broken rule and every message go to `sink`. Returns the
-/// heap allocations of the step() calls (0 when cfg.allocations is null).
+/// heap allocations of the step() calls (0 when cfg.allocations is null); `periods` counts the
+/// step() calls.
 std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_io::LoadedCurve& c,
-                        const PluginRunSettings& cfg, CallWatch& watch, RunSink& sink) {
+                        const PluginRunSettings& cfg, CallWatch& watch, RunSink& sink, std::size_t& periods) {
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
   std::size_t allocations = 0;
   double u = u_begin;
   for (std::size_t k = 0;; ++k) {
+    periods = k;
     if (k >= cap) {
       sink.fault("did not finish within " + std::to_string(cap) + " periods (" +
                  format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)",
@@ -108,6 +132,7 @@ std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_i
     watch.begin(who, "step()", k);
     const int rc = instance.step(p);
     watch.end();
+    periods = k + 1;
     if (cfg.allocations) allocations += cfg.allocations() - before;
     const std::string said = plugin_text(p.message, sizeof p.message);
     if (rc != 0) {
@@ -153,7 +178,7 @@ std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_i
 void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who, const PluginRunSettings& cfg,
            CallWatch& watch, RunSink& sink) {
   std::optional<PluginInstance> instance;
-  watch.begin(who, "create()", 0);
+  watch.begin(who, "create()", CallWatch::kNoPeriod);
   try {
     instance.emplace(plugin, c.data, cfg.settings);
   } catch (...) {
@@ -161,8 +186,9 @@ void drive(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const char* who
     throw;
   }
   watch.end();
-  sink.allocated(drive_steps(*instance, who, c, cfg, watch, sink));
-  watch.begin(who, "destroy()", 0);
+  std::size_t periods = 0;
+  sink.allocated(drive_steps(*instance, who, c, cfg, watch, sink, periods));
+  watch.begin_after(who, "destroy()", periods);
   instance.reset();
   watch.end();
 }
@@ -288,12 +314,14 @@ bool readable_within(int fd, double timeout_s) {
 /// parent): 0 in the child, whose address space is gates::kPluginIsolateAddressSpaceBytes (not
 /// under AddressSanitizer, whose shadow memory alone is larger), the child's pid in the parent.
 pid_t fork_child(int fds[2]) {
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);
+    g_in_child = true;
+    setpgid(0, 0);       // a group of its own: what the plug-in forks ends with it (end_child)
     if (!__asan_init) {  // ASan's shadow memory alone is larger than any such limit
       const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
                           nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
@@ -302,7 +330,18 @@ pid_t fork_child(int fds[2]) {
     return 0;
   }
   close(fds[1]);
+  setpgid(pid, pid);  // as the child does: whichever runs first
   return pid;
+}
+
+/// Reaps an --isolate child and ends every process it left in its group (a plug-in that forked):
+/// its wait status.
+int end_child(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  ::kill(-pid, SIGKILL);  // the group outlives its leader while a member lives; none is left
+  return status;
 }
 
 /// Waits for the child's next record at most `timeout_s`, counting what it prints meanwhile
@@ -347,8 +386,9 @@ ChildRecords read_records(int fd, int& prints, pid_t pid, double backstop_s, con
       return got;
     }
     if (!read_all(fd, &kind, 1)) return got;
-    if (kind == kDone) {
+    if (kind == kDone) {  // the last record: a process the plug-in forked may hold the pipe open
       got.done = true;
+      return got;
     } else if (kind == kMessage) {
       std::size_t period = 0;
       std::string text;
@@ -388,7 +428,7 @@ std::optional<std::string> end_fault(const ChildRecords& got, int status, double
 
 PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, const PluginRunSettings& cfg) {
   int out[2];  // the child's stdout, counted here: no capture thread may be alive across the fork
-  if (pipe(out) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
+  if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   int fds[2];
   const pid_t pid = fork_child(fds);
   if (pid == 0) {
@@ -405,8 +445,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
   const ChildRecords got = read_records(fds[0], prints, pid, backstop_s, cfg, run);
   close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = end_child(pid);
   // The rest of what it printed: it has ended, so the pipe ends too, unless a process it started
   // holds it (then what came within a moment is all that is counted).
   for (int quiet = 0; prints >= 0 && quiet < 2;) quiet += !record_within(-1, prints, run.printed, 0.05);
@@ -455,10 +494,14 @@ std::string name_fault(const char* name) {
 
 Plugin::Plugin(const std::string& path, const std::string& name, Loading loading) : path_(path), selector_(name) {
   sha256_ = sha256_of(path);
-  if (loading == Loading::kHere)
-    load_here(name, &report_and_exit, program_invocation_short_name);
-  else
+  if (const std::string why = elf_fault(path); !why.empty()) throw PluginError(path + ": " + why);
+  if (loading == Loading::kInChildren) {
     probe_in_child();
+    return;
+  }
+  if (!g_in_child) capture_plugin_stdout();  // from its constructors on (an --isolate child's is a pipe already)
+  const WorkingDirectoryKept kept;
+  load_here(name, &report_and_exit, program_invocation_short_name);
 }
 
 // The child that loads an --isolate plug-in for the parent: kLoaded and its facts (ABI version,
@@ -467,6 +510,8 @@ void Plugin::probe_in_child() {
   int fds[2];
   const pid_t pid = fork_child(fds);
   if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);  // its prints while loading are the runs' to count
+    if (null >= 0) dup2(null, 1);
     try {
       static int s_fd = fds[1];  // the exit() report's context, alive as long as the process
       Plugin here;
@@ -495,8 +540,7 @@ void Plugin::probe_in_child() {
       read_sized(fds[0], name_);
   }
   close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = end_child(pid);
   if (why.empty() && name_.empty()) {
     why = WIFSIGNALED(status) ? "loading it crashed with signal " + std::to_string(WTERMSIG(status)) + " (" +
                                     strsignal(WTERMSIG(status)) + ")"
@@ -520,8 +564,7 @@ void Plugin::load_here(const std::string& name, CallWatch::Report on_exit, const
   }
   if (!handle_) throw PluginError(path + ": not a loadable plug-in: " + dlerror());
   const auto entry = reinterpret_cast<nurbs_plugin_entry_fn>(dlsym(handle_, NURBS_PLUGIN_ENTRY_SYMBOL));
-  if (!entry) {
-    dlclose(handle_);
+  if (!entry) {  // left loaded, as every library (~Plugin): its threads may run
     throw PluginError(path + ": no symbol " NURBS_PLUGIN_ENTRY_SYMBOL
                              " (a plug-in exports it; see nurbs_interp/plugin.h)");
   }
@@ -545,7 +588,6 @@ void Plugin::load_here(const std::string& name, CallWatch::Report on_exit, const
   if (why.empty()) why = name_fault(api_->name);
   if (why.empty() && api_->abi_version >= 2) why = kind_fault(*api_);
   if (!why.empty()) {
-    dlclose(handle_);
     api_ = nullptr;
     throw PluginError(path + ": " + why);
   }
@@ -574,9 +616,9 @@ PluginInstance::PluginInstance(const Plugin& plugin, const nurbs_io::CurveData& 
 
 PluginInstance::~PluginInstance() { api_->destroy(self_); }
 
-Plugin::~Plugin() {
-  if (handle_ && abandoned_calls() == 0) dlclose(handle_);  // else a thread still runs its code
-}
+// Never dlclose()d: a call left running or a thread of the library's own may still run its code
+// (Cli.APluginsPrintsOutsideItsCallsStayOutOfTheToolsOutput); the process's end unloads it.
+Plugin::~Plugin() = default;
 
 nurbs_plugin_settings given_settings(const Plugin& plugin, const nurbs_plugin_settings& s) {
   nurbs_plugin_settings out = s;
@@ -682,14 +724,15 @@ PluginRun run_plugin(const Plugin& plugin, const nurbs_io::LoadedCurve& curve, c
     SharedSink sink;
   };
   auto shared = std::make_shared<Shared>(curve, plugin.name(), settings);
-  StdoutCapture capture;  // what it prints is counted, and kept out of the tool's output
+  const WorkingDirectoryKept kept;
+  PrintsDuring prints;  // what it prints while it runs is the run's
   const std::optional<std::string> hang =
       run_watched(settings.call_time_limit_s, &report_and_exit, settings.tool,
                   [shared, loaded = &plugin, settings](CallWatch& watch) {
                     drive(*loaded, shared->curve, shared->who.c_str(), settings, watch, shared->sink);
                   });
   PluginRun run = shared->sink.leave();
-  run.printed = capture.close();
+  run.printed = prints.close();
   if (hang) run.fault = *hang;
   return run;
 }

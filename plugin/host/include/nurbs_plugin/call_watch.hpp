@@ -25,27 +25,34 @@ class CallWatch {
   CallWatch(const CallWatch&) = delete;
   CallWatch& operator=(const CallWatch&) = delete;
 
+  /// A call that belongs to no period (create(), loading).
+  static constexpr std::size_t kNoPeriod = static_cast<std::size_t>(-1);
+
   /// A call of the interpolator `who` (its own name, alive until end()) starts: `call` is
-  /// "step()", "create()", ... (a literal), in period `period`.
+  /// "step()", "create()", ... (a literal), in period `period` (or kNoPeriod).
   void begin(const char* who, const char* call, std::size_t period) noexcept;
+  /// A call after the run's `periods` periods starts (destroy()).
+  void begin_after(const char* who, const char* call, std::size_t periods) noexcept;
   /// It returned.
   void end() noexcept;
 
   /// Nanoseconds the call in progress has run, or -1 between calls.
   long long running_ns() const noexcept;
-  /// "step() in period 50": the call in progress, or the last one.
+  /// "step() in period 50", "destroy() after 200 periods": the call in progress, or the last one.
   std::string call() const;
 
  private:
   friend std::optional<std::string> run_watched(double, Report, const void*, std::function<void(CallWatch&)>);
   friend class ExitGuard;
   static void on_exit() noexcept;
+  std::string where() const;  ///< " in period 50", " after 200 periods" or ""
   static void register_exit_handler();
 
   Report report_;
   const void* context_;
   std::atomic<const char*> who_{""}, call_{""};
   std::atomic<std::size_t> period_{0};
+  std::atomic<bool> after_{false};        ///< period_ counts the periods before the call
   std::atomic<long long> started_ns_{0};  ///< steady clock at begin(); 0 between calls
 };
 

@@ -1,16 +1,14 @@
 #pragma once
-// What a plug-in prints on standard output, kept out of the tool's tables and JSON: while a
-// capture is open, file descriptor 1 is a pipe that a thread of the capture reads, counting the
-// lines and keeping the first few (bounded memory, whatever the plug-in prints); the tool's own
-// output goes to tool_stdout(), the descriptor 1 it had. No fork() while a capture is open: the
+// What a plug-in prints on standard output, kept out of the tool's tables and JSON for the
+// library's whole life: from the first plug-in loaded into the process on, descriptor 1 is a
+// pipe that a thread reads, counting the lines and keeping the first few (bounded memory,
+// whatever it prints, from a constructor, its entry, a call or a thread of its own); the tool
+// writes to nurbs_io::tool_stdout(), the descriptor 1 it had. No fork() once it is open: the
 // child may need a lock the reader thread held, so --isolate runs count their child's prints
 // through a pipe of their own (host.cpp's record_within).
 
-#include <atomic>
 #include <cstddef>
-#include <cstdio>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace nurbs_plugin {
@@ -28,30 +26,27 @@ struct Printed {
   bool partial_ = false;
 };
 
-class StdoutCapture {
+/// Opens the process's capture (once; later calls do nothing). Throws std::runtime_error if no
+/// pipe can be made. The plug-in host calls it before it loads a library into this process.
+void capture_plugin_stdout();
+
+/// What the plug-ins printed while one object of it was open (the lines before and after go
+/// to the others, or to printed_outside_runs); one open at a time.
+class PrintsDuring {
  public:
-  using Printed = nurbs_plugin::Printed;
-
-  /// Opens the capture (stdout flushed first). Throws std::runtime_error if no pipe can be made.
-  StdoutCapture();
-  ~StdoutCapture();
-  StdoutCapture(const StdoutCapture&) = delete;
-  StdoutCapture& operator=(const StdoutCapture&) = delete;
-
-  /// The tool's own standard output while the capture is open (a stream on its descriptor 1).
-  std::FILE* tool_stdout() const { return tool_; }
-  /// Closes the capture (stdout flushed into it first) and returns what it caught; once.
+  PrintsDuring();  ///< the capture opened, what came before counted elsewhere
+  ~PrintsDuring();
+  PrintsDuring(const PrintsDuring&) = delete;
+  PrintsDuring& operator=(const PrintsDuring&) = delete;
+  /// What came until now (stdout flushed into the capture first); once.
   Printed close();
 
  private:
-  void read_all();
-
-  int saved_ = -1, read_end_ = -1;
-  std::FILE* tool_ = nullptr;
-  bool open_ = false;
-  std::atomic<bool> closing_{false};
   Printed printed_;
-  std::thread reader_;
+  bool open_ = true;
 };
+
+/// What the plug-ins printed outside every PrintsDuring so far: while loading, from threads.
+Printed printed_outside_runs();
 
 }  // namespace nurbs_plugin

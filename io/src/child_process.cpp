@@ -1,4 +1,4 @@
-#include "child_process.hpp"
+#include "nurbs_io/child_process.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -18,7 +18,7 @@
 
 extern char** environ;
 
-namespace nurbs_cyclic {
+namespace nurbs_io {
 namespace {
 
 constexpr std::array kTerminatingSignals = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
@@ -96,13 +96,15 @@ void unregister_removal(const std::string& path) {
 }
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path,
-                           const std::string& stderr_path) {
+                           const std::string& stderr_path, const std::string& folder) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   posix_spawn_file_actions_t files;
   posix_spawn_file_actions_init(&files);
   const int out_flags = O_WRONLY | O_CREAT | O_TRUNC;
+  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (!folder.empty()) posix_spawn_file_actions_addchdir_np(&files, folder.c_str());  // glibc 2.29
   posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, stdout_path.empty() ? "/dev/null" : stdout_path.c_str(),
                                    out_flags, 0600);
   posix_spawn_file_actions_addopen(&files, STDERR_FILENO, stderr_path.empty() ? "/dev/null" : stderr_path.c_str(),
@@ -184,4 +186,4 @@ void ChildProcess::stop() noexcept {
   pid_ = -1;
 }
 
-}  // namespace nurbs_cyclic
+}  // namespace nurbs_io

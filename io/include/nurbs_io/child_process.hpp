@@ -1,7 +1,7 @@
 #pragma once
-// The programs nurbs-cyclic starts beside its loop (stress-ng, cyclictest): never through a
-// shell, each in a session of its own (a terminal's Ctrl-C reaches the tool, not them alone),
-// and stopped with its whole process group however the tool ends: stop(), the destructor on an
+// The programs a tool starts (rs274 for nurbs-verify and nurbs-convert; stress-ng and cyclictest
+// beside nurbs-cyclic's loop): never through a shell, each in a session of its own (a terminal's Ctrl-C reaches the
+// tool, not them alone), and stopped with its whole process group however the tool ends: stop(), the destructor on an
 // exception, or a terminating signal (SIGINT, SIGTERM, SIGHUP, SIGQUIT), whose handler also
 // removes the files registered with remove_on_signal (Cyclic.ASignalLeavesNoChildBehind).
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace nurbs_cyclic {
+namespace nurbs_io {
 
 /// A program that cannot be started (not on PATH, not executable).
 struct SpawnError : std::runtime_error {
@@ -21,9 +21,11 @@ struct SpawnError : std::runtime_error {
 
 class ChildProcess {
  public:
-  /// Starts argv[0] (searched on PATH) with stdout and stderr to the given files ("" :
-  /// /dev/null). Throws SpawnError naming the program and the reason.
-  ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path, const std::string& stderr_path);
+  /// Starts argv[0] (searched on PATH) in `folder` ("": this process's), with stdin from
+  /// /dev/null and stdout and stderr to the given files ("": /dev/null). Throws SpawnError naming
+  /// the program and the reason.
+  ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path, const std::string& stderr_path,
+               const std::string& folder = "");
   ~ChildProcess() { stop(); }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -53,8 +55,8 @@ bool on_path(const std::string& program);
 void stop_children_on_signals();
 
 /// Registers a file or an empty folder for the signal handler to remove (at most 8; the path is
-/// copied); unregister once it is gone.
+/// copied; files before the folder that holds them); unregister once it is gone.
 void remove_on_signal(const std::string& path);
 void unregister_removal(const std::string& path);
 
-}  // namespace nurbs_cyclic
+}  // namespace nurbs_io
