@@ -184,6 +184,43 @@ TEST(Lookahead, StopsAtACuspAndStillReachesTheEnd) {
   EXPECT_LT(v_near_cusp, 1.0);
 }
 
+// A degree-5 line whose first seven points coincide, the fifth of weight 5e6 (nurbs-stress
+// --seed 20292194 --case 1523): |C'| is concentrated where a step's five Gauss-Legendre nodes
+// miss it. The samples carry the curve's arc (they carried 15 % of it), and the run keeps to its
+// plan (it took 185,724 periods at 1e-5 mm/s, then 85 % of the curve in its last).
+TEST(Lookahead, AHeavyWeightOnAStationaryRunIsPlannedOnItsArc) {
+  const double a = 8.672137029778963, b = 9.082097309652664;
+  const nurbs::Vec3<double> P{-0.0019206670392199815, -0.0004255306541476322, 0.0007112504054034861};
+  const nurbs::Vec3<double> Q{-0.0018994270932373564, -0.000943044094047637, 0.00029229457927188265};
+  const nurbs::NurbsCurve<double> curve(5, {a, a, a, a, a, a, 8.831987859994117, 8.834657053345206, b, b, b, b, b, b},
+                                        {P, P, P, P, P, P, P, Q}, {1, 1, 1, 1, 4982922.860539448, 1, 1, 1});
+  const nurbs::SpanPolynomials<double> poly(curve);
+  const auto& U = curve.knots();
+  double arc = 0;  // 2^16 pieces a span: the reference
+  for (std::size_t span = 5; span <= curve.n(); ++span)
+    for (int i = 0; i < (1 << 16) && U[span + 1] > U[span]; ++i) {
+      const double h = (U[span + 1] - U[span]) / (1 << 16);
+      arc += nurbs::arc_length_gauss_legendre(poly, U, curve.n(), span, U[span] + i * h, U[span] + (i + 1) * h);
+    }
+  EXPECT_NEAR(arc, 6.6618e-4, 1e-8);
+  nurbs::InterpolationSettings<double> s{367.592, 0.000246937, 2.08856e-05};
+  s.max_accel = 20283429.48, s.max_jerk = 111922244265.6, s.normal_accel = 6512.946;
+  const auto samples = nurbs::sample_feed_limit(curve, {s.feed, s.chord_tolerance, s.period, s.normal_accel}, 1e-6);
+  EXPECT_NEAR(samples.back().s, arc, 1e-6 * arc);
+  nurbs::LookaheadInterpolator<double> run(curve, s);
+  nurbs::Vec3<double> prev = nurbs::point(curve, curve.u_begin());
+  double longest_chord = 0;
+  std::size_t periods = 0;
+  while (!run.finished() && periods < 200000) {
+    const auto p = run.step();
+    longest_chord = std::max(longest_chord, nurbs::norm(p.position - prev));
+    prev = p.position;
+    ++periods;
+  }
+  EXPECT_LT(periods, 100u);
+  EXPECT_LT(longest_chord, 3 * s.feed * s.period);
+}
+
 TEST(Lookahead, NamedOnItsOwnAndNeedsItsBounds) {
   EXPECT_EQ(nurbs::parse_variant("lookahead"), nurbs::Variant::kLookahead);
   EXPECT_TRUE(nurbs::variant_needs_motion_limits(nurbs::Variant::kLookahead));

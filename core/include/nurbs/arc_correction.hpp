@@ -29,11 +29,18 @@ inline constexpr double kArcTrustedResidual = 1e-3;
 /// Hard bound on the steps of one correction (bisection alone narrows the bracket by 2^-48).
 inline constexpr int kArcMaxSteps = 48;
 
+/// What arc_length_gauss_legendre's nodes see by default: nothing.
+struct IgnoreNodeSpeeds {
+  template <class Scalar>
+  void operator()(const Scalar&) const noexcept {}
+};
+
 /// Arc length of C over [a, b] (a <= b, a in knot span `span`), mm: 5-point
-/// Gauss-Legendre on each knot span the interval touches.
-template <class Scalar>
+/// Gauss-Legendre on each knot span the interval touches; `seen` gets |C'| at every node.
+template <class Scalar, class SeeSpeed = IgnoreNodeSpeeds>
 Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U,
-                                 std::size_t last_span, std::size_t span, const Scalar& a, const Scalar& b) noexcept {
+                                 std::size_t last_span, std::size_t span, const Scalar& a, const Scalar& b,
+                                 SeeSpeed&& seen = {}) noexcept {
   // Nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
   static constexpr double kNode[5] = {0.0, -0.5384693101056830910, 0.5384693101056830910, -0.9061798459386639928,
                                       0.9061798459386639928};
@@ -47,7 +54,11 @@ Scalar arc_length_gauss_legendre(const SpanPolynomials<Scalar>& poly, const std:
     const Scalar hi = (span < last_span && U[span + 1] < b) ? U[span + 1] : b;
     const Scalar half = (hi - lo) * Scalar(0.5), mid = (hi + lo) * Scalar(0.5);
     Scalar piece(0);
-    for (int i = 0; i < 5; ++i) piece += Scalar(kWeight[i]) * poly.speed(mid + half * Scalar(kNode[i]), span);
+    for (int i = 0; i < 5; ++i) {
+      const Scalar speed = poly.speed(mid + half * Scalar(kNode[i]), span);
+      seen(speed);
+      piece += Scalar(kWeight[i]) * speed;
+    }
     total += piece * half;
     lo = hi;
     if (span == last_span) break;

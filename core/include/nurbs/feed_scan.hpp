@@ -60,6 +60,68 @@ Scalar feed_limit_at(const Scalar& rho, const FeedLimits<Scalar>& l) {
 /// Fewest samples of a knot span in sample_feed_limit.
 inline constexpr int kMinSamplesPerSpan = 4;
 
+/// Relative gap between a sample step's 5-point Gauss-Legendre arc and the sum over its halves
+/// above which the step is halved: a heavy weight or a near-stationary stretch concentrates
+/// |C'| where five nodes miss it (Lookahead.AHeavyWeightOnAStationaryRunIsPlannedOnItsArc).
+inline constexpr double kSampleArcAgreement = 1e-6;
+/// A step whose nodes' |C'| differ by less than this factor is smooth enough for its five nodes:
+/// its halves are not asked (their cost, twice the step's, is paid where |C'| varies).
+inline constexpr double kSampleSpeedSpread = 2;
+/// Most halvings of one knot span's sample steps: per step, and once more for a span whose
+/// 5-point arc fell short of max_ds steps (the work stays bounded).
+inline constexpr int kMaxSampleHalvingsPerStep = 64;
+inline constexpr long kMaxSampleHalvingsPerSpan = 1L << 16;
+/// A sample step this many times max_ds long is halved: a span whose 5-point arc fell short
+/// still gets samples about max_ds apart (a span's speed varying within it leaves others longer).
+inline constexpr double kSampleStepsOverSpacing = 8;
+
+namespace detail {
+
+/// A sample step's 5-point Gauss-Legendre arc and the slowest and fastest |C'| at its nodes.
+template <class Scalar>
+struct StepArc {
+  Scalar arc, slowest, fastest;
+};
+
+template <class Scalar>
+StepArc<Scalar> step_arc(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last,
+                         std::size_t span, const Scalar& lo, const Scalar& hi) {
+  using std::max;
+  using std::min;
+  Scalar slowest = std::numeric_limits<Scalar>::infinity(), fastest(0);
+  const Scalar arc = arc_length_gauss_legendre(poly, U, last, span, lo, hi, [&](const Scalar& speed) {
+    slowest = min(slowest, speed);
+    fastest = max(fastest, speed);
+  });
+  return {arc, slowest, fastest};
+}
+
+/// Calls emit(u_end, ds) for [lo, hi], or for its halves, recursively while `budget` lasts,
+/// where its nodes' |C'| spread over kSampleSpeedSpread and the halves' arcs disagree with it
+/// beyond kSampleArcAgreement, or where it is longer than kSampleStepsOverSpacing max_ds.
+template <class Scalar, class Emit>
+void emit_resolved_steps(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last,
+                         std::size_t span, const Scalar& lo, const Scalar& hi, const StepArc<Scalar>& whole,
+                         const Scalar& max_ds, long& budget, Emit&& emit) {
+  using std::abs;
+  const Scalar mid = (lo + hi) * Scalar(0.5);
+  const bool uneven = !(whole.fastest <= Scalar(kSampleSpeedSpread) * whole.slowest);
+  const bool long_step = whole.arc > Scalar(kSampleStepsOverSpacing) * max_ds;
+  if (budget > 0 && mid > lo && mid < hi && (uneven || long_step)) {
+    const StepArc<Scalar> left = step_arc(poly, U, last, span, lo, mid), right = step_arc(poly, U, last, span, mid, hi);
+    const Scalar halves = left.arc + right.arc;
+    if (long_step || abs(halves - whole.arc) > Scalar(kSampleArcAgreement) * halves) {
+      --budget;
+      emit_resolved_steps(poly, U, last, span, lo, mid, left, max_ds, budget, emit);
+      emit_resolved_steps(poly, U, last, span, mid, hi, right, max_ds, budget, emit);
+      return;
+    }
+  }
+  emit(hi, whole.arc);
+}
+
+}  // namespace detail
+
 /// The feed limit sampled along the curve: every knot span cut into equal parameter steps,
 /// enough that no step is longer than `max_ds` (mm) of arc, each sample at its arc length
 /// (5-point Gauss-Legendre per step) with the limit of its curvature (eq. 15:
@@ -88,15 +150,19 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
     // At least kMinSamplesPerSpan: a span shorter than max_ds still shows what its
     // curvature does between its ends.
     const auto steps = static_cast<std::size_t>(std::max(Scalar(kMinSamplesPerSpan), ceil(span_arc / max_ds)));
+    long budget = static_cast<long>(steps) * kMaxSampleHalvingsPerStep + kMaxSampleHalvingsPerSpan;
+    const auto emit = [&](const Scalar& hi, const Scalar& ds) {
+      // A stationary stretch (no arc), or one shorter than the resolution of s: no sample.
+      if (!(s + ds > s)) return;
+      s += ds;
+      out.push_back({s, limit_at(hi, span), hi});
+    };
     Scalar lo = a;
     for (std::size_t k = 1; k <= steps; ++k) {
       const Scalar hi = k == steps ? b : a + (b - a) * Scalar(k) / Scalar(steps);
-      const Scalar ds = arc_length_gauss_legendre(poly, U, last, span, lo, hi);
+      detail::emit_resolved_steps(poly, U, last, span, lo, hi, detail::step_arc(poly, U, last, span, lo, hi), max_ds,
+                                  budget, emit);
       lo = hi;
-      // A stationary stretch (no arc), or one shorter than the resolution of s: no sample.
-      if (!(s + ds > s)) continue;
-      s += ds;
-      out.push_back({s, limit_at(hi, span), hi});
     }
   }
   return out;
