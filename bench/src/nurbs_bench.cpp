@@ -520,6 +520,34 @@ bool take_own_options(int& argc, char** argv) {
   return true;
 }
 
+/// Most periods of a plug-in's trial run (its period cap applies first).
+constexpr std::size_t kTrialMaxPeriods = 10'000'000;
+
+/// Each plug-in over each curve once, in a child process, before anything is timed: a call that
+/// never returns, a crash or an exit() is one line each (BenchOutput.APluginThatHangsOrCrashesIsRefusedBeforeTiming);
+/// how many there were. Its other faults are the benchmark's own errors (bm_plugin_period).
+int plugins_that_end_their_process() {
+  int ended = 0;
+  for (const auto& plugin : g_plugins)
+    for (const auto& c : curves().curves) {
+      const nurbs_plugin::PluginRunSettings settings{{kFeed, kPeriod, kChordTolerance, 0, 0, 0, 0, 0},
+                                                     kTrialMaxPeriods,
+                                                     nurbs_verify::gates::kPluginCallTimeLimitS,
+                                                     "nurbs-bench",
+                                                     nullptr,
+                                                     [](const nurbs::Period<double>&) {}};
+      try {
+        const nurbs_plugin::PluginRun run = nurbs_plugin::run_plugin(*plugin, c, settings, true);
+        if (!run.ended_its_process) continue;
+        std::fprintf(stderr, "nurbs-bench: FAIL %s on %s: %s (its trial run in a child, before timing)\n",
+                     plugin->name().c_str(), c.data.name.c_str(), run.fault.value_or("").c_str());
+        ++ended;
+      } catch (const nurbs_plugin::PluginError&) {  // create() refusing is the benchmark's error
+      }
+    }
+  return ended;
+}
+
 int main(int argc, char** argv) {
   if (!take_own_options(argc, argv)) return 2;
   bench::BenchmarkOut out;
@@ -577,6 +605,7 @@ int main(int argc, char** argv) {
     for (const char* name : {"paper-table1", "butterfly", "circle-r10"})
       inputs.push_back(g_data_dir + "/curves/" + name + ".json");
   for (const auto& p : g_plugins) inputs.push_back(p->path());
+  if (plugins_that_end_their_process() > 0) return 1;
   try {
     bench::run_benchmarks(out, inputs);
   } catch (const nurbs_io::OutputError& e) {

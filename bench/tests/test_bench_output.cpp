@@ -102,6 +102,24 @@ TEST(BenchOutput, APluginWhosePeriodsFailIsAnErrorNotATiming) {
             std::string::npos);
 }
 
+// A plug-in that crashes or calls exit() in its periods is run once in a child before anything is
+// timed: one line naming it and the curve, exit 1 (a crash ended the tool with SIGSEGV before).
+TEST(BenchOutput, APluginThatHangsOrCrashesIsRefusedBeforeTiming) {
+  const std::string err = ::testing::TempDir() + "bench_crash_" + std::to_string(getpid()) + ".txt";
+  for (const std::string mode : {"crash", "exits"}) {
+    const std::string cmd = std::string(NURBS_BENCH_BIN) + " --plugin " NURBS_BAD_PLUGIN ":" + mode +
+                            " --benchmark_filter='period/" + mode +
+                            "/double/paper-table1/warm' --benchmark_min_time=0.01 >/dev/null 2>" + err;
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << cmd << ": " << status;
+    std::ifstream in(err);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("nurbs-bench: FAIL " + mode + " on paper-table1: "), std::string::npos) << text;
+    EXPECT_NE(text.find(mode == "crash" ? "crashed with signal 11" : "called exit() in period 50"), std::string::npos)
+        << text;
+  }
+}
+
 /// The exit code of a shell command.
 int exit_code_of(const std::string& cmd) {
   const int status = std::system(cmd.c_str());

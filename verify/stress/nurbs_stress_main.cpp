@@ -5,6 +5,8 @@
 // of the cases and --json writes the result nurbs-merge reads. Exit codes: 0 all cases pass,
 // 1 a failure, 2 bad input.
 
+#include <signal.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -293,6 +295,40 @@ void print_failure(const StressOptions& o, const nurbs_stress::StressCase& c, co
 
 /// A plug-in's case on a thread of its own, each call within --plugin-time-limit: a call over it
 /// is the case's failure and the sweep goes on (the call's thread is left with its own copies).
+/// The case a thread's plug-in call is in (kNoCase outside one), and the sweep's seed: what a
+/// crash inside the plug-in names (Cli.StressNamesTheCaseOfAPluginThatCrashes).
+constexpr std::uint64_t kNoCase = ~std::uint64_t{0};
+thread_local std::uint64_t t_plugin_case = kNoCase;
+std::uint64_t g_seed = 0;
+
+/// A fault inside a plug-in's call ends the sweep with one line naming the case (exit 1); one in
+/// the tool's own code is the crash it is.
+extern "C" void plugin_crashed(int sig) {
+  if (t_plugin_case == kNoCase || !nurbs_plugin::plugin_call_in_progress()) {
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
+  char line[400];
+  const int n = std::snprintf(line, sizeof line,
+                              "nurbs-stress: FAIL a plug-in crashed with SIG%s in case %llu (plug-ins run in this "
+                              "process): replay it with nurbs-stress --seed %llu --case %llu --save-failures DIR, then "
+                              "nurbs-verify --isolate on the saved curve\n",
+                              sigabbrev_np(sig), static_cast<unsigned long long>(t_plugin_case),
+                              static_cast<unsigned long long>(g_seed), static_cast<unsigned long long>(t_plugin_case));
+  if (n > 0) [[maybe_unused]]
+    const auto ignored = write(2, line, static_cast<std::size_t>(std::min(n, 399)));
+  _exit(1);
+}
+
+void report_plugin_crashes(std::uint64_t seed) {
+  g_seed = seed;
+  struct sigaction action {};
+  action.sa_handler = plugin_crashed;
+  sigemptyset(&action.sa_mask);
+  for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(s, &action, nullptr);
+}
+
 void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase& c,
                           const std::shared_ptr<const nurbs_plugin::Plugin>& plugin,
                           std::vector<nurbs_stress::Failure>& found, nurbs_stress::StressFigures& figures) {
@@ -307,6 +343,7 @@ void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase
       o.fail_on_allocations ? nurbs_stress::AllocationVerdict::kFailure : nurbs_stress::AllocationVerdict::kCounted;
   const auto hang = nurbs_plugin::run_watched(o.plugin_time_limit_s, &nurbs_plugin::report_and_exit, "nurbs-stress",
                                               [job, verdict](nurbs_plugin::CallWatch& watch) {
+                                                t_plugin_case = job->c.index;
                                                 job->found = nurbs_stress::check_plugin_case(
                                                     job->c, *job->plugin, &watch, &nurbs_testing::thread_allocations,
                                                     &job->figures, verdict);
@@ -440,7 +477,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   g_out = nurbs_io::tool_stdout();
   std::optional<nurbs_plugin::PrintsDuring> prints;  // a plug-in's prints stay out of the sweep's lines
-  if (!options.plugins.empty()) prints.emplace();
+  if (!options.plugins.empty()) prints.emplace(), report_plugin_crashes(options.seed);
   StressResult result = run_cases(options);
   if (prints) {
     const auto during = prints->close();

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -138,9 +139,7 @@ std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit
       lower_to_idle(run->tid.load());
       char within[64];
       std::snprintf(within, sizeof within, " did not return within %g s", limit_s);
-      const std::string call = run->watch.call();
-      const std::size_t space = call.find(' ');
-      return call.substr(0, space) + within + call.substr(space);
+      return run->watch.call_.load() + std::string(within) + run->watch.where();
     }
   lock.unlock();
   thread.join();
@@ -150,10 +149,13 @@ std::optional<std::string> run_watched(double limit_s, CallWatch::Report on_exit
 
 std::size_t abandoned_calls() noexcept { return g_abandoned.load(); }
 
+bool plugin_call_in_progress() noexcept { return t_watch && t_watch->running_ns() >= 0; }
+
 void report_and_exit(const void* tool, const char* who, const char* line) {
-  std::fprintf(stderr,
-               "%s: FAIL %s: %s (the plug-in runs in this process: --isolate runs each in a child, and goes on)\n",
-               static_cast<const char*>(tool), who, line);
+  const char* name = static_cast<const char*>(tool);
+  const bool isolates = std::strcmp(name, "nurbs-verify") == 0;  // the one tool with --isolate
+  std::fprintf(stderr, "%s: FAIL %s: %s (the plug-in runs in this process%s)\n", name, who, line,
+               isolates ? ": --isolate runs each in a child, and goes on" : "; nurbs-verify --isolate runs it apart");
   std::fflush(stderr);
   _exit(1);
 }

@@ -454,6 +454,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   if (got.refused) throw PluginError(*got.refused);
   const std::optional<std::string> ended = end_fault(got, status, backstop_s);
   if (ended && (!run.fault || got.stopped || WIFSIGNALED(status))) run.fault = ended;
+  run.ended_its_process = ended.has_value();
   return run;
 }
 

@@ -82,6 +82,10 @@ class ExitGuard {
 /// Calls left running by run_watched in this process.
 std::size_t abandoned_calls() noexcept;
 
+/// Whether this thread is inside a watched plug-in call (async-signal-safe: a crash handler
+/// asks whose code faulted).
+bool plugin_call_in_progress() noexcept;
+
 /// Reports "TOOL: FAIL WHO: LINE" on stderr (the context is the tool's name, a const char*) and
 /// exits 1: the exit() Report of a watch inside a tool.
 [[noreturn]] void report_and_exit(const void* tool, const char* who, const char* line);

@@ -144,6 +144,9 @@ struct PluginRun {
   std::optional<std::size_t> step_allocations;
   /// What it printed on stdout while it ran, kept out of the tool's output (stdout_capture.hpp).
   Printed printed;
+  /// Isolated: its child crashed, exited, or was ended for a call that did not return (a run in
+  /// this process would have ended the tool or hung).
+  bool ended_its_process = false;
 };
 
 /// What a run hands the plug-in, the most periods it may take (--max-periods), and how long one
