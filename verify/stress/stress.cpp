@@ -621,7 +621,7 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
   for (bool from_rest : {false, true}) {
     if (from_rest) settings.start_feed_mm_s = settings.end_feed_mm_s = 0;
     try {
-      watched("create()", 0, [&] { instance.emplace(plugin, c.curve, settings); });
+      watched("create()", nurbs_plugin::CallWatch::kNoPeriod, [&] { instance.emplace(plugin, c.curve, settings); });
       break;
     } catch (const nurbs_plugin::PluginError& e) {
       if (watch) watch->end();
@@ -678,7 +678,9 @@ std::vector<Failure> check_plugin_case(const StressCase& c, const nurbs_plugin::
       },
       allocations, out, plugin.is_planner() ? planner_allowance(c) : 0.0, true);
   if (!planner_fault.empty()) out.push_back({plugin.name(), planner_fault});
-  watched("destroy()", n, [&] { instance.reset(); });
+  if (watch) watch->begin_after(who, "destroy()", n);  // "after 200 periods"
+  instance.reset();
+  if (watch) watch->end();
   if (verdict == AllocationVerdict::kFailure) fail_on_allocations(plugin.name(), rec, out);
   fold_run(figures, c, plugin.name(), rec);
   if (figures) {

@@ -65,7 +65,8 @@ long long CallWatch::running_ns() const noexcept {
 std::string CallWatch::where() const {
   const std::size_t period = period_.load();
   if (period == kNoPeriod) return "";
-  return after_.load() ? " after " + std::to_string(period) + " periods" : " in period " + std::to_string(period);
+  if (!after_.load()) return " in period " + std::to_string(period);
+  return " after " + std::to_string(period) + (period == 1 ? " period" : " periods");
 }
 
 std::string CallWatch::call() const { return call_.load() + where(); }
