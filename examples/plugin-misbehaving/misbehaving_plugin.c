@@ -28,6 +28,7 @@
  *   forks       forks at period 50; the child prints a line, holds every descriptor for 3 s, exits
  *   wanders     changes the working directory to / at period 50
  *   sticks      runs as off-curve, but destroy() never returns
+ *   slow        sleeps 200 ms in every step(): each call is quick enough, the run is not
  * Built as libloud.so (LOUD_OUTSIDE_CALLS), it also prints from a constructor, from its entry and
  * from a thread of its own (50 lines, one a millisecond), outside every call.
  * One X(selector, name, ABI version, kind) line per interpolator; the selector is what PATH.so:NAME
@@ -98,7 +99,8 @@ static nurbs_plugin_instance* create_named(const nurbs_plugin_curve* c, const nu
   X(flags_ulp, "flags-ulp", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)     \
   X(forks, "forks", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)             \
   X(wanders, "wanders", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)         \
-  X(sticks, "sticks", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)
+  X(sticks, "sticks", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)           \
+  X(slow, "slow", NURBS_PLUGIN_ABI_VERSION, NURBS_PLUGIN_CONSTANT_FEED)
 
 #define CREATE(ID, SELECTOR, ABI, KIND)                                                                           \
   static nurbs_plugin_instance* create_##ID(const nurbs_plugin_curve* c, const nurbs_plugin_settings* s, char* e, \
@@ -135,6 +137,7 @@ static int step(nurbs_plugin_instance* self, nurbs_plugin_period* out) {
     _exit(0);
   }
   if (self->k == 50 && strcmp(self->mode, "wanders") == 0 && chdir("/") != 0) return 5;
+  if (strcmp(self->mode, "slow") == 0) usleep(200000);
   if (self->k == 50 && strcmp(self->mode, "says-why") == 0) {
     snprintf(out->message, sizeof out->message, "the span at u = %g has no tangent", self->u);
     return 7;

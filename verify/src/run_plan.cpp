@@ -101,7 +101,8 @@ VerifiedRun run_plugin_verified(const RunPlan& plan, const RunSpec& spec, const 
       cfg.plugin_call_time_limit_s,
       "nurbs-verify",
       plan.count_allocations,
-      [&measured](const nurbs::Period<double>& p) { measured.add(p); }};
+      [&measured](const nurbs::Period<double>& p) { measured.add(p); },
+      cfg.plugin_run_time_limit_s};
   nurbs_plugin::PluginRun run;  // what it printed on stdout is in it, kept out of the tool's output
   try {
     run = nurbs_plugin::run_plugin(plugin, curve, settings, plan.isolate);

@@ -74,7 +74,7 @@ const CLI::Validator kNumberText(
 /// The options whose presence matters (not only their value).
 struct GivenValues {
   std::optional<double> chord_tol, max_chord, max_fluct, accel, jerk, normal_accel, start_feed, end_feed;
-  std::optional<double> coverage_tol, max_contour, plugin_time_limit;
+  std::optional<double> coverage_tol, max_contour, plugin_time_limit, plugin_run_limit;
   std::optional<double> axis_vel, axis_accel, axis_jerk;
   std::string ini;
   std::vector<std::string> scalars;
@@ -221,6 +221,10 @@ void add_execution_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "Seconds one call of a plug-in may take (default 10, gates::kPluginCallTimeLimitS): beyond, the run "
                  "fails naming the call and period, and the next run goes on")
       ->check(kNumberText);
+  app.add_option("--plugin-run-limit", g.plugin_run_limit,
+                 "Seconds a plug-in's whole run may take (default 600, gates::kPluginRunTimeLimitS); after 1 s a run "
+                 "whose pace would need longer for its estimated periods is stopped, with the estimate")
+      ->check(kNumberText);
   app.add_flag("--isolate", o.request.isolate,
                "Run each plug-in (--plugin) in a child process: a crash is reported with its signal and period, and "
                "the next run goes on");
@@ -305,6 +309,8 @@ void apply(const GivenValues& g, VerifyOptions& o) {
   require_positive(g.coverage_tol, "--coverage-tol", "mm");
   require_positive(g.plugin_time_limit, "--plugin-time-limit", "s");
   if (g.plugin_time_limit) o.request.settings.plugin_call_time_limit_s = *g.plugin_time_limit;
+  require_positive(g.plugin_run_limit, "--plugin-run-limit", "s");
+  if (g.plugin_run_limit) o.request.settings.plugin_run_time_limit_s = *g.plugin_run_limit;
   require_positive(g.max_contour, "--max-contour-error", "mm");
   require_positive(g.axis_vel, "--axis-max-vel", "mm/s");
   require_positive(g.axis_accel, "--axis-max-accel", "mm/s^2");

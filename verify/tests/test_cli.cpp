@@ -1193,6 +1193,20 @@ TEST(Cli, PluginChdirKeepsTheToolsOutputs) {
   std::filesystem::remove_all(dir);
 }
 
+// A plug-in whose every call is quick enough but whose run is not is stopped once its pace shows
+// it would need longer than --plugin-run-limit for the periods the curve needs, saying so.
+TEST(Cli, PluginRunsOverTheirTimeAreStoppedWithTheEstimate) {
+  for (const std::string isolate : {"", "--isolate "}) {
+    const Result r = run(kPaper + "--feed 100 --period 0.001 --quiet --plugin-run-limit 5 " + isolate +
+                         "--plugin " NURBS_BAD_PLUGIN ":slow");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("ms a period, the "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("over --plugin-run-limit 5 s: stopped after "), std::string::npos) << r.err;
+  }
+  expect_bad_input(kPaper + "--feed 100 --period 0.001 --plugin-run-limit 0 --plugin " NURBS_BAD_PLUGIN ":slow",
+                   "--plugin-run-limit: value 0 must be a finite number > 0 (s)");
+}
+
 // nurbs-stress runs plug-ins in its own process: a crash inside one is one line naming the case
 // and how to replay it apart (exit 1), not the tool's SIGSEGV.
 TEST(Cli, StressNamesTheCaseOfAPluginThatCrashes) {

@@ -91,6 +91,24 @@ std::size_t period_cap(const nurbs_io::LoadedCurve& c, const PluginRunSettings& 
   return cap < static_cast<double>(run.max_periods) ? static_cast<std::size_t>(cap) : run.max_periods;
 }
 
+/// Why a run that has made `k` periods since `started` must stop, or "": past its time limit,
+/// or (once it has run kPluginRunEstimateAfterS) at a pace that needs longer for the `estimate`
+/// periods (PluginRunsOverTheirTimeAreStoppedWithTheEstimate).
+std::string run_time_fault(std::chrono::steady_clock::time_point started, std::size_t k, double estimate,
+                           double limit_s) {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (elapsed > limit_s)
+    return "the run did not end within " + format("%g s (--plugin-run-limit): ", limit_s) + std::to_string(k) +
+           " periods in " + format("%.3g s,", elapsed);
+  if (elapsed < nurbs_verify::gates::kPluginRunEstimateAfterS || k == 0 || static_cast<double>(k) >= estimate)
+    return "";
+  const double pace = elapsed / static_cast<double>(k), projected = pace * estimate;
+  if (projected <= limit_s) return "";
+  return format("at %.3g ms a period, the %.0f periods L / (V T) estimates would take about ", pace * 1e3, estimate) +
+         format("%.0f s, over --plugin-run-limit %g s: stopped after ", projected, limit_s) + std::to_string(k) +
+         " periods";
+}
+
 /// Where a run's outcome goes as it happens: the tool's own PluginRun, or an --isolate child's
 /// pipe to its parent.
 class RunSink {
@@ -117,6 +135,9 @@ std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_i
                         const PluginRunSettings& cfg, CallWatch& watch, RunSink& sink, std::size_t& periods) {
   const double u_begin = c.curve.u_begin(), u_end = c.curve.u_end();
   const std::size_t cap = period_cap(c, cfg);
+  const double estimate = nurbs_io::control_polygon_length(c.data.control_points) /
+                          (cfg.settings.feed_mm_s * cfg.settings.period_s);  // periods, L / (V T)
+  const auto started = std::chrono::steady_clock::now();
   std::size_t allocations = 0;
   double u = u_begin;
   for (std::size_t k = 0;; ++k) {
@@ -125,6 +146,10 @@ std::size_t drive_steps(PluginInstance& instance, const char* who, const nurbs_i
       sink.fault("did not finish within " + std::to_string(cap) + " periods (" +
                  format("%g x the control polygon's length / (V T), at u = %.17g of %.17g)",
                         nurbs_verify::gates::kPluginPeriodCapFactor, u, u_end));
+      break;
+    }
+    if (const std::string slow = run_time_fault(started, k, estimate, cfg.run_time_limit_s); !slow.empty()) {
+      sink.fault(slow + format(" at u = %.17g of %.17g", u, u_end));
       break;
     }
     nurbs_plugin_period p{};

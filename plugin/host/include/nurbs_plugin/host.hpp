@@ -161,6 +161,8 @@ struct PluginRunSettings {
   /// Each good period as it comes (so a run's memory does not grow with its periods); called on
   /// the run's thread or, under --isolate, the caller's. Required.
   std::function<void(const nurbs::Period<double>&)> on_period;
+  /// How long the whole run may take (--plugin-run-limit; gates::kPluginRunTimeLimitS).
+  double run_time_limit_s = nurbs_verify::gates::kPluginRunTimeLimitS;
 };
 
 /// Runs the plug-in over the curve, every call within the time limit (call_watch.hpp): a call

@@ -28,6 +28,11 @@ inline constexpr std::size_t kPluginPeriodCapMargin = 1000;
 /// Seconds one call of a plug-in (create, step, destroy) may take (--plugin-time-limit): a
 /// period takes ~1e-7 s, a create() a curve's setup; one still running after this never returns.
 inline constexpr double kPluginCallTimeLimitS = 10;
+/// Seconds a plug-in's whole run may take (--plugin-run-limit): calls each within the call limit
+/// still add up. Once it has run kPluginRunEstimateAfterS, a run whose pace so far would need
+/// longer for the periods L / (V T) estimates is stopped then, with the estimate.
+inline constexpr double kPluginRunTimeLimitS = 600;
+inline constexpr double kPluginRunEstimateAfterS = 1;
 /// Under --isolate the parent stops a child from which no record came for the time limit plus
 /// this, s: the child's own watch reports first; this is the backstop for one that cannot.
 inline constexpr double kPluginIsolateBackstopS = 5;

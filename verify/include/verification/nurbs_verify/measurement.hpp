@@ -41,6 +41,8 @@ struct RunSettings {
   std::size_t max_periods = 20'000'000;
   /// Seconds one call of a plug-in may take (--plugin-time-limit).
   double plugin_call_time_limit_s = gates::kPluginCallTimeLimitS;
+  /// Seconds a plug-in's whole run may take (--plugin-run-limit).
+  double plugin_run_time_limit_s = gates::kPluginRunTimeLimitS;
   /// Keep every period's record in VerifiedRun (a trace needs them, ~110 bytes a period).
   /// Without, periods are measured record_chunk at a time and folded into the metrics: the
   /// run's memory is bounded whatever its length.
