@@ -23,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -378,7 +379,16 @@ void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
   }
 }
 
+/// Most curves nurbs-bench times in one run: each registers some 30 benchmarks and their names,
+/// whatever the filter selects (a program of 99,998 moves took 1.9 GB before any ran).
+constexpr std::size_t kMaxBenchmarkedCurves = 1000;
+
 void register_all() {
+  if (curves().curves.size() > kMaxBenchmarkedCurves)
+    throw std::invalid_argument("--curve: " + std::to_string(curves().curves.size()) +
+                                " curves (each move of a program is one) are more than the " +
+                                std::to_string(kMaxBenchmarkedCurves) +
+                                " a run times: give a file of fewer moves (nurbs-verify measures whole programs)");
   for (const auto& c : curves().curves) {
     register_periods<double>(&c, "double");
     register_periods<float>(&c, "float");

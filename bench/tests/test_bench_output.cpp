@@ -120,6 +120,27 @@ TEST(BenchOutput, APluginThatHangsOrCrashesIsRefusedBeforeTiming) {
   }
 }
 
+// A program of more moves than a run times is refused before any benchmark is registered (one
+// of 99,998 moves took 1.9 GB registering benchmarks its filter did not select).
+TEST(BenchOutput, AProgramOfTooManyMovesIsRefusedBeforeRegistering) {
+  const std::string program = ::testing::TempDir() + "bench_moves_" + std::to_string(getpid()) + ".ngc";
+  {
+    std::ofstream out(program);
+    out << "G21 G90 F600\n";
+    for (int i = 1; i <= 1001; ++i) out << "G1 X" << i << (i % 2 ? " Y1" : " Y0") << "\n";
+    out << "M2\n";
+  }
+  const std::string err = program + ".err";
+  const std::string cmd =
+      std::string(NURBS_BENCH_BIN) + " --curve " + program + " --benchmark_filter=none >/dev/null 2>" + err;
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << cmd << ": " << status;
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("--curve: 1001 curves (each move of a program is one) are more than the 1000"), std::string::npos)
+      << text;
+}
+
 /// The exit code of a shell command.
 int exit_code_of(const std::string& cmd) {
   const int status = std::system(cmd.c_str());
