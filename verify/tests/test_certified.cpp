@@ -246,6 +246,21 @@ TEST(CertifiedArcLength, ALongSpansWholeLengthIsDecidedWithoutTheFallback) {
 
 // The two curves that held the 50-digit quadrature for minutes (issue #36), and a curve of 10^4
 // coincident-point spans: each answered in bounded work, the first and last with length 0.
+// A whole length is the sum of its spans' enclosures: added in a row, 12,000 spans of a cubic
+// (a program's spline, a 20,003-point fit) were 1.2e-12 relative wide from rounding alone, past
+// the 1e-12 a length is decided at, and the run fell to a 50-digit quadrature of minutes. Added
+// in pairs, the sum is as wide as its parts and a few ulps of the total.
+TEST(CertifiedArcLength, AWholeLengthOfManySpansIsDecidedSpanBySpan) {
+  const double x = 1.0229187421;  // a span's length, mm, as a point enclosure
+  const std::vector<nurbs_verify::CertifiedLength> spans(12000, nurbs_verify::CertifiedLength{x, x, 1});
+  const nurbs_verify::CertifiedLength sum = nurbs_verify::certified_sum(spans);
+  EXPECT_LE(sum.lo, 12000 * x);
+  EXPECT_GE(sum.hi, 12000 * x);
+  EXPECT_LT(sum.hi - sum.lo, 1e-14 * sum.hi) << "rounding alone";
+  EXPECT_TRUE(nurbs_verify::decides_length({sum.lo, sum.hi}));
+  EXPECT_EQ(sum.pieces, 12000u);
+}
+
 TEST(CertifiedArcLength, DegenerateCurvesAnswerAtOnce) {
   const std::vector<double> cubic{0, 0, 0, 0, 1, 1, 1, 1};
   const CertifiedCurve point(3, cubic, std::vector<std::array<double, 3>>(4, {2, -3, 1}), {1, 2, 1, 1});

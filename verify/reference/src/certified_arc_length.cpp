@@ -408,15 +408,18 @@ CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double
 
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {
   const IntervalRounding upward;
-  Interval total(0.0);
+  // In pairs: 12,000 spans added in a row were 1.2e-12 relative wide from rounding alone, their
+  // own widths 1.8e-13 (Certified.AWholeLengthOfManySpansIsDecidedSpanBySpan).
+  PairwiseSum<Interval> total;
   CertifiedLength out;
   for (const CertifiedLength& l : lengths) {
-    total += Interval(l.lo, l.hi);
+    total.add(Interval(l.lo, l.hi));
     out.pieces += l.pieces;
     if (l.precision == IntervalPrecision::kWide) out.precision = IntervalPrecision::kWide;
   }
-  out.lo = total.lower();
-  out.hi = total.upper();
+  const Interval sum = total.total();
+  out.lo = sum.lower();
+  out.hi = sum.upper();
   return out;
 }
 
