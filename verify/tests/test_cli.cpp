@@ -439,8 +439,9 @@ TEST(Cli, Rs274EndsWithTheToolOnASignal) {
     int status = 0;
     waitpid(tool, &status, 0);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "ended by the signal it was sent: " << status;
-    usleep(100000);
-    EXPECT_NE(std::system(running.c_str()), 0) << "rs274 outlived the tool";
+    bool gone = false;  // its group was killed before the tool ended; its end is a moment later
+    for (int i = 0; i < 100 && !gone; ++i) gone = std::system(running.c_str()) != 0 || (usleep(20000), false);
+    EXPECT_TRUE(gone) << "rs274 outlived the tool";
     EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "its folder is left in " << tmp;
     std::system(("pkill -KILL -f '^rs274 -g " + tmp + "/'").c_str());
     std::filesystem::remove_all(tmp);
@@ -1122,8 +1123,16 @@ TEST(Cli, APluginsPrintsOutsideItsCallsStayOutOfTheToolsOutput) {
   EXPECT_EQ(json.exit_code, 1) << json.err;  // its positions are off the curve
   const auto doc = nlohmann::json::parse(json.out, nullptr, false);
   ASSERT_FALSE(doc.is_discarded()) << "stdout is no JSON: " << json.out.substr(0, 300);
-  EXPECT_GE(doc["runs"][0]["plugin"]["printed_lines"], 200) << "its run's lines (and its thread's meanwhile)";
-  EXPECT_EQ(doc["runs"][0]["plugin"]["printed"][0], "chatty: period 0 at u = 0") << "not its library's loading";
+  const auto& plugin = doc["runs"][0]["plugin"];
+  EXPECT_GE(plugin["printed_lines"], 200) << "its run's lines (and its thread's meanwhile)";
+  bool run_line = false;
+  for (const auto& line : plugin["printed"]) {
+    const std::string text = line.get<std::string>();
+    run_line = run_line || text == "chatty: period 0 at u = 0";
+    EXPECT_NE(text.rfind("loud: loaded", 0) == 0 || text.rfind("loud: entry", 0) == 0, true)
+        << "its library's loading is no run's: " << text;
+  }
+  EXPECT_TRUE(run_line) << plugin.dump();
   const Result table = run(paper + "--plugin " NURBS_LOUD_PLUGIN ":chatty");
   EXPECT_NE(table.out.find("chatty"), std::string::npos) << table.out;
   EXPECT_EQ(table.out.find("loud:"), std::string::npos) << table.out;
@@ -1167,7 +1176,9 @@ TEST(Cli, APluginThatForksEndsWithItsRun) {
   EXPECT_EQ(p["steps"], 200) << isolated.err;
   EXPECT_LE(p["plugin"]["printed_lines"], 1) << "the forked child's line, if it printed before its group ended";
   const std::string left = "pgrep -f '[" + json.substr(0, 1) + "]" + json.substr(1) + "' >/dev/null";  // not itself
-  EXPECT_NE(std::system(left.c_str()), 0) << "the forked child is left";
+  bool gone = false;  // killed before the tool returned; its end is the kernel's a moment later
+  for (int i = 0; i < 100 && !gone; ++i) gone = std::system(left.c_str()) != 0 || (usleep(20000), false);
+  EXPECT_TRUE(gone) << "the forked child is left";
   const Result here =
       run(kPaper + "--feed 100 --period 0.001 --quiet --plugin " NURBS_BAD_PLUGIN ":forks --json " + json);
   EXPECT_EQ(here.exit_code, 1) << here.err;
