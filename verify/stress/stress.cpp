@@ -350,10 +350,16 @@ std::string period_fault(const nurbs::Period<double>& p, std::size_t n, double u
   if (p.feed > feed * (1 + gates::kStressFeedRelTol) || !(p.feed > 0 || (planned && p.feed == 0)))
     return "feed " + std::to_string(p.feed) + " mm/s outside (0, commanded " + std::to_string(feed) + "] in period " +
            std::to_string(n);
-  // Excused only where nothing shorter exists: u_end the next double after u_start (a flag on a
-  // longer step is a claim, not a fact: Stress.APluginsFlagsAndPlansAreHeldToTheArcRule).
-  const bool one_ulp = (p.flags & nurbs::kFlagParameterResolution) != 0 &&
-                       p.u_end == std::nextafter(u_prev, std::numeric_limits<double>::infinity());
+  // Excused only where nothing shorter exists: u_end the next double after u_start, or after a
+  // stretch where the curve stands still (stationary spans skipped first) (a flag on a longer
+  // step is a claim, not a fact: Stress.APluginsFlagsAndPlansAreHeldToTheArcRule,
+  // StressRegression.AStandstillThenOneUlpIsOneUlp).
+  const double before_end = std::nextafter(p.u_end, -std::numeric_limits<double>::infinity());
+  const bool one_ulp =
+      (p.flags & nurbs::kFlagParameterResolution) != 0 &&
+      (before_end == u_prev ||
+       (before_end > u_prev &&
+        !arc_against(judge, u_prev, before_end, gates::kStressStandstillArcMm, gates::kStressStandstillArcMm).over));
   // A planned motion's feed is held only where it is the period's mean (a plug-in's, plugin.h):
   // the built-in lookahead's is not, and a period at rest is an empty curve's.
   if (one_ulp || (planned && (!mean_feed || p.feed == 0))) return "";

@@ -58,6 +58,11 @@ TEST(StressRegression, StepBelowTheResolutionOfUStillAdvances) {
   }
 }
 
+// A period that skips stationary spans and then moves one ulp past the knot where the curve
+// resumes (weight 2.6e8 there: that ulp covers 0.076 mm, 9.8 V T) is a one-ulp step: nothing
+// between its ends was a double (found by CI's commit seed, 325337363 case 1242).
+TEST(StressRegression, AStandstillThenOneUlpIsOneUlp) { EXPECT_EQ(failures_of(make_case(325337363, 1242)), ""); }
+
 // Pins the bracketed Newton of arc_correction.hpp across spans whose |C'| differs by 1e4.
 TEST(StressRegression, ArcCorrectionAcrossSpansOfVeryDifferentSpeedKeepsTheFeed) {
   const auto c = make_case(2, 2823);

@@ -74,6 +74,9 @@ inline constexpr int kStressArcMaxPieces = 1024;
 /// did not decide (certified_arc_length's own budget is 512): on curves whose weights the double
 /// intervals cannot tell from 0 it never narrows, and would spend the whole budget each call.
 inline constexpr std::size_t kStressCertifiedArcPiecesPerSpan = 32;
+/// An arc at most this long is the curve standing still, mm: far below any step nurbs-stress
+/// plans (its shortest V T is 3e-5 mm), above the reference's resolution of a stationary span.
+inline constexpr double kStressStandstillArcMm = 1e-12;
 /// A bracket that had to be halved is narrowed on to this relative width (dimensionless), so
 /// that the sweep's worst arc figure is the arc's, not the limit's.
 inline constexpr double kStressArcResolution = 1e-3;
