@@ -1221,10 +1221,12 @@ TEST(Cli, PluginRunsOverTheirTimeAreStoppedWithTheEstimate) {
 // nurbs-stress runs plug-ins in its own process: a crash inside one is one line naming the case
 // and how to replay it apart (exit 1), not the tool's SIGSEGV.
 TEST(Cli, StressNamesTheCaseOfAPluginThatCrashes) {
-  const Result r = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 1 --quiet --plugin " NURBS_BAD_PLUGIN ":crash");
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("nurbs-stress: FAIL a plug-in crashed with SIGSEGV in case 0"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("nurbs-stress --seed 1 --case 0 --save-failures"), std::string::npos) << r.err;
+  if (NURBS_COUNTS_C_ALLOCATIONS) {  // a sanitizer's own SIGSEGV handler reports the crash there
+    const Result r = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 1 --quiet --plugin " NURBS_BAD_PLUGIN ":crash");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("nurbs-stress: FAIL a plug-in crashed with SIGSEGV in case 0"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nurbs-stress --seed 1 --case 0 --save-failures"), std::string::npos) << r.err;
+  }
   const Result exits = run_tool(NURBS_STRESS_BIN, "--count 1 --threads 1 --quiet --plugin " NURBS_BAD_PLUGIN ":exits");
   EXPECT_EQ(exits.exit_code, 1) << exits.err;
   EXPECT_EQ(exits.err.find("--isolate runs each in a child"), std::string::npos) << "no such option: " << exits.err;
