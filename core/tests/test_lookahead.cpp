@@ -221,6 +221,46 @@ TEST(Lookahead, AHeavyWeightOnAStationaryRunIsPlannedOnItsArc) {
   EXPECT_LT(longest_chord, 3 * s.feed * s.period);
 }
 
+TEST(Lookahead, ASpeedVaryingWhereTheCurveBarelyMovesLeavesTheBudgetToItsArc) {
+  // nurbs-stress --seed 499965743 --case 3725: a degree-7 line whose first eleven points
+  // coincide, one of weight 6.2e9. |C'| varies by orders over a stretch of 1e-18 mm at the
+  // start of its last span, and the curve's 2.67 um lie near its end.
+  const double a = -4.5287291544105042, b = 12.439270610862438;
+  const nurbs::Vec3<double> P{-0.0025513742228668698, 0.001509273497834519, 0.0016254226455627268};
+  const nurbs::Vec3<double> Q{-0.0034840378602974398, 0.00098086017257937859, 0.0040682024742059722};
+  std::vector<double> knots(8, a);
+  for (double k : {-4.4303195988482855, -4.4152593698894531, -4.2601069779102207, -4.2581010986840591})
+    knots.push_back(k);
+  knots.insert(knots.end(), 8, b);
+  std::vector<nurbs::Vec3<double>> points(11, P);
+  points.push_back(Q);
+  const nurbs::NurbsCurve<double> curve(
+      7, knots, points,
+      {3.6426762950404252, 8.0656966971692547, 0.25414284197689269, 0.45155325106635297, 15.64016856893601,
+       0.0033201166367435443, 6195457983.5590248, 29.535672601120122, 0.017625825864885883, 596.00307194380594,
+       0.0044903623769856757, 0.010402560126877659});
+  const nurbs::SpanPolynomials<double> poly(curve);
+  const auto& U = curve.knots();
+  double arc = 0;  // 2^16 pieces a span: the reference
+  for (std::size_t span = 7; span <= curve.n(); ++span)
+    for (int i = 0; i < (1 << 16) && U[span + 1] > U[span]; ++i) {
+      const double h = (U[span + 1] - U[span]) / (1 << 16);
+      arc += nurbs::arc_length_gauss_legendre(poly, U, curve.n(), span, U[span] + i * h, U[span] + (i + 1) * h);
+    }
+  EXPECT_GT(arc, nurbs::norm(Q - P));
+  nurbs::InterpolationSettings<double> s{1.2583, 2.29173e-3, 2.37547e-3};
+  s.max_accel = 270.07272578776099, s.max_jerk = 814395.73973883735;
+  const auto samples = nurbs::sample_feed_limit(curve, {s.feed, s.chord_tolerance, s.period, s.normal_accel}, 1e-6);
+  EXPECT_NEAR(samples.back().s, arc, 1e-5 * arc);  // was 1.09e-5 mm: the budget spent on the start
+  nurbs::LookaheadInterpolator<double> run(curve, s);
+  std::size_t periods = 0;
+  while (!run.finished() && periods < 1000) {
+    run.step();
+    ++periods;
+  }
+  EXPECT_LT(periods, 100u);  // was a plan of 2e8 periods at 2e-11 mm/s
+}
+
 TEST(Lookahead, NamedOnItsOwnAndNeedsItsBounds) {
   EXPECT_EQ(nurbs::parse_variant("lookahead"), nurbs::Variant::kLookahead);
   EXPECT_TRUE(nurbs::variant_needs_motion_limits(nurbs::Variant::kLookahead));

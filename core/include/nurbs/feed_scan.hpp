@@ -96,28 +96,61 @@ StepArc<Scalar> step_arc(const SpanPolynomials<Scalar>& poly, const std::vector<
   return {arc, slowest, fastest};
 }
 
-/// Calls emit(u_end, ds) for [lo, hi], or for its halves, recursively while `budget` lasts,
-/// where its nodes' |C'| spread over kSampleSpeedSpread and the halves' arcs disagree with it
-/// beyond kSampleArcAgreement, or where it is longer than kSampleStepsOverSpacing max_ds.
+/// A sample step, and what halving it would change: `gain` orders the halvings (largest first).
+template <class Scalar>
+struct PendingStep {
+  Scalar lo, hi;
+  StepArc<Scalar> whole, left, right;
+  Scalar gain;
+  bool operator<(const PendingStep& other) const { return gain < other.gain; }
+};
+
+/// Cuts [a, b] of one knot span into `steps` equal parameter steps, then halves, while `budget`
+/// lasts, the step whose halving changes its arc most: one whose nodes' |C'| spread over
+/// kSampleSpeedSpread and whose halves' arcs disagree with it beyond kSampleArcAgreement, or one
+/// longer than kSampleStepsOverSpacing max_ds. Largest change first, so that a stretch of
+/// negligible arc whose speed varies by orders cannot spend the budget the curve's arc needs
+/// (Lookahead.ASpeedVaryingWhereTheCurveBarelyMovesLeavesTheBudgetToItsArc). Calls
+/// emit(u_end, ds) for each step left, in order.
 template <class Scalar, class Emit>
 void emit_resolved_steps(const SpanPolynomials<Scalar>& poly, const std::vector<Scalar>& U, std::size_t last,
-                         std::size_t span, const Scalar& lo, const Scalar& hi, const StepArc<Scalar>& whole,
-                         const Scalar& max_ds, long& budget, Emit&& emit) {
+                         std::size_t span, const Scalar& a, const Scalar& b, std::size_t steps, const Scalar& max_ds,
+                         long budget, Emit&& emit) {
   using std::abs;
-  const Scalar mid = (lo + hi) * Scalar(0.5);
-  const bool uneven = !(whole.fastest <= Scalar(kSampleSpeedSpread) * whole.slowest);
-  const bool long_step = whole.arc > Scalar(kSampleStepsOverSpacing) * max_ds;
-  if (budget > 0 && mid > lo && mid < hi && (uneven || long_step)) {
-    const StepArc<Scalar> left = step_arc(poly, U, last, span, lo, mid), right = step_arc(poly, U, last, span, mid, hi);
-    const Scalar halves = left.arc + right.arc;
-    if (long_step || abs(halves - whole.arc) > Scalar(kSampleArcAgreement) * halves) {
-      --budget;
-      emit_resolved_steps(poly, U, last, span, lo, mid, left, max_ds, budget, emit);
-      emit_resolved_steps(poly, U, last, span, mid, hi, right, max_ds, budget, emit);
-      return;
+  std::vector<PendingStep<Scalar>> done, queue;  // queue: a heap on gain
+  auto consider = [&](const Scalar& lo, const Scalar& hi, const StepArc<Scalar>& whole) {
+    const Scalar mid = (lo + hi) * Scalar(0.5);
+    const bool uneven = !(whole.fastest <= Scalar(kSampleSpeedSpread) * whole.slowest);
+    const bool long_step = whole.arc > Scalar(kSampleStepsOverSpacing) * max_ds;
+    if (mid > lo && mid < hi && (uneven || long_step)) {
+      const StepArc<Scalar> left = step_arc(poly, U, last, span, lo, mid),
+                            right = step_arc(poly, U, last, span, mid, hi);
+      const Scalar halves = left.arc + right.arc, change = abs(halves - whole.arc);
+      if (long_step || change > Scalar(kSampleArcAgreement) * halves) {
+        queue.push_back({lo, hi, whole, left, right, long_step ? whole.arc : change});
+        std::push_heap(queue.begin(), queue.end());
+        return;
+      }
     }
+    done.push_back({lo, hi, whole, whole, whole, Scalar(0)});
+  };
+  Scalar lo = a;
+  for (std::size_t k = 1; k <= steps; ++k) {
+    const Scalar hi = k == steps ? b : a + (b - a) * Scalar(k) / Scalar(steps);
+    consider(lo, hi, step_arc(poly, U, last, span, lo, hi));
+    lo = hi;
   }
-  emit(hi, whole.arc);
+  for (; !queue.empty() && budget > 0; --budget) {
+    std::pop_heap(queue.begin(), queue.end());
+    const PendingStep<Scalar> step = queue.back();
+    queue.pop_back();
+    const Scalar mid = (step.lo + step.hi) * Scalar(0.5);
+    consider(step.lo, mid, step.left);
+    consider(mid, step.hi, step.right);
+  }
+  done.insert(done.end(), queue.begin(), queue.end());
+  std::sort(done.begin(), done.end(), [](const auto& x, const auto& y) { return x.lo < y.lo; });
+  for (const auto& step : done) emit(step.hi, step.whole.arc);
 }
 
 }  // namespace detail
@@ -150,20 +183,15 @@ std::vector<FeedSample<Scalar>> sample_feed_limit(const NurbsCurve<Scalar>& curv
     // At least kMinSamplesPerSpan: a span shorter than max_ds still shows what its
     // curvature does between its ends.
     const auto steps = static_cast<std::size_t>(std::max(Scalar(kMinSamplesPerSpan), ceil(span_arc / max_ds)));
-    long budget = static_cast<long>(steps) * kMaxSampleHalvingsPerStep + kMaxSampleHalvingsPerSpan;
-    const auto emit = [&](const Scalar& hi, const Scalar& ds) {
-      // A stationary stretch (no arc), or one shorter than the resolution of s: no sample.
-      if (!(s + ds > s)) return;
-      s += ds;
-      out.push_back({s, limit_at(hi, span), hi});
-    };
-    Scalar lo = a;
-    for (std::size_t k = 1; k <= steps; ++k) {
-      const Scalar hi = k == steps ? b : a + (b - a) * Scalar(k) / Scalar(steps);
-      detail::emit_resolved_steps(poly, U, last, span, lo, hi, detail::step_arc(poly, U, last, span, lo, hi), max_ds,
-                                  budget, emit);
-      lo = hi;
-    }
+    const long budget = static_cast<long>(steps) * kMaxSampleHalvingsPerStep + kMaxSampleHalvingsPerSpan;
+    detail::emit_resolved_steps(poly, U, last, span, a, b, steps, max_ds, budget,
+                                [&](const Scalar& hi, const Scalar& ds) {
+                                  // A stationary stretch (no arc), or one shorter than the
+                                  // resolution of s: no sample.
+                                  if (!(s + ds > s)) return;
+                                  s += ds;
+                                  out.push_back({s, limit_at(hi, span), hi});
+                                });
   }
   return out;
 }
