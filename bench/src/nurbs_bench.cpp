@@ -380,7 +380,7 @@ void register_periods(const nurbs_io::LoadedCurve* c, const char* scalar) {
 }
 
 /// Most curves nurbs-bench times in one run: each registers some 30 benchmarks and their names,
-/// whatever the filter selects (a program of 99,998 moves took 1.9 GB before any ran).
+/// whatever the filter selects (BenchOutput.AProgramOfTooManyMovesIsRefusedBeforeRegistering).
 constexpr std::size_t kMaxBenchmarkedCurves = 1000;
 
 void register_all() {

@@ -243,6 +243,30 @@ TEST(StreamMatch, AStreamThatRunsBackJumpsOrLeavesThePathFailsNamingTheSample) {
       << (failures(over).empty() ? "" : failures(over).front());
 }
 
+// A stream that leaves a zigzag of 20,000 moves 0.05 mm long and runs on 0.5 mm beside it: each
+// off sample's window holds 4,096 moves, each nearer than the last, and every one was a foot
+// search (18 s for 49,000 samples). Nearest box first, a sample needs a few; the verdict names
+// the same excursion.
+TEST(StreamMatch, AStreamFarOffItsPassFindsEachFootAmongFewMoves) {
+  std::vector<Point> p;
+  for (int i = 0; i <= 20000; ++i) p.push_back({i * 0.05, (i % 2) * 0.05});
+  const auto program = program_of(p, "G64 P0.01", 1200);
+  nurbs_io::PositionStream s;
+  s.path = "beside.csv";
+  s.period_s = 1e-3;
+  for (int k = 0; k < 5000; ++k) {  // 0.02 mm a period along the zigzag, 0.5 mm above it from sample 1001
+    const double at = k * 0.02 / std::hypot(0.05, 0.05);
+    const int i = static_cast<int>(at);
+    const double f = at - i, y0 = (i % 2) * 0.05, y1 = ((i + 1) % 2) * 0.05;
+    s.samples.push_back({(i + f) * 0.05, y0 + (y1 - y0) * f + (k > 1000 ? 0.5 : 0), 0, {}, {}});
+  }
+  const auto r = verify(program, s);
+  EXPECT_EQ(r.match.off_path, 3999u);
+  EXPECT_TRUE(has_fault(r, "samples 1002-5000: the stream leaves the path in the middle of a pass"))
+      << failures(r).front();
+  EXPECT_LT(r.match.feet, 40 * s.samples.size());  // was 4,096 a sample off the path
+}
+
 // A program's path as the matcher sees it: an arc's NURBS parameter from its angle (the pieces'
 // stereographic parameter) names the same point as the closed form.
 TEST(StreamMatch, AnArcsParameterFromItsAngleIsItsNurbsPoint) {

@@ -408,8 +408,8 @@ CertifiedLength certified_arc_length_widened(const CertifiedCurve& curve, double
 
 CertifiedLength certified_sum(const std::vector<CertifiedLength>& lengths) {
   const IntervalRounding upward;
-  // In pairs: 12,000 spans added in a row were 1.2e-12 relative wide from rounding alone, their
-  // own widths 1.8e-13 (Certified.AWholeLengthOfManySpansIsDecidedSpanBySpan).
+  // In pairs: added in a row, a long curve's spans widen the sum by an ulp each, past the 1e-12
+  // a length is decided at (CertifiedArcLength.AWholeLengthOfManySpansIsDecidedSpanBySpan).
   PairwiseSum<Interval> total;
   CertifiedLength out;
   for (const CertifiedLength& l : lengths) {

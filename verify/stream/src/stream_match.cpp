@@ -116,29 +116,35 @@ class Matcher {
   PathFoot foot(std::size_t move, const Point& q) {
     PathFoot f = path_.foot(move, q, hint_[move]);
     hint_[move] = f.u;
+    ++out_.feet;
     return f;
   }
 
   /// The nearest point of moves [first, ...] to q: `first` always, then each following move of
-  /// the pass while its box lies within `reach` of `from` (at most kMaxWindowMoves), each
-  /// only where its box is nearer q than the best so far. The distance is the union's. Of points
-  /// as near within kFootTieMm (a path that folds back over itself), the first not behind
+  /// the pass while its box lies within `reach` of `from` (at most kMaxWindowMoves), nearest box
+  /// first, each only while its box is nearer q than the best so far (a stream far off the path
+  /// would otherwise find every move of its window nearer than the last: StreamMatch.
+  /// AStreamFarOffItsPassFindsEachFootAmongFewMoves). The distance is the union's. Of points as
+  /// near within kFootTieMm (a path that folds back over itself), the first not behind
   /// `progress`: the stream goes on along the path, not back.
   PathFoot nearest(std::size_t first, std::size_t last, const Point& q, const Point& from, double reach,
                    double progress) {
     ties_.assign(1, foot(first, q));
     double lo = ties_[0].distance.lo, best = ties_[0].distance.hi;
+    boxes_.clear();
     for (std::size_t j = first + 1; j <= last && j - first <= kMaxWindowMoves; ++j) {
-      if (path_.box_distance(j, q) > best + kFootTieMm) {
-        if (path_.box_distance(j, from) > reach) break;
-        continue;
-      }
       if (path_.box_distance(j, from) > reach) break;
+      if (const double d = path_.box_distance(j, q); d <= best + kFootTieMm) boxes_.push_back({d, j});
+    }
+    std::sort(boxes_.begin(), boxes_.end());
+    for (const auto& [box, j] : boxes_) {
+      if (box > best + kFootTieMm) break;
       const PathFoot f = foot(j, q);
       lo = std::min(lo, f.distance.lo);
       best = std::min(best, f.distance.hi);
       ties_.push_back(f);
     }
+    std::sort(ties_.begin() + 1, ties_.end(), [](const PathFoot& a, const PathFoot& b) { return a.move < b.move; });
     const PathFoot* pick = nullptr;
     for (const PathFoot& f : ties_) {
       if (!(f.distance.hi <= best + kFootTieMm)) continue;
@@ -388,8 +394,9 @@ class Matcher {
   const nurbs_io::PositionStream& stream_;
   const MatchSettings& settings_;
   PassStarts starts_;
-  std::vector<double> hint_;    ///< per move: the last foot's parameter on it
-  std::vector<PathFoot> ties_;  ///< nearest()'s candidates
+  std::vector<double> hint_;                           ///< per move: the last foot's parameter on it
+  std::vector<PathFoot> ties_;                         ///< nearest()'s candidates
+  std::vector<std::pair<double, std::size_t>> boxes_;  ///< nearest()'s window: box distance, move
   StreamMatch out_;
   bool on_pass_ = false, entering_ = false;
   std::size_t entry_sample_ = 0;

@@ -64,6 +64,7 @@ struct StreamMatch {
   std::vector<PassCoverage> passes;
   std::vector<std::string> faults;  ///< one line each, naming the sample and the distance
   std::size_t on_path = 0, between_passes = 0, off_path = 0;
+  std::size_t feet = 0;  ///< foot searches on a move: the match's work (a few per sample)
 };
 
 struct MatchSettings {
