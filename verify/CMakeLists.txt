@@ -45,7 +45,7 @@ add_library(nurbs_stress STATIC stress/stress.cpp)
 target_include_directories(nurbs_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
 target_link_libraries(nurbs_stress
   PUBLIC nurbs::core nurbs::batched nurbs::io nurbs::plugin_host nurbs::verification PRIVATE nurbs::gates)
-add_executable(nurbs-stress stress/nurbs_stress_main.cpp)
+add_executable(nurbs-stress stress/nurbs_stress_main.cpp stress/isolated_case.cpp)
 target_link_libraries(nurbs-stress PRIVATE nurbs_stress nurbs::allocation_counter CLI11::CLI11 Threads::Threads)
 
 # nurbs-merge: shard results of one sweep checked and merged into the unsharded run's result.

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "allocation_counter.hpp"
+#include "isolated_case.hpp"
 #include "nurbs_io/list_options.hpp"
 #include "nurbs_io/output_file.hpp"
 #include "nurbs_io/tool_stdout.hpp"
@@ -59,6 +60,7 @@ struct StressOptions {
   /// --plugin PATH.so[:NAME], each case through each
   std::vector<std::shared_ptr<const nurbs_plugin::Plugin>> plugins;
   double plugin_time_limit_s = nurbs_verify::gates::kPluginCallTimeLimitS;  ///< --plugin-time-limit
+  bool isolate = false;              ///< --isolate: each case's plug-ins in a child process
   bool fail_on_allocations = false;  ///< --fail-on-allocations: a plug-in's allocations in step() fail its case
   std::string replay_options;        ///< --variant, --plugin and --class as given, for the replay commands
   bool classic = true, curl = true;  ///< --class: which of a case's curves run
@@ -162,6 +164,10 @@ void add_options(CLI::App& app, StressOptions& o, GivenValues& g) {
             return "";
           },
           "SECONDS"));
+  app.add_flag("--isolate", o.isolate,
+               "Run each case's plug-ins in a child process: a crash, an exit() or a call that does not return "
+               "there fails the case, and the sweep goes on (default: in this process, where a crash ends the "
+               "sweep naming the case)");
   app.add_flag("--fail-on-allocations", o.fail_on_allocations,
                "A plug-in's heap allocations in step() fail its case (default: counted and reported apart, the "
                "verdict is the geometry's)");
@@ -256,6 +262,7 @@ std::optional<int> parse_options(int argc, char** argv, StressOptions& o) {
   }
   o.command = nurbs_verify::sweep_command("nurbs-stress", argc, argv, {"--shard", "--json", "--threads"}, {"--quiet"});
   if (!apply_sources(given, o) || !apply_ranges(given, o)) return 2;
+  if (o.isolate) o.replay_options += " --isolate";
   if (app.count("--plugin-time-limit")) {  // a replay holds the plug-in to the same limit
     char limit[32];
     std::snprintf(limit, sizeof limit, "%.17g", o.plugin_time_limit_s);
@@ -312,8 +319,8 @@ extern "C" void plugin_crashed(int sig) {
   char line[400];
   const int n = std::snprintf(line, sizeof line,
                               "nurbs-stress: FAIL a plug-in crashed with SIG%s in case %llu (plug-ins run in this "
-                              "process): replay it with nurbs-stress --seed %llu --case %llu --save-failures DIR, then "
-                              "nurbs-verify --isolate on the saved curve\n",
+                              "process; --isolate runs each case's in a child, and goes on): replay it with "
+                              "nurbs-stress --seed %llu --case %llu --isolate\n",
                               sigabbrev_np(sig), static_cast<unsigned long long>(t_plugin_case),
                               static_cast<unsigned long long>(g_seed), static_cast<unsigned long long>(t_plugin_case));
   if (n > 0) [[maybe_unused]]
@@ -329,31 +336,34 @@ void report_plugin_crashes(std::uint64_t seed) {
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(s, &action, nullptr);
 }
 
-void check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase& c,
-                          const std::shared_ptr<const nurbs_plugin::Plugin>& plugin,
-                          std::vector<nurbs_stress::Failure>& found, nurbs_stress::StressFigures& figures) {
-  struct Job {
-    nurbs_stress::StressCase c;
-    std::shared_ptr<const nurbs_plugin::Plugin> plugin;
-    std::vector<nurbs_stress::Failure> found;
-    nurbs_stress::StressFigures figures;
-  };
-  auto job = std::make_shared<Job>(Job{c, plugin, {}, {}});
+/// The plug-in's case, each call watched (`on_exit`: what its exit() does).
+nurbs_stress::CaseOutcome check_plugin_watched(const StressOptions& o, const nurbs_stress::StressCase& c,
+                                               const std::shared_ptr<const nurbs_plugin::Plugin>& plugin,
+                                               nurbs_plugin::CallWatch::Report on_exit) {
+  auto job =
+      std::make_shared<std::pair<nurbs_stress::StressCase, nurbs_stress::CaseOutcome>>(c, nurbs_stress::CaseOutcome{});
   const auto verdict =
       o.fail_on_allocations ? nurbs_stress::AllocationVerdict::kFailure : nurbs_stress::AllocationVerdict::kCounted;
-  const auto hang = nurbs_plugin::run_watched(o.plugin_time_limit_s, &nurbs_plugin::report_and_exit, "nurbs-stress",
-                                              [job, verdict](nurbs_plugin::CallWatch& watch) {
-                                                t_plugin_case = job->c.index;
-                                                job->found = nurbs_stress::check_plugin_case(
-                                                    job->c, *job->plugin, &watch, &nurbs_testing::thread_allocations,
-                                                    &job->figures, verdict);
-                                              });
-  if (hang) {
-    found.push_back({plugin->name(), *hang});
-    return;
-  }
-  for (auto& f : job->found) found.push_back(std::move(f));
-  figures.fold(job->figures);
+  const auto hang = nurbs_plugin::run_watched(
+      o.plugin_time_limit_s, on_exit, "nurbs-stress", [job, plugin, verdict](nurbs_plugin::CallWatch& watch) {
+        t_plugin_case = job->first.index;
+        job->second.failures = nurbs_stress::check_plugin_case(
+            job->first, *plugin, &watch, &nurbs_testing::thread_allocations, &job->second.figures, verdict);
+      });
+  if (hang) return {{{plugin->name(), *hang}}, {}};
+  return std::move(job->second);
+}
+
+/// The plug-in's case, in this process or (--isolate) in a child of its own.
+void check_plugin(const StressOptions& o, const nurbs_stress::StressCase& c,
+                  const std::shared_ptr<const nurbs_plugin::Plugin>& plugin, std::vector<nurbs_stress::Failure>& found,
+                  nurbs_stress::StressFigures& figures) {
+  nurbs_stress::CaseOutcome outcome =
+      o.isolate ? nurbs_stress::run_case_in_child(
+                      plugin->name(), [&](auto on_exit) { return check_plugin_watched(o, c, plugin, on_exit); })
+                : check_plugin_watched(o, c, plugin, &nurbs_plugin::report_and_exit);
+  for (auto& f : outcome.failures) found.push_back(std::move(f));
+  figures.fold(outcome.figures);
 }
 
 /// Runs every case on o.threads threads.
@@ -373,7 +383,7 @@ StressResult run_cases(const StressOptions& o) {
         if (!(k == &curl ? o.curl : o.classic)) continue;
         const std::string prefix = k == &curl ? "curl companion " : "";
         auto found = nurbs_stress::check_case(*k, o.variants, o.batched, &nurbs_testing::thread_allocations, &figures);
-        for (const auto& plugin : o.plugins) check_plugin_watched(o, *k, plugin, found, figures);
+        for (const auto& plugin : o.plugins) check_plugin(o, *k, plugin, found, figures);
         for (auto& f : found) failures.push_back({prefix + f.variant, std::move(f.what)});
       }
       // Progress every tenth of a long run (a 10^7 run is hours).

@@ -1225,11 +1225,26 @@ TEST(Cli, StressNamesTheCaseOfAPluginThatCrashes) {
     const Result r = run_tool(NURBS_STRESS_BIN, "--count 2 --threads 1 --quiet --plugin " NURBS_BAD_PLUGIN ":crash");
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find("nurbs-stress: FAIL a plug-in crashed with SIGSEGV in case 0"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("nurbs-stress --seed 1 --case 0 --save-failures"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nurbs-stress --seed 1 --case 0 --isolate"), std::string::npos) << r.err;
+    // --isolate: each case's crash is that case's failure, and the sweep goes on to its end.
+    const Result isolated =
+        run_tool(NURBS_STRESS_BIN, "--count 2 --threads 2 --quiet --isolate --plugin " NURBS_BAD_PLUGIN ":crash");
+    EXPECT_EQ(isolated.exit_code, 1) << isolated.err;
+    EXPECT_NE(isolated.out.find("  crash: crashed with SIGSEGV (--isolate"), std::string::npos) << isolated.out;
+    EXPECT_NE(isolated.out.find("cases 0..1: 2 failed"), std::string::npos) << isolated.out;
+    EXPECT_NE(isolated.out.find("--case 1 --plugin " NURBS_BAD_PLUGIN ":crash --isolate"), std::string::npos)
+        << isolated.out;
   }
   const Result exits = run_tool(NURBS_STRESS_BIN, "--count 1 --threads 1 --quiet --plugin " NURBS_BAD_PLUGIN ":exits");
   EXPECT_EQ(exits.exit_code, 1) << exits.err;
-  EXPECT_EQ(exits.err.find("--isolate runs each in a child"), std::string::npos) << "no such option: " << exits.err;
+  EXPECT_NE(exits.err.find("--isolate runs each in a child"), std::string::npos) << exits.err;
+  // Isolated, exit() inside step() is the case's failure, named with its period.
+  const Result exits_isolated =
+      run_tool(NURBS_STRESS_BIN, "--count 2 --threads 1 --quiet --isolate --plugin " NURBS_BAD_PLUGIN ":exits");
+  EXPECT_EQ(exits_isolated.exit_code, 1) << exits_isolated.err;
+  EXPECT_NE(exits_isolated.out.find("exits: step() called exit() in period 50"), std::string::npos)
+      << exits_isolated.out;
+  EXPECT_NE(exits_isolated.out.find("cases 0..1: 2 failed"), std::string::npos) << exits_isolated.out;
 }
 
 TEST(Cli, StressRunsThePluginThroughEveryInvariant) {

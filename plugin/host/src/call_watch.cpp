@@ -154,7 +154,7 @@ bool plugin_call_in_progress() noexcept { return t_watch && t_watch->running_ns(
 
 void report_and_exit(const void* tool, const char* who, const char* line) {
   const char* name = static_cast<const char*>(tool);
-  const bool isolates = std::strcmp(name, "nurbs-verify") == 0;  // the one tool with --isolate
+  const bool isolates = std::strcmp(name, "nurbs-verify") == 0 || std::strcmp(name, "nurbs-stress") == 0;
   std::fprintf(stderr, "%s: FAIL %s: %s (the plug-in runs in this process%s)\n", name, who, line,
                isolates ? ": --isolate runs each in a child, and goes on" : "; nurbs-verify --isolate runs it apart");
   std::fflush(stderr);
