@@ -69,8 +69,9 @@ nlohmann::json failures_json(const nurbs_verify::VerifyOptions& o, const std::ve
 void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::RunPlan& plan,
                    const nurbs_verify::PlanResults& results, const nurbs_verify::OutputNames& names,
                    const std::vector<Failure>& failures, double wall_s) {
-  std::vector<nurbs_verify::VerifiedRun> measured;
-  for (const auto& r : results.runs) measured.push_back(r.run);
+  std::vector<nurbs_verify::VerifiedRun> measured;  // the table's and the Markdown's
+  if (!o.quiet || !o.markdown_out.empty())
+    for (const auto& r : results.runs) measured.push_back(r.run);
   if (!o.quiet) {
     nurbs_verify::print_table(nurbs_io::tool_cout(), measured);  // never where a plug-in prints
     nurbs_verify::print_motion(nurbs_io::tool_cout(), measured);
@@ -89,14 +90,19 @@ void write_outputs(const nurbs_verify::VerifyOptions& o, const nurbs_verify::Run
                 << " to " << written.back() << " (each run's trace_file in the JSON)\n";
   }
   if (!o.json_out.empty()) {
-    auto doc = nurbs_verify::results_json(plan, results.runs, names);
-    if (results.stream) nurbs_verify::add_stream_json(doc, plan, *results.stream, o.trace_out);
+    nlohmann::json doc;
+    nurbs_verify::RunJsonHook hook;
+    if (results.stream) {
+      nurbs_verify::add_stream_json(doc, plan, *results.stream);
+      hook = [&](std::size_t i, nlohmann::json& j) {
+        if (i < results.stream->segments.size()) add_stream_run_json(j, i, *results.stream, o.trace_out);
+      };
+    }
     doc["failures"] = failures_json(o, failures);
     doc["shard"] = nurbs_verify::shard_record("nurbs-verify", o.command, o.selection.shard, o.threads, wall_s,
                                               nurbs_verify::process_cpu_seconds());
     doc["runs_total"] = plan.run_count();
-    nurbs_verify::write_text(o.json_out, doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
-                             "--json");
+    nurbs_verify::write_results_json(o.json_out, plan, results.runs, names, std::move(doc), hook);
   }
 }
 

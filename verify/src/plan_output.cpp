@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <string_view>
 #include <tuple>
 
 #include "nurbs_verify/run_output.hpp"
@@ -93,13 +94,32 @@ json path_totals(const RunPlan& plan, const std::vector<PlannedRun>& runs, const
 
 }  // namespace
 
-json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names) {
-  json doc;
-  doc["runs"] = json::array();
-  for (const auto& r : runs) doc["runs"].push_back(run_json(plan, r, names));
+void write_results_json(const std::string& path, const RunPlan& plan, const std::vector<PlannedRun>& runs,
+                        const OutputNames& names, json rest, const RunJsonHook& hook) {
+  json doc = std::move(rest);
   if (json paths = path_totals(plan, runs, names); !paths.empty()) doc["paths"] = std::move(paths);
   doc["context"] = run_context();
-  return doc;
+  // The document around its runs, dumped with a marker where they go; each run dumped alone.
+  const std::string marker = "nurbs-verify: the runs go here";
+  doc["runs"] = marker;
+  const std::string text = doc.dump(1, ' ', false, json::error_handler_t::replace);
+  const std::string quoted = "\"runs\": \"" + marker + "\"";
+  const std::size_t at = text.find(quoted);
+  nurbs_io::OutputFile out(path, "--json");
+  std::ostream& s = out.stream();
+  s.write(text.data(), static_cast<std::streamsize>(at + quoted.size() - marker.size() - 2));
+  s << (runs.empty() ? "[]" : "[\n");
+  std::string run_text;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    json j = run_json(plan, runs[i], names);
+    if (hook) hook(i, j);
+    run_text = j.dump(1, ' ', false, json::error_handler_t::replace);
+    s << "  ";
+    for (const char c : run_text) (c == '\n') ? s << "\n  " : s << c;  // two levels in: "runs", its array
+    s << (i + 1 < runs.size() ? ",\n" : "\n ]");
+  }
+  s << std::string_view(text).substr(at + quoted.size()) << "\n";
+  out.commit();
 }
 
 void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, const std::string& json_out,

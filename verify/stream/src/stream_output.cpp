@@ -60,13 +60,13 @@ nlohmann::json program_json(const ProgramFigures& p) {
 
 }  // namespace
 
-void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun& r, const std::string& trace) {
-  for (std::size_t i = 0; i < r.segments.size(); ++i) {
-    nlohmann::json& j = doc["runs"][i];
-    j["coverage"] = coverage_json(r.segments[i], r.match);
-    j["samples_outside_curves"] = r.samples_outside;
-    if (!trace.empty()) j["trace_file"] = trace;
-  }
+void add_stream_run_json(nlohmann::json& j, std::size_t run, const RecordedRun& r, const std::string& trace) {
+  j["coverage"] = coverage_json(r.segments[run], r.match);
+  j["samples_outside_curves"] = r.samples_outside;
+  if (!trace.empty()) j["trace_file"] = trace;
+}
+
+void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun& r) {
   nlohmann::json passes = nlohmann::json::array();
   for (std::size_t p = 0; p < r.match.passes.size(); ++p) {
     const PassCoverage& c = r.match.passes[p];

@@ -3,6 +3,7 @@
 // totals per toolpath of several segments), the traces and the geometry CSVs, under the
 // names OutputNames gives.
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,9 +25,14 @@ using OutputError = nurbs_io::OutputError;
 void refuse_colliding_outputs(const RunPlan& plan, const OutputNames& names, const std::string& json_out,
                               const std::string& markdown_out);
 
-/// {"runs": [...], "paths": [...], "context": {...}}, whatever the number of runs ("paths" only
-/// where a toolpath has several segments).
-nlohmann::json results_json(const RunPlan& plan, const std::vector<PlannedRun>& runs, const OutputNames& names);
+/// What a tool adds to run i's object in the results JSON (a recorded stream's coverage).
+using RunJsonHook = std::function<void(std::size_t run, nlohmann::json& object)>;
+
+/// Writes {"runs": [...], "paths": [...], "context": {...}} and `rest`'s keys to `path`, one run
+/// at a time: a program of 10^5 moves as one document held 860 MB more than its runs ("paths"
+/// only where a toolpath has several segments). Throws OutputError.
+void write_results_json(const std::string& path, const RunPlan& plan, const std::vector<PlannedRun>& runs,
+                        const OutputNames& names, nlohmann::json rest, const RunJsonHook& hook = {});
 
 /// Writes every run's trace; the runs of one toolpath under one configuration share a
 /// file, told apart by the segment column. Returns the files written, in the runs' order.

@@ -16,9 +16,11 @@
 
 namespace nurbs_verify {
 
-/// Adds to a results JSON (results_json) the "recorded" object and, on each run, its segment's
-/// coverage, the samples outside every segment and the trace file.
-void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun& recorded, const std::string& trace);
+/// Adds to a results JSON (write_results_json) the "recorded" object.
+void add_stream_json(nlohmann::json& doc, const RunPlan& plan, const RecordedRun& recorded);
+/// Adds to run `run`'s object its segment's coverage, the samples outside every segment and the trace file.
+void add_stream_run_json(nlohmann::json& object, std::size_t run, const RecordedRun& recorded,
+                         const std::string& trace);
 
 /// CSV k,x,y,z,u_foot,contour_mm,arc_mm,chord_mm,feed_mm_s,segment, one row per sample
 /// (segment 0 and empty measures outside every segment). Throws OutputError.
