@@ -201,7 +201,8 @@ namespace {
 /// where one is too wide to decide.
 StepMeasure from_certified(const CertifiedStep& c, const ReferenceCurve& fallback, const CommandedPeriod& p,
                            double period_s) {
-  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm) || !decides_error(c.eval_error_mm)) {
+  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm, c.error_width_mm) ||
+      !decides_error(c.eval_error_mm, c.error_width_mm)) {
     StepMeasure m = measure_step(fallback, p, period_s);
     m.by_fallback = true;
     return m;

@@ -155,11 +155,14 @@ TEST(CertifiedTier, TheWideArithmeticDecidesStepsDoublesLeaveOpen) {
     if (found) return;
     const std::array<double, 3> end{p.position.x, p.position.y, p.position.z};
     const auto doubles = nurbs_verify::certified_step(s.certified, p.u_start, p.u_end, end);
-    if (nurbs_verify::decides_error(doubles.chord_mm) && nurbs_verify::decides_length(doubles.arc_mm)) return;
+    const auto decided = [](const nurbs_verify::CertifiedStep& c) {
+      return nurbs_verify::decides_error(c.chord_mm, c.error_width_mm) &&
+             nurbs_verify::decides_error(c.eval_error_mm, c.error_width_mm) && nurbs_verify::decides_length(c.arc_mm);
+    };
+    if (decided(doubles)) return;
     const auto widened = nurbs_verify::certified_step_widened(s.certified, p.u_start, p.u_end, end);
-    if (!nurbs_verify::decides_error(widened.chord_mm) || !nurbs_verify::decides_length(widened.arc_mm)) return;
+    if (widened.precision != nurbs_verify::IntervalPrecision::kWide || !decided(widened)) return;
     found = true;
-    EXPECT_EQ(widened.precision, nurbs_verify::IntervalPrecision::kWide) << s.where;
     const auto m = nurbs_verify::measure_step(s.certified, s.reference, p, s.c.period_s);
     EXPECT_TRUE(m.by_wide) << s.where;
     EXPECT_FALSE(m.by_fallback) << s.where;
@@ -171,7 +174,7 @@ TEST(CertifiedTier, TheWideArithmeticDecidesStepsDoublesLeaveOpen) {
     EXPECT_LE(Real(m.arc_lo_mm), exact_arc.length + slack) << s.where;
     EXPECT_GE(Real(m.arc_hi_mm), exact_arc.length - slack) << s.where;
     EXPECT_GE(Real(m.chord_mm), exact_chord - nurbs_verify::kArcLengthAbsoluteToleranceMm) << s.where;
-    EXPECT_LE(m.chord_mm - m.chord_lo_mm, nurbs_verify::kDecidedErrorWidthMm) << s.where;
+    EXPECT_LE(m.chord_mm - m.chord_lo_mm, widened.error_width_mm) << s.where;
     std::printf("%s: doubles' chord [%.17g, %.17g], widened [%.17g, %.17g]\n", s.where.c_str(), doubles.chord_mm.lo,
                 doubles.chord_mm.hi, widened.chord_mm.lo, widened.chord_mm.hi);
   });

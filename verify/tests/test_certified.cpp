@@ -370,3 +370,35 @@ TEST(CertifiedChord, RationalLinesAndStraightRunsDecide) {
     EXPECT_TRUE(contains(c, exact)) << s.a << ".." << s.b << ": [" << c.lo << ", " << c.hi << "] misses " << exact;
   }
 }
+
+namespace {
+
+// A 51 m line at 10 mm/s: the double intervals' chord error of a 0.01 mm step near its end is
+// 3.4e-11 mm wide (4.6 ulps of 51,000), past the 1e-12 mm an error decides at, and every such step
+// went to the wide tier. Within 8 units of the step's resolution (an ulp of its control points'
+// coordinates, |C'| times an ulp of its u) the doubles decide its errors; the enclosures still hold the true 0, and
+// a short curve near the origin keeps 1e-12 mm.
+TEST(CertifiedStep, AnErrorIsDecidedAtTheResolutionOfItsStep) {
+  const double L = 51000;
+  for (const double u_end : {L, 1.0}) {  // u along the length, and u in [0, 1] (|C'| = L)
+    const CertifiedCurve line(1, {0, 0, u_end, u_end}, {{{0, 0, 0}}, {{L, 0, 0}}}, {1, 1});
+    for (const double x : {50000.005, 5000.005}) {
+      const double a = x / L * u_end, b = (x + 0.01) / L * u_end;
+      const std::array<double, 3> at_b{b * L / u_end, 0, 0};
+      const auto step = nurbs_verify::certified_step(line, a, b, at_b);
+      const double ulp_u = std::nextafter(b, 1e9) - b;
+      EXPECT_GE(step.error_width_mm, 8 * std::max(std::nextafter(L, 1e9) - L, L / u_end * ulp_u));
+      EXPECT_TRUE(nurbs_verify::decides_error(step.chord_mm, step.error_width_mm)) << u_end << " " << x;
+      EXPECT_TRUE(nurbs_verify::decides_error(step.eval_error_mm, step.error_width_mm)) << u_end << " " << x;
+      EXPECT_LE(step.chord_mm.lo, 0.0);
+      EXPECT_GE(step.chord_mm.hi, 0.0);
+      EXPECT_LE(step.eval_error_mm.lo, 1e-11);
+      EXPECT_NEAR(step.arc_mm.lo, 0.01, 1e-10);
+      if (u_end == L && x > 10000) EXPECT_FALSE(nurbs_verify::decides_error(step.chord_mm));  // at 1e-12 mm
+    }
+  }
+  EXPECT_EQ(nurbs_verify::decided_error_width_mm(510, 100, 0.5), nurbs_verify::kDecidedErrorWidthMm);
+  EXPECT_EQ(nurbs_verify::decided_error_width_mm(NAN, 1, 1), nurbs_verify::kDecidedErrorWidthMm);
+}
+
+}  // namespace

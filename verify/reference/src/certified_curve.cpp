@@ -222,8 +222,12 @@ std::size_t CertifiedCurve::span_of(double u) const {
 
 std::vector<double> CertifiedCurve::breakpoints_inside(double a, double b) const {
   std::vector<double> out;
-  for (std::size_t i = degree_ + 1; i + degree_ + 1 < knots_.size(); ++i)
-    if (knots_[i] > a && knots_[i] < b && (out.empty() || out.back() != knots_[i])) out.push_back(knots_[i]);
+  // By binary search: a step's work is not the curve's knot count (a planar arc of P1000 turns
+  // has 8,000 knots: CertifiedCurve.BreakpointsInsideAStepAreFoundAmongManyKnots).
+  const auto first = knots_.begin() + static_cast<std::ptrdiff_t>(degree_ + 1);
+  const auto last = knots_.end() - static_cast<std::ptrdiff_t>(degree_ + 1);
+  for (auto it = std::upper_bound(first, last, a); it != last && *it < b; ++it)
+    if (out.empty() || out.back() != *it) out.push_back(*it);
   return out;
 }
 

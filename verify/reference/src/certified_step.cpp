@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "nurbs_verify/certified_arc_length.hpp"
 #include "nurbs_verify/certified_chord.hpp"
@@ -10,8 +11,20 @@
 
 namespace nurbs_verify {
 
-bool decides_error(const Enclosure& e) {
-  return std::isfinite(e.lo) && std::isfinite(e.hi) && e.hi - e.lo <= kDecidedErrorWidthMm;
+namespace {
+double ulp_of(double x) {
+  x = std::abs(x);
+  return std::nextafter(x, std::numeric_limits<double>::infinity()) - x;
+}
+}  // namespace
+
+double decided_error_width_mm(double coordinates, double speed, double u) {
+  const double width = kDecidedErrorResolutionUlps * std::max(ulp_of(coordinates), speed * ulp_of(u));
+  return std::isfinite(width) ? std::max(kDecidedErrorWidthMm, width) : kDecidedErrorWidthMm;
+}
+
+bool decides_error(const Enclosure& e, double width_mm) {
+  return std::isfinite(e.lo) && std::isfinite(e.hi) && e.hi - e.lo <= width_mm;
 }
 
 bool decides_length(const Enclosure& e) {
@@ -55,6 +68,16 @@ void speed_and_bend(const CertifiedPointOf<I>& at_a, Enclosure& speed, Enclosure
   bend = enclosure(norm(cross(at_a.d1, at_a.d2)));
 }
 
+/// The width a step's errors decide at: the largest coordinate of its spans' control points (what
+/// a double evaluation of C rounds) and its speed at a.
+double step_error_width(const CertifiedCurve& curve, const Enclosure& speed, double a, double b) {
+  double coordinates = 0;
+  const std::size_t p = curve.degree();
+  for (std::size_t i = curve.span_of(a) - p; i <= curve.span_of(b); ++i)
+    for (const double x : curve.control_point(i)) coordinates = std::max(coordinates, std::abs(x));
+  return decided_error_width_mm(coordinates, speed.hi, std::max(std::abs(a), std::abs(b)));
+}
+
 template <class I>
 CertifiedStep step_in(const CertifiedCurve& curve, double a, double b, const std::array<double, 3>& position) {
   const IntervalRounding upward;
@@ -67,6 +90,7 @@ CertifiedStep step_in(const CertifiedCurve& curve, double a, double b, const std
   out.chord_at_u = chord.at_u;
   speed_and_bend(at_a, out.speed, out.bend);
   out.eval_error_mm = enclosure(norm(relative_to<I>(position, pieces.front().origin()) - at_b.c));
+  out.error_width_mm = step_error_width(curve, out.speed, a, b);
   return out;
 }
 
@@ -83,6 +107,7 @@ CertifiedSampleStep sample_step_in(const CertifiedCurve& curve, double a, double
   out.chord_mm = {chord.lo, chord.hi};
   out.chord_at_u = chord.at_u;
   speed_and_bend(pieces.front().evaluate_at(a), out.speed, out.bend);
+  out.error_width_mm = step_error_width(curve, out.speed, a, b);
   return out;
 }
 
@@ -124,8 +149,8 @@ CertifiedStep certified_step_widened(const CertifiedCurve& curve, double a, doub
                                      const std::array<double, 3>& position) {
   CertifiedStep out = certified_step(curve, a, b, position);
   if (!decides_length(out.arc_mm)) out.arc_mm = deepened_arc(curve, a, b, out.arc_mm, out.precision);
-  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm),
-             miss = decides_error(out.eval_error_mm);
+  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm, out.error_width_mm),
+             miss = decides_error(out.eval_error_mm, out.error_width_mm);
   if (arc && chord && miss) return out;
   out.precision = IntervalPrecision::kWide;
   const IntervalRounding upward;
@@ -147,7 +172,7 @@ CertifiedSampleStep certified_sample_step_widened(const CertifiedCurve& curve, d
                                                   const std::array<double, 3>& A, const std::array<double, 3>& B) {
   CertifiedSampleStep out = certified_sample_step(curve, a, b, A, B);
   if (!decides_length(out.arc_mm)) out.arc_mm = deepened_arc(curve, a, b, out.arc_mm, out.precision);
-  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm);
+  const bool arc = decides_length(out.arc_mm), chord = decides_error(out.chord_mm, out.error_width_mm);
   if (arc && chord) return out;
   out.precision = IntervalPrecision::kWide;
   const IntervalRounding upward;

@@ -73,7 +73,7 @@ std::pair<CommandedPeriod, StepMeasure> certified_curve_step(const CertifiedMove
   const bool back = u_to < u_from;
   const CertifiedSampleStep c =
       cert.sample_step(back ? u_to : u_from, back ? u_from : u_to, array(back ? to : from), array(back ? from : to));
-  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm)) {
+  if (!decides_length(c.arc_mm) || !decides_error(c.chord_mm, c.error_width_mm)) {
     auto fallback = fifty_digit_step(curve, from, to, u_from, u_to, feed_mm_s, period_s);
     fallback.second.by_fallback = true;
     return fallback;

@@ -15,6 +15,13 @@ struct Enclosure {
   double lo = 0, hi = 0;
 };
 
+/// The widths an enclosure must keep to decide (issue #36): an error within 1e-12 mm (or
+/// kDecidedErrorResolutionUlps of its resolution, where wider), a length within 1e-12 relative
+/// plus 1e-15 mm. A step measured wider goes to the wide tier, then to the fallback tier.
+inline constexpr double kDecidedErrorWidthMm = 1e-12;
+inline constexpr double kDecidedLengthRelative = 1e-12;
+inline constexpr double kDecidedLengthAbsoluteMm = 1e-15;
+
 struct CertifiedStep {
   Enclosure arc_mm;         ///< arc length from a to b
   Enclosure chord_mm;       ///< chord error of the step (against [C(a), C(b)])
@@ -23,16 +30,22 @@ struct CertifiedStep {
   Enclosure speed;          ///< |C'(a)|, mm/u
   Enclosure bend;           ///< |C'(a) x C''(a)|, mm^2/u^3 (curvature = bend / speed^3, the paper's eq. 15)
   IntervalPrecision precision = IntervalPrecision::kDouble;  ///< the widest arithmetic a figure needed
+  double error_width_mm = kDecidedErrorWidthMm;  ///< the width its errors decide at (decided_error_width_mm)
 };
 
-/// The widths an enclosure must keep to decide (issue #36): an error within 1e-12 mm, a length
-/// within 1e-12 relative plus 1e-15 mm. A step measured wider goes to the fallback tier.
-inline constexpr double kDecidedErrorWidthMm = 1e-12;
-inline constexpr double kDecidedLengthRelative = 1e-12;
-inline constexpr double kDecidedLengthAbsoluteMm = 1e-15;
+/// An error need not be decided finer than this many units of the resolution a step is
+/// evaluated at in doubles: an ulp of its spans' largest control-point coordinate, and |C'| times
+/// an ulp of its u (a controller's positions and parameter are doubles). A 51 m line's points'
+/// ulp is 7.3e-12 mm, where the double intervals' chord errors are 4.6 ulps wide
+/// (CertifiedStep.AnErrorIsDecidedAtTheResolutionOfItsStep).
+inline constexpr double kDecidedErrorResolutionUlps = 8;
+
+/// max(kDecidedErrorWidthMm, kDecidedErrorResolutionUlps x the larger of an ulp of `coordinates`
+/// (mm) and `speed` (mm/u) times an ulp of `u`).
+double decided_error_width_mm(double coordinates, double speed, double u);
 
 /// Whether an error's or a length's enclosure is finite and as narrow as those widths.
-bool decides_error(const Enclosure& e);
+bool decides_error(const Enclosure& e, double width_mm = kDecidedErrorWidthMm);
 bool decides_length(const Enclosure& e);
 
 /// The overlap of two enclosures of one value (both hold it, so does their overlap).
@@ -43,6 +56,7 @@ Enclosure meet(const Enclosure& a, const Enclosure& b);
 struct CertifiedSampleStep {
   Enclosure arc_mm, chord_mm, speed, bend;  ///< as CertifiedStep's (speed and bend at a)
   double chord_at_u = 0;
+  double error_width_mm = kDecidedErrorWidthMm;  ///< as CertifiedStep's
   IntervalPrecision precision = IntervalPrecision::kDouble;
 };
 CertifiedSampleStep certified_sample_step(const CertifiedCurve& curve, double a, double b,
