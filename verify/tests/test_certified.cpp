@@ -402,3 +402,24 @@ TEST(CertifiedStep, AnErrorIsDecidedAtTheResolutionOfItsStep) {
 }
 
 }  // namespace
+
+namespace {
+
+// A step's breakpoints among 20,000 knots, some doubled, found by binary search (a linear scan
+// per step made a planar arc of P1000 turns quadratic): strictly inside (a, b), each once, in order.
+TEST(CertifiedCurve, BreakpointsInsideAStepAreFoundAmongManyKnots) {
+  std::vector<double> knots{0, 0, 0};
+  for (int i = 1; i < 10000; ++i) knots.insert(knots.end(), i % 7 ? 1 : 2, i * 1e-4);
+  knots.insert(knots.end(), 3, 1.0);
+  std::vector<std::array<double, 3>> points(knots.size() - 3);
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = {static_cast<double>(i), 0, 0};
+  const CertifiedCurve curve(2, knots, points, std::vector<double>(points.size(), 1.0));
+  const auto inside = curve.breakpoints_inside(0.50005, 0.5007);
+  ASSERT_EQ(inside.size(), 6u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(inside[static_cast<std::size_t>(i)], (5001 + i) * 1e-4);
+  EXPECT_TRUE(curve.breakpoints_inside(0.5001, 0.5001).empty());
+  EXPECT_EQ(curve.breakpoints_inside(0.5001, 0.5003).size(), 1u);  // 0.5002, not the ends
+  EXPECT_EQ(curve.breakpoints_inside(-1, 2).size(), 9999u);
+}
+
+}  // namespace

@@ -222,8 +222,8 @@ std::size_t CertifiedCurve::span_of(double u) const {
 
 std::vector<double> CertifiedCurve::breakpoints_inside(double a, double b) const {
   std::vector<double> out;
-  // By binary search: a step's work is not the curve's knot count (a planar arc of P1000 turns
-  // has 8,000 knots: CertifiedCurve.BreakpointsInsideAStepAreFoundAmongManyKnots).
+  // By binary search: a step's work is not the curve's knot count, thousands on a planar arc of
+  // many turns (CertifiedCurve.BreakpointsInsideAStepAreFoundAmongManyKnots).
   const auto first = knots_.begin() + static_cast<std::ptrdiff_t>(degree_ + 1);
   const auto last = knots_.end() - static_cast<std::ptrdiff_t>(degree_ + 1);
   for (auto it = std::upper_bound(first, last, a); it != last && *it < b; ++it)
