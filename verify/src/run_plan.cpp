@@ -135,11 +135,26 @@ void execute_batched(const RunPlan& plan, const std::vector<const RunSpec*>& lan
     out.push_back({lanes[i]->place, measured[i]->finish(), lanes[i]->index});
 }
 
+/// The 50-digit tier's pace on the 2-core CI VM, s: its whole-length quadrature of one knot span
+/// (a 2,003-point cubic: 45.5 s), and one step's measure (the paper curve at 10 mm/s: 1.5 s).
+constexpr double kMp50SecondsPerSpan = 0.025;
+constexpr double kMp50SecondsPerPeriod = 2.6e-4;
+
+std::size_t nonempty_spans(const nurbs_io::CurveData& curve) {
+  std::size_t spans = 0;
+  const auto p = static_cast<std::size_t>(curve.degree);
+  for (std::size_t i = p; i + p + 1 < curve.knots.size(); ++i) spans += curve.knots[i + 1] > curve.knots[i];
+  return spans;
+}
+
 /// Refuses, before the first period, a run whose estimate L / (V T) (L the control polygon's
-/// length) is over its limit of periods: it could not end within it.
+/// length) is over its limit of periods: it could not end within it. Under --reference mp50,
+/// one whose 50-digit work would take longer than --max-mp50-seconds, likewise.
 void refuse_endless_runs(const RunPlan& plan) {
+  const bool mp50 = plan.settings.reference == ReferenceTier::kMp50;
   for (const auto& file : plan.files)
     for (const auto& segment : file.segments) {
+      const double spans = mp50 ? static_cast<double>(nonempty_spans(segment.data)) : 0;
       const double length = nurbs_io::control_polygon_length(segment.data.control_points);
       if (!std::isfinite(length))
         throw PlanError(file.path + ": " + segment.data.name +
@@ -155,6 +170,16 @@ void refuse_endless_runs(const RunPlan& plan) {
                           "the limit of %zu (--max-periods raises it)",
                           file.path.c_str(), segment.data.name.c_str(), feed, period, estimate, length,
                           plan.settings.max_periods);
+            throw PlanError(line);
+          }
+          const double seconds = spans * kMp50SecondsPerSpan + estimate * kMp50SecondsPerPeriod;
+          if (mp50 && !(seconds <= plan.settings.max_mp50_seconds)) {
+            char line[400];
+            std::snprintf(line, sizeof line,
+                          "%s: %s at %g mm/s, T = %g s: --reference mp50 would take about %.3g s (%.0f knot spans, "
+                          "%.3g periods), over --max-mp50-seconds %g (the certified tier measures it)",
+                          file.path.c_str(), segment.data.name.c_str(), feed, period, seconds, spans, estimate,
+                          plan.settings.max_mp50_seconds);
             throw PlanError(line);
           }
         }

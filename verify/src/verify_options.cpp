@@ -185,6 +185,11 @@ void add_limit_options(CLI::App& app, VerifyOptions& o, GivenValues& g) {
                  "polygon's length, L / (V T), is above it is refused before it starts; with --recorded, the most "
                  "samples a stream may have")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
+  app.add_option("--max-mp50-seconds", o.request.settings.max_mp50_seconds,
+                 "--reference mp50: most seconds a run's 50-digit work may take by its estimate (default 600; "
+                 "about 25 ms a knot span and 0.26 ms a period on a 2-core VM); a run over it is refused before "
+                 "it starts")
+      ->check(CLI::Range(1e-3, 1e9));
 }
 
 /// What is written.

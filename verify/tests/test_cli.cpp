@@ -622,6 +622,12 @@ TEST(Cli, RunsThatCannotEndAreRefusedBeforeTheyStartWithTheEstimate) {
             std::string::npos)
       << stopped.err;
   EXPECT_NE(stopped.err.find("of [0, 1]); --max-periods raises the limit"), std::string::npos) << stopped.err;
+  // The 50-digit tier's work by its estimate (25 ms a knot span, 0.26 ms a period): 1.05e7
+  // periods at 0.01 mm/s are some 2,700 s, over the default 600; the certified tier takes them.
+  expect_bad_input(kPaper + "--variant taylor2 --feed 0.01 --period 0.001 --reference mp50",
+                   "--reference mp50 would take about 2.73e+03 s (");
+  expect_bad_input(kPaper + "--variant taylor2 --feed 100 --period 0.001 --reference mp50 --max-mp50-seconds 0.1",
+                   "periods), over --max-mp50-seconds 0.1 (the certified tier measures it)");
 }
 
 }  // namespace

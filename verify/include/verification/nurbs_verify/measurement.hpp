@@ -51,6 +51,8 @@ struct RunSettings {
   std::size_t record_chunk = 1 << 16;
   /// The reference tier the steps are measured by (--reference).
   ReferenceTier reference = ReferenceTier::kCertified;
+  /// --reference mp50: the most seconds a run's estimated 50-digit work may take (--max-mp50-seconds).
+  double max_mp50_seconds = 600;
 };
 
 /// One run: what produced its periods and how it was run.
