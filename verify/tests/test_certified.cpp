@@ -394,7 +394,9 @@ TEST(CertifiedStep, AnErrorIsDecidedAtTheResolutionOfItsStep) {
       EXPECT_GE(step.chord_mm.hi, 0.0);
       EXPECT_LE(step.eval_error_mm.lo, 1e-11);
       EXPECT_NEAR(step.arc_mm.lo, 0.01, 1e-10);
-      if (u_end == L && x > 10000) EXPECT_FALSE(nurbs_verify::decides_error(step.chord_mm));  // at 1e-12 mm
+      if (u_end == L && x > 10000) {
+        EXPECT_FALSE(nurbs_verify::decides_error(step.chord_mm));  // at 1e-12 mm
+      }
     }
   }
   EXPECT_EQ(nurbs_verify::decided_error_width_mm(510, 100, 0.5), nurbs_verify::kDecidedErrorWidthMm);
