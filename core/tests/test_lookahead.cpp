@@ -188,20 +188,26 @@ TEST(Lookahead, StopsAtACuspAndStillReachesTheEnd) {
 // --seed 20292194 --case 1523): |C'| is concentrated where a step's five Gauss-Legendre nodes
 // miss it. The samples carry the curve's arc (they carried 15 % of it), and the run keeps to its
 // plan (it took 185,724 periods at 1e-5 mm/s, then 85 % of the curve in its last).
+/// The curve's arc, 5-point Gauss-Legendre over 2^16 pieces a span: the reference.
+double arc_in_pieces(const nurbs::NurbsCurve<double>& curve) {
+  const nurbs::SpanPolynomials<double> poly(curve);
+  const auto& U = curve.knots();
+  double arc = 0;
+  for (std::size_t span = static_cast<std::size_t>(curve.degree()); span <= curve.n(); ++span)
+    for (int i = 0; i < (1 << 16) && U[span + 1] > U[span]; ++i) {
+      const double h = (U[span + 1] - U[span]) / (1 << 16);
+      arc += nurbs::arc_length_gauss_legendre(poly, U, curve.n(), span, U[span] + i * h, U[span] + (i + 1) * h);
+    }
+  return arc;
+}
+
 TEST(Lookahead, AHeavyWeightOnAStationaryRunIsPlannedOnItsArc) {
   const double a = 8.672137029778963, b = 9.082097309652664;
   const nurbs::Vec3<double> P{-0.0019206670392199815, -0.0004255306541476322, 0.0007112504054034861};
   const nurbs::Vec3<double> Q{-0.0018994270932373564, -0.000943044094047637, 0.00029229457927188265};
   const nurbs::NurbsCurve<double> curve(5, {a, a, a, a, a, a, 8.831987859994117, 8.834657053345206, b, b, b, b, b, b},
                                         {P, P, P, P, P, P, P, Q}, {1, 1, 1, 1, 4982922.860539448, 1, 1, 1});
-  const nurbs::SpanPolynomials<double> poly(curve);
-  const auto& U = curve.knots();
-  double arc = 0;  // 2^16 pieces a span: the reference
-  for (std::size_t span = 5; span <= curve.n(); ++span)
-    for (int i = 0; i < (1 << 16) && U[span + 1] > U[span]; ++i) {
-      const double h = (U[span + 1] - U[span]) / (1 << 16);
-      arc += nurbs::arc_length_gauss_legendre(poly, U, curve.n(), span, U[span] + i * h, U[span] + (i + 1) * h);
-    }
+  const double arc = arc_in_pieces(curve);
   EXPECT_NEAR(arc, 6.6618e-4, 1e-8);
   nurbs::InterpolationSettings<double> s{367.592, 0.000246937, 2.08856e-05};
   s.max_accel = 20283429.48, s.max_jerk = 111922244265.6, s.normal_accel = 6512.946;
@@ -239,14 +245,7 @@ TEST(Lookahead, ASpeedVaryingWhereTheCurveBarelyMovesLeavesTheBudgetToItsArc) {
       {3.6426762950404252, 8.0656966971692547, 0.25414284197689269, 0.45155325106635297, 15.64016856893601,
        0.0033201166367435443, 6195457983.5590248, 29.535672601120122, 0.017625825864885883, 596.00307194380594,
        0.0044903623769856757, 0.010402560126877659});
-  const nurbs::SpanPolynomials<double> poly(curve);
-  const auto& U = curve.knots();
-  double arc = 0;  // 2^16 pieces a span: the reference
-  for (std::size_t span = 7; span <= curve.n(); ++span)
-    for (int i = 0; i < (1 << 16) && U[span + 1] > U[span]; ++i) {
-      const double h = (U[span + 1] - U[span]) / (1 << 16);
-      arc += nurbs::arc_length_gauss_legendre(poly, U, curve.n(), span, U[span] + i * h, U[span] + (i + 1) * h);
-    }
+  const double arc = arc_in_pieces(curve);
   EXPECT_GT(arc, nurbs::norm(Q - P));
   nurbs::InterpolationSettings<double> s{1.2583, 2.29173e-3, 2.37547e-3};
   s.max_accel = 270.07272578776099, s.max_jerk = 814395.73973883735;
