@@ -1,6 +1,5 @@
 #include "isolated_case.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -8,8 +7,11 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "nurbs_plugin/isolated_child.hpp"
 
 namespace nurbs_stress {
 namespace {
@@ -76,15 +78,13 @@ void write_all(int fd, const std::string& text) {
 CaseOutcome run_case_in_child(
     const std::string& who, const std::function<CaseOutcome(void (*)(const void*, const char*, const char*))>& check) {
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return {{{who, std::string("--isolate: no pipe: ") + strerror(errno)}}, {}};
-  std::fflush(nullptr);  // nothing buffered is written twice
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]), close(fds[1]);
-    return {{{who, std::string("--isolate: no child process: ") + strerror(errno)}}, {}};
+  pid_t pid = 0;
+  try {
+    pid = nurbs_plugin::fork_isolated_child(fds);
+  } catch (const std::runtime_error& e) {
+    return {{{who, e.what()}}, {}};
   }
   if (pid == 0) {  // the child: a fault is its own, seen by the parent as the signal it is
-    close(fds[0]);
     g_outcome_fd = fds[1];
     for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) signal(s, SIG_DFL);
     std::string text;
@@ -96,7 +96,6 @@ CaseOutcome run_case_in_child(
     write_all(fds[1], text);
     _exit(0);
   }
-  close(fds[1]);
   std::string text;
   char buffer[65536];
   for (;;) {
@@ -106,9 +105,7 @@ CaseOutcome run_case_in_child(
     if (text.size() < kMaxOutcomeBytes) text.append(buffer, static_cast<std::size_t>(n));
   }
   close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = nurbs_plugin::end_isolated_child(pid);
   if (WIFSIGNALED(status))
     return {{{who, std::string("crashed with SIG") + sigabbrev_np(WTERMSIG(status)) +
                        " (--isolate: in its child process; the sweep goes on)"}},

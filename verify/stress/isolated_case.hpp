@@ -1,7 +1,8 @@
 #pragma once
-// nurbs-stress --isolate: one case's plug-in runs in a child process (fork), so that a crash,
-// an exit() or a call that never returns inside the plug-in fails that case and the sweep goes
-// on. The child sends its failures and figures back through a pipe as JSON.
+// nurbs-stress --isolate: one case's plug-in runs in a child process (nurbs_plugin's
+// isolated_child.hpp: its own process group, a bounded address space), so that a crash, an
+// exit() or a call that never returns inside the plug-in fails that case and the sweep goes on.
+// The child sends its failures and figures back through a pipe as JSON.
 
 #include <functional>
 #include <string>

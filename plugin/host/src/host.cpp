@@ -1,6 +1,7 @@
 #include "nurbs_plugin/host.hpp"
 #include "nurbs_plugin/call_watch.hpp"
 #include "nurbs_plugin/elf_check.hpp"
+#include "nurbs_plugin/isolated_child.hpp"
 
 #include <errno.h>  // program_invocation_short_name: the tool a load's exit() report names
 #include <poll.h>
@@ -9,7 +10,6 @@
 #include <dlfcn.h>
 #include <fcntl.h>
 #include <openssl/evp.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,14 +28,8 @@
 #include "nurbs/variants.hpp"
 #include "nurbs_verify/gates.hpp"
 
-// AddressSanitizer's runtime, when this process runs under it (gcc and clang alike define it).
-extern "C" void __asan_init() __attribute__((weak));
-
 namespace nurbs_plugin {
 namespace {
-
-/// Whether this process is an --isolate child (its descriptor 1 is its parent's pipe already).
-bool g_in_child = false;
 
 /// The working directory as it was, back after the plug-in's code ran: its chdir() would move
 /// every relative output the tool writes after it (Cli.PluginChdirKeepsTheToolsOutputs).
@@ -335,40 +329,6 @@ bool readable_within(int fd, double timeout_s) {
   }
 }
 
-/// An --isolate child and the pipe it writes to its parent (fds[1] in the child, fds[0] in the
-/// parent): 0 in the child, whose address space is gates::kPluginIsolateAddressSpaceBytes (not
-/// under AddressSanitizer, whose shadow memory alone is larger), the child's pid in the parent.
-pid_t fork_child(int fds[2]) {
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("--isolate: fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(fds[0]);
-    g_in_child = true;
-    setpgid(0, 0);       // a group of its own: what the plug-in forks ends with it (end_child)
-    if (!__asan_init) {  // ASan's shadow memory alone is larger than any such limit
-      const rlimit memory{nurbs_verify::gates::kPluginIsolateAddressSpaceBytes,
-                          nurbs_verify::gates::kPluginIsolateAddressSpaceBytes};
-      setrlimit(RLIMIT_AS, &memory);
-    }
-    return 0;
-  }
-  close(fds[1]);
-  setpgid(pid, pid);  // as the child does: whichever runs first
-  return pid;
-}
-
-/// Reaps an --isolate child and ends every process it left in its group (a plug-in that forked):
-/// its wait status.
-int end_child(pid_t pid) {
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  ::kill(-pid, SIGKILL);  // the group outlives its leader while a member lives; none is left
-  return status;
-}
-
 /// Waits for the child's next record at most `timeout_s`, counting what it prints meanwhile
 /// (its stdout, `prints`; -1 once it ended): false when no record came in time.
 bool record_within(int fd, int& prints, Printed& printed, double timeout_s) {
@@ -455,7 +415,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   int out[2];  // the child's stdout, counted here: no capture thread may be alive across the fork
   if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error(std::string("--isolate: pipe: ") + std::strerror(errno));
   int fds[2];
-  const pid_t pid = fork_child(fds);
+  const pid_t pid = fork_isolated_child(fds);
   if (pid == 0) {
     std::fflush(stdout);
     dup2(out[1], 1);
@@ -470,7 +430,7 @@ PluginRun run_isolated(const Plugin& plugin, const nurbs_io::LoadedCurve& c, con
   const double backstop_s = cfg.call_time_limit_s + nurbs_verify::gates::kPluginIsolateBackstopS;
   const ChildRecords got = read_records(fds[0], prints, pid, backstop_s, cfg, run);
   close(fds[0]);
-  const int status = end_child(pid);
+  const int status = end_isolated_child(pid);
   // The rest of what it printed: it has ended, so the pipe ends too, unless a process it started
   // holds it (then what came within a moment is all that is counted).
   for (int quiet = 0; prints >= 0 && quiet < 2;) quiet += !record_within(-1, prints, run.printed, 0.05);
@@ -525,7 +485,8 @@ Plugin::Plugin(const std::string& path, const std::string& name, Loading loading
     probe_in_child();
     return;
   }
-  if (!g_in_child) capture_plugin_stdout();  // from its constructors on (an --isolate child's is a pipe already)
+  if (!in_isolated_child())
+    capture_plugin_stdout();  // from its constructors on (an --isolate child's is a pipe already)
   const WorkingDirectoryKept kept;
   load_here(name, &report_and_exit, program_invocation_short_name);
 }
@@ -534,7 +495,7 @@ Plugin::Plugin(const std::string& path, const std::string& name, Loading loading
 // kind, kept limits, then its name as a text record), or kRefused and why it cannot be used.
 void Plugin::probe_in_child() {
   int fds[2];
-  const pid_t pid = fork_child(fds);
+  const pid_t pid = fork_isolated_child(fds);
   if (pid == 0) {
     const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);  // its prints while loading are the runs' to count
     if (null >= 0) dup2(null, 1);
@@ -566,7 +527,7 @@ void Plugin::probe_in_child() {
       read_sized(fds[0], name_);
   }
   close(fds[0]);
-  const int status = end_child(pid);
+  const int status = end_isolated_child(pid);
   if (why.empty() && name_.empty()) {
     why = WIFSIGNALED(status) ? "loading it crashed with signal " + std::to_string(WTERMSIG(status)) + " (" +
                                     strsignal(WTERMSIG(status)) + ")"
